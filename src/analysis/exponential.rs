@@ -2,21 +2,80 @@
 //!
 //! Every output of the linear closed loop has this form (eigen-decomposition of the state
 //! matrix), so its value, its derivative, its peak and its last crossing of a level can be
-//! found on the continuous signal, without time-step error. The searches use the envelope
-//! `E(t) = Σₖ |aₖ| e^{Re λₖ t} ≥ |y(t)|` to bound where the answer can be.
+//! found on the continuous signal, without time-step error.
+//!
+//! # What is guaranteed
+//!
+//! Both searches ([`ExponentialSum::peak_abs`], [`ExponentialSum::last_crossing`]) are
+//! certified by rigorous bounds of `|y|` on time blocks `[a, b]` (midpoint `m`, half-width
+//! `r`), not by sampling:
+//!
+//! ```text
+//! |y(t)| ≤ |y_S(m)| + r |y_S′(m)| + ½ r² Σ_S |aₖ| |λₖ|² e^{Re λₖ t̂ₖ}  +  Σ_F |aₖ| e^{Re λₖ t̂ₖ}
+//! ```
+//!
+//! for all `t ∈ [a, b]`, where `t̂ₖ` is `a` for a decaying and `b` for a growing component,
+//! `S` are the components slow on the block (`|λₖ| r ≤ √2`, bounded by Taylor's theorem
+//! with the second-derivative remainder) and `F` the fast ones (bounded by their modulus,
+//! which is then the smaller bound). After `t` the tail is bounded by
+//! `T(t) = Σ_{Re λ<0} |aₖ| e^{Re λₖ t} + Σ_{Re λ=0} |aₖ|` when no component grows.
+//! Floating-point rounding in these sums is covered by a margin `δ` ([`ROUNDING_MARGIN`]
+//! `· (K + 4)` times the sum of the moduli of the `K` terms, about 1e-14 of it for the
+//! paper's signals).
+//!
+//! - **Peak**: branch and bound on the maximum. A block is discarded only when its bound
+//!   cannot beat the best value found; the search ends when no block can, so the true
+//!   maximum lies in `[value, upper_bound]` with `upper_bound ≤ value (1 + PEAK_TOLERANCE)`.
+//! - **Last crossing** of a level `ℓ`: from the first time `T_E` at which `T(T_E) < ℓ`
+//!   (the band holds for ever after it), blocks are walked backward and cleared when their
+//!   bound is below `ℓ`, otherwise split (the later half first). The first point found with
+//!   `|y| ≥ ℓ` is bisected against the cleared region after it, each bisection step either
+//!   sampling `|y| ≥ ℓ` or clearing its later half by bounds. The returned `t*` satisfies:
+//!   `|y(t)| < ℓ` for every `t > t*`, and some `t ∈ [t* − τ, t*]` has `|y(t)| ≥ ℓ`, with
+//!   `τ = TIME_TOLERANCE · t*`, up to the rounding margin: a maximum that reaches only
+//!   `ℓ − δ − O(τ |y′|)`, which no bound in floating point can separate from `ℓ`, counts as
+//!   reaching it (and the time is then the end of the block that could not be cleared).
+//!
+//! The guarantee is for the exponential sum as given (its amplitudes and exponents come from
+//! an eigen-decomposition whose own accuracy is checked by residuals elsewhere). Every
+//! search is bounded in work ([`MAX_BLOCKS`]); running out is an error, never a guess.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
 
 use faer::c64;
 use serde::Serialize;
 
-/// Amplitudes below this fraction of the total are ignored when choosing a search step
-/// (their whole contribution to the signal is below it).
+use crate::error::{Error, Result};
+
+/// Amplitudes below this fraction of the total are ignored when choosing a block width for
+/// the *local* follower [`ExponentialSum::peak_near`] (a heuristic, never used for a
+/// certified answer).
 const NEGLIGIBLE: f64 = 1e-7;
 
-/// Grid points per half period of the fastest significant component.
+/// Grid points per half period of the fastest significant component ([`peak_near`] only).
+///
+/// [`peak_near`]: ExponentialSum::peak_near
 const POINTS_PER_HALF_PERIOD: f64 = 8.0;
 
-/// Relative accuracy of located extrema and crossings (in time).
-const TIME_TOLERANCE: f64 = 1e-12;
+/// Relative accuracy of located crossings (in time): `τ = TIME_TOLERANCE · t`.
+pub const TIME_TOLERANCE: f64 = 1e-12;
+
+/// Relative accuracy of a certified peak: `upper_bound ≤ value · (1 + PEAK_TOLERANCE)`.
+/// (The gain calibration asks for 1e-7 on the peak, so this leaves three digits.)
+pub const PEAK_TOLERANCE: f64 = 1e-10;
+
+/// Block bounds evaluated by one search at most: a search that needs more is an error.
+pub const MAX_BLOCKS: usize = 2_000_000;
+
+/// Floating-point rounding margin per term: a bound or tail sum over `K` terms gets
+/// `ROUNDING_MARGIN · (K + 4) · Σ|terms|` added (the classical `γ_K ≈ K ε` summation bound,
+/// with 8 ulps per term for the exponentials and products).
+pub const ROUNDING_MARGIN: f64 = 8.0 * f64::EPSILON;
+
+/// A component is slow on a block (Taylor-bounded) when `|λ| r ≤ SLOW_LIMIT`: beyond it
+/// the second-order remainder `½ (|λ| r)²` exceeds the modulus bound 1.
+const SLOW_LIMIT: f64 = std::f64::consts::SQRT_2;
 
 /// `y(t) = Re Σₖ aₖ e^{λₖ t}`.
 #[derive(Debug, Clone)]
@@ -27,13 +86,67 @@ pub struct ExponentialSum {
     pub rates: Vec<c64>,
 }
 
-/// A located maximum of `|y|`.
+/// A located maximum of `|y|`, with its certificate.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Peak {
     /// Time of the maximum (s).
     pub time: f64,
-    /// `|y|` there.
+    /// `|y|` there: the largest value found, attained at `time`.
     pub value: f64,
+    /// A rigorous upper bound of `|y|` over the whole window searched:
+    /// `value ≤ max |y| ≤ upper_bound` (equal to `value` when not certified, for the local
+    /// follower [`ExponentialSum::peak_near`]).
+    pub upper_bound: f64,
+}
+
+/// The bound of `|y|` on one block, and the sample at its midpoint.
+#[derive(Debug, Clone, Copy)]
+struct BlockBound {
+    bound: f64,
+    middle: f64,
+    value_middle: f64,
+}
+
+/// A block waiting in the branch and bound of the peak, ordered by its bound.
+#[derive(Debug, Clone, Copy)]
+struct Block {
+    bound: f64,
+    start: f64,
+    end: f64,
+}
+
+impl PartialEq for Block {
+    fn eq(&self, other: &Self) -> bool {
+        self.bound.total_cmp(&other.bound) == Ordering::Equal
+    }
+}
+impl Eq for Block {}
+impl PartialOrd for Block {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Block {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.bound.total_cmp(&other.bound)
+    }
+}
+
+/// What a backward clearing of `[lo, hi]` found.
+#[derive(Debug, Clone, Copy)]
+enum Clearance {
+    /// `|y| < level` on all of `[lo, hi]`.
+    All,
+    /// `|y(point)| ≥ level`, and `|y| < level` on `[cleared_from, hi]`.
+    Found { point: f64, cleared_from: f64 },
+    /// A block of width `≤ τ` ending at `at` could not be cleared although no sample reached
+    /// the level: a maximum touching the level (within the bound's slack); `|y| < level`
+    /// after `at`.
+    Touch { at: f64 },
+}
+
+fn search_error(stage: &'static str, detail: String) -> Error {
+    Error::Numerical { stage, detail }
 }
 
 impl ExponentialSum {
@@ -59,8 +172,7 @@ impl ExponentialSum {
         }
     }
 
-    /// The envelope `E(t) = Σ |aₖ| e^{Re λₖ t}`, an upper bound of `|y(s)|` for all `s ≥ t`
-    /// when every `Re λₖ ≤ 0`.
+    /// The envelope `E(t) = Σ |aₖ| e^{Re λₖ t} ≥ |y(t)|`.
     pub fn envelope(&self, t: f64) -> f64 {
         self.amplitudes
             .iter()
@@ -69,157 +181,249 @@ impl ExponentialSum {
             .sum()
     }
 
-    /// Whether every component that matters decays (`Re λ < 0`).
-    pub fn decays(&self) -> bool {
-        let total = self.total();
+    /// Whether some component grows (`Re λ > 0` with a non-zero amplitude): then `|y|`
+    /// is unbounded and never settles.
+    pub fn grows(&self) -> bool {
         self.amplitudes
             .iter()
             .zip(&self.rates)
-            .all(|(a, l)| a.norm() <= NEGLIGIBLE * total || l.re < 0.0)
+            .any(|(a, l)| l.re > 0.0 && a.norm() > 0.0)
+    }
+
+    /// The tail bound `T(t) = Σ_{Re λ<0} |aₖ| e^{Re λₖ t} + Σ_{Re λ=0} |aₖ|` (with the
+    /// rounding margin): `|y(s)| ≤ T(t)` for every `s ≥ t` when nothing [grows](Self::grows).
+    pub fn tail_bound(&self, t: f64) -> f64 {
+        let sum: f64 = self
+            .amplitudes
+            .iter()
+            .zip(&self.rates)
+            .map(|(a, l)| a.norm() * (l.re.min(0.0) * t).exp())
+            .sum();
+        sum * (1.0 + ROUNDING_MARGIN * (self.amplitudes.len() + 4) as f64)
     }
 
     fn total(&self) -> f64 {
         self.amplitudes.iter().map(|a| a.norm()).sum()
     }
 
-    /// The largest `|λ|` among components whose amplitude at time `t` exceeds
-    /// `threshold`: sets the search step.
-    fn fastest_significant(&self, t: f64, threshold: f64) -> f64 {
-        let mut fastest: f64 = 0.0;
-        for (a, l) in self.amplitudes.iter().zip(&self.rates) {
-            if a.norm() * (l.re * t).exp() > threshold {
-                fastest = fastest.max(l.norm());
+    /// An error unless every amplitude and exponent is finite.
+    fn check_finite(&self, stage: &'static str) -> Result<()> {
+        let finite = |z: &c64| z.re.is_finite() && z.im.is_finite();
+        if self.amplitudes.iter().all(finite) && self.rates.iter().all(finite) {
+            Ok(())
+        } else {
+            Err(search_error(
+                stage,
+                "the signal's amplitudes or exponents are not finite (overflow in the \
+                 closed-loop solution)"
+                    .into(),
+            ))
+        }
+    }
+
+    /// Whether `|y|` provably stays below `level` from `end` on: nothing grows and the tail
+    /// bound is below the level at `end`. Exactly when [`last_crossing`](Self::last_crossing)
+    /// returns a time.
+    pub fn settles_by(&self, level: f64, end: f64) -> bool {
+        !self.grows() && self.tail_bound(end) < level
+    }
+
+    /// The rigorous bound of `|y|` on `[a, b]` (module docs), and `y` at the midpoint.
+    fn block_bound(&self, a: f64, b: f64, stage: &'static str) -> Result<BlockBound> {
+        let middle = 0.5 * (a + b);
+        let r = 0.5 * (b - a);
+        let mut all = c64::new(0.0, 0.0);
+        let mut slow = c64::new(0.0, 0.0);
+        let mut slow_rate = c64::new(0.0, 0.0);
+        let (mut curvature, mut fast, mut moduli) = (0.0, 0.0, 0.0);
+        for (amplitude, lambda) in self.amplitudes.iter().zip(&self.rates) {
+            let worst = if lambda.re > 0.0 { b } else { a };
+            let modulus = amplitude.norm() * (lambda.re * worst).exp();
+            let term = amplitude * (lambda * middle).exp();
+            all += term;
+            moduli += modulus;
+            let speed = lambda.norm();
+            if speed * r <= SLOW_LIMIT {
+                slow += term;
+                slow_rate += term * lambda;
+                curvature += modulus * speed * speed;
+            } else {
+                fast += modulus;
             }
         }
-        fastest
+        let bound = slow.re.abs()
+            + r * slow_rate.re.abs()
+            + 0.5 * r * r * curvature
+            + fast
+            + ROUNDING_MARGIN * (self.amplitudes.len() + 4) as f64 * moduli;
+        if !bound.is_finite() {
+            return Err(search_error(
+                stage,
+                format!("the bound of |y| overflows on [{a:e}, {b:e}] s"),
+            ));
+        }
+        Ok(BlockBound {
+            bound,
+            middle,
+            value_middle: all.re.abs(),
+        })
     }
 
-    /// Whether `|y|` provably stays below `level` from `end` on (every component that
-    /// matters decays and the envelope is below the level at `end`): exactly when
-    /// [`last_crossing`](Self::last_crossing) finds a crossing, but without locating it.
-    pub fn settles_by(&self, level: f64, end: f64) -> bool {
-        self.decays() && self.envelope(end) <= level
+    /// The first time in `[0, end]` at which the non-increasing `holds` becomes true
+    /// (`holds(end)` must be true), to [`TIME_TOLERANCE`]: returns a time where it holds.
+    fn first_time_where(&self, end: f64, holds: impl Fn(f64) -> bool) -> f64 {
+        if holds(0.0) {
+            return 0.0;
+        }
+        let (mut lo, mut hi) = (0.0, end);
+        for _ in 0..2100 {
+            if hi - lo <= TIME_TOLERANCE * hi {
+                break;
+            }
+            let mid = 0.5 * (lo + hi);
+            if holds(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        hi
     }
 
-    /// Grid step at `t` for resolving crossings of `level`: [`POINTS_PER_HALF_PERIOD`] per
-    /// half period of the fastest component that still matters at that level.
-    fn search_step(&self, t: f64, level: f64) -> f64 {
-        let fastest = self.fastest_significant(t, NEGLIGIBLE * level);
-        if fastest > 0.0 {
-            std::f64::consts::PI / (POINTS_PER_HALF_PERIOD * fastest)
+    /// A first block width at `t`: a quarter period of the component that dominates there.
+    fn chunk_width(&self, t: f64) -> f64 {
+        let mut dominant = (0.0, 0.0);
+        for (a, l) in self.amplitudes.iter().zip(&self.rates) {
+            let size = a.norm() * (l.re * t).exp();
+            if size > dominant.0 {
+                dominant = (size, l.norm());
+            }
+        }
+        if dominant.1 > 0.0 {
+            0.5 * std::f64::consts::PI / dominant.1
         } else {
-            t.max(f64::MIN_POSITIVE)
+            f64::INFINITY
         }
     }
 
-    /// The global maximum of `|y(t)|` on `[0, end]`, found on the continuous signal.
+    /// The global maximum of `|y(t)|` on `[0, end]`, certified by branch and bound (module
+    /// docs): `value ≤ max |y| ≤ upper_bound ≤ value (1 + PEAK_TOLERANCE)` unless rounding
+    /// in a heavily cancelling sum stops the refinement earlier (then `upper_bound` says
+    /// how far it got).
     ///
-    /// March forward on a grid of [`POINTS_PER_HALF_PERIOD`] points per half period of the
-    /// fastest component that still matters, refine every local maximum by golden-section
-    /// search, and stop as soon as the envelope can no longer beat the best value found.
-    pub fn peak_abs(&self, end: f64) -> Peak {
-        let total = self.total();
+    /// # Errors
+    /// Non-finite signals, an overflowing bound, or more than [`MAX_BLOCKS`] blocks.
+    pub fn peak_abs(&self, end: f64) -> Result<Peak> {
+        const STAGE: &str = "peak search";
+        self.check_finite(STAGE)?;
+        if !(end.is_finite() && end >= 0.0) {
+            return Err(search_error(
+                STAGE,
+                format!("window end {end:e} s is not a finite time ≥ 0"),
+            ));
+        }
         let mut best = Peak {
             time: 0.0,
             value: self.value(0.0).abs(),
+            upper_bound: 0.0,
         };
-        if total == 0.0 {
-            return best;
+        let at_end = self.value(end).abs();
+        if at_end > best.value {
+            best.time = end;
+            best.value = at_end;
         }
-        let mut t = 0.0;
-        let mut previous = (t, best.value);
-        let mut before_previous: Option<(f64, f64)> = None;
-        let decays = self.decays();
-        while t < end {
-            if decays && self.envelope(t) <= best.value {
-                break;
+        if self.total() == 0.0 || end == 0.0 {
+            best.upper_bound = best.value;
+            return Ok(best);
+        }
+        // Beyond the first time the tail bound is below the best value nothing can beat it.
+        let mut discarded: f64 = 0.0;
+        let horizon = if self.grows() || self.tail_bound(end) > best.value {
+            end
+        } else {
+            let cut = self.first_time_where(end, |t| self.tail_bound(t) <= best.value);
+            discarded = self.tail_bound(cut);
+            cut
+        };
+        let good_enough = |value: f64| value * (1.0 + PEAK_TOLERANCE);
+        let mut heap = BinaryHeap::new();
+        let mut work = 1usize;
+        let mut best_block = (0.0, 0.0);
+        let first = self.block_bound(0.0, horizon, STAGE)?;
+        heap.push(Block {
+            bound: first.bound,
+            start: 0.0,
+            end: horizon,
+        });
+        while let Some(block) = heap.pop() {
+            if block.bound <= good_enough(best.value) {
+                discarded = discarded.max(block.bound);
+                break; // every other block's bound is lower still
             }
-            let fastest = self.fastest_significant(t, NEGLIGIBLE * total);
-            if fastest == 0.0 {
-                break;
+            let middle = 0.5 * (block.start + block.end);
+            if block.end - block.start <= TIME_TOLERANCE * block.end.abs() || middle <= block.start
+            {
+                // Rounding floor: the bound cannot be tightened further.
+                discarded = discarded.max(block.bound);
+                continue;
             }
-            let step = (std::f64::consts::PI / (POINTS_PER_HALF_PERIOD * fastest)).min(end - t);
-            // March a block with the recurrence, then re-check envelope and step.
-            let block = 256;
-            if !decays {
-                // Growing components: skip a block whose bound Σ|a| max(e^{Re λ t}, e^{Re λ t₁})
-                // cannot beat the best value (the grid then restarts after it).
-                let t1 = (t + block as f64 * step).min(end);
-                let bound: f64 = self
-                    .amplitudes
-                    .iter()
-                    .zip(&self.rates)
-                    .map(|(a, l)| a.norm() * (l.re * t).exp().max((l.re * t1).exp()))
-                    .sum();
-                if bound <= best.value {
-                    t = t1;
-                    before_previous = None;
-                    previous = (t, self.value(t).abs());
-                    continue;
+            for (start, end) in [(block.start, middle), (middle, block.end)] {
+                work += 1;
+                if work > MAX_BLOCKS {
+                    return Err(search_error(
+                        STAGE,
+                        format!(
+                            "not certified within {MAX_BLOCKS} blocks (best {:e} at {:e} s, \
+                             bound {:e})",
+                            best.value, best.time, block.bound
+                        ),
+                    ));
                 }
-            }
-            let factors: Vec<c64> = self.rates.iter().map(|l| (l * step).exp()).collect();
-            let mut terms: Vec<c64> = self
-                .amplitudes
-                .iter()
-                .zip(&self.rates)
-                .map(|(a, l)| a * (l * t).exp())
-                .collect();
-            for _ in 0..block {
-                if t >= end {
-                    break;
+                let half = self.block_bound(start, end, STAGE)?;
+                if half.value_middle > best.value {
+                    best.value = half.value_middle;
+                    best.time = half.middle;
+                    best_block = (start, end);
                 }
-                t = (t + step).min(end);
-                for (term, f) in terms.iter_mut().zip(&factors) {
-                    *term *= f;
+                if half.bound > good_enough(best.value) {
+                    heap.push(Block {
+                        bound: half.bound,
+                        start,
+                        end,
+                    });
+                } else {
+                    discarded = discarded.max(half.bound);
                 }
-                let value = terms.iter().map(|z| z.re).sum::<f64>().abs();
-                if let Some((tb, vb)) = before_previous {
-                    let vp = previous.1;
-                    // A grid maximum: the true one lies in [tb, t]. On 8 points per half
-                    // period a grid maximum is within 2 % of the true one, so 0.9 is safe.
-                    if vp >= vb && vp >= value && vp > 0.9 * best.value {
-                        let refined = self.refine_max(tb, t);
-                        // Keep the sample itself if the refinement found a lower maximum.
-                        let candidate = if refined.value >= vp {
-                            refined
-                        } else {
-                            Peak {
-                                time: previous.0,
-                                value: vp,
-                            }
-                        };
-                        if candidate.value > best.value {
-                            best = candidate;
-                        }
-                    }
-                }
-                before_previous = Some(previous);
-                previous = (t, value);
             }
         }
-        // The end point itself.
-        let last = self.value(end.min(t)).abs();
-        if last > best.value {
-            best = Peak {
-                time: end.min(t),
-                value: last,
-            };
+        // Polish the time of the maximum (the value is already within the tolerance; the
+        // time of a flat maximum is only known to about its square root).
+        if best_block.1 > best_block.0 {
+            let polished = self.refine_max(best_block.0, best_block.1);
+            if polished.value >= best.value {
+                best.time = polished.time;
+                best.value = polished.value;
+            }
         }
-        best
+        best.upper_bound = discarded.max(best.value);
+        Ok(best)
     }
 
     /// The local maximum of `|y|` nearest to `time`: a fine-grid scan of `time ± width`,
-    /// then golden-section refinement. Used to follow a known peak while a parameter changes
-    /// slightly; the global [`peak_abs`](Self::peak_abs) must confirm the final answer.
+    /// then golden-section refinement. A heuristic used to follow a known peak while a
+    /// parameter changes slightly (not certified: `upper_bound = value`); the certified
+    /// [`peak_abs`](Self::peak_abs) must confirm any final answer.
     pub fn peak_near(&self, time: f64, width: f64) -> Peak {
         let total = self.total();
-        let fastest = self
-            .fastest_significant(time, NEGLIGIBLE * total)
-            .max(1e-300);
+        let mut fastest: f64 = 1e-300;
+        for (a, l) in self.amplitudes.iter().zip(&self.rates) {
+            if a.norm() * (l.re * time).exp() > NEGLIGIBLE * total {
+                fastest = fastest.max(l.norm());
+            }
+        }
         let step = std::f64::consts::PI / (POINTS_PER_HALF_PERIOD * fastest);
         let (a, b) = ((time - width).max(0.0), time + width);
-        let count = ((b - a) / step).ceil().max(2.0) as usize;
+        let count = ((b - a) / step).ceil().clamp(2.0, 1e6) as usize;
         let step = (b - a) / count as f64;
         let (mut index, mut value) = (0, -1.0);
         for i in 0..=count {
@@ -235,9 +439,11 @@ impl ExponentialSum {
         if refined.value >= value {
             refined
         } else {
+            let time = a + index as f64 * step;
             Peak {
-                time: a + index as f64 * step,
+                time,
                 value,
+                upper_bound: value,
             }
         }
     }
@@ -249,7 +455,10 @@ impl ExponentialSum {
         let mut x1 = b - ratio * (b - a);
         let mut x2 = a + ratio * (b - a);
         let (mut f1, mut f2) = (f(x1), f(x2));
-        while (b - a) > TIME_TOLERANCE * b.abs().max(1e-300) {
+        for _ in 0..200 {
+            if (b - a) <= TIME_TOLERANCE * b.abs().max(1e-300) {
+                break;
+            }
             if f1 < f2 {
                 a = x1;
                 x1 = x2;
@@ -263,92 +472,114 @@ impl ExponentialSum {
                 x1 = b - ratio * (b - a);
                 f1 = f(x1);
             }
-            if b - a < 1e-300 {
-                break;
-            }
         }
         let time = 0.5 * (a + b);
+        let value = f(time);
         Peak {
             time,
-            value: f(time),
+            value,
+            upper_bound: value,
         }
     }
 
-    /// The last time in `[0, end]` at which `|y(t)| = level`, with `|y(0)| > level`:
-    /// the settling time for a band of half-width `level`. `None` if `|y|` may still reach
-    /// `level` after `end` (a growing or undamped signal, or one that settles later).
-    pub fn last_crossing(&self, level: f64, end: f64) -> Option<f64> {
+    /// The last time at which `|y(t)| ≥ level`: the settling time for a band of
+    /// half-width `level`, certified as stated in the module docs (`0` if `|y|` never
+    /// reaches the level). `None` when the band is not provably kept from `end` on (a
+    /// growing or undamped signal, or one whose tail bound is still above the level at
+    /// `end`).
+    ///
+    /// # Errors
+    /// Non-finite signals, an overflowing bound, or more than [`MAX_BLOCKS`] blocks.
+    pub fn last_crossing(&self, level: f64, end: f64) -> Result<Option<f64>> {
+        const STAGE: &str = "settling time";
+        self.check_finite(STAGE)?;
         if !self.settles_by(level, end) {
-            return None;
+            return Ok(None);
         }
-        let (mut lo, mut hi) = (0.0, end);
-        if self.envelope(0.0) <= level {
-            return Some(0.0);
+        if self.tail_bound(0.0) < level {
+            return Ok(Some(0.0));
         }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if self.envelope(mid) > level {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-            if hi - lo <= TIME_TOLERANCE * hi {
-                break;
-            }
-        }
-        let bound = hi;
-        // March backward from the bound. The crossing is bracketed either by a sample with
-        // |y| ≥ level, or by a local maximum between samples that reaches the level (a peak
-        // can rise above the level between two samples below it): every sampled local
-        // maximum is refined before moving on. The step is set at the earlier end of each
-        // interval, where the decaying components are largest.
-        let mut later: Option<(f64, f64)> = None; // the sample after t (time, |y|)
-        let mut t = bound;
-        let mut value_t = self.value(t).abs();
-        let mut above_at = None;
-        while t > 0.0 {
-            let probe = (t - self.search_step(t, level)).max(0.0);
-            let step = self.search_step(probe, level);
-            let next = (t - step).max(0.0);
-            let value_next = self.value(next).abs();
-            if value_next >= level {
-                above_at = Some((next, t));
-                break;
-            }
-            if let Some((t_later, v_later)) = later {
-                // A sampled maximum: refine it when it is within reach of the level (on
-                // 8 points per half period a sample is within 2 % of the maximum it sits on,
-                // so 0.9 is safe, as in `peak_abs`).
-                if value_t >= value_next && value_t >= v_later && value_t >= 0.9 * level {
-                    let peak = self.refine_max(next, t_later);
-                    if peak.value >= level {
-                        // |y| falls from the peak to below the level at t_later.
-                        above_at = Some((peak.time, t_later));
+        let settled = self.first_time_where(end, |t| self.tail_bound(t) < level);
+        let mut work = 0usize;
+        match self.clear_backward(level, 0.0, settled, &mut work)? {
+            Clearance::All => Ok(Some(0.0)),
+            Clearance::Touch { at } => Ok(Some(at)),
+            Clearance::Found {
+                point,
+                cleared_from,
+            } => {
+                // |y(lo)| ≥ level; |y| < level on [hi, ∞).
+                let (mut lo, mut hi) = (point, cleared_from);
+                while hi - lo > TIME_TOLERANCE * hi {
+                    let mid = 0.5 * (lo + hi);
+                    if mid <= lo || mid >= hi {
                         break;
                     }
+                    if self.value(mid).abs() >= level {
+                        lo = mid;
+                        continue;
+                    }
+                    match self.clear_backward(level, mid, hi, &mut work)? {
+                        Clearance::All => hi = mid,
+                        Clearance::Found {
+                            point,
+                            cleared_from,
+                        } => {
+                            lo = point;
+                            hi = cleared_from;
+                        }
+                        Clearance::Touch { at } => return Ok(Some(at)),
+                    }
                 }
-            }
-            later = Some((t, value_t));
-            t = next;
-            value_t = value_next;
-        }
-        if above_at.is_none() {
-            // |y| < level on the whole grid down to 0 and at every refined maximum.
-            return Some(0.0);
-        }
-        let (mut a, mut b) = above_at?; // |y(a)| ≥ level > |y(b)|
-        while b - a > TIME_TOLERANCE * b {
-            let mid = 0.5 * (a + b);
-            if self.value(mid).abs() >= level {
-                a = mid;
-            } else {
-                b = mid;
+                Ok(Some(hi))
             }
         }
-        Some(0.5 * (a + b))
+    }
+
+    /// Walks `[lo, hi]` backward from `hi` (where `|y| < level` on `[hi, ∞)`), clearing
+    /// blocks whose bound is below the level and splitting the others, later half first.
+    fn clear_backward(&self, level: f64, lo: f64, hi: f64, work: &mut usize) -> Result<Clearance> {
+        const STAGE: &str = "settling time";
+        let mut cleared = hi;
+        let mut width = self.chunk_width(hi);
+        let mut pending: Vec<(f64, f64)> = Vec::new();
+        loop {
+            let (a, b) = match pending.pop() {
+                Some(block) => block,
+                None if cleared <= lo => return Ok(Clearance::All),
+                None => ((cleared - width).max(lo), cleared),
+            };
+            *work += 1;
+            if *work > MAX_BLOCKS {
+                return Err(search_error(
+                    STAGE,
+                    format!(
+                        "the last crossing of {level:e} is not certified within {MAX_BLOCKS} \
+                         blocks (searching below {cleared:e} s)"
+                    ),
+                ));
+            }
+            let block = self.block_bound(a, b, STAGE)?;
+            if block.bound < level {
+                cleared = a;
+                width = 2.0 * (b - a);
+                continue;
+            }
+            if block.value_middle >= level {
+                return Ok(Clearance::Found {
+                    point: block.middle,
+                    cleared_from: cleared,
+                });
+            }
+            let middle = block.middle;
+            if b - a <= TIME_TOLERANCE * b.abs() || middle <= a || middle >= b {
+                return Ok(Clearance::Touch { at: cleared });
+            }
+            pending.push((a, middle));
+            pending.push((middle, b));
+        }
     }
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -366,7 +597,7 @@ mod tests {
         // Reference: d/dt[e^{−at} sin ωt] = 0 ⇒ t* = atan(ω/a)/ω, the global maximum.
         let (a, w) = (30.0, 2000.0);
         let y = damped_sine(a, w);
-        let peak = y.peak_abs(1.0);
+        let peak = y.peak_abs(1.0).unwrap();
         let t_star = (w / a).atan() / w;
         // |y| is flat at its maximum: the value is located to round-off, the time to ~√ε.
         assert!(
@@ -388,7 +619,7 @@ mod tests {
             amplitudes: vec![c64::new(1.0, 0.0), fast],
             rates: vec![c64::new(-1e-3, 1.0), c64::new(-1e-3, 300.0)],
         };
-        let peak = y.peak_abs(20.0);
+        let peak = y.peak_abs(20.0).unwrap();
         // Brute force on a very fine grid.
         let brute = (0..2_000_000)
             .map(|i| y.value(i as f64 * 1e-5).abs())
@@ -405,7 +636,7 @@ mod tests {
             rates: vec![c64::new(-5.0, 60.0)],
         };
         let level = 0.02;
-        let t = y.last_crossing(level, 10.0).unwrap();
+        let t = y.last_crossing(level, 10.0).unwrap().unwrap();
         assert!((y.value(t).abs() - level).abs() < 1e-10);
         // After it, |y| stays below the level; just before, it is above somewhere close.
         assert!((0..10_000).all(|i| y.value(t + 1e-9 + i as f64 * 1e-4).abs() < level));
@@ -423,7 +654,7 @@ mod tests {
             rates: vec![c64::new(-3.0, 40.0), c64::new(-0.5, 2300.0)],
         };
         let level = 0.02;
-        let t = y.last_crossing(level, 20.0).unwrap();
+        let t = y.last_crossing(level, 20.0).unwrap().unwrap();
         let step = 2.0 * std::f64::consts::PI / 2300.0 / 1000.0;
         let brute = (0..((20.0 / step) as usize))
             .map(|i| i as f64 * step)
@@ -441,11 +672,11 @@ mod tests {
             amplitudes: vec![c64::new(1.0, 0.0)],
             rates: vec![c64::new(1e-3, 10.0)],
         };
-        assert_eq!(growing.last_crossing(0.1, 100.0), None);
+        assert_eq!(growing.last_crossing(0.1, 100.0).unwrap(), None);
         let undamped = ExponentialSum {
             amplitudes: vec![c64::new(1.0, 0.0)],
             rates: vec![c64::new(0.0, 10.0)],
         };
-        assert_eq!(undamped.last_crossing(0.1, 100.0), None);
+        assert_eq!(undamped.last_crossing(0.1, 100.0).unwrap(), None);
     }
 }

@@ -247,14 +247,18 @@ fn default_horizon(closed: &ClosedLoop, options: &ResponseOptions) -> f64 {
 ///   the whole horizon (the envelope stops the search early);
 /// - else (unstable or marginal): shown for [`UNSETTLED_WINDOW_PERIODS`], peak searched over
 ///   the initial transient, [`TRANSIENT_PERIODS`] first-mode periods.
-fn windows(response: &ExactResponse, options: &ResponseOptions, locate_settling: bool) -> Windows {
+fn windows(
+    response: &ExactResponse,
+    options: &ResponseOptions,
+    locate_settling: bool,
+) -> Result<Windows> {
     let horizon = default_horizon(&response.closed, options);
     let level = SETTLING_BAND * response.initial_tip_deflection.abs();
     let period = first_period(&response.closed);
     // Whether it settles is cheap (envelope); where, only when asked (a backward search).
     let settles = response.tip_deflection.settles_by(level, horizon);
     let settling = if settles && locate_settling {
-        response.tip_deflection.last_crossing(level, horizon)
+        response.tip_deflection.last_crossing(level, horizon)?
     } else {
         None
     };
@@ -269,12 +273,12 @@ fn windows(response: &ExactResponse, options: &ResponseOptions, locate_settling:
             horizon.min(TRANSIENT_PERIODS * period),
         ),
     };
-    Windows {
+    Ok(Windows {
         horizon,
         settling,
         shown,
         peak,
-    }
+    })
 }
 
 /// See [`windows`].
@@ -296,7 +300,7 @@ pub fn peak_voltage(
     let response = exact_response(model, law, gain, options.tip_deflection_ratio)?;
     let peak = response
         .voltage
-        .peak_abs(windows(&response, options, false).peak);
+        .peak_abs(windows(&response, options, false)?.peak)?;
     Ok((peak.value, peak.time))
 }
 
@@ -363,7 +367,7 @@ pub fn calibrate_gain(
         let response = exact_response_of(model, &plant, law, g)?;
         let peak = response
             .voltage
-            .peak_abs(windows(&response, options, false).peak);
+            .peak_abs(windows(&response, options, false)?.peak)?;
         Ok((peak.value, peak.time))
     };
     let (p0, t0) = global(start)?;
@@ -375,7 +379,7 @@ pub fn calibrate_gain(
     let local = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
         let response = exact_response_of(model, &plant, law, g)?;
-        let window = windows(&response, options, false).peak;
+        let window = windows(&response, options, false)?.peak;
         let peak = response
             .voltage
             .peak_near(last_time.get().min(window), follow_width);
@@ -544,9 +548,9 @@ fn simulate_exact(
         settling: settling_time,
         shown,
         peak: peak_window,
-    } = windows(&response, options, true);
+    } = windows(&response, options, true)?;
     let end = options.history_end.unwrap_or(shown);
-    let peak = response.voltage.peak_abs(peak_window);
+    let peak = response.voltage.peak_abs(peak_window)?;
     let period = first_period(closed);
     let step = options
         .output_step

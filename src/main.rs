@@ -8,9 +8,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde_json::json;
 
-use smartbeam::analysis::closed_loop::{ClosedLoop, Stability, Verdict};
+use smartbeam::analysis::closed_loop::{ClosedLoop, Stability};
 use smartbeam::analysis::modal::modal;
-use smartbeam::analysis::response::{calibrate_gain, simulate, Simulation};
+use smartbeam::analysis::response::{calibrate_gain, simulate, Settling, Simulation};
 use smartbeam::analysis::statics::{solve_static, StaticLoad};
 use smartbeam::case::{self, Case};
 use smartbeam::control::{ControlLaw, Gain};
@@ -559,12 +559,8 @@ fn describe_controller(case: &Case) -> String {
     format!("control law: {}, {gain}{clip}", c.law)
 }
 
-fn verdict_words(stability: &Stability) -> &'static str {
-    match stability.verdict {
-        Verdict::AsymptoticallyStable => "asymptotically stable",
-        Verdict::Marginal => "marginally stable (nothing decays)",
-        Verdict::Unstable => "UNSTABLE",
-    }
+fn verdict_words(stability: &Stability) -> String {
+    stability.describe()
 }
 
 fn simulate_command(case: &Case, out: Option<&Path>, as_json: bool) -> Result<()> {
@@ -590,9 +586,16 @@ fn simulate_command(case: &Case, out: Option<&Path>, as_json: bool) -> Result<()
             "peak_voltage": sim.peak_voltage,
             "peak_voltage_time": sim.peak_voltage_time,
             "settling_time": sim.settling_time,
+            "settling": sim.settling,
+            "peak_voltage_error": sim.peak_voltage_error,
+            "tip_deflection_error": sim.tip_deflection_error,
             "stable": s.stable,
             "max_real_eigenvalue": s.max_real_part,
+            "max_real_eigenvalue_error": s.max_real_part_error,
             "verdict": s.verdict,
+            "verdict_basis": s.basis,
+            "growing_modes": s.growing_modes.len(),
+            "undecided_modes": s.undecided_modes,
             "law": case.controller.law.key(),
             "theory": case.beam.theory.key(),
             "method": sim.method,
@@ -623,20 +626,24 @@ fn simulate_command(case: &Case, out: Option<&Path>, as_json: bool) -> Result<()
     ]);
     t.row(vec![
         "2 % settling time".into(),
-        match sim.settling_time {
-            Some(ts) => num(ts),
-            None => format!("not settled within {} s", num(sim.horizon)),
+        match (sim.settling_time, sim.settling) {
+            (Some(ts), _) => num(ts),
+            (None, Settling::Never) => "never (a mode grows)".into(),
+            (None, Settling::Undecided) => {
+                "undecided (decay rates below their error bounds)".into()
+            }
+            (None, _) => format!("not settled within {} s", num(sim.horizon)),
         },
-        "s".into(),
+        if sim.settling_time.is_some() { "s" } else { "" }.into(),
     ]);
     t.row(vec![
         "closed loop".into(),
-        verdict_words(s).into(),
+        verdict_words(s),
         String::new(),
     ]);
     t.row(vec![
         "largest Re(lambda)".into(),
-        num(s.max_real_part),
+        format!("{} ± {}", num(s.max_real_part), num(s.max_real_part_error)),
         "1/s".into(),
     ]);
     t.row(vec![
@@ -675,8 +682,14 @@ fn stability_command(case: &Case, as_json: bool) -> Result<()> {
         print_json(json!({
             "eigenvalues": s.eigenvalues,
             "max_real_part": s.max_real_part,
+            "max_real_part_error": s.max_real_part_error,
+            "error_bounds": s.error_bounds,
+            "signs": s.signs,
             "stable": s.stable,
             "verdict": s.verdict,
+            "verdict_basis": s.basis,
+            "growing_modes": s.growing_modes.len(),
+            "undecided_modes": s.undecided_modes,
             "least_stable_frequency_hz": s.least_stable.frequency_hz,
             "least_damped_frequency_hz": s.least_damped.frequency_hz,
             "least_damped_damping_ratio": s.least_damped.damping_ratio,
@@ -686,12 +699,13 @@ fn stability_command(case: &Case, as_json: bool) -> Result<()> {
     }
     let mut t = Table::new(
         format!(
-            "{}\n{}, G = {}\nclosed loop: {}, largest Re(lambda) = {} 1/s at {} Hz",
+            "{}\n{}, G = {}\nclosed loop: {}, largest Re(lambda) = {} ± {} 1/s at {} Hz",
             describe(case),
             describe_controller(case),
             num(gain),
             verdict_words(&s),
             num(s.max_real_part),
+            num(s.max_real_part_error),
             num(s.least_stable.frequency_hz)
         ),
         &["Re(lambda) (1/s)", "Im(lambda) (rad/s)", "f (Hz)", "zeta"],

@@ -17,7 +17,7 @@
 //! orders of magnitude, `shared/docs/dependencies.md`) is never needed. Eigenpairs are
 //! checked by their residuals.
 
-use faer::linalg::solvers::Solve;
+use faer::linalg::solvers::DenseSolveCore;
 use faer::{c64, Mat};
 use serde::Serialize;
 
@@ -30,10 +30,17 @@ use crate::model::Model;
 /// Largest accepted eigenpair residual `‖A v − λ v‖ / (‖A‖ ‖v‖)`.
 const EIGEN_RESIDUAL_TOLERANCE: f64 = 1e-10;
 
-/// `|Re λ| ≤ this × ‖A‖` counts as zero (marginal): well above the round-off level of the
-/// eigen-solve (≈ ε‖A‖ for these well-conditioned eigenvalues), well below any damping that
-/// matters (‖A‖ ≈ ω_max, so this is ≈ 1e-5 1/s for the paper's meshes).
-const MARGINAL_TOLERANCE: f64 = 1e-12;
+/// Safety factor on the first-order eigenvalue error bound `κₖ ηₖ` (it covers the
+/// second-order term and the rounding in the residual and in `V⁻¹`).
+const ERROR_BOUND_SAFETY: f64 = 4.0;
+
+/// Modal actuator entries `|bₖ|` at or below this fraction of `‖b‖` count as zero when the
+/// observability of a collocated loop is decided (the round-off level of `Φᵀ D`, with a wide
+/// margin).
+const OBSERVABILITY_TOLERANCE: f64 = 1e-10;
+
+/// Relative gap `(Ωₖ₊₁ − Ωₖ)/Ωₖ₊₁` below which two plant frequencies count as repeated.
+const REPEATED_FREQUENCY_TOLERANCE: f64 = 1e-10;
 
 /// All plant modes of a model, mass-normalised (`ΦᵀMΦ = I`): independent of the control,
 /// so computed once per model and shared by every gain tried.
@@ -91,12 +98,52 @@ pub struct ClosedLoop {
     pub state_matrix: Mat<f64>,
     /// Its eigenvalues `λ` (1/s).
     pub eigenvalues: Vec<c64>,
-    /// Its eigenvectors (columns).
+    /// Its eigenvectors `V` (columns).
     pub eigenvectors: Mat<c64>,
+    /// `V⁻¹`: its rows are the left eigenvectors `yₖᴴ` with `yₖᴴ vₖ = 1`.
+    pub left_eigenvectors: Mat<c64>,
+    /// Error bound of each eigenvalue (1/s): `|λₖ − λ̃ₖ| ≤ error_bounds[k]` to first order,
+    /// `4 κₖ ηₖ` with the condition number `κₖ = ‖yₖ‖‖vₖ‖/|yₖᴴvₖ|` and the backward error
+    /// `ηₖ = max(‖A vₖ − λₖ vₖ‖/‖vₖ‖, 2N ε ‖A‖)`.
+    pub error_bounds: Vec<f64>,
+    /// The sign of each `Re λₖ`, decided by its error bound or by the structure of the loop.
+    pub signs: Vec<Sign>,
+    /// Whether `A + Aᵀ ≤ 0` holds exactly (collocated feedback with `G ≥ 0`): then
+    /// `Re λ ≤ 0` for every eigenvalue, whatever the rounding.
+    pub dissipative: bool,
+    /// How the stability verdict is decided.
+    pub basis: VerdictBasis,
     /// Largest eigenpair residual `‖A v − λ v‖ / (‖A‖ ‖v‖)`.
     pub eigen_residual: f64,
     /// `‖A‖_F`.
     pub state_norm: f64,
+}
+
+/// The sign of one eigenvalue's real part.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sign {
+    /// `Re λ < 0`: certified by the error bound, or by the structure of the loop.
+    Negative,
+    /// `Re λ = 0` exactly (a loop without feedback: `A` is skew-symmetric).
+    Zero,
+    /// `Re λ > 0`: certified by the error bound.
+    Positive,
+    /// `|Re λ̃|` is within its error bound: the numbers cannot decide.
+    Undecided,
+}
+
+/// How a stability verdict was reached.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VerdictBasis {
+    /// No feedback (`G = 0` or law `none`): `A` is skew-symmetric, every `Re λ = 0`.
+    NoFeedback,
+    /// Collocated feedback: `Re λ ≤ 0` exactly, and `Re λ < 0` for all modes iff every
+    /// plant mode is observable through the feedback (`bₖ ≠ 0`) and no frequency repeats.
+    Structure,
+    /// Each eigenvalue's sign from its error bound (non-collocated feedback).
+    ErrorBounds,
 }
 
 /// The least-damped closed-loop mode.
@@ -110,16 +157,19 @@ pub struct LeastDamped {
     pub real_part: f64,
 }
 
-/// Stability verdict of a linear loop.
+/// Stability verdict of a linear loop: one definition, used by every command and study.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
-    /// All `Re λ < 0`: every disturbance decays.
+    /// All `Re λ < 0` (certified): every disturbance decays.
     AsymptoticallyStable,
-    /// Largest `Re λ` is zero to round-off (e.g. no control): nothing grows, nothing settles.
+    /// `Re λ ≤ 0` with some `Re λ = 0` exactly (no feedback, or a collocated loop with a
+    /// plant mode the feedback cannot see): nothing grows, something never decays.
     Marginal,
-    /// Some `Re λ > 0`: the loop drives a mode unstable.
+    /// Some `Re λ > 0` (certified): the loop drives a mode unstable.
     Unstable,
+    /// No eigenvalue is certified positive, but some `|Re λ|` is within its error bound.
+    Undecided,
 }
 
 /// Closed-loop eigenvalues and what they say.
@@ -129,6 +179,8 @@ pub struct Stability {
     pub eigenvalues: Vec<[f64; 2]>,
     /// Largest real part (1/s).
     pub max_real_part: f64,
+    /// Its error bound (1/s).
+    pub max_real_part_error: f64,
     /// `true` only for an asymptotically stable loop.
     pub stable: bool,
     /// The verdict.
@@ -139,6 +191,32 @@ pub struct Stability {
     pub least_stable: LeastDamped,
     /// Largest eigenpair residual (see [`ClosedLoop::eigen_residual`]).
     pub eigen_residual: f64,
+    /// How the verdict was decided.
+    pub basis: VerdictBasis,
+    /// Error bound of each eigenvalue in `eigenvalues`' order (1/s).
+    pub error_bounds: Vec<f64>,
+    /// Sign of each `Re λ` in `eigenvalues`' order.
+    pub signs: Vec<Sign>,
+    /// Growing modes `[Re λ, Im λ]` with `Im λ ≥ 0` (certified `Re λ > 0`), ascending in
+    /// frequency.
+    pub growing_modes: Vec<[f64; 2]>,
+    /// Number of eigenvalues whose sign the numbers cannot decide.
+    pub undecided_modes: usize,
+}
+
+impl Stability {
+    /// The verdict in words, with the reason when it is not a plain "stable".
+    pub fn describe(&self) -> String {
+        match self.verdict {
+            Verdict::AsymptoticallyStable => "asymptotically stable".into(),
+            Verdict::Marginal => "marginally stable (some mode never decays)".into(),
+            Verdict::Unstable => format!("UNSTABLE ({} growing modes)", self.growing_modes.len()),
+            Verdict::Undecided => format!(
+                "undecided: {} eigenvalues have |Re lambda| within their error bound",
+                self.undecided_modes
+            ),
+        }
+    }
 }
 
 impl ClosedLoop {
@@ -186,6 +264,7 @@ impl ClosedLoop {
         let state_norm = state_matrix.norm_l2();
         // Residuals with the structure of A (diagonal blocks Ω and rank-one Ĉ): O(N²).
         let mut eigen_residual: f64 = 0.0;
+        let mut backward_errors = vec![0.0; size];
         for k in 0..size {
             let v = |i: usize| eigenvectors[(i, k)];
             let sy: c64 = (0..n_modes)
@@ -201,6 +280,7 @@ impl ClosedLoop {
                 residual += top.norm_sqr() + bottom.norm_sqr();
                 norm_v += v(i).norm_sqr() + v(n_modes + i).norm_sqr();
             }
+            backward_errors[k] = residual.sqrt() / norm_v.sqrt();
             eigen_residual = eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
         }
         if eigen_residual.is_nan() || eigen_residual > EIGEN_RESIDUAL_TOLERANCE {
@@ -211,6 +291,67 @@ impl ClosedLoop {
                 ),
             });
         }
+        // Left eigenvectors and first-order error bounds: |δλ| ≤ κ η.
+        let left_eigenvectors = eigenvectors.partial_piv_lu().inverse();
+        let floor = size as f64 * f64::EPSILON * state_norm;
+        let error_bounds: Vec<f64> = (0..size)
+            .map(|k| {
+                let (mut xx, mut yy, mut yx) = (0.0, 0.0, c64::new(0.0, 0.0));
+                for i in 0..size {
+                    xx += eigenvectors[(i, k)].norm_sqr();
+                    yy += left_eigenvectors[(k, i)].norm_sqr();
+                    yx += left_eigenvectors[(k, i)] * eigenvectors[(i, k)];
+                }
+                let condition = (xx * yy).sqrt() / yx.norm();
+                ERROR_BOUND_SAFETY * condition * backward_errors[k].max(floor)
+            })
+            .collect();
+        if error_bounds.iter().any(|b| !b.is_finite()) {
+            return Err(Error::Numerical {
+                stage: "closed-loop eigen-decomposition",
+                detail: format!(
+                    "eigenvalue condition numbers are not finite at G = {gain:e} (defective \
+                     state matrix)"
+                ),
+            });
+        }
+        let no_feedback = damping == 0.0 || modal_feedback.iter().all(|x| *x == 0.0);
+        let dissipative =
+            !no_feedback && damping > 0.0 && collocated(&modal_actuator, &modal_feedback);
+        let signs: Vec<Sign> = eigenvalues
+            .iter()
+            .zip(&error_bounds)
+            .map(|(l, bound)| {
+                if no_feedback {
+                    Sign::Zero
+                } else if l.re < -bound {
+                    Sign::Negative
+                } else if l.re > *bound {
+                    Sign::Positive
+                } else {
+                    Sign::Undecided
+                }
+            })
+            .collect();
+        if dissipative {
+            if let Some(k) = (0..size).find(|&k| signs[k] == Sign::Positive) {
+                return Err(Error::Numerical {
+                    stage: "closed-loop eigen-decomposition",
+                    detail: format!(
+                        "Re λ = {:e} 1/s (error bound {:e}) for a collocated, dissipative \
+                         loop at G = {gain:e}: the eigenvalues have lost their accuracy",
+                        eigenvalues[k].re, error_bounds[k]
+                    ),
+                });
+            }
+        }
+        let basis = if no_feedback {
+            VerdictBasis::NoFeedback
+        } else if dissipative {
+            VerdictBasis::Structure
+        } else {
+            VerdictBasis::ErrorBounds
+        };
         Ok(ClosedLoop {
             law,
             gain,
@@ -222,9 +363,42 @@ impl ClosedLoop {
             state_matrix,
             eigenvalues,
             eigenvectors,
+            left_eigenvectors,
+            error_bounds,
+            signs,
+            dissipative,
+            basis,
             eigen_residual,
             state_norm,
         })
+    }
+
+    /// For a dissipative loop: whether every plant mode is observable through the feedback
+    /// (`|bₖ| > OBSERVABILITY_TOLERANCE ‖b‖`) and no plant frequency repeats, i.e. (Hautus
+    /// test on the undamped modes) whether `Re λ < 0` for every closed-loop eigenvalue.
+    fn every_mode_damped(&self) -> bool {
+        let b = &self.modal_actuator;
+        let norm = b.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let observable = b.iter().all(|x| x.abs() > OBSERVABILITY_TOLERANCE * norm);
+        let distinct = self
+            .omegas
+            .windows(2)
+            .all(|w| w[1] - w[0] > REPEATED_FREQUENCY_TOLERANCE * w[1]);
+        observable && distinct
+    }
+
+    /// The exponents to use for the outputs: `λₖ`, with `Re λₖ` set to 0 where a dissipative
+    /// loop's computed value is not certified negative (the structure gives `Re λ ≤ 0`, so
+    /// the component is then bounded, never growing), and to the smallest positive value
+    /// where a non-dissipative loop's sign is undecided (it may grow: no settling can be
+    /// certified).
+    fn output_rate(&self, k: usize) -> c64 {
+        let lambda = self.eigenvalues[k];
+        match (self.signs[k], self.dissipative) {
+            (Sign::Zero, _) | (Sign::Undecided, true) => c64::new(0.0, lambda.im),
+            (Sign::Undecided, false) => c64::new(lambda.re.max(f64::MIN_POSITIVE), lambda.im),
+            _ => lambda,
+        }
     }
 
     /// Number of plant modes `N`.
@@ -297,10 +471,13 @@ impl ClosedLoop {
     /// error `‖V c − z₀‖ / ‖z₀‖` (large only for a nearly defective `A`).
     pub fn initial_coordinates(&self, z0: &[f64]) -> (Vec<c64>, f64) {
         let size = z0.len();
-        let lu = self.eigenvectors.partial_piv_lu();
-        let mut rhs = Mat::<c64>::from_fn(size, 1, |i, _| c64::new(z0[i], 0.0));
-        lu.solve_in_place(rhs.as_mut());
-        let c: Vec<c64> = (0..size).map(|i| rhs[(i, 0)]).collect();
+        let c: Vec<c64> = (0..size)
+            .map(|k| {
+                (0..size)
+                    .map(|i| self.left_eigenvectors[(k, i)] * z0[i])
+                    .sum()
+            })
+            .collect();
         let mut error = 0.0;
         for i in 0..size {
             let mut v = c64::new(0.0, 0.0);
@@ -333,9 +510,36 @@ impl ClosedLoop {
             }
             let weight = if lambda.im > 0.0 { 2.0 } else { 1.0 };
             amplitudes.push(hv * c[k] * weight);
-            rates.push(lambda);
+            rates.push(self.output_rate(k));
         }
         ExponentialSum { amplitudes, rates }
+    }
+
+    /// A first-order bound of how far the eigenvalue errors can move an output `y` of
+    /// [`output`](Self::output) anywhere on `[0, window]`:
+    ///
+    /// ```text
+    /// |δy(t)| ≤ Σₖ |aₖ| δλₖ t e^{Re λₖ t} ≤ Σₖ |aₖ| δλₖ min(T, 1/(e |Re λₖ|))
+    /// ```
+    ///
+    /// with `δλₖ` the [`error_bounds`](Self::error_bounds) (`y` must come from `output`).
+    pub fn output_error(&self, y: &ExponentialSum, window: f64) -> f64 {
+        let bounds = (0..self.eigenvalues.len())
+            .filter(|&k| self.eigenvalues[k].im >= 0.0)
+            .map(|k| self.error_bounds[k]);
+        y.amplitudes
+            .iter()
+            .zip(&y.rates)
+            .zip(bounds)
+            .map(|((a, l), bound)| {
+                let exposure = if l.re < 0.0 {
+                    window.min(1.0 / (std::f64::consts::E * -l.re))
+                } else {
+                    window * (l.re * window).exp()
+                };
+                a.norm() * bound * exposure
+            })
+            .sum()
     }
 
     /// The state `z(t) = Σ vₖ cₖ e^{λₖ t}` (real part).
@@ -371,15 +575,20 @@ impl ClosedLoop {
         0.5 * z.iter().map(|x| x * x).sum::<f64>()
     }
 
-    /// Stability from the eigenvalues.
+    /// Stability from the eigenvalues and their certified signs.
     pub fn stability(&self) -> Stability {
-        let mut eigenvalues: Vec<[f64; 2]> =
-            self.eigenvalues.iter().map(|l| [l.re, l.im]).collect();
-        eigenvalues.sort_by(|a, b| {
-            a[1].abs()
-                .total_cmp(&b[1].abs())
-                .then(a[0].total_cmp(&b[0]))
+        let mut order: Vec<usize> = (0..self.eigenvalues.len()).collect();
+        let key = |k: usize| self.eigenvalues[k];
+        order.sort_by(|&a, &b| {
+            key(a)
+                .im
+                .abs()
+                .total_cmp(&key(b).im.abs())
+                .then(key(a).re.total_cmp(&key(b).re))
         });
+        let eigenvalues: Vec<[f64; 2]> = order.iter().map(|&k| [key(k).re, key(k).im]).collect();
+        let error_bounds: Vec<f64> = order.iter().map(|&k| self.error_bounds[k]).collect();
+        let signs: Vec<Sign> = order.iter().map(|&k| self.signs[k]).collect();
         let describe = |l: &c64| LeastDamped {
             frequency_hz: l.im.abs() / (2.0 * std::f64::consts::PI),
             damping_ratio: -l.re / l.norm(),
@@ -397,23 +606,64 @@ impl ClosedLoop {
             .map(describe)
             .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
             .expect("at least one eigenvalue");
-        let max_real_part = least_stable.real_part;
-        let zero = MARGINAL_TOLERANCE * self.state_norm;
-        let verdict = if max_real_part > zero {
-            Verdict::Unstable
-        } else if max_real_part >= -zero {
-            Verdict::Marginal
-        } else {
-            Verdict::AsymptoticallyStable
+        let growing_modes: Vec<[f64; 2]> = eigenvalues
+            .iter()
+            .zip(&signs)
+            .filter(|(l, s)| **s == Sign::Positive && l[1] >= 0.0)
+            .map(|(l, _)| *l)
+            .collect();
+        let undecided_modes = signs.iter().filter(|s| **s == Sign::Undecided).count();
+        let verdict = match self.basis {
+            VerdictBasis::NoFeedback => Verdict::Marginal,
+            VerdictBasis::Structure => {
+                if undecided_modes == 0 || self.every_mode_damped() {
+                    Verdict::AsymptoticallyStable
+                } else if self.modal_actuator.iter().all(|x| x.abs() > 0.0) {
+                    // Some |bₖ| or frequency gap at the round-off level: cannot decide.
+                    Verdict::Undecided
+                } else {
+                    Verdict::Marginal
+                }
+            }
+            VerdictBasis::ErrorBounds => {
+                if !growing_modes.is_empty() {
+                    Verdict::Unstable
+                } else if undecided_modes > 0 {
+                    Verdict::Undecided
+                } else {
+                    Verdict::AsymptoticallyStable
+                }
+            }
         };
+        let max_real_part_error = self
+            .eigenvalues
+            .iter()
+            .zip(&self.error_bounds)
+            .max_by(|a, b| a.0.re.total_cmp(&b.0.re))
+            .map_or(0.0, |(_, bound)| *bound);
         Stability {
             eigenvalues,
-            max_real_part,
+            max_real_part: least_stable.real_part,
+            max_real_part_error,
             stable: verdict == Verdict::AsymptoticallyStable,
             verdict,
             least_damped,
             least_stable,
             eigen_residual: self.eigen_residual,
+            basis: self.basis,
+            error_bounds,
+            signs,
+            growing_modes,
+            undecided_modes,
         }
     }
+}
+
+/// Whether the feedback is collocated with the actuator, `s = α b` with `α > 0` (to
+/// round-off): then `Ĉ = G J1² α b bᵀ ⪰ 0` and `dF/dt = −z₂ᵀĈz₂ ≤ 0`.
+pub fn collocated(b: &[f64], s: &[f64]) -> bool {
+    let bb: f64 = b.iter().map(|x| x * x).sum();
+    let ss: f64 = s.iter().map(|x| x * x).sum();
+    let bs: f64 = b.iter().zip(s).map(|(x, y)| x * y).sum();
+    bb > 0.0 && ss > 0.0 && bs > 0.0 && (bs * bs - bb * ss).abs() <= 1e-12 * bb * ss
 }

@@ -103,6 +103,8 @@ pub struct Peak {
 #[derive(Debug, Clone, Copy)]
 struct BlockBound {
     bound: f64,
+    /// The part of `bound` that only covers rounding: no refinement removes it.
+    margin: f64,
     middle: f64,
     value_middle: f64,
 }
@@ -111,6 +113,7 @@ struct BlockBound {
 #[derive(Debug, Clone, Copy)]
 struct Block {
     bound: f64,
+    margin: f64,
     start: f64,
     end: f64,
 }
@@ -251,11 +254,9 @@ impl ExponentialSum {
                 fast += modulus;
             }
         }
-        let bound = slow.re.abs()
-            + r * slow_rate.re.abs()
-            + 0.5 * r * r * curvature
-            + fast
-            + ROUNDING_MARGIN * (self.amplitudes.len() + 4) as f64 * moduli;
+        let margin = ROUNDING_MARGIN * (self.amplitudes.len() + 4) as f64 * moduli;
+        let bound =
+            slow.re.abs() + r * slow_rate.re.abs() + 0.5 * r * r * curvature + fast + margin;
         if !bound.is_finite() {
             return Err(search_error(
                 stage,
@@ -264,6 +265,7 @@ impl ExponentialSum {
         }
         Ok(BlockBound {
             bound,
+            margin,
             middle,
             value_middle: all.re.abs(),
         })
@@ -352,6 +354,7 @@ impl ExponentialSum {
         let first = self.block_bound(0.0, horizon, STAGE)?;
         heap.push(Block {
             bound: first.bound,
+            margin: first.margin,
             start: 0.0,
             end: horizon,
         });
@@ -359,6 +362,11 @@ impl ExponentialSum {
             if block.bound <= good_enough(best.value) {
                 discarded = discarded.max(block.bound);
                 break; // every other block's bound is lower still
+            }
+            if block.bound - block.margin <= good_enough(best.value) {
+                // Only the rounding margin keeps it: the rounding floor of this sum.
+                discarded = discarded.max(block.bound);
+                continue;
             }
             let middle = 0.5 * (block.start + block.end);
             if block.end - block.start <= TIME_TOLERANCE * block.end.abs() || middle <= block.start
@@ -385,9 +393,10 @@ impl ExponentialSum {
                     best.time = half.middle;
                     best_block = (start, end);
                 }
-                if half.bound > good_enough(best.value) {
+                if half.bound - half.margin > good_enough(best.value) {
                     heap.push(Block {
                         bound: half.bound,
+                        margin: half.margin,
                         start,
                         end,
                     });

@@ -7,8 +7,8 @@
 use faer::c64;
 use serde::Serialize;
 
-use crate::analysis::closed_loop::{ClosedLoop, PlantModes, Stability};
-use crate::analysis::exponential::ExponentialSum;
+use crate::analysis::closed_loop::{ClosedLoop, PlantModes, Stability, Verdict};
+use crate::analysis::exponential::{ExponentialSum, Peak};
 use crate::analysis::statics::{solve_static, StaticLoad};
 use crate::control::{ControlLaw, Controller, Gain};
 use crate::error::{require_positive, Error, Result};
@@ -44,6 +44,30 @@ pub const CALIBRATION_TOLERANCE: f64 = 1e-7;
 
 /// Accepted `‖V c − z₀‖/‖z₀‖` of the modal initial coordinates.
 const RECONSTRUCTION_TOLERANCE: f64 = 1e-8;
+
+/// The largest accepted [`Simulation::peak_voltage_error`], relative to the peak: beyond
+/// it the closed loop has lost its accuracy and the result is an error.
+pub const ACCURACY_LIMIT: f64 = 1e-3;
+
+/// The largest accepted [`Simulation::tip_deflection_error`], relative to the settling
+/// band's half-width (a larger error could move the last crossing by a lobe).
+pub const SETTLING_ACCURACY_LIMIT: f64 = 0.1;
+
+/// Whether, and how, a response settles into the 2 % band.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Settling {
+    /// It does; `settling_time` is the certified last crossing.
+    Settled,
+    /// A component of `W(L,t)` grows: it never settles.
+    Never,
+    /// It is not proven to stay in the band from the end of the horizon on (it may settle
+    /// later, or not at all for a marginal loop).
+    NotWithinHorizon,
+    /// Some decay rates are below their error bounds: whether and when it settles is not
+    /// decided by the numbers.
+    Undecided,
+}
 
 /// Options of a response computation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -148,6 +172,13 @@ pub struct Simulation {
     /// 2 % settling time (s): the last time `|W(L,t)| = 0.02 |W(L,0)|`; `None` when the loop
     /// does not settle within `horizon` (unstable, marginal or slow).
     pub settling_time: Option<f64>,
+    /// What `settling_time` means, in particular when it is `None`.
+    pub settling: Settling,
+    /// How far the eigenvalue errors can move the peak voltage (V), first order
+    /// ([`ClosedLoop::output_error`]); `None` for Newmark.
+    pub peak_voltage_error: Option<f64>,
+    /// ... and `W(L,t)` up to the settling time (m), when it settles.
+    pub tip_deflection_error: Option<f64>,
     /// The horizon searched (s).
     pub horizon: f64,
     /// Closed-loop eigenvalues of the linear loop (the unsaturated loop for `Newmark`).
@@ -289,6 +320,39 @@ struct Windows {
     peak: f64,
 }
 
+/// How far the peak voltage may be off: the eigenvalue errors' effect
+/// ([`ClosedLoop::output_error`]) plus the search's own certificate gap.
+fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
+    response.closed.output_error(&response.voltage, window) + (peak.upper_bound - peak.value)
+}
+
+/// The certified peak `|V(t)|` on `[0, window]`, refused when the closed loop is too
+/// ill-conditioned for it to mean anything: before the search when the eigenvalue errors
+/// can move `V` by more than [`ACCURACY_LIMIT`] of its envelope `Σ|aₖ|` (an upper bound
+/// of the peak), after it when they can move the peak by more than that fraction of it.
+fn checked_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
+    let gain = response.closed.gain;
+    let inaccurate = |error: f64, of: f64| Error::Numerical {
+        stage: "closed-loop response",
+        detail: format!(
+            "the peak voltage is not accurate at G = {gain:e}: the eigenvalue errors can move \
+             V(t) by {error:e} V against {of:e} V (the closed loop is too ill-conditioned at \
+             this gain)"
+        ),
+    };
+    let envelope = response.voltage.envelope(0.0);
+    let a_priori = response.closed.output_error(&response.voltage, window);
+    if a_priori.is_nan() || a_priori > ACCURACY_LIMIT * envelope {
+        return Err(inaccurate(a_priori, envelope));
+    }
+    let peak = response.voltage.peak_abs(window)?;
+    let error = peak_error(response, &peak, window);
+    if error.is_nan() || error > ACCURACY_LIMIT * peak.value {
+        return Err(inaccurate(error, peak.value));
+    }
+    Ok(peak)
+}
+
 /// Peak `|V(t)|` of the exact linear response at gain `gain`: `(peak, time)`, over the
 /// window described at [`windows`].
 pub fn peak_voltage(
@@ -298,9 +362,7 @@ pub fn peak_voltage(
     options: &ResponseOptions,
 ) -> Result<(f64, f64)> {
     let response = exact_response(model, law, gain, options.tip_deflection_ratio)?;
-    let peak = response
-        .voltage
-        .peak_abs(windows(&response, options, false)?.peak)?;
+    let peak = checked_peak(&response, windows(&response, options, false)?.peak)?;
     Ok((peak.value, peak.time))
 }
 
@@ -313,16 +375,32 @@ pub struct Calibration {
     pub peak_voltage: f64,
     /// Peak evaluations used.
     pub evaluations: usize,
+    /// A certified lower bound of every gain whose peak reaches the limit (collocated loops:
+    /// `limit / (|J1| ‖s‖ √(2F(0)))`, from `dF/dt ≤ 0`); `None` for non-collocated loops.
+    pub lower_bound: Option<f64>,
 }
 
 /// The smallest gain whose peak `|V(t)|` equals `voltage_limit` (to
 /// [`CALIBRATION_TOLERANCE`]).
 ///
-/// For small `G` the peak grows like `G`: start from the estimate `limit / (|J1| E)` with
-/// `E` the envelope bound of the open-loop rate, walk up (or down) by the secant in log–log
-/// until the limit is bracketed from below, then refine by the Illinois regula falsi on
-/// `ln peak − ln limit`. Walking up from below is what selects the *smallest* root when
-/// `peak(G)` is not monotone.
+/// What "smallest" means and how far it is guaranteed: `peak(G)` is the certified maximum
+/// of `|V|` ([`ExponentialSum::peak_abs`]) over the window of [`windows`], a continuous
+/// function of `G` with `peak(0) = 0`. The answer `G*` is the first crossing of the limit
+/// met by a walk up from a gain below which no gain can reach it:
+///
+/// - collocated laws: `G_low = limit / (|J1| ‖s‖ √(2F(0)))` is a proven lower bound
+///   (`F` never increases, so `|V| = G |J1| |s·q′| ≤ G |J1| ‖s‖ √(2F(0))` at every gain;
+///   reported as [`Calibration::lower_bound`]); non-collocated laws have no such bound and
+///   start from the estimate `limit / (|J1| E)`, `E` the open-loop rate's envelope;
+/// - the walk multiplies the gain by at most ×3 per step (the secant in log–log, clamped),
+///   and each trial's peak is certified, so a crossing is only missed if `peak(G)` rises
+///   above the limit and falls back below it between two trials less than ×3 apart;
+/// - that is excluded by brute force, not by a bound: a geometric scan with ratio 1.02 from
+///   `G_low` to `G*` on short and long, bare and tip-mass beams of both theories finds no
+///   gain below `G*` reaching the limit (`tests/control_gain_calibration.rs`).
+///
+/// After the bracket, the Illinois regula falsi on `ln peak − ln limit` refines to
+/// [`CALIBRATION_TOLERANCE`]. Every search is bounded ([`MAX_CALIBRATION_STEPS`]).
 ///
 /// Speed: the plant modes and the initial state are computed once; after the first global
 /// peak search, each trial gain follows that peak locally ([`ExponentialSum::peak_near`]),
@@ -360,14 +438,35 @@ pub fn calibrate_gain(
             "the actuators cannot act on this beam (J1 = 0 or no feedback signal)",
         ));
     }
-    // V = G J1 φ̇ ⇒ G ≈ V/(|J1| max φ̇), with the envelope as max φ̇.
-    let start = voltage_limit / (j1 * bound);
+    // V = G J1 φ̇ ⇒ G ≈ V/(|J1| max φ̇), with the open-loop envelope as max φ̇.
+    let estimate = voltage_limit / (j1 * bound);
+    // For a collocated (dissipative) loop F never increases, so at every gain
+    // |φ̇| = |s·q′| ≤ ‖s‖ ‖q′‖ ≤ ‖s‖ √(2F(0)) and peak(G) ≤ G |J1| ‖s‖ √(2F(0)):
+    // no gain below `lower` reaches the limit. The walk up starts there.
+    let lower = if crate::analysis::closed_loop::collocated(
+        &open.closed.modal_actuator,
+        &open.closed.modal_feedback,
+    ) {
+        let z0 = open
+            .closed
+            .modal_state(model, &plant.displacement, &plant.velocity);
+        let energy2 = z0.iter().map(|x| x * x).sum::<f64>(); // 2 F(0)
+        let s_norm = open
+            .closed
+            .modal_feedback
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt();
+        Some(voltage_limit / (j1 * s_norm * energy2.sqrt()))
+    } else {
+        None
+    };
+    let start = lower.map_or(estimate, |g| g.min(estimate));
     let global = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
         let response = exact_response_of(model, &plant, law, g)?;
-        let peak = response
-            .voltage
-            .peak_abs(windows(&response, options, false)?.peak)?;
+        let peak = checked_peak(&response, windows(&response, options, false)?.peak)?;
         Ok((peak.value, peak.time))
     };
     let (p0, t0) = global(start)?;
@@ -394,6 +493,7 @@ pub fn calibrate_gain(
                 gain,
                 peak_voltage: confirmed,
                 evaluations: evaluations.get(),
+                lower_bound: lower,
             });
         }
     }
@@ -403,6 +503,7 @@ pub fn calibrate_gain(
         gain,
         peak_voltage: peak,
         evaluations: evaluations.get(),
+        lower_bound: lower,
     })
 }
 
@@ -443,8 +544,24 @@ fn solve_for_limit(
         p_lo = p;
         loop {
             count()?;
+            let previous = (g, p);
             g *= (voltage_limit / p.max(f64::MIN_POSITIVE)).clamp(1.05, 3.0);
-            p = peak_at(g)?.0;
+            p = match peak_at(g) {
+                Ok((peak, _)) => peak,
+                Err(Error::Numerical { detail, .. }) => {
+                    return Err(Error::Numerical {
+                        stage: "gain calibration",
+                        detail: format!(
+                            "no gain up to G = {:e} reaches {voltage_limit} V (peak {:e} V \
+                             there); the next trial failed: {detail}. Lower \
+                             control.voltage_limit (the peak voltage levels off as the gain \
+                             pins the tip rotation) or give control.gain",
+                            previous.0, previous.1
+                        ),
+                    })
+                }
+                Err(e) => return Err(e),
+            };
             if p >= voltage_limit {
                 hi = g;
                 p_hi = p;
@@ -550,7 +667,26 @@ fn simulate_exact(
         peak: peak_window,
     } = windows(&response, options, true)?;
     let end = options.history_end.unwrap_or(shown);
-    let peak = response.voltage.peak_abs(peak_window)?;
+    let peak = checked_peak(&response, peak_window)?;
+    let peak_voltage_error = peak_error(&response, &peak, peak_window);
+    let level = SETTLING_BAND * response.initial_tip_deflection.abs();
+    let tip_deflection_error = match settling_time {
+        Some(t) => {
+            let error = closed.output_error(&response.tip_deflection, t.max(first_period(closed)));
+            if error.is_nan() || error > SETTLING_ACCURACY_LIMIT * level {
+                return Err(Error::Numerical {
+                    stage: "closed-loop response",
+                    detail: format!(
+                        "the settling time is not accurate at G = {gain:e}: the eigenvalue \
+                         errors can move W(L,t) by {error:e} m against a band of {level:e} m"
+                    ),
+                });
+            }
+            Some(error)
+        }
+        None => None,
+    };
+    let settling = settling_status(settling_time, &stability, &response.tip_deflection);
     let period = first_period(closed);
     let step = options
         .output_step
@@ -570,10 +706,30 @@ fn simulate_exact(
         peak_voltage_time: peak.time,
         initial_tip_deflection: response.initial_tip_deflection,
         settling_time,
+        settling,
+        peak_voltage_error: Some(peak_voltage_error),
+        tip_deflection_error,
         horizon,
         stability,
         history,
     })
+}
+
+/// What a missing settling time means.
+fn settling_status(
+    settling_time: Option<f64>,
+    stability: &Stability,
+    tip_deflection: &ExponentialSum,
+) -> Settling {
+    if settling_time.is_some() {
+        Settling::Settled
+    } else if tip_deflection.grows() && stability.verdict == Verdict::Unstable {
+        Settling::Never
+    } else if stability.undecided_modes > 0 {
+        Settling::Undecided
+    } else {
+        Settling::NotWithinHorizon
+    }
 }
 
 /// Samples every history of the exact response on the output times: linear outputs from
@@ -764,7 +920,7 @@ fn simulate_saturated(
     let level = SETTLING_BAND * initial.abs();
     // Energy bound: |W(L)| ≤ sqrt(2 F wᵀK⁻¹w), w the tip-deflection row.
     let compliance = solve_static(model, StaticLoad::TipLoad(1.0))?.tip_deflection;
-    let collocated = law_is_collocated(&closed);
+    let collocated = closed.dissipative;
     let accel = |q: &[f64], v: f64| -> Vec<f64> {
         (0..n)
             .map(|k| -omegas[k] * omegas[k] * q[k] + b[k] * v)
@@ -866,21 +1022,17 @@ fn simulate_saturated(
         peak_voltage_time: peak.1,
         initial_tip_deflection: initial,
         settling_time,
+        settling: if settling_time.is_some() {
+            Settling::Settled
+        } else {
+            Settling::NotWithinHorizon
+        },
+        peak_voltage_error: None,
+        tip_deflection_error: None,
         horizon: t,
         stability,
         history,
     })
-}
-
-/// Whether the feedback is collocated with the actuator (`s ∥ b`): then `dF/dt ≤ 0` even
-/// with saturation, and the energy bound proves settling.
-fn law_is_collocated(closed: &ClosedLoop) -> bool {
-    let b = &closed.modal_actuator;
-    let s = &closed.modal_feedback;
-    let bb: f64 = b.iter().map(|x| x * x).sum();
-    let ss: f64 = s.iter().map(|x| x * x).sum();
-    let bs: f64 = b.iter().zip(s).map(|(x, y)| x * y).sum();
-    bb > 0.0 && ss > 0.0 && bs > 0.0 && (bs * bs - bb * ss).abs() <= 1e-12 * bb * ss
 }
 
 /// `‖x‖²` helper used by tests of the energy identity.

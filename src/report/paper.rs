@@ -48,6 +48,7 @@ fn verdict(v: Verdict) -> &'static str {
         Verdict::AsymptoticallyStable => "stable",
         Verdict::Marginal => "marginal",
         Verdict::Unstable => "UNSTABLE",
+        Verdict::Undecided => "undecided",
     }
 }
 

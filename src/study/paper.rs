@@ -255,20 +255,8 @@ pub fn run_paper(
             };
             let sim = simulate(&model, &controller, &response)?;
             let plant = modal(&model, 0)?;
-            // Growing modes: Re λ above the round-off level of the eigen-solve.
-            let scale = sim
-                .stability
-                .eigenvalues
-                .iter()
-                .map(|[re, im]| re.hypot(*im))
-                .fold(0.0, f64::max);
-            let unstable: Vec<[f64; 2]> = sim
-                .stability
-                .eigenvalues
-                .iter()
-                .filter(|[re, im]| *re > 1e-10 * scale && *im >= 0.0)
-                .copied()
-                .collect();
+            // Growing modes: certified Re λ > 0 (the same definition as the verdict).
+            let unstable = &sim.stability.growing_modes;
             let lowest = unstable
                 .iter()
                 .min_by(|a, b| a[1].total_cmp(&b[1]))

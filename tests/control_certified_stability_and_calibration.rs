@@ -1,0 +1,237 @@
+//! References: (1) the structure of a collocated loop — `A + Aᵀ = diag(0, −2 G J1² b bᵀ) ⪯ 0`,
+//! so `Re λ ≤ 0` exactly, with `Re λ < 0` for every mode iff every plant mode is observable
+//! through the feedback (`bₖ ≠ 0`, Hautus test on the undamped modes); (2) first-order
+//! perturbation of a lightly damped mode, `Re λₖ ≈ −½ G J1² bₖ²` when `G J1² bₖ²` is small
+//! against the frequency gaps; (3) brute force: a geometric scan of gains below the
+//! calibrated one.
+//!
+//! Test goal: stability verdicts that hold on fine meshes (where the least-damped `Re λ`
+//! shrinks below any fixed threshold of ‖A‖), results that never contradict themselves,
+//! errors instead of garbage at extreme gains, and a calibrated gain that is the smallest
+//! one reaching the limit.
+
+mod common;
+
+use common::{paper_model, paper_tip_mass};
+use smartbeam::analysis::closed_loop::{ClosedLoop, Sign, Verdict, VerdictBasis};
+use smartbeam::analysis::response::{
+    calibrate_gain, peak_voltage, simulate, ResponseOptions, Settling,
+};
+use smartbeam::control::{ControlLaw, Controller};
+use smartbeam::element::Theory;
+use smartbeam::Error;
+
+#[test]
+fn fine_mesh_collocated_loop_is_asymptotically_stable_not_marginal() {
+    // 500 elements (2000 states): the least-damped Re λ is about −6e-4 1/s, below the old
+    // marginal threshold 1e-12 ‖A‖_F = 3.8e-3 1/s, which called this loop "marginal".
+    let model = paper_model(Theory::Timoshenko, 10.0, 500, Some(paper_tip_mass()));
+    let gain = 1633.0;
+    let controller = Controller::new(ControlLaw::Timoshenko, Some(gain), None, false).unwrap();
+    let options = ResponseOptions {
+        record_history: false,
+        ..ResponseOptions::default()
+    };
+    let sim = simulate(&model, &controller, &options).unwrap();
+    let s = &sim.stability;
+    assert_eq!(s.basis, VerdictBasis::Structure);
+    assert_eq!(s.verdict, Verdict::AsymptoticallyStable, "{}", s.describe());
+    assert!(s.growing_modes.is_empty());
+    assert!(s.max_real_part < 0.0);
+    // Independent: the least-damped eigenvalue against −½ G J1² bₖ² for the mode with the
+    // smallest |bₖ| (weak damping, first-order perturbation); b = Φᵀ D from the plant modes.
+    let plant = smartbeam::analysis::closed_loop::PlantModes::new(&model).unwrap();
+    let j1 = model.section.actuation_coefficient;
+    let b_min = plant
+        .project(&model.actuator)
+        .iter()
+        .map(|b| b.abs())
+        .fold(f64::INFINITY, f64::min);
+    let estimate = -0.5 * gain * j1 * j1 * b_min * b_min;
+    assert!(
+        (s.max_real_part - estimate).abs() <= 0.05 * estimate.abs(),
+        "least-damped Re λ {} vs first-order estimate {estimate}",
+        s.max_real_part
+    );
+    // And it settles, consistently with the verdict.
+    assert_eq!(sim.settling, Settling::Settled);
+    assert!(sim.settling_time.is_some());
+}
+
+#[test]
+fn eigenvalue_signs_come_with_error_bounds() {
+    // Non-collocated loop (Euler–Bernoulli law on the Timoshenko beam with the tip mass, the
+    // paper's Figure 5): every sign is decided by |Re λ| > bound, and the bounds are tiny.
+    let model = paper_model(Theory::Timoshenko, 10.0, 10, Some(paper_tip_mass()));
+    let closed = ClosedLoop::new(&model, ControlLaw::EulerBernoulli, 1726.0).unwrap();
+    let s = closed.stability();
+    assert_eq!(s.basis, VerdictBasis::ErrorBounds);
+    for ((l, bound), sign) in s.eigenvalues.iter().zip(&s.error_bounds).zip(&s.signs) {
+        assert!(*bound > 0.0 && *bound < 1e-5 * l[0].hypot(l[1]));
+        match sign {
+            Sign::Positive => assert!(l[0] > *bound),
+            Sign::Negative => assert!(l[0] < -bound),
+            other => panic!("{other:?} at {l:?}"),
+        }
+    }
+    assert_eq!(s.verdict, Verdict::Unstable);
+    assert_eq!(s.growing_modes.len(), 3);
+    // The left eigenvectors are V⁻¹: V⁻¹ V = I.
+    let size = closed.eigenvalues.len();
+    for i in 0..size {
+        for j in 0..size {
+            let mut sum = faer::c64::new(0.0, 0.0);
+            for k in 0..size {
+                sum += closed.left_eigenvectors[(i, k)] * closed.eigenvectors[(k, j)];
+            }
+            let expected = if i == j { 1.0 } else { 0.0 };
+            assert!((sum - faer::c64::new(expected, 0.0)).norm() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn results_never_contradict_their_verdict() {
+    let options = ResponseOptions::default();
+    for (theory, law, tip) in [
+        (
+            Theory::Timoshenko,
+            ControlLaw::Timoshenko,
+            Some(paper_tip_mass()),
+        ),
+        (
+            Theory::Timoshenko,
+            ControlLaw::EulerBernoulli,
+            Some(paper_tip_mass()),
+        ),
+        (Theory::Timoshenko, ControlLaw::EulerBernoulli, None),
+        (Theory::EulerBernoulli, ControlLaw::EulerBernoulli, None),
+    ] {
+        let model = paper_model(theory, 10.0, 10, tip);
+        for gain in [0.0, 1.0, 100.0, 1633.0, 1e5, 1e8, 1e10] {
+            let controller = Controller::new(law, Some(gain), None, false).unwrap();
+            let sim = match simulate(&model, &controller, &options) {
+                Ok(sim) => sim,
+                Err(Error::Numerical { .. }) => continue, // refused: fine, never garbage
+                Err(e) => panic!("{e}"),
+            };
+            let v = sim.stability.verdict;
+            let what = format!("{theory}, {law}, G = {gain:e}: {v:?}, {:?}", sim.settling);
+            assert!(sim.peak_voltage.is_finite(), "{what}");
+            match sim.settling_time {
+                Some(_) => {
+                    assert_eq!(sim.settling, Settling::Settled, "{what}");
+                    assert_ne!(v, Verdict::Unstable, "{what}");
+                    assert!(sim.tip_deflection_error.is_some(), "{what}");
+                }
+                None => assert_ne!(sim.settling, Settling::Settled, "{what}"),
+            }
+            if v == Verdict::Unstable {
+                assert_eq!(sim.settling, Settling::Never, "{what}");
+                assert!(!sim.stability.growing_modes.is_empty(), "{what}");
+            }
+            if v == Verdict::AsymptoticallyStable {
+                assert!(sim.stability.growing_modes.is_empty(), "{what}");
+            }
+            if gain == 0.0 {
+                assert_eq!(v, Verdict::Marginal, "{what}");
+                assert_eq!(sim.settling, Settling::NotWithinHorizon, "{what}");
+            }
+        }
+    }
+}
+
+#[test]
+fn extreme_gains_are_errors_not_results() {
+    // At these gains the tip rotation is pinned, the closed loop is extremely non-normal and
+    // the eigen-decomposition has lost its accuracy (formerly: peaks of inf or 8.8e144 V,
+    // Re λ up to +7.7e11 1/s for a dissipative loop, exit 0; 1e30 never returned).
+    let model = paper_model(Theory::Timoshenko, 10.0, 10, Some(paper_tip_mass()));
+    for gain in [1e12, 1e16, 1e20, 1e25, 1e30, 1e300] {
+        let controller = Controller::new(ControlLaw::Timoshenko, Some(gain), None, false).unwrap();
+        let start = std::time::Instant::now();
+        let result = simulate(&model, &controller, &ResponseOptions::default());
+        assert!(
+            matches!(result, Err(Error::Numerical { .. })),
+            "G = {gain:e}: {:?}",
+            result.map(|s| (s.peak_voltage, s.settling_time))
+        );
+        assert!(
+            start.elapsed().as_secs_f64() < 5.0,
+            "G = {gain:e} took too long"
+        );
+    }
+}
+
+#[test]
+fn an_unreachable_voltage_limit_is_an_error_that_says_what_to_change() {
+    // The peak voltage levels off near 3.6e4 V as the gain grows: 1e6 V is never reached.
+    let model = paper_model(Theory::Timoshenko, 10.0, 10, Some(paper_tip_mass()));
+    let err = calibrate_gain(
+        &model,
+        ControlLaw::Timoshenko,
+        1e6,
+        &ResponseOptions::default(),
+    )
+    .unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, Error::Numerical { .. }));
+    assert!(text.contains("control.voltage_limit"), "{text}");
+}
+
+#[test]
+fn calibrated_gain_is_the_smallest_reaching_the_limit_by_brute_force() {
+    // Brute force: a geometric scan (ratio 1.02) of gains from the proven lower bound (or a
+    // decade below the answer) up to the calibrated gain; none may reach the limit.
+    let options = ResponseOptions::default();
+    for (theory, law, aspect, tip) in [
+        (
+            Theory::Timoshenko,
+            ControlLaw::Timoshenko,
+            5.0,
+            Some(paper_tip_mass()),
+        ),
+        (Theory::Timoshenko, ControlLaw::Timoshenko, 30.0, None),
+        (
+            Theory::EulerBernoulli,
+            ControlLaw::EulerBernoulli,
+            5.0,
+            Some(paper_tip_mass()),
+        ),
+        (
+            Theory::EulerBernoulli,
+            ControlLaw::EulerBernoulli,
+            20.0,
+            None,
+        ),
+        (Theory::Timoshenko, ControlLaw::EulerBernoulli, 10.0, None),
+    ] {
+        let model = paper_model(theory, aspect, 10, tip);
+        let cal = calibrate_gain(&model, law, 500.0, &options).unwrap();
+        let what = format!("{theory}, {law}, L/h = {aspect}, tip {}", tip.is_some());
+        if law == ControlLaw::Timoshenko || theory == Theory::EulerBernoulli {
+            let lower = cal
+                .lower_bound
+                .expect("collocated loops have a lower bound");
+            assert!(lower < cal.gain, "{what}");
+            let (p, _) = peak_voltage(&model, law, lower, &options).unwrap();
+            assert!(p < 500.0, "{what}: the lower bound reaches {p} V");
+        }
+        let start = cal.lower_bound.unwrap_or(cal.gain / 10.0);
+        let mut g = start;
+        let mut scanned = 0;
+        while g < cal.gain * (1.0 - 1e-6) {
+            let (p, _) = peak_voltage(&model, law, g, &options).unwrap();
+            assert!(
+                p < 500.0,
+                "{what}: G = {g} < {} already reaches {p} V",
+                cal.gain
+            );
+            g *= 1.02;
+            scanned += 1;
+        }
+        assert!(scanned > 10, "{what}: only {scanned} gains scanned");
+        let (p, _) = peak_voltage(&model, law, cal.gain * (1.0 - 1e-6), &options).unwrap();
+        assert!(p < 500.0, "{what}");
+    }
+}

@@ -636,11 +636,7 @@ fn simulate_command(case: &Case, out: Option<&Path>, as_json: bool) -> Result<()
         },
         if sim.settling_time.is_some() { "s" } else { "" }.into(),
     ]);
-    t.row(vec![
-        "closed loop".into(),
-        verdict_words(s),
-        String::new(),
-    ]);
+    t.row(vec!["closed loop".into(), verdict_words(s), String::new()]);
     t.row(vec![
         "largest Re(lambda)".into(),
         format!("{} ± {}", num(s.max_real_part), num(s.max_real_part_error)),

@@ -328,8 +328,8 @@ fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
 
 /// The certified peak `|V(t)|` on `[0, window]`, refused when the closed loop is too
 /// ill-conditioned for it to mean anything: before the search when the eigenvalue errors
-/// can move `V` by more than [`ACCURACY_LIMIT`] of its envelope `Σ|aₖ|` (an upper bound
-/// of the peak), after it when they can move the peak by more than that fraction of it.
+/// can move `V` by more than [`ACCURACY_LIMIT`] of its envelope `max(E(0), E(window))`
+/// (an upper bound of the peak), after it when they can move the peak by more than that fraction of it.
 fn checked_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
     let gain = response.closed.gain;
     let inaccurate = |error: f64, of: f64| Error::Numerical {
@@ -340,7 +340,7 @@ fn checked_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
              this gain)"
         ),
     };
-    let envelope = response.voltage.envelope(0.0);
+    let envelope = response.voltage.envelope(0.0).max(response.voltage.envelope(window));
     let a_priori = response.closed.output_error(&response.voltage, window);
     if a_priori.is_nan() || a_priori > ACCURACY_LIMIT * envelope {
         return Err(inaccurate(a_priori, envelope));

@@ -86,6 +86,12 @@ pub struct ExponentialSum {
     pub rates: Vec<c64>,
 }
 
+/// Per-component data of the block bounds, computed once per search.
+struct Terms {
+    moduli: Vec<f64>,
+    speeds: Vec<f64>,
+}
+
 /// A located maximum of `|y|`, with its certificate.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Peak {
@@ -231,21 +237,34 @@ impl ExponentialSum {
         !self.grows() && self.tail_bound(end) < level
     }
 
+    fn terms(&self) -> Terms {
+        Terms {
+            moduli: self.amplitudes.iter().map(|a| a.norm()).collect(),
+            speeds: self.rates.iter().map(|l| l.norm()).collect(),
+        }
+    }
+
     /// The rigorous bound of `|y|` on `[a, b]` (module docs), and `y` at the midpoint.
-    fn block_bound(&self, a: f64, b: f64, stage: &'static str) -> Result<BlockBound> {
+    fn block_bound(
+        &self,
+        terms: &Terms,
+        a: f64,
+        b: f64,
+        stage: &'static str,
+    ) -> Result<BlockBound> {
         let middle = 0.5 * (a + b);
         let r = 0.5 * (b - a);
         let mut all = c64::new(0.0, 0.0);
         let mut slow = c64::new(0.0, 0.0);
         let mut slow_rate = c64::new(0.0, 0.0);
         let (mut curvature, mut fast, mut moduli) = (0.0, 0.0, 0.0);
-        for (amplitude, lambda) in self.amplitudes.iter().zip(&self.rates) {
+        for (k, (amplitude, lambda)) in self.amplitudes.iter().zip(&self.rates).enumerate() {
             let worst = if lambda.re > 0.0 { b } else { a };
-            let modulus = amplitude.norm() * (lambda.re * worst).exp();
+            let modulus = terms.moduli[k] * (lambda.re * worst).exp();
             let term = amplitude * (lambda * middle).exp();
             all += term;
             moduli += modulus;
-            let speed = lambda.norm();
+            let speed = terms.speeds[k];
             if speed * r <= SLOW_LIMIT {
                 slow += term;
                 slow_rate += term * lambda;
@@ -348,10 +367,11 @@ impl ExponentialSum {
             cut
         };
         let good_enough = |value: f64| value * (1.0 + PEAK_TOLERANCE);
+        let terms = self.terms();
         let mut heap = BinaryHeap::new();
         let mut work = 1usize;
         let mut best_block = (0.0, 0.0);
-        let first = self.block_bound(0.0, horizon, STAGE)?;
+        let first = self.block_bound(&terms, 0.0, horizon, STAGE)?;
         heap.push(Block {
             bound: first.bound,
             margin: first.margin,
@@ -387,7 +407,7 @@ impl ExponentialSum {
                         ),
                     ));
                 }
-                let half = self.block_bound(start, end, STAGE)?;
+                let half = self.block_bound(&terms, start, end, STAGE)?;
                 if half.value_middle > best.value {
                     best.value = half.value_middle;
                     best.time = half.middle;
@@ -551,6 +571,7 @@ impl ExponentialSum {
         const STAGE: &str = "settling time";
         let mut cleared = hi;
         let mut width = self.chunk_width(hi);
+        let terms = self.terms();
         let mut pending: Vec<(f64, f64)> = Vec::new();
         loop {
             let (a, b) = match pending.pop() {
@@ -568,7 +589,7 @@ impl ExponentialSum {
                     ),
                 ));
             }
-            let block = self.block_bound(a, b, STAGE)?;
+            let block = self.block_bound(&terms, a, b, STAGE)?;
             if block.bound < level {
                 cleared = a;
                 width = 2.0 * (b - a);

@@ -340,7 +340,10 @@ fn checked_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
              this gain)"
         ),
     };
-    let envelope = response.voltage.envelope(0.0).max(response.voltage.envelope(window));
+    let envelope = response
+        .voltage
+        .envelope(0.0)
+        .max(response.voltage.envelope(window));
     let a_priori = response.closed.output_error(&response.voltage, window);
     if a_priori.is_nan() || a_priori > ACCURACY_LIMIT * envelope {
         return Err(inaccurate(a_priori, envelope));
@@ -388,16 +391,20 @@ pub struct Calibration {
 /// function of `G` with `peak(0) = 0`. The answer `G*` is the first crossing of the limit
 /// met by a walk up from a gain below which no gain can reach it:
 ///
-/// - collocated laws: `G_low = limit / (|J1| ‖s‖ √(2F(0)))` is a proven lower bound
-///   (`F` never increases, so `|V| = G |J1| |s·q′| ≤ G |J1| ‖s‖ √(2F(0))` at every gain;
-///   reported as [`Calibration::lower_bound`]); non-collocated laws have no such bound and
-///   start from the estimate `limit / (|J1| E)`, `E` the open-loop rate's envelope;
-/// - the walk multiplies the gain by at most ×3 per step (the secant in log–log, clamped),
-///   and each trial's peak is certified, so a crossing is only missed if `peak(G)` rises
-///   above the limit and falls back below it between two trials less than ×3 apart;
+/// - collocated laws: no gain below `G_low = limit / (|J1| ‖s‖ √(2F(0)))` reaches the limit,
+///   a proof (`F` never increases, so `|V| = G |J1| |s·q′| ≤ G |J1| ‖s‖ √(2F(0))` at every
+///   gain; reported as [`Calibration::lower_bound`], typically 30–40× below `G*`);
+///   non-collocated laws have no such bound;
+/// - the walk starts at the estimate `limit / (|J1| E)` (`E` the open-loop rate's
+///   envelope, the first-order peak bound for small gains; never below `G_low`) and
+///   multiplies the gain by at most ×3 per step (the secant in log–log, clamped); each
+///   trial's peak is certified, so a crossing can only be missed below the start or
+///   between two trials less than ×3 apart, by a `peak(G)` that rises above the limit and
+///   falls back;
 /// - that is excluded by brute force, not by a bound: a geometric scan with ratio 1.02 from
 ///   `G_low` to `G*` on short and long, bare and tip-mass beams of both theories finds no
-///   gain below `G*` reaching the limit (`tests/control_gain_calibration.rs`).
+///   gain below `G*` reaching the limit
+///   (`tests/control_certified_stability_and_calibration.rs`).
 ///
 /// After the bracket, the Illinois regula falsi on `ln peak − ln limit` refines to
 /// [`CALIBRATION_TOLERANCE`]. Every search is bounded ([`MAX_CALIBRATION_STEPS`]).
@@ -442,7 +449,7 @@ pub fn calibrate_gain(
     let estimate = voltage_limit / (j1 * bound);
     // For a collocated (dissipative) loop F never increases, so at every gain
     // |φ̇| = |s·q′| ≤ ‖s‖ ‖q′‖ ≤ ‖s‖ √(2F(0)) and peak(G) ≤ G |J1| ‖s‖ √(2F(0)):
-    // no gain below `lower` reaches the limit. The walk up starts there.
+    // no gain below `lower` reaches the limit.
     let lower = if crate::analysis::closed_loop::collocated(
         &open.closed.modal_actuator,
         &open.closed.modal_feedback,
@@ -462,7 +469,7 @@ pub fn calibrate_gain(
     } else {
         None
     };
-    let start = lower.map_or(estimate, |g| g.min(estimate));
+    let start = lower.map_or(estimate, |g| g.max(estimate));
     let global = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
         let response = exact_response_of(model, &plant, law, g)?;

@@ -1,7 +1,7 @@
 //! The one place that talks to the linear-algebra crate (faer).
 //!
 //! Dense kernels for symmetric positive-definite pencils `K x = λ M x`, with the two
-//! pitfalls of `shared/docs/dependencies.md` handled here:
+//! numerical pitfalls of faer 0.24 handled here (`ARCHITECTURE.md`, numerical pitfalls):
 //! - the pencil is reduced with the Cholesky factor of **K** (`L⁻¹ M L⁻ᵀ`, eigenvalues
 //!   `1/ω²`), which keeps full relative accuracy in the lowest modes of fine meshes;
 //! - eigenvectors come from faer's tridiagonal QR path (`recursion_threshold = usize::MAX`):

@@ -49,7 +49,7 @@ impl Material {
 ///
 /// The paper gives no permittivity. For PVF2 we use the piezo-film datasheet value
 /// `ε33 = 106e-12 F/m` (relative permittivity ≈ 12, AMP "Piezo Film Sensors" technical
-/// manual, the paper's ref. 12), as `shared/docs/physics-notes.md` recommends; override it
+/// manual, the paper's ref. 12), a reasonable documented default; override it
 /// with `[materials.PVF2] permittivity = ...`. PZT and Al are not used as sensors in the
 /// paper and carry none.
 pub fn builtin_materials() -> Vec<Material> {

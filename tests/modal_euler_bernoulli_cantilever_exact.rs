@@ -94,7 +94,7 @@ fn tip_point_mass_of_ratio_one_matches_the_exact_frequency_equation() {
 #[test]
 fn mode_shapes_are_mass_normalised_eigenpairs_on_fine_meshes() {
     // Above 128 DOF, where faer's divide-and-conquer path is known to fail
-    // (shared/docs/dependencies.md): check residuals and ΦᵀMΦ = I.
+    // (faer 0.24's divide-and-conquer path fails on FE matrices for n ≥ 128): check residuals and ΦᵀMΦ = I.
     for theory in Theory::ALL {
         let model = paper_model(theory, 10.0, 100, Some(common::paper_tip_mass()));
         let result = modal(&model, 8).unwrap();

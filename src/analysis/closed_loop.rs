@@ -14,7 +14,7 @@
 //! This is an exact change of variables (no modal truncation). Its scaling is what makes the
 //! eigenvalues trustworthy: every entry of `A` is a frequency or a modal damping term, so an
 //! unbalanced eigen-solve of the raw `[[0, I], [−M⁻¹K, −M⁻¹C]]` (whose entries span ~20
-//! orders of magnitude, `shared/docs/dependencies.md`) is never needed. Eigenpairs are
+//! orders of magnitude and which faer does not balance) is never needed. Eigenpairs are
 //! checked by their residuals.
 
 use faer::linalg::solvers::DenseSolveCore;

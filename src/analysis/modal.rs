@@ -7,7 +7,7 @@
 //! ```
 //!
 //! so that the lowest frequencies (the largest `μ`) keep full relative accuracy on fine
-//! meshes (see `shared/docs/dependencies.md`).
+//! meshes (`ARCHITECTURE.md`, numerical pitfalls).
 
 use faer::Mat;
 use serde::Serialize;
@@ -18,7 +18,7 @@ use crate::model::Model;
 
 /// Backward error `‖C y − μ y‖ / ‖C‖₂` above which an eigenpair is rejected: a few hundred
 /// units of round-off for the sizes used here. (faer's divide-and-conquer failure mode gave
-/// 5e-4, see `shared/docs/dependencies.md`.)
+/// 5e-4, `ARCHITECTURE.md`, numerical pitfalls.)
 const RESIDUAL_TOLERANCE: f64 = 1e-11;
 
 /// Natural frequencies and mode shapes.

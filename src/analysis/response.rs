@@ -420,6 +420,19 @@ pub fn calibrate_gain(
     voltage_limit: f64,
     options: &ResponseOptions,
 ) -> Result<Calibration> {
+    let plant = Plant::new(model, options.tip_deflection_ratio)?;
+    Ok(calibrate_on(model, &plant, law, voltage_limit, options)?.0)
+}
+
+/// [`calibrate_gain`] on precomputed plant modes; also returns the exact response at the
+/// final gain when the last global peak search computed it (reused by [`simulate`]).
+fn calibrate_on(
+    model: &Model,
+    plant: &Plant,
+    law: ControlLaw,
+    voltage_limit: f64,
+    options: &ResponseOptions,
+) -> Result<(Calibration, Option<ExactResponse>)> {
     if law == ControlLaw::None {
         return Err(Error::invalid(
             "control.law",
@@ -427,10 +440,10 @@ pub fn calibrate_gain(
         ));
     }
     require_positive("control.voltage_limit", voltage_limit)?;
-    let plant = Plant::new(model, options.tip_deflection_ratio)?;
     let evaluations = std::cell::Cell::new(0usize);
+    let last_global: std::cell::RefCell<Option<ExactResponse>> = std::cell::RefCell::new(None);
     // Open-loop rate envelope at t = 0 gives a first estimate.
-    let open = exact_response_of(model, &plant, law, 0.0)?;
+    let open = exact_response_of(model, plant, law, 0.0)?;
     let rate = open.closed.output(
         &open
             .closed
@@ -472,8 +485,9 @@ pub fn calibrate_gain(
     let start = lower.map_or(estimate, |g| g.max(estimate));
     let global = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
-        let response = exact_response_of(model, &plant, law, g)?;
+        let response = exact_response_of(model, plant, law, g)?;
         let peak = checked_peak(&response, windows(&response, options, false)?.peak)?;
+        *last_global.borrow_mut() = Some(response);
         Ok((peak.value, peak.time))
     };
     let (p0, t0) = global(start)?;
@@ -484,7 +498,7 @@ pub fn calibrate_gain(
         4.0 * std::f64::consts::PI / open.closed.omegas.last().copied().unwrap_or(1.0);
     let local = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
-        let response = exact_response_of(model, &plant, law, g)?;
+        let response = exact_response_of(model, plant, law, g)?;
         let window = windows(&response, options, false)?.peak;
         let peak = response
             .voltage
@@ -496,22 +510,24 @@ pub fn calibrate_gain(
     {
         let (confirmed, _) = global(gain)?;
         if (confirmed - peak).abs() <= CALIBRATION_TOLERANCE * voltage_limit {
-            return Ok(Calibration {
+            let calibration = Calibration {
                 gain,
                 peak_voltage: confirmed,
                 evaluations: evaluations.get(),
                 lower_bound: lower,
-            });
+            };
+            return Ok((calibration, last_global.into_inner()));
         }
     }
     // The maximum moved to another oscillation (or following failed): redo globally.
     let (gain, peak) = solve_for_limit(start, p0, voltage_limit, &global, MAX_CALIBRATION_STEPS)?;
-    Ok(Calibration {
+    let calibration = Calibration {
         gain,
         peak_voltage: peak,
         evaluations: evaluations.get(),
         lower_bound: lower,
-    })
+    };
+    Ok((calibration, last_global.into_inner()))
 }
 
 /// Most peak evaluations one bracketing + regula falsi may use with the global peak.
@@ -639,15 +655,34 @@ pub fn simulate(
     options: &ResponseOptions,
 ) -> Result<Simulation> {
     options.validate()?;
-    let gain = match controller.gain {
-        Gain::Fixed(g) => g,
-        Gain::Calibrated { voltage_limit } => {
-            calibrate_gain(model, controller.law, voltage_limit, options)?.gain
+    let law = controller.law;
+    match (controller.gain, controller.saturation) {
+        (Gain::Calibrated { voltage_limit }, None) => {
+            // The plant modes and, usually, the final response are the calibration's.
+            let plant = Plant::new(model, options.tip_deflection_ratio)?;
+            let (calibration, last) = calibrate_on(model, &plant, law, voltage_limit, options)?;
+            let response = match last {
+                Some(response) if response.closed.gain == calibration.gain => response,
+                _ => exact_response_of(model, &plant, law, calibration.gain)?,
+            };
+            simulate_exact(model, response, options)
         }
-    };
-    match controller.saturation {
-        None => simulate_exact(model, controller.law, gain, options),
-        Some(limit) => simulate_saturated(model, controller.law, gain, limit, options),
+        (gain, saturation) => {
+            let gain = match gain {
+                Gain::Fixed(g) => g,
+                Gain::Calibrated { voltage_limit } => {
+                    calibrate_gain(model, law, voltage_limit, options)?.gain
+                }
+            };
+            match saturation {
+                None => simulate_exact(
+                    model,
+                    exact_response(model, law, gain, options.tip_deflection_ratio)?,
+                    options,
+                ),
+                Some(limit) => simulate_saturated(model, law, gain, limit, options),
+            }
+        }
     }
 }
 
@@ -660,12 +695,11 @@ fn output_times(end: f64, step: f64) -> Vec<f64> {
 
 fn simulate_exact(
     model: &Model,
-    law: ControlLaw,
-    gain: f64,
+    response: ExactResponse,
     options: &ResponseOptions,
 ) -> Result<Simulation> {
-    let response = exact_response(model, law, gain, options.tip_deflection_ratio)?;
     let closed = &response.closed;
+    let (law, gain) = (closed.law, closed.gain);
     let stability = closed.stability();
     let Windows {
         horizon,

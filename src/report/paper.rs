@@ -546,13 +546,7 @@ pub fn report_markdown(study: &PaperStudy) -> String {
             law_name(m.law),
             m.gain,
             ms(m.settling_time),
-            if m.stable {
-                "stable"
-            } else if m.unstable_modes > 0 {
-                "UNSTABLE"
-            } else {
-                "marginal"
-            },
+            verdict(m.verdict),
             num(m.max_real_part),
             m.least_stable_frequency_hz / 1e3,
             m.unstable_modes,

@@ -6,6 +6,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::analysis::closed_loop::Verdict;
 use crate::analysis::modal::modal;
 use crate::analysis::response::{simulate, Simulation};
 use crate::analytical::{
@@ -70,6 +71,8 @@ pub struct MeshRow {
     pub settling_time: Option<f64>,
     /// Asymptotically stable.
     pub stable: bool,
+    /// The stability verdict (the same definition as everywhere).
+    pub verdict: Verdict,
     /// Largest closed-loop real part (1/s).
     pub max_real_part: f64,
     /// Frequency of the mode with the largest real part (Hz).
@@ -269,6 +272,7 @@ pub fn run_paper(
                 gain: sim.gain,
                 settling_time: sim.settling_time,
                 stable: sim.stability.stable,
+                verdict: sim.stability.verdict,
                 max_real_part: sim.stability.max_real_part,
                 least_stable_frequency_hz: sim.stability.least_stable.frequency_hz,
                 highest_frequency_hz: *plant.frequencies_hz.last().expect("at least one mode"),

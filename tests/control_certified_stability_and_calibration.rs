@@ -78,14 +78,45 @@ fn eigenvalue_signs_come_with_error_bounds() {
     assert_eq!(s.growing_modes.len(), 3);
     // The left eigenvectors are V⁻¹: V⁻¹ V = I.
     let size = closed.eigenvalues.len();
+    let inverse = closed
+        .left_eigenvectors
+        .as_ref()
+        .expect("non-collocated: V⁻¹");
     for i in 0..size {
         for j in 0..size {
             let mut sum = faer::c64::new(0.0, 0.0);
             for k in 0..size {
-                sum += closed.left_eigenvectors[(i, k)] * closed.eigenvectors[(k, j)];
+                sum += inverse[(i, k)] * closed.eigenvectors[(k, j)];
             }
             let expected = if i == j { 1.0 } else { 0.0 };
             assert!((sum - faer::c64::new(expected, 0.0)).norm() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn structural_condition_numbers_equal_those_from_the_inverse() {
+    // Collocated: Aᵀ = P A P (P = diag(I, −I)) gives the left eigenvectors without V⁻¹.
+    // Reference: κₖ from the rows of V⁻¹ computed here.
+    use faer::linalg::solvers::DenseSolveCore;
+    let model = paper_model(Theory::Timoshenko, 10.0, 10, Some(paper_tip_mass()));
+    for gain in [1.0, 1633.0, 1e5] {
+        let closed = ClosedLoop::new(&model, ControlLaw::Timoshenko, gain).unwrap();
+        assert!(closed.left_eigenvectors.is_none());
+        let inverse = closed.eigenvectors.partial_piv_lu().inverse();
+        let size = closed.eigenvalues.len();
+        for k in 0..size {
+            let (mut xx, mut yy) = (0.0, 0.0);
+            for i in 0..size {
+                xx += closed.eigenvectors[(i, k)].norm_sqr();
+                yy += inverse[(k, i)].norm_sqr();
+            }
+            let reference = (xx * yy).sqrt();
+            let kappa = closed.condition_numbers[k];
+            assert!(
+                (kappa - reference).abs() <= 1e-6 * reference,
+                "G = {gain}, k = {k}: {kappa} vs {reference}"
+            );
         }
     }
 }

@@ -17,7 +17,7 @@
 //! orders of magnitude and which faer does not balance) is never needed. Eigenpairs are
 //! checked by their residuals.
 
-use faer::linalg::solvers::DenseSolveCore;
+use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{c64, Mat};
 use serde::Serialize;
 
@@ -100,12 +100,17 @@ pub struct ClosedLoop {
     pub eigenvalues: Vec<c64>,
     /// Its eigenvectors `V` (columns).
     pub eigenvectors: Mat<c64>,
-    /// `V⁻¹`: its rows are the left eigenvectors `yₖᴴ` with `yₖᴴ vₖ = 1`.
-    pub left_eigenvectors: Mat<c64>,
+    /// `V⁻¹` (its rows are the left eigenvectors `yₖᴴ` with `yₖᴴ vₖ = 1`), when it was
+    /// needed: for a symmetric damping block (collocated law or no feedback) the left
+    /// eigenvectors follow from the right ones (`Aᵀ = P A P`, `P = diag(I, −I)`) and `None`
+    /// is stored.
+    pub left_eigenvectors: Option<Mat<c64>>,
     /// Error bound of each eigenvalue (1/s): `|λₖ − λ̃ₖ| ≤ error_bounds[k]` to first order,
     /// `4 κₖ ηₖ` with the condition number `κₖ = ‖yₖ‖‖vₖ‖/|yₖᴴvₖ|` and the backward error
     /// `ηₖ = max(‖A vₖ − λₖ vₖ‖/‖vₖ‖, 2N ε ‖A‖)`.
     pub error_bounds: Vec<f64>,
+    /// Eigenvalue condition numbers `κₖ = ‖yₖ‖‖vₖ‖/|yₖᴴvₖ|`.
+    pub condition_numbers: Vec<f64>,
     /// The sign of each `Re λₖ`, decided by its error bound or by the structure of the loop.
     pub signs: Vec<Sign>,
     /// Whether `A + Aᵀ ≤ 0` holds exactly (collocated feedback with `G ≥ 0`): then
@@ -292,19 +297,43 @@ impl ClosedLoop {
             });
         }
         // Left eigenvectors and first-order error bounds: |δλ| ≤ κ η.
-        let left_eigenvectors = eigenvectors.partial_piv_lu().inverse();
+        let no_feedback = damping == 0.0 || modal_feedback.iter().all(|x| *x == 0.0);
+        let symmetric_damping = no_feedback || collocated(&modal_actuator, &modal_feedback);
         let floor = size as f64 * f64::EPSILON * state_norm;
-        let error_bounds: Vec<f64> = (0..size)
-            .map(|k| {
-                let (mut xx, mut yy, mut yx) = (0.0, 0.0, c64::new(0.0, 0.0));
-                for i in 0..size {
-                    xx += eigenvectors[(i, k)].norm_sqr();
-                    yy += left_eigenvectors[(k, i)].norm_sqr();
-                    yx += left_eigenvectors[(k, i)] * eigenvectors[(i, k)];
-                }
-                let condition = (xx * yy).sqrt() / yx.norm();
-                ERROR_BOUND_SAFETY * condition * backward_errors[k].max(floor)
-            })
+        let (left_eigenvectors, conditions) = if symmetric_damping {
+            // Aᵀ = P A P with P = diag(I, −I) when Ĉ is symmetric, so the left eigenvector
+            // of λ is y = P v̄ and κ = ‖v‖² / |vᵀ P v|: O(N) per eigenvalue, no inverse.
+            let conditions = (0..size)
+                .map(|k| {
+                    let (mut xx, mut xpx) = (0.0, c64::new(0.0, 0.0));
+                    for i in 0..size {
+                        let x = eigenvectors[(i, k)];
+                        xx += x.norm_sqr();
+                        xpx += if i < n_modes { x * x } else { -(x * x) };
+                    }
+                    xx / xpx.norm()
+                })
+                .collect::<Vec<f64>>();
+            (None, conditions)
+        } else {
+            let inverse = eigenvectors.partial_piv_lu().inverse();
+            let conditions = (0..size)
+                .map(|k| {
+                    let (mut xx, mut yy, mut yx) = (0.0, 0.0, c64::new(0.0, 0.0));
+                    for i in 0..size {
+                        xx += eigenvectors[(i, k)].norm_sqr();
+                        yy += inverse[(k, i)].norm_sqr();
+                        yx += inverse[(k, i)] * eigenvectors[(i, k)];
+                    }
+                    (xx * yy).sqrt() / yx.norm()
+                })
+                .collect::<Vec<f64>>();
+            (Some(inverse), conditions)
+        };
+        let error_bounds: Vec<f64> = conditions
+            .iter()
+            .zip(&backward_errors)
+            .map(|(condition, eta)| ERROR_BOUND_SAFETY * condition * eta.max(floor))
             .collect();
         if error_bounds.iter().any(|b| !b.is_finite()) {
             return Err(Error::Numerical {
@@ -315,9 +344,7 @@ impl ClosedLoop {
                 ),
             });
         }
-        let no_feedback = damping == 0.0 || modal_feedback.iter().all(|x| *x == 0.0);
-        let dissipative =
-            !no_feedback && damping > 0.0 && collocated(&modal_actuator, &modal_feedback);
+        let dissipative = !no_feedback && damping > 0.0 && symmetric_damping;
         let signs: Vec<Sign> = eigenvalues
             .iter()
             .zip(&error_bounds)
@@ -365,6 +392,7 @@ impl ClosedLoop {
             eigenvectors,
             left_eigenvectors,
             error_bounds,
+            condition_numbers: conditions,
             signs,
             dissipative,
             basis,
@@ -471,13 +499,18 @@ impl ClosedLoop {
     /// error `‖V c − z₀‖ / ‖z₀‖` (large only for a nearly defective `A`).
     pub fn initial_coordinates(&self, z0: &[f64]) -> (Vec<c64>, f64) {
         let size = z0.len();
-        let c: Vec<c64> = (0..size)
-            .map(|k| {
-                (0..size)
-                    .map(|i| self.left_eigenvectors[(k, i)] * z0[i])
-                    .sum()
-            })
-            .collect();
+        let c: Vec<c64> = match &self.left_eigenvectors {
+            Some(inverse) => (0..size)
+                .map(|k| (0..size).map(|i| inverse[(k, i)] * z0[i]).sum())
+                .collect(),
+            None => {
+                let mut rhs = Mat::<c64>::from_fn(size, 1, |i, _| c64::new(z0[i], 0.0));
+                self.eigenvectors
+                    .partial_piv_lu()
+                    .solve_in_place(rhs.as_mut());
+                (0..size).map(|i| rhs[(i, 0)]).collect()
+            }
+        };
         let mut error = 0.0;
         for i in 0..size {
             let mut v = c64::new(0.0, 0.0);

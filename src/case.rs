@@ -23,6 +23,7 @@ use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
 use crate::analysis::response::{ResponseOptions, DEFAULT_TIP_DEFLECTION_RATIO};
+use crate::budget::{Limits, Work};
 use crate::control::{ControlLaw, Controller};
 use crate::element::Theory;
 use crate::error::{require_positive, CaseError, Error, Result};
@@ -36,6 +37,16 @@ pub const DEFAULT_ELEMENTS: usize = 10;
 /// Voltage limit when the case gives neither a gain nor a limit (the paper's 500 V).
 pub const DEFAULT_VOLTAGE_LIMIT: f64 = 500.0;
 
+/// Below this `L/h` a case is warned about: not a beam.
+pub const MIN_BEAM_ASPECT_RATIO: f64 = 2.0;
+
+/// Above this `L/h` a case is warned about: the calibration to a voltage limit may fail
+/// (it does from about 1000 on for the paper's stack).
+pub const MAX_CALIBRATED_ASPECT_RATIO: f64 = 500.0;
+
+/// Above this `W(L,0)/L` a case is warned about: far outside small-deflection theory.
+pub const MAX_LINEAR_TIP_DEFLECTION_RATIO: f64 = 0.2;
+
 /// A validated case.
 #[derive(Debug, Clone)]
 pub struct Case {
@@ -43,8 +54,10 @@ pub struct Case {
     pub file: PathBuf,
     /// The file's text, before overrides (kept so that studies can re-resolve variants).
     pub text: String,
-    /// The overrides applied, as given (`key.path=value`).
+    /// The `--set` overrides applied, as given (`key.path=value`).
     pub overrides: Vec<String>,
+    /// Every layer of overrides applied (the `--set` ones first, then those of studies).
+    pub layers: Vec<OverrideLayer>,
     /// The laminate.
     pub laminate: Laminate,
     /// Its section properties.
@@ -60,27 +73,102 @@ pub struct Case {
     pub controller: Controller,
     /// Initial condition and time settings (`[initial]`, `[simulation]`).
     pub response: ResponseOptions,
+    /// The resource limits runs of this case are checked against (see [`crate::budget`]).
+    pub limits: Limits,
+    /// Values that are valid but questionable (far outside beam theory, …), in words; the
+    /// command line prints them on stderr.
+    pub warnings: Vec<String>,
+}
+
+/// One layer of overrides: applied together, so that their order does not matter (see
+/// [`apply_layers`]); `origin` names where they came from in messages (`--set`, `--over`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverrideLayer {
+    /// The flag the overrides came from, e.g. `--set` or `--over`.
+    pub origin: String,
+    /// The overrides, `key.path=value`.
+    pub sets: Vec<String>,
 }
 
 impl Case {
-    /// Assembles the finite-element model of the case.
+    /// Assembles the finite-element model of the case, after checking the memory and time
+    /// of the assembly against [`Case::limits`].
     pub fn model(&self) -> Result<Model> {
+        self.check(Work::Model)?;
         Model::new(&self.section, &self.beam, self.tip_mass).map_err(|e| self.locate(e))
     }
 
-    /// The same case with more overrides applied (for studies and sweeps).
+    /// Refuses `work` on this case's mesh when its estimate exceeds [`Case::limits`].
+    pub fn check(&self, work: Work) -> Result<()> {
+        self.limits
+            .check(work, self.beam.elements)
+            .map_err(|e| self.locate(e))
+    }
+
+    /// The closed-loop work of the case's controller (calibrated or not).
+    pub fn closed_loop_work(&self) -> Work {
+        Work::ClosedLoop {
+            calibrate: matches!(
+                self.controller.gain,
+                crate::control::Gain::Calibrated { .. }
+            ),
+        }
+    }
+
+    /// Sets the limits (of the case and of its responses).
+    pub fn set_limits(&mut self, limits: Limits) {
+        self.limits = limits;
+        self.response.limits = limits;
+    }
+
+    /// The same case with more overrides applied (for studies), applied on top of the
+    /// case's own as one more layer.
     pub fn with_overrides(&self, overrides: &[String]) -> Result<Case> {
-        let mut all = self.overrides.clone();
-        all.extend_from_slice(overrides);
-        parse(&self.text, &self.file, &all)
+        self.with_overrides_from("a study override", overrides)
+    }
+
+    /// [`Case::with_overrides`], naming the flag the overrides came from (`--over`).
+    pub fn with_overrides_from(&self, origin: &str, overrides: &[String]) -> Result<Case> {
+        let mut layers = self.layers.clone();
+        layers.push(OverrideLayer {
+            origin: origin.to_string(),
+            sets: overrides.to_vec(),
+        });
+        let mut case = parse_layers(&self.text, &self.file, &layers)?;
+        case.set_limits(self.limits);
+        Ok(case)
     }
 
     /// Turns a library error about a case key into a located case error.
     pub fn locate(&self, error: Error) -> Error {
-        match apply_overrides(&self.text, &self.overrides) {
-            Ok(text) => locate_error(error, &self.file, &text, &self.overrides),
-            Err(_) => error,
+        locate_error(error, &self.file, &self.text, &self.layers)
+    }
+
+    /// A fingerprint of the resolved case (every value that enters a computation, not the
+    /// file name or how the values were written) and of the program version: equal
+    /// fingerprints mean the same beam, controller and settings.
+    pub fn fingerprint(&self) -> String {
+        let resolved = serde_json::json!({
+            "version": env!("CARGO_PKG_VERSION"),
+            "laminate": self.laminate,
+            "section": self.section,
+            "beam": self.beam,
+            "tip_mass": self.tip_mass,
+            "controller": self.controller,
+            "response": {
+                "tip_deflection_ratio": self.response.tip_deflection_ratio,
+                "end_time": self.response.end_time,
+                "output_step": self.response.output_step,
+                "time_step": self.response.time_step,
+            },
+        });
+        // FNV-1a, 64 bits, of the canonical JSON (serde_json keeps key order stable).
+        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+        for byte in resolved.to_string().bytes() {
+            hash ^= u64::from(byte);
+            hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
         }
+        format!("{}-{hash:016x}", env!("CARGO_PKG_VERSION"))
     }
 }
 
@@ -100,8 +188,22 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Case> {
     parse(&text, path, overrides)
 }
 
-/// Validates a case given as text; `file` is used in messages.
+/// Validates a case given as text; `file` is used in messages. `overrides` are the
+/// `--set` ones.
 pub fn parse(text: &str, file: &Path, overrides: &[String]) -> Result<Case> {
+    let layers = if overrides.is_empty() {
+        Vec::new()
+    } else {
+        vec![OverrideLayer {
+            origin: "--set".into(),
+            sets: overrides.to_vec(),
+        }]
+    };
+    parse_layers(text, file, &layers)
+}
+
+/// Validates a case given as text with layers of overrides.
+pub fn parse_layers(text: &str, file: &Path, layers: &[OverrideLayer]) -> Result<Case> {
     // Syntax errors are reported against the file as written.
     if let Err(e) = DeTable::parse(text) {
         return Err(case_error(
@@ -110,34 +212,36 @@ pub fn parse(text: &str, file: &Path, overrides: &[String]) -> Result<Case> {
             None,
             e.span(),
             e.message().to_string(),
-            None,
         ));
     }
-    let edited = apply_overrides(text, overrides).map_err(|(set, rule)| {
-        Error::Case(Box::new(CaseError {
-            file: file.to_path_buf(),
-            key: Some(set.split('=').next().unwrap_or("").to_string()),
-            location: None,
-            span: None,
-            source: String::new(),
-            rule,
-            from_override: Some(set),
-        }))
+    let edited = apply_layers(text, layers).map_err(|e| {
+        let key = e
+            .set
+            .split_once('=')
+            .map(|(k, _)| k.trim())
+            .filter(|k| !k.is_empty())
+            .map(str::to_string);
+        override_error(file, key, e.rule, &e.origin, &e.set, false)
     })?;
-    let deserializer = toml::Deserializer::parse(&edited)
-        .map_err(|e| case_error(file, &edited, None, e.span(), e.message().to_string(), None))?;
+    let deserializer = toml::Deserializer::parse(&edited).map_err(|e| {
+        // Overrides write valid TOML; an error here is the file's.
+        case_error(file, text, None, None, e.message().to_string())
+    })?;
     let input: CaseInput = serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let key = e.path().to_string();
         let inner = e.into_inner();
         let key = (key != "." && !key.is_empty()).then_some(key);
-        let span = inner
-            .span()
-            .or_else(|| key.as_deref().and_then(|k| find_span(&edited, k)));
-        let rule = inner.message().to_string();
-        let from = key.as_deref().and_then(|k| override_for(overrides, k));
-        case_error(file, &edited, key, span, rule, from)
+        let rule = expected_in_words(inner.message());
+        // A span in the edited text is the file's only when no override rewrote it.
+        let span = inner.span().filter(|_| layers.is_empty());
+        locate_key(file, text, layers, key, span, rule)
     })?;
-    resolve(input, file, text, overrides).map_err(|e| locate_error(e, file, &edited, overrides))
+    let overrides = layers
+        .iter()
+        .find(|l| l.origin == "--set")
+        .map(|l| l.sets.clone())
+        .unwrap_or_default();
+    resolve(input, file, text, &overrides, layers).map_err(|e| locate_error(e, file, text, layers))
 }
 
 // ---------------------------------------------------------------------------------------
@@ -242,7 +346,13 @@ struct MaterialInput {
 // ---------------------------------------------------------------------------------------
 // Resolution
 
-fn resolve(input: CaseInput, file: &Path, text: &str, overrides: &[String]) -> Result<Case> {
+fn resolve(
+    input: CaseInput,
+    file: &Path,
+    text: &str,
+    overrides: &[String],
+    override_layers: &[OverrideLayer],
+) -> Result<Case> {
     let materials = resolve_materials(&input.materials)?;
     let find = |key: String, name: &str| {
         materials
@@ -270,16 +380,25 @@ fn resolve(input: CaseInput, file: &Path, text: &str, overrides: &[String]) -> R
             role: layer.role,
         });
     }
+    if layers.is_empty() {
+        return Err(Error::invalid(
+            "laminate.layers",
+            "the laminate needs at least one layer: add [[laminate.layers]] tables with \
+             `material`, `thickness` and `role`, bottom to top",
+        ));
+    }
     for (i, layer) in layers.iter().enumerate() {
         require_positive(&format!("laminate.layers[{i}].thickness"), layer.thickness)?;
     }
+    let layer_count = layers.len();
     let thickness: f64 = layers.iter().map(|l| l.thickness).sum();
     let width = absolute_or_ratio(
         ("laminate", "width", "m", lam.width),
         ("width_ratio", "b/h", lam.width_ratio),
         thickness,
     )?;
-    let laminate = Laminate::new(layers, width)?;
+    let laminate = Laminate::new(layers, width)
+        .map_err(|e| blame_changed_mirror(e, layer_count, override_layers))?;
     let shear_correction = input
         .beam
         .shear_correction
@@ -324,12 +443,46 @@ fn resolve(input: CaseInput, file: &Path, text: &str, overrides: &[String]) -> R
         time_step: input.simulation.time_step,
         record_history: true,
         history_end: None,
+        limits: Limits::default(),
     };
     response.validate()?;
+    let aspect_ratio = length / thickness;
+    let mut warnings = Vec::new();
+    let length_key = if input.beam.length.is_some() {
+        "beam.length"
+    } else {
+        "beam.aspect_ratio"
+    };
+    if aspect_ratio < MIN_BEAM_ASPECT_RATIO {
+        warnings.push(format!(
+            "{length_key}: L/h = {aspect_ratio} is not a beam: beam theories (Timoshenko and \
+             Euler–Bernoulli alike) need a length of at least a few thicknesses \
+             (L/h ≥ {MIN_BEAM_ASPECT_RATIO}); the results are not physical"
+        ));
+    }
+    if aspect_ratio > MAX_CALIBRATED_ASPECT_RATIO {
+        warnings.push(format!(
+            "{length_key}: L/h = {aspect_ratio} is very slender: above L/h ≈ \
+             {MAX_CALIBRATED_ASPECT_RATIO} the gain calibration to a voltage limit may find no \
+             gain (the peak voltage no longer reaches the limit); give control.gain instead, \
+             or a smaller L/h"
+        ));
+    }
+    if response.tip_deflection_ratio > MAX_LINEAR_TIP_DEFLECTION_RATIO {
+        warnings.push(format!(
+            "initial.tip_deflection_ratio: W(L,0)/L = {} is far outside linear \
+             (small-deflection) theory, which the model is (valid for W/L ≲ \
+             {MAX_LINEAR_TIP_DEFLECTION_RATIO}); the response only scales with it",
+            response.tip_deflection_ratio
+        ));
+    }
     Ok(Case {
         file: file.to_path_buf(),
         text: text.to_string(),
         overrides: overrides.to_vec(),
+        layers: override_layers.to_vec(),
+        limits: Limits::default(),
+        warnings,
         laminate,
         section,
         beam: Beam {
@@ -337,7 +490,7 @@ fn resolve(input: CaseInput, file: &Path, text: &str, overrides: &[String]) -> R
             length,
             elements: input.beam.elements,
         },
-        aspect_ratio: length / thickness,
+        aspect_ratio,
         tip_mass,
         controller,
         response,
@@ -514,10 +667,9 @@ const ALTERNATIVES: &[(&str, &[&str])] = &[
             "tip_mass.radius_ratio",
         ],
     ),
-    ("control.voltage_limit", &["control.gain"]),
 ];
 
-/// Whether the document asks for saturation (then `gain` and `voltage_limit` coexist).
+/// Whether `doc` asks for saturation (then `gain` and `voltage_limit` coexist).
 fn saturates(doc: &toml_edit::DocumentMut) -> bool {
     doc.get("control")
         .and_then(|c| c.get("saturate"))
@@ -534,7 +686,7 @@ struct Segment {
 
 fn parse_path(path: &str) -> std::result::Result<Vec<Segment>, String> {
     if path.is_empty() {
-        return Err("empty key".into());
+        return Err("the key is empty; write KEY=VALUE, e.g. beam.aspect_ratio=5".into());
     }
     path.split('.')
         .map(|part| {
@@ -561,25 +713,89 @@ fn parse_path(path: &str) -> std::result::Result<Vec<Segment>, String> {
         .collect()
 }
 
-/// Applies `--set` overrides to the text; on failure returns `(override, rule)`.
-pub(crate) fn apply_overrides(
+/// An override that could not be applied.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct OverrideFailure {
+    /// Its flag (`--set`).
+    pub origin: String,
+    /// The override as given.
+    pub set: String,
+    /// What is wrong.
+    pub rule: String,
+}
+
+/// One parsed override.
+struct Parsed<'a> {
+    set: &'a str,
+    path: String,
+    segments: Vec<Segment>,
+    /// `None`: remove the key.
+    value: Option<toml_edit::Value>,
+}
+
+/// Applies layers of overrides to the text, in layer order. Within a layer the order of
+/// the overrides does not matter:
+///
+/// 1. a key may be given only once per layer;
+/// 2. setting one of a pair of alternatives (see `ALTERNATIVES`; `control.gain` ↔
+///    `control.voltage_limit` unless saturation is on after the layer) removes the other
+///    from the text *below* the layer (the file and earlier layers), never one set in
+///    the same layer: giving both in one layer keeps both, and the case rules then say
+///    whether that is valid (`gain` with `voltage_limit` needs `saturate = true`);
+///    `control.law=none` likewise removes the gain settings below the layer;
+/// 3. then values are set, tables before the keys inside them;
+/// 4. last, `none` removes keys: `tip_mass=none` wins over `tip_mass.mass=…`.
+///
+/// A later layer (a sweep's `--over`) overrides an earlier one (`--set`) key by key.
+pub(crate) fn apply_layers(
     text: &str,
-    overrides: &[String],
-) -> std::result::Result<String, (String, String)> {
-    if overrides.is_empty() {
+    layers: &[OverrideLayer],
+) -> std::result::Result<String, OverrideFailure> {
+    if layers.iter().all(|l| l.sets.is_empty()) {
         return Ok(text.to_string());
     }
-    let mut doc: toml_edit::DocumentMut = text
-        .parse()
-        .map_err(|e: toml_edit::TomlError| (String::new(), e.to_string()))?;
-    for set in overrides {
-        let fail = |rule: String| (set.clone(), rule);
+    let mut doc: toml_edit::DocumentMut =
+        text.parse()
+            .map_err(|e: toml_edit::TomlError| OverrideFailure {
+                origin: String::new(),
+                set: String::new(),
+                rule: e.to_string(),
+            })?;
+    for layer in layers {
+        apply_layer(&mut doc, layer)?;
+    }
+    Ok(doc.to_string())
+}
+
+fn apply_layer(
+    doc: &mut toml_edit::DocumentMut,
+    layer: &OverrideLayer,
+) -> std::result::Result<(), OverrideFailure> {
+    let fail = |set: &str, rule: String| OverrideFailure {
+        origin: layer.origin.clone(),
+        set: set.to_string(),
+        rule,
+    };
+    let mut parsed: Vec<Parsed> = Vec::with_capacity(layer.sets.len());
+    for set in &layer.sets {
         let (path, raw) = set.split_once('=').ok_or_else(|| {
-            fail("an override is written KEY=VALUE, e.g. beam.aspect_ratio=5".into())
+            fail(
+                set,
+                "an override is written KEY=VALUE, e.g. beam.aspect_ratio=5".into(),
+            )
         })?;
         let path = path.trim();
         let raw = raw.trim();
-        let segments = parse_path(path).map_err(fail)?;
+        let segments = parse_path(path).map_err(|rule| fail(set, rule))?;
+        if let Some(first) = parsed.iter().find(|p| p.path == path) {
+            return Err(fail(
+                set,
+                format!(
+                    "`{path}` is given twice ({} {} and {} {set}): give each key once",
+                    layer.origin, first.set, layer.origin
+                ),
+            ));
+        }
         // `none` removes a key, except where it is a value of the key (`control.law`).
         let value = if raw == "none" && path != "control.law" {
             None
@@ -589,29 +805,51 @@ pub(crate) fn apply_overrides(
                     .unwrap_or_else(|_| toml_edit::Value::from(raw)),
             )
         };
-        // `control.law=none` takes no gain: drop the gain settings with it.
-        if path == "control.law" && raw.trim_matches('"') == "none" {
-            for key in ["control.gain", "control.voltage_limit", "control.saturate"] {
-                let segs = parse_path(key).expect("valid built-in path");
-                let _ = set_path(doc.as_table_mut(), &segs, None);
-            }
+        parsed.push(Parsed {
+            set,
+            path: path.to_string(),
+            segments,
+            value,
+        });
+    }
+    let in_layer = |key: &str| parsed.iter().any(|p| p.path == key);
+    // Saturation after this layer decides whether gain and voltage_limit are alternatives.
+    let saturated = match parsed.iter().find(|p| p.path == "control.saturate") {
+        Some(p) => p.value.as_ref().and_then(|v| v.as_bool()).unwrap_or(false),
+        None => saturates(doc),
+    };
+    let mut removals: Vec<&str> = Vec::new();
+    for p in parsed.iter().filter(|p| p.value.is_some()) {
+        let is_none_law =
+            p.path == "control.law" && p.value.as_ref().and_then(|v| v.as_str()) == Some("none");
+        if is_none_law {
+            // `control.law=none` takes no gain: drop the gain settings below it.
+            removals.extend(["control.gain", "control.voltage_limit", "control.saturate"]);
         }
-        if value.is_some() && path == "control.gain" && !saturates(&doc) {
-            let segs = parse_path("control.voltage_limit").expect("valid built-in path");
+        match p.path.as_str() {
+            "control.gain" if !saturated => removals.push("control.voltage_limit"),
+            "control.voltage_limit" if !saturated => removals.push("control.gain"),
+            _ => {}
+        }
+        if let Some((_, others)) = ALTERNATIVES.iter().find(|(k, _)| *k == p.path) {
+            removals.extend(others.iter().copied());
+        }
+    }
+    for key in removals {
+        if !in_layer(key) {
+            let segs = parse_path(key).expect("valid built-in path");
+            // The alternative may be absent: nothing to remove then.
             let _ = set_path(doc.as_table_mut(), &segs, None);
         }
-        if value.is_some() && !(path == "control.voltage_limit" && saturates(&doc)) {
-            if let Some((_, others)) = ALTERNATIVES.iter().find(|(k, _)| *k == path) {
-                for other in *others {
-                    let segs = parse_path(other).expect("valid built-in path");
-                    // The alternative may be absent: nothing to remove then.
-                    let _ = set_path(doc.as_table_mut(), &segs, None);
-                }
-            }
-        }
-        set_path(doc.as_table_mut(), &segments, value).map_err(fail)?;
     }
-    Ok(doc.to_string())
+    // Values first, shallow keys before deep ones; removals last.
+    let mut order: Vec<&Parsed> = parsed.iter().collect();
+    order.sort_by_key(|p| (p.value.is_none(), p.segments.len()));
+    for p in order {
+        set_path(doc.as_table_mut(), &p.segments, p.value.clone())
+            .map_err(|rule| fail(p.set, rule))?;
+    }
+    Ok(())
 }
 
 fn set_path(
@@ -696,32 +934,121 @@ fn set_path(
     }
 }
 
-/// The override that set `key` (or a table containing it), if any.
-fn override_for(overrides: &[String], key: &str) -> Option<String> {
-    overrides
-        .iter()
-        .rev()
-        .find(|set| {
-            let path = set.split('=').next().unwrap_or("").trim();
-            key == path
-                || key.starts_with(&format!("{path}."))
-                || path.starts_with(&format!("{key}."))
-        })
-        .cloned()
+/// The override that set `key` (or a table containing it, or a key inside it) as
+/// `(origin, set)`, the latest layer first.
+fn override_for(layers: &[OverrideLayer], key: &str) -> Option<(String, String)> {
+    layers.iter().rev().find_map(|layer| {
+        layer
+            .sets
+            .iter()
+            .rev()
+            .find(|set| {
+                let path = set.split('=').next().unwrap_or("").trim();
+                !path.is_empty()
+                    && (key == path
+                        || key.starts_with(&format!("{path}."))
+                        || key.starts_with(&format!("{path}["))
+                        || path.starts_with(&format!("{key}."))
+                        || path.starts_with(&format!("{key}[")))
+            })
+            .map(|set| (layer.origin.clone(), set.clone()))
+    })
 }
 
 // ---------------------------------------------------------------------------------------
 // Locating errors
 
-fn locate_error(error: Error, file: &Path, text: &str, overrides: &[String]) -> Error {
+fn locate_error(error: Error, file: &Path, text: &str, layers: &[OverrideLayer]) -> Error {
     match error {
-        Error::Invalid { key, rule } => {
-            let span = find_span(text, &key);
-            let from = override_for(overrides, &key);
-            case_error(file, text, Some(key), span, rule, from)
-        }
+        Error::Invalid { key, rule } => locate_key(file, text, layers, Some(key), None, rule),
         other => other,
     }
+}
+
+/// An error about `key`: shown on the override that set it, if one did; else at the key in
+/// the file as written (`span` when the caller has it), or unlocated.
+fn locate_key(
+    file: &Path,
+    text: &str,
+    layers: &[OverrideLayer],
+    key: Option<String>,
+    span: Option<Range<usize>>,
+    rule: String,
+) -> Error {
+    if let Some((origin, set)) = key.as_deref().and_then(|k| override_for(layers, k)) {
+        return override_error(file, key, rule, &origin, &set, true);
+    }
+    let span = span.or_else(|| key.as_deref().and_then(|k| find_span(text, k)));
+    case_error(file, text, key, span, rule)
+}
+
+/// An error shown on the override itself (`--set beam.elements=0`), not on a rewritten file.
+fn override_error(
+    file: &Path,
+    key: Option<String>,
+    rule: String,
+    origin: &str,
+    set: &str,
+    on_value: bool,
+) -> Error {
+    let source = format!("{origin} {set}");
+    let start = origin.len() + 1;
+    let span = match set.find('=') {
+        Some(eq) if on_value && eq + 1 < set.len() => start + eq + 1..source.len(),
+        _ => start..source.len().max(start + 1),
+    };
+    Error::Case(Box::new(CaseError {
+        file: file.to_path_buf(),
+        key,
+        location: None,
+        span: Some(span),
+        source: source.clone(),
+        rule,
+        from_override: Some(source),
+    }))
+}
+
+/// An asymmetric stack is reported on the upper layer of a mirrored pair; if an override
+/// changed only the lower one, blame that one instead (the rule names both).
+fn blame_changed_mirror(error: Error, count: usize, layers: &[OverrideLayer]) -> Error {
+    let Error::Invalid { key, rule } = &error else {
+        return error;
+    };
+    let index = key
+        .strip_prefix("laminate.layers[")
+        .and_then(|rest| rest.strip_suffix(']'))
+        .and_then(|i| i.parse::<usize>().ok());
+    match index {
+        Some(j) if rule.contains("symmetric") && j < count => {
+            let mirror = format!("laminate.layers[{}]", count - 1 - j);
+            if override_for(layers, key).is_none() && override_for(layers, &mirror).is_some() {
+                Error::invalid(mirror, rule.clone())
+            } else {
+                error
+            }
+        }
+        _ => error,
+    }
+}
+
+/// serde's "expected struct BeamInput" in the words of the case file.
+fn expected_in_words(message: &str) -> String {
+    const TABLES: &[(&str, &str)] = &[
+        ("struct CaseInput", "tables [laminate], [beam], [tip_mass], [materials.NAME], [control], [initial], [simulation]"),
+        ("struct LaminateInput", "keys `width` or `width_ratio` and [[laminate.layers]]"),
+        ("struct LayerInput", "keys `material`, `thickness`, `role`"),
+        ("struct BeamInput", "keys `theory`, `aspect_ratio` or `length`, `elements`, `shear_correction`"),
+        ("struct TipMassInput", "keys `material` with `radius` or `radius_ratio`, or `mass`, `offset`, `rotary_inertia`"),
+        ("struct MaterialInput", "keys `youngs_modulus`, `shear_modulus`, `density`, `d31`, `permittivity`"),
+        ("struct ControlInput", "keys `law`, `gain`, `voltage_limit`, `saturate`"),
+        ("struct InitialInput", "key `tip_deflection_ratio`"),
+        ("struct SimulationInput", "keys `end_time`, `output_step`, `time_step`"),
+    ];
+    let mut out = message.to_string();
+    for (name, keys) in TABLES {
+        out = out.replace(name, &format!("a table with {keys}"));
+    }
+    out.replace("a sequence", "an array")
 }
 
 fn case_error(
@@ -730,7 +1057,6 @@ fn case_error(
     key: Option<String>,
     span: Option<Range<usize>>,
     rule: String,
-    from_override: Option<String>,
 ) -> Error {
     let location = span.as_ref().map(|s| line_column(text, s.start));
     Error::Case(Box::new(CaseError {
@@ -740,7 +1066,7 @@ fn case_error(
         span,
         source: text.to_string(),
         rule,
-        from_override,
+        from_override: None,
     }))
 }
 

@@ -52,11 +52,13 @@ pub struct CaseError {
     pub location: Option<(usize, usize)>,
     /// Byte range of the offending text in `source`, when known.
     pub span: Option<std::ops::Range<usize>>,
-    /// The text the span refers to (the case file after `--set` overrides).
+    /// The text the span refers to: the case file as written, or the override itself
+    /// (`--set beam.elements=0`) when the value came from one.
     pub source: String,
     /// The rule that was broken.
     pub rule: String,
-    /// Set when the offending value came from a `--set KEY=VALUE` override.
+    /// The override the offending value came from, with its flag: `--set KEY=VALUE` or
+    /// `--over KEY=VALUE`.
     pub from_override: Option<String>,
 }
 
@@ -72,7 +74,7 @@ impl std::fmt::Display for CaseError {
         }
         write!(f, "{}", self.rule)?;
         if let Some(set) = &self.from_override {
-            write!(f, " (value from --set {set})")?;
+            write!(f, " (value from {set})")?;
         }
         Ok(())
     }

@@ -26,7 +26,9 @@
 pub mod analysis;
 pub mod analytical;
 pub mod banded;
+pub mod budget;
 pub mod case;
+pub mod cli;
 pub mod control;
 pub mod element;
 pub mod error;

@@ -164,7 +164,10 @@ fn an_unknown_theory_is_rejected() {
     let e = error_of(PAPER, &["beam.theory=rayleigh"]);
     assert_eq!(e.key.as_deref(), Some("beam.theory"));
     assert!(e.rule.contains("unknown variant `rayleigh`"));
-    assert_eq!(e.from_override.as_deref(), Some("beam.theory=rayleigh"));
+    assert_eq!(
+        e.from_override.as_deref(),
+        Some("--set beam.theory=rayleigh")
+    );
 }
 
 #[test]
@@ -216,7 +219,7 @@ fn a_malformed_override_is_rejected() {
         "beam.elements.x=1",
     ] {
         let e = error_of(PAPER, &[bad]);
-        assert_eq!(e.from_override.as_deref(), Some(bad));
+        assert_eq!(e.from_override, Some(format!("--set {bad}")));
     }
 }
 

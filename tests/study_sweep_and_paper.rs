@@ -169,7 +169,7 @@ fn bad_sweep_input_exits_with_code_2() {
         "beam.aspect_ratio=5:1:1",
         "beam.aspect_ratio",
         "tip_mass=maybe",
-        "beam.aspect_ratio=-3,4",
+        "beam.aspect_ratio=-3,-4",
     ] {
         let out = smartbeam(&[
             "sweep",

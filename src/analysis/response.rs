@@ -10,6 +10,7 @@ use serde::Serialize;
 use crate::analysis::closed_loop::{ClosedLoop, PlantModes, Stability};
 use crate::analysis::exponential::ExponentialSum;
 use crate::analysis::statics::{solve_static, StaticLoad};
+use crate::budget::Limits;
 use crate::control::{ControlLaw, Controller, Gain};
 use crate::error::{require_positive, Error, Result};
 use crate::linalg;
@@ -63,6 +64,8 @@ pub struct ResponseOptions {
     /// End of the sampled histories (s), overriding the automatic window (to show several
     /// runs over a common window); it does not change the horizon or the peak window.
     pub history_end: Option<f64>,
+    /// Limits of a run's time steps and of the recorded history (see [`crate::budget`]).
+    pub limits: Limits,
 }
 
 impl Default for ResponseOptions {
@@ -74,6 +77,7 @@ impl Default for ResponseOptions {
             time_step: None,
             record_history: true,
             history_end: None,
+            limits: Limits::default(),
         }
     }
 }
@@ -126,6 +130,91 @@ pub struct TimeHistory {
     pub sensor_currents: Vec<Vec<f64>>,
 }
 
+/// One sample of the time histories, as it is computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HistorySample<'a> {
+    /// Time `t` (s).
+    pub time: f64,
+    /// `W(L,t)` (m).
+    pub tip_deflection: f64,
+    /// `φ(L,t)` (rad).
+    pub tip_rotation: f64,
+    /// Actuator voltage `V(t)` (V).
+    pub voltage: f64,
+    /// Lyapunov functional `F(t)` (J).
+    pub energy: f64,
+    /// `dF/dt` (W).
+    pub energy_rate: f64,
+    /// Sensor voltages (V), one per sensor.
+    pub sensor_voltages: &'a [f64],
+    /// Sensor currents (A), one per sensor.
+    pub sensor_currents: &'a [f64],
+}
+
+/// Receives the samples of a history as they are computed, so that a long history can be
+/// streamed to a file in constant memory ([`TimeHistory`] keeps them all in memory).
+pub trait HistorySink {
+    /// Takes one sample (in time order).
+    fn record(&mut self, sample: &HistorySample) -> Result<()>;
+
+    /// Whether the samples go to a file (checked against the output limit) rather than
+    /// memory (checked against the memory limit).
+    fn to_file(&self) -> bool {
+        false
+    }
+}
+
+impl HistorySink for TimeHistory {
+    fn record(&mut self, sample: &HistorySample) -> Result<()> {
+        self.time.push(sample.time);
+        self.tip_deflection.push(sample.tip_deflection);
+        self.tip_rotation.push(sample.tip_rotation);
+        self.voltage.push(sample.voltage);
+        self.energy.push(sample.energy);
+        self.energy_rate.push(sample.energy_rate);
+        self.sensor_voltages
+            .resize(sample.sensor_voltages.len(), Vec::new());
+        self.sensor_currents
+            .resize(sample.sensor_currents.len(), Vec::new());
+        for (series, v) in self.sensor_voltages.iter_mut().zip(sample.sensor_voltages) {
+            series.push(*v);
+        }
+        for (series, i) in self.sensor_currents.iter_mut().zip(sample.sensor_currents) {
+            series.push(*i);
+        }
+        Ok(())
+    }
+}
+
+/// Values per history row: time, W, φ, V, F, dF/dt and two per sensor.
+fn history_values(model: &Model) -> usize {
+    6 + 2 * model.sensor_charge_rows.len()
+}
+
+/// The case keys that set the length of a history, for messages.
+fn history_keys(options: &ResponseOptions) -> &'static str {
+    match (options.end_time, options.output_step) {
+        (Some(_), _) => "simulation.end_time",
+        (None, Some(_)) => "simulation.output_step",
+        (None, None) => "simulation",
+    }
+}
+
+/// Refuses a history of `rows` rows that exceeds the limits (before any is computed).
+fn check_history(
+    model: &Model,
+    options: &ResponseOptions,
+    sink: &dyn HistorySink,
+    rows: f64,
+) -> Result<()> {
+    options.limits.check_history(
+        rows,
+        history_values(model),
+        sink.to_file(),
+        history_keys(options),
+    )
+}
+
 /// The result of a closed-loop simulation.
 #[derive(Debug, Clone, Serialize)]
 pub struct Simulation {
@@ -152,7 +241,8 @@ pub struct Simulation {
     pub horizon: f64,
     /// Closed-loop eigenvalues of the linear loop (the unsaturated loop for `Newmark`).
     pub stability: Stability,
-    /// Sampled histories.
+    /// Sampled histories (empty when none was recorded or they were streamed to a
+    /// [`HistorySink`]).
     pub history: TimeHistory,
 }
 
@@ -504,30 +594,70 @@ fn solve_for_limit(
     Ok(best)
 }
 
-/// Simulates `model` under `controller` from the paper's initial condition.
+/// Simulates `model` under `controller` from the paper's initial condition; the histories
+/// are kept in [`Simulation::history`] when `options.record_history`.
 pub fn simulate(
     model: &Model,
     controller: &Controller,
     options: &ResponseOptions,
 ) -> Result<Simulation> {
+    if !options.record_history {
+        return simulate_into(model, controller, options, None);
+    }
+    let mut history = empty_history(model);
+    let mut simulation = simulate_into(model, controller, options, Some(&mut history))?;
+    simulation.history = history;
+    Ok(simulation)
+}
+
+/// [`simulate`], handing the history samples to `sink` as they are computed (none are kept
+/// in the result; `None`: no history at all). A history longer than the limits of
+/// `options.limits` is refused before it is computed.
+pub fn simulate_into(
+    model: &Model,
+    controller: &Controller,
+    options: &ResponseOptions,
+    sink: Option<&mut dyn HistorySink>,
+) -> Result<Simulation> {
     options.validate()?;
     let gain = match controller.gain {
         Gain::Fixed(g) => g,
         Gain::Calibrated { voltage_limit } => {
-            calibrate_gain(model, controller.law, voltage_limit, options)?.gain
+            calibrate_gain(model, controller.law, voltage_limit, options)
+                .map_err(|e| with_calibration_hint(e, model, voltage_limit))?
+                .gain
         }
     };
     match controller.saturation {
-        None => simulate_exact(model, controller.law, gain, options),
-        Some(limit) => simulate_saturated(model, controller.law, gain, limit, options),
+        None => simulate_exact(model, controller.law, gain, options, sink),
+        Some(limit) => simulate_saturated(model, controller.law, gain, limit, options, sink),
     }
 }
 
-fn output_times(end: f64, step: f64) -> Vec<f64> {
-    let count = (end / step).ceil() as usize;
-    let mut times: Vec<f64> = (0..=count).map(|i| (i as f64 * step).min(end)).collect();
-    times.dedup();
-    times
+/// A failed gain calibration, with what to change.
+pub fn with_calibration_hint(error: Error, model: &Model, voltage_limit: f64) -> Error {
+    match error {
+        Error::Numerical {
+            stage: "gain calibration",
+            detail,
+        } => Error::Numerical {
+            stage: "gain calibration",
+            detail: format!(
+                "{detail}; at L/h = {} no gain may make the peak voltage {voltage_limit} V: \
+                 lower beam.aspect_ratio (the calibration works up to L/h of a few hundred \
+                 for the paper's stack), change control.voltage_limit, or give a fixed \
+                 control.gain instead",
+                model.length / model.section.thickness
+            ),
+        },
+        other => other,
+    }
+}
+
+/// Number of output intervals of `[0, end]` at `step` (the times are `i·step`, the last
+/// clipped to `end`).
+fn output_intervals(end: f64, step: f64) -> f64 {
+    (end / step).ceil()
 }
 
 fn simulate_exact(
@@ -535,6 +665,7 @@ fn simulate_exact(
     law: ControlLaw,
     gain: f64,
     options: &ResponseOptions,
+    sink: Option<&mut dyn HistorySink>,
 ) -> Result<Simulation> {
     let response = exact_response(model, law, gain, options.tip_deflection_ratio)?;
     let closed = &response.closed;
@@ -551,12 +682,11 @@ fn simulate_exact(
     let step = options
         .output_step
         .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
-    let times = output_times(end, step);
-    let history = if options.record_history {
-        exact_history(model, &response, &times)
-    } else {
-        TimeHistory::default()
-    };
+    if let Some(sink) = sink {
+        check_history(model, options, sink, output_intervals(end, step) + 1.0)?;
+        exact_history(model, &response, end, step, sink)?;
+    }
+    let history = TimeHistory::default();
     Ok(Simulation {
         law,
         gain,
@@ -576,7 +706,13 @@ fn simulate_exact(
 /// their exponential sums (all share the exponents, advanced by the recurrence
 /// `e^{λ(t+Δt)} = e^{λt} e^{λΔt}` and re-seeded every 256 steps), `F = ½‖z‖²` from the
 /// state, `dF/dt = −G J1² (D·Δ′)(r·Δ′)`.
-fn exact_history(model: &Model, response: &ExactResponse, times: &[f64]) -> TimeHistory {
+fn exact_history(
+    model: &Model,
+    response: &ExactResponse,
+    end: f64,
+    step: f64,
+    sink: &mut dyn HistorySink,
+) -> Result<()> {
     let closed = &response.closed;
     let c = &response.coordinates;
     let displacement = |row: &[f64]| closed.output(&closed.displacement_output(row), c);
@@ -611,19 +747,28 @@ fn exact_history(model: &Model, response: &ExactResponse, times: &[f64]) -> Time
                 .collect()
         })
         .collect();
-    let mut samples = vec![Vec::with_capacity(times.len()); outputs.len()];
-    let mut energy = Vec::with_capacity(times.len());
+    let j1 = closed.actuation_coefficient;
+    let damping = closed.gain * j1 * j1;
+    let sensors = model.sensor_capacitances.len();
+    let mut values = vec![0.0; outputs.len()];
+    let mut sensor_voltages = vec![0.0; sensors];
+    let mut sensor_currents = vec![0.0; sensors];
     let mut exps: Vec<c64> = Vec::new();
-    let uniform_step = if times.len() > 1 {
-        times[1] - times[0]
-    } else {
-        0.0
-    };
+    // Times i·step, the last clipped to `end`, without repeats; the first gap is the
+    // uniform step of the recurrence.
+    let intervals = output_intervals(end, step) as usize;
+    let uniform_step = if intervals >= 1 { step.min(end) } else { 0.0 };
     let factors: Vec<c64> = rates.iter().map(|l| (l * uniform_step).exp()).collect();
     let mut z = vec![0.0; size];
-    for (n, &t) in times.iter().enumerate() {
+    let mut previous: Option<f64> = None;
+    let mut n = 0usize;
+    for i in 0..=intervals {
+        let t = (i as f64 * step).min(end);
+        if previous == Some(t) {
+            continue;
+        }
         let uniform =
-            n > 0 && n % 256 != 0 && (t - times[n - 1] - (times[1] - times[0])).abs() < 1e-9 * t;
+            previous.is_some_and(|p| n % 256 != 0 && (t - p - uniform_step).abs() < 1e-9 * t);
         if uniform {
             for (e, f) in exps.iter_mut().zip(&factors) {
                 *e *= f;
@@ -631,14 +776,13 @@ fn exact_history(model: &Model, response: &ExactResponse, times: &[f64]) -> Time
         } else {
             exps = rates.iter().map(|l| (l * t).exp()).collect();
         }
-        for (series, y) in samples.iter_mut().zip(&outputs) {
-            series.push(
-                y.amplitudes
-                    .iter()
-                    .zip(&exps)
-                    .map(|(a, e)| (a * e).re)
-                    .sum(),
-            );
+        for (value, y) in values.iter_mut().zip(&outputs) {
+            *value = y
+                .amplitudes
+                .iter()
+                .zip(&exps)
+                .map(|(a, e)| (a * e).re)
+                .sum();
         }
         z.iter_mut().for_each(|v| *v = 0.0);
         for (u, e) in state_modes.iter().zip(&exps) {
@@ -646,37 +790,26 @@ fn exact_history(model: &Model, response: &ExactResponse, times: &[f64]) -> Time
                 *zi += (ui * e).re;
             }
         }
-        energy.push(0.5 * z.iter().map(|x| x * x).sum::<f64>());
+        let energy = 0.5 * z.iter().map(|x| x * x).sum::<f64>();
+        // Outputs: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
+        for (k, capacitance) in model.sensor_capacitances.iter().enumerate() {
+            sensor_voltages[k] = values[5 + 2 * k] / capacitance;
+            sensor_currents[k] = values[6 + 2 * k];
+        }
+        sink.record(&HistorySample {
+            time: t,
+            tip_deflection: values[0],
+            tip_rotation: values[1],
+            voltage: values[2],
+            energy,
+            energy_rate: -damping * values[3] * values[4],
+            sensor_voltages: &sensor_voltages,
+            sensor_currents: &sensor_currents,
+        })?;
+        previous = Some(t);
+        n += 1;
     }
-    let j1 = closed.actuation_coefficient;
-    let damping = closed.gain * j1 * j1;
-    let mut samples = samples.into_iter();
-    let mut next = || samples.next().expect("one series per output");
-    let tip_deflection = next();
-    let tip_rotation = next();
-    let voltage = next();
-    let actuator_rate = next();
-    let feedback_rate = next();
-    let mut history = TimeHistory {
-        time: times.to_vec(),
-        tip_deflection,
-        tip_rotation,
-        voltage,
-        energy,
-        energy_rate: actuator_rate
-            .iter()
-            .zip(&feedback_rate)
-            .map(|(d, r)| -damping * d * r)
-            .collect(),
-        ..TimeHistory::default()
-    };
-    for capacitance in &model.sensor_capacitances {
-        history
-            .sensor_voltages
-            .push(next().into_iter().map(|q| q / capacitance).collect());
-        history.sensor_currents.push(next());
-    }
-    history
+    Ok(())
 }
 
 fn empty_history(model: &Model) -> TimeHistory {
@@ -690,7 +823,7 @@ fn empty_history(model: &Model) -> TimeHistory {
 
 #[allow(clippy::too_many_arguments)]
 fn record(
-    history: &mut TimeHistory,
+    sink: &mut dyn HistorySink,
     model: &Model,
     t: f64,
     d: &[f64],
@@ -698,19 +831,28 @@ fn record(
     voltage: f64,
     energy: f64,
     energy_rate: f64,
-) {
-    history.time.push(t);
-    history
-        .tip_deflection
-        .push(dot(&model.tip_deflection_row, d));
-    history.tip_rotation.push(dot(&model.tip_rotation_row, d));
-    history.voltage.push(voltage);
-    history.energy.push(energy);
-    history.energy_rate.push(energy_rate);
-    for (k, row) in model.sensor_charge_rows.iter().enumerate() {
-        history.sensor_voltages[k].push(dot(row, d) / model.sensor_capacitances[k]);
-        history.sensor_currents[k].push(dot(row, v));
-    }
+) -> Result<()> {
+    let sensor_voltages: Vec<f64> = model
+        .sensor_charge_rows
+        .iter()
+        .zip(&model.sensor_capacitances)
+        .map(|(row, c)| dot(row, d) / c)
+        .collect();
+    let sensor_currents: Vec<f64> = model
+        .sensor_charge_rows
+        .iter()
+        .map(|row| dot(row, v))
+        .collect();
+    sink.record(&HistorySample {
+        time: t,
+        tip_deflection: dot(&model.tip_deflection_row, d),
+        tip_rotation: dot(&model.tip_rotation_row, d),
+        voltage,
+        energy,
+        energy_rate,
+        sensor_voltages: &sensor_voltages,
+        sensor_currents: &sensor_currents,
+    })
 }
 
 /// Newmark average-acceleration integration of the saturated loop in modal coordinates:
@@ -730,6 +872,7 @@ fn simulate_saturated(
     gain: f64,
     limit: f64,
     options: &ResponseOptions,
+    mut sink: Option<&mut dyn HistorySink>,
 ) -> Result<Simulation> {
     let closed = ClosedLoop::new(model, law, gain)?;
     let stability = closed.stability();
@@ -772,7 +915,6 @@ fn simulate_saturated(
     let diag: Vec<f64> = (0..n)
         .map(|k| 1.0 + 0.25 * dt * dt * omegas[k] * omegas[k])
         .collect();
-    let mut history = empty_history(model);
     let physical = |q: &[f64], qd: &[f64]| {
         let z: Vec<f64> = (0..n)
             .map(|k| omegas[k] * q[k])
@@ -788,9 +930,24 @@ fn simulate_saturated(
     let mut previous_w = initial;
     let mut settled_at = None;
     let end = options.end_time.unwrap_or(horizon);
+    // An explicit horizon is checked against the time limit (the default one is bounded
+    // and a collocated loop stops at settling); the history against the output limits.
+    if options.end_time.is_some() {
+        let keys = if options.time_step.is_some() {
+            "simulation.time_step"
+        } else {
+            "simulation.end_time"
+        };
+        options.limits.check_steps(end / dt, n, keys)?;
+    }
+    if let Some(sink) = sink.as_deref() {
+        check_history(model, options, sink, (end / output_step).ceil() + 1.0)?;
+    }
     let (d, v, energy) = physical(&q, &qd);
     let rate = j1 * voltage * dot(&model.actuator, &v);
-    record(&mut history, model, t, &d, &v, voltage, energy, rate);
+    if let Some(sink) = sink.as_deref_mut() {
+        record(sink, model, t, &d, &v, voltage, energy, rate)?;
+    }
     let mut step_index = 0usize;
     let tip_output = closed.displacement_output(&model.tip_deflection_row);
     while t < end - 0.5 * dt {
@@ -836,7 +993,9 @@ fn simulate_saturated(
         if step_index % substeps == 0 {
             let (d, v, energy) = physical(&q, &qd);
             let rate = j1 * voltage * dot(&model.actuator, &v);
-            record(&mut history, model, t, &d, &v, voltage, energy, rate);
+            if let Some(sink) = sink.as_deref_mut() {
+                record(sink, model, t, &d, &v, voltage, energy, rate)?;
+            }
             if collocated
                 && options.end_time.is_none()
                 && (2.0 * energy * compliance).sqrt() < level
@@ -864,7 +1023,7 @@ fn simulate_saturated(
         settling_time,
         horizon: t,
         stability,
-        history,
+        history: TimeHistory::default(),
     })
 }
 

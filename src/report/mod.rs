@@ -21,7 +21,7 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     };
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty());
     if let Some(dir) = dir {
-        std::fs::create_dir_all(dir).map_err(io)?;
+        create_output_dir(dir)?;
     }
     let name = path
         .file_name()
@@ -38,6 +38,28 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result.map_err(io)
+}
+
+/// Creates the output directory `dir` (and its parents); a file in the way is named as
+/// such ("is a file, not a directory"), not as the operating system's "File exists".
+pub fn create_output_dir(dir: &Path) -> Result<()> {
+    if let Some(file) = dir.ancestors().find(|a| a.is_file()) {
+        return Err(Error::Io {
+            path: dir.to_path_buf(),
+            message: if file == dir {
+                "is a file, not a directory: give --out a directory (new or existing)".into()
+            } else {
+                format!(
+                    "cannot be created: {} is a file, not a directory",
+                    file.display()
+                )
+            },
+        });
+    }
+    std::fs::create_dir_all(dir).map_err(|e| Error::Io {
+        path: dir.to_path_buf(),
+        message: format!("cannot create the directory: {e}"),
+    })
 }
 
 /// Renders rows as CSV with a header.

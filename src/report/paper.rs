@@ -13,7 +13,7 @@ use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::sweep::{sweep_charts, sweep_csv};
 use crate::report::table::num;
 use crate::report::{csv_number, csv_string, write_atomic};
-use crate::study::paper::{ControllerRun, MeshRow, PaperStudy};
+use crate::study::paper::{ControllerRun, MeshFailure, MeshRow, PaperStudy};
 use crate::study::sweep::PointResult;
 
 /// Files written by [`write_paper`].
@@ -210,7 +210,7 @@ fn figure5_csv(study: &PaperStudy) -> Result<String> {
     csv_string(&header, &rows)
 }
 
-fn mesh_csv(rows: &[MeshRow]) -> Result<String> {
+fn mesh_csv(rows: &[MeshRow], failures: &[MeshFailure]) -> Result<String> {
     let header: Vec<String> = [
         "elements",
         "tip_mass",
@@ -224,10 +224,11 @@ fn mesh_csv(rows: &[MeshRow]) -> Result<String> {
         "lowest_unstable_frequency_hz",
         "first_frequency_hz",
         "highest_frequency_hz",
+        "status",
     ]
     .map(String::from)
     .to_vec();
-    let body: Vec<Vec<String>> = rows
+    let mut body: Vec<Vec<String>> = rows
         .iter()
         .map(|m| {
             vec![
@@ -243,9 +244,20 @@ fn mesh_csv(rows: &[MeshRow]) -> Result<String> {
                 csv_number(m.lowest_unstable_frequency_hz),
                 csv_number(Some(m.first_frequency_hz)),
                 csv_number(Some(m.highest_frequency_hz)),
+                "ok".into(),
             ]
         })
         .collect();
+    for f in failures {
+        let mut row = vec![
+            f.elements.to_string(),
+            if f.tip_mass { "on" } else { "off" }.into(),
+            f.law.key().into(),
+        ];
+        row.extend(std::iter::repeat_n(String::new(), header.len() - 4));
+        row.push(f.status.clone());
+        body.push(row);
+    }
     csv_string(&header, &body)
 }
 
@@ -290,7 +302,7 @@ pub fn write_paper(study: &PaperStudy, dir: &Path) -> Result<()> {
     write_figure(&figure5_charts(study), &dir.join("figure5"))?;
     write_atomic(
         &dir.join("mesh_study.csv"),
-        mesh_csv(&study.mesh_study)?.as_bytes(),
+        mesh_csv(&study.mesh_study, &study.mesh_failures)?.as_bytes(),
     )?;
     write_figure(&mesh_chart(study), &dir.join("figure5_mesh"))?;
     write_atomic(
@@ -562,6 +574,21 @@ pub fn report_markdown(study: &PaperStudy) -> String {
         );
     }
     let _ = writeln!(w, "\n{}\n", mesh_conclusion(study));
+
+    for f in &study.mesh_failures {
+        let _ = writeln!(
+            w,
+            "\nNo result for n = {}, {}, {}: {}",
+            f.elements,
+            if f.tip_mass {
+                "tip mass"
+            } else {
+                "no tip mass"
+            },
+            law_name(f.law),
+            f.status
+        );
+    }
 
     // ---------------- frequencies
     let _ = writeln!(

@@ -1,10 +1,17 @@
 //! Presentation of a closed-loop [`Simulation`]: CSV of the time histories and the response
 //! figure.
+//!
+//! [`ResponseWriter`] streams `response.csv` while the simulation runs (constant memory,
+//! any length up to the output limit) and keeps a decimated copy for the figure: per time
+//! bucket the samples where `W(L,t)` and `V(t)` take their minimum and maximum (at most 4
+//! true samples per bucket, at most [`PLOT_BUCKETS`] buckets). A history of up to
+//! `2 × PLOT_BUCKETS` samples is plotted whole; a longer one keeps every extreme of its
+//! buckets, so the envelope drawn is the true one and no peak is lost.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use crate::analysis::response::Simulation;
-use crate::error::Result;
+use crate::analysis::response::{HistorySample, HistorySink, Simulation, TimeHistory};
+use crate::error::{Error, Result};
 use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::{csv_number, csv_string, write_atomic};
 
@@ -99,6 +106,241 @@ pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
             legend_left: false,
         },
     ]
+}
+
+/// Buckets of the decimated history drawn in the response figure (about the pixel columns
+/// of the PNG, twice over).
+pub const PLOT_BUCKETS: usize = 4096;
+
+/// One kept sample: time, W, φ, V, F, dF/dt, then (sensor voltage, current) per sensor.
+type Row = Vec<f64>;
+
+fn row_of(sample: &HistorySample) -> Row {
+    let mut row = vec![
+        sample.time,
+        sample.tip_deflection,
+        sample.tip_rotation,
+        sample.voltage,
+        sample.energy,
+        sample.energy_rate,
+    ];
+    for (v, i) in sample.sensor_voltages.iter().zip(sample.sensor_currents) {
+        row.push(*v);
+        row.push(*i);
+    }
+    row
+}
+
+/// Streaming min/max decimation: each bucket keeps the samples of the extremes of `W`
+/// (column 1) and `V` (column 3); when there are `2 × PLOT_BUCKETS` buckets, neighbours are
+/// merged (the extremes of a union are among the extremes of its parts), doubling the
+/// samples per bucket.
+#[derive(Debug, Default)]
+pub struct Decimator {
+    buckets: Vec<Vec<Row>>,
+    per_bucket: usize,
+    in_last: usize,
+}
+
+impl Decimator {
+    /// An empty decimator.
+    pub fn new() -> Self {
+        Decimator {
+            buckets: Vec::new(),
+            per_bucket: 1,
+            in_last: 0,
+        }
+    }
+
+    /// Takes the next sample.
+    pub fn push(&mut self, row: Row) {
+        if self.buckets.is_empty() || self.in_last == self.per_bucket {
+            if self.buckets.len() == 2 * PLOT_BUCKETS {
+                let merged: Vec<Vec<Row>> = self
+                    .buckets
+                    .chunks(2)
+                    .map(|pair| extremes(pair.concat()))
+                    .collect();
+                self.buckets = merged;
+                self.per_bucket *= 2;
+            }
+            if self.buckets.is_empty() || self.in_last == self.per_bucket {
+                self.buckets.push(Vec::new());
+                self.in_last = 0;
+            } else {
+                // The last merged bucket is half full: keep filling it.
+                self.in_last = self.per_bucket / 2;
+            }
+        }
+        let last = self.buckets.last_mut().expect("a bucket");
+        last.push(row);
+        *last = extremes(std::mem::take(last));
+        self.in_last += 1;
+    }
+
+    /// The kept samples in time order, as a history.
+    pub fn finish(self, sensors: usize) -> TimeHistory {
+        let mut history = TimeHistory {
+            sensor_voltages: vec![Vec::new(); sensors],
+            sensor_currents: vec![Vec::new(); sensors],
+            ..TimeHistory::default()
+        };
+        for row in self.buckets.into_iter().flatten() {
+            history.time.push(row[0]);
+            history.tip_deflection.push(row[1]);
+            history.tip_rotation.push(row[2]);
+            history.voltage.push(row[3]);
+            history.energy.push(row[4]);
+            history.energy_rate.push(row[5]);
+            for k in 0..sensors {
+                history.sensor_voltages[k].push(row[6 + 2 * k]);
+                history.sensor_currents[k].push(row[7 + 2 * k]);
+            }
+        }
+        history
+    }
+}
+
+/// The samples among `rows` where W and V are smallest and largest, in time order.
+fn extremes(mut rows: Vec<Row>) -> Vec<Row> {
+    if rows.len() <= 1 {
+        return rows;
+    }
+    let pick = |column: usize, largest: bool| {
+        let mut best = 0;
+        for (i, r) in rows.iter().enumerate() {
+            let better = if largest {
+                r[column] > rows[best][column]
+            } else {
+                r[column] < rows[best][column]
+            };
+            if better {
+                best = i;
+            }
+        }
+        best
+    };
+    let mut keep = vec![pick(1, false), pick(1, true), pick(3, false), pick(3, true)];
+    keep.sort_unstable();
+    keep.dedup();
+    let mut i = 0;
+    rows.retain(|_| {
+        let kept = keep.binary_search(&i).is_ok();
+        i += 1;
+        kept
+    });
+    rows
+}
+
+/// Streams `response.csv` into a directory while a simulation runs (a temporary file,
+/// renamed into place by [`ResponseWriter::finish`]; removed if the run fails) and keeps the
+/// decimated copy for the figure. Refuses to grow beyond `limit` bytes.
+pub struct ResponseWriter {
+    writer: Option<csv::Writer<std::io::BufWriter<std::fs::File>>>,
+    temporary: PathBuf,
+    path: PathBuf,
+    sensors: usize,
+    limit: u64,
+    written: u64,
+    decimator: Decimator,
+}
+
+impl ResponseWriter {
+    /// Starts `dir/response.csv` for a model with `sensors` sensor layers.
+    pub fn create(dir: &Path, sensors: usize, limit: u64) -> Result<Self> {
+        let path = dir.join("response.csv");
+        crate::report::create_output_dir(dir)?;
+        let temporary = dir.join(format!(".response.csv.{}.tmp", std::process::id()));
+        let file = std::fs::File::create(&temporary).map_err(|e| Error::Io {
+            path: temporary.clone(),
+            message: e.to_string(),
+        })?;
+        let mut writer = csv::Writer::from_writer(std::io::BufWriter::new(file));
+        writer
+            .write_record(response_header(sensors))
+            .map_err(|e| csv_error(&path, e))?;
+        Ok(ResponseWriter {
+            writer: Some(writer),
+            temporary,
+            path,
+            sensors,
+            limit,
+            written: 0,
+            decimator: Decimator::new(),
+        })
+    }
+
+    /// Finishes the file (flush, sync, rename into place) and returns the decimated
+    /// history for the figure.
+    pub fn finish(mut self) -> Result<TimeHistory> {
+        let writer = self.writer.take().expect("not finished yet");
+        let io = |e: std::io::Error| Error::Io {
+            path: self.path.clone(),
+            message: e.to_string(),
+        };
+        let buffered = writer
+            .into_inner()
+            .map_err(|e| io(std::io::Error::other(e.to_string())))?;
+        let file = buffered
+            .into_inner()
+            .map_err(|e| io(std::io::Error::other(e.to_string())))?;
+        file.sync_all().map_err(io)?;
+        std::fs::rename(&self.temporary, &self.path).map_err(io)?;
+        let decimator = std::mem::take(&mut self.decimator);
+        Ok(decimator.finish(self.sensors))
+    }
+}
+
+impl Drop for ResponseWriter {
+    fn drop(&mut self) {
+        if self.writer.is_some() {
+            // Not finished: the run failed; leave nothing behind.
+            self.writer = None;
+            let _ = std::fs::remove_file(&self.temporary);
+        }
+    }
+}
+
+fn csv_error(path: &Path, e: csv::Error) -> Error {
+    Error::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+impl HistorySink for ResponseWriter {
+    fn record(&mut self, sample: &HistorySample) -> Result<()> {
+        let row = row_of(sample);
+        let cells: Vec<String> = row.iter().map(|v| csv_number(Some(*v))).collect();
+        // Column order of the header: time, W, φ, V, F, sensors..., dF/dt.
+        let mut ordered: Vec<&str> = cells[..5].iter().map(String::as_str).collect();
+        ordered.extend(cells[6..].iter().map(String::as_str));
+        ordered.push(&cells[5]);
+        self.written += ordered.iter().map(|c| c.len() as u64 + 1).sum::<u64>();
+        if self.written > self.limit {
+            return Err(Error::invalid(
+                "--output-limit",
+                format!(
+                    "response.csv would exceed the output limit of {} (shorten \
+                     simulation.end_time, lengthen simulation.output_step, or raise the limit \
+                     with --output-limit SIZE)",
+                    crate::budget::bytes_text(self.limit as f64)
+                ),
+            ));
+        }
+        let path = self.path.clone();
+        self.writer
+            .as_mut()
+            .expect("not finished yet")
+            .write_record(&ordered)
+            .map_err(|e| csv_error(&path, e))?;
+        self.decimator.push(row);
+        Ok(())
+    }
+
+    fn to_file(&self) -> bool {
+        true
+    }
 }
 
 /// Writes `response.csv`, `response.svg` and `response.png` into `dir`.

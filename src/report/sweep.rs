@@ -73,10 +73,10 @@ fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<String> {
                 "ok".into(),
             ]);
         }
-        (Outcome::Failed(message), compare) => {
+        (Outcome::Failed(_) | Outcome::Refused(_), compare) => {
             let empty = if compare == Compare::Theory { 7 } else { 4 };
             cells.extend(std::iter::repeat_n(String::new(), empty));
-            cells.push(format!("failed: {message}"));
+            cells.push(row.outcome.status());
         }
     }
     cells

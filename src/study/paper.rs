@@ -86,6 +86,19 @@ pub struct MeshRow {
     pub first_frequency_hz: f64,
 }
 
+/// A mesh-study run that gave no result (refused by a resource limit, or failed).
+#[derive(Debug, Clone, Serialize)]
+pub struct MeshFailure {
+    /// Elements.
+    pub elements: usize,
+    /// With the tip mass.
+    pub tip_mass: bool,
+    /// The law.
+    pub law: ControlLaw,
+    /// `refused: …` or `failed: …`.
+    pub status: String,
+}
+
 /// One row of the frequency check.
 #[derive(Debug, Clone, Serialize)]
 pub struct FrequencyRow {
@@ -123,6 +136,8 @@ pub struct PaperStudy {
     pub figure5: Vec<ControllerRun>,
     /// Mesh study of the Figure 5 cases.
     pub mesh_study: Vec<MeshRow>,
+    /// Mesh-study runs that gave no result; the others are complete.
+    pub mesh_failures: Vec<MeshFailure>,
     /// FE against exact frequencies.
     pub frequencies: Vec<FrequencyRow>,
 }
@@ -235,7 +250,7 @@ pub fn run_paper(
         .iter()
         .flat_map(|&n| runs.iter().map(move |&(tip, law)| (n, tip, law)))
         .collect();
-    let mesh_study: Vec<MeshRow> = mesh_cases
+    let mesh_study_rows: Vec<Result<MeshRow>> = mesh_cases
         .par_iter()
         .map(|&(elements, tip_mass, law)| {
             if interrupted() {
@@ -245,6 +260,7 @@ pub fn run_paper(
                 });
             }
             let case = timoshenko_beam_under(base, a, tip_mass, law, elements)?;
+            case.check(crate::budget::Work::ClosedLoop { calibrate: false })?;
             let model = case.model()?;
             let mut response = case.response;
             response.record_history = false;
@@ -291,7 +307,22 @@ pub fn run_paper(
                 first_frequency_hz: plant.frequencies_hz[0],
             })
         })
-        .collect::<Result<_>>()?;
+        .collect::<Vec<Result<MeshRow>>>();
+    // A mesh that is refused or fails is reported, and the others are kept.
+    let mut mesh_study = Vec::new();
+    let mut mesh_failures = Vec::new();
+    for (&(elements, tip_mass, law), row) in mesh_cases.iter().zip(mesh_study_rows) {
+        match row {
+            Ok(row) => mesh_study.push(row),
+            Err(e) if interrupted() => return Err(e),
+            Err(e) => mesh_failures.push(MeshFailure {
+                elements,
+                tip_mass,
+                law,
+                status: crate::study::sweep::status_of_error(&e),
+            }),
+        }
+    }
     let frequencies = frequency_check(base, options)?;
     tick();
     let section = &base.section;
@@ -305,8 +336,16 @@ pub fn run_paper(
         figure4,
         figure5,
         mesh_study,
+        mesh_failures,
         frequencies,
     })
+}
+
+impl PaperStudy {
+    /// Mesh-study runs that gave no result.
+    pub fn failed_mesh_rows(&self) -> usize {
+        self.mesh_failures.len()
+    }
 }
 
 /// Units of work [`run_paper`] reports through `tick`.

@@ -247,6 +247,25 @@ pub enum Outcome {
     },
     /// A numerical failure at this point (reported, not fatal).
     Failed(String),
+    /// The point was refused before running: its case is invalid or exceeds a resource
+    /// limit (reported, not fatal).
+    Refused(String),
+}
+
+impl Outcome {
+    /// Whether the point gave a result.
+    pub fn is_ok(&self) -> bool {
+        !matches!(self, Outcome::Failed(_) | Outcome::Refused(_))
+    }
+
+    /// The `status` cell: `ok`, `failed: …` or `refused: …`.
+    pub fn status(&self) -> String {
+        match self {
+            Outcome::Failed(reason) => format!("failed: {reason}"),
+            Outcome::Refused(reason) => format!("refused: {reason}"),
+            _ => "ok".into(),
+        }
+    }
 }
 
 /// One row of a sweep.
@@ -286,6 +305,17 @@ pub struct SweepResult {
     pub shard: Option<Shard>,
     /// Rows in grid order.
     pub rows: Vec<PointResult>,
+    /// [`Case::fingerprint`] of the base case (with the program version): shards of one
+    /// sweep must agree on it to be merged. Empty in files written before it existed.
+    #[serde(default)]
+    pub base_case: String,
+}
+
+impl SweepResult {
+    /// Points that gave no result (failed or refused).
+    pub fn failed_points(&self) -> usize {
+        self.rows.iter().filter(|r| !r.outcome.is_ok()).count()
+    }
 }
 
 impl SweepSpec {
@@ -366,7 +396,7 @@ pub fn case_at(base: &Case, spec: &SweepSpec, values: &[AxisValue]) -> Result<Ca
             "the case has no [tip_mass] to keep for tip_mass=on",
         ));
     }
-    base.with_overrides(&overrides)
+    base.with_overrides_from("--over", &overrides)
 }
 
 /// The case with the beam of `theory` and the law designed for it.
@@ -380,6 +410,7 @@ pub fn with_theory(case: &Case, theory: Theory) -> Result<Case> {
 
 /// Simulates one case, summary only.
 pub fn summarise(case: &Case) -> Result<Summary> {
+    case.check(case.closed_loop_work())?;
     let model = case.model()?;
     let mut options = case.response;
     options.record_history = false;
@@ -413,13 +444,52 @@ fn evaluate(case: &Case, compare: Compare) -> Result<Outcome> {
             })
         }
     };
-    match outcome {
-        Ok(o) => Ok(o),
-        // Numerical trouble at a point is a result; bad input is an error of the sweep.
-        Err(Error::Numerical { stage, detail }) => {
-            Ok(Outcome::Failed(format!("{stage}: {detail}")))
+    Ok(outcome_of(outcome))
+}
+
+/// A point's result or why it has none: numerical trouble is `failed`, an input error (an
+/// invalid case, a resource limit) `refused`.
+fn outcome_of(result: Result<Outcome>) -> Outcome {
+    match result {
+        Ok(o) => o,
+        Err(Error::Numerical { stage, detail }) => Outcome::Failed(format!("{stage}: {detail}")),
+        Err(e) => Outcome::Refused(point_reason(&e)),
+    }
+}
+
+/// The status cell of a run that gave no result: `failed: …` (numerical) or `refused: …`
+/// (input, resource limit).
+pub fn status_of_error(error: &Error) -> String {
+    match error {
+        Error::Numerical { stage, detail } => format!("failed: {stage}: {detail}"),
+        other => format!("refused: {}", point_reason(other)),
+    }
+}
+
+/// An input error in one line, without the file's location (the point's row says where).
+fn point_reason(error: &Error) -> String {
+    match error {
+        Error::Case(c) => match &c.key {
+            Some(key) => format!("{key}: {}", c.rule),
+            None => c.rule.clone(),
+        },
+        other => other.to_string(),
+    }
+}
+
+/// Runs `evaluate` on one point, turning a panic into a failed point (so that one point
+/// cannot take the others down).
+fn evaluate_guarded(case: &Case, compare: Compare) -> Outcome {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| evaluate(case, compare))) {
+        Ok(result) => outcome_of(result),
+        Err(panic) => {
+            let message = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown".into());
+            Outcome::Failed(format!("internal error: {message}"))
         }
-        Err(e) => Err(e),
     }
 }
 
@@ -436,13 +506,19 @@ pub fn run_sweep(
     spec.validate()?;
     let total = spec.total_points();
     let range = shard.map_or(0..total, |s| s.range(total));
-    // Resolve every point's case first: an input error stops the sweep before any work.
-    let cases: Vec<(usize, Vec<AxisValue>, Case)> = range
+    // Resolve every point's case first. A point whose case is invalid is refused (its row
+    // says why); when no point at all is valid, the sweep itself is the input error.
+    let cases: Vec<(usize, Vec<AxisValue>, Result<Case>)> = range
         .map(|index| {
             let values = spec.point(index);
-            case_at(base, spec, &values).map(|case| (index, values, case))
+            let case = case_at(base, spec, &values);
+            (index, values, case)
         })
-        .collect::<Result<_>>()?;
+        .collect();
+    if !cases.is_empty() && cases.iter().all(|(_, _, c)| c.is_err()) {
+        let (_, _, first) = cases.into_iter().next().expect("not empty");
+        return Err(first.expect_err("all points failed"));
+    }
     let rows: Vec<Result<PointResult>> = cases
         .into_par_iter()
         .map(|(index, values, case)| {
@@ -452,13 +528,19 @@ pub fn run_sweep(
                     detail: "interrupted".into(),
                 });
             }
-            let outcome = evaluate(&case, spec.compare);
+            let (tip_mass, outcome) = match &case {
+                Ok(case) => (
+                    case.tip_mass.is_some(),
+                    evaluate_guarded(case, spec.compare),
+                ),
+                Err(e) => (base.tip_mass.is_some(), Outcome::Refused(point_reason(e))),
+            };
             tick();
             Ok(PointResult {
                 index,
                 values,
-                tip_mass: case.tip_mass.is_some(),
-                outcome: outcome?,
+                tip_mass,
+                outcome,
             })
         })
         .collect();
@@ -467,6 +549,7 @@ pub fn run_sweep(
         total_points: total,
         shard,
         rows: rows.into_iter().collect::<Result<_>>()?,
+        base_case: base.fingerprint(),
     })
 }
 
@@ -477,12 +560,30 @@ pub fn merge(parts: Vec<SweepResult>) -> Result<SweepResult> {
         .first()
         .ok_or_else(|| Error::invalid("merge", "give at least one shard directory"))?;
     let (spec, total) = (first.spec.clone(), first.total_points);
+    let base_case = first.base_case.clone();
     let mut rows: Vec<Option<PointResult>> = vec![None; total];
-    for part in &parts {
+    for (number, part) in parts.iter().enumerate() {
         if part.spec != spec || part.total_points != total {
             return Err(Error::invalid(
                 "merge",
-                "the shards come from different sweeps (axes or comparison differ)",
+                format!(
+                    "shard {} of the list comes from a different sweep than shard 1 (axes or \
+                     comparison differ)",
+                    number + 1
+                ),
+            ));
+        }
+        if part.base_case != base_case {
+            return Err(Error::invalid(
+                "merge",
+                format!(
+                    "shard {} of the list was made from a different base case or program \
+                     version than shard 1 (fingerprint {} against {}): run every shard with \
+                     the same case file, the same --set overrides and the same smartbeam",
+                    number + 1,
+                    fingerprint_text(&part.base_case),
+                    fingerprint_text(&base_case)
+                ),
             ));
         }
         for row in &part.rows {
@@ -519,7 +620,16 @@ pub fn merge(parts: Vec<SweepResult>) -> Result<SweepResult> {
         total_points: total,
         shard: None,
         rows: rows.into_iter().map(|r| r.expect("checked")).collect(),
+        base_case,
     })
+}
+
+fn fingerprint_text(fingerprint: &str) -> &str {
+    if fingerprint.is_empty() {
+        "none (an older sweep.json)"
+    } else {
+        fingerprint
+    }
 }
 
 #[cfg(test)]

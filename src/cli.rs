@@ -1,0 +1,1144 @@
+//! The `smartbeam` command line, as a library function: [`run_cli`] parses the arguments,
+//! runs the command and returns the exit code, writing to the given stdout and stderr. The
+//! binary (`src/main.rs`) only installs the Ctrl-C handler and calls it; tests call it
+//! in-process.
+//!
+//! Exit codes: 0 success; 1 internal (numerical) failure, or a sweep with failed points;
+//! 2 bad input (case file, key, value, command line); 130 interrupted. A closed stdout
+//! (`smartbeam modal case.toml --json | head -c 100`) ends the output quietly: the
+//! command finishes and keeps its exit code, and nothing more is printed.
+
+use std::ffi::OsString;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use serde_json::json;
+
+use crate::analysis::closed_loop::{ClosedLoop, Stability, Verdict};
+use crate::analysis::modal::modal;
+use crate::analysis::response::{calibrate_gain, simulate_into, with_calibration_hint, Simulation};
+use crate::analysis::statics::{solve_static, StaticLoad};
+use crate::budget::{Limits, Work};
+use crate::case::{self, Case};
+use crate::control::{ControlLaw, Gain};
+use crate::report::plot::write_figure;
+use crate::report::response::{response_charts, ResponseWriter};
+use crate::report::table::{num, Table};
+use crate::report::{csv_number, csv_string, write_atomic};
+use crate::{Error, Result};
+
+/// The paper's case, also written by `smartbeam init`.
+const PAPER_CASE: &str = include_str!("../cases/paper.toml");
+
+#[derive(Parser)]
+#[command(
+    name = "smartbeam",
+    version,
+    about = "Laminated piezoelectric beams: Timoshenko vs Euler–Bernoulli models, statics, modes and vibration control",
+    long_about = None
+)]
+struct Cli {
+    /// Print one JSON object on stdout instead of tables.
+    #[arg(long, global = true)]
+    json: bool,
+    /// Refuse a run whose estimated memory exceeds SIZE (e.g. 512M, 64G; default: half the
+    /// physical memory).
+    #[arg(long, global = true, value_name = "SIZE", value_parser = crate::budget::parse_size)]
+    memory_limit: Option<u64>,
+    /// Refuse a run whose estimated time exceeds SECONDS (default: 3600).
+    #[arg(long, global = true, value_name = "SECONDS", value_parser = crate::budget::parse_seconds)]
+    time_limit: Option<f64>,
+    /// Refuse to write an output file (response.csv) larger than SIZE (default: 100M).
+    #[arg(long, global = true, value_name = "SIZE", value_parser = crate::budget::parse_size)]
+    output_limit: Option<u64>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Args)]
+struct CaseArgs {
+    /// The case file (TOML).
+    case: PathBuf,
+    /// Override one case value, e.g. --set beam.aspect_ratio=5 (repeatable; `none` removes
+    /// a key: --set tip_mass=none).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Section properties of the laminate: I1, I3, EI, kGA, J1, sensor constants.
+    Section(CaseArgs),
+    /// Static tip load or actuator voltage: tip deflection and rotation.
+    Static {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Transverse tip force P (N), +z.
+        #[arg(
+            long,
+            value_name = "P",
+            conflicts_with = "voltage",
+            required_unless_present = "voltage",
+            allow_hyphen_values = true
+        )]
+        tip_load: Option<f64>,
+        /// Actuator voltage V (V).
+        #[arg(long, value_name = "V", allow_hyphen_values = true)]
+        voltage: Option<f64>,
+    },
+    /// Natural frequencies and mass-normalised mode shapes.
+    Modal {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// How many modes to report.
+        #[arg(long, default_value_t = 6)]
+        modes: usize,
+        /// Write mode shapes and frequencies as CSV into this directory.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+    /// Closed-loop response from the paper's initial condition: gain, peak voltage, 2 %
+    /// settling time, stability.
+    Simulate {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Write response.csv, response.svg and response.png into this directory.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+    /// Closed-loop eigenvalues and the stability verdict (gain calibrated as in the case).
+    Stability(CaseArgs),
+    /// Sweep case keys over ranges or lists; one row per grid point (sweep.csv, sweep.json,
+    /// sweep.svg/png in DIR).
+    Sweep {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// An axis KEY=start:stop:step or KEY=a,b,c (repeatable: a grid, first axis slowest).
+        /// `tip_mass=off,on` removes or keeps the case's tip mass.
+        #[arg(long = "over", value_name = "KEY=VALUES", required = true)]
+        over: Vec<String>,
+        /// Run each point with both theories, each with its own calibrated law.
+        #[arg(long, value_enum)]
+        compare: Option<CompareWhat>,
+        /// Run only shard K of N (1-based), for cluster array jobs; join with `merge`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "sweep")]
+        out: PathBuf,
+        #[command(flatten)]
+        run: RunArgs,
+    },
+    /// Join the outputs of sharded sweeps into one sweep (identical to an unsharded run).
+    Merge {
+        /// Shard output directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Where to write the merged sweep.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+    /// The paper's study: Figure 4, Figure 5, mesh study, frequency check, report.md.
+    Paper {
+        /// The base case (default: the paper's beam, cases/paper.toml built in).
+        case: Option<PathBuf>,
+        /// Override values of the base case (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "results")]
+        out: PathBuf,
+        /// Figure 4's aspect ratios, start:stop:step or a list.
+        #[arg(long, value_name = "RANGE", default_value = "5:50:0.5")]
+        aspect_ratios: String,
+        /// Meshes of the mesh study (comma-separated element counts).
+        #[arg(
+            long,
+            value_name = "LIST",
+            default_value = "5,10,20,40",
+            value_delimiter = ','
+        )]
+        meshes: Vec<usize>,
+        #[command(flatten)]
+        run: RunArgs,
+    },
+    /// Write a commented starting case file (to FILE, or to stdout).
+    Init {
+        /// Which case to start from.
+        #[arg(long, value_enum, default_value_t = Preset::Paper)]
+        preset: Preset,
+        /// Overwrite FILE if it exists.
+        #[arg(long)]
+        force: bool,
+        /// Where to write; stdout when omitted.
+        file: Option<PathBuf>,
+    },
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CompareWhat {
+    /// Euler–Bernoulli against Timoshenko, each with its own law.
+    Theory,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Preset {
+    /// The paper's five-layer PVF2/PZT/Al beam, L/h = 10, aluminium tip sphere.
+    Paper,
+}
+
+/// Set by Ctrl-C (the handler is installed by the binary): long runs stop between points
+/// and write nothing.
+pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// A writer that never fails: a closed pipe (`EPIPE`) silently swallows the rest of the
+/// output; any other error is kept and reported once at the end.
+struct Sink<'a> {
+    inner: &'a mut dyn Write,
+    closed: bool,
+    error: Option<std::io::Error>,
+}
+
+impl<'a> Sink<'a> {
+    fn new(inner: &'a mut dyn Write) -> Self {
+        Sink {
+            inner,
+            closed: false,
+            error: None,
+        }
+    }
+
+    fn absorb(&mut self, result: std::io::Result<()>) {
+        match result {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => self.closed = true,
+            Err(e) => {
+                if self.error.is_none() {
+                    self.error = Some(e);
+                }
+            }
+        }
+    }
+}
+
+impl Write for Sink<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if !self.closed && self.error.is_none() {
+            let result = self.inner.write_all(buf);
+            self.absorb(result);
+        }
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        if !self.closed && self.error.is_none() {
+            let result = self.inner.flush();
+            self.absorb(result);
+        }
+        Ok(())
+    }
+}
+
+/// Where a command writes, and how.
+struct Io<'a> {
+    out: Sink<'a>,
+    err: Sink<'a>,
+    json: bool,
+    limits: Limits,
+}
+
+/// Writes to stdout (never fails: see [`Sink`]).
+macro_rules! out {
+    ($io:expr, $($arg:tt)*) => {{
+        let _ = write!($io.out, $($arg)*);
+    }};
+}
+
+/// Writes a line to stdout.
+macro_rules! outln {
+    ($io:expr, $($arg:tt)*) => {{
+        let _ = writeln!($io.out, $($arg)*);
+    }};
+}
+
+/// Writes a line to stderr.
+macro_rules! errln {
+    ($io:expr, $($arg:tt)*) => {{
+        let _ = writeln!($io.err, $($arg)*);
+    }};
+}
+
+/// Runs the command line `args` (the first item is the program name), writing to `stdout`
+/// and `stderr`; returns the exit code. Never panics on bad input or a closed pipe.
+pub fn run_cli<I, T>(args: I, stdout: &mut dyn Write, stderr: &mut dyn Write) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let mut io = Io {
+        out: Sink::new(stdout),
+        err: Sink::new(stderr),
+        json: false,
+        limits: Limits::default(),
+    };
+    let code = run_parsed(&mut io, args);
+    let _ = io.out.flush();
+    let _ = io.err.flush();
+    match io.out.error.take() {
+        Some(e) if code == 0 => {
+            errln!(io, "error: cannot write to stdout: {e}");
+            1
+        }
+        _ => code,
+    }
+}
+
+fn run_parsed<I, T>(io: &mut Io, args: I) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            // --help and --version go to stdout with code 0; usage errors to stderr with 2.
+            let text = e.render().to_string();
+            if e.use_stderr() {
+                let _ = write!(io.err, "{text}");
+                return 2;
+            }
+            let _ = write!(io.out, "{text}");
+            return 0;
+        }
+    };
+    io.json = cli.json;
+    let defaults = Limits::default();
+    io.limits = Limits {
+        memory_bytes: cli.memory_limit.unwrap_or(defaults.memory_bytes),
+        time_seconds: cli.time_limit.unwrap_or(defaults.time_seconds),
+        output_bytes: cli.output_limit.unwrap_or(defaults.output_bytes),
+    };
+    faer::set_global_parallelism(faer::Par::Seq);
+    if interrupted() {
+        return 130;
+    }
+    let outcome = run(io, &cli);
+    if interrupted() {
+        errln!(io, "interrupted: nothing was written");
+        return 130;
+    }
+    match outcome {
+        Ok(code) => code,
+        Err(error) => {
+            report_error(io, &error);
+            if error.is_input_error() {
+                2
+            } else {
+                1
+            }
+        }
+    }
+}
+
+fn report_error(io: &mut Io, error: &Error) {
+    if let Error::Case(case) = error {
+        if let (Some(span), false) = (&case.span, case.source.is_empty()) {
+            let label = if case.rule.chars().count() <= 60 {
+                case.rule.clone()
+            } else {
+                "here".to_string()
+            };
+            let diagnostic = miette::MietteDiagnostic::new(case.to_string())
+                .with_label(miette::LabeledSpan::at(span.clone(), label));
+            // An override is shown as itself, not as a line of a rewritten file.
+            let name = if case.from_override.is_some() {
+                "command line".to_string()
+            } else {
+                case.file.display().to_string()
+            };
+            let report = miette::Report::new(diagnostic)
+                .with_source_code(miette::NamedSource::new(name, case.source.clone()));
+            errln!(io, "{report:?}");
+            return;
+        }
+    }
+    errln!(io, "error: {error}");
+}
+
+/// Loads the case with the command line's limits; prints its warnings on stderr.
+fn load(io: &mut Io, args: &CaseArgs) -> Result<Case> {
+    let case = case::load(&args.case, &args.set)?;
+    Ok(ready(io, case))
+}
+
+fn ready(io: &mut Io, mut case: Case) -> Case {
+    case.set_limits(io.limits);
+    for warning in &case.warnings {
+        errln!(io, "warning: {warning}");
+    }
+    case
+}
+
+fn print_json(io: &mut Io, value: serde_json::Value) {
+    outln!(
+        io,
+        "{}",
+        serde_json::to_string_pretty(&value).expect("JSON of plain data")
+    );
+}
+
+fn run(io: &mut Io, cli: &Cli) -> Result<u8> {
+    match &cli.command {
+        Command::Section(args) => {
+            let case = load(io, args)?;
+            section(io, &case)
+        }
+        Command::Static {
+            case,
+            tip_load,
+            voltage,
+        } => {
+            let load_case = match (tip_load, voltage) {
+                (Some(p), _) => StaticLoad::TipLoad(*p),
+                (None, Some(v)) => StaticLoad::Voltage(*v),
+                (None, None) => unreachable!("clap requires one of --tip-load and --voltage"),
+            };
+            let case = load(io, case)?;
+            statics(io, &case, load_case)
+        }
+        Command::Modal { case, modes, out } => {
+            if *modes == 0 {
+                return Err(Error::invalid(
+                    "--modes",
+                    "must be at least 1 (the number of modes to report)",
+                ));
+            }
+            let case = load(io, case)?;
+            modal_command(io, &case, *modes, out.as_deref())
+        }
+        Command::Simulate { case, out } => {
+            let case = load(io, case)?;
+            simulate_command(io, &case, out.as_deref())
+        }
+        Command::Stability(args) => {
+            let case = load(io, args)?;
+            stability_command(io, &case)
+        }
+        Command::Sweep {
+            case,
+            over,
+            compare,
+            shard,
+            out,
+            run,
+        } => {
+            let case = load(io, case)?;
+            sweep_command(io, &case, over, *compare, shard.as_deref(), out, run)
+        }
+        Command::Merge { dirs, out } => merge_command(io, dirs, out),
+        Command::Paper {
+            case,
+            set,
+            out,
+            aspect_ratios,
+            meshes,
+            run,
+        } => paper_command(io, case.as_deref(), set, out, aspect_ratios, meshes, run),
+        Command::Init {
+            preset,
+            force,
+            file,
+        } => init(io, *preset, *force, file.as_deref()),
+    }
+}
+
+fn describe(case: &Case) -> String {
+    let tip = match &case.tip_mass {
+        Some(t) => format!("tip mass {} kg", num(t.mass)),
+        None => "no tip mass".into(),
+    };
+    format!(
+        "{}: {} beam, L = {} m (L/h = {}), {} elements, {}",
+        case.file.display(),
+        case.beam.theory,
+        num(case.beam.length),
+        num(case.aspect_ratio),
+        case.beam.elements,
+        tip
+    )
+}
+
+fn section(io: &mut Io, case: &Case) -> Result<u8> {
+    let s = &case.section;
+    let length = case.beam.length;
+    let sensors: Vec<_> = s
+        .sensors
+        .iter()
+        .map(|k| {
+            json!({
+                "layer": k.layer,
+                "material": k.material,
+                "centroid": k.centroid,
+                "thickness": k.thickness,
+                "charge_coefficient": k.charge_coefficient,
+                "capacitance_per_length": k.capacitance_per_length,
+                "capacitance": k.capacitance_per_length * length,
+            })
+        })
+        .collect();
+    if io.json {
+        print_json(
+            io,
+            json!({
+                "I1": s.mass_per_length,
+                "I3": s.rotary_inertia,
+                "EI": s.bending_stiffness,
+                "kGA": s.shear_stiffness,
+                "J1": s.actuation_coefficient,
+                "thickness": s.thickness,
+                "width": s.width,
+                "mass_per_length": s.mass_per_length,
+                "shear_correction": s.shear_correction,
+                "length": length,
+                "sensors": sensors,
+            }),
+        );
+        return Ok(0);
+    }
+    let mut t = Table::new(describe(case), &["property", "value", "unit"]);
+    let mut add = |name: &str, value: f64, unit: &str| {
+        t.row(vec![name.into(), num(value), unit.into()]);
+    };
+    add("thickness h", s.thickness, "m");
+    add("width b", s.width, "m");
+    add("I1 (mass per length)", s.mass_per_length, "kg/m");
+    add("I3 (rotary inertia)", s.rotary_inertia, "kg m");
+    add("EI (bending stiffness)", s.bending_stiffness, "N m^2");
+    add("kGA (shear stiffness)", s.shear_stiffness, "N");
+    add("k (shear correction)", s.shear_correction, "-");
+    add(
+        "J1 (actuation moment per volt)",
+        s.actuation_coefficient,
+        "N m/V",
+    );
+    out!(io, "{}", t.render());
+    if !s.sensors.is_empty() {
+        let mut t = Table::new(
+            "\nsensor layers",
+            &["layer", "material", "z (m)", "b d31 Y z (C/rad)", "C_s (F)"],
+        );
+        for k in &s.sensors {
+            t.row(vec![
+                k.layer.to_string(),
+                k.material.clone(),
+                num(k.centroid),
+                num(k.charge_coefficient),
+                num(k.capacitance_per_length * length),
+            ]);
+        }
+        out!(io, "{}", t.render());
+    }
+    Ok(0)
+}
+
+fn statics(io: &mut Io, case: &Case, load: StaticLoad) -> Result<u8> {
+    if matches!(load, StaticLoad::Voltage(_)) && case.section.actuation_coefficient == 0.0 {
+        return Err(Error::invalid(
+            "--voltage",
+            "the laminate has no actuator layers (J1 = 0): a voltage does nothing; give a \
+             symmetric pair of layers with role = \"actuator\" and a piezoelectric material, \
+             or use --tip-load",
+        ));
+    }
+    let model = case.model()?;
+    let result = solve_static(&model, load)?;
+    if io.json {
+        print_json(
+            io,
+            json!({
+                "tip_deflection": result.tip_deflection,
+                "tip_rotation": result.tip_rotation,
+                "tip_slope": result.tip_slope,
+                "sensor_charges": result.sensor_charges,
+                "sensor_voltages": result.sensor_voltages,
+                "shape": result.shape,
+            }),
+        );
+        return Ok(0);
+    }
+    let what = match load {
+        StaticLoad::TipLoad(p) => format!("tip load P = {} N", num(p)),
+        StaticLoad::Voltage(v) => format!("actuator voltage V = {} V", num(v)),
+    };
+    let mut t = Table::new(
+        format!("{}\n{what}", describe(case)),
+        &["quantity", "value", "unit"],
+    );
+    t.row(vec![
+        "tip deflection W(L)".into(),
+        num(result.tip_deflection),
+        "m".into(),
+    ]);
+    t.row(vec![
+        "tip rotation phi(L)".into(),
+        num(result.tip_rotation),
+        "rad".into(),
+    ]);
+    t.row(vec![
+        "tip slope W'(L)".into(),
+        num(result.tip_slope),
+        "rad".into(),
+    ]);
+    for (k, (q, v)) in result
+        .sensor_charges
+        .iter()
+        .zip(&result.sensor_voltages)
+        .enumerate()
+    {
+        t.row(vec![
+            format!("sensor {} charge", k + 1),
+            num(*q),
+            "C".into(),
+        ]);
+        t.row(vec![
+            format!("sensor {} voltage", k + 1),
+            num(*v),
+            "V".into(),
+        ]);
+    }
+    out!(io, "{}", t.render());
+    let mut shape = Table::new("\ndeflected shape", &["x (m)", "W (m)", "phi (rad)"]);
+    for p in &result.shape {
+        shape.row(vec![num(p.x), num(p.deflection), num(p.rotation)]);
+    }
+    out!(io, "{}", shape.render());
+    Ok(0)
+}
+
+fn modal_command(io: &mut Io, case: &Case, modes: usize, out: Option<&Path>) -> Result<u8> {
+    if out.is_some() {
+        case.check(Work::ModeShapes)?;
+    }
+    let model = case.model()?;
+    let modes = modes.clamp(1, model.dofs());
+    let shapes = if out.is_some() { modes } else { 0 };
+    let result = modal(&model, shapes)?;
+    if let Some(dir) = out {
+        let nodes = model.node_positions();
+        let mut header = vec!["x".to_string()];
+        for k in 1..=modes {
+            header.push(format!("mode{k}_deflection"));
+            header.push(format!("mode{k}_rotation"));
+        }
+        let rows: Vec<Vec<String>> = nodes
+            .iter()
+            .enumerate()
+            .map(|(i, x)| {
+                let mut row = vec![csv_number(Some(*x))];
+                for shape in &result.mode_shapes {
+                    let (w, p) = if i == 0 {
+                        (0.0, 0.0)
+                    } else {
+                        (shape[2 * (i - 1)], shape[2 * (i - 1) + 1])
+                    };
+                    row.push(csv_number(Some(w)));
+                    row.push(csv_number(Some(p)));
+                }
+                row
+            })
+            .collect();
+        write_atomic(
+            &dir.join("mode_shapes.csv"),
+            csv_string(&header, &rows)?.as_bytes(),
+        )?;
+        let rows: Vec<Vec<String>> = (0..modes)
+            .map(|k| {
+                vec![
+                    (k + 1).to_string(),
+                    csv_number(Some(result.frequencies_hz[k])),
+                    csv_number(Some(result.angular_frequencies[k])),
+                ]
+            })
+            .collect();
+        let header = ["mode", "frequency_hz", "angular_frequency"].map(String::from);
+        write_atomic(
+            &dir.join("frequencies.csv"),
+            csv_string(&header, &rows)?.as_bytes(),
+        )?;
+    }
+    if io.json {
+        print_json(
+            io,
+            json!({
+                "frequencies_hz": &result.frequencies_hz[..modes],
+                "theory": case.beam.theory.key(),
+                "elements": case.beam.elements,
+            }),
+        );
+        return Ok(0);
+    }
+    let mut t = Table::new(describe(case), &["mode", "f (Hz)", "omega (rad/s)"]);
+    for k in 0..modes {
+        t.row(vec![
+            (k + 1).to_string(),
+            num(result.frequencies_hz[k]),
+            num(result.angular_frequencies[k]),
+        ]);
+    }
+    out!(io, "{}", t.render());
+    if let Some(dir) = out {
+        outln!(
+            io,
+            "mode shapes written to {}",
+            dir.join("mode_shapes.csv").display()
+        );
+    }
+    Ok(0)
+}
+
+fn init(io: &mut Io, preset: Preset, force: bool, file: Option<&Path>) -> Result<u8> {
+    let text = match preset {
+        Preset::Paper => PAPER_CASE,
+    };
+    match file {
+        None => out!(io, "{text}"),
+        Some(path) => {
+            if path.exists() && !force {
+                return Err(Error::Io {
+                    path: path.to_path_buf(),
+                    message: "exists already; use --force to overwrite".into(),
+                });
+            }
+            write_atomic(path, text.as_bytes())?;
+            errln!(io, "wrote {}", path.display());
+        }
+    }
+    Ok(0)
+}
+
+fn describe_controller(case: &Case) -> String {
+    let c = &case.controller;
+    let gain = match c.gain {
+        Gain::Fixed(g) => format!("G = {}", num(g)),
+        Gain::Calibrated { voltage_limit } => {
+            format!("G calibrated to {} V peak", num(voltage_limit))
+        }
+    };
+    let clip = match c.saturation {
+        Some(limit) => format!(", clipped at ±{} V", num(limit)),
+        None => String::new(),
+    };
+    format!("control law: {}, {gain}{clip}", c.law)
+}
+
+fn verdict_words(stability: &Stability) -> &'static str {
+    match stability.verdict {
+        Verdict::AsymptoticallyStable => "asymptotically stable",
+        Verdict::Marginal => "marginally stable (nothing decays)",
+        Verdict::Unstable => "UNSTABLE",
+    }
+}
+
+fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> {
+    case.check(case.closed_loop_work())?;
+    let model = case.model()?;
+    // Without --out no history is kept at all; with it, response.csv is streamed (constant
+    // memory) and the figure drawn from a decimated copy.
+    let mut options = case.response;
+    options.record_history = false;
+    let mut writer = match out {
+        Some(dir) => Some(ResponseWriter::create(
+            dir,
+            model.sensor_charge_rows.len(),
+            io.limits.output_bytes,
+        )?),
+        None => None,
+    };
+    let sink = writer
+        .as_mut()
+        .map(|w| w as &mut dyn crate::analysis::response::HistorySink);
+    let mut sim: Simulation =
+        simulate_into(&model, &case.controller, &options, sink).map_err(|e| case.locate(e))?;
+    if let (Some(dir), Some(writer)) = (out, writer) {
+        sim.history = writer.finish()?;
+        let title = format!(
+            "{} beam, L/h = {}, {}",
+            case.beam.theory,
+            num(case.aspect_ratio),
+            if case.tip_mass.is_some() {
+                "tip mass"
+            } else {
+                "no tip mass"
+            }
+        );
+        write_figure(&response_charts(&sim, &title), &dir.join("response"))?;
+    }
+    let s = &sim.stability;
+    if io.json {
+        print_json(
+            io,
+            json!({
+                "gain": sim.gain,
+                "peak_voltage": sim.peak_voltage,
+                "peak_voltage_time": sim.peak_voltage_time,
+                "settling_time": sim.settling_time,
+                "stable": s.stable,
+                "max_real_eigenvalue": s.max_real_part,
+                "verdict": s.verdict,
+                "law": case.controller.law.key(),
+                "theory": case.beam.theory.key(),
+                "method": sim.method,
+                "initial_tip_deflection": sim.initial_tip_deflection,
+                "horizon": sim.horizon,
+            }),
+        );
+        return Ok(0);
+    }
+    let mut t = Table::new(
+        format!("{}\n{}", describe(case), describe_controller(case)),
+        &["quantity", "value", "unit"],
+    );
+    t.row(vec!["gain G".into(), num(sim.gain), "V s/(N m rad)".into()]);
+    t.row(vec![
+        "peak |V(t)|".into(),
+        num(sim.peak_voltage),
+        "V".into(),
+    ]);
+    t.row(vec![
+        "  at t".into(),
+        num(sim.peak_voltage_time),
+        "s".into(),
+    ]);
+    t.row(vec![
+        "initial tip deflection W(L,0)".into(),
+        num(sim.initial_tip_deflection),
+        "m".into(),
+    ]);
+    t.row(vec![
+        "2 % settling time".into(),
+        match sim.settling_time {
+            Some(ts) => num(ts),
+            None => format!("not settled within {} s", num(sim.horizon)),
+        },
+        if sim.settling_time.is_some() {
+            "s".into()
+        } else {
+            String::new()
+        },
+    ]);
+    t.row(vec![
+        "closed loop".into(),
+        verdict_words(s).into(),
+        String::new(),
+    ]);
+    t.row(vec![
+        "largest Re(lambda)".into(),
+        num(s.max_real_part),
+        "1/s".into(),
+    ]);
+    t.row(vec![
+        "least damped mode".into(),
+        format!(
+            "{} Hz, zeta = {}",
+            num(s.least_damped.frequency_hz),
+            num(s.least_damped.damping_ratio)
+        ),
+        String::new(),
+    ]);
+    t.row(vec![
+        "method".into(),
+        format!("{:?}", sim.method).to_lowercase(),
+        String::new(),
+    ]);
+    out!(io, "{}", t.render());
+    if let Some(dir) = out {
+        outln!(io, "wrote {}", dir.join("response.{csv,svg,png}").display());
+    }
+    Ok(0)
+}
+
+fn stability_command(io: &mut Io, case: &Case) -> Result<u8> {
+    case.check(case.closed_loop_work())?;
+    let model = case.model()?;
+    let c = &case.controller;
+    let gain = match c.gain {
+        Gain::Fixed(g) => g,
+        Gain::Calibrated { voltage_limit } => {
+            calibrate_gain(&model, c.law, voltage_limit, &case.response)
+                .map_err(|e| case.locate(with_calibration_hint(e, &model, voltage_limit)))?
+                .gain
+        }
+    };
+    let law: ControlLaw = c.law;
+    let s = ClosedLoop::new(&model, law, gain)?.stability();
+    if io.json {
+        print_json(
+            io,
+            json!({
+                "eigenvalues": s.eigenvalues,
+                "max_real_part": s.max_real_part,
+                "stable": s.stable,
+                "verdict": s.verdict,
+                "least_stable_frequency_hz": s.least_stable.frequency_hz,
+                "least_damped_frequency_hz": s.least_damped.frequency_hz,
+                "least_damped_damping_ratio": s.least_damped.damping_ratio,
+                "gain": gain,
+            }),
+        );
+        return Ok(0);
+    }
+    let mut t = Table::new(
+        format!(
+            "{}\n{}, G = {}\nclosed loop: {}, largest Re(lambda) = {} 1/s at {} Hz",
+            describe(case),
+            describe_controller(case),
+            num(gain),
+            verdict_words(&s),
+            num(s.max_real_part),
+            num(s.least_stable.frequency_hz)
+        ),
+        &["Re(lambda) (1/s)", "Im(lambda) (rad/s)", "f (Hz)", "zeta"],
+    );
+    for [re, im] in s.eigenvalues.iter().filter(|l| l[1] >= 0.0) {
+        let norm = (re * re + im * im).sqrt();
+        t.row(vec![
+            num(*re),
+            num(*im),
+            num(im / (2.0 * std::f64::consts::PI)),
+            num(-re / norm),
+        ]);
+    }
+    out!(io, "{}", t.render());
+    Ok(0)
+}
+
+fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
+}
+
+/// A progress bar on stderr when it is a terminal and not `--quiet`; hidden otherwise.
+fn progress(total: usize, quiet: bool, what: &str) -> indicatif::ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total as u64);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta} left)")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message(what.to_string());
+    bar
+}
+
+/// Runs `work` on a pool of `threads` workers (rayon's default: all cores).
+fn with_threads<T: Send>(
+    threads: Option<usize>,
+    work: impl FnOnce() -> Result<T> + Send,
+) -> Result<T> {
+    match threads {
+        None => work(),
+        Some(n) => {
+            if n == 0 {
+                return Err(Error::invalid("--threads", "must be at least 1"));
+            }
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| Error::Numerical {
+                    stage: "thread pool",
+                    detail: e.to_string(),
+                })?;
+            pool.install(work)
+        }
+    }
+}
+
+fn sweep_command(
+    io: &mut Io,
+    case: &Case,
+    over: &[String],
+    compare: Option<CompareWhat>,
+    shard: Option<&str>,
+    out: &Path,
+    run: &RunArgs,
+) -> Result<u8> {
+    use crate::study::sweep::{run_sweep, Axis, Compare, Shard, SweepSpec};
+    let spec = SweepSpec {
+        axes: over.iter().map(|o| Axis::parse(o)).collect::<Result<_>>()?,
+        compare: match compare {
+            Some(CompareWhat::Theory) => Compare::Theory,
+            None => Compare::Nothing,
+        },
+    };
+    spec.validate()?;
+    let shard = shard.map(Shard::parse).transpose()?;
+    let count = shard.map_or(spec.total_points(), |s| s.range(spec.total_points()).len());
+    let bar = progress(count, run.quiet, "sweep");
+    let result = with_threads(run.threads, || {
+        run_sweep(case, &spec, shard, &|| bar.inc(1), &interrupted)
+    })?;
+    bar.finish_and_clear();
+    if interrupted() {
+        return Ok(0);
+    }
+    crate::report::sweep::write_sweep(&result, out)?;
+    let failed = result.failed_points();
+    if io.json {
+        print_json(
+            io,
+            json!({
+                "points": result.rows.len(),
+                "total_points": result.total_points,
+                "failed": failed,
+                "out": out,
+            }),
+        );
+    } else {
+        outln!(
+            io,
+            "{} of {} points ({} failed) written to {}",
+            result.rows.len(),
+            result.total_points,
+            failed,
+            out.join("sweep.csv").display()
+        );
+    }
+    Ok(failed_points_code(io, failed, result.rows.len()))
+}
+
+/// Exit code 1 (with a count on stderr) when points of a sweep gave no result.
+fn failed_points_code(io: &mut Io, failed: usize, total: usize) -> u8 {
+    if failed == 0 {
+        return 0;
+    }
+    errln!(
+        io,
+        "error: {failed} of {total} points gave no result (see their status cells)"
+    );
+    1
+}
+
+fn merge_command(io: &mut Io, dirs: &[PathBuf], out: &Path) -> Result<u8> {
+    use crate::report::sweep::{read_sweep, write_sweep};
+    let parts = dirs
+        .iter()
+        .map(|d| read_sweep(d))
+        .collect::<Result<Vec<_>>>()?;
+    // Name the shard that differs by its directory.
+    if let Some(first) = parts.first() {
+        for (dir, part) in dirs.iter().zip(&parts).skip(1) {
+            if part.base_case != first.base_case {
+                return Err(Error::invalid(
+                    "merge",
+                    format!(
+                        "{} was made from a different base case or program version than {} \
+                         (fingerprint {} against {}): run every shard with the same case \
+                         file, the same --set overrides and the same smartbeam",
+                        dir.join("sweep.json").display(),
+                        dirs[0].join("sweep.json").display(),
+                        or_none(&part.base_case),
+                        or_none(&first.base_case)
+                    ),
+                ));
+            }
+        }
+    }
+    let merged = crate::study::sweep::merge(parts)?;
+    write_sweep(&merged, out)?;
+    if io.json {
+        print_json(io, json!({ "points": merged.rows.len(), "out": out }));
+    } else {
+        outln!(
+            io,
+            "{} points merged into {}",
+            merged.rows.len(),
+            out.join("sweep.csv").display()
+        );
+    }
+    Ok(0)
+}
+
+fn or_none(fingerprint: &str) -> &str {
+    if fingerprint.is_empty() {
+        "none"
+    } else {
+        fingerprint
+    }
+}
+
+fn paper_command(
+    io: &mut Io,
+    case: Option<&Path>,
+    set: &[String],
+    out: &Path,
+    aspect_ratios: &str,
+    meshes: &[usize],
+    run: &RunArgs,
+) -> Result<u8> {
+    use crate::study::paper::{run_paper, work_units, PaperOptions};
+    let base = match case {
+        Some(path) => case::load(path, set)?,
+        None => case::parse(PAPER_CASE, Path::new("cases/paper.toml (built in)"), set)?,
+    };
+    let base = ready(io, base);
+    if meshes.is_empty() || meshes.contains(&0) {
+        return Err(Error::invalid(
+            "--meshes",
+            "give element counts ≥ 1, e.g. 5,10,20,40",
+        ));
+    }
+    let options = PaperOptions {
+        aspect_ratios: crate::study::sweep::Axis::parse(&format!(
+            "beam.aspect_ratio={aspect_ratios}"
+        ))
+        .map_err(|e| match e {
+            Error::Invalid { rule, .. } => {
+                Error::invalid(format!("--aspect-ratios {aspect_ratios}"), rule)
+            }
+            other => other,
+        })?,
+        meshes: meshes.to_vec(),
+        ..PaperOptions::default()
+    };
+    let bar = progress(work_units(&options), run.quiet, "paper");
+    let study = with_threads(run.threads, || {
+        run_paper(&base, &options, &|| bar.inc(1), &interrupted)
+    })?;
+    bar.finish_and_clear();
+    if interrupted() {
+        return Ok(0);
+    }
+    crate::report::paper::write_paper(&study, out)?;
+    if io.json {
+        print_json(
+            io,
+            json!({
+                "out": out,
+                "files": crate::report::paper::FILES,
+                "figure4_points": study.figure4.rows.len(),
+            }),
+        );
+    } else {
+        outln!(
+            io,
+            "wrote {} (figures, data and report.md)",
+            out.join("report.md").display()
+        );
+    }
+    let failed = study.figure4.failed_points() + study.failed_mesh_rows();
+    let total = study.figure4.rows.len() + study.mesh_study.len() + study.mesh_failures.len();
+    Ok(failed_points_code(io, failed, total))
+}

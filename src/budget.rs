@@ -300,7 +300,7 @@ fn count_text(count: f64) -> String {
 
 /// Three significant digits, plain for moderate magnitudes.
 fn significant(value: f64) -> String {
-    if !(1e-3..1e6).contains(&value) {
+    if !(1e-3..1e4).contains(&value) {
         format!("{value:.2e}")
     } else if value >= 100.0 {
         format!("{value:.0}")

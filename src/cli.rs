@@ -370,8 +370,21 @@ fn report_error(io: &mut Io, error: &Error) {
             };
             let report = miette::Report::new(diagnostic)
                 .with_source_code(miette::NamedSource::new(name, case.source.clone()));
-            errln!(io, "{report:?}");
-            return;
+            // Colour on a terminal only; the message is not wrapped (keys and flags stay
+            // whole for whoever searches the output).
+            let theme = if std::io::stderr().is_terminal() {
+                miette::GraphicalTheme::unicode()
+            } else {
+                miette::GraphicalTheme::unicode_nocolor()
+            };
+            let mut text = String::new();
+            let rendered = miette::GraphicalReportHandler::new_themed(theme)
+                .with_wrap_lines(false)
+                .render_report(&mut text, report.as_ref());
+            if rendered.is_ok() {
+                errln!(io, "{text}");
+                return;
+            }
         }
     }
     errln!(io, "error: {error}");

@@ -174,7 +174,7 @@ impl Case {
 
 /// Reads and validates a case file, applying `overrides` (`key.path=value`).
 pub fn load(path: &Path, overrides: &[String]) -> Result<Case> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let bytes = std::fs::read(path).map_err(|e| {
         Error::Case(Box::new(CaseError {
             file: path.to_path_buf(),
             key: None,
@@ -182,6 +182,25 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Case> {
             span: None,
             source: String::new(),
             rule: format!("cannot read the case file: {e}"),
+            from_override: None,
+        }))
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        // Point at the first byte that is not UTF-8 (the text before it is).
+        let valid = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let before = String::from_utf8_lossy(&bytes[..valid]).into_owned();
+        let (line, column) = line_column(&before, before.len());
+        Error::Case(Box::new(CaseError {
+            file: path.to_path_buf(),
+            key: None,
+            location: Some((line, column)),
+            span: None,
+            source: String::new(),
+            rule: format!(
+                "the case file is not UTF-8 text: byte 0x{:02x} at line {line}, column {column}",
+                bytes[valid]
+            ),
             from_override: None,
         }))
     })?;

@@ -474,17 +474,19 @@ fn resolve(
     };
     if aspect_ratio < MIN_BEAM_ASPECT_RATIO {
         warnings.push(format!(
-            "{length_key}: L/h = {aspect_ratio} is not a beam: beam theories (Timoshenko and \
+            "{length_key}: L/h = {} is not a beam: beam theories (Timoshenko and \
              Euler–Bernoulli alike) need a length of at least a few thicknesses \
-             (L/h ≥ {MIN_BEAM_ASPECT_RATIO}); the results are not physical"
+             (L/h ≥ {MIN_BEAM_ASPECT_RATIO}); the results are not physical",
+            short_number(aspect_ratio)
         ));
     }
     if aspect_ratio > MAX_CALIBRATED_ASPECT_RATIO {
         warnings.push(format!(
-            "{length_key}: L/h = {aspect_ratio} is very slender: above L/h ≈ \
+            "{length_key}: L/h = {} is very slender: above L/h ≈ \
              {MAX_CALIBRATED_ASPECT_RATIO} the gain calibration to a voltage limit may find no \
              gain (the peak voltage no longer reaches the limit); give control.gain instead, \
-             or a smaller L/h"
+             or a smaller L/h",
+            short_number(aspect_ratio)
         ));
     }
     if response.tip_deflection_ratio > MAX_LINEAR_TIP_DEFLECTION_RATIO {
@@ -492,7 +494,7 @@ fn resolve(
             "initial.tip_deflection_ratio: W(L,0)/L = {} is far outside linear \
              (small-deflection) theory, which the model is (valid for W/L ≲ \
              {MAX_LINEAR_TIP_DEFLECTION_RATIO}); the response only scales with it",
-            response.tip_deflection_ratio
+            short_number(response.tip_deflection_ratio)
         ));
     }
     Ok(Case {
@@ -514,6 +516,15 @@ fn resolve(
         controller,
         response,
     })
+}
+
+/// `value` in plain notation for moderate magnitudes, else in exponent form (`1e300`).
+fn short_number(value: f64) -> String {
+    if value == 0.0 || (1e-3..1e6).contains(&value.abs()) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
 }
 
 /// A length given either absolutely (`table.key`, m) or as a ratio to the laminate

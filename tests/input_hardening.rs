@@ -639,7 +639,7 @@ fn questionable_values_are_warned_about_by_the_library_and_printed_by_the_cli() 
     )
     .unwrap();
     assert_eq!(case.warnings.len(), 2, "{:?}", case.warnings);
-    assert!(case.warnings[0].starts_with("beam.aspect_ratio: "));
+    assert!(case.warnings[0].starts_with("beam.aspect_ratio: L/h = 1e-6 "));
     assert!(case.warnings[1].starts_with("initial.tip_deflection_ratio: "));
     let slender = parse(
         PAPER,

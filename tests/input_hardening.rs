@@ -666,7 +666,9 @@ fn a_failed_calibration_says_what_to_change() {
     let (code, _, err) = cli(&["simulate", &paper_path(), "--set", "beam.aspect_ratio=1e6"]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("lower beam.aspect_ratio") && err.contains("control.gain"),
+        err.contains("at L/h = 1.0000e6 ")
+            && err.contains("lower beam.aspect_ratio")
+            && err.contains("control.gain"),
         "{err}"
     );
 }

@@ -643,7 +643,7 @@ pub fn with_calibration_hint(error: Error, model: &Model, voltage_limit: f64) ->
         } => Error::Numerical {
             stage: "gain calibration",
             detail: format!(
-                "{detail}; at L/h = {} no gain may make the peak voltage {voltage_limit} V: \
+                "{detail}; at L/h = {:.4e} no gain may make the peak voltage {voltage_limit} V: \
                  lower beam.aspect_ratio (the calibration works up to L/h of a few hundred \
                  for the paper's stack), change control.voltage_limit, or give a fixed \
                  control.gain instead",

@@ -174,7 +174,7 @@ impl Case {
 
 /// Reads and validates a case file, applying `overrides` (`key.path=value`).
 pub fn load(path: &Path, overrides: &[String]) -> Result<Case> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let bytes = std::fs::read(path).map_err(|e| {
         Error::Case(Box::new(CaseError {
             file: path.to_path_buf(),
             key: None,
@@ -182,6 +182,25 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Case> {
             span: None,
             source: String::new(),
             rule: format!("cannot read the case file: {e}"),
+            from_override: None,
+        }))
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        // Point at the first byte that is not UTF-8 (the text before it is).
+        let valid = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let before = String::from_utf8_lossy(&bytes[..valid]).into_owned();
+        let (line, column) = line_column(&before, before.len());
+        Error::Case(Box::new(CaseError {
+            file: path.to_path_buf(),
+            key: None,
+            location: Some((line, column)),
+            span: None,
+            source: String::new(),
+            rule: format!(
+                "the case file is not UTF-8 text: byte 0x{:02x} at line {line}, column {column}",
+                bytes[valid]
+            ),
             from_override: None,
         }))
     })?;
@@ -455,17 +474,19 @@ fn resolve(
     };
     if aspect_ratio < MIN_BEAM_ASPECT_RATIO {
         warnings.push(format!(
-            "{length_key}: L/h = {aspect_ratio} is not a beam: beam theories (Timoshenko and \
+            "{length_key}: L/h = {} is not a beam: beam theories (Timoshenko and \
              Euler–Bernoulli alike) need a length of at least a few thicknesses \
-             (L/h ≥ {MIN_BEAM_ASPECT_RATIO}); the results are not physical"
+             (L/h ≥ {MIN_BEAM_ASPECT_RATIO}); the results are not physical",
+            short_number(aspect_ratio)
         ));
     }
     if aspect_ratio > MAX_CALIBRATED_ASPECT_RATIO {
         warnings.push(format!(
-            "{length_key}: L/h = {aspect_ratio} is very slender: above L/h ≈ \
+            "{length_key}: L/h = {} is very slender: above L/h ≈ \
              {MAX_CALIBRATED_ASPECT_RATIO} the gain calibration to a voltage limit may find no \
              gain (the peak voltage no longer reaches the limit); give control.gain instead, \
-             or a smaller L/h"
+             or a smaller L/h",
+            short_number(aspect_ratio)
         ));
     }
     if response.tip_deflection_ratio > MAX_LINEAR_TIP_DEFLECTION_RATIO {
@@ -473,7 +494,7 @@ fn resolve(
             "initial.tip_deflection_ratio: W(L,0)/L = {} is far outside linear \
              (small-deflection) theory, which the model is (valid for W/L ≲ \
              {MAX_LINEAR_TIP_DEFLECTION_RATIO}); the response only scales with it",
-            response.tip_deflection_ratio
+            short_number(response.tip_deflection_ratio)
         ));
     }
     Ok(Case {
@@ -495,6 +516,15 @@ fn resolve(
         controller,
         response,
     })
+}
+
+/// `value` in plain notation for moderate magnitudes, else in exponent form (`1e300`).
+fn short_number(value: f64) -> String {
+    if value == 0.0 || (1e-3..1e6).contains(&value.abs()) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
 }
 
 /// A length given either absolutely (`table.key`, m) or as a ratio to the laminate

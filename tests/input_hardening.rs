@@ -639,7 +639,7 @@ fn questionable_values_are_warned_about_by_the_library_and_printed_by_the_cli() 
     )
     .unwrap();
     assert_eq!(case.warnings.len(), 2, "{:?}", case.warnings);
-    assert!(case.warnings[0].starts_with("beam.aspect_ratio: "));
+    assert!(case.warnings[0].starts_with("beam.aspect_ratio: L/h = 1e-6 "));
     assert!(case.warnings[1].starts_with("initial.tip_deflection_ratio: "));
     let slender = parse(
         PAPER,
@@ -666,7 +666,9 @@ fn a_failed_calibration_says_what_to_change() {
     let (code, _, err) = cli(&["simulate", &paper_path(), "--set", "beam.aspect_ratio=1e6"]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("lower beam.aspect_ratio") && err.contains("control.gain"),
+        err.contains("at L/h = 1.0000e6 ")
+            && err.contains("lower beam.aspect_ratio")
+            && err.contains("control.gain"),
         "{err}"
     );
 }

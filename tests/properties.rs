@@ -131,11 +131,11 @@ fn number() -> impl Strategy<Value = String> {
     ]
 }
 
-/// A voltage limit: ordinary, or zero and negative. Not huge: a calibrated gain of 1e30
-/// hangs in the peak search (a known issue handled elsewhere, issue 7 item 4).
+/// A voltage limit: ordinary, unreachable (1e12 V: the calibration walks up to gains where
+/// the loop loses its accuracy and must say so), or zero and negative.
 fn voltage_limit() -> impl Strategy<Value = String> {
     prop_oneof![
-        4 => (0.0f64..4.0).prop_map(|e| format!("{:e}", 10f64.powf(e))),
+        4 => (0.0f64..12.0).prop_map(|e| format!("{:e}", 10f64.powf(e))),
         1 => prop::sample::select(vec!["0", "-500", "nan", "\"500\""]).prop_map(str::to_string),
     ]
 }
@@ -246,9 +246,8 @@ fn schema_case() -> impl Strategy<Value = String> {
             "\"none\"",
             "\"lqr\"",
         ])),
-        // Gains stay below 1e8: a loop at gain 1e30 hangs in the peak search (a known
-        // issue handled elsewhere).
-        prop::option::of((-2.0f64..8.0).prop_map(|e| format!("{:e}", 10f64.powf(e)))),
+        // Gains up to 1e32: extreme gains must be refused quickly, never hang.
+        prop::option::of((-2.0f64..32.0).prop_map(|e| format!("{:e}", 10f64.powf(e)))),
         prop::option::of(voltage_limit()),
         prop::option::of(any::<bool>()),
     );
@@ -403,22 +402,14 @@ fn cheap_command(case: &str, pick: u8) -> Vec<String> {
     }
 }
 
-/// An expensive command, for the few inputs that get one: small meshes, and without the
-/// values known to make the response search hang (a tip mass of tonnes, a shear correction
-/// of 1e-9, gains of 1e30: reported to the response code's owner, not this file's to fix).
+/// An expensive command, for the few inputs that get one: small meshes (any tip mass, shear
+/// correction and gain the case gives, however extreme).
 fn closed_loop_command(case: &str, pick: u8) -> Vec<String> {
     let mut args = match pick % 2 {
         0 => strings(&["simulate", case]),
         _ => strings(&["stability", case, "--json"]),
     };
-    args.extend(strings(&[
-        "--set",
-        "beam.elements=3",
-        "--set",
-        "tip_mass=none",
-        "--set",
-        "beam.shear_correction=none",
-    ]));
+    args.extend(strings(&["--set", "beam.elements=3"]));
     args
 }
 

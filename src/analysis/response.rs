@@ -580,7 +580,17 @@ fn calibrate_on(
         *last_global.borrow_mut() = Some(response);
         Ok((peak.value, peak.time))
     };
-    let (p0, t0) = global(start)?;
+    let (p0, t0) = global(start).map_err(|e| match e {
+        Error::Numerical { detail, .. } => Error::Numerical {
+            stage: "gain calibration",
+            detail: format!(
+                "the first trial gain G = {start:e} (the first-order estimate for \
+                 {voltage_limit} V) failed: {detail}. Lower control.voltage_limit or give \
+                 control.gain"
+            ),
+        },
+        other => other,
+    })?;
     // Follow the peak locally from where it was last seen; the window is a few periods of
     // the fastest mode around it.
     let last_time = std::cell::Cell::new(t0);
@@ -598,7 +608,8 @@ fn calibrate_on(
     };
     if let Ok((gain, peak)) = solve_for_limit(start, p0, voltage_limit, &local, MAX_FOLLOWING_STEPS)
     {
-        let (confirmed, _) = global(gain)?;
+        // (A failed confirmation falls through to the global iteration, which says why.)
+        let confirmed = global(gain).map_or(f64::NAN, |(value, _)| value);
         if (confirmed - peak).abs() <= CALIBRATION_TOLERANCE * voltage_limit {
             let calibration = Calibration {
                 gain,
@@ -799,22 +810,29 @@ pub fn simulate_into(
     }
 }
 
+/// Above this `L/h` a failed calibration always suggests a shorter beam.
+const SLENDER_HINT_ASPECT_RATIO: f64 = 500.0;
+
 /// A failed gain calibration, with what to change.
 pub fn with_calibration_hint(error: Error, model: &Model, voltage_limit: f64) -> Error {
     match error {
         Error::Numerical {
             stage: "gain calibration",
             detail,
-        } => Error::Numerical {
-            stage: "gain calibration",
-            detail: format!(
+        } if !detail.contains("control.voltage_limit")
+            || model.length > SLENDER_HINT_ASPECT_RATIO * model.section.thickness =>
+        {
+            Error::Numerical {
+                stage: "gain calibration",
+                detail: format!(
                 "{detail}; at L/h = {:.4e} no gain may make the peak voltage {voltage_limit} V: \
                  lower beam.aspect_ratio (the calibration works up to L/h of a few hundred \
                  for the paper's stack), change control.voltage_limit, or give a fixed \
                  control.gain instead",
                 model.length / model.section.thickness
             ),
-        },
+            }
+        }
         other => other,
     }
 }

@@ -804,6 +804,7 @@ fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> 
                 "gain": sim.gain,
                 "peak_voltage": sim.peak_voltage,
                 "peak_voltage_time": sim.peak_voltage_time,
+                "peak_window": sim.peak_window,
                 "settling_time": sim.settling_time,
                 "settling": sim.settling,
                 "peak_voltage_error": sim.peak_voltage_error,
@@ -837,6 +838,11 @@ fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> 
     t.row(vec![
         "  at t".into(),
         num(sim.peak_voltage_time),
+        "s".into(),
+    ]);
+    t.row(vec![
+        "  searched on [0, T], T".into(),
+        num(sim.peak_window),
         "s".into(),
     ]);
     t.row(vec![

@@ -256,6 +256,9 @@ pub struct Simulation {
     pub peak_voltage: f64,
     /// Time of the peak voltage (s).
     pub peak_voltage_time: f64,
+    /// The peak was searched on `[0, peak_window]` (s): the whole response when it settles,
+    /// the initial transient when it does not, `end_time` when given.
+    pub peak_window: f64,
     /// Initial tip deflection `W(L,0)` (m).
     pub initial_tip_deflection: f64,
     /// 2 % settling time (s): the last time `|W(L,t)| = 0.02 |W(L,0)|`; `None` when the loop
@@ -895,6 +898,7 @@ fn simulate_exact(
         method: Method::Exact,
         peak_voltage: peak.value,
         peak_voltage_time: peak.time,
+        peak_window,
         initial_tip_deflection: response.initial_tip_deflection,
         settling_time,
         settling,
@@ -1240,6 +1244,7 @@ fn simulate_saturated(
         method: Method::Newmark,
         peak_voltage: peak.0,
         peak_voltage_time: peak.1,
+        peak_window: t,
         initial_tip_deflection: initial,
         settling_time,
         settling: if settling_time.is_some() {

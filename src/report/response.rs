@@ -90,8 +90,16 @@ pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
         },
         Chart {
             title: format!(
-                "actuator voltage (gain G = {:.4e}, peak {:.1} V)",
-                simulation.gain, simulation.peak_voltage
+                "actuator voltage (gain G = {:.4e}, peak {:.1} V{})",
+                simulation.gain,
+                simulation.peak_voltage,
+                // A loop that does not settle is calibrated on its initial transient.
+                match h.time.last() {
+                    Some(&end) if simulation.peak_window < end => {
+                        format!(" in the first {:.3} ms", simulation.peak_window * 1e3)
+                    }
+                    _ => String::new(),
+                }
             ),
             x_label: "time t (ms)".into(),
             y_label: "voltage V(t) (V)".into(),

@@ -121,7 +121,7 @@ fn sweep_finishes_other_points_when_one_is_too_large() {
         "{csv}"
     );
     assert!(
-        lines[2].starts_with("100000,on,,,,,\"refused: beam.elements: "),
+        lines[2].starts_with("100000,on,,,,,,\"refused: beam.elements: "),
         "{csv}"
     );
 }
@@ -141,7 +141,7 @@ fn sweep_refuses_an_invalid_point_and_runs_the_valid_ones() {
     assert_eq!(code, 1, "{err}");
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     assert!(
-        csv.contains("-3,on,,,,,refused: beam.aspect_ratio: must be a finite number > 0"),
+        csv.contains("-3,on,,,,,,refused: beam.aspect_ratio: must be a finite number > 0"),
         "{csv}"
     );
     assert!(csv.contains("\n10,on,") && csv.contains(",ok\n"), "{csv}");

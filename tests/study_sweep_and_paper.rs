@@ -60,7 +60,7 @@ fn a_compared_sweep_writes_its_files_and_the_ratio_is_eb_over_timoshenko() {
     let mut reader = csv::Reader::from_path(dir.join("sweep.csv")).unwrap();
     let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(
-        &header[..9],
+        &header[..11],
         [
             "beam.aspect_ratio",
             "tip_mass",
@@ -70,7 +70,9 @@ fn a_compared_sweep_writes_its_files_and_the_ratio_is_eb_over_timoshenko() {
             "settling_time_timoshenko",
             "settling_ratio",
             "stable_euler_bernoulli",
-            "stable_timoshenko"
+            "stable_timoshenko",
+            "verdict_euler_bernoulli",
+            "verdict_timoshenko"
         ]
     );
     let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
@@ -90,6 +92,7 @@ fn a_compared_sweep_writes_its_files_and_the_ratio_is_eb_over_timoshenko() {
         // Settling times are tens of ms for these beams, and both loops are stable.
         assert!(eb > 1e-3 && eb < 1.0 && t > 1e-3 && t < 1.0);
         assert_eq!(&row[column("stable_timoshenko")], "true");
+        assert_eq!(&row[column("verdict_timoshenko")], "stable");
         let gain: f64 = row[column("gain_timoshenko")].parse().unwrap();
         assert!(gain > 0.0);
     }
@@ -154,7 +157,7 @@ fn a_plain_sweep_reports_gain_peak_settling_and_stability() {
     let header = text.lines().next().unwrap();
     assert_eq!(
         header,
-        "beam.elements,tip_mass,gain,peak_voltage,settling_time,stable,status"
+        "beam.elements,tip_mass,gain,peak_voltage,settling_time,stable,verdict,status"
     );
     for line in text.lines().skip(1) {
         let cells: Vec<&str> = line.split(',').collect();

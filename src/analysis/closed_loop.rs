@@ -163,7 +163,7 @@ pub struct LeastDamped {
 }
 
 /// Stability verdict of a linear loop: one definition, used by every command and study.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
     /// All `Re λ < 0` (certified): every disturbance decays.

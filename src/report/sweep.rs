@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use crate::analysis::closed_loop::Verdict;
 use crate::error::Result;
 use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::{csv_number, csv_string, write_atomic};
@@ -26,12 +27,25 @@ pub fn sweep_header(result: &SweepResult) -> Vec<String> {
             "settling_ratio",
             "stable_euler_bernoulli",
             "stable_timoshenko",
+            "verdict_euler_bernoulli",
+            "verdict_timoshenko",
         ],
-        Compare::Nothing => &["gain", "peak_voltage", "settling_time", "stable"],
+        Compare::Nothing => &["gain", "peak_voltage", "settling_time", "stable", "verdict"],
     };
     header.extend(rest.iter().map(|s| s.to_string()));
     header.push("status".into());
     header
+}
+
+/// The verdict as a CSV word: `stable`, `marginal`, `unstable`, `undecided`.
+fn verdict_key(verdict: Verdict) -> String {
+    match verdict {
+        Verdict::AsymptoticallyStable => "stable",
+        Verdict::Marginal => "marginal",
+        Verdict::Unstable => "unstable",
+        Verdict::Undecided => "undecided",
+    }
+    .to_string()
 }
 
 fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<String> {
@@ -61,6 +75,8 @@ fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<String> {
                 csv_number(row.settling_ratio()),
                 flag(e.stable),
                 flag(t.stable),
+                verdict_key(e.verdict),
+                verdict_key(t.verdict),
                 "ok".into(),
             ]);
         }
@@ -70,11 +86,12 @@ fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<String> {
                 csv_number(Some(s.peak_voltage)),
                 csv_number(s.settling_time),
                 flag(s.stable),
+                verdict_key(s.verdict),
                 "ok".into(),
             ]);
         }
         (Outcome::Failed(_) | Outcome::Refused(_), compare) => {
-            let empty = if compare == Compare::Theory { 7 } else { 4 };
+            let empty = if compare == Compare::Theory { 9 } else { 5 };
             cells.extend(std::iter::repeat_n(String::new(), empty));
             cells.push(row.outcome.status());
         }

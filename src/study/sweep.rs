@@ -8,6 +8,7 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::closed_loop::Verdict;
 use crate::analysis::response::simulate;
 use crate::case::Case;
 use crate::control::{ControlLaw, Gain};
@@ -229,6 +230,8 @@ pub struct Summary {
     pub settling_time: Option<f64>,
     /// Asymptotically stable.
     pub stable: bool,
+    /// The stability verdict (asymptotically stable, marginal, unstable or undecided).
+    pub verdict: Verdict,
     /// Largest closed-loop real part (1/s).
     pub max_real_part: f64,
 }
@@ -420,6 +423,7 @@ pub fn summarise(case: &Case) -> Result<Summary> {
         peak_voltage: sim.peak_voltage,
         settling_time: sim.settling_time,
         stable: sim.stability.stable,
+        verdict: sim.stability.verdict,
         max_real_part: sim.stability.max_real_part,
     })
 }

@@ -113,9 +113,6 @@ pub struct ClosedLoop {
     pub condition_numbers: Vec<f64>,
     /// The sign of each `Re λₖ`, decided by its error bound or by the structure of the loop.
     pub signs: Vec<Sign>,
-    /// Whether `A + Aᵀ ≤ 0` holds exactly (collocated feedback with `G ≥ 0`): then
-    /// `Re λ ≤ 0` for every eigenvalue, whatever the rounding.
-    pub dissipative: bool,
     /// How the stability verdict is decided.
     pub basis: VerdictBasis,
     /// Largest eigenpair residual `‖A v − λ v‖ / (‖A‖ ‖v‖)`.
@@ -394,7 +391,6 @@ impl ClosedLoop {
             error_bounds,
             condition_numbers: conditions,
             signs,
-            dissipative,
             basis,
             eigen_residual,
             state_norm,
@@ -422,7 +418,7 @@ impl ClosedLoop {
     /// certified).
     fn output_rate(&self, k: usize) -> c64 {
         let lambda = self.eigenvalues[k];
-        match (self.signs[k], self.dissipative) {
+        match (self.signs[k], self.dissipative()) {
             (Sign::Zero, _) | (Sign::Undecided, true) => c64::new(0.0, lambda.im),
             (Sign::Undecided, false) => c64::new(lambda.re.max(f64::MIN_POSITIVE), lambda.im),
             _ => lambda,
@@ -532,20 +528,32 @@ impl ClosedLoop {
         let size = h.len();
         let mut amplitudes = Vec::with_capacity(size / 2 + 1);
         let mut rates = Vec::with_capacity(size / 2 + 1);
-        for k in 0..size {
-            let lambda = self.eigenvalues[k];
-            if lambda.im < 0.0 {
-                continue;
-            }
+        for (k, weight) in self.pair_representatives() {
             let mut hv = c64::new(0.0, 0.0);
             for i in 0..size {
                 hv += self.eigenvectors[(i, k)] * h[i];
             }
-            let weight = if lambda.im > 0.0 { 2.0 } else { 1.0 };
             amplitudes.push(hv * c[k] * weight);
             rates.push(self.output_rate(k));
         }
         ExponentialSum { amplitudes, rates }
+    }
+
+    /// The eigenvalues that stand for their conjugate pairs, `(k, weight)` with `Im λₖ ≥ 0`
+    /// and weight 2 for a pair (`2 Re(a e^{λt})`), 1 for a real eigenvalue: the order of the
+    /// components of every [`output`](Self::output).
+    pub fn pair_representatives(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.eigenvalues
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.im >= 0.0)
+            .map(|(k, l)| (k, if l.im > 0.0 { 2.0 } else { 1.0 }))
+    }
+
+    /// Whether `A + Aᵀ ⪯ 0` holds exactly (collocated feedback with `G > 0`): then
+    /// `Re λ ≤ 0` for every eigenvalue, whatever the rounding.
+    pub fn dissipative(&self) -> bool {
+        self.basis == VerdictBasis::Structure
     }
 
     /// A first-order bound of how far the eigenvalue errors can move an output `y` of
@@ -557,9 +565,9 @@ impl ClosedLoop {
     ///
     /// with `δλₖ` the [`error_bounds`](Self::error_bounds) (`y` must come from `output`).
     pub fn output_error(&self, y: &ExponentialSum, window: f64) -> f64 {
-        let bounds = (0..self.eigenvalues.len())
-            .filter(|&k| self.eigenvalues[k].im >= 0.0)
-            .map(|k| self.error_bounds[k]);
+        let bounds = self
+            .pair_representatives()
+            .map(|(k, _)| self.error_bounds[k]);
         y.amplitudes
             .iter()
             .zip(&y.rates)
@@ -594,13 +602,8 @@ impl ClosedLoop {
     pub fn energy_at(&self, c: &[c64], t: f64) -> f64 {
         let size = c.len();
         let mut z = vec![0.0; size];
-        for k in 0..size {
-            let lambda = self.eigenvalues[k];
-            if lambda.im < 0.0 {
-                continue;
-            }
-            let weight = if lambda.im > 0.0 { 2.0 } else { 1.0 };
-            let w = c[k] * (lambda * t).exp() * weight;
+        for (k, weight) in self.pair_representatives() {
+            let w = c[k] * (self.eigenvalues[k] * t).exp() * weight;
             for (i, zi) in z.iter_mut().enumerate() {
                 *zi += (self.eigenvectors[(i, k)] * w).re;
             }

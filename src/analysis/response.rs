@@ -959,14 +959,9 @@ fn exact_history(
     let rates = outputs[0].rates.clone();
     // State modes u_k = v_k c_k (×2 for a conjugate pair), in the order of `rates`.
     let size = c.len();
-    let state_modes: Vec<Vec<c64>> = (0..size)
-        .filter(|&k| closed.eigenvalues[k].im >= 0.0)
-        .map(|k| {
-            let weight = if closed.eigenvalues[k].im > 0.0 {
-                2.0
-            } else {
-                1.0
-            };
+    let state_modes: Vec<Vec<c64>> = closed
+        .pair_representatives()
+        .map(|(k, weight)| {
             (0..size)
                 .map(|i| closed.eigenvectors[(i, k)] * c[k] * weight)
                 .collect()
@@ -1128,7 +1123,7 @@ fn simulate_saturated(
     let level = SETTLING_BAND * initial.abs();
     // Energy bound: |W(L)| ≤ sqrt(2 F wᵀK⁻¹w), w the tip-deflection row.
     let compliance = solve_static(model, StaticLoad::TipLoad(1.0))?.tip_deflection;
-    let collocated = closed.dissipative;
+    let collocated = closed.dissipative();
     let accel = |q: &[f64], v: f64| -> Vec<f64> {
         (0..n)
             .map(|k| -omegas[k] * omegas[k] * q[k] + b[k] * v)

@@ -529,8 +529,9 @@ impl ExponentialSum {
             return Ok(Some(0.0));
         }
         let settled = self.first_time_where(end, |t| self.tail_bound(t) < level);
+        let terms = self.terms();
         let mut work = 0usize;
-        match self.clear_backward(level, 0.0, settled, &mut work)? {
+        match self.clear_backward(&terms, level, 0.0, settled, &mut work)? {
             Clearance::All => Ok(Some(0.0)),
             Clearance::Touch { at } => Ok(Some(at)),
             Clearance::Found {
@@ -548,7 +549,7 @@ impl ExponentialSum {
                         lo = mid;
                         continue;
                     }
-                    match self.clear_backward(level, mid, hi, &mut work)? {
+                    match self.clear_backward(&terms, level, mid, hi, &mut work)? {
                         Clearance::All => hi = mid,
                         Clearance::Found {
                             point,
@@ -567,11 +568,17 @@ impl ExponentialSum {
 
     /// Walks `[lo, hi]` backward from `hi` (where `|y| < level` on `[hi, ∞)`), clearing
     /// blocks whose bound is below the level and splitting the others, later half first.
-    fn clear_backward(&self, level: f64, lo: f64, hi: f64, work: &mut usize) -> Result<Clearance> {
+    fn clear_backward(
+        &self,
+        terms: &Terms,
+        level: f64,
+        lo: f64,
+        hi: f64,
+        work: &mut usize,
+    ) -> Result<Clearance> {
         const STAGE: &str = "settling time";
         let mut cleared = hi;
         let mut width = self.chunk_width(hi);
-        let terms = self.terms();
         let mut pending: Vec<(f64, f64)> = Vec::new();
         loop {
             let (a, b) = match pending.pop() {
@@ -589,7 +596,7 @@ impl ExponentialSum {
                     ),
                 ));
             }
-            let block = self.block_bound(&terms, a, b, STAGE)?;
+            let block = self.block_bound(terms, a, b, STAGE)?;
             if block.bound < level {
                 cleared = a;
                 width = 2.0 * (b - a);

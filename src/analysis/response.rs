@@ -779,36 +779,36 @@ pub fn simulate_into(
 ) -> Result<Simulation> {
     options.validate()?;
     let law = controller.law;
-    match (controller.gain, controller.saturation) {
-        (Gain::Calibrated { voltage_limit }, None) => {
-            // The plant modes and, usually, the final response are the calibration's.
+    let hint = |voltage_limit: f64| move |e| with_calibration_hint(e, model, voltage_limit);
+    match controller.saturation {
+        None => {
+            // One set of plant modes; a calibration usually leaves its final response.
             let plant = Plant::new(model, options.tip_deflection_ratio)?;
-            let (calibration, last) = calibrate_on(model, &plant, law, voltage_limit, options)
-                .map_err(|e| with_calibration_hint(e, model, voltage_limit))?;
+            let (gain, last) = match controller.gain {
+                Gain::Fixed(g) => (g, None),
+                Gain::Calibrated { voltage_limit } => {
+                    let (calibration, last) =
+                        calibrate_on(model, &plant, law, voltage_limit, options)
+                            .map_err(hint(voltage_limit))?;
+                    (calibration.gain, last)
+                }
+            };
             let response = match last {
-                Some(response) if response.closed.gain == calibration.gain => response,
-                _ => exact_response_of(model, &plant, law, calibration.gain)?,
+                Some(response) if response.closed.gain == gain => response,
+                _ => exact_response_of(model, &plant, law, gain)?,
             };
             simulate_exact(model, response, options, sink)
         }
-        (gain, saturation) => {
-            let gain = match gain {
+        Some(limit) => {
+            let gain = match controller.gain {
                 Gain::Fixed(g) => g,
                 Gain::Calibrated { voltage_limit } => {
                     calibrate_gain(model, law, voltage_limit, options)
-                        .map_err(|e| with_calibration_hint(e, model, voltage_limit))?
+                        .map_err(hint(voltage_limit))?
                         .gain
                 }
             };
-            match saturation {
-                None => simulate_exact(
-                    model,
-                    exact_response(model, law, gain, options.tip_deflection_ratio)?,
-                    options,
-                    sink,
-                ),
-                Some(limit) => simulate_saturated(model, law, gain, limit, options, sink),
-            }
+            simulate_saturated(model, law, gain, limit, options, sink)
         }
     }
 }

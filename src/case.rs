@@ -22,6 +22,7 @@ use serde::Deserialize;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use crate::analysis::closed_loop::Route;
 use crate::analysis::response::{ResponseOptions, DEFAULT_TIP_DEFLECTION_RATIO};
 use crate::budget::{Limits, Work};
 use crate::control::{ControlLaw, Controller};
@@ -160,6 +161,7 @@ impl Case {
                 "end_time": self.response.end_time,
                 "output_step": self.response.output_step,
                 "time_step": self.response.time_step,
+                "closed_loop": self.response.route,
             },
         });
         // FNV-1a, 64 bits, of the canonical JSON (serde_json keeps key order stable).
@@ -303,6 +305,7 @@ struct SimulationInput {
     end_time: Option<f64>,
     output_step: Option<f64>,
     time_step: Option<f64>,
+    closed_loop: Option<Route>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -463,6 +466,7 @@ fn resolve(
         record_history: true,
         history_end: None,
         limits: Limits::default(),
+        route: input.simulation.closed_loop.unwrap_or_default(),
     };
     response.validate()?;
     let aspect_ratio = length / thickness;
@@ -1072,7 +1076,7 @@ fn expected_in_words(message: &str) -> String {
         ("struct MaterialInput", "keys `youngs_modulus`, `shear_modulus`, `density`, `d31`, `permittivity`"),
         ("struct ControlInput", "keys `law`, `gain`, `voltage_limit`, `saturate`"),
         ("struct InitialInput", "key `tip_deflection_ratio`"),
-        ("struct SimulationInput", "keys `end_time`, `output_step`, `time_step`"),
+        ("struct SimulationInput", "keys `end_time`, `output_step`, `time_step`, `closed_loop`"),
     ];
     let mut out = message.to_string();
     for (name, keys) in TABLES {

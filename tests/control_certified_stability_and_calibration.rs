@@ -12,7 +12,7 @@
 
 mod common;
 
-use common::{paper_model, paper_tip_mass};
+use common::{dense_loop, paper_model, paper_tip_mass};
 use smartbeam::analysis::closed_loop::{ClosedLoop, Sign, Verdict, VerdictBasis};
 use smartbeam::analysis::response::{
     calibrate_gain, peak_voltage, simulate, ResponseOptions, Settling,
@@ -40,10 +40,11 @@ fn fine_mesh_collocated_loop_is_asymptotically_stable_not_marginal() {
     assert!(s.max_real_part < 0.0);
     // Independent: the least-damped eigenvalue against −½ G J1² bₖ² for the mode with the
     // smallest |bₖ| (weak damping, first-order perturbation); b = Φᵀ D from the plant modes.
-    let plant = smartbeam::analysis::closed_loop::PlantModes::new(&model).unwrap();
+    let plant = smartbeam::analysis::plant_modes::PlantModes::with_shapes(&model).unwrap();
     let j1 = model.section.actuation_coefficient;
     let b_min = plant
         .project(&model.actuator)
+        .unwrap()
         .iter()
         .map(|b| b.abs())
         .fold(f64::INFINITY, f64::min);
@@ -63,22 +64,26 @@ fn eigenvalue_signs_come_with_error_bounds() {
     // Non-collocated loop (Euler–Bernoulli law on the Timoshenko beam with the tip mass, the
     // paper's Figure 5): every sign is decided by |Re λ| > bound, and the bounds are tiny.
     let model = paper_model(Theory::Timoshenko, 10.0, 10, Some(paper_tip_mass()));
-    let closed = ClosedLoop::new(&model, ControlLaw::EulerBernoulli, 1726.0).unwrap();
-    let s = closed.stability();
-    assert_eq!(s.basis, VerdictBasis::ErrorBounds);
-    for ((l, bound), sign) in s.eigenvalues.iter().zip(&s.error_bounds).zip(&s.signs) {
-        assert!(*bound > 0.0 && *bound < 1e-5 * l[0].hypot(l[1]));
-        match sign {
-            Sign::Positive => assert!(l[0] > *bound),
-            Sign::Negative => assert!(l[0] < -bound),
-            other => panic!("{other:?} at {l:?}"),
+    let structured = ClosedLoop::new(&model, ControlLaw::EulerBernoulli, 1726.0).unwrap();
+    let closed = dense_loop(&model, ControlLaw::EulerBernoulli, 1726.0);
+    for route in [&structured, &closed] {
+        let s = route.stability();
+        assert_eq!(s.basis, VerdictBasis::ErrorBounds);
+        for ((l, bound), sign) in s.eigenvalues.iter().zip(&s.error_bounds).zip(&s.signs) {
+            assert!(*bound > 0.0 && *bound < 1e-5 * l[0].hypot(l[1]));
+            match sign {
+                Sign::Positive => assert!(l[0] > *bound),
+                Sign::Negative => assert!(l[0] < -bound),
+                other => panic!("{other:?} at {l:?}"),
+            }
         }
+        assert_eq!(s.verdict, Verdict::Unstable);
+        assert_eq!(s.growing_modes.len(), 3);
     }
-    assert_eq!(s.verdict, Verdict::Unstable);
-    assert_eq!(s.growing_modes.len(), 3);
     // The left eigenvectors are V⁻¹: V⁻¹ V = I.
+    let dense = closed.dense.as_ref().expect("dense route");
     let size = closed.eigenvalues.len();
-    let inverse = closed
+    let inverse = dense
         .left_eigenvectors
         .as_ref()
         .expect("non-collocated: V⁻¹");
@@ -86,7 +91,7 @@ fn eigenvalue_signs_come_with_error_bounds() {
         for j in 0..size {
             let mut sum = faer::c64::new(0.0, 0.0);
             for k in 0..size {
-                sum += inverse[(i, k)] * closed.eigenvectors[(k, j)];
+                sum += inverse[(i, k)] * dense.eigenvectors[(k, j)];
             }
             let expected = if i == j { 1.0 } else { 0.0 };
             assert!((sum - faer::c64::new(expected, 0.0)).norm() < 1e-9);
@@ -101,14 +106,17 @@ fn structural_condition_numbers_equal_those_from_the_inverse() {
     use faer::linalg::solvers::DenseSolveCore;
     let model = paper_model(Theory::Timoshenko, 10.0, 10, Some(paper_tip_mass()));
     for gain in [1.0, 1633.0, 1e5] {
-        let closed = ClosedLoop::new(&model, ControlLaw::Timoshenko, gain).unwrap();
-        assert!(closed.left_eigenvectors.is_none());
-        let inverse = closed.eigenvectors.partial_piv_lu().inverse();
+        let closed = dense_loop(&model, ControlLaw::Timoshenko, gain);
+        let dense = closed.dense.as_ref().expect("dense route");
+        assert!(dense.left_eigenvectors.is_none());
+        let inverse = dense.eigenvectors.partial_piv_lu().inverse();
+        // The structured route's κ from its explicit eigenvectors, matched by eigenvalue.
+        let structured = ClosedLoop::new(&model, ControlLaw::Timoshenko, gain).unwrap();
         let size = closed.eigenvalues.len();
         for k in 0..size {
             let (mut xx, mut yy) = (0.0, 0.0);
             for i in 0..size {
-                xx += closed.eigenvectors[(i, k)].norm_sqr();
+                xx += dense.eigenvectors[(i, k)].norm_sqr();
                 yy += inverse[(k, i)].norm_sqr();
             }
             let reference = (xx * yy).sqrt();
@@ -116,6 +124,19 @@ fn structural_condition_numbers_equal_those_from_the_inverse() {
             assert!(
                 (kappa - reference).abs() <= 1e-6 * reference,
                 "G = {gain}, k = {k}: {kappa} vs {reference}"
+            );
+            let lambda = closed.eigenvalues[k];
+            let twin = (0..size)
+                .min_by(|&a, &b| {
+                    (structured.eigenvalues[a] - lambda)
+                        .norm()
+                        .total_cmp(&(structured.eigenvalues[b] - lambda).norm())
+                })
+                .unwrap();
+            let kappa = structured.condition_numbers[twin];
+            assert!(
+                (kappa - reference).abs() <= 1e-6 * reference,
+                "structured, G = {gain}, k = {k}: {kappa} vs {reference}"
             );
         }
     }
@@ -172,24 +193,111 @@ fn results_never_contradict_their_verdict() {
     }
 }
 
+/// Independent reference for `G → ∞` under the collocated law: the feedback then holds the
+/// tip rotation at its initial value, and the actuator moment is the multiplier that does
+/// it. With the tip-rotation DOF `c` held and the free DOFs `f`:
+/// `M_ff y″ + K_ff y = −K_fc φ₀`, `y(0)` from the static shape, `y′(0) = 0`, and
+/// `J1 V = M_cf y″ + K_cf y + K_cc φ₀`. Its peak `|V|` by dense sampling.
+fn pinned_tip_peak_voltage(model: &smartbeam::model::Model) -> f64 {
+    use faer::linalg::solvers::{DenseSolveCore, Solve};
+    use faer::Mat;
+    use smartbeam::analysis::response::initial_state;
+    let n = model.dofs();
+    let c = n - 1;
+    // The actuator acts on the tip rotation only (the patch spans the clamped beam).
+    // (to round-off: the element rotation shapes are nodal at both ends).
+    assert!(model.actuator[..c].iter().all(|x| x.abs() < 1e-12) && model.actuator[c] != 0.0);
+    assert!(model.tip_rotation_row[..c].iter().all(|x| *x == 0.0));
+    let (d0, _) = initial_state(model, 0.05).unwrap();
+    let m = n - 1;
+    let (kff, mff) = (
+        Mat::<f64>::from_fn(m, m, |i, j| model.stiffness[(i, j)]),
+        Mat::<f64>::from_fn(m, m, |i, j| model.mass[(i, j)]),
+    );
+    let phi0 = d0[c];
+    // Mass-normalised modes of the held beam: L = chol(M_ff), C = L⁻¹ K_ff L⁻ᵀ.
+    let l = mff.llt(faer::Side::Lower).unwrap().L().to_owned();
+    let linv = l.partial_piv_lu().inverse();
+    let cmat = &linv * &kff * linv.transpose();
+    let eig = cmat.self_adjoint_eigen(faer::Side::Lower).unwrap();
+    let x = linv.transpose() * eig.U();
+    let omega2: Vec<f64> = (0..m).map(|k| eig.S()[k]).collect();
+    // Static equilibrium with φ held, and the modal amplitudes of y(0) − y_s.
+    let rhs = Mat::<f64>::from_fn(m, 1, |i, _| -model.stiffness[(i, c)] * phi0);
+    let ys = kff.partial_piv_lu().solve(&rhs);
+    let dy = Mat::<f64>::from_fn(m, 1, |i, _| d0[i] - ys[(i, 0)]);
+    let amplitudes = x.transpose() * &mff * &dy;
+    let row =
+        |y: &dyn Fn(usize) -> f64, mat: &Mat<f64>| (0..m).map(|i| mat[(c, i)] * y(i)).sum::<f64>();
+    let constant = row(&|i| ys[(i, 0)], &model.stiffness) + model.stiffness[(c, c)] * phi0;
+    // Per mode: (K_cf − ω² M_cf) xₖ aₖ.
+    let weights: Vec<f64> = (0..m)
+        .map(|k| {
+            let xk = |i: usize| x[(i, k)];
+            (row(&xk, &model.stiffness) - omega2[k] * row(&xk, &model.mass)) * amplitudes[(k, 0)]
+        })
+        .collect();
+    let j1 = model.section.actuation_coefficient * model.actuator[c];
+    let omegas: Vec<f64> = omega2.iter().map(|w| w.sqrt()).collect();
+    let fastest = omegas.iter().copied().fold(0.0, f64::max);
+    let slowest = omegas.iter().copied().fold(f64::INFINITY, f64::min);
+    let step = 2.0 * std::f64::consts::PI / fastest / 400.0;
+    let end = 1.5 * 2.0 * std::f64::consts::PI / slowest;
+    let mut peak: f64 = 0.0;
+    let mut t = 0.0;
+    while t < end {
+        let v = constant
+            + (0..m)
+                .map(|k| weights[k] * (omegas[k] * t).cos())
+                .sum::<f64>();
+        peak = peak.max((v / j1).abs());
+        t += step;
+    }
+    peak
+}
+
 #[test]
-fn extreme_gains_are_errors_not_results() {
-    // At these gains the tip rotation is pinned, the closed loop is extremely non-normal and
-    // the eigen-decomposition has lost its accuracy (formerly: peaks of inf or 8.8e144 V,
-    // Re λ up to +7.7e11 1/s for a dissipative loop, exit 0; 1e30 never returned).
+fn extreme_gains_reach_the_pinned_tip_limit_or_are_errors() {
+    // As G → ∞ the collocated feedback pins the tip rotation; the peak voltage tends to the
+    // pinned-tip limit (computed independently above) and the least-damped rate decays like
+    // 1/G. The dense route lost its accuracy here (formerly: peaks of inf or 8.8e144 V, Re λ
+    // up to +7.7e11 1/s for a dissipative loop); the certified structured route either
+    // delivers the limit or says it cannot.
     let model = paper_model(Theory::Timoshenko, 10.0, 10, Some(paper_tip_mass()));
+    let limit = pinned_tip_peak_voltage(&model);
+    let mut delivered = Vec::new();
     for gain in [1e12, 1e16, 1e20, 1e25, 1e30, 1e300] {
         let controller = Controller::new(ControlLaw::Timoshenko, Some(gain), None, false).unwrap();
         let start = std::time::Instant::now();
-        let result = simulate(&model, &controller, &ResponseOptions::default());
-        assert!(
-            matches!(result, Err(Error::Numerical { .. })),
-            "G = {gain:e}: {:?}",
-            result.map(|s| (s.peak_voltage, s.settling_time))
-        );
+        let options = ResponseOptions {
+            record_history: false,
+            ..ResponseOptions::default()
+        };
+        match simulate(&model, &controller, &options) {
+            Ok(sim) => {
+                assert!(
+                    (sim.peak_voltage - limit).abs() <= 1e-4 * limit,
+                    "G = {gain:e}: peak {} V vs pinned-tip limit {limit} V",
+                    sim.peak_voltage
+                );
+                assert_eq!(sim.stability.verdict, Verdict::AsymptoticallyStable);
+                assert_ne!(sim.settling, Settling::Settled, "G = {gain:e}");
+                delivered.push((gain, sim.stability.max_real_part));
+            }
+            Err(e) => assert!(matches!(e, Error::Numerical { .. }), "G = {gain:e}: {e}"),
+        }
         assert!(
             start.elapsed().as_secs_f64() < 5.0,
             "G = {gain:e} took too long"
+        );
+    }
+    assert!(delivered.len() >= 2, "{delivered:?}");
+    // Re λ_max · G is constant in the limit.
+    let (g0, r0) = delivered[0];
+    for (g, r) in &delivered[1..] {
+        assert!(
+            ((r * g) - (r0 * g0)).abs() <= 1e-6 * (r0 * g0).abs(),
+            "{delivered:?}"
         );
     }
 }

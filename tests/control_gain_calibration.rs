@@ -8,6 +8,7 @@ mod common;
 
 use common::{paper_model, paper_tip_mass};
 use smartbeam::analysis::closed_loop::ClosedLoop;
+use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{calibrate_gain, initial_state, peak_voltage, ResponseOptions};
 use smartbeam::control::ControlLaw;
 use smartbeam::element::Theory;
@@ -30,9 +31,10 @@ fn calibration_hits_the_voltage_limit_on_the_continuous_response() {
             cal.peak_voltage
         );
         // Independent check: brute-force samples of V = −G J1 φ̇(L) from the physical state.
-        let closed = ClosedLoop::new(&model, law, cal.gain).unwrap();
+        let plant = PlantModes::with_shapes(&model).unwrap();
+        let closed = ClosedLoop::with_plant(&model, &plant, law, cal.gain).unwrap();
         let (d0, v0) = initial_state(&model, 0.05).unwrap();
-        let (c, _) = closed.initial_coordinates(&closed.modal_state(&model, &d0, &v0));
+        let (c, _) = closed.initial_coordinates(&plant.modal_state(&model, &d0, &v0).unwrap());
         let row = law.feedback_row(&model).unwrap();
         let j1 = model.section.actuation_coefficient;
         let shortest = 2.0 * std::f64::consts::PI / closed.omegas.last().unwrap();
@@ -41,7 +43,7 @@ fn calibration_hits_the_voltage_limit_on_the_continuous_response() {
         let mut sampled: f64 = 0.0;
         let mut t = 0.0;
         while t < 1.5 * period {
-            let (_, v) = closed.physical_state(&closed.state_at(&c, t));
+            let (_, v) = plant.physical_state(&closed.state_at(&c, t)).unwrap();
             sampled = sampled.max((-cal.gain * j1 * dot(&row, &v)).abs());
             t += step;
         }

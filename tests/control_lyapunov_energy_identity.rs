@@ -12,6 +12,7 @@ mod common;
 
 use common::{paper_model, paper_tip_mass};
 use smartbeam::analysis::closed_loop::ClosedLoop;
+use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{initial_state, mechanical_energy};
 use smartbeam::control::ControlLaw;
 use smartbeam::element::Theory;
@@ -28,12 +29,13 @@ fn energy_rate_equals_minus_g_j1_squared_rotation_rate_squared_along_the_exact_r
     ] {
         let model = paper_model(theory, 10.0, 10, Some(paper_tip_mass()));
         let gain = 1600.0;
-        let closed = ClosedLoop::new(&model, law, gain).unwrap();
+        let plant = PlantModes::with_shapes(&model).unwrap();
+        let closed = ClosedLoop::with_plant(&model, &plant, law, gain).unwrap();
         let (d0, v0) = initial_state(&model, 0.05).unwrap();
-        let z0 = closed.modal_state(&model, &d0, &v0);
+        let z0 = plant.modal_state(&model, &d0, &v0).unwrap();
         let (c, _) = closed.initial_coordinates(&z0);
         let energy_at = |t: f64| {
-            let (d, v) = closed.physical_state(&closed.state_at(&c, t));
+            let (d, v) = plant.physical_state(&closed.state_at(&c, t)).unwrap();
             mechanical_energy(&model, &d, &v)
         };
         let j1 = model.section.actuation_coefficient;
@@ -46,7 +48,7 @@ fn energy_rate_equals_minus_g_j1_squared_rotation_rate_squared_along_the_exact_r
             // Irregular times over two first-mode periods, including the early transient.
             let t = period * 2.0 * (i as f64 / 400.0).powf(1.5);
             let numerical = (energy_at(t + h) - energy_at(t - h)) / (2.0 * h);
-            let (_, v) = closed.physical_state(&closed.state_at(&c, t));
+            let (_, v) = plant.physical_state(&closed.state_at(&c, t)).unwrap();
             let rotation_rate = dot(&model.tip_rotation_row, &v);
             let identity = -gain * j1 * j1 * rotation_rate * rotation_rate;
             scale = scale.max(identity.abs());
@@ -63,16 +65,17 @@ fn energy_rate_equals_minus_g_j1_squared_rotation_rate_squared_along_the_exact_r
 #[test]
 fn energy_never_increases_under_collocated_feedback() {
     let model = paper_model(Theory::Timoshenko, 5.0, 10, Some(paper_tip_mass()));
-    let closed = ClosedLoop::new(&model, ControlLaw::Timoshenko, 3000.0).unwrap();
+    let plant = PlantModes::with_shapes(&model).unwrap();
+    let closed = ClosedLoop::with_plant(&model, &plant, ControlLaw::Timoshenko, 3000.0).unwrap();
     let (d0, v0) = initial_state(&model, 0.05).unwrap();
-    let z0 = closed.modal_state(&model, &d0, &v0);
+    let z0 = plant.modal_state(&model, &d0, &v0).unwrap();
     let (c, _) = closed.initial_coordinates(&z0);
     let f0 = mechanical_energy(&model, &d0, &v0);
     let shortest = 2.0 * std::f64::consts::PI / closed.omegas.last().unwrap();
     let mut previous = f0;
     for i in 1..5000 {
         let t = i as f64 * 0.37 * shortest;
-        let (d, v) = closed.physical_state(&closed.state_at(&c, t));
+        let (d, v) = plant.physical_state(&closed.state_at(&c, t)).unwrap();
         let f = mechanical_energy(&model, &d, &v);
         assert!(
             f <= previous + 1e-12 * f0,

@@ -14,6 +14,7 @@ mod common;
 use common::{paper_model, paper_tip_mass};
 use rayon::prelude::*;
 use smartbeam::analysis::closed_loop::ClosedLoop;
+use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{initial_state, simulate, ResponseOptions};
 use smartbeam::control::{ControlLaw, Controller};
 use smartbeam::element::Theory;
@@ -42,10 +43,11 @@ fn check(theory: Theory, aspect: f64, tip: Option<TipMass>) -> Checked {
     let settling = sim.settling_time.expect("every Figure 4 case settles");
     // Rebuilt from the public closed-loop API: eigenpairs → modal coordinates → W(L,t),
     // then plain sampling (what is checked is the search, not the eigen-solve).
-    let closed = ClosedLoop::new(&model, law, sim.gain).unwrap();
+    let plant = PlantModes::with_shapes(&model).unwrap();
+    let closed = ClosedLoop::with_plant(&model, &plant, law, sim.gain).unwrap();
     let (d0, v0) = initial_state(&model, 0.05).unwrap();
-    let (c, _) = closed.initial_coordinates(&closed.modal_state(&model, &d0, &v0));
-    let signal = closed.output(&closed.displacement_output(&model.tip_deflection_row), &c);
+    let (c, _) = closed.initial_coordinates(&plant.modal_state(&model, &d0, &v0).unwrap());
+    let signal = closed.output(&closed.displacement_output(&plant.tip_deflection), &c);
     let tip = |t: f64| signal.value(t);
     let level = 0.02 * tip(0.0).abs();
     let period = 2.0 * std::f64::consts::PI / closed.omegas[0];

@@ -1,28 +1,44 @@
-//! The linear closed loop in mass-normalised modal coordinates, its eigen-decomposition and
-//! stability.
+//! The linear closed loop in mass-normalised modal coordinates: its eigenvalues, their
+//! certified signs, and its exact outputs.
 //!
-//! With all `N = 2n` plant modes `Δ = Φ q` (`ΦᵀMΦ = I`, `ΦᵀKΦ = Ω²`) and the feedback
-//! `V = −G J1 (r · Δ′)` ([`crate::control`]), the loop `M Δ″ + G J1² D rᵀ Δ′ + K Δ = 0`
-//! becomes, with the scaled state `z = [Ω q; q′]`,
+//! With all `N = 2n` plant modes `Δ = Φ q` (`ΦᵀMΦ = I`, `ΦᵀKΦ = Ω²`,
+//! [`crate::analysis::plant_modes`]) and the feedback `V = −G J1 (r · Δ′)`
+//! ([`crate::control`]), the loop `M Δ″ + G J1² D rᵀ Δ′ + K Δ = 0` becomes, with the scaled
+//! state `z = [Ω q; q′]`,
 //!
 //! ```text
-//! z′ = A z,   A = [  0    Ω ]      Ĉ = G J1² b sᵀ,  b = Φᵀ D,  s = Φᵀ r
-//!                 [ −Ω   −Ĉ ]
+//! z′ = A z,   A = [  0    Ω ]  = S + u vᵀ,   u = [0; −g b],  v = [0; s],  g = G J1²,
+//!                 [ −Ω   −Ĉ ]                 Ĉ = g b sᵀ,  b = Φᵀ D,  s = Φᵀ r
 //! F = ½ Δ′ᵀ M Δ′ + ½ Δᵀ K Δ = ½ ‖z‖²,    dF/dt = −z₂ᵀ Ĉ z₂
 //! ```
 //!
-//! This is an exact change of variables (no modal truncation). Its scaling is what makes the
-//! eigenvalues trustworthy: every entry of `A` is a frequency or a modal damping term, so an
-//! unbalanced eigen-solve of the raw `[[0, I], [−M⁻¹K, −M⁻¹C]]` (whose entries span ~20
-//! orders of magnitude and which faer does not balance) is never needed. Eigenpairs are
-//! checked by their residuals.
+//! an exact change of variables (no modal truncation), whose scaling keeps every entry a
+//! frequency or a modal damping term (no balancing is needed). Two routes solve it:
+//!
+//! - **structured** (the default, [`Route::Structured`]): the eigenvalues are the roots of
+//!   the secular equation `1 + λ g Σ bₖ sₖ/(λ² + ωₖ²) = 0` ([`crate::analysis::secular`]),
+//!   O(N²) per gain, each enclosed in a certified disk. No eigenvector is formed: by the
+//!   Sherman–Morrison formula the Laplace transform of an output `y = h·z` is
+//!   ```text
+//!   Y(λ) = hᵀ(λ − A)⁻¹ z₀ = P_h(λ) + Q_h(λ) R(λ) / f(λ)
+//!   Q_h(λ) = hᵀ(λ − S)⁻¹u = −g Σₖ bₖ (h₁ₖ ωₖ + h₂ₖ λ)/(λ² + ωₖ²)
+//!   R(λ)   = vᵀ(λ − S)⁻¹z₀ = Σₖ sₖ (−ωₖ z₁ₖ + λ z₂ₖ)/(λ² + ωₖ²)
+//!   ```
+//!   (`P_h = hᵀ(λ − S)⁻¹z₀` has only the plant poles, which cancel), so the amplitude of
+//!   `e^{λⱼt}` in `y` is the residue `Q_h(λⱼ) R(λⱼ)/f′(λⱼ)`: O(N) per mode and output. A
+//!   deflated mode (`bₖ sₖ = 0`, `λ = ±iωₖ` exactly) has the residue of `P_h` and of the
+//!   factor that keeps its pole.
+//! - **dense** ([`Route::Dense`]): faer's real nonsymmetric eigen-decomposition of `A`,
+//!   O(N³) per gain, eigenvalue errors bounded to first order by `4 κ η` — the check of the
+//!   structured route.
 
-use faer::linalg::solvers::{DenseSolveCore, Solve};
+use faer::linalg::solvers::DenseSolveCore;
 use faer::{c64, Mat};
 use serde::Serialize;
 
 use crate::analysis::exponential::ExponentialSum;
-use crate::analysis::modal::modal;
+use crate::analysis::plant_modes::PlantModes;
+use crate::analysis::secular::{secular_roots, Root, SecularRoots};
 use crate::control::ControlLaw;
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -30,8 +46,8 @@ use crate::model::Model;
 /// Largest accepted eigenpair residual `‖A v − λ v‖ / (‖A‖ ‖v‖)`.
 const EIGEN_RESIDUAL_TOLERANCE: f64 = 1e-10;
 
-/// Safety factor on the first-order eigenvalue error bound `κₖ ηₖ` (it covers the
-/// second-order term and the rounding in the residual and in `V⁻¹`).
+/// Safety factor on the first-order eigenvalue error bound `κₖ ηₖ` of the dense route (it
+/// covers the second-order term and the rounding in the residual and in `V⁻¹`).
 const ERROR_BOUND_SAFETY: f64 = 4.0;
 
 /// Modal actuator entries `|bₖ|` at or below this fraction of `‖b‖` count as zero when the
@@ -42,39 +58,30 @@ const OBSERVABILITY_TOLERANCE: f64 = 1e-10;
 /// Relative gap `(Ωₖ₊₁ − Ωₖ)/Ωₖ₊₁` below which two plant frequencies count as repeated.
 const REPEATED_FREQUENCY_TOLERANCE: f64 = 1e-10;
 
-/// All plant modes of a model, mass-normalised (`ΦᵀMΦ = I`): independent of the control,
-/// so computed once per model and shared by every gain tried.
+/// How the closed loop is solved.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Route {
+    /// Secular equation and residues: O(N²) per gain, certified eigenvalue disks.
+    #[default]
+    Structured,
+    /// Dense eigen-decomposition of the state matrix: O(N³) per gain, needs all mode
+    /// shapes ([`PlantModes::with_shapes`]).
+    Dense,
+}
+
+/// The dense route's decomposition.
 #[derive(Debug, Clone)]
-pub struct PlantModes {
-    /// Natural frequencies `Ω` (rad/s), ascending (N = n_dofs).
-    pub omegas: Vec<f64>,
-    /// Mode shapes `Φ` (n_dofs × N).
-    pub modes: Mat<f64>,
-}
-
-impl PlantModes {
-    /// Modal analysis of `model` with all mode shapes.
-    pub fn new(model: &Model) -> Result<Self> {
-        let dofs = model.dofs();
-        let plant = modal(model, dofs)?;
-        let modes = Mat::<f64>::from_fn(dofs, dofs, |i, k| plant.mode_shapes[k][i]);
-        Ok(PlantModes {
-            omegas: plant.angular_frequencies,
-            modes,
-        })
-    }
-
-    /// `Φᵀ row`.
-    pub fn project(&self, row: &[f64]) -> Vec<f64> {
-        project(&self.modes, row)
-    }
-}
-
-/// `Φᵀ row` for mode shapes `Φ` (n_dofs × N), one entry per mode.
-fn project(modes: &Mat<f64>, row: &[f64]) -> Vec<f64> {
-    (0..modes.ncols())
-        .map(|k| (0..modes.nrows()).map(|i| modes[(i, k)] * row[i]).sum())
-        .collect()
+pub struct DenseLoop {
+    /// The state matrix `A` (2N × 2N).
+    pub state_matrix: Mat<f64>,
+    /// Its eigenvectors `V` (columns).
+    pub eigenvectors: Mat<c64>,
+    /// `V⁻¹` (its rows are the left eigenvectors `yₖᴴ` with `yₖᴴ vₖ = 1`), when it was
+    /// needed: for a symmetric damping block (collocated law or no feedback) the left
+    /// eigenvectors follow from the right ones (`Aᵀ = P A P`, `P = diag(I, −I)`) and `None`
+    /// is stored.
+    pub left_eigenvectors: Option<Mat<c64>>,
 }
 
 /// The linear closed loop of one model, law and gain.
@@ -88,26 +95,17 @@ pub struct ClosedLoop {
     pub actuation_coefficient: f64,
     /// Plant natural frequencies `Ω` (rad/s), ascending (N).
     pub omegas: Vec<f64>,
-    /// Mass-normalised plant modes `Φ` (n_dofs × N), columns ascending in frequency.
-    pub modes: Mat<f64>,
     /// Modal actuator vector `b = Φᵀ D` (N).
     pub modal_actuator: Vec<f64>,
     /// Modal feedback row `s = Φᵀ r` (N); zeros without control.
     pub modal_feedback: Vec<f64>,
-    /// The state matrix `A` (2N × 2N).
-    pub state_matrix: Mat<f64>,
-    /// Its eigenvalues `λ` (1/s).
+    /// How it was solved.
+    pub route: Route,
+    /// The eigenvalues `λ` (1/s), all 2N.
     pub eigenvalues: Vec<c64>,
-    /// Its eigenvectors `V` (columns).
-    pub eigenvectors: Mat<c64>,
-    /// `V⁻¹` (its rows are the left eigenvectors `yₖᴴ` with `yₖᴴ vₖ = 1`), when it was
-    /// needed: for a symmetric damping block (collocated law or no feedback) the left
-    /// eigenvectors follow from the right ones (`Aᵀ = P A P`, `P = diag(I, −I)`) and `None`
-    /// is stored.
-    pub left_eigenvectors: Option<Mat<c64>>,
-    /// Error bound of each eigenvalue (1/s): `|λₖ − λ̃ₖ| ≤ error_bounds[k]` to first order,
-    /// `4 κₖ ηₖ` with the condition number `κₖ = ‖yₖ‖‖vₖ‖/|yₖᴴvₖ|` and the backward error
-    /// `ηₖ = max(‖A vₖ − λₖ vₖ‖/‖vₖ‖, 2N ε ‖A‖)`.
+    /// Error bound of each eigenvalue (1/s): structured route, the radius of its certified
+    /// disk (exactly one eigenvalue of `A` in it); dense route, `4 κₖ ηₖ` to first order,
+    /// with the backward error `ηₖ = max(‖A vₖ − λₖ vₖ‖/‖vₖ‖, 2N ε ‖A‖)`.
     pub error_bounds: Vec<f64>,
     /// Eigenvalue condition numbers `κₖ = ‖yₖ‖‖vₖ‖/|yₖᴴvₖ|`.
     pub condition_numbers: Vec<f64>,
@@ -119,6 +117,24 @@ pub struct ClosedLoop {
     pub eigen_residual: f64,
     /// `‖A‖_F`.
     pub state_norm: f64,
+    /// The dense decomposition (dense route only).
+    pub dense: Option<DenseLoop>,
+    /// The roots in pole-offset form (structured route only), in `eigenvalues`' order.
+    roots: Option<Vec<Root>>,
+}
+
+/// The modal coordinates of an initial state `z₀`, in the form the route needs:
+/// `weights[k] = cₖ` with `z₀ = Σ vₖ cₖ` (dense), or the residue factor
+/// `R(λₖ)/f′(λₖ)` of each eigenvalue (structured; for a deflated mode the factor of
+/// its kept pole).
+#[derive(Debug, Clone)]
+pub struct Coordinates {
+    /// One per eigenvalue.
+    pub weights: Vec<c64>,
+    /// Structured route, deflated modes with `sₖ = 0`: `R(iωₖ)/f(iωₖ)`.
+    extra: Vec<c64>,
+    /// The initial state.
+    z0: Vec<f64>,
 }
 
 /// The sign of one eigenvalue's real part.
@@ -222,27 +238,149 @@ impl Stability {
 }
 
 impl ClosedLoop {
-    /// Builds and eigen-decomposes the loop of `model` under `law` with gain `gain ≥ 0`.
+    /// Builds and solves the loop of `model` under `law` with gain `gain ≥ 0` (structured
+    /// route).
     pub fn new(model: &Model, law: ControlLaw, gain: f64) -> Result<Self> {
         Self::with_plant(model, &PlantModes::new(model)?, law, gain)
     }
 
-    /// As [`new`](Self::new), reusing the plant modes of `model`.
+    /// As [`new`](Self::new), reusing the plant modes of `model` (structured route).
     pub fn with_plant(
         model: &Model,
         plant: &PlantModes,
         law: ControlLaw,
         gain: f64,
     ) -> Result<Self> {
+        Self::with_route(model, plant, law, gain, Route::Structured)
+    }
+
+    /// As [`with_plant`](Self::with_plant) on the given route ([`Route::Dense`] needs
+    /// [`PlantModes::with_shapes`]).
+    pub fn with_route(
+        model: &Model,
+        plant: &PlantModes,
+        law: ControlLaw,
+        gain: f64,
+        route: Route,
+    ) -> Result<Self> {
+        let j1 = model.section.actuation_coefficient;
+        if !(gain.is_finite() && gain >= 0.0) {
+            return Err(Error::invalid("control.gain", "must be finite and ≥ 0"));
+        }
+        match route {
+            Route::Structured => Self::structured(plant, law, gain, j1),
+            Route::Dense if plant.shapes.is_none() => Err(Error::Numerical {
+                stage: "closed-loop eigen-decomposition",
+                detail: "the dense route needs the plant mode shapes (PlantModes::with_shapes)"
+                    .into(),
+            }),
+            Route::Dense => Self::dense(plant, law, gain, j1),
+        }
+    }
+
+    /// The structured route: certified roots of the secular equation, and per root its
+    /// residual and condition number from the explicit eigenvectors
+    /// `v = [−Ω D⁻¹ b; −λ D⁻¹ b]`, `y = [Ω D⁻¹ s; −λ D⁻¹ s]` (`D = diag(λ² + ωₖ²)`):
+    /// `A v − λ v = [0; b f(λ)]`, `yᵀ v = −f′(λ)/g`.
+    fn structured(plant: &PlantModes, law: ControlLaw, gain: f64, j1: f64) -> Result<Self> {
+        use rayon::prelude::*;
+        let omegas = plant.omegas.clone();
+        let modal_actuator = plant.actuator.clone();
+        let modal_feedback = plant.feedback(law);
+        let damping = gain * j1 * j1;
+        let SecularRoots { roots, radii, .. } =
+            secular_roots(&omegas, &modal_actuator, &modal_feedback, damping).map_err(
+                |detail| Error::Numerical {
+                    stage: "closed-loop eigenvalues (secular equation)",
+                    detail,
+                },
+            )?;
+        let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let (b_norm, s_norm) = (norm(&modal_actuator), norm(&modal_feedback));
+        let state_norm = (2.0 * omegas.iter().map(|w| w * w).sum::<f64>()
+            + (damping * b_norm * s_norm).powi(2))
+        .sqrt();
+        let diagnose = |root: &Root| -> (f64, f64) {
+            if root.deflated {
+                return (0.0, 1.0);
+            }
+            let lambda = root.value();
+            let l2 = lambda.norm_sqr();
+            let e = root.square_offset();
+            let (mut vv, mut yy) = (0.0, 0.0);
+            let mut sum = c64::new(0.0, 0.0);
+            let mut derivative = c64::new(0.0, 0.0);
+            for k in 0..omegas.len() {
+                let (b, s) = (modal_actuator[k], modal_feedback[k]);
+                if b == 0.0 && s == 0.0 {
+                    continue;
+                }
+                let d = root.square_plus(e, omegas[k]);
+                let inv = d.inv();
+                let size = (l2 + omegas[k] * omegas[k]) * inv.norm_sqr();
+                vv += b * b * size;
+                yy += s * s * size;
+                let t = inv * (damping * b * s);
+                sum += t;
+                derivative += t - t * inv * lambda * lambda * 2.0;
+            }
+            let f = c64::new(1.0, 0.0) + lambda * sum;
+            let residual = b_norm * f.norm() / (state_norm * vv.sqrt());
+            let condition = (vv * yy).sqrt() * damping / derivative.norm();
+            (residual, condition)
+        };
+        let diagnostics: Vec<(f64, f64)> = if roots.len() >= 256 {
+            roots.par_iter().map(diagnose).collect()
+        } else {
+            roots.iter().map(diagnose).collect()
+        };
+        let eigen_residual = diagnostics.iter().map(|d| d.0).fold(0.0, f64::max);
+        if eigen_residual.is_nan() || eigen_residual > EIGEN_RESIDUAL_TOLERANCE {
+            return Err(Error::Numerical {
+                stage: "closed-loop eigenvalues (secular equation)",
+                detail: format!(
+                    "eigenpair residual {eigen_residual:.2e} exceeds {EIGEN_RESIDUAL_TOLERANCE:.0e}"
+                ),
+            });
+        }
+        let eigenvalues: Vec<c64> = roots.iter().map(Root::value).collect();
+        let deflated: Vec<bool> = roots.iter().map(|r| r.deflated).collect();
+        let no_feedback = damping == 0.0 || modal_feedback.iter().all(|x| *x == 0.0);
+        let symmetric_damping = no_feedback || collocated(&modal_actuator, &modal_feedback);
+        let (signs, basis) = decide_signs(
+            &eigenvalues,
+            &radii,
+            &deflated,
+            no_feedback,
+            symmetric_damping,
+            gain,
+        )?;
+        Ok(ClosedLoop {
+            law,
+            gain,
+            actuation_coefficient: j1,
+            omegas,
+            modal_actuator,
+            modal_feedback,
+            route: Route::Structured,
+            eigenvalues,
+            error_bounds: radii,
+            condition_numbers: diagnostics.iter().map(|d| d.1).collect(),
+            signs,
+            basis,
+            eigen_residual,
+            state_norm,
+            dense: None,
+            roots: Some(roots),
+        })
+    }
+
+    /// The dense route: eigen-decomposition of the 2N × 2N state matrix.
+    fn dense(plant: &PlantModes, law: ControlLaw, gain: f64, j1: f64) -> Result<Self> {
         let n_modes = plant.omegas.len();
         let omegas = plant.omegas.clone();
-        let modes = plant.modes.clone();
-        let modal_actuator = plant.project(&model.actuator);
-        let modal_feedback = match law.feedback_row(model) {
-            Some(row) => plant.project(&row),
-            None => vec![0.0; n_modes],
-        };
-        let j1 = model.section.actuation_coefficient;
+        let modal_actuator = plant.actuator.clone();
+        let modal_feedback = plant.feedback(law);
         let damping = gain * j1 * j1;
         let size = 2 * n_modes;
         let state_matrix =
@@ -341,53 +479,29 @@ impl ClosedLoop {
                 ),
             });
         }
-        let dissipative = !no_feedback && damping > 0.0 && symmetric_damping;
-        let signs: Vec<Sign> = eigenvalues
-            .iter()
-            .zip(&error_bounds)
-            .map(|(l, bound)| {
-                if no_feedback {
-                    Sign::Zero
-                } else if l.re < -bound {
-                    Sign::Negative
-                } else if l.re > *bound {
-                    Sign::Positive
-                } else {
-                    Sign::Undecided
-                }
-            })
-            .collect();
-        if dissipative {
-            if let Some(k) = (0..size).find(|&k| signs[k] == Sign::Positive) {
-                return Err(Error::Numerical {
-                    stage: "closed-loop eigen-decomposition",
-                    detail: format!(
-                        "Re λ = {:e} 1/s (error bound {:e}) for a collocated, dissipative \
-                         loop at G = {gain:e}: the eigenvalues have lost their accuracy",
-                        eigenvalues[k].re, error_bounds[k]
-                    ),
-                });
-            }
-        }
-        let basis = if no_feedback {
-            VerdictBasis::NoFeedback
-        } else if dissipative {
-            VerdictBasis::Structure
-        } else {
-            VerdictBasis::ErrorBounds
-        };
+        let (signs, basis) = decide_signs(
+            &eigenvalues,
+            &error_bounds,
+            &vec![false; size],
+            no_feedback,
+            symmetric_damping,
+            gain,
+        )?;
         Ok(ClosedLoop {
             law,
             gain,
             actuation_coefficient: j1,
             omegas,
-            modes,
             modal_actuator,
             modal_feedback,
-            state_matrix,
+            route: Route::Dense,
             eigenvalues,
-            eigenvectors,
-            left_eigenvectors,
+            dense: Some(DenseLoop {
+                state_matrix,
+                eigenvectors,
+                left_eigenvectors,
+            }),
+            roots: None,
             error_bounds,
             condition_numbers: conditions,
             signs,
@@ -430,53 +544,20 @@ impl ClosedLoop {
         self.omegas.len()
     }
 
-    /// The scaled modal state `z = [Ω Φᵀ M Δ; Φᵀ M Δ′]` of physical `Δ`, `Δ′`.
-    pub fn modal_state(&self, model: &Model, displacement: &[f64], velocity: &[f64]) -> Vec<f64> {
-        let q = project(
-            &self.modes,
-            &crate::linalg::matvec(model.mass.as_ref(), displacement),
-        );
-        let qd = project(
-            &self.modes,
-            &crate::linalg::matvec(model.mass.as_ref(), velocity),
-        );
-        q.iter()
-            .zip(&self.omegas)
-            .map(|(q, w)| w * q)
-            .chain(qd)
-            .collect()
-    }
-
-    /// Physical `(Δ, Δ′)` of a modal state `z`.
-    pub fn physical_state(&self, z: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let n = self.modes_count();
-        let dofs = self.modes.nrows();
-        let mut displacement = vec![0.0; dofs];
-        let mut velocity = vec![0.0; dofs];
-        for k in 0..n {
-            let q = z[k] / self.omegas[k];
-            for i in 0..dofs {
-                displacement[i] += self.modes[(i, k)] * q;
-                velocity[i] += self.modes[(i, k)] * z[n + k];
-            }
-        }
-        (displacement, velocity)
-    }
-
-    /// Output vector `h` (2N) with `row · Δ = h · z`.
-    pub fn displacement_output(&self, row: &[f64]) -> Vec<f64> {
+    /// Output vector `h` (2N) with `row · Δ = h · z`, from the row's projection `Φᵀ row`.
+    pub fn displacement_output(&self, projection: &[f64]) -> Vec<f64> {
         let n = self.modes_count();
         let mut h = vec![0.0; 2 * n];
-        for (k, p) in project(&self.modes, row).into_iter().enumerate() {
+        for (k, p) in projection.iter().enumerate() {
             h[k] = p / self.omegas[k];
         }
         h
     }
 
-    /// Output vector `h` (2N) with `row · Δ′ = h · z`.
-    pub fn rate_output(&self, row: &[f64]) -> Vec<f64> {
+    /// Output vector `h` (2N) with `row · Δ′ = h · z`, from the row's projection `Φᵀ row`.
+    pub fn rate_output(&self, projection: &[f64]) -> Vec<f64> {
         let mut h = vec![0.0; self.modes_count()];
-        h.extend(project(&self.modes, row));
+        h.extend_from_slice(projection);
         h
     }
 
@@ -491,19 +572,29 @@ impl ClosedLoop {
         h
     }
 
-    /// Modal coordinates `c = V⁻¹ z₀` of an initial state, and the relative reconstruction
-    /// error `‖V c − z₀‖ / ‖z₀‖` (large only for a nearly defective `A`).
-    pub fn initial_coordinates(&self, z0: &[f64]) -> (Vec<c64>, f64) {
+    /// The modal coordinates of an initial state `z₀` ([`Coordinates`]), and the relative
+    /// error with which they reproduce it: `‖V c − z₀‖ / ‖z₀‖` (dense), or for the
+    /// structured route the error of the initial-value identity `Σₖ aₖ = h·z₀` of the output
+    /// `h = z₀`, relative to `max(‖z₀‖², Σ |aₖ|)` (large only for a nearly defective `A`).
+    pub fn initial_coordinates(&self, z0: &[f64]) -> (Coordinates, f64) {
+        match (&self.dense, &self.roots) {
+            (Some(dense), _) => self.dense_coordinates(dense, z0),
+            (None, Some(roots)) => self.structured_coordinates(roots, z0),
+            (None, None) => unreachable!("a closed loop has one route"),
+        }
+    }
+
+    fn dense_coordinates(&self, dense: &DenseLoop, z0: &[f64]) -> (Coordinates, f64) {
+        use faer::linalg::solvers::Solve;
         let size = z0.len();
-        let c: Vec<c64> = match &self.left_eigenvectors {
+        let vectors = &dense.eigenvectors;
+        let c: Vec<c64> = match &dense.left_eigenvectors {
             Some(inverse) => (0..size)
                 .map(|k| (0..size).map(|i| inverse[(k, i)] * z0[i]).sum())
                 .collect(),
             None => {
                 let mut rhs = Mat::<c64>::from_fn(size, 1, |i, _| c64::new(z0[i], 0.0));
-                self.eigenvectors
-                    .partial_piv_lu()
-                    .solve_in_place(rhs.as_mut());
+                vectors.partial_piv_lu().solve_in_place(rhs.as_mut());
                 (0..size).map(|i| rhs[(i, 0)]).collect()
             }
         };
@@ -511,12 +602,80 @@ impl ClosedLoop {
         for i in 0..size {
             let mut v = c64::new(0.0, 0.0);
             for k in 0..size {
-                v += self.eigenvectors[(i, k)] * c[k];
+                v += vectors[(i, k)] * c[k];
             }
             error += (v - c64::new(z0[i], 0.0)).norm_sqr();
         }
         let norm = z0.iter().map(|x| x * x).sum::<f64>().sqrt();
-        (c, error.sqrt() / norm.max(f64::MIN_POSITIVE))
+        let coordinates = Coordinates {
+            weights: c,
+            extra: Vec::new(),
+            z0: z0.to_vec(),
+        };
+        (coordinates, error.sqrt() / norm.max(f64::MIN_POSITIVE))
+    }
+
+    fn structured_coordinates(&self, roots: &[Root], z0: &[f64]) -> (Coordinates, f64) {
+        use rayon::prelude::*;
+        let n = self.modes_count();
+        let (omegas, b, s) = (&self.omegas, &self.modal_actuator, &self.modal_feedback);
+        let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
+        let factor = |j: usize| -> (c64, c64) {
+            let root = &roots[j];
+            if root.value().im < 0.0 {
+                return (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
+            }
+            let k = root.mode;
+            if root.deflated {
+                // f(iωₖ) and R(iωₖ) without mode k: real denominators ωᵢ² − ωₖ².
+                let w = omegas[k];
+                let lambda = c64::new(0.0, w);
+                let (mut f, mut r) = (c64::new(1.0, 0.0), c64::new(0.0, 0.0));
+                for i in (0..n).filter(|&i| i != k) {
+                    let d = (omegas[i] - w) * (omegas[i] + w);
+                    f += lambda * (g * b[i] * s[i] / d);
+                    r += (c64::new(-omegas[i] * z0[i], 0.0) + lambda * z0[n + i]) * (s[i] / d);
+                }
+                let own = c64::new(z0[n + k], z0[k]) * 0.5; // ½(i z₁ₖ + z₂ₖ)
+                return if s[k] != 0.0 {
+                    (own * s[k] / f, c64::new(0.0, 0.0))
+                } else {
+                    (c64::new(0.0, 0.0), r / f)
+                };
+            }
+            let lambda = root.value();
+            let e = root.square_offset();
+            let (mut r, mut derivative) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
+            for i in 0..n {
+                if s[i] == 0.0 {
+                    continue;
+                }
+                let inv = root.square_plus(e, omegas[i]).inv();
+                r += (c64::new(-omegas[i] * z0[i], 0.0) + lambda * z0[n + i]) * (inv * s[i]);
+                if b[i] != 0.0 {
+                    let t = inv * (g * b[i] * s[i]);
+                    derivative += t - t * inv * lambda * lambda * 2.0;
+                }
+            }
+            (r / derivative, c64::new(0.0, 0.0))
+        };
+        let factors: Vec<(c64, c64)> = if roots.len() >= 256 {
+            (0..roots.len()).into_par_iter().map(factor).collect()
+        } else {
+            (0..roots.len()).map(factor).collect()
+        };
+        let coordinates = Coordinates {
+            weights: factors.iter().map(|f| f.0).collect(),
+            extra: factors.iter().map(|f| f.1).collect(),
+            z0: z0.to_vec(),
+        };
+        // Initial-value identity of the output h = z₀: Σ aₖ = ‖z₀‖².
+        let y = self.output(z0, &coordinates);
+        let at_zero: f64 = y.amplitudes.iter().map(|a| a.re).sum();
+        let size: f64 = y.amplitudes.iter().map(|a| a.norm()).sum();
+        let target: f64 = z0.iter().map(|x| x * x).sum();
+        let error = (at_zero - target).abs() / target.max(size).max(f64::MIN_POSITIVE);
+        (coordinates, error)
     }
 
     /// The exact output `h · z(t)` for initial coordinates `c`, as a sum of exponentials.
@@ -524,19 +683,92 @@ impl ClosedLoop {
     /// The signal is real, so the eigenvalues come in conjugate pairs with conjugate
     /// amplitudes: each pair is kept once, `2 Re(a e^{λt})` for `Im λ > 0`, halving the work
     /// of every later evaluation.
-    pub fn output(&self, h: &[f64], c: &[c64]) -> ExponentialSum {
-        let size = h.len();
-        let mut amplitudes = Vec::with_capacity(size / 2 + 1);
-        let mut rates = Vec::with_capacity(size / 2 + 1);
-        for (k, weight) in self.pair_representatives() {
-            let mut hv = c64::new(0.0, 0.0);
-            for i in 0..size {
-                hv += self.eigenvectors[(i, k)] * h[i];
+    pub fn output(&self, h: &[f64], c: &Coordinates) -> ExponentialSum {
+        self.outputs(&[h], c).pop().expect("one output")
+    }
+
+    /// [`output`](Self::output) of several output vectors at once (sharing the per-mode
+    /// work of the structured route).
+    pub fn outputs(&self, hs: &[&[f64]], c: &Coordinates) -> Vec<ExponentialSum> {
+        use rayon::prelude::*;
+        let representatives: Vec<(usize, f64)> = self.pair_representatives().collect();
+        let amplitude = |&(k, weight): &(usize, f64)| -> Vec<c64> {
+            let mut values = vec![c64::new(0.0, 0.0); hs.len()];
+            self.residues(k, c, |i, r| {
+                for (value, h) in values.iter_mut().zip(hs) {
+                    *value += r * h[i];
+                }
+            });
+            values.iter().map(|v| v * weight).collect()
+        };
+        let amplitudes: Vec<Vec<c64>> = if representatives.len() * hs.len() >= 512 {
+            representatives.par_iter().map(amplitude).collect()
+        } else {
+            representatives.iter().map(amplitude).collect()
+        };
+        let rates: Vec<c64> = representatives
+            .iter()
+            .map(|&(k, _)| self.output_rate(k))
+            .collect();
+        (0..hs.len())
+            .map(|o| ExponentialSum {
+                amplitudes: amplitudes.iter().map(|a| a[o]).collect(),
+                rates: rates.clone(),
+            })
+            .collect()
+    }
+
+    /// Calls `visit(i, rᵢ)` with every nonzero component `rᵢ` (index into `z`, 2N) of the
+    /// residue vector of eigenvalue `k` in the state `z(t) = Σₖ rₖ e^{λₖt}`.
+    fn residues(&self, k: usize, c: &Coordinates, mut visit: impl FnMut(usize, c64)) {
+        let n = self.modes_count();
+        if let Some(dense) = &self.dense {
+            let vectors = &dense.eigenvectors;
+            for i in 0..2 * n {
+                visit(i, vectors[(i, k)] * c.weights[k]);
             }
-            amplitudes.push(hv * c[k] * weight);
-            rates.push(self.output_rate(k));
+            return;
         }
-        ExponentialSum { amplitudes, rates }
+        let roots = self.roots.as_ref().expect("a closed loop has one route");
+        let root = &roots[k];
+        let (omegas, b) = (&self.omegas, &self.modal_actuator);
+        let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
+        let rho = c.weights[k];
+        if root.deflated {
+            let m = root.mode;
+            let z0 = &c.z0;
+            // The plant pole's own residue ½[[1, −i], [i, 1]] z₀ₘ.
+            let (z1, z2) = (z0[m], z0[n + m]);
+            let mut own = (c64::new(0.5 * z1, -0.5 * z2), c64::new(0.5 * z2, 0.5 * z1));
+            if self.modal_feedback[m] == 0.0 && b[m] != 0.0 {
+                // Residue of Q_h at iωₘ times R(iωₘ)/f(iωₘ): −g bₘ ½(−i, 1).
+                let x = c.extra[k] * (-g * b[m] * 0.5);
+                own.0 += c64::new(0.0, -1.0) * x;
+                own.1 += x;
+            }
+            visit(m, own.0);
+            visit(n + m, own.1);
+            if rho != c64::new(0.0, 0.0) {
+                let w = omegas[m];
+                for i in (0..n).filter(|&i| i != m && b[i] != 0.0) {
+                    let d = (omegas[i] - w) * (omegas[i] + w);
+                    let x = rho * (-g * b[i] / d);
+                    visit(i, x * omegas[i]);
+                    visit(n + i, x * c64::new(0.0, w));
+                }
+            }
+            return;
+        }
+        let lambda = root.value();
+        let e = root.square_offset();
+        for i in 0..n {
+            if b[i] == 0.0 {
+                continue;
+            }
+            let x = rho * root.square_plus(e, omegas[i]).inv() * (-g * b[i]);
+            visit(i, x * omegas[i]);
+            visit(n + i, x * lambda);
+        }
     }
 
     /// The eigenvalues that stand for their conjugate pairs, `(k, weight)` with `Im λₖ ≥ 0`
@@ -583,32 +815,32 @@ impl ClosedLoop {
             .sum()
     }
 
-    /// The state `z(t) = Σ vₖ cₖ e^{λₖ t}` (real part).
-    pub fn state_at(&self, c: &[c64], t: f64) -> Vec<f64> {
-        let size = c.len();
-        let weights: Vec<c64> = (0..size)
-            .map(|k| c[k] * (self.eigenvalues[k] * t).exp())
-            .collect();
-        (0..size)
-            .map(|i| {
-                (0..size)
-                    .map(|k| (self.eigenvectors[(i, k)] * weights[k]).re)
-                    .sum()
+    /// The residue vectors `rₖ` of the state (×2 for a conjugate pair), one per
+    /// [`pair_representatives`](Self::pair_representatives): `z(t) = Re Σ rₖ e^{λₖt}`.
+    pub fn state_modes(&self, c: &Coordinates) -> Vec<Vec<c64>> {
+        let size = 2 * self.modes_count();
+        self.pair_representatives()
+            .map(|(k, weight)| {
+                let mut r = vec![c64::new(0.0, 0.0); size];
+                self.residues(k, c, |i, x| r[i] += x * weight);
+                r
             })
             .collect()
     }
 
-    /// `F(t) = ½ ‖z(t)‖²` (J), conjugate pairs summed once.
-    pub fn energy_at(&self, c: &[c64], t: f64) -> f64 {
-        let size = c.len();
-        let mut z = vec![0.0; size];
+    /// The state `z(t)` (O(N²)).
+    pub fn state_at(&self, c: &Coordinates, t: f64) -> Vec<f64> {
+        let mut z = vec![0.0; 2 * self.modes_count()];
         for (k, weight) in self.pair_representatives() {
-            let w = c[k] * (self.eigenvalues[k] * t).exp() * weight;
-            for (i, zi) in z.iter_mut().enumerate() {
-                *zi += (self.eigenvectors[(i, k)] * w).re;
-            }
+            let phase = (self.eigenvalues[k] * t).exp() * weight;
+            self.residues(k, c, |i, r| z[i] += (r * phase).re);
         }
-        0.5 * z.iter().map(|x| x * x).sum::<f64>()
+        z
+    }
+
+    /// `F(t) = ½ ‖z(t)‖²` (J).
+    pub fn energy_at(&self, c: &Coordinates, t: f64) -> f64 {
+        0.5 * self.state_at(c, t).iter().map(|x| x * x).sum::<f64>()
     }
 
     /// Stability from the eigenvalues and their certified signs.
@@ -649,8 +881,11 @@ impl ClosedLoop {
             .map(|(l, _)| *l)
             .collect();
         let undecided_modes = signs.iter().filter(|s| **s == Sign::Undecided).count();
+        // Modes the feedback cannot reach keep Re λ = 0 exactly.
+        let undamped_modes = signs.iter().filter(|s| **s == Sign::Zero).count();
         let verdict = match self.basis {
             VerdictBasis::NoFeedback => Verdict::Marginal,
+            VerdictBasis::Structure if undamped_modes > 0 => Verdict::Marginal,
             VerdictBasis::Structure => {
                 if undecided_modes == 0 || self.every_mode_damped() {
                     Verdict::AsymptoticallyStable
@@ -666,6 +901,8 @@ impl ClosedLoop {
                     Verdict::Unstable
                 } else if undecided_modes > 0 {
                     Verdict::Undecided
+                } else if undamped_modes > 0 {
+                    Verdict::Marginal
                 } else {
                     Verdict::AsymptoticallyStable
                 }
@@ -702,4 +939,54 @@ pub fn collocated(b: &[f64], s: &[f64]) -> bool {
     let ss: f64 = s.iter().map(|x| x * x).sum();
     let bs: f64 = b.iter().zip(s).map(|(x, y)| x * y).sum();
     bb > 0.0 && ss > 0.0 && bs > 0.0 && (bs * bs - bb * ss).abs() <= 1e-12 * bb * ss
+}
+
+/// The sign of each `Re λ` and the basis of the verdict: exactly zero for a loop without
+/// feedback and for deflated modes, else from the error bound; a dissipative loop with a
+/// certified positive real part is an error (the eigenvalues have lost their accuracy).
+fn decide_signs(
+    eigenvalues: &[c64],
+    bounds: &[f64],
+    deflated: &[bool],
+    no_feedback: bool,
+    symmetric_damping: bool,
+    gain: f64,
+) -> Result<(Vec<Sign>, VerdictBasis)> {
+    let dissipative = !no_feedback && symmetric_damping;
+    let signs: Vec<Sign> = eigenvalues
+        .iter()
+        .zip(bounds)
+        .zip(deflated)
+        .map(|((l, bound), deflated)| {
+            if no_feedback || *deflated {
+                Sign::Zero
+            } else if l.re < -bound {
+                Sign::Negative
+            } else if l.re > *bound {
+                Sign::Positive
+            } else {
+                Sign::Undecided
+            }
+        })
+        .collect();
+    if dissipative {
+        if let Some(k) = (0..signs.len()).find(|&k| signs[k] == Sign::Positive) {
+            return Err(Error::Numerical {
+                stage: "closed-loop eigen-decomposition",
+                detail: format!(
+                    "Re λ = {:e} 1/s (error bound {:e}) for a collocated, dissipative loop at \
+                     G = {gain:e}: the eigenvalues have lost their accuracy",
+                    eigenvalues[k].re, bounds[k]
+                ),
+            });
+        }
+    }
+    let basis = if no_feedback {
+        VerdictBasis::NoFeedback
+    } else if dissipative {
+        VerdictBasis::Structure
+    } else {
+        VerdictBasis::ErrorBounds
+    };
+    Ok((signs, basis))
 }

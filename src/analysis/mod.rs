@@ -3,5 +3,7 @@
 pub mod closed_loop;
 pub mod exponential;
 pub mod modal;
+pub mod plant_modes;
 pub mod response;
+pub mod secular;
 pub mod statics;

@@ -7,14 +7,15 @@
 use faer::c64;
 use serde::Serialize;
 
-use crate::analysis::closed_loop::{ClosedLoop, PlantModes, Stability, Verdict};
+use crate::analysis::closed_loop::{ClosedLoop, Coordinates, Route, Stability, Verdict};
 use crate::analysis::exponential::{ExponentialSum, Peak};
+use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::statics::{solve_static, StaticLoad};
 use crate::budget::Limits;
 use crate::control::{ControlLaw, Controller, Gain};
 use crate::error::{require_positive, Error, Result};
 use crate::linalg;
-use crate::model::{dot, Model};
+use crate::model::Model;
 
 /// Default `W(L,0)/L` (paper: 5 % of the length).
 pub const DEFAULT_TIP_DEFLECTION_RATIO: f64 = 0.05;
@@ -90,6 +91,8 @@ pub struct ResponseOptions {
     pub history_end: Option<f64>,
     /// Limits of a run's time steps and of the recorded history (see [`crate::budget`]).
     pub limits: Limits,
+    /// How the linear closed loop is solved (the dense route is the check).
+    pub route: Route,
 }
 
 impl Default for ResponseOptions {
@@ -102,6 +105,7 @@ impl Default for ResponseOptions {
             record_history: true,
             history_end: None,
             limits: Limits::default(),
+            route: Route::Structured,
         }
     }
 }
@@ -297,7 +301,7 @@ fn first_period(closed: &ClosedLoop) -> f64 {
 /// The exact linear response: outputs as exponential sums.
 struct ExactResponse {
     closed: ClosedLoop,
-    coordinates: Vec<c64>,
+    coordinates: Coordinates,
     tip_deflection: ExponentialSum,
     voltage: ExponentialSum,
     initial_tip_deflection: f64,
@@ -306,23 +310,33 @@ struct ExactResponse {
 /// What a response needs that does not depend on the gain: plant modes, initial state.
 struct Plant {
     modes: PlantModes,
-    displacement: Vec<f64>,
-    velocity: Vec<f64>,
+    /// The initial state in scaled modal coordinates `z₀ = [Ω q₀; q₀′]`.
+    z0: Vec<f64>,
+    route: Route,
 }
 
 impl Plant {
-    fn new(model: &Model, ratio: f64) -> Result<Self> {
-        let (displacement, velocity) = initial_state(model, ratio)?;
+    fn new(model: &Model, options: &ResponseOptions) -> Result<Self> {
+        let modes = match options.route {
+            Route::Structured => PlantModes::new(model)?,
+            Route::Dense => PlantModes::with_shapes(model)?,
+        };
+        let z0 = modes.initial_state(options.tip_deflection_ratio, model.length);
         Ok(Plant {
-            modes: PlantModes::new(model)?,
-            displacement,
-            velocity,
+            modes,
+            z0,
+            route: options.route,
         })
     }
 }
 
-fn exact_response(model: &Model, law: ControlLaw, gain: f64, ratio: f64) -> Result<ExactResponse> {
-    exact_response_of(model, &Plant::new(model, ratio)?, law, gain)
+fn exact_response(
+    model: &Model,
+    law: ControlLaw,
+    gain: f64,
+    options: &ResponseOptions,
+) -> Result<ExactResponse> {
+    exact_response_of(model, &Plant::new(model, options)?, law, gain)
 }
 
 fn exact_response_of(
@@ -331,10 +345,8 @@ fn exact_response_of(
     law: ControlLaw,
     gain: f64,
 ) -> Result<ExactResponse> {
-    let closed = ClosedLoop::with_plant(model, &plant.modes, law, gain)?;
-    let (d0, v0) = (&plant.displacement, &plant.velocity);
-    let z0 = closed.modal_state(model, d0, v0);
-    let (coordinates, error) = closed.initial_coordinates(&z0);
+    let closed = ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)?;
+    let (coordinates, error) = closed.initial_coordinates(&plant.z0);
     if error.is_nan() || error > RECONSTRUCTION_TOLERANCE {
         return Err(Error::Numerical {
             stage: "closed-loop response",
@@ -344,17 +356,17 @@ fn exact_response_of(
             ),
         });
     }
-    let tip_deflection = closed.output(
-        &closed.displacement_output(&model.tip_deflection_row),
-        &coordinates,
-    );
-    let voltage = closed.output(&closed.voltage_output(), &coordinates);
+    let tip = closed.displacement_output(&plant.modes.tip_deflection);
+    let initial_tip_deflection = tip.iter().zip(&plant.z0).map(|(h, z)| h * z).sum();
+    let mut outputs = closed.outputs(&[&tip, &closed.voltage_output()], &coordinates);
+    let voltage = outputs.pop().expect("two outputs");
+    let tip_deflection = outputs.pop().expect("two outputs");
     Ok(ExactResponse {
         closed,
         coordinates,
         tip_deflection,
         voltage,
-        initial_tip_deflection: dot(&model.tip_deflection_row, d0),
+        initial_tip_deflection,
     })
 }
 
@@ -457,7 +469,7 @@ pub fn peak_voltage(
     gain: f64,
     options: &ResponseOptions,
 ) -> Result<(f64, f64)> {
-    let response = exact_response(model, law, gain, options.tip_deflection_ratio)?;
+    let response = exact_response(model, law, gain, options)?;
     let peak = checked_peak(&response, windows(&response, options, false)?.peak)?;
     Ok((peak.value, peak.time))
 }
@@ -513,7 +525,7 @@ pub fn calibrate_gain(
     voltage_limit: f64,
     options: &ResponseOptions,
 ) -> Result<Calibration> {
-    let plant = Plant::new(model, options.tip_deflection_ratio)?;
+    let plant = Plant::new(model, options)?;
     Ok(calibrate_on(model, &plant, law, voltage_limit, options)?.0)
 }
 
@@ -538,9 +550,7 @@ fn calibrate_on(
     // Open-loop rate envelope at t = 0 gives a first estimate.
     let open = exact_response_of(model, plant, law, 0.0)?;
     let rate = open.closed.output(
-        &open
-            .closed
-            .rate_output(&law.feedback_row(model).expect("a law with feedback")),
+        &open.closed.rate_output(&plant.modes.feedback(law)),
         &open.coordinates,
     );
     let j1 = model.section.actuation_coefficient.abs();
@@ -560,10 +570,7 @@ fn calibrate_on(
         &open.closed.modal_actuator,
         &open.closed.modal_feedback,
     ) {
-        let z0 = open
-            .closed
-            .modal_state(model, &plant.displacement, &plant.velocity);
-        let energy2 = z0.iter().map(|x| x * x).sum::<f64>(); // 2 F(0)
+        let energy2 = plant.z0.iter().map(|x| x * x).sum::<f64>(); // 2 F(0)
         let s_norm = open
             .closed
             .modal_feedback
@@ -783,7 +790,7 @@ pub fn simulate_into(
     match controller.saturation {
         None => {
             // One set of plant modes; a calibration usually leaves its final response.
-            let plant = Plant::new(model, options.tip_deflection_ratio)?;
+            let plant = Plant::new(model, options)?;
             let (gain, last) = match controller.gain {
                 Gain::Fixed(g) => (g, None),
                 Gain::Calibrated { voltage_limit } => {
@@ -797,7 +804,7 @@ pub fn simulate_into(
                 Some(response) if response.closed.gain == gain => response,
                 _ => exact_response_of(model, &plant, law, gain)?,
             };
-            simulate_exact(model, response, options, sink)
+            simulate_exact(model, &plant, response, options, sink)
         }
         Some(limit) => {
             let gain = match controller.gain {
@@ -848,6 +855,7 @@ fn output_intervals(end: f64, step: f64) -> f64 {
 
 fn simulate_exact(
     model: &Model,
+    plant: &Plant,
     response: ExactResponse,
     options: &ResponseOptions,
     sink: Option<&mut dyn HistorySink>,
@@ -888,7 +896,7 @@ fn simulate_exact(
         .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
     if let Some(sink) = sink {
         check_history(model, options, sink, output_intervals(end, step) + 1.0)?;
-        exact_history(model, &response, end, step, sink)?;
+        exact_history(model, plant, &response, end, step, sink)?;
     }
     let history = TimeHistory::default();
     Ok(Simulation {
@@ -933,6 +941,7 @@ fn settling_status(
 /// state, `dF/dt = −G J1² (D·Δ′)(r·Δ′)`.
 fn exact_history(
     model: &Model,
+    plant: &Plant,
     response: &ExactResponse,
     end: f64,
     step: f64,
@@ -940,33 +949,27 @@ fn exact_history(
 ) -> Result<()> {
     let closed = &response.closed;
     let c = &response.coordinates;
-    let displacement = |row: &[f64]| closed.output(&closed.displacement_output(row), c);
-    let rate = |row: &[f64]| closed.output(&closed.rate_output(row), c);
-    let zero = vec![0.0; model.dofs()];
-    let feedback = closed.law.feedback_row(model).unwrap_or(zero);
+    let modes = &plant.modes;
     // Outputs in a fixed order: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
-    let mut outputs = vec![
-        response.tip_deflection.clone(),
-        displacement(&model.tip_rotation_row),
-        response.voltage.clone(),
-        rate(&model.actuator),
-        rate(&feedback),
+    let mut rows = vec![
+        closed.displacement_output(&modes.tip_rotation),
+        closed.rate_output(&modes.actuator),
+        closed.rate_output(&modes.feedback(closed.law)),
     ];
-    for row in &model.sensor_charge_rows {
-        outputs.push(displacement(row));
-        outputs.push(rate(row));
+    for charge in &modes.sensor_charges {
+        rows.push(closed.displacement_output(charge));
+        rows.push(closed.rate_output(charge));
     }
+    let row_refs: Vec<&[f64]> = rows.iter().map(|r| r.as_slice()).collect();
+    let mut computed = closed.outputs(&row_refs, c).into_iter();
+    let mut outputs = vec![response.tip_deflection.clone()];
+    outputs.push(computed.next().expect("tip rotation"));
+    outputs.push(response.voltage.clone());
+    outputs.extend(computed);
     let rates = outputs[0].rates.clone();
     // State modes u_k = v_k c_k (×2 for a conjugate pair), in the order of `rates`.
-    let size = c.len();
-    let state_modes: Vec<Vec<c64>> = closed
-        .pair_representatives()
-        .map(|(k, weight)| {
-            (0..size)
-                .map(|i| closed.eigenvectors[(i, k)] * c[k] * weight)
-                .collect()
-        })
-        .collect();
+    let size = 2 * closed.modes_count();
+    let state_modes = closed.state_modes(c);
     let j1 = closed.actuation_coefficient;
     let damping = closed.gain * j1 * j1;
     let sensors = model.sensor_capacitances.len();
@@ -1041,40 +1044,6 @@ fn empty_history(model: &Model) -> TimeHistory {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn record(
-    sink: &mut dyn HistorySink,
-    model: &Model,
-    t: f64,
-    d: &[f64],
-    v: &[f64],
-    voltage: f64,
-    energy: f64,
-    energy_rate: f64,
-) -> Result<()> {
-    let sensor_voltages: Vec<f64> = model
-        .sensor_charge_rows
-        .iter()
-        .zip(&model.sensor_capacitances)
-        .map(|(row, c)| dot(row, d) / c)
-        .collect();
-    let sensor_currents: Vec<f64> = model
-        .sensor_charge_rows
-        .iter()
-        .map(|row| dot(row, v))
-        .collect();
-    sink.record(&HistorySample {
-        time: t,
-        tip_deflection: dot(&model.tip_deflection_row, d),
-        tip_rotation: dot(&model.tip_rotation_row, d),
-        voltage,
-        energy,
-        energy_rate,
-        sensor_voltages: &sensor_voltages,
-        sensor_currents: &sensor_currents,
-    })
-}
-
 /// Newmark average-acceleration integration of the saturated loop in modal coordinates:
 ///
 /// ```text
@@ -1086,6 +1055,20 @@ fn record(
 /// solve with the rank-one matrix `I + Δt²/4 Ω² + (Δt/2) G J1² b sᵀ` (Sherman–Morrison);
 /// saturated, `V_{n+1} = ±L` is known. The unsaturated solution is tried first and the clip
 /// applied if it commands more than the limit.
+///
+/// The scheme is invariant under the change of variables `Δ = Φ q`: this is Newmark on
+/// `M Δ″ + K Δ = D J1 V` itself, with the effective matrix `M + Δt²/4 K` diagonalised once
+/// by the plant modes instead of factored, every step O(N), and every output a projection
+/// (the structured plant modes suffice).
+///
+/// Time step (when `simulation.time_step` is not given): average acceleration is
+/// unconditionally stable and has no amplitude error; its relative period error in a mode
+/// is `(ωΔt)²/12`. The step is 1/20 of the period of the highest *carrying* mode (a period
+/// error below 0.83 %·… per mode, 2.1e-3 relative), where a mode carries the response when
+/// its share of the initial energy, or its quasi-static energy under the full actuator
+/// voltage `½ (J1 L bₖ / ωₖ)²`, exceeds [`CARRYING_ENERGY_SHARE`] of `F(0)`; the modes
+/// above respond quasi-statically to the actuator and are integrated stably, with bounded
+/// phase. The step is never above the output step.
 fn simulate_saturated(
     model: &Model,
     law: ControlLaw,
@@ -1094,12 +1077,13 @@ fn simulate_saturated(
     options: &ResponseOptions,
     mut sink: Option<&mut dyn HistorySink>,
 ) -> Result<Simulation> {
-    let closed = ClosedLoop::new(model, law, gain)?;
+    let plant = Plant::new(model, options)?;
+    let closed = ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)?;
     let stability = closed.stability();
+    let modes = &plant.modes;
     let n = closed.modes_count();
     let omegas = &closed.omegas;
-    let (d0, v0) = initial_state(model, options.tip_deflection_ratio)?;
-    let z0 = closed.modal_state(model, &d0, &v0);
+    let z0 = &plant.z0;
     let mut q: Vec<f64> = (0..n).map(|k| z0[k] / omegas[k]).collect();
     let mut qd: Vec<f64> = z0[n..].to_vec();
     let j1 = closed.actuation_coefficient;
@@ -1108,21 +1092,21 @@ fn simulate_saturated(
     let g = gain * j1; // V = −g s·q′
     let clip = |v: f64| v.clamp(-limit, limit);
     let period = first_period(&closed);
-    let shortest = 2.0 * std::f64::consts::PI / omegas[n - 1];
     let output_step = options
         .output_step
         .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
     let dt_target = options
         .time_step
-        .unwrap_or(shortest / 20.0)
+        .unwrap_or_else(|| carrying_step(omegas, z0, &b, limit))
         .min(output_step);
     let substeps = (output_step / dt_target).ceil().max(1.0) as usize;
     let dt = output_step / substeps as f64;
     let horizon = default_horizon(&closed, options);
-    let initial = dot(&model.tip_deflection_row, &d0);
+    let tip = &modes.tip_deflection;
+    let initial: f64 = (0..n).map(|k| tip[k] * q[k]).sum();
     let level = SETTLING_BAND * initial.abs();
-    // Energy bound: |W(L)| ≤ sqrt(2 F wᵀK⁻¹w), w the tip-deflection row.
-    let compliance = solve_static(model, StaticLoad::TipLoad(1.0))?.tip_deflection;
+    // Energy bound: |W(L)| ≤ sqrt(2 F c_Wᵀ K⁻¹ c_W), c_Wᵀ K⁻¹ c_W = Σ (Φᵀc_W)² / ω².
+    let compliance: f64 = (0..n).map(|k| (tip[k] / omegas[k]).powi(2)).sum();
     let collocated = closed.dissipative();
     let accel = |q: &[f64], v: f64| -> Vec<f64> {
         (0..n)
@@ -1135,14 +1119,10 @@ fn simulate_saturated(
     let diag: Vec<f64> = (0..n)
         .map(|k| 1.0 + 0.25 * dt * dt * omegas[k] * omegas[k])
         .collect();
-    let physical = |q: &[f64], qd: &[f64]| {
-        let z: Vec<f64> = (0..n)
-            .map(|k| omegas[k] * q[k])
-            .chain(qd.iter().copied())
-            .collect();
-        let energy = 0.5 * z.iter().map(|x| x * x).sum::<f64>();
-        let (d, v) = closed.physical_state(&z);
-        (d, v, energy)
+    let energy_of = |q: &[f64], qd: &[f64]| {
+        0.5 * (0..n)
+            .map(|k| (omegas[k] * q[k]).powi(2) + qd[k] * qd[k])
+            .sum::<f64>()
     };
     let mut t = 0.0;
     let mut peak = (voltage.abs(), 0.0);
@@ -1163,44 +1143,74 @@ fn simulate_saturated(
     if let Some(sink) = sink.as_deref() {
         check_history(model, options, sink, (end / output_step).ceil() + 1.0)?;
     }
-    let (d, v, energy) = physical(&q, &qd);
-    let rate = j1 * voltage * dot(&model.actuator, &v);
+    let record = |sink: &mut dyn HistorySink, t: f64, q: &[f64], qd: &[f64], voltage: f64| {
+        let project = |p: &[f64], x: &[f64]| (0..n).map(|k| p[k] * x[k]).sum::<f64>();
+        let sensor_voltages: Vec<f64> = modes
+            .sensor_charges
+            .iter()
+            .zip(&model.sensor_capacitances)
+            .map(|(p, c)| project(p, q) / c)
+            .collect();
+        let sensor_currents: Vec<f64> = modes
+            .sensor_charges
+            .iter()
+            .map(|p| project(p, qd))
+            .collect();
+        sink.record(&HistorySample {
+            time: t,
+            tip_deflection: project(tip, q),
+            tip_rotation: project(&modes.tip_rotation, q),
+            voltage,
+            energy: energy_of(q, qd),
+            energy_rate: voltage * project(&b, qd),
+            sensor_voltages: &sensor_voltages,
+            sensor_currents: &sensor_currents,
+        })
+    };
     if let Some(sink) = sink.as_deref_mut() {
-        record(sink, model, t, &d, &v, voltage, energy, rate)?;
+        record(sink, t, &q, &qd, voltage)?;
     }
     let mut step_index = 0usize;
-    let tip_output = closed.displacement_output(&model.tip_deflection_row);
+    // Sherman–Morrison data of (diag + (dt/2) g b sᵀ), fixed for the run.
+    let u: Vec<f64> = (0..n).map(|k| 0.5 * dt * g * b[k] / diag[k]).collect();
+    let su: f64 = (0..n).map(|k| s[k] * u[k]).sum();
+    let mut qp = vec![0.0; n];
+    let mut vp = vec![0.0; n];
+    let mut y = vec![0.0; n];
     while t < end - 0.5 * dt {
         // Predictors.
-        let qp: Vec<f64> = (0..n)
-            .map(|k| q[k] + dt * qd[k] + 0.25 * dt * dt * a[k])
-            .collect();
-        let vp: Vec<f64> = (0..n).map(|k| qd[k] + 0.5 * dt * a[k]).collect();
+        for k in 0..n {
+            qp[k] = q[k] + dt * qd[k] + 0.25 * dt * dt * a[k];
+            vp[k] = qd[k] + 0.5 * dt * a[k];
+        }
         // Unsaturated: (diag + (dt/2) g b sᵀ) a = −Ω² qp − g b (s·vp).
-        let rhs: Vec<f64> = (0..n).map(|k| -omegas[k] * omegas[k] * qp[k]).collect();
         let s_vp: f64 = (0..n).map(|k| s[k] * vp[k]).sum();
-        let rhs_lin: Vec<f64> = (0..n).map(|k| rhs[k] - g * b[k] * s_vp).collect();
-        let y: Vec<f64> = (0..n).map(|k| rhs_lin[k] / diag[k]).collect();
-        let u: Vec<f64> = (0..n).map(|k| 0.5 * dt * g * b[k] / diag[k]).collect();
+        for k in 0..n {
+            y[k] = (-omegas[k] * omegas[k] * qp[k] - g * b[k] * s_vp) / diag[k];
+        }
         let sy: f64 = (0..n).map(|k| s[k] * y[k]).sum();
-        let su: f64 = (0..n).map(|k| s[k] * u[k]).sum();
-        let mut a_new: Vec<f64> = (0..n).map(|k| y[k] - u[k] * sy / (1.0 + su)).collect();
-        let qd_new: Vec<f64> = (0..n).map(|k| vp[k] + 0.5 * dt * a_new[k]).collect();
-        let mut v_new = command(&qd_new);
+        for k in 0..n {
+            a[k] = y[k] - u[k] * sy / (1.0 + su);
+            qd[k] = vp[k] + 0.5 * dt * a[k];
+        }
+        let mut v_new = command(&qd);
         if v_new.abs() > limit {
             v_new = limit.copysign(v_new);
-            a_new = (0..n).map(|k| (rhs[k] + b[k] * v_new) / diag[k]).collect();
+            for k in 0..n {
+                a[k] = (-omegas[k] * omegas[k] * qp[k] + b[k] * v_new) / diag[k];
+                qd[k] = vp[k] + 0.5 * dt * a[k];
+            }
         }
-        q = (0..n).map(|k| qp[k] + 0.25 * dt * dt * a_new[k]).collect();
-        qd = (0..n).map(|k| vp[k] + 0.5 * dt * a_new[k]).collect();
-        a = a_new;
+        for k in 0..n {
+            q[k] = qp[k] + 0.25 * dt * dt * a[k];
+        }
         voltage = v_new;
         t += dt;
         step_index += 1;
         if voltage.abs() > peak.0 {
             peak = (voltage.abs(), t);
         }
-        let w: f64 = (0..n).map(|k| tip_output[k] * omegas[k] * q[k]).sum();
+        let w: f64 = (0..n).map(|k| tip[k] * q[k]).sum();
         if w.abs() >= level {
             last_outside = t;
         } else if previous_w.abs() >= level {
@@ -1211,14 +1221,12 @@ fn simulate_saturated(
         }
         previous_w = w;
         if step_index % substeps == 0 {
-            let (d, v, energy) = physical(&q, &qd);
-            let rate = j1 * voltage * dot(&model.actuator, &v);
             if let Some(sink) = sink.as_deref_mut() {
-                record(sink, model, t, &d, &v, voltage, energy, rate)?;
+                record(sink, t, &q, &qd, voltage)?;
             }
             if collocated
                 && options.end_time.is_none()
-                && (2.0 * energy * compliance).sqrt() < level
+                && (2.0 * energy_of(&q, &qd) * compliance).sqrt() < level
             {
                 settled_at = Some(last_outside);
                 break;
@@ -1253,6 +1261,26 @@ fn simulate_saturated(
         stability,
         history: TimeHistory::default(),
     })
+}
+
+/// A mode carries the saturated response when its share of `F(0)`, or its quasi-static
+/// energy under the full actuator voltage, exceeds this fraction of `F(0)`.
+pub const CARRYING_ENERGY_SHARE: f64 = 1e-10;
+
+/// The default Newmark step of [`simulate_saturated`]: 1/20 of the period of the highest
+/// carrying mode (`b` the modal force per volt, `z0` the scaled initial state).
+fn carrying_step(omegas: &[f64], z0: &[f64], b: &[f64], limit: f64) -> f64 {
+    let n = omegas.len();
+    let f0 = 0.5 * z0.iter().map(|x| x * x).sum::<f64>();
+    let carrying = (0..n)
+        .rev()
+        .find(|&k| {
+            let initial = 0.5 * (z0[k] * z0[k] + z0[n + k] * z0[n + k]);
+            let forced = 0.5 * (b[k] * limit / omegas[k]).powi(2);
+            initial.max(forced) > CARRYING_ENERGY_SHARE * f0
+        })
+        .unwrap_or(n - 1);
+    2.0 * std::f64::consts::PI / omegas[carrying] / 20.0
 }
 
 /// `‖x‖²` helper used by tests of the energy identity.

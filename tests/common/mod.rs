@@ -82,3 +82,15 @@ pub fn scratch_dir(prefix: &str, name: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// The closed loop on the dense route (all mode shapes, dense eigen-decomposition): the
+/// check of the structured route.
+pub fn dense_loop(
+    model: &Model,
+    law: smartbeam::control::ControlLaw,
+    gain: f64,
+) -> smartbeam::analysis::closed_loop::ClosedLoop {
+    use smartbeam::analysis::closed_loop::{ClosedLoop, Route};
+    let plant = smartbeam::analysis::plant_modes::PlantModes::with_shapes(model).unwrap();
+    ClosedLoop::with_route(model, &plant, law, gain, Route::Dense).unwrap()
+}

@@ -1,0 +1,170 @@
+//! The plant modes a closed loop needs: every natural frequency and the projections of
+//! every mass-normalised mode onto the model's few fixed rows.
+//!
+//! The closed loop (rank-one feedback, [`crate::analysis::closed_loop`]) and its outputs
+//! only ever use `Φᵀ r` for the actuator vector `D`, the feedback rows and the output rows,
+//! and the initial state's modal coordinates. These are computed once per model and shared
+//! by every gain tried:
+//!
+//! - the structured route ([`PlantModes::new`]) keeps only those projections, O(N) numbers
+//!   per row, never an `N × N` matrix of mode shapes;
+//! - the dense route ([`PlantModes::with_shapes`]) also keeps all mode shapes `Φ`: the
+//!   check of the structured route, and what a physical state needs.
+//!
+//! The initial state is the static deflection under a tip load (paper, Numerical
+//! simulation): `Δ₀ = K⁻¹ f`, `f` the unit load on the tip deflection (whose load vector is
+//! the tip-deflection row `c_W`), so that its modal coordinates are
+//! `q₀ = Φᵀ M K⁻¹ f = Ω⁻² Φᵀ c_W` (from `K Φ = M Φ Ω²`, `Φᵀ M Φ = I`), scaled to
+//! `W(L, 0) = ratio · L`.
+
+use faer::Mat;
+
+use crate::analysis::modal::modal;
+use crate::control::ControlLaw;
+use crate::error::Result;
+use crate::model::Model;
+
+/// All plant modes of a model, mass-normalised (`ΦᵀMΦ = I`), as projections.
+#[derive(Debug, Clone)]
+pub struct PlantModes {
+    /// Natural frequencies `Ω` (rad/s), ascending (N = n_dofs).
+    pub omegas: Vec<f64>,
+    /// Modal actuator vector `b = Φᵀ D` (N).
+    pub actuator: Vec<f64>,
+    /// `Φᵀ c_W`, the tip-deflection row (N).
+    pub tip_deflection: Vec<f64>,
+    /// `Φᵀ c_φ`, the tip-rotation row (N).
+    pub tip_rotation: Vec<f64>,
+    /// `Φᵀ c_W′`, the tip-slope row (N).
+    pub tip_slope: Vec<f64>,
+    /// `Φᵀ c_q` of every sensor's charge row (one `Vec` of N per sensor).
+    pub sensor_charges: Vec<Vec<f64>>,
+    /// All mode shapes `Φ` (n_dofs × N), dense route only.
+    pub shapes: Option<Mat<f64>>,
+}
+
+impl PlantModes {
+    /// The structured route: frequencies and projections only.
+    pub fn new(model: &Model) -> Result<Self> {
+        let mut plant = Self::with_shapes(model)?;
+        plant.shapes = None;
+        Ok(plant)
+    }
+
+    /// The dense route: all mode shapes kept (O(N³) time, O(N²) memory).
+    pub fn with_shapes(model: &Model) -> Result<Self> {
+        let dofs = model.dofs();
+        let plant = modal(model, dofs)?;
+        let shapes = Mat::<f64>::from_fn(dofs, dofs, |i, k| plant.mode_shapes[k][i]);
+        let project = |row: &[f64]| project(&shapes, row);
+        Ok(PlantModes {
+            omegas: plant.angular_frequencies,
+            actuator: project(&model.actuator),
+            tip_deflection: project(&model.tip_deflection_row),
+            tip_rotation: project(&model.tip_rotation_row),
+            tip_slope: project(&model.tip_slope_row),
+            sensor_charges: model
+                .sensor_charge_rows
+                .iter()
+                .map(|r| project(r))
+                .collect(),
+            shapes: Some(shapes),
+        })
+    }
+
+    /// Number of modes `N`.
+    pub fn len(&self) -> usize {
+        self.omegas.len()
+    }
+
+    /// Whether there are no modes.
+    pub fn is_empty(&self) -> bool {
+        self.omegas.is_empty()
+    }
+
+    /// The modal feedback row `s = Φᵀ r` of `law` (zeros without control).
+    pub fn feedback(&self, law: ControlLaw) -> Vec<f64> {
+        match law {
+            ControlLaw::None => vec![0.0; self.len()],
+            ControlLaw::Timoshenko => self.tip_rotation.clone(),
+            ControlLaw::EulerBernoulli => self.tip_slope.iter().map(|c| -c).collect(),
+        }
+    }
+
+    /// The paper's initial state in scaled modal coordinates, `z₀ = [Ω q₀; 0]`, with
+    /// `W(L, 0) = ratio · length` (see the module documentation).
+    pub fn initial_state(&self, ratio: f64, length: f64) -> Vec<f64> {
+        let unit: Vec<f64> = self
+            .tip_deflection
+            .iter()
+            .zip(&self.omegas)
+            .map(|(c, w)| c / (w * w))
+            .collect();
+        let tip: f64 = unit
+            .iter()
+            .zip(&self.tip_deflection)
+            .map(|(q, c)| q * c)
+            .sum();
+        let scale = ratio * length / tip;
+        unit.iter()
+            .zip(&self.omegas)
+            .map(|(q, w)| w * q * scale)
+            .chain(std::iter::repeat_n(0.0, self.len()))
+            .collect()
+    }
+
+    /// `Φᵀ row` (dense route only).
+    pub fn project(&self, row: &[f64]) -> Option<Vec<f64>> {
+        self.shapes.as_ref().map(|shapes| project(shapes, row))
+    }
+
+    /// The scaled modal state `z = [Ω Φᵀ M Δ; Φᵀ M Δ′]` of a physical state (dense route
+    /// only).
+    pub fn modal_state(
+        &self,
+        model: &Model,
+        displacement: &[f64],
+        velocity: &[f64],
+    ) -> Option<Vec<f64>> {
+        let shapes = self.shapes.as_ref()?;
+        let q = project(
+            shapes,
+            &crate::linalg::matvec(model.mass.as_ref(), displacement),
+        );
+        let qd = project(
+            shapes,
+            &crate::linalg::matvec(model.mass.as_ref(), velocity),
+        );
+        Some(
+            q.iter()
+                .zip(&self.omegas)
+                .map(|(q, w)| w * q)
+                .chain(qd)
+                .collect(),
+        )
+    }
+
+    /// Physical `(Δ, Δ′)` of a scaled modal state `z` (dense route only).
+    pub fn physical_state(&self, z: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+        let shapes = self.shapes.as_ref()?;
+        let n = self.len();
+        let dofs = shapes.nrows();
+        let mut displacement = vec![0.0; dofs];
+        let mut velocity = vec![0.0; dofs];
+        for k in 0..n {
+            let q = z[k] / self.omegas[k];
+            for i in 0..dofs {
+                displacement[i] += shapes[(i, k)] * q;
+                velocity[i] += shapes[(i, k)] * z[n + k];
+            }
+        }
+        Some((displacement, velocity))
+    }
+}
+
+/// `Φᵀ row` for mode shapes `Φ` (n_dofs × N), one entry per mode.
+fn project(modes: &Mat<f64>, row: &[f64]) -> Vec<f64> {
+    (0..modes.ncols())
+        .map(|k| (0..modes.nrows()).map(|i| modes[(i, k)] * row[i]).sum())
+        .collect()
+}

@@ -1,0 +1,367 @@
+//! The structured closed-loop route (secular equation, certified disks, residues) against
+//! independent references: faer's dense nonsymmetric eigen-decomposition of the state
+//! matrix on random pencils (clustered and repeated frequencies, uncoupled modes, tiny and
+//! huge gains, mismatched feedback), the closed form of one mode, the dense route on the
+//! paper's cases (eigenvalues, calibrated gain, settling time, the whole sampled history),
+//! and first-order perturbation theory for the growing modes of the mismatched law on
+//! fine meshes.
+
+mod common;
+
+use common::{dense_loop, paper_model, paper_tip_mass};
+use faer::{c64, Mat};
+use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Sign, Verdict};
+use smartbeam::analysis::response::{simulate, ResponseOptions};
+use smartbeam::analysis::secular::secular_roots;
+use smartbeam::control::{ControlLaw, Controller};
+use smartbeam::element::Theory;
+
+/// xorshift64*: deterministic test data.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Eigenvalues of `A = [[0, Ω], [−Ω, −g b cᵀ]]` by faer's dense solver.
+fn dense_eigenvalues(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Vec<c64> {
+    let n = omegas.len();
+    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, false) if j - n == i => omegas[i],
+        (false, true) if i - n == j => -omegas[j],
+        (false, false) => -g * b[i - n] * c[j - n],
+        _ => 0.0,
+    });
+    let eigen = faer::linalg::solvers::Eigen::new_from_real(a.as_ref()).unwrap();
+    (0..2 * n).map(|k| eigen.S()[k]).collect()
+}
+
+/// Matches every dense eigenvalue to a distinct structured one (greedy by distance) and
+/// returns the largest `|λ_dense − λ_structured| / max(|λ|, floor)` and the largest
+/// distance beyond the structured radius plus `slack · max(|λ|, floor)`.
+fn compare(dense: &[c64], structured: &[(c64, f64)], floor: f64, slack: f64) -> (f64, f64) {
+    assert_eq!(dense.len(), structured.len());
+    let mut used = vec![false; structured.len()];
+    let (mut worst, mut outside): (f64, f64) = (0.0, 0.0);
+    for d in dense {
+        let (k, distance) = structured
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !used[*k])
+            .map(|(k, (s, _))| (k, (s - d).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        used[k] = true;
+        let scale = d.norm().max(floor);
+        worst = worst.max(distance / scale);
+        outside = outside.max(distance - structured[k].1 - slack * scale);
+    }
+    (worst, outside)
+}
+
+#[test]
+fn one_mode_has_the_roots_of_its_characteristic_polynomial() {
+    // λ² + g b c λ + ω² = 0, under-, critically near- and over-damped, both signs of b c.
+    for (omega, b, c, g) in [
+        (1.0, 1.0, 1.0, 0.5),
+        (1e4, 1e3, 1e3, 8e-5),
+        (7.0, 2.0, -3.0, 0.1),
+        (2.0, 1.0, 1.0, 3.99),
+        (2.0, 1.0, 1.0, 50.0),
+        (5.0, -1.0, 2.0, 30.0),
+    ] {
+        let beta = g * b * c;
+        let disc = c64::new(beta * beta - 4.0 * omega * omega, 0.0).sqrt();
+        let exact = [(-beta + disc) * 0.5, (-beta - disc) * 0.5];
+        let roots = secular_roots(&[omega], &[b], &[c], g).unwrap();
+        let found: Vec<(c64, f64)> = roots
+            .roots
+            .iter()
+            .zip(&roots.radii)
+            .map(|(r, radius)| (r.value(), *radius))
+            .collect();
+        let (worst, outside) = compare(&exact, &found, omega, 0.0);
+        assert!(worst < 1e-12, "{omega} {b} {c} {g}: {worst:e}");
+        assert!(
+            outside <= 0.0,
+            "{omega} {b} {c} {g}: outside its disk by {outside:e}"
+        );
+    }
+}
+
+#[test]
+fn random_pencils_match_the_dense_eigen_decomposition() {
+    let mut rng = Rng(0x1234_5678_9abc_def1);
+    let mut cases = 0;
+    for &n in &[2usize, 5, 12, 40, 90] {
+        for variant in 0..8 {
+            // Frequencies: spread, clustered pairs, or (variant 3) an exactly repeated pair
+            // with one of the pair uncoupled.
+            let mut omegas: Vec<f64> = (0..n)
+                .map(|k| (1.0 + k as f64).powf(1.5 + rng.next()) * 10.0)
+                .collect();
+            omegas.sort_by(f64::total_cmp);
+            if variant == 2 {
+                for k in (1..n).step_by(3) {
+                    omegas[k] = omegas[k - 1] * (1.0 + 1e-6 * (1.0 + rng.next()));
+                }
+                omegas.sort_by(f64::total_cmp);
+            }
+            let mut b: Vec<f64> = (0..n).map(|_| rng.next() - 0.5).collect();
+            let mut c: Vec<f64> = b.clone();
+            if variant == 3 && n > 2 {
+                omegas[1] = omegas[0];
+                b[1] = 0.0;
+                c[1] = 0.0;
+            }
+            if variant == 4 {
+                // Uncoupled modes: b = 0 in one, c = 0 in another (mismatched).
+                b[0] = 0.0;
+                c = (0..n).map(|_| rng.next() - 0.5).collect();
+                c[n - 1] = 0.0;
+            }
+            if variant >= 5 {
+                // Mismatched feedback, as the Euler–Bernoulli law on a Timoshenko beam.
+                c = b
+                    .iter()
+                    .map(|x| x * (1.0 + 0.8 * (rng.next() - 0.5)))
+                    .collect();
+            }
+            let scale = omegas[n - 1];
+            let b_norm2: f64 = b.iter().map(|x| x * x).sum();
+            // Gains: weak (ζ ≈ 1e-3), moderate, tiny, and huge (overdamped, real roots).
+            let g = match variant {
+                0 | 5 => 1e-3 * omegas[0] / b_norm2,
+                1 | 6 => 0.3 * scale / b_norm2,
+                7 => 1e-12 * scale / b_norm2,
+                _ => 30.0 * scale / b_norm2,
+            };
+            let roots = secular_roots(&omegas, &b, &c, g).unwrap_or_else(|e| {
+                panic!("n = {n}, variant {variant}: {e}");
+            });
+            let found: Vec<(c64, f64)> = roots
+                .roots
+                .iter()
+                .zip(&roots.radii)
+                .map(|(r, radius)| (r.value(), *radius))
+                .collect();
+            let dense = dense_eigenvalues(&omegas, &b, &c, g);
+            // The dense route is accurate to ≈ ε‖A‖ κ; relative to |λ| with a floor of
+            // 1e-6‖A‖ for the eigenvalues far below the largest.
+            let floor = 1e-6 * scale.max(g * b_norm2);
+            let (worst, outside) = compare(&dense, &found, floor, 1e-9);
+            assert!(worst < 1e-9, "n = {n}, variant {variant}: {worst:e}");
+            assert!(
+                outside <= 0.0,
+                "n = {n}, variant {variant}: a dense eigenvalue lies {outside:e} outside \
+                 the certified disk"
+            );
+            // Radii are honest but not vacuous.
+            for (l, r) in &found {
+                assert!(
+                    *r <= 1e-6 * l.norm().max(floor),
+                    "n = {n}, variant {variant}"
+                );
+            }
+            cases += 1;
+        }
+    }
+    assert_eq!(cases, 40);
+}
+
+fn eigenvalues_with_radii(closed: &ClosedLoop) -> Vec<(c64, f64)> {
+    closed
+        .eigenvalues
+        .iter()
+        .copied()
+        .zip(closed.error_bounds.iter().copied())
+        .collect()
+}
+
+#[test]
+fn paper_loops_match_the_dense_route_to_1e_9() {
+    for elements in [10, 50, 200] {
+        for (theory, law, gain) in [
+            (Theory::Timoshenko, ControlLaw::Timoshenko, 1633.0),
+            (Theory::Timoshenko, ControlLaw::EulerBernoulli, 1726.0),
+            (Theory::EulerBernoulli, ControlLaw::EulerBernoulli, 1726.0),
+        ] {
+            let model = paper_model(theory, 10.0, elements, Some(paper_tip_mass()));
+            let dense = dense_loop(&model, law, gain);
+            let structured = ClosedLoop::new(&model, law, gain).unwrap();
+            let (worst, outside) = compare(
+                &dense.eigenvalues,
+                &eigenvalues_with_radii(&structured),
+                0.0,
+                1e-9,
+            );
+            let what = format!("{elements} elements, {theory}, {law}");
+            assert!(worst < 1e-9, "{what}: {worst:e}");
+            assert!(outside <= 0.0, "{what}: {outside:e}");
+            let (s, d) = (structured.stability(), dense.stability());
+            assert_eq!(s.verdict, d.verdict, "{what}");
+            assert_eq!(s.growing_modes.len(), d.growing_modes.len(), "{what}");
+        }
+    }
+}
+
+fn calibrated(
+    theory: Theory,
+    law: ControlLaw,
+    elements: usize,
+    route: Route,
+    history: bool,
+) -> smartbeam::analysis::response::Simulation {
+    let model = paper_model(theory, 10.0, elements, Some(paper_tip_mass()));
+    let controller = Controller::new(law, None, Some(500.0), false).unwrap();
+    let options = ResponseOptions {
+        record_history: history,
+        route,
+        ..ResponseOptions::default()
+    };
+    simulate(&model, &controller, &options).unwrap()
+}
+
+#[test]
+fn calibrated_gain_settling_time_and_history_match_the_dense_route() {
+    for (theory, law, elements) in [
+        (Theory::Timoshenko, ControlLaw::Timoshenko, 10),
+        (Theory::EulerBernoulli, ControlLaw::EulerBernoulli, 10),
+        (Theory::Timoshenko, ControlLaw::Timoshenko, 40),
+    ] {
+        let what = format!("{theory}, {law}, {elements} elements");
+        let s = calibrated(theory, law, elements, Route::Structured, true);
+        let d = calibrated(theory, law, elements, Route::Dense, true);
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+        assert!(
+            rel(s.gain, d.gain) < 1e-8,
+            "{what}: gain {} vs {}",
+            s.gain,
+            d.gain
+        );
+        let (ts, td) = (s.settling_time.unwrap(), d.settling_time.unwrap());
+        assert!(rel(ts, td) < 1e-8, "{what}: settling {ts} vs {td}");
+        assert!(rel(s.peak_voltage, d.peak_voltage) < 1e-8, "{what}");
+        // The whole history, sample by sample.
+        let (hs, hd) = (&s.history, &d.history);
+        assert_eq!(hs.time.len(), hd.time.len(), "{what}");
+        assert!(hs.time.len() > 1000, "{what}");
+        let w0 = hd.tip_deflection[0].abs();
+        let v_peak = d.peak_voltage;
+        let f0 = hd.energy[0];
+        let worst = |a: &[f64], b: &[f64], scale: f64| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs() / scale)
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            worst(&hs.tip_deflection, &hd.tip_deflection, w0) < 1e-9,
+            "{what}: W"
+        );
+        assert!(
+            worst(&hs.tip_rotation, &hd.tip_rotation, w0 / 1e-2) < 1e-9,
+            "{what}: φ"
+        );
+        assert!(worst(&hs.voltage, &hd.voltage, v_peak) < 1e-8, "{what}: V");
+        assert!(worst(&hs.energy, &hd.energy, f0) < 1e-9, "{what}: F");
+    }
+}
+
+#[test]
+fn fine_mesh_verdicts_and_the_mismatched_laws_growing_modes() {
+    // 500 and 1000 elements: the collocated loop is asymptotically stable; under the
+    // Euler–Bernoulli law the Timoshenko beam has growing modes, and each one's rate is the
+    // first-order perturbation of a mode with βₖ = g bₖ cₖ < 0 (weak coupling):
+    // Re λₖ ≈ −½ βₖ / (1 + xₖ²), xₖ = ωₖ Σ_{j≠k} βⱼ/(ωⱼ² − ωₖ²) (the other modes' shift).
+    for elements in [500, 1000] {
+        let model = paper_model(Theory::Timoshenko, 10.0, elements, Some(paper_tip_mass()));
+        let collocated = ClosedLoop::new(&model, ControlLaw::Timoshenko, 1633.0).unwrap();
+        let s = collocated.stability();
+        assert_eq!(
+            s.verdict,
+            Verdict::AsymptoticallyStable,
+            "{elements}: {}",
+            s.describe()
+        );
+        assert!(
+            collocated.signs.iter().all(|s| *s == Sign::Negative),
+            "{elements}"
+        );
+        let gain = 1726.0;
+        let mismatched = ClosedLoop::new(&model, ControlLaw::EulerBernoulli, gain).unwrap();
+        let s = mismatched.stability();
+        assert_eq!(s.verdict, Verdict::Unstable, "{elements}");
+        let j1 = model.section.actuation_coefficient;
+        let g = gain * j1 * j1;
+        let (b, c, omegas) = (
+            &mismatched.modal_actuator,
+            &mismatched.modal_feedback,
+            &mismatched.omegas,
+        );
+        let predicted: Vec<usize> = (0..omegas.len()).filter(|&k| b[k] * c[k] < 0.0).collect();
+        // (Coupled neighbours may trade a growing mode: the count agrees to 1 %.)
+        let excess = s.growing_modes.len().abs_diff(predicted.len());
+        assert!(
+            excess * 100 <= predicted.len(),
+            "{elements}: {} growing, {} with βₖ < 0",
+            s.growing_modes.len(),
+            predicted.len()
+        );
+        let beta = |k: usize| g * b[k] * c[k];
+        let mut checked = 0;
+        for &k in &predicted {
+            // The growing mode that left iωₖ.
+            let mode = s
+                .growing_modes
+                .iter()
+                .min_by(|x, y| {
+                    (x[1] - omegas[k])
+                        .abs()
+                        .total_cmp(&(y[1] - omegas[k]).abs())
+                })
+                .unwrap();
+            assert!(
+                (mode[1] - omegas[k]).abs() <= 1e-2 * omegas[k],
+                "{elements}: mode {k} at {} rad/s, nearest growing mode {mode:?}",
+                omegas[k]
+            );
+            // First order only where the mode is isolated from its neighbours.
+            let gap = |j: Option<usize>| {
+                j.map_or(f64::INFINITY, |j: usize| (omegas[j] - omegas[k]).abs())
+            };
+            let isolation =
+                gap(k.checked_sub(1)).min(gap(Some(k + 1).filter(|&j| j < omegas.len())));
+            if isolation < 100.0 * beta(k).abs() {
+                continue;
+            }
+            let x: f64 = omegas[k]
+                * (0..omegas.len())
+                    .filter(|&j| j != k)
+                    .map(|j| beta(j) / ((omegas[j] - omegas[k]) * (omegas[j] + omegas[k])))
+                    .sum::<f64>();
+            let rate = -0.5 * beta(k) / (1.0 + x * x);
+            assert!(
+                (mode[0] - rate).abs() <= 0.02 * rate,
+                "{elements}: mode {k}: Re λ = {} vs first order {rate}",
+                mode[0]
+            );
+            checked += 1;
+        }
+        // (The high modes crowd together: only the lowest growing ones are isolated.)
+        assert!(checked >= 5, "{elements}: {checked} of {}", predicted.len());
+        // Exact: Σ λ = trace A = −g cᵀb.
+        let trace: f64 = -(0..omegas.len()).map(beta).sum::<f64>();
+        let sum: f64 = mismatched.eigenvalues.iter().map(|l| l.re).sum();
+        let size: f64 = mismatched.eigenvalues.iter().map(|l| l.re.abs()).sum();
+        assert!(
+            (sum - trace).abs() <= 1e-9 * size,
+            "{elements}: Σλ {sum} vs trace {trace}"
+        );
+    }
+}

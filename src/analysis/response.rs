@@ -4,7 +4,7 @@
 //! Initial condition (paper, Numerical simulation): the static deflection under a tip load,
 //! scaled so that `W(L, 0) = ratio · L` (ratio 0.05), zero velocity.
 
-use faer::c64;
+use faer::{c64, Mat};
 use serde::Serialize;
 
 use crate::analysis::closed_loop::{ClosedLoop, Coordinates, Route, Stability, Verdict};
@@ -967,13 +967,30 @@ fn exact_history(
     outputs.push(response.voltage.clone());
     outputs.extend(computed);
     let rates = outputs[0].rates.clone();
-    // State modes u_k = v_k c_k (×2 for a conjugate pair), in the order of `rates`.
+    // The state's residue vectors rₖ (×2 for a conjugate pair) as the columns of R, so that
+    // z(t) = Re R e(t), e(t) = (e^{λₖt})ₖ: a chunk of samples at once is one product R E.
     let size = 2 * closed.modes_count();
+    let reps = rates.len();
+    let state_bytes = (size * reps * std::mem::size_of::<c64>()) as f64;
+    if state_bytes > MAX_STATE_BYTES {
+        return Err(Error::invalid(
+            "simulation",
+            format!(
+                "the energy history F(t) of {} modes needs the {size} × {reps} closed-loop \
+                 state modes ({}): above {}; refine less, or run without the history \
+                 (--json summary)",
+                closed.modes_count(),
+                crate::budget::bytes_text(state_bytes),
+                crate::budget::bytes_text(MAX_STATE_BYTES)
+            ),
+        ));
+    }
     let state_modes = closed.state_modes(c);
+    let residues = Mat::<c64>::from_fn(size, reps, |i, k| state_modes[k][i]);
+    drop(state_modes);
     let j1 = closed.actuation_coefficient;
     let damping = closed.gain * j1 * j1;
     let sensors = model.sensor_capacitances.len();
-    let mut values = vec![0.0; outputs.len()];
     let mut sensor_voltages = vec![0.0; sensors];
     let mut sensor_currents = vec![0.0; sensors];
     let mut exps: Vec<c64> = Vec::new();
@@ -982,9 +999,44 @@ fn exact_history(
     let intervals = output_intervals(end, step) as usize;
     let uniform_step = if intervals >= 1 { step.min(end) } else { 0.0 };
     let factors: Vec<c64> = rates.iter().map(|l| (l * uniform_step).exp()).collect();
-    let mut z = vec![0.0; size];
     let mut previous: Option<f64> = None;
     let mut n = 0usize;
+    let mut times: Vec<f64> = Vec::with_capacity(HISTORY_CHUNK);
+    let mut values: Vec<Vec<f64>> = Vec::with_capacity(HISTORY_CHUNK);
+    let mut chunk = Mat::<c64>::zeros(reps, HISTORY_CHUNK);
+    let mut flush = |times: &mut Vec<f64>, values: &mut Vec<Vec<f64>>, chunk: &Mat<c64>| -> Result<()> {
+        let columns = times.len();
+        let mut z = Mat::<c64>::zeros(size, columns);
+        faer::linalg::matmul::matmul(
+            z.as_mut(),
+            faer::Accum::Replace,
+            residues.as_ref(),
+            chunk.subcols(0, columns),
+            c64::new(1.0, 0.0),
+            faer::Par::Seq,
+        );
+        for (s, (t, values)) in times.iter().zip(values.iter()).enumerate() {
+            let energy = 0.5 * (0..size).map(|i| z[(i, s)].re.powi(2)).sum::<f64>();
+            // Outputs: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
+            for (k, capacitance) in model.sensor_capacitances.iter().enumerate() {
+                sensor_voltages[k] = values[5 + 2 * k] / capacitance;
+                sensor_currents[k] = values[6 + 2 * k];
+            }
+            sink.record(&HistorySample {
+                time: *t,
+                tip_deflection: values[0],
+                tip_rotation: values[1],
+                voltage: values[2],
+                energy,
+                energy_rate: -damping * values[3] * values[4],
+                sensor_voltages: &sensor_voltages,
+                sensor_currents: &sensor_currents,
+            })?;
+        }
+        times.clear();
+        values.clear();
+        Ok(())
+    };
     for i in 0..=intervals {
         let t = (i as f64 * step).min(end);
         if previous == Some(t) {
@@ -999,41 +1051,40 @@ fn exact_history(
         } else {
             exps = rates.iter().map(|l| (l * t).exp()).collect();
         }
-        for (value, y) in values.iter_mut().zip(&outputs) {
-            *value = y
-                .amplitudes
+        let column = times.len();
+        for (k, e) in exps.iter().enumerate() {
+            chunk[(k, column)] = *e;
+        }
+        values.push(
+            outputs
                 .iter()
-                .zip(&exps)
-                .map(|(a, e)| (a * e).re)
-                .sum();
+                .map(|y| {
+                    y.amplitudes
+                        .iter()
+                        .zip(&exps)
+                        .map(|(a, e)| (a * e).re)
+                        .sum()
+                })
+                .collect(),
+        );
+        times.push(t);
+        if times.len() == HISTORY_CHUNK {
+            flush(&mut times, &mut values, &chunk)?;
         }
-        z.iter_mut().for_each(|v| *v = 0.0);
-        for (u, e) in state_modes.iter().zip(&exps) {
-            for (zi, ui) in z.iter_mut().zip(u) {
-                *zi += (ui * e).re;
-            }
-        }
-        let energy = 0.5 * z.iter().map(|x| x * x).sum::<f64>();
-        // Outputs: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
-        for (k, capacitance) in model.sensor_capacitances.iter().enumerate() {
-            sensor_voltages[k] = values[5 + 2 * k] / capacitance;
-            sensor_currents[k] = values[6 + 2 * k];
-        }
-        sink.record(&HistorySample {
-            time: t,
-            tip_deflection: values[0],
-            tip_rotation: values[1],
-            voltage: values[2],
-            energy,
-            energy_rate: -damping * values[3] * values[4],
-            sensor_voltages: &sensor_voltages,
-            sensor_currents: &sensor_currents,
-        })?;
         previous = Some(t);
         n += 1;
     }
+    if !times.is_empty() {
+        flush(&mut times, &mut values, &chunk)?;
+    }
     Ok(())
 }
+
+/// Samples per product `R E` of [`exact_history`].
+const HISTORY_CHUNK: usize = 256;
+
+/// The largest matrix of closed-loop state modes [`exact_history`] holds for `F(t)` (B).
+const MAX_STATE_BYTES: f64 = 2.0 * 1024.0 * 1024.0 * 1024.0;
 
 fn empty_history(model: &Model) -> TimeHistory {
     let sensors = model.sensor_charge_rows.len();

@@ -381,9 +381,32 @@ pub fn secular_roots(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Result<Sec
         }
     };
     let mut method = RootMethod::Newton;
+    if std::env::var("SMARTBEAM_DEBUG_SECULAR").is_ok() {
+        eprintln!(
+            "newton: {}",
+            if newton.is_some() {
+                "all converged"
+            } else {
+                "some failed"
+            }
+        );
+    }
     let mut certified = newton.and_then(|upper| {
         let all: Vec<Root> = upper.iter().flat_map(|r| [*r, r.conj()]).collect();
-        certify(&all, omegas, &weights, &active)
+        let result = certify(&all, omegas, &weights, &active);
+        if std::env::var("SMARTBEAM_DEBUG_SECULAR").is_ok() {
+            eprintln!(
+                "certify: {:?}",
+                result.as_ref().map(|r| (
+                    r.1,
+                    r.0.iter()
+                        .zip(&all)
+                        .map(|(x, z)| x / z.value().norm())
+                        .fold(0.0, f64::max)
+                ))
+            );
+        }
+        result
             .ok()
             .filter(|(_, clustered)| *clustered == 0)
             .map(|(radii, clustered)| (all, radii, clustered))

@@ -25,6 +25,7 @@
 
 pub mod analysis;
 pub mod analytical;
+pub mod band_lu;
 pub mod banded;
 pub mod budget;
 pub mod case;

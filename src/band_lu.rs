@@ -1,0 +1,407 @@
+//! LU factorisation with partial pivoting of a general band matrix (LAPACK DGBTRF / DGBTRS
+//! style, unblocked as in DGBTF2).
+//!
+//! `A` is `n × n` with `kl` sub- and `ku` super-diagonals. Row interchanges let the upper
+//! factor `U` grow to `kl + ku` super-diagonals, so the storage holds `kl` extra rows for the
+//! fill-in: column-major with leading dimension `ldab = 2 kl + ku + 1` and
+//!
+//! ```text
+//! A(i, j) = ab[j ldab + kv + i − j],   kv = kl + ku,   max(0, j − ku) ≤ i ≤ min(n − 1, j + kl)
+//! ```
+//!
+//! On output `U` occupies rows `0 ..= kv` of the storage (diagonal at row `kv`) and the
+//! multipliers of the unit lower factor `L` rows `kv + 1 ..= kv + kl`; `ipiv[j]` is the row
+//! interchanged with row `j` at step `j` (the multipliers are not permuted afterwards, the
+//! solve applies the interchanges step by step, as DGBTRS does).
+//!
+//! Cost: `factor` `O(n kl (kl + ku))`, `solve_in_place` `O(n (2 kl + ku))`; storage
+//! `n (2 kl + ku + 1)` numbers.
+
+/// The LU factors of a band matrix, `P A = L U`.
+#[derive(Debug, Clone)]
+pub struct BandLu {
+    n: usize,
+    kl: usize,
+    ku: usize,
+    ldab: usize,
+    ab: Vec<f64>,
+    ipiv: Vec<usize>,
+}
+
+impl BandLu {
+    /// Factors the `n × n` band matrix whose entry `(i, j)` (`j − ku ≤ i ≤ j + kl`) is
+    /// `entry(i, j)`; entries outside the band are taken as zero and `entry` is not called
+    /// for them.
+    ///
+    /// Errors on non-finite entries, on an exactly zero pivot (the matrix is singular to
+    /// working precision in the sense of LAPACK's `INFO > 0`) and on a non-finite factor
+    /// (overflow).
+    pub fn factor(
+        n: usize,
+        kl: usize,
+        ku: usize,
+        mut entry: impl FnMut(usize, usize) -> f64,
+    ) -> Result<BandLu, String> {
+        let kv = kl + ku;
+        let ldab = 2 * kl + ku + 1;
+        let mut ab = vec![0.0; n * ldab];
+        for j in 0..n {
+            for i in j.saturating_sub(ku)..=(j + kl).min(n.saturating_sub(1)) {
+                let v = entry(i, j);
+                if !v.is_finite() {
+                    return Err(format!("non-finite matrix entry ({i}, {j}) = {v}"));
+                }
+                ab[j * ldab + kv + i - j] = v;
+            }
+        }
+        let mut lu = BandLu {
+            n,
+            kl,
+            ku,
+            ldab,
+            ab,
+            ipiv: vec![0; n],
+        };
+        lu.factor_in_place()?;
+        Ok(lu)
+    }
+
+    /// Factors a dense matrix, reading only its band (`kl` sub-, `ku` super-diagonals).
+    pub fn from_dense(a: faer::MatRef<'_, f64>, kl: usize, ku: usize) -> Result<BandLu, String> {
+        if a.nrows() != a.ncols() {
+            return Err(format!("matrix is not square ({} × {})", a.nrows(), a.ncols()));
+        }
+        BandLu::factor(a.nrows(), kl, ku, |i, j| a[(i, j)])
+    }
+
+    /// Order `n`.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    #[inline(always)]
+    fn idx(&self, i: usize, j: usize) -> usize {
+        j * self.ldab + self.kl + self.ku + i - j
+    }
+
+    fn factor_in_place(&mut self) -> Result<(), String> {
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        // Last column touched by the row interchanges so far (LAPACK's JU).
+        let mut ju = 0usize;
+        for j in 0..n {
+            let km = kl.min(n - 1 - j);
+            // Pivot: largest |A(j + p, j)|, p = 0..=km.
+            let base = self.idx(j, j);
+            let mut jp = 0;
+            let mut best = self.ab[base].abs();
+            for p in 1..=km {
+                let v = self.ab[base + p].abs();
+                if v > best {
+                    best = v;
+                    jp = p;
+                }
+            }
+            self.ipiv[j] = j + jp;
+            let pivot = self.ab[base + jp];
+            if pivot == 0.0 {
+                return Err(format!("exactly zero pivot in column {j}: matrix is singular"));
+            }
+            ju = ju.max((j + ku + jp).min(n - 1));
+            if jp != 0 {
+                for c in j..=ju {
+                    let (a, b) = (self.idx(j, c), self.idx(j + jp, c));
+                    self.ab.swap(a, b);
+                }
+            }
+            if km > 0 {
+                let inv = 1.0 / pivot;
+                for p in 1..=km {
+                    self.ab[base + p] *= inv;
+                }
+                for c in j + 1..=ju {
+                    let top = self.idx(j, c);
+                    let u = self.ab[top];
+                    if u != 0.0 {
+                        for p in 1..=km {
+                            self.ab[top + p] -= self.ab[base + p] * u;
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(bad) = self.ab.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "non-finite factor entry (column {}): overflow",
+                bad / self.ldab
+            ));
+        }
+        Ok(())
+    }
+
+    /// Solves `A x = b` in place (`b` ← `x`). Errors if `b` has the wrong length.
+    pub fn solve_in_place(&self, b: &mut [f64]) -> Result<(), String> {
+        let (n, kl) = (self.n, self.kl);
+        if b.len() != n {
+            return Err(format!(
+                "right-hand side has {} entries, matrix order is {n}",
+                b.len()
+            ));
+        }
+        if n == 0 {
+            return Ok(());
+        }
+        // L y = P b, interchanges applied step by step.
+        for j in 0..n - 1 {
+            let l = self.ipiv[j];
+            if l != j {
+                b.swap(l, j);
+            }
+            let bj = b[j];
+            if bj != 0.0 {
+                let base = self.idx(j, j);
+                let km = kl.min(n - 1 - j);
+                for p in 1..=km {
+                    b[j + p] -= self.ab[base + p] * bj;
+                }
+            }
+        }
+        // U x = y, U with kl + ku super-diagonals.
+        let kv = self.kl + self.ku;
+        for j in (0..n).rev() {
+            let col = j * self.ldab;
+            let xj = b[j] / self.ab[col + kv];
+            b[j] = xj;
+            if xj != 0.0 {
+                for i in j.saturating_sub(kv)..j {
+                    b[i] -= self.ab[col + kv + i - j] * xj;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::linalg::solvers::Solve;
+    use faer::Mat;
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        }
+    }
+
+    fn random_band(n: usize, kl: usize, ku: usize, rng: &mut Rng) -> Mat<f64> {
+        Mat::from_fn(n, n, |i, j| {
+            if i <= j + kl && j <= i + ku {
+                rng.next()
+            } else {
+                0.0
+            }
+        })
+    }
+
+    fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Vec<f64> {
+        let rhs = Mat::from_fn(b.len(), 1, |i, _| b[i]);
+        let x = a.partial_piv_lu().solve(&rhs);
+        (0..b.len()).map(|i| x[(i, 0)]).collect()
+    }
+
+    fn norm_inf(x: &[f64]) -> f64 {
+        x.iter().fold(0.0, |m, v| m.max(v.abs()))
+    }
+
+    /// Backward error ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞).
+    fn backward_error(a: &Mat<f64>, x: &[f64], b: &[f64]) -> f64 {
+        let n = b.len();
+        let mut r = 0.0f64;
+        let mut anorm = 0.0f64;
+        for i in 0..n {
+            let mut s = -b[i];
+            let mut row = 0.0;
+            for j in 0..n {
+                s += a[(i, j)] * x[j];
+                row += a[(i, j)].abs();
+            }
+            r = r.max(s.abs());
+            anorm = anorm.max(row);
+        }
+        r / (anorm * norm_inf(x) + norm_inf(b))
+    }
+
+    fn check(a: &Mat<f64>, kl: usize, ku: usize, rng: &mut Rng, forward_tol: f64) {
+        let n = a.nrows();
+        let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+        let lu = BandLu::from_dense(a.as_ref(), kl, ku).unwrap();
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x).unwrap();
+        let be = backward_error(a, &x, &b);
+        assert!(be < 1e-14, "n {n} kl {kl} ku {ku}: backward error {be:.2e}");
+        let want = dense_solve(a, &b);
+        let diff: Vec<f64> = x.iter().zip(&want).map(|(p, q)| p - q).collect();
+        let rel = norm_inf(&diff) / norm_inf(&want);
+        assert!(
+            rel < forward_tol,
+            "n {n} kl {kl} ku {ku}: differs from dense solve by {rel:.2e}"
+        );
+    }
+
+    #[test]
+    fn random_general_band_matrices_match_dense_solve() {
+        let mut rng = Rng(1);
+        for &(n, kl, ku) in &[
+            (1, 0, 0),
+            (2, 1, 1),
+            (5, 0, 2),
+            (5, 2, 0),
+            (7, 3, 3),
+            (30, 3, 3),
+            (30, 1, 4),
+            (30, 4, 1),
+            (60, 6, 6),
+            (10, 12, 12),
+            (200, 3, 3),
+        ] {
+            for _ in 0..5 {
+                let a = random_band(n, kl, ku, &mut rng);
+                check(&a, kl, ku, &mut rng, 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn symmetric_indefinite_shifted_pencils() {
+        // K − σ M with σ inside the spectrum: symmetric indefinite, pivoting required.
+        let mut rng = Rng(2);
+        let n = 80;
+        let b = 3;
+        let spd = |rng: &mut Rng| {
+            let g = random_band(n, b, 0, rng);
+            // G Gᵀ has half-bandwidth b; add the identity for definiteness.
+            Mat::from_fn(n, n, |i, j| {
+                let mut s = if i == j { 1.0 } else { 0.0 };
+                for k in 0..n {
+                    s += g[(i, k)] * g[(j, k)];
+                }
+                s
+            })
+        };
+        let (k, m) = (spd(&mut rng), spd(&mut rng));
+        for &sigma in &[0.5, 1.0, 2.0, 5.0] {
+            let a = Mat::from_fn(n, n, |i, j| k[(i, j)] - sigma * m[(i, j)]);
+            check(&a, b, b, &mut rng, 1e-8);
+        }
+    }
+
+    #[test]
+    fn zero_leading_entries_need_pivoting() {
+        // A(0, 0) = 0: no factorisation without interchanges.
+        let mut rng = Rng(3);
+        let n = 20;
+        let mut a = random_band(n, 2, 2, &mut rng);
+        a[(0, 0)] = 0.0;
+        a[(5, 5)] = 0.0;
+        check(&a, 2, 2, &mut rng, 1e-9);
+    }
+
+    #[test]
+    fn nearly_singular_matrices_are_backward_stable() {
+        // A = B − λ I with λ an eigenvalue of the symmetric tridiagonal B = tridiag(1, 0, 1)
+        // (λ_k = 2 cos(kπ/(n+1))), rounded: nearly singular. The solve must stay backward
+        // stable and its solution be dominated by the null vector sin(ijπ/(n+1)).
+        let n = 50;
+        let k = 7;
+        let theta = k as f64 * std::f64::consts::PI / (n as f64 + 1.0);
+        let lambda = 2.0 * theta.cos();
+        let a = Mat::from_fn(n, n, |i, j| {
+            if i == j {
+                -lambda
+            } else if i.abs_diff(j) == 1 {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        let lu = BandLu::from_dense(a.as_ref(), 1, 1).unwrap();
+        let b: Vec<f64> = (0..n).map(|i| 1.0 + 0.1 * i as f64).collect();
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x).unwrap();
+        assert!(backward_error(&a, &x, &b) < 1e-15);
+        let v: Vec<f64> = (0..n).map(|i| ((i + 1) as f64 * theta).sin()).collect();
+        let (xn, vn) = (
+            x.iter().map(|t| t * t).sum::<f64>().sqrt(),
+            v.iter().map(|t| t * t).sum::<f64>().sqrt(),
+        );
+        let cos = x.iter().zip(&v).map(|(p, q)| p * q).sum::<f64>() / (xn * vn);
+        assert!(
+            1.0 - cos.abs() < 1e-12,
+            "not the null vector: 1 − |cos| = {:.1e}",
+            1.0 - cos.abs()
+        );
+        assert!(xn > 1e10, "solution norm {xn:.1e} not amplified");
+
+        // Ill-conditioned random band matrix: one row nearly a copy of another.
+        let mut rng = Rng(4);
+        let mut a = random_band(40, 3, 3, &mut rng);
+        for j in 0..40 {
+            let v = a[(20, j)];
+            a[(21, j)] = if (18..=24).contains(&j) {
+                v * (1.0 + 1e-10 * rng.next())
+            } else {
+                0.0
+            };
+        }
+        // Keep the band: row 21 may only use columns 18..=24.
+        let b: Vec<f64> = (0..40).map(|_| rng.next()).collect();
+        let lu = BandLu::from_dense(a.as_ref(), 3, 3).unwrap();
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x).unwrap();
+        assert!(backward_error(&a, &x, &b) < 1e-14);
+    }
+
+    #[test]
+    fn errors_instead_of_panics() {
+        // exactly singular: a zero column
+        let mut a = Mat::<f64>::identity(6, 6);
+        a[(3, 3)] = 0.0;
+        let err = BandLu::from_dense(a.as_ref(), 1, 1).unwrap_err();
+        assert!(err.contains("zero pivot"), "{err}");
+        // exactly singular after elimination: two equal rows
+        let a = Mat::from_fn(4, 4, |i, j| match (i, j) {
+            (0, 0) | (0, 1) | (1, 0) | (1, 1) => 1.0,
+            (2, 2) | (3, 3) => 1.0,
+            _ => 0.0,
+        });
+        assert!(BandLu::from_dense(a.as_ref(), 1, 1).is_err());
+        // non-finite input
+        let mut a = Mat::<f64>::identity(5, 5);
+        a[(2, 1)] = f64::NAN;
+        assert!(BandLu::from_dense(a.as_ref(), 1, 1)
+            .unwrap_err()
+            .contains("non-finite"));
+        let mut a = Mat::<f64>::identity(5, 5);
+        a[(1, 2)] = f64::INFINITY;
+        assert!(BandLu::from_dense(a.as_ref(), 1, 1).is_err());
+        // overflow in the factor
+        let a = Mat::from_fn(2, 2, |i, j| match (i, j) {
+            (0, 0) => 1.0,
+            (1, 0) => -1.0,
+            _ => 1.5e308,
+        });
+        assert!(BandLu::from_dense(a.as_ref(), 1, 1).is_err());
+        // wrong right-hand side length, non-square input
+        let lu = BandLu::from_dense(Mat::<f64>::identity(3, 3).as_ref(), 0, 0).unwrap();
+        assert!(lu.solve_in_place(&mut [1.0, 2.0]).is_err());
+        assert!(BandLu::from_dense(Mat::<f64>::zeros(3, 2).as_ref(), 1, 1).is_err());
+        // empty matrix
+        let lu = BandLu::factor(0, 2, 2, |_, _| 1.0).unwrap();
+        lu.solve_in_place(&mut []).unwrap();
+    }
+}

@@ -3,5 +3,6 @@
 pub mod closed_loop;
 pub mod exponential;
 pub mod modal;
+pub mod modal_projections;
 pub mod response;
 pub mod statics;

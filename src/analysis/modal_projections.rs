@@ -1,0 +1,608 @@
+//! Natural frequencies and modal projections `φ_kᵀ r` of *all* modes onto a few fixed rows
+//! `r`, in `O(n² b)` time and `O(n (b + rows))` memory, without mode shapes.
+//!
+//! The closed loop needs, per mode `k`, only `ω_k` and a handful of projections (actuator
+//! vector, output rows) of the mass-normalised mode shape `φ_k`. The dense route
+//! ([`crate::analysis::modal::modal`] with shapes) computes all of `Φ` (`O(n³)`, `n²`
+//! storage). Here:
+//!
+//! ```text
+//! 1. λ_k = ω_k², all k, from the banded reduction (crate::banded, O(n² b))
+//! 2. per mode (or cluster of close modes): inverse iteration on the band matrix K − σ M,
+//!    σ = λ_k, with the banded LU with partial pivoting of crate::band_lu (O(n b²) per
+//!    factorisation, O(n b) per solve), deterministic pseudo-random start vector,
+//!    M-normalisation x ← y / √(yᵀ M y) after every solve
+//! 3. eigenvalue refinement, residual check, sign convention, projections r · x;
+//!    the vector is discarded
+//! ```
+//!
+//! # Eigenvalue refinement (the rule)
+//!
+//! The banded eigenvalue `λ_k` has a relative error `≈ ε λ_k / λ_1` (`crate::banded`): full
+//! accuracy for the lowest modes, poor for the highest. The Rayleigh quotient
+//! `θ = xᵀ K x / xᵀ M x` of the converged vector is accurate to second order in the vector
+//! error, but the rounding of `xᵀ K x` is `≈ ε |x|ᵀ|K||x|`, a large relative error for the
+//! low modes, whose bending energy is a cancellation of large element terms. Per mode both
+//! bounds are evaluated,
+//!
+//! ```text
+//! banded:            β_band = ε λ_k / λ_1 + ε
+//! Rayleigh quotient: β_RQ   = (2b + 1) ε (|x|ᵀ|K||x| / xᵀ K x + |x|ᵀ|M||x| / xᵀ M x)
+//! ```
+//!
+//! and the Rayleigh quotient is taken iff `β_RQ < β_band` (the high modes); it is then also
+//! used as the shift of the following iterations (Rayleigh-quotient iteration), so that the
+//! vector converges to the accuracy of the refined eigenvalue. A refined value must stay
+//! within half the gap to the neighbouring banded eigenvalues, otherwise the iteration has
+//! locked onto a neighbour and an error is returned.
+//!
+//! # Clusters
+//!
+//! Consecutive eigenvalues closer than `CLUSTER_FACTOR (β_k λ_k + β_{k−1} λ_{k−1})` (so
+//! close that the shift error is not small against the gap) form a cluster, as in LAPACK
+//! DSTEIN: the vectors of a cluster are computed with fixed shifts (distinct by at least
+//! `10 ε |σ|`), each one M-orthogonalised (twice, classical Gram–Schmidt) against the
+//! previous vectors of the cluster after every solve; a Rayleigh–Ritz step on the cluster
+//! (`Xᵀ K X`, `Xᵀ M X = I`) then separates the individual eigenpairs. Only the vectors of
+//! the current cluster are stored.
+//!
+//! # Residual check
+//!
+//! Every pair is checked by `‖(K − ω_k² M) x_k‖₂ / (‖K‖∞ ‖x_k‖₂)` against
+//! [`RESIDUAL_TOLERANCE`]; a larger residual is an [`Error::Numerical`].
+//!
+//! Only the band (half-bandwidth [`HALF_BANDWIDTH`]) of the model's `K` and `M` is read.
+
+use crate::band_lu::BandLu;
+use crate::error::{Error, Result};
+use crate::linalg;
+use crate::model::{Model, HALF_BANDWIDTH};
+
+/// Largest accepted relative eigenpair residual `‖(K − ω² M) x‖ / (‖K‖∞ ‖x‖)`.
+pub const RESIDUAL_TOLERANCE: f64 = 1e-11;
+
+/// Gap (in units of the banded eigenvalue error bounds) below which neighbours form a
+/// cluster.
+const CLUSTER_FACTOR: f64 = 1e3;
+
+/// Inverse iterations per mode at most; the iteration stops earlier once the M-norm change
+/// of the vector is below [`CONVERGED`].
+const MAX_ITERATIONS: usize = 8;
+const CONVERGED: f64 = 1e-11;
+
+const STAGE: &str = "modal projections";
+
+/// Frequencies and modal projections of all modes.
+#[derive(Debug, Clone)]
+pub struct ModalProjections {
+    /// ω_k (rad/s), all N = n_dofs, ascending.
+    pub angular_frequencies: Vec<f64>,
+    /// projections[r][k] = φ_kᵀ rows[r], φ_k mass-normalised with the sign convention of
+    /// `modal()` (tip deflection ≥ 0, else the largest-magnitude entry positive).
+    pub projections: Vec<Vec<f64>>,
+    /// Largest relative eigenpair residual ‖(K − ω_k² M) x_k‖₂ / (‖K‖∞ ‖x_k‖₂).
+    pub max_residual: f64,
+}
+
+/// Statistics of a run (for the tests and timing notes).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Stats {
+    pub largest_cluster: usize,
+    pub clusters: usize,
+    pub solves: usize,
+    pub factorisations: usize,
+    pub rayleigh_quotient_modes: usize,
+}
+
+/// Computes `ω_k` and `φ_kᵀ rows[r]` for every mode `k` (see the module documentation).
+///
+/// Errors: a row whose length is not the number of DOFs ([`Error::Invalid`]); any
+/// numerical failure, a residual above [`RESIDUAL_TOLERANCE`] or a mode that cannot be
+/// separated from its neighbours ([`Error::Numerical`]).
+pub fn modal_projections(model: &Model, rows: &[&[f64]]) -> Result<ModalProjections> {
+    modal_projections_with_stats(model, rows).map(|(p, _)| p)
+}
+
+pub(crate) fn modal_projections_with_stats(
+    model: &Model,
+    rows: &[&[f64]],
+) -> Result<(ModalProjections, Stats)> {
+    let n = model.dofs();
+    for (r, row) in rows.iter().enumerate() {
+        if row.len() != n {
+            return Err(Error::invalid(
+                format!("rows[{r}]"),
+                format!("has {} entries, the model has {n} DOFs", row.len()),
+            ));
+        }
+        if row.iter().any(|v| !v.is_finite()) {
+            return Err(Error::invalid(
+                format!("rows[{r}]"),
+                "has a non-finite entry",
+            ));
+        }
+    }
+    let b = HALF_BANDWIDTH.min(n.saturating_sub(1));
+    let lambdas = crate::banded::banded_generalized_eigenvalues(
+        model.stiffness.as_ref(),
+        model.mass.as_ref(),
+        b,
+    )
+    .map_err(|detail| Error::Numerical {
+        stage: STAGE,
+        detail,
+    })?;
+    let mut stats = Stats::default();
+    let mut out = ModalProjections {
+        angular_frequencies: Vec::with_capacity(n),
+        projections: vec![Vec::with_capacity(n); rows.len()],
+        max_residual: 0.0,
+    };
+    if n == 0 {
+        return Ok((out, stats));
+    }
+    if !(lambdas[0] > 0.0) || lambdas.iter().any(|l| !l.is_finite()) {
+        return Err(Error::Numerical {
+            stage: STAGE,
+            detail: format!(
+                "eigenvalues not finite and positive (λ_min = {}, λ_max = {})",
+                lambdas[0],
+                lambdas[n - 1]
+            ),
+        });
+    }
+    let k = SymBand::from_dense(model.stiffness.as_ref(), b);
+    let m = SymBand::from_dense(model.mass.as_ref(), b);
+    let solver = Solver {
+        n,
+        b,
+        k: &k,
+        m: &m,
+        k_norm: k.norm_inf(),
+        lambdas: &lambdas,
+    };
+    // Absolute error bound of each banded eigenvalue.
+    let eps = f64::EPSILON;
+    let band_bound: Vec<f64> = lambdas
+        .iter()
+        .map(|&l| l * (eps * l / lambdas[0] + eps))
+        .collect();
+    let mut eigenvalues = Vec::with_capacity(n);
+    let mut start = 0;
+    while start < n {
+        let mut end = start + 1;
+        while end < n
+            && lambdas[end] - lambdas[end - 1]
+                <= CLUSTER_FACTOR * (band_bound[end] + band_bound[end - 1])
+        {
+            end += 1;
+        }
+        stats.clusters += 1;
+        stats.largest_cluster = stats.largest_cluster.max(end - start);
+        let pairs = if end - start == 1 {
+            vec![solver.singleton(start, &mut stats)?]
+        } else {
+            solver.cluster(start, end, &mut stats)?
+        };
+        for (theta, mut x) in pairs {
+            let residual = solver.residual(theta, &x);
+            if !(residual <= RESIDUAL_TOLERANCE) {
+                return Err(Error::Numerical {
+                    stage: STAGE,
+                    detail: format!(
+                        "mode {} (λ = {theta:.6e}): eigenpair residual {residual:.2e} exceeds \
+                         {RESIDUAL_TOLERANCE:.0e}",
+                        eigenvalues.len() + 1
+                    ),
+                });
+            }
+            out.max_residual = out.max_residual.max(residual);
+            apply_sign_convention(&mut x);
+            for (p, row) in out.projections.iter_mut().zip(rows) {
+                p.push(crate::model::dot(row, &x));
+            }
+            eigenvalues.push(theta);
+        }
+        start = end;
+    }
+    // Refinement keeps the order except, at worst, within round-off inside a cluster.
+    if eigenvalues.windows(2).any(|w| w[1] < w[0]) {
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| eigenvalues[a].total_cmp(&eigenvalues[b]));
+        eigenvalues = order.iter().map(|&i| eigenvalues[i]).collect();
+        for p in &mut out.projections {
+            *p = order.iter().map(|&i| p[i]).collect();
+        }
+    }
+    out.angular_frequencies = eigenvalues.iter().map(|l| l.sqrt()).collect();
+    Ok((out, stats))
+}
+
+/// The sign convention of `modal()`: tip deflection (DOF `n − 2`) ≥ 0, or, when it is
+/// negligible, the largest-magnitude entry positive.
+fn apply_sign_convention(x: &mut [f64]) {
+    let n = x.len();
+    let tip = if n >= 2 { x[n - 2] } else { 0.0 };
+    let reference = if tip.abs() > 1e-12 * norm2(x) {
+        tip
+    } else {
+        *x.iter()
+            .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .unwrap_or(&1.0)
+    };
+    if reference < 0.0 {
+        x.iter_mut().for_each(|v| *v = -*v);
+    }
+}
+
+struct Solver<'a> {
+    n: usize,
+    b: usize,
+    k: &'a SymBand,
+    m: &'a SymBand,
+    k_norm: f64,
+    lambdas: &'a [f64],
+}
+
+impl Solver<'_> {
+    /// LU of `K − σ M`; an exactly singular pivot moves σ by a few ulps and retries.
+    fn factor(&self, sigma: f64, stats: &mut Stats) -> Result<BandLu> {
+        let mut s = sigma;
+        let mut last = String::new();
+        for attempt in 0..4 {
+            stats.factorisations += 1;
+            let (k, m) = (self.k, self.m);
+            match BandLu::factor(self.n, self.b, self.b, |i, j| k.get(i, j) - s * m.get(i, j)) {
+                Ok(lu) => return Ok(lu),
+                Err(e) if e.contains("zero pivot") => {
+                    last = e;
+                    s = sigma * (1.0 + 4.0 * f64::EPSILON * f64::from(1u32 << (2 * attempt)));
+                }
+                Err(e) => {
+                    return Err(Error::Numerical {
+                        stage: STAGE,
+                        detail: format!("factorising K − σ M (σ = {sigma:e}): {e}"),
+                    })
+                }
+            }
+        }
+        Err(Error::Numerical {
+            stage: STAGE,
+            detail: format!("K − σ M singular for σ = {sigma:e}: {last}"),
+        })
+    }
+
+    /// `x ← (K − σ M)⁻¹ M x`.
+    fn step(&self, lu: &BandLu, x: &mut [f64], work: &mut [f64], stats: &mut Stats) -> Result<()> {
+        stats.solves += 1;
+        self.m.matvec(x, work);
+        lu.solve_in_place(work).map_err(|detail| Error::Numerical {
+            stage: STAGE,
+            detail,
+        })?;
+        if work.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Numerical {
+                stage: STAGE,
+                detail: "inverse iteration overflowed".into(),
+            });
+        }
+        x.copy_from_slice(work);
+        Ok(())
+    }
+
+    /// Scales `x` to `xᵀ M x = 1`.
+    fn m_normalise(&self, x: &mut [f64], work: &mut [f64]) -> Result<()> {
+        // Pre-scale by the largest entry so that the quadratic form cannot overflow.
+        let big = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if !(big > 0.0 && big.is_finite()) {
+            return Err(Error::Numerical {
+                stage: STAGE,
+                detail: "inverse iteration produced a zero or non-finite vector".into(),
+            });
+        }
+        x.iter_mut().for_each(|v| *v /= big);
+        self.m.matvec(x, work);
+        let q = dot(x, work);
+        if !(q > 0.0) {
+            return Err(Error::Numerical {
+                stage: STAGE,
+                detail: format!("xᵀ M x = {q:e} not positive"),
+            });
+        }
+        let s = 1.0 / q.sqrt();
+        x.iter_mut().for_each(|v| *v *= s);
+        Ok(())
+    }
+
+    fn start_vector(&self, mode: usize) -> Vec<f64> {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64 ^ (mode as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+        (0..self.n)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+            })
+            .collect()
+    }
+
+    /// Rayleigh quotient of `x` and its relative rounding bound `β_RQ`.
+    fn rayleigh_quotient(&self, x: &[f64], work: &mut [f64]) -> (f64, f64) {
+        self.k.matvec(x, work);
+        let xkx = dot(x, work);
+        self.m.matvec(x, work);
+        let xmx = dot(x, work);
+        let abs_x: Vec<f64> = x.iter().map(|v| v.abs()).collect();
+        let ak = self.k.abs_quadratic_form(&abs_x);
+        let am = self.m.abs_quadratic_form(&abs_x);
+        let bound = (2 * self.b + 1) as f64 * f64::EPSILON * (ak / xkx.abs() + am / xmx);
+        (xkx / xmx, bound)
+    }
+
+    /// Relative bound `β_band` of the banded eigenvalue of mode `k`.
+    fn band_bound(&self, k: usize) -> f64 {
+        f64::EPSILON * (self.lambdas[k] / self.lambdas[0] + 1.0)
+    }
+
+    /// Half the distance of the banded eigenvalues `lo..hi` to their outside neighbours.
+    fn half_gap(&self, lo: usize, hi: usize) -> f64 {
+        let below = if lo > 0 {
+            self.lambdas[lo] - self.lambdas[lo - 1]
+        } else {
+            f64::INFINITY
+        };
+        let above = if hi < self.n {
+            self.lambdas[hi] - self.lambdas[hi - 1]
+        } else {
+            f64::INFINITY
+        };
+        0.5 * below.min(above)
+    }
+
+    /// One well-separated mode: inverse iteration, Rayleigh-quotient shifts when the
+    /// Rayleigh quotient is the more accurate eigenvalue.
+    fn singleton(&self, k: usize, stats: &mut Stats) -> Result<(f64, Vec<f64>)> {
+        let lambda = self.lambdas[k];
+        let half_gap = self.half_gap(k, k + 1);
+        let mut work = vec![0.0; self.n];
+        let mut x = self.start_vector(k);
+        self.m_normalise(&mut x, &mut work)?;
+        let mut sigma = lambda;
+        let mut lu = self.factor(sigma, stats)?;
+        let mut theta = lambda;
+        let mut previous = x.clone();
+        for iteration in 0..MAX_ITERATIONS {
+            self.step(&lu, &mut x, &mut work, stats)?;
+            self.m_normalise(&mut x, &mut work)?;
+            let change = self.aligned_change(&mut x, &previous, &mut work);
+            let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut work);
+            let use_rq = rq_bound < self.band_bound(k);
+            if use_rq {
+                if !((rq - lambda).abs() < half_gap) {
+                    return Err(Error::Numerical {
+                        stage: STAGE,
+                        detail: format!(
+                            "mode {}: inverse iteration left the mode (Rayleigh quotient \
+                             {rq:.6e}, banded eigenvalue {lambda:.6e})",
+                            k + 1
+                        ),
+                    });
+                }
+                theta = rq;
+            } else {
+                theta = lambda;
+            }
+            if iteration > 0 && change < CONVERGED {
+                break;
+            }
+            if use_rq && theta != sigma && iteration + 1 < MAX_ITERATIONS {
+                sigma = theta;
+                lu = self.factor(sigma, stats)?;
+            }
+            previous.copy_from_slice(&x);
+        }
+        Ok((theta, x))
+    }
+
+    /// `‖x − s p‖_M` with the sign `s` of `pᵀ M x`; flips `x` to match `p`.
+    fn aligned_change(&self, x: &mut [f64], p: &[f64], work: &mut [f64]) -> f64 {
+        self.m.matvec(p, work);
+        if dot(x, work) < 0.0 {
+            x.iter_mut().for_each(|v| *v = -*v);
+        }
+        let d: Vec<f64> = x.iter().zip(p).map(|(a, b)| a - b).collect();
+        self.m.matvec(&d, work);
+        dot(&d, work).max(0.0).sqrt()
+    }
+
+    /// A cluster of close modes `lo..hi`: fixed-shift inverse iteration with
+    /// M-orthogonalisation against the earlier vectors of the cluster, then Rayleigh–Ritz.
+    fn cluster(&self, lo: usize, hi: usize, stats: &mut Stats) -> Result<Vec<(f64, Vec<f64>)>> {
+        let c = hi - lo;
+        let n = self.n;
+        let mut work = vec![0.0; n];
+        let mut vectors: Vec<Vec<f64>> = Vec::with_capacity(c);
+        let mut m_vectors: Vec<Vec<f64>> = Vec::with_capacity(c);
+        let mut last_sigma = f64::NEG_INFINITY;
+        for k in lo..hi {
+            let mut sigma = self.lambdas[k];
+            let min_step = 10.0 * f64::EPSILON * sigma.abs();
+            if sigma - last_sigma < min_step {
+                sigma = last_sigma + min_step;
+            }
+            last_sigma = sigma;
+            let lu = self.factor(sigma, stats)?;
+            let mut x = self.start_vector(k);
+            self.orthogonalise(&mut x, &vectors, &m_vectors);
+            self.m_normalise(&mut x, &mut work)?;
+            let mut previous = x.clone();
+            for iteration in 0..MAX_ITERATIONS {
+                self.step(&lu, &mut x, &mut work, stats)?;
+                self.m_normalise(&mut x, &mut work)?;
+                self.orthogonalise(&mut x, &vectors, &m_vectors);
+                self.orthogonalise(&mut x, &vectors, &m_vectors);
+                self.m_normalise(&mut x, &mut work)?;
+                let change = self.aligned_change(&mut x, &previous, &mut work);
+                if iteration > 1 && change < CONVERGED {
+                    break;
+                }
+                previous.copy_from_slice(&x);
+            }
+            let mut mx = vec![0.0; n];
+            self.m.matvec(&x, &mut mx);
+            vectors.push(x);
+            m_vectors.push(mx);
+        }
+        // Rayleigh–Ritz: A = Xᵀ K X (Xᵀ M X = I up to round-off).
+        let kx: Vec<Vec<f64>> = vectors
+            .iter()
+            .map(|x| {
+                let mut y = vec![0.0; n];
+                self.k.matvec(x, &mut y);
+                y
+            })
+            .collect();
+        let a = faer::Mat::from_fn(c, c, |i, j| {
+            0.5 * (dot(&vectors[i], &kx[j]) + dot(&vectors[j], &kx[i]))
+        });
+        let (theta, q) = linalg::symmetric_eigen(a.as_ref(), true)?;
+        let q = q.ok_or_else(|| Error::Numerical {
+            stage: STAGE,
+            detail: "no Ritz vectors".into(),
+        })?;
+        let half_gap = self.half_gap(lo, hi);
+        let mut pairs = Vec::with_capacity(c);
+        for j in 0..c {
+            let mut x = vec![0.0; n];
+            for (i, v) in vectors.iter().enumerate() {
+                let w = q[(i, j)];
+                x.iter_mut().zip(v).for_each(|(s, t)| *s += w * t);
+            }
+            self.m_normalise(&mut x, &mut work)?;
+            let k = lo + j;
+            let lambda = self.lambdas[k];
+            let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut work);
+            let value = if rq_bound < self.band_bound(k) { rq } else { lambda };
+            if !((theta[j] - lambda).abs() < half_gap) {
+                return Err(Error::Numerical {
+                    stage: STAGE,
+                    detail: format!(
+                        "cluster of modes {}..={}: Ritz value {:.6e} does not match the banded \
+                         eigenvalue {lambda:.6e}",
+                        lo + 1,
+                        hi,
+                        theta[j]
+                    ),
+                });
+            }
+            pairs.push((value, x));
+        }
+        Ok(pairs)
+    }
+
+    /// `x ← x − Σ (vᵀ M x) v` over the stored cluster vectors (`m_v = M v`).
+    fn orthogonalise(&self, x: &mut [f64], vectors: &[Vec<f64>], m_vectors: &[Vec<f64>]) {
+        for (v, mv) in vectors.iter().zip(m_vectors) {
+            let c = dot(mv, x);
+            x.iter_mut().zip(v).for_each(|(s, t)| *s -= c * t);
+        }
+    }
+
+    /// Relative residual `‖(K − θ M) x‖₂ / (‖K‖∞ ‖x‖₂)`.
+    fn residual(&self, theta: f64, x: &[f64]) -> f64 {
+        let mut kx = vec![0.0; self.n];
+        let mut mx = vec![0.0; self.n];
+        self.k.matvec(x, &mut kx);
+        self.m.matvec(x, &mut mx);
+        let r: f64 = kx
+            .iter()
+            .zip(&mx)
+            .map(|(a, b)| (a - theta * b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        r / (self.k_norm * norm2(x))
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn norm2(x: &[f64]) -> f64 {
+    dot(x, x).sqrt()
+}
+
+/// Symmetric band matrix, lower band storage `data[j (b + 1) + d] = A(j + d, j)`.
+struct SymBand {
+    n: usize,
+    b: usize,
+    data: Vec<f64>,
+}
+
+impl SymBand {
+    fn from_dense(a: faer::MatRef<'_, f64>, b: usize) -> SymBand {
+        let n = a.nrows();
+        let mut data = vec![0.0; n * (b + 1)];
+        for j in 0..n {
+            for d in 0..=b.min(n - 1 - j) {
+                data[j * (b + 1) + d] = a[(j + d, j)];
+            }
+        }
+        SymBand { n, b, data }
+    }
+
+    #[inline(always)]
+    fn get(&self, i: usize, j: usize) -> f64 {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        if i - j <= self.b {
+            self.data[j * (self.b + 1) + i - j]
+        } else {
+            0.0
+        }
+    }
+
+    /// `y = A x`.
+    fn matvec(&self, x: &[f64], y: &mut [f64]) {
+        let (n, b) = (self.n, self.b);
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..n {
+            let col = &self.data[j * (b + 1)..(j + 1) * (b + 1)];
+            let xj = x[j];
+            let mut s = col[0] * xj;
+            for d in 1..=b.min(n - 1 - j) {
+                y[j + d] += col[d] * xj;
+                s += col[d] * x[j + d];
+            }
+            y[j] += s;
+        }
+    }
+
+    /// `xᵀ |A| x` for `x ≥ 0`.
+    fn abs_quadratic_form(&self, x: &[f64]) -> f64 {
+        let (n, b) = (self.n, self.b);
+        let mut s = 0.0;
+        for j in 0..n {
+            let col = &self.data[j * (b + 1)..(j + 1) * (b + 1)];
+            s += col[0].abs() * x[j] * x[j];
+            for d in 1..=b.min(n - 1 - j) {
+                s += 2.0 * col[d].abs() * x[j] * x[j + d];
+            }
+        }
+        s
+    }
+
+    /// `‖A‖∞` (= `‖A‖₁`, symmetric).
+    fn norm_inf(&self) -> f64 {
+        let mut rows = vec![0.0; self.n];
+        for j in 0..self.n {
+            for d in 0..=self.b.min(self.n - 1 - j) {
+                let v = self.data[j * (self.b + 1) + d].abs();
+                rows[j] += v;
+                if d > 0 {
+                    rows[j + d] += v;
+                }
+            }
+        }
+        rows.into_iter().fold(0.0, f64::max)
+    }
+}

@@ -3,6 +3,7 @@
 
 use divan::Bencher;
 use smartbeam::analysis::modal::modal;
+use smartbeam::analysis::modal_projections::modal_projections;
 use smartbeam::case;
 use smartbeam::model::Model;
 
@@ -38,4 +39,27 @@ fn modal_frequencies(bencher: Bencher, elements: usize) {
 fn modal_with_shapes(bencher: Bencher, elements: usize) {
     let model = paper_case(elements).model().unwrap();
     bencher.bench(|| modal(&model, 10).unwrap());
+}
+
+/// All frequencies and the projections of every mass-normalised mode onto 5 rows (actuator,
+/// tip deflection, rotation and slope, first sensor charge), O(n² b), no mode shapes
+/// stored (`analysis::modal_projections`).
+#[divan::bench(args = [100, 1000], sample_count = 5)]
+fn modal_projections_5_rows(bencher: Bencher, elements: usize) {
+    let model = paper_case(elements).model().unwrap();
+    let rows: Vec<&[f64]> = vec![
+        &model.actuator,
+        &model.tip_deflection_row,
+        &model.tip_rotation_row,
+        &model.tip_slope_row,
+        &model.sensor_charge_rows[0],
+    ];
+    bencher.bench(|| modal_projections(&model, &rows).unwrap());
+}
+
+/// The dense route the projections replace: all frequencies and all 2n mode shapes.
+#[divan::bench(args = [100, 1000], sample_count = 3)]
+fn modal_all_shapes(bencher: Bencher, elements: usize) {
+    let model = paper_case(elements).model().unwrap();
+    bencher.bench(|| modal(&model, model.dofs()).unwrap());
 }

@@ -66,6 +66,25 @@ impl BandLu {
         Ok(lu)
     }
 
+    /// Factors another matrix of the same order and band widths into this factorisation's
+    /// storage (no allocation); on error the factorisation is left unusable until the next
+    /// successful `refactor`.
+    pub fn refactor(&mut self, mut entry: impl FnMut(usize, usize) -> f64) -> Result<(), String> {
+        let (n, kl, ku, ldab) = (self.n, self.kl, self.ku, self.ldab);
+        let kv = kl + ku;
+        self.ab.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..n {
+            for i in j.saturating_sub(ku)..=(j + kl).min(n.saturating_sub(1)) {
+                let v = entry(i, j);
+                if !v.is_finite() {
+                    return Err(format!("non-finite matrix entry ({i}, {j}) = {v}"));
+                }
+                self.ab[j * ldab + kv + i - j] = v;
+            }
+        }
+        self.factor_in_place()
+    }
+
     /// Factors a dense matrix, reading only its band (`kl` sub-, `ku` super-diagonals).
     pub fn from_dense(a: faer::MatRef<'_, f64>, kl: usize, ku: usize) -> Result<BandLu, String> {
         if a.nrows() != a.ncols() {
@@ -298,6 +317,21 @@ mod tests {
             let a = Mat::from_fn(n, n, |i, j| k[(i, j)] - sigma * m[(i, j)]);
             check(&a, b, b, &mut rng, 1e-8);
         }
+    }
+
+    #[test]
+    fn refactor_reuses_the_storage() {
+        let mut rng = Rng(5);
+        let a = random_band(25, 3, 2, &mut rng);
+        let c = random_band(25, 3, 2, &mut rng);
+        let mut lu = BandLu::from_dense(a.as_ref(), 3, 2).unwrap();
+        lu.refactor(|i, j| c[(i, j)]).unwrap();
+        let b: Vec<f64> = (0..25).map(|_| rng.next()).collect();
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x).unwrap();
+        assert!(backward_error(&c, &x, &b) < 1e-14);
+        assert!(lu.refactor(|_, _| f64::NAN).is_err());
+        assert_eq!(lu.dim(), 25);
     }
 
     #[test]

@@ -194,21 +194,63 @@ fn check(elements: usize, tol: Tolerances) {
     }
 }
 
-const PROVISIONAL: Tolerances = Tolerances { frequency: 1.0, frequency_vs_refined: 1.0, projection_raw: 1.0, projection: 1.0, compliance: 1.0 };
+// Tolerances: about 4× the largest difference measured over the four cases of a size
+// (Timoshenko / Euler–Bernoulli, with / without tip mass; release build, 2026-12-15):
+//
+// | elements | ω scaled | ω vs refined | proj. vs dense | proj. vs refined | compliance |
+// |---|---|---|---|---|---|
+// | 10  | 9.6e-14 | 2.0e-16 | 9.5e-11 | 3.2e-13 | 4.2e-13 |
+// | 50  | 3.7e-12 | 3.8e-16 | 4.7e-9  | 7.8e-12 | 1.9e-12 |
+// | 200 | 1.0e-9  | 7.7e-16 | 6.2e-7  | 4.5e-9  | 5.0e-9  |
+//
+// The raw differences from the dense route are dominated by the dense route's own errors in
+// the high modes (its eigenvalues: ε λ_k / λ_1 relative, its shapes: residuals up to 1e-11
+// against ≤ 1e-16 here); against the refined dense vectors they shrink by 10²–10⁴. What is
+// left at 200 Euler–Bernoulli elements (1e-9 in ω_1, 4.5e-9 in the tip-deflection
+// projection of mode 1, 5e-9 in the compliance) is the conditioning of the lowest modes of
+// the fine mesh (ε n_el⁴ ≈ 4e-7 is the documented limit of the K-Cholesky route; the static
+// FE tip deflection itself differs from the nodally exact P L³ / 3 EI by 1.3e-8).
 
 #[test]
 fn ten_elements() {
-    check(10, PROVISIONAL);
+    check(
+        10,
+        Tolerances {
+            frequency: 5e-13,
+            frequency_vs_refined: 1e-15,
+            projection_raw: 5e-10,
+            projection: 2e-12,
+            compliance: 2e-12,
+        },
+    );
 }
 
 #[test]
 fn fifty_elements() {
-    check(50, PROVISIONAL);
+    check(
+        50,
+        Tolerances {
+            frequency: 2e-11,
+            frequency_vs_refined: 2e-15,
+            projection_raw: 2e-8,
+            projection: 4e-11,
+            compliance: 1e-11,
+        },
+    );
 }
 
 #[test]
 fn two_hundred_elements() {
-    check(200, PROVISIONAL);
+    check(
+        200,
+        Tolerances {
+            frequency: 5e-9,
+            frequency_vs_refined: 4e-15,
+            projection_raw: 3e-6,
+            projection: 2e-8,
+            compliance: 2e-8,
+        },
+    );
 }
 
 #[test]
@@ -231,56 +273,42 @@ fn rows_of_the_wrong_length_are_errors() {
 #[ignore = "diagnostic printout"]
 fn diagnose() {
     for (theory, elements, tip) in [
-        (Theory::EulerBernoulli, 50, Some(paper_tip_mass())),
-        (Theory::Timoshenko, 200, None),
+        (Theory::EulerBernoulli, 200, Some(paper_tip_mass())),
+        (Theory::EulerBernoulli, 200, None),
     ] {
         let model = paper_model(theory, 10.0, elements, tip);
         let rows = rows(&model);
         let got = modal_projections(&model, &rows).unwrap();
         let dense = modal(&model, model.dofs()).unwrap();
         let n = model.dofs();
-        let knorm = (0..n)
-            .map(|i| (0..n).map(|j| model.stiffness[(i, j)].abs()).sum::<f64>())
-            .fold(0.0, f64::max);
-        let matvec = |a: &faer::Mat<f64>, x: &[f64]| -> Vec<f64> {
-            (0..n)
-                .map(|i| (0..n).map(|j| a[(i, j)] * x[j]).sum())
-                .collect()
-        };
-        let mut worst: Vec<(f64, usize)> = (0..n)
-            .map(|k| {
-                let want = dot(rows[0], &dense.mode_shapes[k]);
-                let scale = 1.0;
-                ((got.projections[0][k] - want).abs() / scale, k)
-            })
-            .collect();
-        worst.sort_by(|a, b| b.0.total_cmp(&a.0));
-        eprintln!("{theory:?} {elements}: λ ratio {:.1e}", (dense.angular_frequencies[n - 1] / dense.angular_frequencies[0]).powi(2));
-        for &(d, k) in worst.iter().take(4).chain(
-            (0..n)
-                .map(|k| {
-                    let (a, b) = (got.angular_frequencies[k], dense.angular_frequencies[k]);
-                    ((a - b).abs() / b, k)
-                })
-                .max_by(|a, b| a.0.total_cmp(&b.0))
-                .iter(),
-        ) {
-            let phi = &dense.mode_shapes[k];
-            let kx = matvec(&model.stiffness, phi);
-            let mx = matvec(&model.mass, phi);
-            let w2 = dense.angular_frequencies[k].powi(2);
-            let r: f64 = kx.iter().zip(&mx).map(|(a, b)| (a - w2 * b).powi(2)).sum::<f64>().sqrt();
-            let rq = dot(phi, &kx) / dot(phi, &mx);
-            let phin = dot(phi, phi).sqrt();
-            eprintln!(
-                "  mode {k}: diff {d:.1e}, ω rel diff {:.1e}, dense residual {:.1e}, \
-                 ours vs RQ(dense φ) {:.1e}, dense vs RQ(dense φ) {:.1e}",
-                (got.angular_frequencies[k] - dense.angular_frequencies[k]).abs()
-                    / dense.angular_frequencies[k],
-                r / (knorm * phin),
-                (got.angular_frequencies[k] - rq.sqrt()).abs() / rq.sqrt(),
-                (dense.angular_frequencies[k] - rq.sqrt()).abs() / rq.sqrt(),
-            );
+        let refined: Vec<(Vec<f64>, f64, f64)> =
+            dense.mode_shapes.iter().map(|phi| refine(&model, phi)).collect();
+        for r in [0, 3] {
+            let want: Vec<f64> = refined.iter().map(|(y, _, _)| dot(rows[r], y)).collect();
+            let dw: Vec<f64> = dense.mode_shapes.iter().map(|y| dot(rows[r], y)).collect();
+            let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let mut worst: Vec<(f64, usize)> = (0..n)
+                .map(|k| ((got.projections[r][k] - want[k]).abs() / scale, k))
+                .collect();
+            worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+            for &(d, k) in worst.iter().take(3) {
+                eprintln!(
+                    "{theory:?} tip {} row {r} mode {k}: ours {:.12e} refined {:.12e} dense {:.12e} (diff {d:.1e}), ω ours {:.12e} dense {:.12e} rq {:.12e}",
+                    tip.is_some(),
+                    got.projections[r][k],
+                    want[k],
+                    dw[k],
+                    got.angular_frequencies[k],
+                    dense.angular_frequencies[k],
+                    refined[k].1.sqrt()
+                );
+            }
         }
+        let st = solve_static(&model, StaticLoad::TipLoad(1.0)).unwrap();
+        let exact = model.length.powi(3) / (3.0 * model.section.bending_stiffness);
+        eprintln!("static tip deflection {:.15e}, PL³/3EI {:.15e}", st.tip_deflection, exact);
+        let sum: f64 = got.projections[3].iter().zip(&got.angular_frequencies).map(|(p, w)| p * p / (w * w)).sum();
+        let sumd: f64 = dense.mode_shapes.iter().zip(&dense.angular_frequencies).map(|(p, w)| p[n-2] * p[n-2] / (w * w)).sum();
+        eprintln!("modal sums: ours {sum:.15e} dense {sumd:.15e}");
     }
 }

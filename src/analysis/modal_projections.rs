@@ -30,11 +30,12 @@
 //! Rayleigh quotient: β_RQ   = (2b + 1) ε (|x|ᵀ|K||x| / xᵀ K x + |x|ᵀ|M||x| / xᵀ M x)
 //! ```
 //!
-//! and the Rayleigh quotient is taken iff `β_RQ < β_band` (the high modes); it is then also
-//! used as the shift of the following iterations (Rayleigh-quotient iteration), so that the
-//! vector converges to the accuracy of the refined eigenvalue. A refined value must stay
-//! within half the gap to the neighbouring banded eigenvalues, otherwise the iteration has
-//! locked onto a neighbour and an error is returned.
+//! and the Rayleigh quotient is taken iff `β_RQ < β_band` (the high modes). Its error is
+//! second order in the vector error, and the vector converges with the fixed shift
+//! `σ = λ_k` because the shift error is small against the gap (see *Clusters*), so the shift
+//! is not updated (no Rayleigh-quotient iteration: one factorisation per mode). A refined
+//! value must stay within half the gap to the neighbouring banded eigenvalues, otherwise the
+//! iteration has locked onto a neighbour and an error is returned.
 //!
 //! # Clusters
 //!
@@ -168,6 +169,7 @@ pub(crate) fn modal_projections_with_stats(
         .map(|&l| l * (eps * l / lambdas[0] + eps))
         .collect();
     let mut eigenvalues = Vec::with_capacity(n);
+    let mut lu: Option<BandLu> = None;
     let mut start = 0;
     while start < n {
         let mut end = start + 1;
@@ -180,12 +182,11 @@ pub(crate) fn modal_projections_with_stats(
         stats.clusters += 1;
         stats.largest_cluster = stats.largest_cluster.max(end - start);
         let pairs = if end - start == 1 {
-            vec![solver.singleton(start, &mut stats)?]
+            vec![solver.singleton(start, &mut lu, &mut stats)?]
         } else {
-            solver.cluster(start, end, &mut stats)?
+            solver.cluster(start, end, &mut lu, &mut stats)?
         };
-        for (theta, mut x) in pairs {
-            let residual = solver.residual(theta, &x);
+        for (theta, mut x, residual) in pairs {
             if !(residual <= RESIDUAL_TOLERANCE) {
                 return Err(Error::Numerical {
                     stage: STAGE,
@@ -245,15 +246,23 @@ struct Solver<'a> {
 }
 
 impl Solver<'_> {
-    /// LU of `K − σ M`; an exactly singular pivot moves σ by a few ulps and retries.
-    fn factor(&self, sigma: f64, stats: &mut Stats) -> Result<BandLu> {
+    /// LU of `K − σ M` into `lu` (its storage reused when present); an exactly singular
+    /// pivot moves σ by a few ulps and retries.
+    fn factor(&self, sigma: f64, lu: &mut Option<BandLu>, stats: &mut Stats) -> Result<()> {
         let mut s = sigma;
         let mut last = String::new();
+        let (k, m) = (self.k, self.m);
         for attempt in 0..4 {
             stats.factorisations += 1;
-            let (k, m) = (self.k, self.m);
-            match BandLu::factor(self.n, self.b, self.b, |i, j| k.get(i, j) - s * m.get(i, j)) {
-                Ok(lu) => return Ok(lu),
+            let entry = |i: usize, j: usize| k.get(i, j) - s * m.get(i, j);
+            let result = match lu.as_mut() {
+                Some(f) => f.refactor(entry),
+                None => BandLu::factor(self.n, self.b, self.b, entry).map(|f| {
+                    *lu = Some(f);
+                }),
+            };
+            match result {
+                Ok(()) => return Ok(()),
                 Err(e) if e.contains("zero pivot") => {
                     last = e;
                     s = sigma * (1.0 + 4.0 * f64::EPSILON * f64::from(1u32 << (2 * attempt)));
@@ -266,6 +275,7 @@ impl Solver<'_> {
                 }
             }
         }
+        *lu = None;
         Err(Error::Numerical {
             stage: STAGE,
             detail: format!("K − σ M singular for σ = {sigma:e}: {last}"),
@@ -273,9 +283,13 @@ impl Solver<'_> {
     }
 
     /// `x ← (K − σ M)⁻¹ M x`.
-    fn step(&self, lu: &BandLu, x: &mut [f64], work: &mut [f64], stats: &mut Stats) -> Result<()> {
+    fn step(&self, lu: &Option<BandLu>, x: &mut [f64], work: &mut [f64], stats: &mut Stats) -> Result<()> {
         stats.solves += 1;
         self.m.matvec(x, work);
+        let lu = lu.as_ref().ok_or_else(|| Error::Numerical {
+            stage: STAGE,
+            detail: "no factorisation".into(),
+        })?;
         lu.solve_in_place(work).map_err(|detail| Error::Numerical {
             stage: STAGE,
             detail,
@@ -326,15 +340,15 @@ impl Solver<'_> {
             .collect()
     }
 
-    /// Rayleigh quotient of `x` and its relative rounding bound `β_RQ`.
-    fn rayleigh_quotient(&self, x: &[f64], work: &mut [f64]) -> (f64, f64) {
-        self.k.matvec(x, work);
-        let xkx = dot(x, work);
-        self.m.matvec(x, work);
-        let xmx = dot(x, work);
-        let abs_x: Vec<f64> = x.iter().map(|v| v.abs()).collect();
-        let ak = self.k.abs_quadratic_form(&abs_x);
-        let am = self.m.abs_quadratic_form(&abs_x);
+    /// Rayleigh quotient of `x` and its relative rounding bound `β_RQ`; leaves `K x` in
+    /// `kx` and `M x` in `mx`.
+    fn rayleigh_quotient(&self, x: &[f64], kx: &mut [f64], mx: &mut [f64]) -> (f64, f64) {
+        self.k.matvec(x, kx);
+        let xkx = dot(x, kx);
+        self.m.matvec(x, mx);
+        let xmx = dot(x, mx);
+        let ak = self.k.abs_quadratic_form(x);
+        let am = self.m.abs_quadratic_form(x);
         let bound = (2 * self.b + 1) as f64 * f64::EPSILON * (ak / xkx.abs() + am / xmx);
         (xkx / xmx, bound)
     }
@@ -359,68 +373,119 @@ impl Solver<'_> {
         0.5 * below.min(above)
     }
 
-    /// One well-separated mode: inverse iteration, Rayleigh-quotient shifts when the
-    /// Rayleigh quotient is the more accurate eigenvalue.
-    fn singleton(&self, k: usize, stats: &mut Stats) -> Result<(f64, Vec<f64>)> {
+    /// One well-separated mode: fixed-shift inverse iteration (σ = banded eigenvalue), then
+    /// the eigenvalue rule of the module documentation.
+    ///
+    /// The cluster criterion guarantees `|λ_k − σ| ≤ gap / CLUSTER_FACTOR` (within the error
+    /// bound of the banded eigenvalue), so every step reduces the vector error by that
+    /// factor at least: the shift is not updated.
+    fn singleton(
+        &self,
+        k: usize,
+        lu: &mut Option<BandLu>,
+        stats: &mut Stats,
+    ) -> Result<(f64, Vec<f64>, f64)> {
+        let n = self.n;
         let lambda = self.lambdas[k];
-        let half_gap = self.half_gap(k, k + 1);
-        let mut work = vec![0.0; self.n];
+        self.factor(lambda, lu, stats)?;
+        let lu = lu.as_ref().ok_or_else(|| Error::Numerical {
+            stage: STAGE,
+            detail: "no factorisation".into(),
+        })?;
+        // x M-normalised and mx = M x throughout.
         let mut x = self.start_vector(k);
-        self.m_normalise(&mut x, &mut work)?;
-        let mut sigma = lambda;
-        let mut lu = self.factor(sigma, stats)?;
-        let mut theta = lambda;
-        let mut previous = x.clone();
+        let mut mx = vec![0.0; n];
+        self.m.matvec(&x, &mut mx);
+        let q = dot(&x, &mx);
+        let s = 1.0 / q.sqrt();
+        x.iter_mut().for_each(|v| *v *= s);
+        mx.iter_mut().for_each(|v| *v *= s);
+        let mut y = vec![0.0; n];
+        let mut my = vec![0.0; n];
         for iteration in 0..MAX_ITERATIONS {
-            self.step(&lu, &mut x, &mut work, stats)?;
-            self.m_normalise(&mut x, &mut work)?;
-            let change = self.aligned_change(&mut x, &previous, &mut work);
-            let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut work);
-            let use_rq = rq_bound < self.band_bound(k);
-            if use_rq {
-                if !((rq - lambda).abs() < half_gap) {
-                    return Err(Error::Numerical {
-                        stage: STAGE,
-                        detail: format!(
-                            "mode {}: inverse iteration left the mode (Rayleigh quotient \
-                             {rq:.6e}, banded eigenvalue {lambda:.6e})",
-                            k + 1
-                        ),
-                    });
-                }
-                theta = rq;
-            } else {
-                theta = lambda;
+            stats.solves += 1;
+            y.copy_from_slice(&mx);
+            lu.solve_in_place(&mut y).map_err(|detail| Error::Numerical {
+                stage: STAGE,
+                detail,
+            })?;
+            let big = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            if !(big > 0.0 && big.is_finite()) {
+                return Err(Error::Numerical {
+                    stage: STAGE,
+                    detail: format!("mode {}: inverse iteration broke down", k + 1),
+                });
             }
-            if iteration > 0 && change < CONVERGED {
+            y.iter_mut().for_each(|v| *v /= big);
+            self.m.matvec(&y, &mut my);
+            let q = dot(&y, &my);
+            if !(q > 0.0) {
+                return Err(Error::Numerical {
+                    stage: STAGE,
+                    detail: format!("mode {}: yᵀ M y = {q:e} not positive", k + 1),
+                });
+            }
+            // Scale to M-norm 1 with the sign of the previous iterate.
+            let s = dot(&y, &mx).signum() / q.sqrt();
+            let mut change = 0.0;
+            for i in 0..n {
+                let (xi, mxi) = (s * y[i], s * my[i]);
+                change += (xi - x[i]) * (mxi - mx[i]);
+                x[i] = xi;
+                mx[i] = mxi;
+            }
+            if iteration > 0 && change.max(0.0).sqrt() < CONVERGED {
                 break;
             }
-            if use_rq && theta != sigma && iteration + 1 < MAX_ITERATIONS {
-                sigma = theta;
-                lu = self.factor(sigma, stats)?;
-            }
-            previous.copy_from_slice(&x);
         }
-        Ok((theta, x))
+        let (mut kx, mut mx) = (y, my);
+        let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut kx, &mut mx);
+        let theta = if rq_bound < self.band_bound(k) {
+            if !((rq - lambda).abs() < self.half_gap(k, k + 1)) {
+                return Err(Error::Numerical {
+                    stage: STAGE,
+                    detail: format!(
+                        "mode {}: inverse iteration left the mode (Rayleigh quotient \
+                         {rq:.6e}, banded eigenvalue {lambda:.6e})",
+                        k + 1
+                    ),
+                });
+            }
+            stats.rayleigh_quotient_modes += 1;
+            rq
+        } else {
+            lambda
+        };
+        let residual = self.residual(theta, &x, &kx, &mx);
+        Ok((theta, x, residual))
     }
 
     /// `‖x − s p‖_M` with the sign `s` of `pᵀ M x`; flips `x` to match `p`.
-    fn aligned_change(&self, x: &mut [f64], p: &[f64], work: &mut [f64]) -> f64 {
+    fn aligned_change(&self, x: &mut [f64], p: &[f64], work: &mut [f64], d: &mut [f64]) -> f64 {
         self.m.matvec(p, work);
         if dot(x, work) < 0.0 {
             x.iter_mut().for_each(|v| *v = -*v);
         }
-        let d: Vec<f64> = x.iter().zip(p).map(|(a, b)| a - b).collect();
-        self.m.matvec(&d, work);
-        dot(&d, work).max(0.0).sqrt()
+        d.iter_mut()
+            .zip(x.iter().zip(p))
+            .for_each(|(t, (a, b))| *t = a - b);
+        self.m.matvec(d, work);
+        dot(d, work).max(0.0).sqrt()
     }
 
     /// A cluster of close modes `lo..hi`: fixed-shift inverse iteration with
     /// M-orthogonalisation against the earlier vectors of the cluster, then Rayleigh–Ritz.
-    fn cluster(&self, lo: usize, hi: usize, stats: &mut Stats) -> Result<Vec<(f64, Vec<f64>)>> {
+    fn cluster(
+        &self,
+        lo: usize,
+        hi: usize,
+        lu: &mut Option<BandLu>,
+        stats: &mut Stats,
+    ) -> Result<Vec<(f64, Vec<f64>, f64)>> {
         let c = hi - lo;
         let n = self.n;
         let mut work = vec![0.0; n];
+        let mut scratch = vec![0.0; n];
         let mut vectors: Vec<Vec<f64>> = Vec::with_capacity(c);
         let mut m_vectors: Vec<Vec<f64>> = Vec::with_capacity(c);
         let mut last_sigma = f64::NEG_INFINITY;
@@ -431,18 +496,18 @@ impl Solver<'_> {
                 sigma = last_sigma + min_step;
             }
             last_sigma = sigma;
-            let lu = self.factor(sigma, stats)?;
+            self.factor(sigma, lu, stats)?;
             let mut x = self.start_vector(k);
             self.orthogonalise(&mut x, &vectors, &m_vectors);
             self.m_normalise(&mut x, &mut work)?;
             let mut previous = x.clone();
             for iteration in 0..MAX_ITERATIONS {
-                self.step(&lu, &mut x, &mut work, stats)?;
+                self.step(lu, &mut x, &mut work, stats)?;
                 self.m_normalise(&mut x, &mut work)?;
                 self.orthogonalise(&mut x, &vectors, &m_vectors);
                 self.orthogonalise(&mut x, &vectors, &m_vectors);
                 self.m_normalise(&mut x, &mut work)?;
-                let change = self.aligned_change(&mut x, &previous, &mut work);
+                let change = self.aligned_change(&mut x, &previous, &mut work, &mut scratch);
                 if iteration > 1 && change < CONVERGED {
                     break;
                 }
@@ -481,8 +546,13 @@ impl Solver<'_> {
             self.m_normalise(&mut x, &mut work)?;
             let k = lo + j;
             let lambda = self.lambdas[k];
-            let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut work);
-            let value = if rq_bound < self.band_bound(k) { rq } else { lambda };
+            let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut work, &mut scratch);
+            let value = if rq_bound < self.band_bound(k) {
+                stats.rayleigh_quotient_modes += 1;
+                rq
+            } else {
+                lambda
+            };
             if !((theta[j] - lambda).abs() < half_gap) {
                 return Err(Error::Numerical {
                     stage: STAGE,
@@ -495,7 +565,8 @@ impl Solver<'_> {
                     ),
                 });
             }
-            pairs.push((value, x));
+            let residual = self.residual(value, &x, &work, &scratch);
+            pairs.push((value, x, residual));
         }
         Ok(pairs)
     }
@@ -508,15 +579,11 @@ impl Solver<'_> {
         }
     }
 
-    /// Relative residual `‖(K − θ M) x‖₂ / (‖K‖∞ ‖x‖₂)`.
-    fn residual(&self, theta: f64, x: &[f64]) -> f64 {
-        let mut kx = vec![0.0; self.n];
-        let mut mx = vec![0.0; self.n];
-        self.k.matvec(x, &mut kx);
-        self.m.matvec(x, &mut mx);
+    /// Relative residual `‖(K − θ M) x‖₂ / (‖K‖∞ ‖x‖₂)` from `kx = K x`, `mx = M x`.
+    fn residual(&self, theta: f64, x: &[f64], kx: &[f64], mx: &[f64]) -> f64 {
         let r: f64 = kx
             .iter()
-            .zip(&mx)
+            .zip(mx)
             .map(|(a, b)| (a - theta * b).powi(2))
             .sum::<f64>()
             .sqrt();
@@ -577,15 +644,16 @@ impl SymBand {
         }
     }
 
-    /// `xᵀ |A| x` for `x ≥ 0`.
+    /// `|x|ᵀ |A| |x|`.
     fn abs_quadratic_form(&self, x: &[f64]) -> f64 {
         let (n, b) = (self.n, self.b);
         let mut s = 0.0;
         for j in 0..n {
             let col = &self.data[j * (b + 1)..(j + 1) * (b + 1)];
-            s += col[0].abs() * x[j] * x[j];
+            let xj = x[j].abs();
+            s += col[0].abs() * xj * xj;
             for d in 1..=b.min(n - 1 - j) {
-                s += 2.0 * col[d].abs() * x[j] * x[j + d];
+                s += 2.0 * col[d].abs() * xj * x[j + d].abs();
             }
         }
         s
@@ -604,5 +672,89 @@ impl SymBand {
             }
         }
         rows.into_iter().fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::element::Theory;
+    use crate::laminate::{Laminate, Layer, Role, DEFAULT_SHEAR_CORRECTION};
+    use crate::material::builtin_material;
+    use crate::model::{Beam, TipMass};
+
+    fn paper_model(theory: Theory, elements: usize) -> Model {
+        let layer = |name: &str, t: f64, role: Role| Layer {
+            material: builtin_material(name).unwrap(),
+            thickness: t,
+            role,
+        };
+        let layers = vec![
+            layer("PVF2", 0.11e-3, Role::Sensor),
+            layer("PZT", 0.5e-3, Role::Actuator),
+            layer("Al", 2.5e-3, Role::Host),
+            layer("PZT", 0.5e-3, Role::Actuator),
+            layer("PVF2", 0.11e-3, Role::Sensor),
+        ];
+        let section = Laminate::new(layers, 2.0 * 3.72e-3)
+            .unwrap()
+            .section(DEFAULT_SHEAR_CORRECTION)
+            .unwrap();
+        let beam = Beam {
+            theory,
+            length: 10.0 * section.thickness,
+            elements,
+        };
+        Model::new(&section, &beam, Some(TipMass::sphere(2840.0, 3.72e-3 / 4.0))).unwrap()
+    }
+
+    #[test]
+    fn few_solves_per_mode_and_rayleigh_quotients_for_the_high_modes() {
+        let model = paper_model(Theory::Timoshenko, 40);
+        let rows: [&[f64]; 1] = [&model.actuator];
+        let (p, stats) = modal_projections_with_stats(&model, &rows).unwrap();
+        let n = model.dofs();
+        assert_eq!(p.angular_frequencies.len(), n);
+        assert!(p.angular_frequencies.windows(2).all(|w| w[0] < w[1]));
+        assert!(stats.solves <= 4 * n, "{stats:?}");
+        assert!(stats.rayleigh_quotient_modes > 0 && stats.rayleigh_quotient_modes < n);
+        assert!(stats.clusters >= n / 2, "{stats:?}");
+    }
+
+    /// `SMARTBEAM_ELEMENTS=10000 cargo test --release --lib -- --ignored --nocapture
+    /// modal_projections_timing`
+    #[test]
+    #[ignore = "timing; run in release mode with --ignored --nocapture"]
+    fn modal_projections_timing() {
+        let elements = std::env::var("SMARTBEAM_ELEMENTS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1000);
+        let model = paper_model(Theory::Timoshenko, elements);
+        let rows: Vec<&[f64]> = vec![
+            &model.actuator,
+            &model.tip_deflection_row,
+            &model.tip_rotation_row,
+            &model.tip_slope_row,
+            &model.sensor_charge_rows[0],
+        ];
+        let t = std::time::Instant::now();
+        let lambdas = crate::banded::banded_generalized_eigenvalues(
+            model.stiffness.as_ref(),
+            model.mass.as_ref(),
+            HALF_BANDWIDTH,
+        )
+        .unwrap();
+        let banded = t.elapsed().as_secs_f64();
+        let t = std::time::Instant::now();
+        let (p, stats) = modal_projections_with_stats(&model, &rows).unwrap();
+        let total = t.elapsed().as_secs_f64();
+        eprintln!(
+            "{elements} elements ({} DOFs): modal_projections {total:.2} s (banded eigenvalues \
+             alone {banded:.2} s), max residual {:.1e}, λ ratio {:.1e}, {stats:?}",
+            model.dofs(),
+            p.max_residual,
+            lambdas[lambdas.len() - 1] / lambdas[0]
+        );
     }
 }

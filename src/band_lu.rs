@@ -137,12 +137,18 @@ impl BandLu {
                 for p in 1..=km {
                     self.ab[base + p] *= inv;
                 }
+                // Rank-one update of columns j+1..=ju, rows j+1..=j+km (contiguous in each
+                // column); column j (the multipliers) lies before them in the storage.
+                let ldab = self.ldab;
+                let (left, right) = self.ab.split_at_mut((j + 1) * ldab);
+                let multipliers = &left[base + 1..=base + km];
                 for c in j + 1..=ju {
-                    let top = self.idx(j, c);
-                    let u = self.ab[top];
+                    let top = (c - j - 1) * ldab + kl + ku + j - c;
+                    let u = right[top];
                     if u != 0.0 {
-                        for p in 1..=km {
-                            self.ab[top + p] -= self.ab[base + p] * u;
+                        let column = &mut right[top + 1..=top + km];
+                        for (a, l) in column.iter_mut().zip(multipliers) {
+                            *a -= l * u;
                         }
                     }
                 }
@@ -187,12 +193,14 @@ impl BandLu {
         // U x = y, U with kl + ku super-diagonals.
         let kv = self.kl + self.ku;
         for j in (0..n).rev() {
-            let col = j * self.ldab;
-            let xj = b[j] / self.ab[col + kv];
+            let col = &self.ab[j * self.ldab..j * self.ldab + kv + 1];
+            let xj = b[j] / col[kv];
             b[j] = xj;
             if xj != 0.0 {
-                for i in j.saturating_sub(kv)..j {
-                    b[i] -= self.ab[col + kv + i - j] * xj;
+                let i0 = j.saturating_sub(kv);
+                let (targets, above) = (&mut b[i0..j], &col[kv + i0 - j..kv]);
+                for (t, a) in targets.iter_mut().zip(above) {
+                    *t -= a * xj;
                 }
             }
         }

@@ -33,14 +33,17 @@
 //! and the Rayleigh quotient is taken iff `β_RQ < β_band` (the high modes). Its error is
 //! second order in the vector error, and the vector converges with the fixed shift
 //! `σ = λ_k` because the shift error is small against the gap (see *Clusters*), so the shift
-//! is not updated (no Rayleigh-quotient iteration: one factorisation per mode). A refined
+//! is normally not updated (one factorisation per mode); only when the vector still changes
+//! by more than `SLOW` after the second solve does the iteration continue with the Rayleigh
+//! quotient as shift (Rayleigh-quotient iteration, kept inside the mode's interval). A refined
 //! value must stay within half the gap to the neighbouring banded eigenvalues, otherwise the
 //! iteration has locked onto a neighbour and an error is returned.
 //!
 //! # Clusters
 //!
-//! Consecutive eigenvalues closer than `CLUSTER_FACTOR (β_k λ_k + β_{k−1} λ_{k−1})` (so
-//! close that the shift error is not small against the gap) form a cluster, as in LAPACK
+//! Consecutive eigenvalues closer than `CLUSTER_FACTOR (β_k λ_k + β_{k−1} λ_{k−1}) +
+//! CLUSTER_RELATIVE λ_k` (so close that the shift error is not small against the gap, or
+//! relatively closer than 1e-8) form a cluster, as in LAPACK
 //! DSTEIN: the vectors of a cluster are computed with fixed shifts (distinct by at least
 //! `10 ε |σ|`), each one M-orthogonalised (twice, classical Gram–Schmidt) against the
 //! previous vectors of the cluster after every solve; a Rayleigh–Ritz step on the cluster
@@ -63,13 +66,19 @@ use crate::model::{Model, HALF_BANDWIDTH};
 pub const RESIDUAL_TOLERANCE: f64 = 1e-11;
 
 /// Gap (in units of the banded eigenvalue error bounds) below which neighbours form a
-/// cluster.
-const CLUSTER_FACTOR: f64 = 1e3;
+/// cluster. The bounds are pessimistic: at 1000 elements the largest observed error of a
+/// banded eigenvalue (against the Rayleigh quotient) is 2 % of its bound.
+const CLUSTER_FACTOR: f64 = 10.0;
+/// Relative gap below which neighbours always form a cluster (exactly multiple eigenvalues
+/// come out of the banded route separated by a few rounding errors).
+const CLUSTER_RELATIVE: f64 = 1e-8;
 
 /// Inverse iterations per mode at most; the iteration stops earlier once the M-norm change
 /// of the vector is below [`CONVERGED`].
 const MAX_ITERATIONS: usize = 8;
 const CONVERGED: f64 = 1e-11;
+/// An M-norm change above this after the second solve switches to Rayleigh-quotient shifts.
+const SLOW: f64 = 1e-6;
 
 const STAGE: &str = "modal projections";
 
@@ -93,6 +102,11 @@ pub(crate) struct Stats {
     pub solves: usize,
     pub factorisations: usize,
     pub rayleigh_quotient_modes: usize,
+    /// max |θ_RQ − λ_band| / (β_band λ_band) over the modes that use the Rayleigh quotient:
+    /// how tight the a-priori bound of the banded eigenvalues is.
+    pub band_error_ratio: f64,
+    /// Modes whose shift was updated to the Rayleigh quotient (slow convergence).
+    pub shift_updates: usize,
 }
 
 /// Computes `ω_k` and `φ_kᵀ rows[r]` for every mode `k` (see the module documentation).
@@ -176,6 +190,7 @@ pub(crate) fn modal_projections_with_stats(
         while end < n
             && lambdas[end] - lambdas[end - 1]
                 <= CLUSTER_FACTOR * (band_bound[end] + band_bound[end - 1])
+                    + CLUSTER_RELATIVE * lambdas[end]
         {
             end += 1;
         }
@@ -378,7 +393,7 @@ impl Solver<'_> {
     ///
     /// The cluster criterion guarantees `|λ_k − σ| ≤ gap / CLUSTER_FACTOR` (within the error
     /// bound of the banded eigenvalue), so every step reduces the vector error by that
-    /// factor at least: the shift is not updated.
+    /// factor at least; slow convergence switches to Rayleigh-quotient shifts.
     fn singleton(
         &self,
         k: usize,
@@ -388,10 +403,10 @@ impl Solver<'_> {
         let n = self.n;
         let lambda = self.lambdas[k];
         self.factor(lambda, lu, stats)?;
-        let lu = lu.as_ref().ok_or_else(|| Error::Numerical {
+        let mut lu = std::borrow::Cow::Borrowed(lu.as_ref().ok_or_else(|| Error::Numerical {
             stage: STAGE,
             detail: "no factorisation".into(),
-        })?;
+        })?);
         // x M-normalised and mx = M x throughout.
         let mut x = self.start_vector(k);
         let mut mx = vec![0.0; n];
@@ -434,8 +449,23 @@ impl Solver<'_> {
                 x[i] = xi;
                 mx[i] = mxi;
             }
-            if iteration > 0 && change.max(0.0).sqrt() < CONVERGED {
+            let change = change.max(0.0).sqrt();
+            if iteration > 0 && change < CONVERGED {
                 break;
+            }
+            if iteration > 0 && change > SLOW && iteration + 1 < MAX_ITERATIONS {
+                // Slow convergence: the banded eigenvalue is not close enough; continue with
+                // the Rayleigh quotient as shift (Rayleigh-quotient iteration) while it stays
+                // inside this mode's interval.
+                let (rq, _) = self.rayleigh_quotient(&x, &mut y, &mut my);
+                if (rq - lambda).abs() < self.half_gap(k, k + 1) {
+                    stats.shift_updates += 1;
+                    let mut f = Some(BandLu::clone(&lu));
+                    self.factor(rq, &mut f, stats)?;
+                    if let Some(f) = f {
+                        lu = std::borrow::Cow::Owned(f);
+                    }
+                }
             }
         }
         let (mut kx, mut mx) = (y, my);
@@ -452,6 +482,9 @@ impl Solver<'_> {
                 });
             }
             stats.rayleigh_quotient_modes += 1;
+            stats.band_error_ratio = stats
+                .band_error_ratio
+                .max((rq - lambda).abs() / (self.band_bound(k) * lambda));
             rq
         } else {
             lambda
@@ -719,6 +752,116 @@ mod tests {
         assert!(stats.solves <= 4 * n, "{stats:?}");
         assert!(stats.rayleigh_quotient_modes > 0 && stats.rayleigh_quotient_modes < n);
         assert!(stats.clusters >= n / 2, "{stats:?}");
+        assert!(stats.band_error_ratio < 1.0, "{stats:?}");
+        assert!(stats.shift_updates <= n / 10, "{stats:?}");
+    }
+
+    /// A pencil with exactly double (coupling 0) or very close (coupling 1e-9) eigenvalues:
+    /// two copies of the same banded block. Projections onto a double eigenvalue's plane are
+    /// not unique, the completeness identities are: `Σ_k (φ_kᵀ a)(φ_kᵀ b) = aᵀ M⁻¹ b` and
+    /// `Σ_k (φ_kᵀ a)² / λ_k = aᵀ K⁻¹ a`.
+    #[test]
+    fn clusters_of_double_eigenvalues() {
+        use faer::linalg::solvers::Solve;
+        for coupling in [0.0, 1e-9, 1e-5] {
+            let mut model = paper_model(Theory::Timoshenko, 20);
+            let n = model.dofs();
+            let half = n / 2;
+            let block = |i: usize, j: usize| -> (f64, f64) {
+                // K: pentadiagonal SPD, M: tridiagonal SPD (same for both halves)
+                let d = i.abs_diff(j);
+                let k = match d {
+                    0 => 6.0 + 0.01 * (i % 7) as f64,
+                    1 => -2.5,
+                    2 => 0.5,
+                    _ => 0.0,
+                };
+                let m = match d {
+                    0 => 1.0 + 0.1 * (i % 3) as f64,
+                    1 => 0.2,
+                    _ => 0.0,
+                };
+                (k, m)
+            };
+            model.stiffness = faer::Mat::from_fn(n, n, |i, j| {
+                if (i < half) == (j < half) {
+                    block(i % half, j % half).0
+                } else if (i == half - 1 && j == half) || (i == half && j == half - 1) {
+                    -coupling
+                } else {
+                    0.0
+                }
+            });
+            model.mass = faer::Mat::from_fn(n, n, |i, j| {
+                if (i < half) == (j < half) {
+                    block(i % half, j % half).1
+                } else {
+                    0.0
+                }
+            });
+            let a: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).sin() + 0.1).collect();
+            let b: Vec<f64> = (0..n).map(|i| (0.7 * i as f64).cos()).collect();
+            let rows: [&[f64]; 2] = [&a, &b];
+            let (p, stats) = modal_projections_with_stats(&model, &rows).unwrap();
+            let l: Vec<f64> = p.angular_frequencies.iter().map(|w| w * w).collect();
+            let min_gap = l.windows(2).map(|w| (w[1] - w[0]) / w[1]).fold(1.0, f64::min);
+            eprintln!("coupling {coupling}: {stats:?}, smallest relative gap {min_gap:.1e}");
+            if coupling == 0.0 {
+                assert_eq!(stats.clusters, n / 2, "{stats:?}");
+            }
+            if coupling < 1e-6 {
+                assert!(stats.largest_cluster >= 2, "{stats:?}");
+            }
+            let lambdas: Vec<f64> = p.angular_frequencies.iter().map(|w| w * w).collect();
+            let solve = |mat: &faer::Mat<f64>, r: &[f64]| -> Vec<f64> {
+                let rhs = faer::Mat::from_fn(n, 1, |i, _| r[i]);
+                let x = mat.partial_piv_lu().solve(&rhs);
+                (0..n).map(|i| x[(i, 0)]).collect()
+            };
+            let m_inv_b = solve(&model.mass, &b);
+            let k_inv_a = solve(&model.stiffness, &a);
+            let want_ab = crate::model::dot(&a, &m_inv_b);
+            let got_ab: f64 = p.projections[0]
+                .iter()
+                .zip(&p.projections[1])
+                .map(|(x, y)| x * y)
+                .sum();
+            let want_k = crate::model::dot(&a, &k_inv_a);
+            let got_k: f64 = p.projections[0]
+                .iter()
+                .zip(&lambdas)
+                .map(|(x, l)| x * x / l)
+                .sum();
+            let scale_ab = crate::model::dot(&a, &solve(&model.mass, &a)).sqrt()
+                * crate::model::dot(&b, &m_inv_b).sqrt();
+            // Pairs outside clusters (relative gap g > CLUSTER_RELATIVE) are computed
+            // independently: their M-orthogonality, hence the identities, hold to ≈ ε / g.
+            let min_singleton_gap = l
+                .windows(2)
+                .map(|w| (w[1] - w[0]) / w[1])
+                .filter(|g| *g > CLUSTER_RELATIVE)
+                .fold(1.0, f64::min);
+            let tol = 1e-12 + 10.0 * f64::EPSILON / min_singleton_gap;
+            assert!(
+                (got_ab - want_ab).abs() < tol * scale_ab,
+                "coupling {coupling}: aᵀM⁻¹b {got_ab} vs {want_ab} (tolerance {tol:.1e})"
+            );
+            eprintln!(
+                "coupling {coupling}: identities off by {:.1e}, {:.1e} (tolerance {tol:.1e})",
+                (got_ab - want_ab).abs() / scale_ab,
+                (got_k - want_k).abs() / want_k
+            );
+            assert!(
+                (got_k - want_k).abs() < tol * want_k,
+                "coupling {coupling}: aᵀK⁻¹a {got_k} vs {want_k}"
+            );
+            assert!(p.max_residual < 1e-14, "{}", p.max_residual);
+            // Eigenvalues against the dense route (K-Cholesky, all shapes).
+            let dense = crate::analysis::modal::modal(&model, 0).unwrap();
+            for (x, y) in p.angular_frequencies.iter().zip(&dense.angular_frequencies) {
+                assert!((x - y).abs() < 1e-12 * y, "{x} vs {y}");
+            }
+        }
     }
 
     /// `SMARTBEAM_ELEMENTS=10000 cargo test --release --lib -- --ignored --nocapture

@@ -88,7 +88,11 @@ impl BandLu {
     /// Factors a dense matrix, reading only its band (`kl` sub-, `ku` super-diagonals).
     pub fn from_dense(a: faer::MatRef<'_, f64>, kl: usize, ku: usize) -> Result<BandLu, String> {
         if a.nrows() != a.ncols() {
-            return Err(format!("matrix is not square ({} × {})", a.nrows(), a.ncols()));
+            return Err(format!(
+                "matrix is not square ({} × {})",
+                a.nrows(),
+                a.ncols()
+            ));
         }
         BandLu::factor(a.nrows(), kl, ku, |i, j| a[(i, j)])
     }
@@ -123,7 +127,9 @@ impl BandLu {
             self.ipiv[j] = j + jp;
             let pivot = self.ab[base + jp];
             if pivot == 0.0 {
-                return Err(format!("exactly zero pivot in column {j}: matrix is singular"));
+                return Err(format!(
+                    "exactly zero pivot in column {j}: matrix is singular"
+                ));
             }
             ju = ju.max((j + ku + jp).min(n - 1));
             if jp != 0 {

@@ -102,8 +102,11 @@ fn differences(model: &Model) -> Measured {
         compliance: 0.0,
         residual: got.max_residual,
     };
-    let refined: Vec<(Vec<f64>, f64, f64)> =
-        dense.mode_shapes.iter().map(|phi| refine(model, phi)).collect();
+    let refined: Vec<(Vec<f64>, f64, f64)> = dense
+        .mode_shapes
+        .iter()
+        .map(|phi| refine(model, phi))
+        .collect();
     for k in 0..n {
         let rel = (got.angular_frequencies[k] - w[k]).abs() / w[k];
         m.frequency_raw = m.frequency_raw.max(rel);
@@ -281,8 +284,11 @@ fn diagnose() {
         let got = modal_projections(&model, &rows).unwrap();
         let dense = modal(&model, model.dofs()).unwrap();
         let n = model.dofs();
-        let refined: Vec<(Vec<f64>, f64, f64)> =
-            dense.mode_shapes.iter().map(|phi| refine(&model, phi)).collect();
+        let refined: Vec<(Vec<f64>, f64, f64)> = dense
+            .mode_shapes
+            .iter()
+            .map(|phi| refine(&model, phi))
+            .collect();
         for r in [0, 3] {
             let want: Vec<f64> = refined.iter().map(|(y, _, _)| dot(rows[r], y)).collect();
             let dw: Vec<f64> = dense.mode_shapes.iter().map(|y| dot(rows[r], y)).collect();
@@ -306,9 +312,21 @@ fn diagnose() {
         }
         let st = solve_static(&model, StaticLoad::TipLoad(1.0)).unwrap();
         let exact = model.length.powi(3) / (3.0 * model.section.bending_stiffness);
-        eprintln!("static tip deflection {:.15e}, PL³/3EI {:.15e}", st.tip_deflection, exact);
-        let sum: f64 = got.projections[3].iter().zip(&got.angular_frequencies).map(|(p, w)| p * p / (w * w)).sum();
-        let sumd: f64 = dense.mode_shapes.iter().zip(&dense.angular_frequencies).map(|(p, w)| p[n-2] * p[n-2] / (w * w)).sum();
+        eprintln!(
+            "static tip deflection {:.15e}, PL³/3EI {:.15e}",
+            st.tip_deflection, exact
+        );
+        let sum: f64 = got.projections[3]
+            .iter()
+            .zip(&got.angular_frequencies)
+            .map(|(p, w)| p * p / (w * w))
+            .sum();
+        let sumd: f64 = dense
+            .mode_shapes
+            .iter()
+            .zip(&dense.angular_frequencies)
+            .map(|(p, w)| p[n - 2] * p[n - 2] / (w * w))
+            .sum();
         eprintln!("modal sums: ours {sum:.15e} dense {sumd:.15e}");
     }
 }

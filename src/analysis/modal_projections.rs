@@ -298,7 +298,13 @@ impl Solver<'_> {
     }
 
     /// `x ← (K − σ M)⁻¹ M x`.
-    fn step(&self, lu: &Option<BandLu>, x: &mut [f64], work: &mut [f64], stats: &mut Stats) -> Result<()> {
+    fn step(
+        &self,
+        lu: &Option<BandLu>,
+        x: &mut [f64],
+        work: &mut [f64],
+        stats: &mut Stats,
+    ) -> Result<()> {
         stats.solves += 1;
         self.m.matvec(x, work);
         let lu = lu.as_ref().ok_or_else(|| Error::Numerical {
@@ -344,7 +350,8 @@ impl Solver<'_> {
     }
 
     fn start_vector(&self, mode: usize) -> Vec<f64> {
-        let mut state = 0x9E37_79B9_7F4A_7C15u64 ^ (mode as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+        let mut state =
+            0x9E37_79B9_7F4A_7C15u64 ^ (mode as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
         (0..self.n)
             .map(|_| {
                 state = state
@@ -420,10 +427,11 @@ impl Solver<'_> {
         for iteration in 0..MAX_ITERATIONS {
             stats.solves += 1;
             y.copy_from_slice(&mx);
-            lu.solve_in_place(&mut y).map_err(|detail| Error::Numerical {
-                stage: STAGE,
-                detail,
-            })?;
+            lu.solve_in_place(&mut y)
+                .map_err(|detail| Error::Numerical {
+                    stage: STAGE,
+                    detail,
+                })?;
             let big = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             if !(big > 0.0 && big.is_finite()) {
                 return Err(Error::Numerical {
@@ -738,7 +746,12 @@ mod tests {
             length: 10.0 * section.thickness,
             elements,
         };
-        Model::new(&section, &beam, Some(TipMass::sphere(2840.0, 3.72e-3 / 4.0))).unwrap()
+        Model::new(
+            &section,
+            &beam,
+            Some(TipMass::sphere(2840.0, 3.72e-3 / 4.0)),
+        )
+        .unwrap()
     }
 
     #[test]
@@ -804,7 +817,10 @@ mod tests {
             let rows: [&[f64]; 2] = [&a, &b];
             let (p, stats) = modal_projections_with_stats(&model, &rows).unwrap();
             let l: Vec<f64> = p.angular_frequencies.iter().map(|w| w * w).collect();
-            let min_gap = l.windows(2).map(|w| (w[1] - w[0]) / w[1]).fold(1.0, f64::min);
+            let min_gap = l
+                .windows(2)
+                .map(|w| (w[1] - w[0]) / w[1])
+                .fold(1.0, f64::min);
             eprintln!("coupling {coupling}: {stats:?}, smallest relative gap {min_gap:.1e}");
             if coupling == 0.0 {
                 assert_eq!(stats.clusters, n / 2, "{stats:?}");

@@ -32,24 +32,35 @@
 //!
 //! and the Rayleigh quotient is taken iff `β_RQ < β_band` (the high modes). Its error is
 //! second order in the vector error, and the vector converges with the fixed shift
-//! `σ = λ_k` because the shift error is small against the gap (see *Clusters*), so the shift
-//! is normally not updated (one factorisation per mode); only when the vector still changes
+//! `σ = λ_k` because the shift error is normally small against the gap, so the shift
+//! is not updated (one factorisation per mode); only when the vector still changes
 //! by more than `SLOW` after the second solve does the iteration continue with the Rayleigh
 //! quotient as shift (Rayleigh-quotient iteration, kept inside the mode's interval). A refined
 //! value must stay within half the gap to the neighbouring banded eigenvalues, otherwise the
-//! iteration has locked onto a neighbour and an error is returned.
+//! iteration has locked onto a neighbour: the mode and its neighbours are recomputed as a
+//! cluster (pass 2), and an error is returned if a cluster's Ritz value still misses.
 //!
-//! # Clusters
+//! # Clusters (two passes)
 //!
-//! Consecutive eigenvalues closer than `CLUSTER_FACTOR (β_k λ_k + β_{k−1} λ_{k−1}) +
-//! CLUSTER_RELATIVE λ_k` (so close that the shift error is not small against the gap, or
-//! relatively closer than 1e-8) form a cluster, as in LAPACK
-//! DSTEIN: the vectors of a cluster are computed with fixed shifts (distinct by at least
-//! `10 ε |σ|`), each one M-orthogonalised (twice, classical Gram–Schmidt) against the
-//! previous vectors of the cluster after every solve; a Rayleigh–Ritz step on the cluster
-//! (`Xᵀ K X`, `Xᵀ M X = I`) then separates the individual eigenpairs. Only the vectors of
-//! the current cluster are stored.
+//! Pass 1 computes every mode on its own, except groups of banded eigenvalues relatively
+//! closer than `CLUSTER_RELATIVE` (exactly multiple eigenvalues come out of the banded route
+//! a few rounding errors apart), which are computed as clusters. A mode whose shift error
+//! is not small against its gap converges slowly and switches to Rayleigh-quotient shifts.
+//! Pass 2 then looks at the *refined* eigenvalues and their bounds `error_k` (`β λ` of the
+//! chosen estimate): neighbours with `θ_k − θ_{k−1} ≤ CLUSTER_FACTOR (error_k + error_{k−1})
+//! + CLUSTER_RELATIVE θ_k`, and the two neighbours of a mode whose iteration left its
+//! interval, are recomputed together as a cluster. (A first version grouped by the a-priori
+//! bounds of the banded eigenvalues; at 10 000 elements these are so pessimistic, `ε λ/λ_1 ≈
+//! 1e-5` relative against observed errors of 2 % of that, that the upper spectrum became
+//! one cluster of thousands of modes.)
 //!
+//! A cluster is computed as in LAPACK DSTEIN: fixed shifts (the banded eigenvalues, made
+//! distinct by at least `10 ε |σ|`), each vector M-orthogonalised (twice, classical
+//! Gram–Schmidt) against the previous vectors of the cluster after every solve; a
+//! Rayleigh–Ritz step on the cluster (`Xᵀ K X`, `Xᵀ M X = I`) then separates the individual
+//! eigenpairs. Only the vectors of the current cluster are stored (memory `O(n (b + rows +
+//! largest cluster))`).
+
 //! # Residual check
 //!
 //! Every pair is checked by `‖(K − ω_k² M) x_k‖₂ / (‖K‖∞ ‖x_k‖₂)` against
@@ -65,9 +76,8 @@ use crate::model::{Model, HALF_BANDWIDTH};
 /// Largest accepted relative eigenpair residual `‖(K − ω² M) x‖ / (‖K‖∞ ‖x‖)`.
 pub const RESIDUAL_TOLERANCE: f64 = 1e-11;
 
-/// Gap (in units of the banded eigenvalue error bounds) below which neighbours form a
-/// cluster. The bounds are pessimistic: at 1000 elements the largest observed error of a
-/// banded eigenvalue (against the Rayleigh quotient) is 2 % of its bound.
+/// Gap (in units of the eigenvalue error bounds) below which refined neighbours are
+/// recomputed as a cluster (pass 2).
 const CLUSTER_FACTOR: f64 = 10.0;
 /// Relative gap below which neighbours always form a cluster (exactly multiple eigenvalues
 /// come out of the banded route separated by a few rounding errors).
@@ -107,6 +117,8 @@ pub(crate) struct Stats {
     pub band_error_ratio: f64,
     /// Modes whose shift was updated to the Rayleigh quotient (slow convergence).
     pub shift_updates: usize,
+    /// Groups recomputed as clusters after the first pass.
+    pub second_pass_clusters: usize,
 }
 
 /// Computes `ω_k` and `φ_kᵀ rows[r]` for every mode `k` (see the module documentation).
@@ -176,50 +188,99 @@ pub(crate) fn modal_projections_with_stats(
         k_norm: k.norm_inf(),
         lambdas: &lambdas,
     };
-    // Absolute error bound of each banded eigenvalue.
-    let eps = f64::EPSILON;
-    let band_bound: Vec<f64> = lambdas
-        .iter()
-        .map(|&l| l * (eps * l / lambdas[0] + eps))
-        .collect();
-    let mut eigenvalues = Vec::with_capacity(n);
+    // Pass 1: every mode on its own, except groups of (nearly) multiple banded eigenvalues.
     let mut lu: Option<BandLu> = None;
+    let mut modes: Vec<Option<ModeResult>> = (0..n).map(|_| None).collect();
+    let mut first_pass_clusters = std::collections::HashSet::new();
     let mut start = 0;
     while start < n {
         let mut end = start + 1;
-        while end < n
-            && lambdas[end] - lambdas[end - 1]
-                <= CLUSTER_FACTOR * (band_bound[end] + band_bound[end - 1])
-                    + CLUSTER_RELATIVE * lambdas[end]
-        {
+        while end < n && lambdas[end] - lambdas[end - 1] <= CLUSTER_RELATIVE * lambdas[end] {
             end += 1;
         }
-        stats.clusters += 1;
-        stats.largest_cluster = stats.largest_cluster.max(end - start);
-        let pairs = if end - start == 1 {
-            vec![solver.singleton(start, &mut lu, &mut stats)?]
-        } else {
-            solver.cluster(start, end, &mut lu, &mut stats)?
-        };
-        for (theta, mut x, residual) in pairs {
-            if !(residual <= RESIDUAL_TOLERANCE) {
-                return Err(Error::Numerical {
-                    stage: STAGE,
-                    detail: format!(
-                        "mode {} (λ = {theta:.6e}): eigenpair residual {residual:.2e} exceeds \
-                         {RESIDUAL_TOLERANCE:.0e}",
-                        eigenvalues.len() + 1
-                    ),
-                });
+        if end - start > 1 {
+            first_pass_clusters.insert((start, end));
+        }
+        solver.group(start, end, rows, &mut lu, &mut modes, &mut stats)?;
+        start = end;
+    }
+    // Pass 2: neighbours whose refined eigenvalues are not separated by much more than their
+    // error bounds (or a mode whose iteration left its interval) are recomputed together as
+    // a cluster.
+    let result = |k: usize, modes: &[Option<ModeResult>]| -> Result<(f64, f64, bool)> {
+        modes[k]
+            .as_ref()
+            .map(|m| (m.theta, m.error, m.ok))
+            .ok_or_else(|| Error::Numerical {
+                stage: STAGE,
+                detail: format!("mode {} not computed", k + 1),
+            })
+    };
+    let mut joined = vec![false; n];
+    for k in 0..n {
+        let (theta, error, ok) = result(k, &modes)?;
+        if k > 0 {
+            let (previous, previous_error, _) = result(k - 1, &modes)?;
+            if theta - previous
+                <= CLUSTER_FACTOR * (error + previous_error) + CLUSTER_RELATIVE * theta.abs()
+            {
+                joined[k] = true;
             }
-            out.max_residual = out.max_residual.max(residual);
-            apply_sign_convention(&mut x);
-            for (p, row) in out.projections.iter_mut().zip(rows) {
-                p.push(crate::model::dot(row, &x));
+        }
+        if !ok {
+            joined[k] = k > 0;
+            if k + 1 < n {
+                joined[k + 1] = true;
             }
-            eigenvalues.push(theta);
+        }
+    }
+    let mut start = 0;
+    while start < n {
+        let mut end = start + 1;
+        while end < n && joined[end] {
+            end += 1;
+        }
+        if end - start > 1 && !first_pass_clusters.contains(&(start, end)) {
+            stats.second_pass_clusters += 1;
+            solver.group(start, end, rows, &mut lu, &mut modes, &mut stats)?;
         }
         start = end;
+    }
+    let mut eigenvalues = Vec::with_capacity(n);
+    for (k, mode) in modes.into_iter().enumerate() {
+        let mode = mode.ok_or_else(|| Error::Numerical {
+            stage: STAGE,
+            detail: format!("mode {} not computed", k + 1),
+        })?;
+        if !mode.ok {
+            return Err(Error::Numerical {
+                stage: STAGE,
+                detail: format!(
+                    "mode {}: inverse iteration left the mode (eigenvalue {:.6e}, banded \
+                     eigenvalue {:.6e})",
+                    k + 1,
+                    mode.theta,
+                    lambdas[k]
+                ),
+            });
+        }
+        if !(mode.residual <= RESIDUAL_TOLERANCE) {
+            return Err(Error::Numerical {
+                stage: STAGE,
+                detail: format!(
+                    "mode {} (λ = {:.6e}): eigenpair residual {:.2e} exceeds \
+                     {RESIDUAL_TOLERANCE:.0e}",
+                    k + 1,
+                    mode.theta,
+                    mode.residual
+                ),
+            });
+        }
+        out.max_residual = out.max_residual.max(mode.residual);
+        for (p, v) in out.projections.iter_mut().zip(&mode.projections) {
+            p.push(*v);
+        }
+        eigenvalues.push(mode.theta);
     }
     // Refinement keeps the order except, at worst, within round-off inside a cluster.
     if eigenvalues.windows(2).any(|w| w[1] < w[0]) {
@@ -251,6 +312,26 @@ fn apply_sign_convention(x: &mut [f64]) {
     }
 }
 
+/// One computed eigenpair (the vector still attached).
+struct Pair {
+    theta: f64,
+    x: Vec<f64>,
+    residual: f64,
+    /// Absolute error bound of `theta` (β of the chosen estimate times the eigenvalue).
+    error: f64,
+    /// Whether the eigenvalue stayed within half the gap to the neighbouring banded values.
+    ok: bool,
+}
+
+/// What is kept of a mode once its vector is discarded.
+struct ModeResult {
+    theta: f64,
+    error: f64,
+    residual: f64,
+    ok: bool,
+    projections: Vec<f64>,
+}
+
 struct Solver<'a> {
     n: usize,
     b: usize,
@@ -261,6 +342,37 @@ struct Solver<'a> {
 }
 
 impl Solver<'_> {
+    /// Computes modes `lo..hi` (one singleton or one cluster) into `modes`, vectors
+    /// discarded after their projections.
+    fn group(
+        &self,
+        lo: usize,
+        hi: usize,
+        rows: &[&[f64]],
+        lu: &mut Option<BandLu>,
+        modes: &mut [Option<ModeResult>],
+        stats: &mut Stats,
+    ) -> Result<()> {
+        stats.clusters += 1;
+        stats.largest_cluster = stats.largest_cluster.max(hi - lo);
+        let pairs = if hi - lo == 1 {
+            vec![self.singleton(lo, lu, stats)?]
+        } else {
+            self.cluster(lo, hi, lu, stats)?
+        };
+        for (k, mut pair) in (lo..hi).zip(pairs) {
+            apply_sign_convention(&mut pair.x);
+            modes[k] = Some(ModeResult {
+                theta: pair.theta,
+                error: pair.error,
+                residual: pair.residual,
+                ok: pair.ok,
+                projections: rows.iter().map(|r| crate::model::dot(r, &pair.x)).collect(),
+            });
+        }
+        Ok(())
+    }
+
     /// LU of `K − σ M` into `lu` (its storage reused when present); an exactly singular
     /// pivot moves σ by a few ulps and retries.
     fn factor(&self, sigma: f64, lu: &mut Option<BandLu>, stats: &mut Stats) -> Result<()> {
@@ -398,15 +510,15 @@ impl Solver<'_> {
     /// One well-separated mode: fixed-shift inverse iteration (σ = banded eigenvalue), then
     /// the eigenvalue rule of the module documentation.
     ///
-    /// The cluster criterion guarantees `|λ_k − σ| ≤ gap / CLUSTER_FACTOR` (within the error
-    /// bound of the banded eigenvalue), so every step reduces the vector error by that
-    /// factor at least; slow convergence switches to Rayleigh-quotient shifts.
+    /// Usually the banded eigenvalue is far closer to λ_k than the gap and one or two solves
+    /// suffice; slow convergence switches to Rayleigh-quotient shifts, and a mode that leaves
+    /// its interval is flagged (`ok = false`) for pass 2.
     fn singleton(
         &self,
         k: usize,
         lu: &mut Option<BandLu>,
         stats: &mut Stats,
-    ) -> Result<(f64, Vec<f64>, f64)> {
+    ) -> Result<Pair> {
         let n = self.n;
         let lambda = self.lambdas[k];
         self.factor(lambda, lu, stats)?;
@@ -478,27 +590,26 @@ impl Solver<'_> {
         }
         let (mut kx, mut mx) = (y, my);
         let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut kx, &mut mx);
-        let theta = if rq_bound < self.band_bound(k) {
-            if !((rq - lambda).abs() < self.half_gap(k, k + 1)) {
-                return Err(Error::Numerical {
-                    stage: STAGE,
-                    detail: format!(
-                        "mode {}: inverse iteration left the mode (Rayleigh quotient \
-                         {rq:.6e}, banded eigenvalue {lambda:.6e})",
-                        k + 1
-                    ),
-                });
-            }
+        let ok = (rq - lambda).abs() < self.half_gap(k, k + 1);
+        let (theta, error) = if rq_bound < self.band_bound(k) {
             stats.rayleigh_quotient_modes += 1;
-            stats.band_error_ratio = stats
-                .band_error_ratio
-                .max((rq - lambda).abs() / (self.band_bound(k) * lambda));
-            rq
+            if ok {
+                stats.band_error_ratio = stats
+                    .band_error_ratio
+                    .max((rq - lambda).abs() / (self.band_bound(k) * lambda));
+            }
+            (rq, rq_bound * rq.abs())
         } else {
-            lambda
+            (lambda, self.band_bound(k) * lambda)
         };
         let residual = self.residual(theta, &x, &kx, &mx);
-        Ok((theta, x, residual))
+        Ok(Pair {
+            theta,
+            x,
+            residual,
+            error,
+            ok,
+        })
     }
 
     /// `‖x − s p‖_M` with the sign `s` of `pᵀ M x`; flips `x` to match `p`.
@@ -522,7 +633,7 @@ impl Solver<'_> {
         hi: usize,
         lu: &mut Option<BandLu>,
         stats: &mut Stats,
-    ) -> Result<Vec<(f64, Vec<f64>, f64)>> {
+    ) -> Result<Vec<Pair>> {
         let c = hi - lo;
         let n = self.n;
         let mut work = vec![0.0; n];
@@ -588,11 +699,11 @@ impl Solver<'_> {
             let k = lo + j;
             let lambda = self.lambdas[k];
             let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut work, &mut scratch);
-            let value = if rq_bound < self.band_bound(k) {
+            let (value, error) = if rq_bound < self.band_bound(k) {
                 stats.rayleigh_quotient_modes += 1;
-                rq
+                (rq, rq_bound * rq.abs())
             } else {
-                lambda
+                (lambda, self.band_bound(k) * lambda)
             };
             if !((theta[j] - lambda).abs() < half_gap) {
                 return Err(Error::Numerical {
@@ -607,7 +718,13 @@ impl Solver<'_> {
                 });
             }
             let residual = self.residual(value, &x, &work, &scratch);
-            pairs.push((value, x, residual));
+            pairs.push(Pair {
+                theta: value,
+                x,
+                residual,
+                error,
+                ok: true,
+            });
         }
         Ok(pairs)
     }

@@ -513,12 +513,7 @@ impl Solver<'_> {
     /// Usually the banded eigenvalue is far closer to λ_k than the gap and one or two solves
     /// suffice; slow convergence switches to Rayleigh-quotient shifts, and a mode that leaves
     /// its interval is flagged (`ok = false`) for pass 2.
-    fn singleton(
-        &self,
-        k: usize,
-        lu: &mut Option<BandLu>,
-        stats: &mut Stats,
-    ) -> Result<Pair> {
+    fn singleton(&self, k: usize, lu: &mut Option<BandLu>, stats: &mut Stats) -> Result<Pair> {
         let n = self.n;
         let lambda = self.lambdas[k];
         self.factor(lambda, lu, stats)?;

@@ -47,12 +47,13 @@
 //! a few rounding errors apart), which are computed as clusters. A mode whose shift error
 //! is not small against its gap converges slowly and switches to Rayleigh-quotient shifts.
 //! Pass 2 then looks at the *refined* eigenvalues and their bounds `error_k` (`β λ` of the
-//! chosen estimate): neighbours with `θ_k − θ_{k−1} ≤ CLUSTER_FACTOR (error_k + error_{k−1})
-//! + CLUSTER_RELATIVE θ_k`, and the two neighbours of a mode whose iteration left its
-//! interval, are recomputed together as a cluster. (A first version grouped by the a-priori
-//! bounds of the banded eigenvalues; at 10 000 elements these are so pessimistic, `ε λ/λ_1 ≈
-//! 1e-5` relative against observed errors of 2 % of that, that the upper spectrum became
-//! one cluster of thousands of modes.)
+//! chosen estimate): neighbours with
+//! `θ_k − θ_{k−1} ≤ CLUSTER_FACTOR (error_k + error_{k−1}) + CLUSTER_RELATIVE θ_k`, and the
+//! two neighbours of a mode whose iteration left its interval, are recomputed together as
+//! a cluster. (A first version grouped by the a-priori bounds of the banded eigenvalues; at
+//! 10 000 elements these are so pessimistic, `ε λ/λ_1 ≈ 2e-5` relative against observed
+//! errors of at most 4 % of that, that the upper spectrum became one cluster of thousands
+//! of modes.)
 //!
 //! A cluster is computed as in LAPACK DSTEIN: fixed shifts (the banded eigenvalues, made
 //! distinct by at least `10 ε |σ|`), each vector M-orthogonalised (twice, classical
@@ -168,7 +169,7 @@ pub(crate) fn modal_projections_with_stats(
     if n == 0 {
         return Ok((out, stats));
     }
-    if !(lambdas[0] > 0.0) || lambdas.iter().any(|l| !l.is_finite()) {
+    if lambdas[0].is_nan() || lambdas[0] <= 0.0 || lambdas.iter().any(|l| !l.is_finite()) {
         return Err(Error::Numerical {
             stage: STAGE,
             detail: format!(
@@ -264,7 +265,7 @@ pub(crate) fn modal_projections_with_stats(
                 ),
             });
         }
-        if !(mode.residual <= RESIDUAL_TOLERANCE) {
+        if mode.residual.is_nan() || mode.residual > RESIDUAL_TOLERANCE {
             return Err(Error::Numerical {
                 stage: STAGE,
                 detail: format!(
@@ -450,7 +451,7 @@ impl Solver<'_> {
         x.iter_mut().for_each(|v| *v /= big);
         self.m.matvec(x, work);
         let q = dot(x, work);
-        if !(q > 0.0) {
+        if q.is_nan() || q <= 0.0 {
             return Err(Error::Numerical {
                 stage: STAGE,
                 detail: format!("xᵀ M x = {q:e} not positive"),
@@ -549,7 +550,7 @@ impl Solver<'_> {
             y.iter_mut().for_each(|v| *v /= big);
             self.m.matvec(&y, &mut my);
             let q = dot(&y, &my);
-            if !(q > 0.0) {
+            if q.is_nan() || q <= 0.0 {
                 return Err(Error::Numerical {
                     stage: STAGE,
                     detail: format!("mode {}: yᵀ M y = {q:e} not positive", k + 1),
@@ -700,7 +701,8 @@ impl Solver<'_> {
             } else {
                 (lambda, self.band_bound(k) * lambda)
             };
-            if !((theta[j] - lambda).abs() < half_gap) {
+            let miss = (theta[j] - lambda).abs();
+            if miss.is_nan() || miss >= half_gap {
                 return Err(Error::Numerical {
                     stage: STAGE,
                     detail: format!(

@@ -3,6 +3,7 @@
 pub mod closed_loop;
 pub mod exponential;
 pub mod modal;
+pub mod modal_projections;
 pub mod plant_modes;
 pub mod response;
 pub mod secular;

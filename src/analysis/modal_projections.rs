@@ -1,0 +1,1033 @@
+//! Natural frequencies and modal projections `φ_kᵀ r` of *all* modes onto a few fixed rows
+//! `r`, in `O(n² b)` time and `O(n (b + rows))` memory, without mode shapes.
+//!
+//! The closed loop needs, per mode `k`, only `ω_k` and a handful of projections (actuator
+//! vector, output rows) of the mass-normalised mode shape `φ_k`. The dense route
+//! ([`crate::analysis::modal::modal`] with shapes) computes all of `Φ` (`O(n³)`, `n²`
+//! storage). Here:
+//!
+//! ```text
+//! 1. λ_k = ω_k², all k, from the banded reduction (crate::banded, O(n² b))
+//! 2. per mode (or cluster of close modes): inverse iteration on the band matrix K − σ M,
+//!    σ = λ_k, with the banded LU with partial pivoting of crate::band_lu (O(n b²) per
+//!    factorisation, O(n b) per solve), deterministic pseudo-random start vector,
+//!    M-normalisation x ← y / √(yᵀ M y) after every solve
+//! 3. eigenvalue refinement, residual check, sign convention, projections r · x;
+//!    the vector is discarded
+//! ```
+//!
+//! # Eigenvalue refinement (the rule)
+//!
+//! The banded eigenvalue `λ_k` has a relative error `≈ ε λ_k / λ_1` (`crate::banded`): full
+//! accuracy for the lowest modes, poor for the highest. The Rayleigh quotient
+//! `θ = xᵀ K x / xᵀ M x` of the converged vector is accurate to second order in the vector
+//! error, but the rounding of `xᵀ K x` is `≈ ε |x|ᵀ|K||x|`, a large relative error for the
+//! low modes, whose bending energy is a cancellation of large element terms. Per mode both
+//! bounds are evaluated,
+//!
+//! ```text
+//! banded:            β_band = ε λ_k / λ_1 + ε
+//! Rayleigh quotient: β_RQ   = (2b + 1) ε (|x|ᵀ|K||x| / xᵀ K x + |x|ᵀ|M||x| / xᵀ M x)
+//! ```
+//!
+//! and the Rayleigh quotient is taken iff `β_RQ < β_band` (the high modes). Its error is
+//! second order in the vector error, and the vector converges with the fixed shift
+//! `σ = λ_k` because the shift error is normally small against the gap, so the shift
+//! is not updated (one factorisation per mode); only when the vector still changes
+//! by more than `SLOW` after the second solve does the iteration continue with the Rayleigh
+//! quotient as shift (Rayleigh-quotient iteration, kept inside the mode's interval). A refined
+//! value must stay within half the gap to the neighbouring banded eigenvalues, otherwise the
+//! iteration has locked onto a neighbour: the mode and its neighbours are recomputed as a
+//! cluster (pass 2), and an error is returned if a cluster's Ritz value still misses.
+//!
+//! # Clusters (two passes)
+//!
+//! Pass 1 computes every mode on its own, except groups of banded eigenvalues relatively
+//! closer than `CLUSTER_RELATIVE` (exactly multiple eigenvalues come out of the banded route
+//! a few rounding errors apart), which are computed as clusters. A mode whose shift error
+//! is not small against its gap converges slowly and switches to Rayleigh-quotient shifts.
+//! Pass 2 then looks at the *refined* eigenvalues and their bounds `error_k` (`β λ` of the
+//! chosen estimate): neighbours with
+//! `θ_k − θ_{k−1} ≤ CLUSTER_FACTOR (error_k + error_{k−1}) + CLUSTER_RELATIVE θ_k`, and the
+//! two neighbours of a mode whose iteration left its interval, are recomputed together as
+//! a cluster. (A first version grouped by the a-priori bounds of the banded eigenvalues; at
+//! 10 000 elements these are so pessimistic, `ε λ/λ_1 ≈ 2e-5` relative against observed
+//! errors of at most 4 % of that, that the upper spectrum became one cluster of thousands
+//! of modes.)
+//!
+//! A cluster is computed as in LAPACK DSTEIN: fixed shifts (the banded eigenvalues, made
+//! distinct by at least `10 ε |σ|`), each vector M-orthogonalised (twice, classical
+//! Gram–Schmidt) against the previous vectors of the cluster after every solve; a
+//! Rayleigh–Ritz step on the cluster (`Xᵀ K X`, `Xᵀ M X = I`) then separates the individual
+//! eigenpairs. Only the vectors of the current cluster are stored (memory `O(n (b + rows +
+//! largest cluster))`).
+
+//! # Residual check
+//!
+//! Every pair is checked by `‖(K − ω_k² M) x_k‖₂ / (‖K‖∞ ‖x_k‖₂)` against
+//! [`RESIDUAL_TOLERANCE`]; a larger residual is an [`Error::Numerical`].
+//!
+//! Only the band (half-bandwidth [`HALF_BANDWIDTH`]) of the model's `K` and `M` is read.
+
+use crate::band_lu::BandLu;
+use crate::error::{Error, Result};
+use crate::linalg;
+use crate::model::{Model, HALF_BANDWIDTH};
+
+/// Largest accepted relative eigenpair residual `‖(K − ω² M) x‖ / (‖K‖∞ ‖x‖)`.
+pub const RESIDUAL_TOLERANCE: f64 = 1e-11;
+
+/// Gap (in units of the eigenvalue error bounds) below which refined neighbours are
+/// recomputed as a cluster (pass 2).
+const CLUSTER_FACTOR: f64 = 10.0;
+/// Relative gap below which neighbours always form a cluster (exactly multiple eigenvalues
+/// come out of the banded route separated by a few rounding errors).
+const CLUSTER_RELATIVE: f64 = 1e-8;
+
+/// Inverse iterations per mode at most; the iteration stops earlier once the M-norm change
+/// of the vector is below [`CONVERGED`].
+const MAX_ITERATIONS: usize = 8;
+const CONVERGED: f64 = 1e-11;
+/// An M-norm change above this after the second solve switches to Rayleigh-quotient shifts.
+const SLOW: f64 = 1e-6;
+
+const STAGE: &str = "modal projections";
+
+/// Frequencies and modal projections of all modes.
+#[derive(Debug, Clone)]
+pub struct ModalProjections {
+    /// ω_k (rad/s), all N = n_dofs, ascending.
+    pub angular_frequencies: Vec<f64>,
+    /// projections[r][k] = φ_kᵀ rows[r], φ_k mass-normalised with the sign convention of
+    /// `modal()` (tip deflection ≥ 0, else the largest-magnitude entry positive).
+    pub projections: Vec<Vec<f64>>,
+    /// Largest relative eigenpair residual ‖(K − ω_k² M) x_k‖₂ / (‖K‖∞ ‖x_k‖₂).
+    pub max_residual: f64,
+}
+
+/// Statistics of a run (for the tests and timing notes).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Stats {
+    pub largest_cluster: usize,
+    pub clusters: usize,
+    pub solves: usize,
+    pub factorisations: usize,
+    pub rayleigh_quotient_modes: usize,
+    /// max |θ_RQ − λ_band| / (β_band λ_band) over the modes that use the Rayleigh quotient:
+    /// how tight the a-priori bound of the banded eigenvalues is.
+    pub band_error_ratio: f64,
+    /// Modes whose shift was updated to the Rayleigh quotient (slow convergence).
+    pub shift_updates: usize,
+    /// Groups recomputed as clusters after the first pass.
+    pub second_pass_clusters: usize,
+}
+
+/// Computes `ω_k` and `φ_kᵀ rows[r]` for every mode `k` (see the module documentation).
+///
+/// Errors: a row whose length is not the number of DOFs ([`Error::Invalid`]); any
+/// numerical failure, a residual above [`RESIDUAL_TOLERANCE`] or a mode that cannot be
+/// separated from its neighbours ([`Error::Numerical`]).
+pub fn modal_projections(model: &Model, rows: &[&[f64]]) -> Result<ModalProjections> {
+    modal_projections_with_stats(model, rows).map(|(p, _)| p)
+}
+
+pub(crate) fn modal_projections_with_stats(
+    model: &Model,
+    rows: &[&[f64]],
+) -> Result<(ModalProjections, Stats)> {
+    let n = model.dofs();
+    for (r, row) in rows.iter().enumerate() {
+        if row.len() != n {
+            return Err(Error::invalid(
+                format!("rows[{r}]"),
+                format!("has {} entries, the model has {n} DOFs", row.len()),
+            ));
+        }
+        if row.iter().any(|v| !v.is_finite()) {
+            return Err(Error::invalid(
+                format!("rows[{r}]"),
+                "has a non-finite entry",
+            ));
+        }
+    }
+    let b = HALF_BANDWIDTH.min(n.saturating_sub(1));
+    let lambdas = crate::banded::banded_generalized_eigenvalues(
+        model.stiffness.as_ref(),
+        model.mass.as_ref(),
+        b,
+    )
+    .map_err(|detail| Error::Numerical {
+        stage: STAGE,
+        detail,
+    })?;
+    let mut stats = Stats::default();
+    let mut out = ModalProjections {
+        angular_frequencies: Vec::with_capacity(n),
+        projections: vec![Vec::with_capacity(n); rows.len()],
+        max_residual: 0.0,
+    };
+    if n == 0 {
+        return Ok((out, stats));
+    }
+    if lambdas[0].is_nan() || lambdas[0] <= 0.0 || lambdas.iter().any(|l| !l.is_finite()) {
+        return Err(Error::Numerical {
+            stage: STAGE,
+            detail: format!(
+                "eigenvalues not finite and positive (λ_min = {}, λ_max = {})",
+                lambdas[0],
+                lambdas[n - 1]
+            ),
+        });
+    }
+    let k = SymBand::from_dense(model.stiffness.as_ref(), b);
+    let m = SymBand::from_dense(model.mass.as_ref(), b);
+    let solver = Solver {
+        n,
+        b,
+        k: &k,
+        m: &m,
+        k_norm: k.norm_inf(),
+        lambdas: &lambdas,
+    };
+    // Pass 1: every mode on its own, except groups of (nearly) multiple banded eigenvalues.
+    let mut lu: Option<BandLu> = None;
+    let mut modes: Vec<Option<ModeResult>> = (0..n).map(|_| None).collect();
+    let mut first_pass_clusters = std::collections::HashSet::new();
+    let mut start = 0;
+    while start < n {
+        let mut end = start + 1;
+        while end < n && lambdas[end] - lambdas[end - 1] <= CLUSTER_RELATIVE * lambdas[end] {
+            end += 1;
+        }
+        if end - start > 1 {
+            first_pass_clusters.insert((start, end));
+        }
+        solver.group(start, end, rows, &mut lu, &mut modes, &mut stats)?;
+        start = end;
+    }
+    // Pass 2: neighbours whose refined eigenvalues are not separated by much more than their
+    // error bounds (or a mode whose iteration left its interval) are recomputed together as
+    // a cluster.
+    let result = |k: usize, modes: &[Option<ModeResult>]| -> Result<(f64, f64, bool)> {
+        modes[k]
+            .as_ref()
+            .map(|m| (m.theta, m.error, m.ok))
+            .ok_or_else(|| Error::Numerical {
+                stage: STAGE,
+                detail: format!("mode {} not computed", k + 1),
+            })
+    };
+    let mut joined = vec![false; n];
+    for k in 0..n {
+        let (theta, error, ok) = result(k, &modes)?;
+        if k > 0 {
+            let (previous, previous_error, _) = result(k - 1, &modes)?;
+            if theta - previous
+                <= CLUSTER_FACTOR * (error + previous_error) + CLUSTER_RELATIVE * theta.abs()
+            {
+                joined[k] = true;
+            }
+        }
+        if !ok {
+            joined[k] = k > 0;
+            if k + 1 < n {
+                joined[k + 1] = true;
+            }
+        }
+    }
+    let mut start = 0;
+    while start < n {
+        let mut end = start + 1;
+        while end < n && joined[end] {
+            end += 1;
+        }
+        if end - start > 1 && !first_pass_clusters.contains(&(start, end)) {
+            stats.second_pass_clusters += 1;
+            solver.group(start, end, rows, &mut lu, &mut modes, &mut stats)?;
+        }
+        start = end;
+    }
+    let mut eigenvalues = Vec::with_capacity(n);
+    for (k, mode) in modes.into_iter().enumerate() {
+        let mode = mode.ok_or_else(|| Error::Numerical {
+            stage: STAGE,
+            detail: format!("mode {} not computed", k + 1),
+        })?;
+        if !mode.ok {
+            return Err(Error::Numerical {
+                stage: STAGE,
+                detail: format!(
+                    "mode {}: inverse iteration left the mode (eigenvalue {:.6e}, banded \
+                     eigenvalue {:.6e})",
+                    k + 1,
+                    mode.theta,
+                    lambdas[k]
+                ),
+            });
+        }
+        if mode.residual.is_nan() || mode.residual > RESIDUAL_TOLERANCE {
+            return Err(Error::Numerical {
+                stage: STAGE,
+                detail: format!(
+                    "mode {} (λ = {:.6e}): eigenpair residual {:.2e} exceeds \
+                     {RESIDUAL_TOLERANCE:.0e}",
+                    k + 1,
+                    mode.theta,
+                    mode.residual
+                ),
+            });
+        }
+        out.max_residual = out.max_residual.max(mode.residual);
+        for (p, v) in out.projections.iter_mut().zip(&mode.projections) {
+            p.push(*v);
+        }
+        eigenvalues.push(mode.theta);
+    }
+    // Refinement keeps the order except, at worst, within round-off inside a cluster.
+    if eigenvalues.windows(2).any(|w| w[1] < w[0]) {
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| eigenvalues[a].total_cmp(&eigenvalues[b]));
+        eigenvalues = order.iter().map(|&i| eigenvalues[i]).collect();
+        for p in &mut out.projections {
+            *p = order.iter().map(|&i| p[i]).collect();
+        }
+    }
+    out.angular_frequencies = eigenvalues.iter().map(|l| l.sqrt()).collect();
+    Ok((out, stats))
+}
+
+/// The sign convention of `modal()`: tip deflection (DOF `n − 2`) ≥ 0, or, when it is
+/// negligible, the largest-magnitude entry positive.
+fn apply_sign_convention(x: &mut [f64]) {
+    let n = x.len();
+    let tip = if n >= 2 { x[n - 2] } else { 0.0 };
+    let reference = if tip.abs() > 1e-12 * norm2(x) {
+        tip
+    } else {
+        *x.iter()
+            .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .unwrap_or(&1.0)
+    };
+    if reference < 0.0 {
+        x.iter_mut().for_each(|v| *v = -*v);
+    }
+}
+
+/// One computed eigenpair (the vector still attached).
+struct Pair {
+    theta: f64,
+    x: Vec<f64>,
+    residual: f64,
+    /// Absolute error bound of `theta` (β of the chosen estimate times the eigenvalue).
+    error: f64,
+    /// Whether the eigenvalue stayed within half the gap to the neighbouring banded values.
+    ok: bool,
+}
+
+/// What is kept of a mode once its vector is discarded.
+struct ModeResult {
+    theta: f64,
+    error: f64,
+    residual: f64,
+    ok: bool,
+    projections: Vec<f64>,
+}
+
+struct Solver<'a> {
+    n: usize,
+    b: usize,
+    k: &'a SymBand,
+    m: &'a SymBand,
+    k_norm: f64,
+    lambdas: &'a [f64],
+}
+
+impl Solver<'_> {
+    /// Computes modes `lo..hi` (one singleton or one cluster) into `modes`, vectors
+    /// discarded after their projections.
+    fn group(
+        &self,
+        lo: usize,
+        hi: usize,
+        rows: &[&[f64]],
+        lu: &mut Option<BandLu>,
+        modes: &mut [Option<ModeResult>],
+        stats: &mut Stats,
+    ) -> Result<()> {
+        stats.clusters += 1;
+        stats.largest_cluster = stats.largest_cluster.max(hi - lo);
+        let pairs = if hi - lo == 1 {
+            vec![self.singleton(lo, lu, stats)?]
+        } else {
+            self.cluster(lo, hi, lu, stats)?
+        };
+        for (k, mut pair) in (lo..hi).zip(pairs) {
+            apply_sign_convention(&mut pair.x);
+            modes[k] = Some(ModeResult {
+                theta: pair.theta,
+                error: pair.error,
+                residual: pair.residual,
+                ok: pair.ok,
+                projections: rows.iter().map(|r| crate::model::dot(r, &pair.x)).collect(),
+            });
+        }
+        Ok(())
+    }
+
+    /// LU of `K − σ M` into `lu` (its storage reused when present); an exactly singular
+    /// pivot moves σ by a few ulps and retries.
+    fn factor(&self, sigma: f64, lu: &mut Option<BandLu>, stats: &mut Stats) -> Result<()> {
+        let mut s = sigma;
+        let mut last = String::new();
+        let (k, m) = (self.k, self.m);
+        for attempt in 0..4 {
+            stats.factorisations += 1;
+            let entry = |i: usize, j: usize| k.get(i, j) - s * m.get(i, j);
+            let result = match lu.as_mut() {
+                Some(f) => f.refactor(entry),
+                None => BandLu::factor(self.n, self.b, self.b, entry).map(|f| {
+                    *lu = Some(f);
+                }),
+            };
+            match result {
+                Ok(()) => return Ok(()),
+                Err(e) if e.contains("zero pivot") => {
+                    last = e;
+                    s = sigma * (1.0 + 4.0 * f64::EPSILON * f64::from(1u32 << (2 * attempt)));
+                }
+                Err(e) => {
+                    return Err(Error::Numerical {
+                        stage: STAGE,
+                        detail: format!("factorising K − σ M (σ = {sigma:e}): {e}"),
+                    })
+                }
+            }
+        }
+        *lu = None;
+        Err(Error::Numerical {
+            stage: STAGE,
+            detail: format!("K − σ M singular for σ = {sigma:e}: {last}"),
+        })
+    }
+
+    /// `x ← (K − σ M)⁻¹ M x`.
+    fn step(
+        &self,
+        lu: &Option<BandLu>,
+        x: &mut [f64],
+        work: &mut [f64],
+        stats: &mut Stats,
+    ) -> Result<()> {
+        stats.solves += 1;
+        self.m.matvec(x, work);
+        let lu = lu.as_ref().ok_or_else(|| Error::Numerical {
+            stage: STAGE,
+            detail: "no factorisation".into(),
+        })?;
+        lu.solve_in_place(work).map_err(|detail| Error::Numerical {
+            stage: STAGE,
+            detail,
+        })?;
+        if work.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Numerical {
+                stage: STAGE,
+                detail: "inverse iteration overflowed".into(),
+            });
+        }
+        x.copy_from_slice(work);
+        Ok(())
+    }
+
+    /// Scales `x` to `xᵀ M x = 1`.
+    fn m_normalise(&self, x: &mut [f64], work: &mut [f64]) -> Result<()> {
+        // Pre-scale by the largest entry so that the quadratic form cannot overflow.
+        let big = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if !(big > 0.0 && big.is_finite()) {
+            return Err(Error::Numerical {
+                stage: STAGE,
+                detail: "inverse iteration produced a zero or non-finite vector".into(),
+            });
+        }
+        x.iter_mut().for_each(|v| *v /= big);
+        self.m.matvec(x, work);
+        let q = dot(x, work);
+        if q.is_nan() || q <= 0.0 {
+            return Err(Error::Numerical {
+                stage: STAGE,
+                detail: format!("xᵀ M x = {q:e} not positive"),
+            });
+        }
+        let s = 1.0 / q.sqrt();
+        x.iter_mut().for_each(|v| *v *= s);
+        Ok(())
+    }
+
+    fn start_vector(&self, mode: usize) -> Vec<f64> {
+        let mut state =
+            0x9E37_79B9_7F4A_7C15u64 ^ (mode as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+        (0..self.n)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+            })
+            .collect()
+    }
+
+    /// Rayleigh quotient of `x` and its relative rounding bound `β_RQ`; leaves `K x` in
+    /// `kx` and `M x` in `mx`.
+    fn rayleigh_quotient(&self, x: &[f64], kx: &mut [f64], mx: &mut [f64]) -> (f64, f64) {
+        self.k.matvec(x, kx);
+        let xkx = dot(x, kx);
+        self.m.matvec(x, mx);
+        let xmx = dot(x, mx);
+        let ak = self.k.abs_quadratic_form(x);
+        let am = self.m.abs_quadratic_form(x);
+        let bound = (2 * self.b + 1) as f64 * f64::EPSILON * (ak / xkx.abs() + am / xmx);
+        (xkx / xmx, bound)
+    }
+
+    /// Relative bound `β_band` of the banded eigenvalue of mode `k`.
+    fn band_bound(&self, k: usize) -> f64 {
+        f64::EPSILON * (self.lambdas[k] / self.lambdas[0] + 1.0)
+    }
+
+    /// Half the distance of the banded eigenvalues `lo..hi` to their outside neighbours.
+    fn half_gap(&self, lo: usize, hi: usize) -> f64 {
+        let below = if lo > 0 {
+            self.lambdas[lo] - self.lambdas[lo - 1]
+        } else {
+            f64::INFINITY
+        };
+        let above = if hi < self.n {
+            self.lambdas[hi] - self.lambdas[hi - 1]
+        } else {
+            f64::INFINITY
+        };
+        0.5 * below.min(above)
+    }
+
+    /// One well-separated mode: fixed-shift inverse iteration (σ = banded eigenvalue), then
+    /// the eigenvalue rule of the module documentation.
+    ///
+    /// Usually the banded eigenvalue is far closer to λ_k than the gap and one or two solves
+    /// suffice; slow convergence switches to Rayleigh-quotient shifts, and a mode that leaves
+    /// its interval is flagged (`ok = false`) for pass 2.
+    fn singleton(&self, k: usize, lu: &mut Option<BandLu>, stats: &mut Stats) -> Result<Pair> {
+        let n = self.n;
+        let lambda = self.lambdas[k];
+        self.factor(lambda, lu, stats)?;
+        let mut lu = std::borrow::Cow::Borrowed(lu.as_ref().ok_or_else(|| Error::Numerical {
+            stage: STAGE,
+            detail: "no factorisation".into(),
+        })?);
+        // x M-normalised and mx = M x throughout.
+        let mut x = self.start_vector(k);
+        let mut mx = vec![0.0; n];
+        self.m.matvec(&x, &mut mx);
+        let q = dot(&x, &mx);
+        let s = 1.0 / q.sqrt();
+        x.iter_mut().for_each(|v| *v *= s);
+        mx.iter_mut().for_each(|v| *v *= s);
+        let mut y = vec![0.0; n];
+        let mut my = vec![0.0; n];
+        for iteration in 0..MAX_ITERATIONS {
+            stats.solves += 1;
+            y.copy_from_slice(&mx);
+            lu.solve_in_place(&mut y)
+                .map_err(|detail| Error::Numerical {
+                    stage: STAGE,
+                    detail,
+                })?;
+            let big = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            if !(big > 0.0 && big.is_finite()) {
+                return Err(Error::Numerical {
+                    stage: STAGE,
+                    detail: format!("mode {}: inverse iteration broke down", k + 1),
+                });
+            }
+            y.iter_mut().for_each(|v| *v /= big);
+            self.m.matvec(&y, &mut my);
+            let q = dot(&y, &my);
+            if q.is_nan() || q <= 0.0 {
+                return Err(Error::Numerical {
+                    stage: STAGE,
+                    detail: format!("mode {}: yᵀ M y = {q:e} not positive", k + 1),
+                });
+            }
+            // Scale to M-norm 1 with the sign of the previous iterate.
+            let s = dot(&y, &mx).signum() / q.sqrt();
+            let mut change = 0.0;
+            for i in 0..n {
+                let (xi, mxi) = (s * y[i], s * my[i]);
+                change += (xi - x[i]) * (mxi - mx[i]);
+                x[i] = xi;
+                mx[i] = mxi;
+            }
+            let change = change.max(0.0).sqrt();
+            if iteration > 0 && change < CONVERGED {
+                break;
+            }
+            if iteration > 0 && change > SLOW && iteration + 1 < MAX_ITERATIONS {
+                // Slow convergence: the banded eigenvalue is not close enough; continue with
+                // the Rayleigh quotient as shift (Rayleigh-quotient iteration) while it stays
+                // inside this mode's interval.
+                let (rq, _) = self.rayleigh_quotient(&x, &mut y, &mut my);
+                if (rq - lambda).abs() < self.half_gap(k, k + 1) {
+                    stats.shift_updates += 1;
+                    let mut f = Some(BandLu::clone(&lu));
+                    self.factor(rq, &mut f, stats)?;
+                    if let Some(f) = f {
+                        lu = std::borrow::Cow::Owned(f);
+                    }
+                }
+            }
+        }
+        let (mut kx, mut mx) = (y, my);
+        let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut kx, &mut mx);
+        let ok = (rq - lambda).abs() < self.half_gap(k, k + 1);
+        let (theta, error) = if rq_bound < self.band_bound(k) {
+            stats.rayleigh_quotient_modes += 1;
+            if ok {
+                stats.band_error_ratio = stats
+                    .band_error_ratio
+                    .max((rq - lambda).abs() / (self.band_bound(k) * lambda));
+            }
+            (rq, rq_bound * rq.abs())
+        } else {
+            (lambda, self.band_bound(k) * lambda)
+        };
+        let residual = self.residual(theta, &x, &kx, &mx);
+        Ok(Pair {
+            theta,
+            x,
+            residual,
+            error,
+            ok,
+        })
+    }
+
+    /// `‖x − s p‖_M` with the sign `s` of `pᵀ M x`; flips `x` to match `p`.
+    fn aligned_change(&self, x: &mut [f64], p: &[f64], work: &mut [f64], d: &mut [f64]) -> f64 {
+        self.m.matvec(p, work);
+        if dot(x, work) < 0.0 {
+            x.iter_mut().for_each(|v| *v = -*v);
+        }
+        d.iter_mut()
+            .zip(x.iter().zip(p))
+            .for_each(|(t, (a, b))| *t = a - b);
+        self.m.matvec(d, work);
+        dot(d, work).max(0.0).sqrt()
+    }
+
+    /// A cluster of close modes `lo..hi`: fixed-shift inverse iteration with
+    /// M-orthogonalisation against the earlier vectors of the cluster, then Rayleigh–Ritz.
+    fn cluster(
+        &self,
+        lo: usize,
+        hi: usize,
+        lu: &mut Option<BandLu>,
+        stats: &mut Stats,
+    ) -> Result<Vec<Pair>> {
+        let c = hi - lo;
+        let n = self.n;
+        let mut work = vec![0.0; n];
+        let mut scratch = vec![0.0; n];
+        let mut vectors: Vec<Vec<f64>> = Vec::with_capacity(c);
+        let mut m_vectors: Vec<Vec<f64>> = Vec::with_capacity(c);
+        let mut last_sigma = f64::NEG_INFINITY;
+        for k in lo..hi {
+            let mut sigma = self.lambdas[k];
+            let min_step = 10.0 * f64::EPSILON * sigma.abs();
+            if sigma - last_sigma < min_step {
+                sigma = last_sigma + min_step;
+            }
+            last_sigma = sigma;
+            self.factor(sigma, lu, stats)?;
+            let mut x = self.start_vector(k);
+            self.orthogonalise(&mut x, &vectors, &m_vectors);
+            self.m_normalise(&mut x, &mut work)?;
+            let mut previous = x.clone();
+            for iteration in 0..MAX_ITERATIONS {
+                self.step(lu, &mut x, &mut work, stats)?;
+                self.m_normalise(&mut x, &mut work)?;
+                self.orthogonalise(&mut x, &vectors, &m_vectors);
+                self.orthogonalise(&mut x, &vectors, &m_vectors);
+                self.m_normalise(&mut x, &mut work)?;
+                let change = self.aligned_change(&mut x, &previous, &mut work, &mut scratch);
+                if iteration > 1 && change < CONVERGED {
+                    break;
+                }
+                previous.copy_from_slice(&x);
+            }
+            let mut mx = vec![0.0; n];
+            self.m.matvec(&x, &mut mx);
+            vectors.push(x);
+            m_vectors.push(mx);
+        }
+        // Rayleigh–Ritz: A = Xᵀ K X (Xᵀ M X = I up to round-off).
+        let kx: Vec<Vec<f64>> = vectors
+            .iter()
+            .map(|x| {
+                let mut y = vec![0.0; n];
+                self.k.matvec(x, &mut y);
+                y
+            })
+            .collect();
+        let a = faer::Mat::from_fn(c, c, |i, j| {
+            0.5 * (dot(&vectors[i], &kx[j]) + dot(&vectors[j], &kx[i]))
+        });
+        let (theta, q) = linalg::symmetric_eigen(a.as_ref(), true)?;
+        let q = q.ok_or_else(|| Error::Numerical {
+            stage: STAGE,
+            detail: "no Ritz vectors".into(),
+        })?;
+        let half_gap = self.half_gap(lo, hi);
+        let mut pairs = Vec::with_capacity(c);
+        for j in 0..c {
+            let mut x = vec![0.0; n];
+            for (i, v) in vectors.iter().enumerate() {
+                let w = q[(i, j)];
+                x.iter_mut().zip(v).for_each(|(s, t)| *s += w * t);
+            }
+            self.m_normalise(&mut x, &mut work)?;
+            let k = lo + j;
+            let lambda = self.lambdas[k];
+            let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut work, &mut scratch);
+            let (value, error) = if rq_bound < self.band_bound(k) {
+                stats.rayleigh_quotient_modes += 1;
+                (rq, rq_bound * rq.abs())
+            } else {
+                (lambda, self.band_bound(k) * lambda)
+            };
+            let miss = (theta[j] - lambda).abs();
+            if miss.is_nan() || miss >= half_gap {
+                return Err(Error::Numerical {
+                    stage: STAGE,
+                    detail: format!(
+                        "cluster of modes {}..={}: Ritz value {:.6e} does not match the banded \
+                         eigenvalue {lambda:.6e}",
+                        lo + 1,
+                        hi,
+                        theta[j]
+                    ),
+                });
+            }
+            let residual = self.residual(value, &x, &work, &scratch);
+            pairs.push(Pair {
+                theta: value,
+                x,
+                residual,
+                error,
+                ok: true,
+            });
+        }
+        Ok(pairs)
+    }
+
+    /// `x ← x − Σ (vᵀ M x) v` over the stored cluster vectors (`m_v = M v`).
+    fn orthogonalise(&self, x: &mut [f64], vectors: &[Vec<f64>], m_vectors: &[Vec<f64>]) {
+        for (v, mv) in vectors.iter().zip(m_vectors) {
+            let c = dot(mv, x);
+            x.iter_mut().zip(v).for_each(|(s, t)| *s -= c * t);
+        }
+    }
+
+    /// Relative residual `‖(K − θ M) x‖₂ / (‖K‖∞ ‖x‖₂)` from `kx = K x`, `mx = M x`.
+    fn residual(&self, theta: f64, x: &[f64], kx: &[f64], mx: &[f64]) -> f64 {
+        let r: f64 = kx
+            .iter()
+            .zip(mx)
+            .map(|(a, b)| (a - theta * b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        r / (self.k_norm * norm2(x))
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn norm2(x: &[f64]) -> f64 {
+    dot(x, x).sqrt()
+}
+
+/// Symmetric band matrix, lower band storage `data[j (b + 1) + d] = A(j + d, j)`.
+struct SymBand {
+    n: usize,
+    b: usize,
+    data: Vec<f64>,
+}
+
+impl SymBand {
+    fn from_dense(a: faer::MatRef<'_, f64>, b: usize) -> SymBand {
+        let n = a.nrows();
+        let mut data = vec![0.0; n * (b + 1)];
+        for j in 0..n {
+            for d in 0..=b.min(n - 1 - j) {
+                data[j * (b + 1) + d] = a[(j + d, j)];
+            }
+        }
+        SymBand { n, b, data }
+    }
+
+    #[inline(always)]
+    fn get(&self, i: usize, j: usize) -> f64 {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        if i - j <= self.b {
+            self.data[j * (self.b + 1) + i - j]
+        } else {
+            0.0
+        }
+    }
+
+    /// `y = A x`.
+    fn matvec(&self, x: &[f64], y: &mut [f64]) {
+        let (n, b) = (self.n, self.b);
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..n {
+            let col = &self.data[j * (b + 1)..(j + 1) * (b + 1)];
+            let xj = x[j];
+            let mut s = col[0] * xj;
+            for d in 1..=b.min(n - 1 - j) {
+                y[j + d] += col[d] * xj;
+                s += col[d] * x[j + d];
+            }
+            y[j] += s;
+        }
+    }
+
+    /// `|x|ᵀ |A| |x|`.
+    fn abs_quadratic_form(&self, x: &[f64]) -> f64 {
+        let (n, b) = (self.n, self.b);
+        let mut s = 0.0;
+        for j in 0..n {
+            let col = &self.data[j * (b + 1)..(j + 1) * (b + 1)];
+            let xj = x[j].abs();
+            s += col[0].abs() * xj * xj;
+            for d in 1..=b.min(n - 1 - j) {
+                s += 2.0 * col[d].abs() * xj * x[j + d].abs();
+            }
+        }
+        s
+    }
+
+    /// `‖A‖∞` (= `‖A‖₁`, symmetric).
+    fn norm_inf(&self) -> f64 {
+        let mut rows = vec![0.0; self.n];
+        for j in 0..self.n {
+            for d in 0..=self.b.min(self.n - 1 - j) {
+                let v = self.data[j * (self.b + 1) + d].abs();
+                rows[j] += v;
+                if d > 0 {
+                    rows[j + d] += v;
+                }
+            }
+        }
+        rows.into_iter().fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::element::Theory;
+    use crate::laminate::{Laminate, Layer, Role, DEFAULT_SHEAR_CORRECTION};
+    use crate::material::builtin_material;
+    use crate::model::{Beam, TipMass};
+
+    fn paper_model(theory: Theory, elements: usize) -> Model {
+        let layer = |name: &str, t: f64, role: Role| Layer {
+            material: builtin_material(name).unwrap(),
+            thickness: t,
+            role,
+        };
+        let layers = vec![
+            layer("PVF2", 0.11e-3, Role::Sensor),
+            layer("PZT", 0.5e-3, Role::Actuator),
+            layer("Al", 2.5e-3, Role::Host),
+            layer("PZT", 0.5e-3, Role::Actuator),
+            layer("PVF2", 0.11e-3, Role::Sensor),
+        ];
+        let section = Laminate::new(layers, 2.0 * 3.72e-3)
+            .unwrap()
+            .section(DEFAULT_SHEAR_CORRECTION)
+            .unwrap();
+        let beam = Beam {
+            theory,
+            length: 10.0 * section.thickness,
+            elements,
+        };
+        Model::new(
+            &section,
+            &beam,
+            Some(TipMass::sphere(2840.0, 3.72e-3 / 4.0)),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn few_solves_per_mode_and_rayleigh_quotients_for_the_high_modes() {
+        let model = paper_model(Theory::Timoshenko, 40);
+        let rows: [&[f64]; 1] = [&model.actuator];
+        let (p, stats) = modal_projections_with_stats(&model, &rows).unwrap();
+        let n = model.dofs();
+        assert_eq!(p.angular_frequencies.len(), n);
+        assert!(p.angular_frequencies.windows(2).all(|w| w[0] < w[1]));
+        assert!(stats.solves <= 4 * n, "{stats:?}");
+        assert!(stats.rayleigh_quotient_modes > 0 && stats.rayleigh_quotient_modes < n);
+        assert!(stats.clusters >= n / 2, "{stats:?}");
+        assert!(stats.band_error_ratio < 1.0, "{stats:?}");
+        assert!(stats.shift_updates <= n / 10, "{stats:?}");
+    }
+
+    /// A pencil with exactly double (coupling 0) or very close (coupling 1e-9) eigenvalues:
+    /// two copies of the same banded block. Projections onto a double eigenvalue's plane are
+    /// not unique, the completeness identities are: `Σ_k (φ_kᵀ a)(φ_kᵀ b) = aᵀ M⁻¹ b` and
+    /// `Σ_k (φ_kᵀ a)² / λ_k = aᵀ K⁻¹ a`.
+    #[test]
+    fn clusters_of_double_eigenvalues() {
+        use faer::linalg::solvers::Solve;
+        for coupling in [0.0, 1e-9, 1e-5] {
+            let mut model = paper_model(Theory::Timoshenko, 20);
+            let n = model.dofs();
+            let half = n / 2;
+            let block = |i: usize, j: usize| -> (f64, f64) {
+                // K: pentadiagonal SPD, M: tridiagonal SPD (same for both halves)
+                let d = i.abs_diff(j);
+                let k = match d {
+                    0 => 6.0 + 0.01 * (i % 7) as f64,
+                    1 => -2.5,
+                    2 => 0.5,
+                    _ => 0.0,
+                };
+                let m = match d {
+                    0 => 1.0 + 0.1 * (i % 3) as f64,
+                    1 => 0.2,
+                    _ => 0.0,
+                };
+                (k, m)
+            };
+            model.stiffness = faer::Mat::from_fn(n, n, |i, j| {
+                if (i < half) == (j < half) {
+                    block(i % half, j % half).0
+                } else if (i == half - 1 && j == half) || (i == half && j == half - 1) {
+                    -coupling
+                } else {
+                    0.0
+                }
+            });
+            model.mass = faer::Mat::from_fn(n, n, |i, j| {
+                if (i < half) == (j < half) {
+                    block(i % half, j % half).1
+                } else {
+                    0.0
+                }
+            });
+            let a: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).sin() + 0.1).collect();
+            let b: Vec<f64> = (0..n).map(|i| (0.7 * i as f64).cos()).collect();
+            let rows: [&[f64]; 2] = [&a, &b];
+            let (p, stats) = modal_projections_with_stats(&model, &rows).unwrap();
+            let l: Vec<f64> = p.angular_frequencies.iter().map(|w| w * w).collect();
+            let min_gap = l
+                .windows(2)
+                .map(|w| (w[1] - w[0]) / w[1])
+                .fold(1.0, f64::min);
+            eprintln!("coupling {coupling}: {stats:?}, smallest relative gap {min_gap:.1e}");
+            if coupling == 0.0 {
+                assert_eq!(stats.clusters, n / 2, "{stats:?}");
+            }
+            if coupling < 1e-6 {
+                assert!(stats.largest_cluster >= 2, "{stats:?}");
+            }
+            let lambdas: Vec<f64> = p.angular_frequencies.iter().map(|w| w * w).collect();
+            let solve = |mat: &faer::Mat<f64>, r: &[f64]| -> Vec<f64> {
+                let rhs = faer::Mat::from_fn(n, 1, |i, _| r[i]);
+                let x = mat.partial_piv_lu().solve(&rhs);
+                (0..n).map(|i| x[(i, 0)]).collect()
+            };
+            let m_inv_b = solve(&model.mass, &b);
+            let k_inv_a = solve(&model.stiffness, &a);
+            let want_ab = crate::model::dot(&a, &m_inv_b);
+            let got_ab: f64 = p.projections[0]
+                .iter()
+                .zip(&p.projections[1])
+                .map(|(x, y)| x * y)
+                .sum();
+            let want_k = crate::model::dot(&a, &k_inv_a);
+            let got_k: f64 = p.projections[0]
+                .iter()
+                .zip(&lambdas)
+                .map(|(x, l)| x * x / l)
+                .sum();
+            let scale_ab = crate::model::dot(&a, &solve(&model.mass, &a)).sqrt()
+                * crate::model::dot(&b, &m_inv_b).sqrt();
+            // Pairs outside clusters (relative gap g > CLUSTER_RELATIVE) are computed
+            // independently: their M-orthogonality, hence the identities, hold to ≈ ε / g.
+            let min_singleton_gap = l
+                .windows(2)
+                .map(|w| (w[1] - w[0]) / w[1])
+                .filter(|g| *g > CLUSTER_RELATIVE)
+                .fold(1.0, f64::min);
+            let tol = 1e-12 + 10.0 * f64::EPSILON / min_singleton_gap;
+            assert!(
+                (got_ab - want_ab).abs() < tol * scale_ab,
+                "coupling {coupling}: aᵀM⁻¹b {got_ab} vs {want_ab} (tolerance {tol:.1e})"
+            );
+            eprintln!(
+                "coupling {coupling}: identities off by {:.1e}, {:.1e} (tolerance {tol:.1e})",
+                (got_ab - want_ab).abs() / scale_ab,
+                (got_k - want_k).abs() / want_k
+            );
+            assert!(
+                (got_k - want_k).abs() < tol * want_k,
+                "coupling {coupling}: aᵀK⁻¹a {got_k} vs {want_k}"
+            );
+            assert!(p.max_residual < 1e-14, "{}", p.max_residual);
+            // Eigenvalues against the dense route (K-Cholesky, all shapes).
+            let dense = crate::analysis::modal::modal(&model, 0).unwrap();
+            for (x, y) in p.angular_frequencies.iter().zip(&dense.angular_frequencies) {
+                assert!((x - y).abs() < 1e-12 * y, "{x} vs {y}");
+            }
+        }
+    }
+
+    /// `SMARTBEAM_ELEMENTS=10000 cargo test --release --lib -- --ignored --nocapture
+    /// modal_projections_timing`
+    #[test]
+    #[ignore = "timing; run in release mode with --ignored --nocapture"]
+    fn modal_projections_timing() {
+        let elements = std::env::var("SMARTBEAM_ELEMENTS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1000);
+        let model = paper_model(Theory::Timoshenko, elements);
+        let rows: Vec<&[f64]> = vec![
+            &model.actuator,
+            &model.tip_deflection_row,
+            &model.tip_rotation_row,
+            &model.tip_slope_row,
+            &model.sensor_charge_rows[0],
+        ];
+        let t = std::time::Instant::now();
+        let lambdas = crate::banded::banded_generalized_eigenvalues(
+            model.stiffness.as_ref(),
+            model.mass.as_ref(),
+            HALF_BANDWIDTH,
+        )
+        .unwrap();
+        let banded = t.elapsed().as_secs_f64();
+        let t = std::time::Instant::now();
+        let (p, stats) = modal_projections_with_stats(&model, &rows).unwrap();
+        let total = t.elapsed().as_secs_f64();
+        eprintln!(
+            "{elements} elements ({} DOFs): modal_projections {total:.2} s (banded eigenvalues \
+             alone {banded:.2} s), max residual {:.1e}, λ ratio {:.1e}, {stats:?}",
+            model.dofs(),
+            p.max_residual,
+            lambdas[lambdas.len() - 1] / lambdas[0]
+        );
+    }
+}

@@ -8,9 +8,10 @@
 
 mod common;
 
-use common::{dense_loop, paper_model, paper_tip_mass};
+use common::{paper_model, paper_tip_mass};
 use faer::{c64, Mat};
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Sign, Verdict};
+use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{simulate, ResponseOptions};
 use smartbeam::analysis::secular::secular_roots;
 use smartbeam::control::{ControlLaw, Controller};
@@ -185,6 +186,13 @@ fn eigenvalues_with_radii(closed: &ClosedLoop) -> Vec<(c64, f64)> {
 
 #[test]
 fn paper_loops_match_the_dense_route_to_1e_9() {
+    // (a) The two solvers on the same plant modes (dense, with shapes): to 1e-9 by |λ|.
+    // (b) The whole structured pipeline (banded plant modes, refined by Rayleigh quotients
+    //     where that is more accurate) against the whole dense one: the dense route's own
+    //     plant frequencies carry ≈ ε λₖ/λ₁ relative error in the high modes, so the
+    //     tolerance grows with (|λ|/ω₁)²; the lowest modes of both plant routes agree to
+    //     ≈ 2e-9 at 200 Euler–Bernoulli elements (their conditioning, ≈ ε n⁴), so it starts
+    //     at 5e-9.
     for elements in [10, 50, 200] {
         for (theory, law, gain) in [
             (Theory::Timoshenko, ControlLaw::Timoshenko, 1633.0),
@@ -192,20 +200,42 @@ fn paper_loops_match_the_dense_route_to_1e_9() {
             (Theory::EulerBernoulli, ControlLaw::EulerBernoulli, 1726.0),
         ] {
             let model = paper_model(theory, 10.0, elements, Some(paper_tip_mass()));
-            let dense = dense_loop(&model, law, gain);
-            let structured = ClosedLoop::new(&model, law, gain).unwrap();
+            let what = format!("{elements} elements, {theory}, {law}");
+            let shapes = PlantModes::with_shapes(&model).unwrap();
+            let dense = ClosedLoop::with_route(&model, &shapes, law, gain, Route::Dense).unwrap();
+            let same_plant = ClosedLoop::with_plant(&model, &shapes, law, gain).unwrap();
             let (worst, outside) = compare(
                 &dense.eigenvalues,
-                &eigenvalues_with_radii(&structured),
+                &eigenvalues_with_radii(&same_plant),
                 0.0,
                 1e-9,
             );
-            let what = format!("{elements} elements, {theory}, {law}");
-            assert!(worst < 1e-9, "{what}: {worst:e}");
-            assert!(outside <= 0.0, "{what}: {outside:e}");
-            let (s, d) = (structured.stability(), dense.stability());
-            assert_eq!(s.verdict, d.verdict, "{what}");
-            assert_eq!(s.growing_modes.len(), d.growing_modes.len(), "{what}");
+            assert!(worst < 1e-9, "{what}, same plant modes: {worst:e}");
+            assert!(outside <= 0.0, "{what}, same plant modes: {outside:e}");
+            let structured = ClosedLoop::new(&model, law, gain).unwrap();
+            let omega1 = dense.omegas[0];
+            let mut used = vec![false; structured.eigenvalues.len()];
+            for d in &dense.eigenvalues {
+                let (k, distance) = structured
+                    .eigenvalues
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| !used[*k])
+                    .map(|(k, s)| (k, (s - d).norm()))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap();
+                used[k] = true;
+                let allowed = 5e-9 * d.norm() * (1.0 + (d.norm() / omega1).powi(2) * 1e-3);
+                assert!(
+                    distance <= allowed,
+                    "{what}: λ = {d} moved {distance:e} > {allowed:e}"
+                );
+            }
+            for (a, b) in [(&structured, &dense), (&same_plant, &dense)] {
+                let (s, d) = (a.stability(), b.stability());
+                assert_eq!(s.verdict, d.verdict, "{what}");
+                assert_eq!(s.growing_modes.len(), d.growing_modes.len(), "{what}");
+            }
         }
     }
 }

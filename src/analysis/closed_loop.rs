@@ -117,6 +117,9 @@ pub struct ClosedLoop {
     pub eigen_residual: f64,
     /// `‖A‖_F`.
     pub state_norm: f64,
+    /// Whether the eigenvalues are certified (always, except for
+    /// [`ClosedLoop::estimate`]).
+    pub certified: bool,
     /// The dense decomposition (dense route only).
     pub dense: Option<DenseLoop>,
     /// The roots in pole-offset form (structured route only), in `eigenvalues`' order.
@@ -268,7 +271,7 @@ impl ClosedLoop {
             return Err(Error::invalid("control.gain", "must be finite and ≥ 0"));
         }
         match route {
-            Route::Structured => Self::structured(plant, law, gain, j1),
+            Route::Structured => Self::structured(plant, law, gain, j1, true),
             Route::Dense if plant.shapes.is_none() => Err(Error::Numerical {
                 stage: "closed-loop eigen-decomposition",
                 detail: "the dense route needs the plant mode shapes (PlantModes::with_shapes)"
@@ -278,23 +281,53 @@ impl ClosedLoop {
         }
     }
 
+    /// An uncertified estimate of the loop for a search that certifies its answer afterwards
+    /// (structured route: no enclosures, no residuals or condition numbers; the error bounds
+    /// are 0 and the signs those of the computed real parts). The dense route is always the
+    /// dense route.
+    pub fn estimate(
+        model: &Model,
+        plant: &PlantModes,
+        law: ControlLaw,
+        gain: f64,
+        route: Route,
+    ) -> Result<Self> {
+        match route {
+            Route::Structured => {
+                Self::structured(plant, law, gain, model.section.actuation_coefficient, false)
+            }
+            Route::Dense => Self::with_route(model, plant, law, gain, route),
+        }
+    }
+
     /// The structured route: certified roots of the secular equation, and per root its
     /// residual and condition number from the explicit eigenvectors
     /// `v = [−Ω D⁻¹ b; −λ D⁻¹ b]`, `y = [Ω D⁻¹ s; −λ D⁻¹ s]` (`D = diag(λ² + ωₖ²)`):
     /// `A v − λ v = [0; b f(λ)]`, `yᵀ v = −f′(λ)/g`.
-    fn structured(plant: &PlantModes, law: ControlLaw, gain: f64, j1: f64) -> Result<Self> {
+    fn structured(
+        plant: &PlantModes,
+        law: ControlLaw,
+        gain: f64,
+        j1: f64,
+        certified: bool,
+    ) -> Result<Self> {
         use rayon::prelude::*;
         let omegas = plant.omegas.clone();
         let modal_actuator = plant.actuator.clone();
         let modal_feedback = plant.feedback(law);
         let damping = gain * j1 * j1;
+        let solve = if certified {
+            secular_roots
+        } else {
+            crate::analysis::secular::secular_estimates
+        };
         let SecularRoots { roots, radii, .. } =
-            secular_roots(&omegas, &modal_actuator, &modal_feedback, damping).map_err(
-                |detail| Error::Numerical {
+            solve(&omegas, &modal_actuator, &modal_feedback, damping).map_err(|detail| {
+                Error::Numerical {
                     stage: "closed-loop eigenvalues (secular equation)",
                     detail,
-                },
-            )?;
+                }
+            })?;
         let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
         let (b_norm, s_norm) = (norm(&modal_actuator), norm(&modal_feedback));
         let state_norm = (2.0 * omegas.iter().map(|w| w * w).sum::<f64>()
@@ -316,7 +349,7 @@ impl ClosedLoop {
                     continue;
                 }
                 let d = root.square_plus(e, omegas[k]);
-                let inv = d.inv();
+                let inv = fast_inverse(d);
                 let size = (l2 + omegas[k] * omegas[k]) * inv.norm_sqr();
                 vv += b * b * size;
                 yy += s * s * size;
@@ -329,7 +362,9 @@ impl ClosedLoop {
             let condition = (vv * yy).sqrt() * damping / derivative.norm();
             (residual, condition)
         };
-        let diagnostics: Vec<(f64, f64)> = if roots.len() >= 256 {
+        let diagnostics: Vec<(f64, f64)> = if !certified {
+            vec![(0.0, f64::NAN); roots.len()]
+        } else if roots.len() >= 256 {
             roots.par_iter().map(diagnose).collect()
         } else {
             roots.iter().map(diagnose).collect()
@@ -370,6 +405,7 @@ impl ClosedLoop {
             basis,
             eigen_residual,
             state_norm,
+            certified,
             dense: None,
             roots: Some(roots),
         })
@@ -495,6 +531,7 @@ impl ClosedLoop {
             modal_actuator,
             modal_feedback,
             route: Route::Dense,
+            certified: true,
             eigenvalues,
             dense: Some(DenseLoop {
                 state_matrix,
@@ -650,7 +687,7 @@ impl ClosedLoop {
                 if s[i] == 0.0 {
                     continue;
                 }
-                let inv = root.square_plus(e, omegas[i]).inv();
+                let inv = fast_inverse(root.square_plus(e, omegas[i]));
                 r += (c64::new(-omegas[i] * z0[i], 0.0) + lambda * z0[n + i]) * (inv * s[i]);
                 if b[i] != 0.0 {
                     let t = inv * (g * b[i] * s[i]);
@@ -765,7 +802,7 @@ impl ClosedLoop {
             if b[i] == 0.0 {
                 continue;
             }
-            let x = rho * root.square_plus(e, omegas[i]).inv() * (-g * b[i]);
+            let x = rho * fast_inverse(root.square_plus(e, omegas[i])) * (-g * b[i]);
             visit(i, x * omegas[i]);
             visit(n + i, x * lambda);
         }
@@ -939,6 +976,14 @@ pub fn collocated(b: &[f64], s: &[f64]) -> bool {
     let ss: f64 = s.iter().map(|x| x * x).sum();
     let bs: f64 = b.iter().zip(s).map(|(x, y)| x * y).sum();
     bb > 0.0 && ss > 0.0 && bs > 0.0 && (bs * bs - bb * ss).abs() <= 1e-12 * bb * ss
+}
+
+/// `1/z` without the overflow guards of a general complex division (the secular sums stay
+/// far inside the range of `f64`).
+#[inline]
+fn fast_inverse(z: c64) -> c64 {
+    let scale = 1.0 / (z.re * z.re + z.im * z.im);
+    c64::new(z.re * scale, -z.im * scale)
 }
 
 /// The sign of each `Re λ` and the basis of the verdict: exactly zero for a loop without

@@ -20,6 +20,7 @@
 use faer::Mat;
 
 use crate::analysis::modal::modal;
+use crate::analysis::modal_projections::modal_projections;
 use crate::control::ControlLaw;
 use crate::error::Result;
 use crate::model::Model;
@@ -44,11 +45,30 @@ pub struct PlantModes {
 }
 
 impl PlantModes {
-    /// The structured route: frequencies and projections only.
+    /// The structured route: frequencies and projections only, by banded inverse
+    /// iteration ([`crate::analysis::modal_projections`], O(n² b), O(n) memory per row).
     pub fn new(model: &Model) -> Result<Self> {
-        let mut plant = Self::with_shapes(model)?;
-        plant.shapes = None;
-        Ok(plant)
+        let mut rows: Vec<&[f64]> = vec![
+            &model.actuator,
+            &model.tip_deflection_row,
+            &model.tip_rotation_row,
+            &model.tip_slope_row,
+        ];
+        rows.extend(model.sensor_charge_rows.iter().map(|r| r.as_slice()));
+        let found = modal_projections(model, &rows)?;
+        let mut projections = found.projections.into_iter();
+        let mut next = || projections.next().expect("one projection per row");
+        Ok(PlantModes {
+            omegas: found.angular_frequencies,
+            actuator: next(),
+            tip_deflection: next(),
+            tip_rotation: next(),
+            tip_slope: next(),
+            sensor_charges: (0..model.sensor_charge_rows.len())
+                .map(|_| next())
+                .collect(),
+            shapes: None,
+        })
     }
 
     /// The dense route: all mode shapes kept (O(N³) time, O(N²) memory).

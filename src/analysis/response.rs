@@ -346,6 +346,24 @@ fn exact_response_of(
     gain: f64,
 ) -> Result<ExactResponse> {
     let closed = ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)?;
+    response_of(plant, closed)
+}
+
+/// [`exact_response_of`] on an uncertified estimate of the loop
+/// ([`ClosedLoop::estimate`]): for the calibration's local steps, whose answer is
+/// confirmed by a certified global search.
+fn estimated_response_of(
+    model: &Model,
+    plant: &Plant,
+    law: ControlLaw,
+    gain: f64,
+) -> Result<ExactResponse> {
+    let closed = ClosedLoop::estimate(model, &plant.modes, law, gain, plant.route)?;
+    response_of(plant, closed)
+}
+
+fn response_of(plant: &Plant, closed: ClosedLoop) -> Result<ExactResponse> {
+    let gain = closed.gain;
     let (coordinates, error) = closed.initial_coordinates(&plant.z0);
     if error.is_nan() || error > RECONSTRUCTION_TOLERANCE {
         return Err(Error::Numerical {
@@ -608,7 +626,7 @@ fn calibrate_on(
         4.0 * std::f64::consts::PI / open.closed.omegas.last().copied().unwrap_or(1.0);
     let local = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
-        let response = exact_response_of(model, plant, law, g)?;
+        let response = estimated_response_of(model, plant, law, g)?;
         let window = windows(&response, options, false)?.peak;
         let peak = response
             .voltage
@@ -1004,39 +1022,40 @@ fn exact_history(
     let mut times: Vec<f64> = Vec::with_capacity(HISTORY_CHUNK);
     let mut values: Vec<Vec<f64>> = Vec::with_capacity(HISTORY_CHUNK);
     let mut chunk = Mat::<c64>::zeros(reps, HISTORY_CHUNK);
-    let mut flush = |times: &mut Vec<f64>, values: &mut Vec<Vec<f64>>, chunk: &Mat<c64>| -> Result<()> {
-        let columns = times.len();
-        let mut z = Mat::<c64>::zeros(size, columns);
-        faer::linalg::matmul::matmul(
-            z.as_mut(),
-            faer::Accum::Replace,
-            residues.as_ref(),
-            chunk.subcols(0, columns),
-            c64::new(1.0, 0.0),
-            faer::Par::Seq,
-        );
-        for (s, (t, values)) in times.iter().zip(values.iter()).enumerate() {
-            let energy = 0.5 * (0..size).map(|i| z[(i, s)].re.powi(2)).sum::<f64>();
-            // Outputs: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
-            for (k, capacitance) in model.sensor_capacitances.iter().enumerate() {
-                sensor_voltages[k] = values[5 + 2 * k] / capacitance;
-                sensor_currents[k] = values[6 + 2 * k];
+    let mut flush =
+        |times: &mut Vec<f64>, values: &mut Vec<Vec<f64>>, chunk: &Mat<c64>| -> Result<()> {
+            let columns = times.len();
+            let mut z = Mat::<c64>::zeros(size, columns);
+            faer::linalg::matmul::matmul(
+                z.as_mut(),
+                faer::Accum::Replace,
+                residues.as_ref(),
+                chunk.subcols(0, columns),
+                c64::new(1.0, 0.0),
+                faer::Par::Seq,
+            );
+            for (s, (t, values)) in times.iter().zip(values.iter()).enumerate() {
+                let energy = 0.5 * (0..size).map(|i| z[(i, s)].re.powi(2)).sum::<f64>();
+                // Outputs: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
+                for (k, capacitance) in model.sensor_capacitances.iter().enumerate() {
+                    sensor_voltages[k] = values[5 + 2 * k] / capacitance;
+                    sensor_currents[k] = values[6 + 2 * k];
+                }
+                sink.record(&HistorySample {
+                    time: *t,
+                    tip_deflection: values[0],
+                    tip_rotation: values[1],
+                    voltage: values[2],
+                    energy,
+                    energy_rate: -damping * values[3] * values[4],
+                    sensor_voltages: &sensor_voltages,
+                    sensor_currents: &sensor_currents,
+                })?;
             }
-            sink.record(&HistorySample {
-                time: *t,
-                tip_deflection: values[0],
-                tip_rotation: values[1],
-                voltage: values[2],
-                energy,
-                energy_rate: -damping * values[3] * values[4],
-                sensor_voltages: &sensor_voltages,
-                sensor_currents: &sensor_currents,
-            })?;
-        }
-        times.clear();
-        values.clear();
-        Ok(())
-    };
+            times.clear();
+            values.clear();
+            Ok(())
+        };
     for i in 0..=intervals {
         let t = (i as f64 * step).min(end);
         if previous == Some(t) {

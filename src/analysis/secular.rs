@@ -330,6 +330,28 @@ fn symmetrise(z: &[c64]) -> Result<Vec<c64>, String> {
 /// frequencies among coupled modes, non-finite data, or a failed iteration. The caller
 /// then has the dense route.
 pub fn secular_roots(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Result<SecularRoots, String> {
+    solve(omegas, b, c, g, true)
+}
+
+/// The roots of [`secular_roots`] without the certificate (radii 0): Newton from every pole
+/// (Aberth if it fails), for a search that only proposes a gain and certifies its answer
+/// afterwards. Two poles may have sent their roots to the same place: nothing is proven.
+pub fn secular_estimates(
+    omegas: &[f64],
+    b: &[f64],
+    c: &[f64],
+    g: f64,
+) -> Result<SecularRoots, String> {
+    solve(omegas, b, c, g, false)
+}
+
+fn solve(
+    omegas: &[f64],
+    b: &[f64],
+    c: &[f64],
+    g: f64,
+    certified_only: bool,
+) -> Result<SecularRoots, String> {
     let n = omegas.len();
     if b.len() != n || c.len() != n {
         return Err(format!(
@@ -391,6 +413,19 @@ pub fn secular_roots(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Result<Sec
             }
         );
     }
+    if !certified_only {
+        if let Some(upper) = &newton {
+            let all: Vec<Root> = upper.iter().flat_map(|r| [*r, r.conj()]).collect();
+            radii.extend(std::iter::repeat_n(0.0, all.len()));
+            roots.extend(all);
+            return Ok(SecularRoots {
+                roots,
+                radii,
+                clustered: 0,
+                method,
+            });
+        }
+    }
     let mut certified = newton.and_then(|upper| {
         let all: Vec<Root> = upper.iter().flat_map(|r| [*r, r.conj()]).collect();
         let result = certify(&all, omegas, &weights, &active);
@@ -423,7 +458,11 @@ pub fn secular_roots(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Result<Sec
             .collect();
         let z = aberth(&start, omegas, &weights, &active)?;
         let all = attach_poles(&z, omegas, &active);
-        let (radii, clustered) = certify(&all, omegas, &weights, &active)?;
+        let (radii, clustered) = if certified_only {
+            certify(&all, omegas, &weights, &active)?
+        } else {
+            (vec![0.0; all.len()], 0)
+        };
         certified = Some((all, radii, clustered));
     }
     let (all, found_radii, clustered) = certified.expect("certified or returned");

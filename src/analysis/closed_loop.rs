@@ -271,7 +271,7 @@ impl ClosedLoop {
             return Err(Error::invalid("control.gain", "must be finite and ≥ 0"));
         }
         match route {
-            Route::Structured => Self::structured(plant, law, gain, j1, true),
+            Route::Structured => Self::structured(plant, law, gain, j1, true, None),
             Route::Dense if plant.shapes.is_none() => Err(Error::Numerical {
                 stage: "closed-loop eigen-decomposition",
                 detail: "the dense route needs the plant mode shapes (PlantModes::with_shapes)"
@@ -285,16 +285,24 @@ impl ClosedLoop {
     /// (structured route: no enclosures, no residuals or condition numbers; the error bounds
     /// are 0 and the signs those of the computed real parts). The dense route is always the
     /// dense route.
+    ///
+    /// `previous`: an estimate of the same loop at another gain, to continue from.
     pub fn estimate(
         model: &Model,
         plant: &PlantModes,
         law: ControlLaw,
         gain: f64,
         route: Route,
+        previous: Option<&ClosedLoop>,
     ) -> Result<Self> {
         match route {
             Route::Structured => {
-                Self::structured(plant, law, gain, model.section.actuation_coefficient, false)
+                let j1 = model.section.actuation_coefficient;
+                let hint = previous.and_then(|p| {
+                    let g = p.gain * p.actuation_coefficient * p.actuation_coefficient;
+                    p.roots.as_deref().map(|roots| (roots, g))
+                });
+                Self::structured(plant, law, gain, j1, false, hint)
             }
             Route::Dense => Self::with_route(model, plant, law, gain, route),
         }
@@ -310,24 +318,36 @@ impl ClosedLoop {
         gain: f64,
         j1: f64,
         certified: bool,
+        hint: Option<(&[Root], f64)>,
     ) -> Result<Self> {
         use rayon::prelude::*;
         let omegas = plant.omegas.clone();
         let modal_actuator = plant.actuator.clone();
         let modal_feedback = plant.feedback(law);
         let damping = gain * j1 * j1;
-        let solve = if certified {
-            secular_roots
-        } else {
-            crate::analysis::secular::secular_estimates
+        let found = match (certified, hint) {
+            (true, _) => secular_roots(&omegas, &modal_actuator, &modal_feedback, damping),
+            (false, None) => crate::analysis::secular::secular_estimates(
+                &omegas,
+                &modal_actuator,
+                &modal_feedback,
+                damping,
+            ),
+            (false, Some((previous, previous_g))) => {
+                crate::analysis::secular::secular_estimates_from(
+                    &omegas,
+                    &modal_actuator,
+                    &modal_feedback,
+                    damping,
+                    previous,
+                    previous_g,
+                )
+            }
         };
-        let SecularRoots { roots, radii, .. } =
-            solve(&omegas, &modal_actuator, &modal_feedback, damping).map_err(|detail| {
-                Error::Numerical {
-                    stage: "closed-loop eigenvalues (secular equation)",
-                    detail,
-                }
-            })?;
+        let SecularRoots { roots, radii, .. } = found.map_err(|detail| Error::Numerical {
+            stage: "closed-loop eigenvalues (secular equation)",
+            detail,
+        })?;
         let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
         let (b_norm, s_norm) = (norm(&modal_actuator), norm(&modal_feedback));
         let state_norm = (2.0 * omegas.iter().map(|w| w * w).sum::<f64>()
@@ -706,6 +726,10 @@ impl ClosedLoop {
             extra: factors.iter().map(|f| f.1).collect(),
             z0: z0.to_vec(),
         };
+        if !self.certified {
+            // (An estimate: its answer is checked when it is certified.)
+            return (coordinates, 0.0);
+        }
         // Initial-value identity of the output h = z₀: Σ aₖ = ‖z₀‖².
         let y = self.output(z0, &coordinates);
         let at_zero: f64 = y.amplitudes.iter().map(|a| a.re).sum();

@@ -122,6 +122,20 @@ pub(crate) struct Stats {
     pub second_pass_clusters: usize,
 }
 
+impl Stats {
+    /// Adds the counts of `other` (a thread's share of the first pass).
+    fn absorb(&mut self, other: &Stats) {
+        self.largest_cluster = self.largest_cluster.max(other.largest_cluster);
+        self.clusters += other.clusters;
+        self.solves += other.solves;
+        self.factorisations += other.factorisations;
+        self.rayleigh_quotient_modes += other.rayleigh_quotient_modes;
+        self.band_error_ratio = self.band_error_ratio.max(other.band_error_ratio);
+        self.shift_updates += other.shift_updates;
+        self.second_pass_clusters += other.second_pass_clusters;
+    }
+}
+
 /// Computes `ω_k` and `φ_kᵀ rows[r]` for every mode `k` (see the module documentation).
 ///
 /// Errors: a row whose length is not the number of DOFs ([`Error::Invalid`]); any
@@ -190,9 +204,12 @@ pub(crate) fn modal_projections_with_stats(
         lambdas: &lambdas,
     };
     // Pass 1: every mode on its own, except groups of (nearly) multiple banded eigenvalues.
+    // The groups are independent: contiguous runs of them go to the threads of rayon's
+    // pool, each with its own factorisation storage.
     let mut lu: Option<BandLu> = None;
     let mut modes: Vec<Option<ModeResult>> = (0..n).map(|_| None).collect();
     let mut first_pass_clusters = std::collections::HashSet::new();
+    let mut groups = Vec::new();
     let mut start = 0;
     while start < n {
         let mut end = start + 1;
@@ -202,8 +219,37 @@ pub(crate) fn modal_projections_with_stats(
         if end - start > 1 {
             first_pass_clusters.insert((start, end));
         }
-        solver.group(start, end, rows, &mut lu, &mut modes, &mut stats)?;
+        groups.push((start, end));
         start = end;
+    }
+    {
+        use rayon::prelude::*;
+        let runs = (4 * rayon::current_num_threads()).min(groups.len()).max(1);
+        let per_run = groups.len().div_ceil(runs);
+        let mut slices = Vec::with_capacity(runs);
+        let mut rest: &mut [Option<ModeResult>] = &mut modes;
+        let mut offset = 0;
+        for run in groups.chunks(per_run) {
+            let end = run.last().expect("non-empty run").1;
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut(end - offset);
+            slices.push((run, offset, head));
+            rest = tail;
+            offset = end;
+        }
+        let results: Vec<Result<Stats>> = slices
+            .into_par_iter()
+            .map(|(run, offset, slice)| {
+                let mut local_lu: Option<BandLu> = None;
+                let mut local = Stats::default();
+                for &(lo, hi) in run {
+                    solver.group_into(lo, hi, rows, &mut local_lu, slice, offset, &mut local)?;
+                }
+                Ok(local)
+            })
+            .collect();
+        for local in results {
+            stats.absorb(&local?);
+        }
     }
     // Pass 2: neighbours whose refined eigenvalues are not separated by much more than their
     // error bounds (or a mode whose iteration left its interval) are recomputed together as
@@ -243,7 +289,7 @@ pub(crate) fn modal_projections_with_stats(
         }
         if end - start > 1 && !first_pass_clusters.contains(&(start, end)) {
             stats.second_pass_clusters += 1;
-            solver.group(start, end, rows, &mut lu, &mut modes, &mut stats)?;
+            solver.group_into(start, end, rows, &mut lu, &mut modes, 0, &mut stats)?;
         }
         start = end;
     }
@@ -343,15 +389,17 @@ struct Solver<'a> {
 }
 
 impl Solver<'_> {
-    /// Computes modes `lo..hi` (one singleton or one cluster) into `modes`, vectors
-    /// discarded after their projections.
-    fn group(
+    /// Computes modes `lo..hi` (one singleton or one cluster) into `modes` (whose first
+    /// entry is mode `offset`), vectors discarded after their projections.
+    #[allow(clippy::too_many_arguments)]
+    fn group_into(
         &self,
         lo: usize,
         hi: usize,
         rows: &[&[f64]],
         lu: &mut Option<BandLu>,
         modes: &mut [Option<ModeResult>],
+        offset: usize,
         stats: &mut Stats,
     ) -> Result<()> {
         stats.clusters += 1;
@@ -363,7 +411,7 @@ impl Solver<'_> {
         };
         for (k, mut pair) in (lo..hi).zip(pairs) {
             apply_sign_convention(&mut pair.x);
-            modes[k] = Some(ModeResult {
+            modes[k - offset] = Some(ModeResult {
                 theta: pair.theta,
                 error: pair.error,
                 residual: pair.residual,
@@ -375,7 +423,7 @@ impl Solver<'_> {
     }
 
     /// LU of `K − σ M` into `lu` (its storage reused when present); an exactly singular
-    /// pivot moves σ by a few ulps and retries.
+    /// pivot moves σ by 1e-12 (then 1.6e-11, 2.6e-10, 4.1e-9) relative and retries.
     fn factor(&self, sigma: f64, lu: &mut Option<BandLu>, stats: &mut Stats) -> Result<()> {
         let mut s = sigma;
         let mut last = String::new();
@@ -393,7 +441,10 @@ impl Solver<'_> {
                 Ok(()) => return Ok(()),
                 Err(e) if e.contains("zero pivot") => {
                     last = e;
-                    s = sigma * (1.0 + 4.0 * f64::EPSILON * f64::from(1u32 << (2 * attempt)));
+                    // Move σ off the eigenvalue by 1e-12, 1.6e-11, 2.6e-10 relative: far below
+                    // the gaps that inverse iteration needs, far above the few ulps at which
+                    // an exactly singular pivot can recur.
+                    s = sigma * (1.0 + 1e-12 * f64::from(1u32 << (4 * attempt)));
                 }
                 Err(e) => {
                     return Err(Error::Numerical {

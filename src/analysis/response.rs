@@ -301,6 +301,8 @@ fn first_period(closed: &ClosedLoop) -> f64 {
 /// The exact linear response: outputs as exponential sums.
 struct ExactResponse {
     closed: ClosedLoop,
+    /// The certified peak `|V|` and the window it was searched on, once computed.
+    peak: std::cell::Cell<Option<(f64, Peak)>>,
     coordinates: Coordinates,
     tip_deflection: ExponentialSum,
     voltage: ExponentialSum,
@@ -357,8 +359,9 @@ fn estimated_response_of(
     plant: &Plant,
     law: ControlLaw,
     gain: f64,
+    previous: Option<&ClosedLoop>,
 ) -> Result<ExactResponse> {
-    let closed = ClosedLoop::estimate(model, &plant.modes, law, gain, plant.route)?;
+    let closed = ClosedLoop::estimate(model, &plant.modes, law, gain, plant.route, previous)?;
     response_of(plant, closed)
 }
 
@@ -381,6 +384,7 @@ fn response_of(plant: &Plant, closed: ClosedLoop) -> Result<ExactResponse> {
     let tip_deflection = outputs.pop().expect("two outputs");
     Ok(ExactResponse {
         closed,
+        peak: std::cell::Cell::new(None),
         coordinates,
         tip_deflection,
         voltage,
@@ -454,6 +458,17 @@ fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
 /// can move `V` by more than [`ACCURACY_LIMIT`] of its envelope `max(E(0), E(window))`
 /// (an upper bound of the peak), after it when they can move the peak by more than that fraction of it.
 fn checked_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
+    if let Some((searched, peak)) = response.peak.get() {
+        if searched == window {
+            return Ok(peak);
+        }
+    }
+    let peak = search_peak(response, window)?;
+    response.peak.set(Some((window, peak)));
+    Ok(peak)
+}
+
+fn search_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
     let gain = response.closed.gain;
     let inaccurate = |error: f64, of: f64| Error::Numerical {
         stage: "closed-loop response",
@@ -624,14 +639,16 @@ fn calibrate_on(
     let last_time = std::cell::Cell::new(t0);
     let follow_width =
         4.0 * std::f64::consts::PI / open.closed.omegas.last().copied().unwrap_or(1.0);
+    let previous: std::cell::RefCell<Option<ClosedLoop>> = std::cell::RefCell::new(None);
     let local = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
-        let response = estimated_response_of(model, plant, law, g)?;
+        let response = estimated_response_of(model, plant, law, g, previous.borrow().as_ref())?;
         let window = windows(&response, options, false)?.peak;
         let peak = response
             .voltage
             .peak_near(last_time.get().min(window), follow_width);
         last_time.set(peak.time);
+        *previous.borrow_mut() = Some(response.closed);
         Ok((peak.value, peak.time))
     };
     if let Ok((gain, peak)) = solve_for_limit(start, p0, voltage_limit, &local, MAX_FOLLOWING_STEPS)

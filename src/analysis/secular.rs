@@ -169,7 +169,13 @@ fn reciprocal(z: c64) -> (f64, f64) {
 
 /// Newton on `Fₖ = Dₖ f` for the root leaving `iωₖ`; `None` when it does not converge
 /// near that pole.
-fn newton_from_pole(k: usize, omegas: &[f64], weights: &[f64], active: &[usize]) -> Option<Root> {
+fn newton_from_pole(
+    k: usize,
+    omegas: &[f64],
+    weights: &[f64],
+    active: &[usize],
+    start: Option<c64>,
+) -> Option<Root> {
     let omega = omegas[k];
     let beta = weights[k];
     let mut root = Root {
@@ -178,15 +184,19 @@ fn newton_from_pole(k: usize, omegas: &[f64], weights: &[f64], active: &[usize])
         mode: k,
         deflated: false,
     };
-    // First-order start: δ = −βₖ / (2 rₖ(iωₖ)).
-    let (s0, _) = sums(&root, omegas, weights, active, k);
-    let lambda = root.value();
-    let r = c64::new(1.0, 0.0) + lambda * s0;
-    root.offset = -(r.inv() * (0.5 * beta));
+    root.offset = match start {
+        Some(offset) => offset,
+        None => {
+            // First-order start: δ = −βₖ / (2 rₖ(iωₖ)).
+            let (s0, _) = sums(&root, omegas, weights, active, k);
+            let lambda = root.value();
+            let r = c64::new(1.0, 0.0) + lambda * s0;
+            -(r.inv() * (0.5 * beta))
+        }
+    };
     // The root must stay in the upper half-plane's neighbourhood of its pole; whether two
     // poles sent their roots to the same place is for the certificate to find.
     let reach = omega;
-    let mut converged = 0;
     for _ in 0..MAX_NEWTON_STEPS {
         let lambda = root.value();
         let (s0, s1) = sums(&root, omegas, weights, active, k);
@@ -205,10 +215,8 @@ fn newton_from_pole(k: usize, omegas: &[f64], weights: &[f64], active: &[usize])
             return None;
         }
         if step.norm() <= 4.0 * f64::EPSILON * lambda.norm() {
-            converged += 1;
-            if converged == 2 {
-                return Some(root);
-            }
+            // (Quadratic convergence: the step just taken was at the rounding level.)
+            return Some(root);
         }
     }
     None
@@ -330,7 +338,7 @@ fn symmetrise(z: &[c64]) -> Result<Vec<c64>, String> {
 /// frequencies among coupled modes, non-finite data, or a failed iteration. The caller
 /// then has the dense route.
 pub fn secular_roots(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Result<SecularRoots, String> {
-    solve(omegas, b, c, g, true)
+    solve(omegas, b, c, g, true, None)
 }
 
 /// The roots of [`secular_roots`] without the certificate (radii 0): Newton from every pole
@@ -342,7 +350,22 @@ pub fn secular_estimates(
     c: &[f64],
     g: f64,
 ) -> Result<SecularRoots, String> {
-    solve(omegas, b, c, g, false)
+    solve(omegas, b, c, g, false, None)
+}
+
+/// [`secular_estimates`] continued from the roots `previous` of the same modes at the gain
+/// `previous_g`: each Newton iteration starts from its root's offset scaled by
+/// `g / previous_g` (the first-order dependence on the gain), a step or two from the
+/// answer when the gains are close.
+pub fn secular_estimates_from(
+    omegas: &[f64],
+    b: &[f64],
+    c: &[f64],
+    g: f64,
+    previous: &[Root],
+    previous_g: f64,
+) -> Result<SecularRoots, String> {
+    solve(omegas, b, c, g, false, Some((previous, previous_g)))
 }
 
 fn solve(
@@ -351,6 +374,7 @@ fn solve(
     c: &[f64],
     g: f64,
     certified_only: bool,
+    hint: Option<(&[Root], f64)>,
 ) -> Result<SecularRoots, String> {
     let n = omegas.len();
     if b.len() != n || c.len() != n {
@@ -395,7 +419,18 @@ fn solve(
     // Step 1: Newton from every pole.
     let newton: Option<Vec<Root>> = {
         use rayon::prelude::*;
-        let solve = |&k: &usize| newton_from_pole(k, omegas, &weights, &active);
+        // Continuation: the previous offsets of the roots that left each pole, scaled.
+        let mut starts: Vec<Option<c64>> = vec![None; n];
+        if let Some((previous, previous_g)) = hint {
+            if previous_g > 0.0 && g > 0.0 {
+                for r in previous {
+                    if !r.deflated && r.pole > 0.0 && r.pole == omegas[r.mode] {
+                        starts[r.mode] = Some(r.offset * (g / previous_g));
+                    }
+                }
+            }
+        }
+        let solve = |&k: &usize| newton_from_pole(k, omegas, &weights, &active, starts[k]);
         if active.len() >= 128 {
             active.par_iter().map(solve).collect()
         } else {

@@ -108,3 +108,45 @@ fn saturated_voltage_never_exceeds_the_limit_and_the_loop_settles() {
     let e = &sim.history.energy;
     assert!(e.windows(2).all(|w| w[1] <= w[0] * (1.0 + 1e-9)));
 }
+
+#[test]
+fn the_default_step_for_the_carrying_modes_matches_a_step_that_resolves_every_mode() {
+    // The default Newmark step resolves the modes that carry the energy (energy-weighted
+    // period error ≤ 1e-4), not the shortest FE period; against a step of 1/20 of the
+    // shortest period (the former default) on a saturating loop, 40 elements: the same
+    // settling time and tip-deflection history to well within the settling band.
+    let model = paper_model(Theory::Timoshenko, 10.0, 40, Some(paper_tip_mass()));
+    let controller = Controller {
+        law: ControlLaw::Timoshenko,
+        gain: Gain::Fixed(3000.0),
+        saturation: Some(500.0),
+    };
+    let omegas = smartbeam::analysis::modal::modal(&model, 0)
+        .unwrap()
+        .angular_frequencies;
+    let shortest = 2.0 * std::f64::consts::PI / omegas.last().unwrap();
+    let run = |time_step: Option<f64>| {
+        simulate(
+            &model,
+            &controller,
+            &ResponseOptions {
+                time_step,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let (default, fine) = (run(None), run(Some(shortest / 20.0)));
+    assert_eq!(default.method, Method::Newmark);
+    let (ts, tf) = (default.settling_time.unwrap(), fine.settling_time.unwrap());
+    assert!((ts - tf).abs() <= 1e-3 * tf, "settling {ts} vs {tf}");
+    assert_eq!(default.peak_voltage, 500.0);
+    assert_eq!(fine.peak_voltage, 500.0);
+    let w0 = fine.history.tip_deflection[0].abs();
+    let n = default.history.time.len().min(fine.history.time.len());
+    assert!(n > 100);
+    let worst = (0..n)
+        .map(|i| (default.history.tip_deflection[i] - fine.history.tip_deflection[i]).abs())
+        .fold(0.0, f64::max);
+    assert!(worst <= 2e-3 * w0, "W differs by {worst:e} of {w0:e}");
+}

@@ -1149,13 +1149,11 @@ fn empty_history(model: &Model) -> TimeHistory {
 /// (the structured plant modes suffice).
 ///
 /// Time step (when `simulation.time_step` is not given): average acceleration is
-/// unconditionally stable and has no amplitude error; its relative period error in a mode
-/// is `(ωΔt)²/12`. The step is 1/20 of the period of the highest *carrying* mode (a period
-/// error below 0.83 %·… per mode, 2.1e-3 relative), where a mode carries the response when
-/// its share of the initial energy, or its quasi-static energy under the full actuator
-/// voltage `½ (J1 L bₖ / ωₖ)²`, exceeds [`CARRYING_ENERGY_SHARE`] of `F(0)`; the modes
-/// above respond quasi-statically to the actuator and are integrated stably, with bounded
-/// phase. The step is never above the output step.
+/// unconditionally stable, so the step is chosen for accuracy in the modes that carry the
+/// response, not for the shortest FE period: the energy-weighted period error is kept
+/// below [`PERIOD_ERROR_TOLERANCE`] ([`carrying_step`]); the modes above respond
+/// quasi-statically to the actuator and are integrated stably, with bounded phase. The
+/// step is never above the output step.
 fn simulate_saturated(
     model: &Model,
     law: ControlLaw,
@@ -1184,7 +1182,7 @@ fn simulate_saturated(
         .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
     let dt_target = options
         .time_step
-        .unwrap_or_else(|| carrying_step(omegas, z0, &b, limit))
+        .unwrap_or_else(|| carrying_step(omegas, z0, &b, limit, output_step))
         .min(output_step);
     let substeps = (output_step / dt_target).ceil().max(1.0) as usize;
     let dt = output_step / substeps as f64;
@@ -1350,24 +1348,56 @@ fn simulate_saturated(
     })
 }
 
-/// A mode carries the saturated response when its share of `F(0)`, or its quasi-static
-/// energy under the full actuator voltage, exceeds this fraction of `F(0)`.
-pub const CARRYING_ENERGY_SHARE: f64 = 1e-10;
+/// The default Newmark step keeps the energy-weighted period error of the trapezoidal rule
+/// below this fraction (see [`carrying_step`]).
+pub const PERIOD_ERROR_TOLERANCE: f64 = 1e-4;
 
-/// The default Newmark step of [`simulate_saturated`]: 1/20 of the period of the highest
-/// carrying mode (`b` the modal force per volt, `z0` the scaled initial state).
-fn carrying_step(omegas: &[f64], z0: &[f64], b: &[f64], limit: f64) -> f64 {
+/// The default Newmark step of [`simulate_saturated`]. Average acceleration has no
+/// amplitude error and the relative period error `(ωΔt)²/12` in a mode of frequency ω;
+/// weighting each mode by its energy `eₖ = max(initial, quasi-static under the full
+/// actuator voltage ½ (J1 L bₖ / ωₖ)²)`, the step is the largest (up to `largest`) with
+///
+/// ```text
+/// Σₖ eₖ min(1, (ωₖ Δt)²/12) / Σₖ eₖ ≤ PERIOD_ERROR_TOLERANCE
+/// ```
+///
+/// (a mode whose period is not resolved counts with its whole energy). `b` is the modal
+/// force per volt, `z0` the scaled initial state.
+fn carrying_step(omegas: &[f64], z0: &[f64], b: &[f64], limit: f64, largest: f64) -> f64 {
     let n = omegas.len();
-    let f0 = 0.5 * z0.iter().map(|x| x * x).sum::<f64>();
-    let carrying = (0..n)
-        .rev()
-        .find(|&k| {
+    let energies: Vec<f64> = (0..n)
+        .map(|k| {
             let initial = 0.5 * (z0[k] * z0[k] + z0[n + k] * z0[n + k]);
             let forced = 0.5 * (b[k] * limit / omegas[k]).powi(2);
-            initial.max(forced) > CARRYING_ENERGY_SHARE * f0
+            initial.max(forced)
         })
-        .unwrap_or(n - 1);
-    2.0 * std::f64::consts::PI / omegas[carrying] / 20.0
+        .collect();
+    let total: f64 = energies.iter().sum();
+    let error = |dt: f64| {
+        energies
+            .iter()
+            .zip(omegas)
+            .map(|(e, w)| e * ((w * dt).powi(2) / 12.0).min(1.0))
+            .sum::<f64>()
+            / total
+    };
+    if !(total > 0.0) || error(largest) <= PERIOD_ERROR_TOLERANCE {
+        return largest;
+    }
+    // Bisection in log Δt between the step that resolves every mode and `largest`.
+    let (mut lo, mut hi) = (
+        (2.0 * std::f64::consts::PI / omegas[n - 1] / 20.0).min(largest),
+        largest,
+    );
+    for _ in 0..60 {
+        let mid = (lo * hi).sqrt();
+        if error(mid) <= PERIOD_ERROR_TOLERANCE {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
 /// `‖x‖²` helper used by tests of the energy identity.

@@ -1381,7 +1381,7 @@ fn carrying_step(omegas: &[f64], z0: &[f64], b: &[f64], limit: f64, largest: f64
             .sum::<f64>()
             / total
     };
-    if !(total > 0.0) || error(largest) <= PERIOD_ERROR_TOLERANCE {
+    if total.is_nan() || total <= 0.0 || error(largest) <= PERIOD_ERROR_TOLERANCE {
         return largest;
     }
     // Bisection in log Δt between the step that resolves every mode and `largest`.

@@ -308,6 +308,26 @@ impl ClosedLoop {
         }
     }
 
+    /// [`with_route`](Self::with_route), its Newton iteration continued from `previous`
+    /// (the same loop at another gain): the same certified result, found faster.
+    pub fn continued(
+        model: &Model,
+        plant: &PlantModes,
+        law: ControlLaw,
+        gain: f64,
+        route: Route,
+        previous: &ClosedLoop,
+    ) -> Result<Self> {
+        match (route, previous.roots.as_deref()) {
+            (Route::Structured, Some(roots)) => {
+                let j1 = model.section.actuation_coefficient;
+                let g = previous.gain * j1 * j1;
+                Self::structured(plant, law, gain, j1, true, Some((roots, g)))
+            }
+            _ => Self::with_route(model, plant, law, gain, route),
+        }
+    }
+
     /// The structured route: certified roots of the secular equation, and per root its
     /// residual and condition number from the explicit eigenvectors
     /// `v = [−Ω D⁻¹ b; −λ D⁻¹ b]`, `y = [Ω D⁻¹ s; −λ D⁻¹ s]` (`D = diag(λ² + ωₖ²)`):
@@ -326,7 +346,15 @@ impl ClosedLoop {
         let modal_feedback = plant.feedback(law);
         let damping = gain * j1 * j1;
         let found = match (certified, hint) {
-            (true, _) => secular_roots(&omegas, &modal_actuator, &modal_feedback, damping),
+            (true, None) => secular_roots(&omegas, &modal_actuator, &modal_feedback, damping),
+            (true, Some((previous, previous_g))) => crate::analysis::secular::secular_roots_from(
+                &omegas,
+                &modal_actuator,
+                &modal_feedback,
+                damping,
+                previous,
+                previous_g,
+            ),
             (false, None) => crate::analysis::secular::secular_estimates(
                 &omegas,
                 &modal_actuator,

@@ -548,10 +548,12 @@ pub struct Calibration {
 /// [`CALIBRATION_TOLERANCE`]. Every search is bounded ([`MAX_CALIBRATION_STEPS`]).
 ///
 /// Speed: the plant modes and the initial state are computed once; after the first global
-/// peak search, each trial gain follows that peak locally ([`ExponentialSum::peak_near`]),
-/// and the final gain is confirmed by a global search. If the global peak differs (the
-/// maximum moved to another oscillation), the whole iteration is redone with global
-/// searches.
+/// peak search, each trial gain follows that peak locally ([`ExponentialSum::peak_near`])
+/// on an uncertified estimate of the loop ([`ClosedLoop::estimate`], its Newton iteration
+/// continued from the previous trial's roots), and the final gain is confirmed by a
+/// certified global search. If the global peak differs (the maximum moved to another
+/// oscillation), following resumes from the confirmed gain and the new maximum, for
+/// [`FOLLOWING_ROUNDS`] rounds; then the whole iteration is redone with global searches.
 pub fn calibrate_gain(
     model: &Model,
     law: ControlLaw,
@@ -616,9 +618,16 @@ fn calibrate_on(
         None
     };
     let start = lower.map_or(estimate, |g| g.max(estimate));
+    let previous: std::cell::RefCell<Option<ClosedLoop>> = std::cell::RefCell::new(None);
     let global = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
-        let response = exact_response_of(model, plant, law, g)?;
+        let response = match previous.borrow().as_ref() {
+            Some(p) => {
+                let closed = ClosedLoop::continued(model, &plant.modes, law, g, plant.route, p)?;
+                response_of(plant, closed)?
+            }
+            None => exact_response_of(model, plant, law, g)?,
+        };
         let peak = checked_peak(&response, windows(&response, options, false)?.peak)?;
         *last_global.borrow_mut() = Some(response);
         Ok((peak.value, peak.time))
@@ -639,7 +648,6 @@ fn calibrate_on(
     let last_time = std::cell::Cell::new(t0);
     let follow_width =
         4.0 * std::f64::consts::PI / open.closed.omegas.last().copied().unwrap_or(1.0);
-    let previous: std::cell::RefCell<Option<ClosedLoop>> = std::cell::RefCell::new(None);
     let local = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
         let response = estimated_response_of(model, plant, law, g, previous.borrow().as_ref())?;
@@ -651,10 +659,19 @@ fn calibrate_on(
         *previous.borrow_mut() = Some(response.closed);
         Ok((peak.value, peak.time))
     };
-    if let Ok((gain, peak)) = solve_for_limit(start, p0, voltage_limit, &local, MAX_FOLLOWING_STEPS)
-    {
+    // Follow, confirm globally; when the global maximum has moved to another oscillation,
+    // follow again from the confirmed gain and the new maximum (a few rounds at most).
+    let (mut from, mut from_peak) = (start, p0);
+    for _ in 0..FOLLOWING_ROUNDS {
+        let Ok((gain, peak)) =
+            solve_for_limit(from, from_peak, voltage_limit, &local, MAX_FOLLOWING_STEPS)
+        else {
+            break;
+        };
         // (A failed confirmation falls through to the global iteration, which says why.)
-        let confirmed = global(gain).map_or(f64::NAN, |(value, _)| value);
+        let Ok((confirmed, time)) = global(gain) else {
+            break;
+        };
         if (confirmed - peak).abs() <= CALIBRATION_TOLERANCE * voltage_limit {
             let calibration = Calibration {
                 gain,
@@ -664,6 +681,8 @@ fn calibrate_on(
             };
             return Ok((calibration, last_global.into_inner()));
         }
+        (from, from_peak) = (gain, confirmed);
+        last_time.set(time);
     }
     // The maximum moved to another oscillation (or following failed): redo globally.
     let (gain, peak) = solve_for_limit(start, p0, voltage_limit, &global, MAX_CALIBRATION_STEPS)?;
@@ -675,6 +694,9 @@ fn calibrate_on(
     };
     Ok((calibration, last_global.into_inner()))
 }
+
+/// Rounds of following and global confirmation before the calibration iterates globally.
+const FOLLOWING_ROUNDS: usize = 3;
 
 /// Most peak evaluations one bracketing + regula falsi may use with the global peak.
 const MAX_CALIBRATION_STEPS: usize = 200;

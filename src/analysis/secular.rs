@@ -353,6 +353,19 @@ pub fn secular_estimates(
     solve(omegas, b, c, g, false, None)
 }
 
+/// [`secular_roots`] (certified) with Newton continued from the roots `previous` of the
+/// same modes at the gain `previous_g` (see [`secular_estimates_from`]).
+pub fn secular_roots_from(
+    omegas: &[f64],
+    b: &[f64],
+    c: &[f64],
+    g: f64,
+    previous: &[Root],
+    previous_g: f64,
+) -> Result<SecularRoots, String> {
+    solve(omegas, b, c, g, true, Some((previous, previous_g)))
+}
+
 /// [`secular_estimates`] continued from the roots `previous` of the same modes at the gain
 /// `previous_g`: each Newton iteration starts from its root's offset scaled by
 /// `g / previous_g` (the first-order dependence on the gain), a step or two from the

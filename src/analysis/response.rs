@@ -1043,7 +1043,9 @@ fn exact_history(
         ));
     }
     let state_modes = closed.state_modes(c);
-    let residues = Mat::<c64>::from_fn(size, reps, |i, k| state_modes[k][i]);
+    // Re z = Re R Re e − Im R Im e: two real products instead of one complex one.
+    let residues_re = Mat::<f64>::from_fn(size, reps, |i, k| state_modes[k][i].re);
+    let residues_im = Mat::<f64>::from_fn(size, reps, |i, k| -state_modes[k][i].im);
     drop(state_modes);
     let j1 = closed.actuation_coefficient;
     let damping = closed.gain * j1 * j1;
@@ -1061,20 +1063,46 @@ fn exact_history(
     let mut times: Vec<f64> = Vec::with_capacity(HISTORY_CHUNK);
     let mut values: Vec<Vec<f64>> = Vec::with_capacity(HISTORY_CHUNK);
     let mut chunk = Mat::<c64>::zeros(reps, HISTORY_CHUNK);
+    // F = ½ ‖Re R e‖² of every column of a chunk, the columns split over rayon's threads.
+    let energies = |chunk: &Mat<c64>, columns: usize| -> Vec<f64> {
+        use rayon::prelude::*;
+        let block = columns.div_ceil(2 * rayon::current_num_threads()).max(1);
+        (0..columns)
+            .step_by(block)
+            .collect::<Vec<usize>>()
+            .into_par_iter()
+            .flat_map_iter(|first| {
+                let width = block.min(columns - first);
+                let part = chunk.subcols(first, width);
+                let (re, im) = (
+                    Mat::<f64>::from_fn(reps, width, |k, s| part[(k, s)].re),
+                    Mat::<f64>::from_fn(reps, width, |k, s| part[(k, s)].im),
+                );
+                let mut z = Mat::<f64>::zeros(size, width);
+                let product = |z: &mut Mat<f64>, a: &Mat<f64>, b: &Mat<f64>, accum| {
+                    faer::linalg::matmul::matmul(
+                        z.as_mut(),
+                        accum,
+                        a.as_ref(),
+                        b.as_ref(),
+                        1.0,
+                        faer::Par::Seq,
+                    )
+                };
+                product(&mut z, &residues_re, &re, faer::Accum::Replace);
+                product(&mut z, &residues_im, &im, faer::Accum::Add);
+                (0..width)
+                    .map(|s| 0.5 * (0..size).map(|i| z[(i, s)].powi(2)).sum::<f64>())
+                    .collect::<Vec<f64>>()
+            })
+            .collect()
+    };
     let mut flush =
         |times: &mut Vec<f64>, values: &mut Vec<Vec<f64>>, chunk: &Mat<c64>| -> Result<()> {
             let columns = times.len();
-            let mut z = Mat::<c64>::zeros(size, columns);
-            faer::linalg::matmul::matmul(
-                z.as_mut(),
-                faer::Accum::Replace,
-                residues.as_ref(),
-                chunk.subcols(0, columns),
-                c64::new(1.0, 0.0),
-                faer::Par::Seq,
-            );
+            let energy_of = energies(chunk, columns);
             for (s, (t, values)) in times.iter().zip(values.iter()).enumerate() {
-                let energy = 0.5 * (0..size).map(|i| z[(i, s)].re.powi(2)).sum::<f64>();
+                let energy = energy_of[s];
                 // Outputs: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
                 for (k, capacitance) in model.sensor_capacitances.iter().enumerate() {
                     sensor_voltages[k] = values[5 + 2 * k] / capacitance;

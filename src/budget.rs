@@ -3,14 +3,15 @@
 //! is refused as an input error naming the key (`beam.elements`, `simulation.end_time`, …),
 //! the estimate and the flag that raises the limit.
 //!
-//! The estimates are deliberately rough upper bounds of the dense kernels (the model's `M`
-//! and `K` are dense `N × N` with `N = 2 · elements`):
+//! The estimates are deliberately rough upper bounds of the kernels (the model's `M` and `K`
+//! are dense `N × N` with `N = 2 · elements`):
 //!
 //! | work | memory | operations (at [`FLOPS`] per second) |
 //! |---|---|---|
 //! | model, statics, frequencies | `M`, `K`, one factor: `40 N²` bytes | `N³/3` (Cholesky) |
 //! | mode shapes | `64 N²` bytes | `2 N³` (reduction + tridiagonal QR) |
-//! | closed loop (simulate, stability, sweep points) | plant modes and the complex `2N × 2N` eigen-decomposition: `480 N²` bytes | `(12 + 20 s) N³`: one eigen-decomposition per gain tried, `s = 15` when the gain is calibrated, else 1 |
+//! | closed loop, structured route (the default) | the model's matrices, O(N) per projected row: `40 N²` bytes | `(300 + 200 s) N²`: banded projections of the plant modes, then O(N²) secular-equation and residue passes per gain tried, `s = 15` when the gain is calibrated, else 1 |
+//! | closed loop, dense route (`simulation.closed_loop = "dense"`) | plant modes and the complex `2N × 2N` eigen-decomposition: `480 N²` bytes | `(12 + 20 s) N³`: one eigen-decomposition per gain tried |
 //!
 //! The constants were measured on this project's 2-core machine (e.g. `simulate` with 250
 //! elements: 29 s and 114 MB, estimated 39 s and 120 MB) and round up.
@@ -94,6 +95,9 @@ pub enum Work {
     ClosedLoop {
         /// Whether the gain is calibrated (about 15 decompositions instead of one).
         calibrate: bool,
+        /// The dense route (all mode shapes, dense eigen-decomposition: O(N³)); else the
+        /// structured one (banded projections and the secular equation: O(N²)).
+        dense: bool,
     },
 }
 
@@ -122,9 +126,15 @@ pub fn estimate(work: Work, elements: usize) -> Estimate {
     let (bytes, flops) = match work {
         Work::Model => (40.0 * n * n, n * n * n / 3.0),
         Work::ModeShapes => (64.0 * n * n, 2.0 * n * n * n),
-        Work::ClosedLoop { calibrate } => {
+        Work::ClosedLoop { calibrate, dense } => {
             let steps = if calibrate { 15.0 } else { 1.0 };
-            (480.0 * n * n, (12.0 + 20.0 * steps) * n * n * n)
+            if dense {
+                (480.0 * n * n, (12.0 + 20.0 * steps) * n * n * n)
+            } else {
+                // The model's dense matrices; banded projections (≈ 300 n² flops measured)
+                // and ≈ 10 O(N²) complex passes of ≈ 20 flops per trial gain.
+                (40.0 * n * n, (300.0 + 200.0 * steps) * n * n)
+            }
         }
     };
     Estimate {
@@ -154,7 +164,7 @@ impl Limits {
             return Err(Error::invalid(
                 "beam.elements",
                 format!(
-                    "{elements} elements need about {} for {} (dense O(N³) kernels at ~1e9 \
+                    "{elements} elements need about {} for {} (estimated at ~1e9 \
                      flop/s), more than the limit of {} (use fewer elements, or raise the \
                      limit with --time-limit SECONDS)",
                     seconds_text(e.seconds),
@@ -344,7 +354,13 @@ mod tests {
         );
         assert!(limits.check(Work::Model, usize::MAX / 2).is_err());
         assert!(limits
-            .check(Work::ClosedLoop { calibrate: true }, 10)
+            .check(
+                Work::ClosedLoop {
+                    calibrate: true,
+                    dense: false
+                },
+                10
+            )
             .is_ok());
     }
 

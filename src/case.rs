@@ -113,6 +113,7 @@ impl Case {
                 self.controller.gain,
                 crate::control::Gain::Calibrated { .. }
             ),
+            dense: self.response.route == Route::Dense,
         }
     }
 

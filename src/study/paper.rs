@@ -263,7 +263,10 @@ pub fn run_paper(
                 });
             }
             let case = timoshenko_beam_under(base, a, tip_mass, law, elements)?;
-            case.check(crate::budget::Work::ClosedLoop { calibrate: false })?;
+            case.check(crate::budget::Work::ClosedLoop {
+                calibrate: false,
+                dense: case.response.route == crate::analysis::closed_loop::Route::Dense,
+            })?;
             let model = case.model()?;
             let mut response = case.response;
             response.record_history = false;

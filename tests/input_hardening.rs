@@ -86,10 +86,32 @@ fn the_memory_limit_flag_sets_the_budget() {
 #[test]
 fn a_closed_loop_too_slow_for_the_time_limit_is_refused() {
     let case = paper_path();
-    let (code, _, err) = cli(&["simulate", &case, "--set", "beam.elements=2000"]);
+    // The dense route is O(N³): hours at 2000 elements.
+    let (code, _, err) = cli(&[
+        "simulate",
+        &case,
+        "--set",
+        "beam.elements=2000",
+        "--set",
+        "simulation.closed_loop=\"dense\"",
+    ]);
     assert_eq!(code, 2);
     assert!(
         err.contains("beam.elements") && err.contains("--time-limit") && err.contains("hours"),
+        "{err}"
+    );
+    // The structured route is O(N²): about a minute, refused under a one-second limit.
+    let (code, _, err) = cli(&[
+        "simulate",
+        &case,
+        "--set",
+        "beam.elements=2000",
+        "--time-limit",
+        "1",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("beam.elements") && err.contains("--time-limit"),
         "{err}"
     );
     let (code, _, err) = cli(&["stability", &case, "--time-limit", "1e-6"]);

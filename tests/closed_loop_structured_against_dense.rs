@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{paper_model, paper_tip_mass};
+use common::{paper_model, paper_tip_mass, Rng};
 use faer::{c64, Mat};
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Sign, Verdict};
 use smartbeam::analysis::plant_modes::PlantModes;
@@ -16,18 +16,6 @@ use smartbeam::analysis::response::{simulate, ResponseOptions};
 use smartbeam::analysis::secular::secular_roots;
 use smartbeam::control::{ControlLaw, Controller};
 use smartbeam::element::Theory;
-
-/// xorshift64*: deterministic test data.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// Eigenvalues of `A = [[0, Ω], [−Ω, −g b cᵀ]]` by faer's dense solver.
 fn dense_eigenvalues(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Vec<c64> {

@@ -9,23 +9,11 @@
 //! The minimal failure of the former sampled search (a single decaying cosine whose last
 //! lobe sat in the first backward step) is pinned with its closed-form answer.
 
+mod common;
+
+use common::Rng;
 use faer::c64;
 use smartbeam::analysis::exponential::ExponentialSum;
-
-/// A small deterministic generator (xorshift64*), so that failures reproduce.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn between(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 fn golden_max(y: &ExponentialSum, mut a: f64, mut b: f64) -> (f64, f64) {
     let ratio = 0.5 * (5f64.sqrt() - 1.0);

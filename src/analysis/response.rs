@@ -81,8 +81,8 @@ pub struct ResponseOptions {
     /// Output step of the time history (s); `None`: [`DEFAULT_POINTS_PER_PERIOD`] per
     /// period of the first mode.
     pub output_step: Option<f64>,
-    /// Time step of the Newmark integrator for saturated loops (s); `None`: 1/20 of the
-    /// shortest plant period.
+    /// Time step of the Newmark integrator for saturated loops (s); `None`: the step for
+    /// the modes that carry the response (see `simulate_saturated`'s documentation).
     pub time_step: Option<f64>,
     /// Sample the time histories (`false` for sweeps that need only the summary numbers).
     pub record_history: bool,

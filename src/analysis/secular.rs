@@ -451,16 +451,6 @@ fn solve(
         }
     };
     let mut method = RootMethod::Newton;
-    if std::env::var("SMARTBEAM_DEBUG_SECULAR").is_ok() {
-        eprintln!(
-            "newton: {}",
-            if newton.is_some() {
-                "all converged"
-            } else {
-                "some failed"
-            }
-        );
-    }
     if !certified_only {
         if let Some(upper) = &newton {
             let all: Vec<Root> = upper.iter().flat_map(|r| [*r, r.conj()]).collect();
@@ -477,18 +467,6 @@ fn solve(
     let mut certified = newton.and_then(|upper| {
         let all: Vec<Root> = upper.iter().flat_map(|r| [*r, r.conj()]).collect();
         let result = certify(&all, omegas, &weights, &active);
-        if std::env::var("SMARTBEAM_DEBUG_SECULAR").is_ok() {
-            eprintln!(
-                "certify: {:?}",
-                result.as_ref().map(|r| (
-                    r.1,
-                    r.0.iter()
-                        .zip(&all)
-                        .map(|(x, z)| x / z.value().norm())
-                        .fold(0.0, f64::max)
-                ))
-            );
-        }
         result
             .ok()
             .filter(|(_, clustered)| *clustered == 0)

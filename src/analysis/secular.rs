@@ -235,7 +235,7 @@ fn newton_correction(z: c64, omegas: &[f64], weights: &[f64], active: &[usize]) 
         let (re, im) = reciprocal(z2 + omegas[j] * omegas[j]);
         let inv = c64::new(re, im);
         let t = inv * weights[j];
-        size += t.norm();
+        size += t.re.abs() + t.im.abs();
         s0 += t;
         s1 += t * inv;
         log_derivative += inv * 2.0;
@@ -277,18 +277,22 @@ fn aberth(
                 continue;
             }
             let (n, at_rounding) = newton_correction(z[i], omegas, weights, active);
-            let mut repulsion = c64::new(0.0, 0.0);
-            for j in 0..count {
+            let (mut rre, mut rim) = (0.0, 0.0);
+            let zi = z[i];
+            for (j, zj) in z.iter().enumerate() {
                 if j != i {
-                    repulsion += (z[i] - z[j]).inv();
+                    let (re, im) = reciprocal(zi - zj);
+                    rre += re;
+                    rim += im;
                 }
             }
+            let repulsion = c64::new(rre, rim);
             let step = n / (c64::new(1.0, 0.0) - n * repulsion);
             if !(step.re.is_finite() && step.im.is_finite()) {
                 return Err("the Aberth iteration produced a non-finite step".into());
             }
             z[i] -= step;
-            if at_rounding || step.norm() <= 4.0 * f64::EPSILON * z[i].norm() {
+            if at_rounding || step.norm_sqr() <= (4.0 * f64::EPSILON).powi(2) * z[i].norm_sqr() {
                 done[i] = true;
             } else {
                 all = false;

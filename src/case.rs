@@ -82,7 +82,7 @@ pub struct Case {
 }
 
 /// One layer of overrides: applied together, so that their order does not matter (see
-/// [`apply_layers`]); `origin` names where they came from in messages (`--set`, `--over`).
+/// `apply_layers`); `origin` names where they came from in messages (`--set`, `--over`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct OverrideLayer {
     /// The flag the overrides came from, e.g. `--set` or `--over`.

@@ -98,7 +98,7 @@ const STAGE: &str = "modal projections";
 pub struct ModalProjections {
     /// ω_k (rad/s), all N = n_dofs, ascending.
     pub angular_frequencies: Vec<f64>,
-    /// projections[r][k] = φ_kᵀ rows[r], φ_k mass-normalised with the sign convention of
+    /// `projections[r][k] = φ_kᵀ rows[r]`, φ_k mass-normalised with the sign convention of
     /// `modal()` (tip deflection ≥ 0, else the largest-magnitude entry positive).
     pub projections: Vec<Vec<f64>>,
     /// Largest relative eigenpair residual ‖(K − ω_k² M) x_k‖₂ / (‖K‖∞ ‖x_k‖₂).

@@ -495,7 +495,7 @@ fn search_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
 }
 
 /// Peak `|V(t)|` of the exact linear response at gain `gain`: `(peak, time)`, over the
-/// window described at [`windows`].
+/// window described at `windows`.
 pub fn peak_voltage(
     model: &Model,
     law: ControlLaw,
@@ -525,7 +525,7 @@ pub struct Calibration {
 /// [`CALIBRATION_TOLERANCE`]).
 ///
 /// What "smallest" means and how far it is guaranteed: `peak(G)` is the certified maximum
-/// of `|V|` ([`ExponentialSum::peak_abs`]) over the window of [`windows`], a continuous
+/// of `|V|` ([`ExponentialSum::peak_abs`]) over the window of `windows`, a continuous
 /// function of `G` with `peak(0) = 0`. The answer `G*` is the first crossing of the limit
 /// met by a walk up from a gain below which no gain can reach it:
 ///
@@ -545,7 +545,7 @@ pub struct Calibration {
 ///   (`tests/control_certified_stability_and_calibration.rs`).
 ///
 /// After the bracket, the Illinois regula falsi on `ln peak − ln limit` refines to
-/// [`CALIBRATION_TOLERANCE`]. Every search is bounded ([`MAX_CALIBRATION_STEPS`]).
+/// [`CALIBRATION_TOLERANCE`]. Every search is bounded (`MAX_CALIBRATION_STEPS`).
 ///
 /// Speed: the plant modes and the initial state are computed once; after the first global
 /// peak search, each trial gain follows that peak locally ([`ExponentialSum::peak_near`])
@@ -553,7 +553,7 @@ pub struct Calibration {
 /// continued from the previous trial's roots), and the final gain is confirmed by a
 /// certified global search. If the global peak differs (the maximum moved to another
 /// oscillation), following resumes from the confirmed gain and the new maximum, for
-/// [`FOLLOWING_ROUNDS`] rounds; then the whole iteration is redone with global searches.
+/// `FOLLOWING_ROUNDS` (3) rounds; then the whole iteration is redone with global searches.
 pub fn calibrate_gain(
     model: &Model,
     law: ControlLaw,
@@ -1399,7 +1399,7 @@ fn simulate_saturated(
 }
 
 /// The default Newmark step keeps the energy-weighted period error of the trapezoidal rule
-/// below this fraction (see [`carrying_step`]).
+/// below this fraction (see `carrying_step`).
 pub const PERIOD_ERROR_TOLERANCE: f64 = 1e-4;
 
 /// The default Newmark step of [`simulate_saturated`]. Average acceleration has no

@@ -18,8 +18,9 @@ use serde_json::json;
 
 use crate::analysis::closed_loop::{ClosedLoop, Stability};
 use crate::analysis::modal::modal;
+use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::response::{
-    calibrate_gain, simulate_into, with_calibration_hint, Settling, Simulation,
+    calibrate_gain_with_modes, simulate_into, with_calibration_hint, Settling, Simulation,
 };
 use crate::analysis::statics::{solve_static, StaticLoad};
 use crate::budget::{Limits, Work};
@@ -897,16 +898,19 @@ fn stability_command(io: &mut Io, case: &Case) -> Result<u8> {
     case.check(case.closed_loop_work())?;
     let model = case.model()?;
     let c = &case.controller;
+    // One set of plant modes, on the case's route, for the calibration and the loop.
+    let route = case.response.route;
+    let plant = PlantModes::for_route(&model, route)?;
     let gain = match c.gain {
         Gain::Fixed(g) => g,
         Gain::Calibrated { voltage_limit } => {
-            calibrate_gain(&model, c.law, voltage_limit, &case.response)
+            calibrate_gain_with_modes(&model, &plant, c.law, voltage_limit, &case.response)
                 .map_err(|e| case.locate(with_calibration_hint(e, &model, voltage_limit)))?
                 .gain
         }
     };
     let law: ControlLaw = c.law;
-    let s = ClosedLoop::new(&model, law, gain)?.stability();
+    let s = ClosedLoop::with_route(&model, &plant, law, gain, route)?.stability();
     if io.json {
         print_json(
             io,

@@ -19,6 +19,7 @@
 
 use faer::Mat;
 
+use crate::analysis::closed_loop::Route;
 use crate::analysis::modal::modal;
 use crate::analysis::modal_projections::modal_projections;
 use crate::control::ControlLaw;
@@ -90,6 +91,15 @@ impl PlantModes {
                 .collect(),
             shapes: Some(shapes),
         })
+    }
+
+    /// The plant modes a closed-loop route needs: projections only for
+    /// [`Route::Structured`], all shapes for [`Route::Dense`].
+    pub fn for_route(model: &Model, route: Route) -> Result<Self> {
+        match route {
+            Route::Structured => Self::new(model),
+            Route::Dense => Self::with_shapes(model),
+        }
     }
 
     /// Number of modes `N`.

@@ -309,26 +309,38 @@ struct ExactResponse {
     initial_tip_deflection: f64,
 }
 
-/// What a response needs that does not depend on the gain: plant modes, initial state.
-struct Plant {
-    modes: PlantModes,
+/// What a response needs that does not depend on the gain: plant modes (owned, or lent by
+/// the caller), initial state.
+struct Plant<'a> {
+    modes: std::borrow::Cow<'a, PlantModes>,
     /// The initial state in scaled modal coordinates `z₀ = [Ω q₀; q₀′]`.
     z0: Vec<f64>,
     route: Route,
 }
 
-impl Plant {
+impl Plant<'static> {
     fn new(model: &Model, options: &ResponseOptions) -> Result<Self> {
-        let modes = match options.route {
-            Route::Structured => PlantModes::new(model)?,
-            Route::Dense => PlantModes::with_shapes(model)?,
-        };
+        let modes = PlantModes::for_route(model, options.route)?;
+        Ok(Plant::with_modes(
+            model,
+            std::borrow::Cow::Owned(modes),
+            options,
+        ))
+    }
+}
+
+impl<'a> Plant<'a> {
+    fn with_modes(
+        model: &Model,
+        modes: std::borrow::Cow<'a, PlantModes>,
+        options: &ResponseOptions,
+    ) -> Self {
         let z0 = modes.initial_state(options.tip_deflection_ratio, model.length);
-        Ok(Plant {
+        Plant {
             modes,
             z0,
             route: options.route,
-        })
+        }
     }
 }
 
@@ -561,6 +573,19 @@ pub fn calibrate_gain(
     options: &ResponseOptions,
 ) -> Result<Calibration> {
     let plant = Plant::new(model, options)?;
+    Ok(calibrate_on(model, &plant, law, voltage_limit, options)?.0)
+}
+
+/// [`calibrate_gain`] on plant modes the caller already has (of `model`, on
+/// `options.route`: [`PlantModes::for_route`]).
+pub fn calibrate_gain_with_modes(
+    model: &Model,
+    modes: &PlantModes,
+    law: ControlLaw,
+    voltage_limit: f64,
+    options: &ResponseOptions,
+) -> Result<Calibration> {
+    let plant = Plant::with_modes(model, std::borrow::Cow::Borrowed(modes), options);
     Ok(calibrate_on(model, &plant, law, voltage_limit, options)?.0)
 }
 

@@ -38,7 +38,7 @@ use serde::Serialize;
 
 use crate::analysis::exponential::ExponentialSum;
 use crate::analysis::plant_modes::PlantModes;
-use crate::analysis::secular::{secular_roots, Root, SecularRoots};
+use crate::analysis::secular::{secular_roots_with, Root, SecularRoots};
 use crate::control::ControlLaw;
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -117,8 +117,8 @@ pub struct ClosedLoop {
     pub eigen_residual: f64,
     /// `‖A‖_F`.
     pub state_norm: f64,
-    /// Whether the eigenvalues are certified (always, except for
-    /// [`ClosedLoop::estimate`]).
+    /// Whether the eigenvalues are certified (always, except for an estimate of
+    /// [`ClosedLoop::continued`]).
     pub certified: bool,
     /// The dense decomposition (dense route only).
     pub dense: Option<DenseLoop>,
@@ -281,18 +281,21 @@ impl ClosedLoop {
         }
     }
 
-    /// An uncertified estimate of the loop for a search that certifies its answer afterwards
-    /// (structured route: no enclosures, no residuals or condition numbers; the error bounds
-    /// are 0 and the signs those of the computed real parts). The dense route is always the
-    /// dense route.
+    /// [`with_route`](Self::with_route) for a search over gains:
     ///
-    /// `previous`: an estimate of the same loop at another gain, to continue from.
-    pub fn estimate(
+    /// - `certified = false`: an uncertified estimate, for a search that certifies its
+    ///   answer afterwards (structured route: no enclosures, no residuals or condition
+    ///   numbers; the error bounds are 0 and the signs those of the computed real parts).
+    ///   The dense route is always the dense route.
+    /// - `previous`: the same loop at another gain, whose roots start the Newton iteration
+    ///   (the same result, found faster).
+    pub fn continued(
         model: &Model,
         plant: &PlantModes,
         law: ControlLaw,
         gain: f64,
         route: Route,
+        certified: bool,
         previous: Option<&ClosedLoop>,
     ) -> Result<Self> {
         match route {
@@ -302,29 +305,9 @@ impl ClosedLoop {
                     let g = p.gain * p.actuation_coefficient * p.actuation_coefficient;
                     p.roots.as_deref().map(|roots| (roots, g))
                 });
-                Self::structured(plant, law, gain, j1, false, hint)
+                Self::structured(plant, law, gain, j1, certified, hint)
             }
             Route::Dense => Self::with_route(model, plant, law, gain, route),
-        }
-    }
-
-    /// [`with_route`](Self::with_route), its Newton iteration continued from `previous`
-    /// (the same loop at another gain): the same certified result, found faster.
-    pub fn continued(
-        model: &Model,
-        plant: &PlantModes,
-        law: ControlLaw,
-        gain: f64,
-        route: Route,
-        previous: &ClosedLoop,
-    ) -> Result<Self> {
-        match (route, previous.roots.as_deref()) {
-            (Route::Structured, Some(roots)) => {
-                let j1 = model.section.actuation_coefficient;
-                let g = previous.gain * j1 * j1;
-                Self::structured(plant, law, gain, j1, true, Some((roots, g)))
-            }
-            _ => Self::with_route(model, plant, law, gain, route),
         }
     }
 
@@ -345,33 +328,14 @@ impl ClosedLoop {
         let modal_actuator = plant.actuator.clone();
         let modal_feedback = plant.feedback(law);
         let damping = gain * j1 * j1;
-        let found = match (certified, hint) {
-            (true, None) => secular_roots(&omegas, &modal_actuator, &modal_feedback, damping),
-            (true, Some((previous, previous_g))) => crate::analysis::secular::secular_roots_from(
-                &omegas,
-                &modal_actuator,
-                &modal_feedback,
-                damping,
-                previous,
-                previous_g,
-            ),
-            (false, None) => crate::analysis::secular::secular_estimates(
-                &omegas,
-                &modal_actuator,
-                &modal_feedback,
-                damping,
-            ),
-            (false, Some((previous, previous_g))) => {
-                crate::analysis::secular::secular_estimates_from(
-                    &omegas,
-                    &modal_actuator,
-                    &modal_feedback,
-                    damping,
-                    previous,
-                    previous_g,
-                )
-            }
-        };
+        let found = secular_roots_with(
+            &omegas,
+            &modal_actuator,
+            &modal_feedback,
+            damping,
+            certified,
+            hint,
+        );
         let SecularRoots { roots, radii, .. } = found.map_err(|detail| Error::Numerical {
             stage: "closed-loop eigenvalues (secular equation)",
             detail,
@@ -1030,12 +994,11 @@ pub fn collocated(b: &[f64], s: &[f64]) -> bool {
     bb > 0.0 && ss > 0.0 && bs > 0.0 && (bs * bs - bb * ss).abs() <= 1e-12 * bb * ss
 }
 
-/// `1/z` without the overflow guards of a general complex division (the secular sums stay
-/// far inside the range of `f64`).
+/// `1/z` ([`crate::analysis::secular`]'s reciprocal, as a complex number).
 #[inline]
 fn fast_inverse(z: c64) -> c64 {
-    let scale = 1.0 / (z.re * z.re + z.im * z.im);
-    c64::new(z.re * scale, -z.im * scale)
+    let (re, im) = crate::analysis::secular::reciprocal(z);
+    c64::new(re, im)
 }
 
 /// The sign of each `Re λ` and the basis of the verdict: exactly zero for a loop without

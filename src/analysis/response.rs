@@ -359,21 +359,29 @@ fn exact_response_of(
     law: ControlLaw,
     gain: f64,
 ) -> Result<ExactResponse> {
-    let closed = ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)?;
-    response_of(plant, closed)
+    continued_response_of(model, plant, law, gain, true, None)
 }
 
-/// [`exact_response_of`] on an uncertified estimate of the loop
-/// ([`ClosedLoop::estimate`]): for the calibration's local steps, whose answer is
-/// confirmed by a certified global search.
-fn estimated_response_of(
+/// [`exact_response_of`] for the calibration's trials ([`ClosedLoop::continued`]):
+/// continued from the previous trial's loop, and uncertified (`certified = false`) for
+/// its local steps, whose answer is confirmed by a certified global search.
+fn continued_response_of(
     model: &Model,
     plant: &Plant,
     law: ControlLaw,
     gain: f64,
+    certified: bool,
     previous: Option<&ClosedLoop>,
 ) -> Result<ExactResponse> {
-    let closed = ClosedLoop::estimate(model, &plant.modes, law, gain, plant.route, previous)?;
+    let closed = ClosedLoop::continued(
+        model,
+        &plant.modes,
+        law,
+        gain,
+        plant.route,
+        certified,
+        previous,
+    )?;
     response_of(plant, closed)
 }
 
@@ -561,7 +569,7 @@ pub struct Calibration {
 ///
 /// Speed: the plant modes and the initial state are computed once; after the first global
 /// peak search, each trial gain follows that peak locally ([`ExponentialSum::peak_near`])
-/// on an uncertified estimate of the loop ([`ClosedLoop::estimate`], its Newton iteration
+/// on an uncertified estimate of the loop ([`ClosedLoop::continued`], its Newton iteration
 /// continued from the previous trial's roots), and the final gain is confirmed by a
 /// certified global search. If the global peak differs (the maximum moved to another
 /// oscillation), following resumes from the confirmed gain and the new maximum, for
@@ -646,13 +654,8 @@ fn calibrate_on(
     let previous: std::cell::RefCell<Option<ClosedLoop>> = std::cell::RefCell::new(None);
     let global = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
-        let response = match previous.borrow().as_ref() {
-            Some(p) => {
-                let closed = ClosedLoop::continued(model, &plant.modes, law, g, plant.route, p)?;
-                response_of(plant, closed)?
-            }
-            None => exact_response_of(model, plant, law, g)?,
-        };
+        let response =
+            continued_response_of(model, plant, law, g, true, previous.borrow().as_ref())?;
         let peak = checked_peak(&response, windows(&response, options, false)?.peak)?;
         *last_global.borrow_mut() = Some(response);
         Ok((peak.value, peak.time))
@@ -675,7 +678,8 @@ fn calibrate_on(
         4.0 * std::f64::consts::PI / open.closed.omegas.last().copied().unwrap_or(1.0);
     let local = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
-        let response = estimated_response_of(model, plant, law, g, previous.borrow().as_ref())?;
+        let response =
+            continued_response_of(model, plant, law, g, false, previous.borrow().as_ref())?;
         let window = windows(&response, options, false)?.peak;
         let peak = response
             .voltage

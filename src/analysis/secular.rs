@@ -162,7 +162,7 @@ fn sums(root: &Root, omegas: &[f64], weights: &[f64], active: &[usize], skip: us
 /// `1/z` as `(re, im)`, without the overflow guards of a general complex division (the
 /// secular sums stay far inside the range of `f64`).
 #[inline]
-fn reciprocal(z: c64) -> (f64, f64) {
+pub(crate) fn reciprocal(z: c64) -> (f64, f64) {
     let scale = 1.0 / (z.re * z.re + z.im * z.im);
     (z.re * scale, -z.im * scale)
 }
@@ -345,44 +345,24 @@ pub fn secular_roots(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Result<Sec
     solve(omegas, b, c, g, true, None)
 }
 
-/// The roots of [`secular_roots`] without the certificate (radii 0): Newton from every pole
-/// (Aberth if it fails), for a search that only proposes a gain and certifies its answer
-/// afterwards. Two poles may have sent their roots to the same place: nothing is proven.
-pub fn secular_estimates(
+/// [`secular_roots`] with its two options:
+///
+/// - `certified = false`: no certificate (radii 0): Newton from every pole (Aberth if it
+///   fails), for a search that only proposes a gain and certifies its answer afterwards.
+///   Two poles may have sent their roots to the same place: nothing is proven.
+/// - `previous = Some((roots, previous_g))`: each Newton iteration starts from the offset
+///   of the root of the same mode at the gain `previous_g`, scaled by `g / previous_g` (the
+///   first-order dependence on the gain), a step or two from the answer when the gains are
+///   close. The result is the same; only the start differs.
+pub fn secular_roots_with(
     omegas: &[f64],
     b: &[f64],
     c: &[f64],
     g: f64,
+    certified: bool,
+    previous: Option<(&[Root], f64)>,
 ) -> Result<SecularRoots, String> {
-    solve(omegas, b, c, g, false, None)
-}
-
-/// [`secular_roots`] (certified) with Newton continued from the roots `previous` of the
-/// same modes at the gain `previous_g` (see [`secular_estimates_from`]).
-pub fn secular_roots_from(
-    omegas: &[f64],
-    b: &[f64],
-    c: &[f64],
-    g: f64,
-    previous: &[Root],
-    previous_g: f64,
-) -> Result<SecularRoots, String> {
-    solve(omegas, b, c, g, true, Some((previous, previous_g)))
-}
-
-/// [`secular_estimates`] continued from the roots `previous` of the same modes at the gain
-/// `previous_g`: each Newton iteration starts from its root's offset scaled by
-/// `g / previous_g` (the first-order dependence on the gain), a step or two from the
-/// answer when the gains are close.
-pub fn secular_estimates_from(
-    omegas: &[f64],
-    b: &[f64],
-    c: &[f64],
-    g: f64,
-    previous: &[Root],
-    previous_g: f64,
-) -> Result<SecularRoots, String> {
-    solve(omegas, b, c, g, false, Some((previous, previous_g)))
+    solve(omegas, b, c, g, certified, previous)
 }
 
 fn solve(

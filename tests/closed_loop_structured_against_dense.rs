@@ -383,3 +383,54 @@ fn fine_mesh_verdicts_and_the_mismatched_laws_growing_modes() {
         );
     }
 }
+
+/// A few strongly coupled (overdamped) top modes among many weakly coupled ones: Newton
+/// from the poles misses the top roots, which Aberth–Ehrlich then finds with the Newton
+/// roots held fixed (`RootMethod::Mixed`); certified and uncertified answers both match the
+/// dense eigenvalues, collocated and mismatched.
+#[test]
+fn strongly_coupled_top_modes_are_recomputed_with_the_others_held_fixed() {
+    use smartbeam::analysis::secular::{secular_roots_with, RootMethod};
+    let mut rng = Rng(0x0bad_cafe_f00d_1234);
+    for (n, strong, mismatch) in [(60usize, 1usize, 0.0), (60, 3, 0.0), (90, 2, 0.6)] {
+        let omegas: Vec<f64> = (0..n).map(|k| 10.0 * (1.0 + k as f64).powi(2)).collect();
+        let b: Vec<f64> = (0..n)
+            .map(|k| {
+                if k + strong >= n {
+                    1.0 + rng.next()
+                } else {
+                    1e-3 * (rng.next() - 0.5)
+                }
+            })
+            .collect();
+        let c: Vec<f64> = b
+            .iter()
+            .map(|x| x * (1.0 + mismatch * (rng.next() - 0.5)))
+            .collect();
+        // β/ω ≈ 10 on the top modes: their roots leave the poles for the real axis.
+        let g = 10.0 * omegas[n - 1] / (b[n - 1] * c[n - 1]);
+        let dense = dense_eigenvalues(&omegas, &b, &c, g);
+        let scale = omegas[n - 1].max(g * b[n - 1] * c[n - 1]);
+        for certified in [true, false] {
+            let roots = secular_roots_with(&omegas, &b, &c, g, certified, None)
+                .unwrap_or_else(|e| panic!("n = {n}, {strong} strong: {e}"));
+            assert_eq!(
+                roots.method,
+                RootMethod::Mixed,
+                "n = {n}, {strong} strong, certified {certified}"
+            );
+            let found: Vec<(c64, f64)> = roots
+                .roots
+                .iter()
+                .zip(&roots.radii)
+                .map(|(r, radius)| (r.value(), *radius))
+                .collect();
+            let (worst, outside) = compare(&dense, &found, 1e-6 * scale, 1e-9);
+            assert!(worst < 1e-9, "n = {n}, {strong} strong: {worst:e}");
+            if certified {
+                assert_eq!(roots.clustered, 0);
+                assert!(outside <= 0.0, "n = {n}: outside its disk by {outside:e}");
+            }
+        }
+    }
+}

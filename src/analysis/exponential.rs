@@ -443,6 +443,7 @@ impl ExponentialSum {
     /// parameter changes slightly (not certified: `upper_bound = value`); the certified
     /// [`peak_abs`](Self::peak_abs) must confirm any final answer.
     pub fn peak_near(&self, time: f64, width: f64) -> Peak {
+        const MAX_SHIFTS: usize = 64;
         let total = self.total();
         let mut fastest: f64 = 1e-300;
         for (a, l) in self.amplitudes.iter().zip(&self.rates) {
@@ -451,15 +452,30 @@ impl ExponentialSum {
             }
         }
         let step = std::f64::consts::PI / (POINTS_PER_HALF_PERIOD * fastest);
-        let (a, b) = ((time - width).max(0.0), time + width);
+        let (mut a, mut b) = ((time - width).max(0.0), time + width);
         let count = ((b - a) / step).ceil().clamp(2.0, 1e6) as usize;
         let step = (b - a) / count as f64;
         let (mut index, mut value) = (0, -1.0);
-        for i in 0..=count {
-            let v = self.value(a + i as f64 * step).abs();
-            if v > value {
-                index = i;
-                value = v;
+        // A maximum on the window's edge is not a local maximum: the window moves on
+        // (by its own width, at most MAX_SHIFTS times) until the largest sample is inside
+        // it, so that a lobe wider than the window is climbed, not crept along.
+        for shift in 0..=MAX_SHIFTS {
+            (index, value) = (0, -1.0);
+            for i in 0..=count {
+                let v = self.value(a + i as f64 * step).abs();
+                if v > value {
+                    index = i;
+                    value = v;
+                }
+            }
+            let span = b - a;
+            if index == count && shift < MAX_SHIFTS {
+                (a, b) = (b - step, b - step + span);
+            } else if index == 0 && a > 0.0 && shift < MAX_SHIFTS {
+                let start = (a + step - span).max(0.0);
+                (a, b) = (start, start + span);
+            } else {
+                break;
             }
         }
         let lo = a + index.saturating_sub(1) as f64 * step;

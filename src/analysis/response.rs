@@ -567,13 +567,13 @@ pub struct Calibration {
 /// After the bracket, the Illinois regula falsi on `ln peak − ln limit` refines to
 /// [`CALIBRATION_TOLERANCE`]. Every search is bounded (`MAX_CALIBRATION_STEPS`).
 ///
-/// Speed: the plant modes and the initial state are computed once; after the first global
-/// peak search, each trial gain follows that peak locally ([`ExponentialSum::peak_near`])
-/// on an uncertified estimate of the loop ([`ClosedLoop::continued`], its Newton iteration
-/// continued from the previous trial's roots), and the final gain is confirmed by a
-/// certified global search. If the global peak differs (the maximum moved to another
-/// oscillation), following resumes from the confirmed gain and the new maximum, for
-/// `FOLLOWING_ROUNDS` (3) rounds; then the whole iteration is redone with global searches.
+/// Speed: the plant modes and the initial state are computed once. The first trial and
+/// the search steps run on an uncertified estimate of the loop ([`ClosedLoop::continued`],
+/// its Newton iteration continued from the previous trial's roots); the first round
+/// follows the first trial's peak locally ([`ExponentialSum::peak_near`]), later rounds
+/// search the whole window on the estimate; each round's gain is confirmed by a certified
+/// global search. After `FOLLOWING_ROUNDS` (3) unconfirmed rounds the whole iteration is
+/// redone with certified roots and global searches.
 pub fn calibrate_gain(
     model: &Model,
     law: ControlLaw,
@@ -660,7 +660,18 @@ fn calibrate_on(
         *last_global.borrow_mut() = Some(response);
         Ok((peak.value, peak.time))
     };
-    let (p0, t0) = global(start).map_err(|e| match e {
+    // The first trial only proposes where the peak is: its roots are not certified (the
+    // peak search on them is); every answer is confirmed by `global` below.
+    let probe = |g: f64| -> Result<(f64, f64)> {
+        evaluations.set(evaluations.get() + 1);
+        let response = continued_response_of(model, plant, law, g, false, None)?;
+        let peak = response
+            .voltage
+            .peak_abs(windows(&response, options, false)?.peak)?;
+        *previous.borrow_mut() = Some(response.closed);
+        Ok((peak.value, peak.time))
+    };
+    let (p0, t0) = probe(start).map_err(|e| match e {
         Error::Numerical { detail, .. } => Error::Numerical {
             stage: "gain calibration",
             detail: format!(
@@ -672,8 +683,10 @@ fn calibrate_on(
         other => other,
     })?;
     // Follow the peak locally from where it was last seen; the window is a few periods of
-    // the fastest mode around it.
+    // the fastest mode around it. After a failed round the trials search the whole window
+    // instead (`wide`), still on uncertified roots.
     let last_time = std::cell::Cell::new(t0);
+    let wide = std::cell::Cell::new(false);
     let follow_width =
         4.0 * std::f64::consts::PI / open.closed.omegas.last().copied().unwrap_or(1.0);
     let local = |g: f64| -> Result<(f64, f64)> {
@@ -681,21 +694,35 @@ fn calibrate_on(
         let response =
             continued_response_of(model, plant, law, g, false, previous.borrow().as_ref())?;
         let window = windows(&response, options, false)?.peak;
-        let peak = response
-            .voltage
-            .peak_near(last_time.get().min(window), follow_width);
+        let peak = if wide.get() {
+            response.voltage.peak_abs(window)?
+        } else {
+            response
+                .voltage
+                .peak_near(last_time.get().min(window), follow_width)
+        };
         last_time.set(peak.time);
         *previous.borrow_mut() = Some(response.closed);
         Ok((peak.value, peak.time))
     };
-    // Follow, confirm globally; when the global maximum has moved to another oscillation,
-    // follow again from the confirmed gain and the new maximum (a few rounds at most).
+    // Follow, confirm globally; when the global maximum has moved to another oscillation
+    // (two lobes of nearly equal height: the follower stays on the lower one), or following
+    // did not converge, iterate again from the confirmed gain with whole-window searches
+    // on uncertified roots (a few rounds at most).
     let (mut from, mut from_peak) = (start, p0);
     for _ in 0..FOLLOWING_ROUNDS {
-        let Ok((gain, peak)) =
-            solve_for_limit(from, from_peak, voltage_limit, &local, MAX_FOLLOWING_STEPS)
-        else {
-            break;
+        let steps = if wide.get() {
+            MAX_CALIBRATION_STEPS
+        } else {
+            MAX_FOLLOWING_STEPS
+        };
+        let followed = solve_for_limit(from, from_peak, voltage_limit, &local, steps);
+        let was_wide = wide.replace(true);
+        let Ok((gain, peak)) = followed else {
+            if was_wide {
+                break;
+            }
+            continue;
         };
         // (A failed confirmation falls through to the global iteration, which says why.)
         let Ok((confirmed, time)) = global(gain) else {
@@ -713,7 +740,9 @@ fn calibrate_on(
         (from, from_peak) = (gain, confirmed);
         last_time.set(time);
     }
-    // The maximum moved to another oscillation (or following failed): redo globally.
+    // Still not confirmed (the uncertified roots mislead the search): redo with certified
+    // roots throughout, from the certified peak at the first trial gain.
+    let (p0, _) = global(start)?;
     let (gain, peak) = solve_for_limit(start, p0, voltage_limit, &global, MAX_CALIBRATION_STEPS)?;
     let calibration = Calibration {
         gain,

@@ -121,7 +121,10 @@ pub enum RootMethod {
     Deflated,
     /// Newton from every pole.
     Newton,
-    /// Aberth–Ehrlich simultaneous iteration.
+    /// Newton from most poles, Aberth–Ehrlich for the roots Newton missed or could not
+    /// resolve (the others held fixed).
+    Mixed,
+    /// Aberth–Ehrlich simultaneous iteration on all roots.
     Aberth,
 }
 
@@ -250,30 +253,31 @@ fn newton_correction(z: c64, omegas: &[f64], weights: &[f64], active: &[usize]) 
     (f * c64::new(re, im), at_rounding)
 }
 
-/// All roots of `p` by the Aberth–Ehrlich iteration (Gauss–Seidel sweeps), started from
-/// `start` (perturbed so that no two coincide); returned in conjugate-symmetric form.
+/// The Aberth–Ehrlich iteration (Gauss–Seidel sweeps) on the approximations `z[i]`,
+/// `i ∈ free`, of roots of `p`, started from their values (perturbed so that no two
+/// coincide). The other entries of `z` are held fixed: they repel the free ones as in the
+/// full iteration, which is then Newton's method on `p / Π_fixed (λ − zⱼ)` with the
+/// Ehrlich correction for the free roots (implicit deflation). With every index free it is
+/// the classical simultaneous iteration for all roots.
 fn aberth(
-    start: &[c64],
+    z: &mut [c64],
+    free: &[usize],
     omegas: &[f64],
     weights: &[f64],
     active: &[usize],
-) -> Result<Vec<c64>, String> {
-    let count = start.len();
+) -> Result<(), String> {
     let scale = omegas[*active.last().expect("active modes")];
-    let mut z: Vec<c64> = start
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            // A small, asymmetric perturbation breaks ties and the real-axis symmetry.
-            let angle = 2.0 * std::f64::consts::PI * (i as f64 * 0.618_033_988_75).fract();
-            *s + c64::new(angle.cos(), angle.sin()) * (1e-7 * (s.norm() + 1e-3 * scale))
-        })
-        .collect();
-    let mut done = vec![false; count];
+    for (rank, &i) in free.iter().enumerate() {
+        // A small, asymmetric perturbation breaks ties and the real-axis symmetry.
+        let angle = 2.0 * std::f64::consts::PI * (rank as f64 * 0.618_033_988_75).fract();
+        let s = z[i];
+        z[i] = s + c64::new(angle.cos(), angle.sin()) * (1e-7 * (s.norm() + 1e-3 * scale));
+    }
+    let mut done = vec![false; free.len()];
     for _ in 0..MAX_ABERTH_SWEEPS {
         let mut all = true;
-        for i in 0..count {
-            if done[i] {
+        for (slot, &i) in free.iter().enumerate() {
+            if done[slot] {
                 continue;
             }
             let (n, at_rounding) = newton_correction(z[i], omegas, weights, active);
@@ -293,13 +297,13 @@ fn aberth(
             }
             z[i] -= step;
             if at_rounding || step.norm_sqr() <= (4.0 * f64::EPSILON).powi(2) * z[i].norm_sqr() {
-                done[i] = true;
+                done[slot] = true;
             } else {
                 all = false;
             }
         }
         if all {
-            return symmetrise(&z);
+            return Ok(());
         }
     }
     Err(format!(
@@ -414,7 +418,7 @@ fn solve(
         });
     }
     // Step 1: Newton from every pole.
-    let newton: Option<Vec<Root>> = {
+    let newton: Vec<Option<Root>> = {
         use rayon::prelude::*;
         // Continuation: the previous offsets of the roots that left each pole, scaled.
         let mut starts: Vec<Option<c64>> = vec![None; n];
@@ -434,101 +438,276 @@ fn solve(
             active.iter().map(solve).collect()
         }
     };
-    let mut method = RootMethod::Newton;
+    let pairs =
+        |found: &[Root]| -> Vec<Root> { found.iter().flat_map(|r| [*r, r.conj()]).collect() };
+    let mut failed: Vec<usize> = active
+        .iter()
+        .zip(&newton)
+        .filter(|(_, r)| r.is_none())
+        .map(|(&k, _)| k)
+        .collect();
+    let mut found: Vec<Root> = newton.into_iter().flatten().collect();
     if !certified_only {
-        if let Some(upper) = &newton {
-            let all: Vec<Root> = upper.iter().flat_map(|r| [*r, r.conj()]).collect();
+        // Without the certificate, at least no two poles may have sent their roots to the
+        // same place: such pairs are recomputed (a cheap sort instead of the O(m²) proof).
+        let coincident = coincident_modes(&found);
+        if !coincident.is_empty() {
+            found.retain(|r| coincident.binary_search(&r.mode).is_err());
+            failed.extend(coincident);
+            failed.sort_unstable();
+        }
+    }
+    if failed.is_empty() {
+        if !certified_only {
+            let all = pairs(&found);
             radii.extend(std::iter::repeat_n(0.0, all.len()));
             roots.extend(all);
             return Ok(SecularRoots {
                 roots,
                 radii,
                 clustered: 0,
-                method,
+                method: RootMethod::Newton,
             });
         }
-    }
-    let mut certified = newton.and_then(|upper| {
-        let all: Vec<Root> = upper.iter().flat_map(|r| [*r, r.conj()]).collect();
-        let result = certify(&all, omegas, &weights, &active);
-        result
-            .ok()
-            .filter(|(_, clustered)| *clustered == 0)
-            .map(|(radii, clustered)| (all, radii, clustered))
-    });
-    if certified.is_none() {
-        // Step 2: Aberth from the perturbed first-order estimates.
-        method = RootMethod::Aberth;
-        let start: Vec<c64> = active
+        let all = pairs(&found);
+        let certificate = certify(&all, omegas, &weights, &active);
+        if certificate.isolated() {
+            roots.extend(all);
+            radii.extend(certificate.radii);
+            return Ok(SecularRoots {
+                roots,
+                radii,
+                clustered: 0,
+                method: RootMethod::Newton,
+            });
+        }
+        // Recompute the modes whose roots the certificate could not resolve (two poles
+        // that sent their roots to the same place, typically).
+        let mut unresolved: Vec<usize> = all
             .iter()
-            .flat_map(|&k| {
-                let z = c64::new(-0.5 * weights[k], omegas[k]);
-                [z, z.conj()]
-            })
+            .zip(&certificate.unresolved)
+            .filter(|(_, u)| **u)
+            .map(|(r, _)| r.mode)
             .collect();
-        let z = aberth(&start, omegas, &weights, &active)?;
-        let all = attach_poles(&z, omegas, &active);
-        let (radii, clustered) = if certified_only {
-            certify(&all, omegas, &weights, &active)?
-        } else {
-            (vec![0.0; all.len()], 0)
-        };
-        certified = Some((all, radii, clustered));
+        unresolved.sort_unstable();
+        unresolved.dedup();
+        found.retain(|r| unresolved.binary_search(&r.mode).is_err());
+        failed = unresolved;
     }
-    let (all, found_radii, clustered) = certified.expect("certified or returned");
+    // Step 2: Aberth–Ehrlich on the roots of the failed modes only, Newton's roots held
+    // fixed (O(m) per root and sweep), when they are few.
+    if !failed.is_empty() && 4 * failed.len() <= active.len() {
+        let start = |k: usize| c64::new(-0.5 * weights[k], omegas[k]);
+        let fixed = pairs(&found);
+        let mut z: Vec<c64> = fixed.iter().map(Root::value).collect();
+        z.extend(failed.iter().flat_map(|&k| [start(k), start(k).conj()]));
+        let free: Vec<usize> = (fixed.len()..z.len()).collect();
+        let recomputed = aberth(&mut z, &free, omegas, &weights, &active)
+            .and_then(|()| symmetrise(&z[fixed.len()..]))
+            .and_then(|free_roots| attach_poles(&free_roots, omegas, &failed));
+        if let Ok(recomputed) = recomputed {
+            let mut all = fixed;
+            all.extend(recomputed);
+            if !certified_only {
+                radii.extend(std::iter::repeat_n(0.0, all.len()));
+                roots.extend(all);
+                return Ok(SecularRoots {
+                    roots,
+                    radii,
+                    clustered: 0,
+                    method: RootMethod::Mixed,
+                });
+            }
+            let certificate = certify(&all, omegas, &weights, &active);
+            if certificate.isolated() {
+                roots.extend(all);
+                radii.extend(certificate.radii);
+                return Ok(SecularRoots {
+                    roots,
+                    radii,
+                    clustered: 0,
+                    method: RootMethod::Mixed,
+                });
+            }
+        }
+    }
+    // Step 3: Aberth on all roots, from the perturbed first-order estimates.
+    let mut z: Vec<c64> = active
+        .iter()
+        .flat_map(|&k| {
+            let z = c64::new(-0.5 * weights[k], omegas[k]);
+            [z, z.conj()]
+        })
+        .collect();
+    let free: Vec<usize> = (0..z.len()).collect();
+    aberth(&mut z, &free, omegas, &weights, &active)?;
+    let all = attach_poles(&symmetrise(&z)?, omegas, &active)?;
+    let (found_radii, clustered) = if certified_only {
+        let certificate = certify(&all, omegas, &weights, &active);
+        if let Some(error) = certificate.error {
+            return Err(error);
+        }
+        (certificate.radii, certificate.clustered)
+    } else {
+        (vec![0.0; all.len()], 0)
+    };
     roots.extend(all);
     radii.extend(found_radii);
     Ok(SecularRoots {
         roots,
         radii,
         clustered,
-        method,
+        method: RootMethod::Aberth,
     })
 }
 
-/// Pairs every root with a pole (a bijection onto `{±iωₖ}`, both sorted by imaginary part)
-/// and stores it as an offset from that pole.
-fn attach_poles(z: &[c64], omegas: &[f64], active: &[usize]) -> Vec<Root> {
-    let mut poles: Vec<(f64, usize)> = active
-        .iter()
-        .flat_map(|&k| [(omegas[k], k), (-omegas[k], k)])
-        .collect();
-    poles.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut order: Vec<usize> = (0..z.len()).collect();
-    order.sort_by(|&a, &b| {
-        z[a].im
-            .total_cmp(&z[b].im)
-            .then(z[a].re.total_cmp(&z[b].re))
-    });
-    let mut roots = vec![
-        Root {
-            pole: 0.0,
-            offset: c64::new(0.0, 0.0),
-            mode: 0,
-            deflated: false
-        };
-        z.len()
-    ];
-    for (rank, &i) in order.iter().enumerate() {
-        let (pole, mode) = poles[rank];
-        roots[i] = Root {
+/// The modes (sorted) of the roots in `found` that coincide with another one to `1e-9` of
+/// their modulus: Newton from two poles converged to the same root.
+fn coincident_modes(found: &[Root]) -> Vec<usize> {
+    let mut order: Vec<(c64, usize)> = found.iter().map(|r| (r.value(), r.mode)).collect();
+    order.sort_by(|a, b| a.0.im.total_cmp(&b.0.im));
+    let mut modes = Vec::new();
+    for (a, &(z, k)) in order.iter().enumerate() {
+        let tolerance = 1e-9 * z.norm();
+        for &(w, l) in &order[a + 1..] {
+            if w.im - z.im > tolerance {
+                break;
+            }
+            if (w - z).norm() <= tolerance {
+                modes.extend([k, l]);
+            }
+        }
+    }
+    modes.sort_unstable();
+    modes.dedup();
+    modes
+}
+
+/// Pairs every root of the conjugate-symmetric set `z` (as [`symmetrise`] orders it: each
+/// root with `Im > 0` followed by its conjugate, then the real ones) with a pole of the
+/// modes `modes` (ascending frequencies), a bijection onto `{±iωₖ : k ∈ modes}`, and stores
+/// it as an offset from that pole.
+///
+/// With `u` roots above the real axis and `m` modes, `d = m − u` modes have sent their
+/// pair of roots to the real axis. The upper roots go, in order of their imaginary parts,
+/// to the poles `+iωₖ` of an increasing choice of `u` of the modes, the one with the
+/// least total distance `Σ |zᵢ − iωₖ|` (dynamic programming over the `d` skipped modes,
+/// `O(m d)`); each conjugate to `−iωₖ`. The real roots (by increasing `|λ|`) go in twos to
+/// the skipped modes (by increasing `ω`). Every pairing gives the same roots; this one keeps
+/// each root near its pole, so that the offsets stay small and the continuation in the gain
+/// starts each mode from its own root.
+fn attach_poles(z: &[c64], omegas: &[f64], modes: &[usize]) -> Result<Vec<Root>, String> {
+    let upper: Vec<c64> = z.iter().copied().filter(|x| x.im > 0.0).collect();
+    let mut real: Vec<c64> = z.iter().copied().filter(|x| x.im == 0.0).collect();
+    let (u, m) = (upper.len(), modes.len());
+    if u > m || real.len() != 2 * (m - u) || z.len() != 2 * m {
+        return Err(format!(
+            "{} roots ({u} above the real axis, {} on it) for {m} modes",
+            z.len(),
+            real.len()
+        ));
+    }
+    let d = m - u;
+    // assigned[i] = index into `modes` of upper root i.
+    let mut assigned: Vec<usize> = (0..u).collect();
+    if d > 0 {
+        let cost = |i: usize, t: usize| (upper[i] - c64::new(0.0, omegas[modes[t]])).norm();
+        let width = d + 1;
+        // best[i][s]: least cost of the first i upper roots on the first i + s modes;
+        // took[i][s]: whether mode i + s − 1 took root i − 1 (else it was skipped).
+        let mut best = vec![f64::INFINITY; (u + 1) * width];
+        let mut took = vec![false; (u + 1) * width];
+        best[0] = 0.0;
+        for i in 0..=u {
+            for sk in 0..=d {
+                let here = best[i * width + sk];
+                if !here.is_finite() {
+                    continue;
+                }
+                let t = i + sk;
+                if t >= m {
+                    continue;
+                }
+                if i < u {
+                    let next = here + cost(i, t);
+                    let slot = (i + 1) * width + sk;
+                    if next < best[slot] {
+                        best[slot] = next;
+                        took[slot] = true;
+                    }
+                }
+                if sk < d {
+                    let slot = i * width + sk + 1;
+                    if here < best[slot] {
+                        best[slot] = here;
+                        took[slot] = false;
+                    }
+                }
+            }
+        }
+        let (mut i, mut sk) = (u, d);
+        while i + sk > 0 {
+            if took[i * width + sk] {
+                i -= 1;
+                assigned[i] = i + sk;
+            } else {
+                sk -= 1;
+            }
+        }
+    }
+    let mut used = vec![false; m];
+    let mut roots = Vec::with_capacity(z.len());
+    for (i, &t) in assigned.iter().enumerate() {
+        used[t] = true;
+        let k = modes[t];
+        let pole = omegas[k];
+        let root = Root {
             pole,
-            offset: c64::new(z[i].re, z[i].im - pole),
-            mode,
+            offset: c64::new(upper[i].re, upper[i].im - pole),
+            mode: k,
             deflated: false,
         };
+        roots.push(root);
+        roots.push(root.conj());
     }
-    roots
+    real.sort_by(|a, b| a.re.abs().total_cmp(&b.re.abs()));
+    let skipped = (0..m).filter(|&t| !used[t]).map(|t| modes[t]);
+    for (pair, k) in real.chunks(2).zip(skipped) {
+        for (x, pole) in pair.iter().zip([omegas[k], -omegas[k]]) {
+            roots.push(Root {
+                pole,
+                offset: c64::new(x.re, -pole),
+                mode: k,
+                deflated: false,
+            });
+        }
+    }
+    Ok(roots)
+}
+
+/// The certificate of a root set.
+struct Certificate {
+    /// Certified radius of every root (a cluster's radius for its members).
+    radii: Vec<f64>,
+    /// Whether each root's own disk reaches halfway to its nearest neighbour: the roots to
+    /// recompute when the set is not certified.
+    unresolved: Vec<bool>,
+    /// How many roots are in clusters.
+    clustered: usize,
+    /// Why the certificate fails outright (a non-finite enclosure: coincident roots).
+    error: Option<String>,
+}
+
+impl Certificate {
+    /// Every root in its own disk.
+    fn isolated(&self) -> bool {
+        self.error.is_none() && self.clustered == 0
+    }
 }
 
 /// Certified radii of the roots `all` (each paired with its reference pole, the poles a
-/// bijection onto `{±iωₖ : k active}`), and the number of roots in clusters.
-fn certify(
-    all: &[Root],
-    omegas: &[f64],
-    weights: &[f64],
-    active: &[usize],
-) -> Result<(Vec<f64>, usize), String> {
+/// bijection onto `{±iωₖ : k active}`), and which roots are in clusters.
+fn certify(all: &[Root], omegas: &[f64], weights: &[f64], active: &[usize]) -> Certificate {
     use rayon::prelude::*;
     let count = all.len();
     // A non-real root directly followed by its conjugate (as every routine here stores
@@ -553,9 +732,10 @@ fn certify(
     };
     let mut radii = vec![0.0; count];
     let mut nearest = vec![f64::INFINITY; count];
+    let mut error = None;
     for (&i, &(radius, near)) in representatives.iter().zip(&disks) {
-        if !radius.is_finite() {
-            return Err(format!(
+        if !radius.is_finite() && error.is_none() {
+            error = Some(format!(
                 "the enclosure of the eigenvalue {:?} is not finite (coincident roots)",
                 all[i].value()
             ));
@@ -567,13 +747,21 @@ fn certify(
             nearest[i + 1] = near;
         }
     }
+    // A root whose own disk reaches halfway to its nearest neighbour is not resolved from
+    // it (an innocent root inside a far larger disk of another root is).
+    let unresolved: Vec<bool> = (0..count).map(|i| 2.0 * radii[i] >= nearest[i]).collect();
     // Isolated disks hold one root each; overlapping ones are merged into clusters.
     let largest = radii.iter().copied().fold(0.0, f64::max);
     let suspects: Vec<usize> = (0..count)
         .filter(|&i| radii[i] + largest >= nearest[i])
         .collect();
     if suspects.is_empty() {
-        return Ok((radii, 0));
+        return Certificate {
+            radii,
+            unresolved,
+            clustered: 0,
+            error,
+        };
     }
     // Union–find over overlapping pairs among the suspects (an isolated disk meets none).
     let mut parent: Vec<usize> = (0..count).collect();
@@ -584,10 +772,20 @@ fn certify(
         }
         x
     }
-    for (a, &i) in suspects.iter().enumerate() {
-        for &j in &suspects[a + 1..] {
-            let distance = (all[i].value() - all[j].value()).norm();
-            if distance <= radii[i] + radii[j] {
+    // Sweep in the order of the imaginary parts: a pair can only overlap when their
+    // imaginary parts are closer than the two radii.
+    let mut sorted = suspects.clone();
+    sorted.sort_by(|&a, &b| all[a].value().im.total_cmp(&all[b].value().im));
+    let reach = suspects.iter().map(|&i| radii[i]).fold(0.0, f64::max);
+    let distance_sq = |i: usize, j: usize| (all[i].value() - all[j].value()).norm_sqr();
+    for (a, &i) in sorted.iter().enumerate() {
+        let zi = all[i].value();
+        for &j in &sorted[a + 1..] {
+            if all[j].value().im - zi.im > radii[i] + reach {
+                break;
+            }
+            let sum = radii[i] + radii[j];
+            if distance_sq(i, j) <= sum * sum {
                 let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
                 parent[ri] = rj;
             }
@@ -595,22 +793,43 @@ fn certify(
     }
     let mut clustered = 0;
     let mut cluster_radius = radii.clone();
-    for &i in &suspects {
-        let members: Vec<usize> = suspects
-            .iter()
-            .copied()
-            .filter(|&j| find(&mut parent, j) == find(&mut parent, i))
-            .collect();
-        if members.len() > 1 {
-            clustered += 1;
+    let mut groups: Vec<(usize, usize)> = suspects
+        .iter()
+        .map(|&i| (find(&mut parent, i), i))
+        .collect();
+    groups.sort_unstable();
+    for group in groups.chunk_by(|a, b| a.0 == b.0) {
+        if group.len() < 2 {
+            continue;
+        }
+        clustered += group.len();
+        let members: Vec<usize> = group.iter().map(|&(_, i)| i).collect();
+        if members.len() <= 64 {
             // Every member lies within (distance to zᵢ + its radius) of zᵢ.
-            cluster_radius[i] = members
+            for &i in &members {
+                cluster_radius[i] = members
+                    .iter()
+                    .map(|&j| distance_sq(i, j).sqrt() + radii[j] + radii[i])
+                    .fold(0.0, f64::max);
+            }
+        } else {
+            // Through one member c: |zᵢ − zⱼ| + rⱼ ≤ |zᵢ − c| + max_j (|c − zⱼ| + rⱼ).
+            let c = members[0];
+            let spread = members
                 .iter()
-                .map(|&j| (all[i].value() - all[j].value()).norm() + radii[j] + radii[i])
+                .map(|&j| distance_sq(c, j).sqrt() + radii[j])
                 .fold(0.0, f64::max);
+            for &i in &members {
+                cluster_radius[i] = distance_sq(i, c).sqrt() + spread + radii[i];
+            }
         }
     }
-    Ok((cluster_radius, clustered))
+    Certificate {
+        radii: cluster_radius,
+        unresolved,
+        clustered,
+        error,
+    }
 }
 
 /// The Gerschgorin radius `2 · (2m) · |Wᵢ|` (upper bound, rounding included, doubled) of
@@ -660,9 +879,9 @@ fn disk_of(
     let g_value = delta + sum;
     let terms = active.len() as f64 + 4.0;
     let g_error = eps * (sum_error + terms * (delta.norm() + sum_error / 16.0 + sum.norm()));
-    // Π_{j≠i} (zᵢ − πⱼ)/(zᵢ − zⱼ), rescaled to stay in range.
-    let (mut pre, mut pim) = (1.0f64, 0.0f64);
-    let mut exponent = 0i64;
+    // Π_{j≠i} (zᵢ − πⱼ)/(zᵢ − zⱼ), rescaled to stay in range; two interleaved partial
+    // products (even and odd j) so that consecutive factors do not wait for each other.
+    let mut partial = [(1.0f64, 0.0f64, 0i64); 2];
     let mut product_error = 0.0;
     let mut nearest_sq = f64::INFINITY;
     let delta_size = delta.re.abs() + delta.im.abs();
@@ -676,21 +895,32 @@ fn disk_of(
         let dd = dre * dre + dim * dim;
         nearest_sq = nearest_sq.min(dd);
         // n/d = n conj(d) / |d|².
-        let qre = (nre * dre + nim * dim) / dd;
-        let qim = (nim * dre - nre * dim) / dd;
-        let (a, b) = (pre * qre - pim * qim, pre * qim + pim * qre);
-        pre = a;
-        pim = b;
+        let inverse = 1.0 / dd;
+        let qre = (nre * dre + nim * dim) * inverse;
+        let qim = (nim * dre - nre * dim) * inverse;
+        let (pre, pim, exponent) = &mut partial[j & 1];
+        let (a, b) = (*pre * qre - *pim * qim, *pre * qim + *pim * qre);
+        *pre = a;
+        *pim = b;
+        // Relative rounding of the factor: 13 roundings of the products, sums and the
+        // reciprocal, and those of n and d, relative to their sizes (one division for
+        // both: a/x + b/y = (a y + b x)/(x y)).
         let n_floor = nre.abs().max(nim.abs());
         let d_floor = dre.abs().max(dim.abs());
         let offset_size = zj.offset.re.abs() + zj.offset.im.abs();
-        product_error += 12.0
-            + 2.0 * (delta_size + dp.abs()) / n_floor
-            + 2.0 * (delta_size + offset_size + dp.abs()) / d_floor;
-        if j % 32 == 0 {
-            rescale(&mut pre, &mut pim, &mut exponent);
+        let (n_size, d_size) = (delta_size + dp.abs(), delta_size + offset_size + dp.abs());
+        product_error += 13.0 + 2.0 * (n_size * d_floor + d_size * n_floor) / (n_floor * d_floor);
+        if j % 64 < 2 {
+            rescale(pre, pim, exponent);
         }
     }
+    for (pre, pim, exponent) in &mut partial {
+        rescale(pre, pim, exponent);
+    }
+    let [(re0, im0, e0), (re1, im1, e1)] = partial;
+    let (mut pre, mut pim) = (re0 * re1 - im0 * im1, re0 * im1 + im0 * re1);
+    product_error += 2.0; // the joining product
+    let mut exponent = e0 + e1;
     rescale(&mut pre, &mut pim, &mut exponent);
     let magnitude = (g_value.norm() + g_error)
         * (pre * pre + pim * pim).sqrt()

@@ -569,11 +569,12 @@ pub struct Calibration {
 ///
 /// Speed: the plant modes and the initial state are computed once. The first trial and
 /// the search steps run on an uncertified estimate of the loop ([`ClosedLoop::continued`],
-/// its Newton iteration continued from the previous trial's roots); the first round
-/// follows the first trial's peak locally ([`ExponentialSum::peak_near`]), later rounds
-/// search the whole window on the estimate; each round's gain is confirmed by a certified
-/// global search. After `FOLLOWING_ROUNDS` (3) unconfirmed rounds the whole iteration is
-/// redone with certified roots and global searches.
+/// its Newton iteration continued from the previous trial's roots); the trials follow the
+/// last peak locally ([`ExponentialSum::peak_near`]), and each round's gain is confirmed by
+/// a certified global search. An unconfirmed gain starts another round from the confirmed
+/// peak; after a round whose following did not converge, and in the last round, the trials
+/// search the whole window on the estimate. After `FOLLOWING_ROUNDS` (3) unconfirmed
+/// rounds the whole iteration is redone with certified roots and global searches.
 pub fn calibrate_gain(
     model: &Model,
     law: ControlLaw,
@@ -705,21 +706,24 @@ fn calibrate_on(
         *previous.borrow_mut() = Some(response.closed);
         Ok((peak.value, peak.time))
     };
-    // Follow, confirm globally; when the global maximum has moved to another oscillation
-    // (two lobes of nearly equal height: the follower stays on the lower one), or following
-    // did not converge, iterate again from the confirmed gain with whole-window searches
-    // on uncertified roots (a few rounds at most).
+    // Follow, confirm globally; when the global maximum has moved to another oscillation,
+    // follow again from the confirmed gain and the new maximum. When following does not
+    // converge (a lobe wider than the window, or two lobes of nearly equal height that the
+    // follower alternates between), and in the last round, the trials search the whole
+    // window on uncertified roots instead.
     let (mut from, mut from_peak) = (start, p0);
-    for _ in 0..FOLLOWING_ROUNDS {
+    for round in 0..FOLLOWING_ROUNDS {
+        if round + 1 == FOLLOWING_ROUNDS {
+            wide.set(true);
+        }
         let steps = if wide.get() {
             MAX_CALIBRATION_STEPS
         } else {
             MAX_FOLLOWING_STEPS
         };
         let followed = solve_for_limit(from, from_peak, voltage_limit, &local, steps);
-        let was_wide = wide.replace(true);
         let Ok((gain, peak)) = followed else {
-            if was_wide {
+            if wide.replace(true) {
                 break;
             }
             continue;

@@ -38,7 +38,7 @@ use serde::Serialize;
 
 use crate::analysis::exponential::ExponentialSum;
 use crate::analysis::plant_modes::PlantModes;
-use crate::analysis::secular::{secular_roots_with, Root, SecularRoots};
+use crate::analysis::secular::{self, secular_roots_with, Root, SecularRoots};
 use crate::control::ControlLaw;
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -669,6 +669,11 @@ impl ClosedLoop {
         let n = self.modes_count();
         let (omegas, b, s) = (&self.omegas, &self.modal_actuator, &self.modal_feedback);
         let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
+        let read: Vec<usize> = (0..n).filter(|&i| s[i] != 0.0).collect();
+        let read_omegas: Vec<f64> = read.iter().map(|&i| omegas[i]).collect();
+        let read_position: Vec<f64> = read.iter().map(|&i| -omegas[i] * z0[i] * s[i]).collect();
+        let read_rate: Vec<f64> = read.iter().map(|&i| z0[n + i] * s[i]).collect();
+        let read_weights: Vec<f64> = read.iter().map(|&i| g * b[i] * s[i]).collect();
         let factor = |j: usize| -> (c64, c64) {
             let root = &roots[j];
             if root.value().im < 0.0 {
@@ -692,20 +697,19 @@ impl ClosedLoop {
                     (c64::new(0.0, 0.0), r / f)
                 };
             }
+            // R(λ) = Σ sᵢ (−ωᵢ z₀ᵢ + λ z₀,N+i)/Dᵢ and f′(λ)/… = Σ wᵢ/Dᵢ − 2λ² Σ wᵢ/Dᵢ²,
+            // wᵢ = g bᵢ sᵢ, over the modes the feedback reads (sᵢ ≠ 0).
             let lambda = root.value();
             let e = root.square_offset();
-            let (mut r, mut derivative) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
-            for i in 0..n {
-                if s[i] == 0.0 {
-                    continue;
-                }
-                let inv = fast_inverse(root.square_plus(e, omegas[i]));
-                r += (c64::new(-omegas[i] * z0[i], 0.0) + lambda * z0[n + i]) * (inv * s[i]);
-                if b[i] != 0.0 {
-                    let t = inv * (g * b[i] * s[i]);
-                    derivative += t - t * inv * lambda * lambda * 2.0;
-                }
-            }
+            let ([u1, u2, w1], [w2]) = secular::cauchy_sums(
+                root.pole,
+                e,
+                &read_omegas,
+                [&read_position, &read_rate, &read_weights],
+                [&read_weights],
+            );
+            let r = u1 + lambda * u2;
+            let derivative = w1 - lambda * lambda * w2 * 2.0;
             (r / derivative, c64::new(0.0, 0.0))
         };
         let factors: Vec<(c64, c64)> = if roots.len() >= 256 {
@@ -745,7 +749,54 @@ impl ClosedLoop {
     pub fn outputs(&self, hs: &[&[f64]], c: &Coordinates) -> Vec<ExponentialSum> {
         use rayon::prelude::*;
         let representatives: Vec<(usize, f64)> = self.pair_representatives().collect();
+        // The structured route's residues, `h · rₖ = ρₖ (−g) Σᵢ bᵢ (hᵢ ωᵢ + h_{N+i} λₖ)/Dᵢ`
+        // over the coupled modes (bᵢ ≠ 0), as Cauchy sums of the weights p = bᵢ hᵢ ωᵢ and
+        // q = bᵢ h_{N+i}: the same terms as `residues`, without a call per component.
+        let n = self.modes_count();
+        let coupled: Vec<usize> = (0..n).filter(|&i| self.modal_actuator[i] != 0.0).collect();
+        let coupled_omegas: Vec<f64> = coupled.iter().map(|&i| self.omegas[i]).collect();
+        let weights: Vec<(Vec<f64>, Vec<f64>)> = hs
+            .iter()
+            .map(|h| {
+                let b = &self.modal_actuator;
+                (
+                    coupled
+                        .iter()
+                        .map(|&i| b[i] * h[i] * self.omegas[i])
+                        .collect(),
+                    coupled.iter().map(|&i| b[i] * h[n + i]).collect(),
+                )
+            })
+            .collect();
+        let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
         let amplitude = |&(k, weight): &(usize, f64)| -> Vec<c64> {
+            if let (None, Some(roots)) = (&self.dense, &self.roots) {
+                let root = &roots[k];
+                if !root.deflated {
+                    let (lambda, e) = (root.value(), root.square_offset());
+                    let scale = c.weights[k] * (-g * weight);
+                    let mut values = Vec::with_capacity(hs.len());
+                    for pair in weights.chunks(2) {
+                        if let [(p1, q1), (p2, q2)] = pair {
+                            let ([a, b, c, d], []) = secular::cauchy_sums(
+                                root.pole,
+                                e,
+                                &coupled_omegas,
+                                [p1, q1, p2, q2],
+                                [],
+                            );
+                            values.push((a + lambda * b) * scale);
+                            values.push((c + lambda * d) * scale);
+                        } else {
+                            let (p, q) = &pair[0];
+                            let ([a, b], []) =
+                                secular::cauchy_sums(root.pole, e, &coupled_omegas, [p, q], []);
+                            values.push((a + lambda * b) * scale);
+                        }
+                    }
+                    return values;
+                }
+            }
             let mut values = vec![c64::new(0.0, 0.0); hs.len()];
             self.residues(k, c, |i, r| {
                 for (value, h) in values.iter_mut().zip(hs) {

@@ -58,6 +58,10 @@ const NEGLIGIBLE: f64 = 1e-7;
 /// [`peak_near`]: ExponentialSum::peak_near
 const POINTS_PER_HALF_PERIOD: f64 = 8.0;
 
+/// Samples between restarts of the exponential recurrence of [`ExponentialSum::peak_near`]'s
+/// scan.
+const RECURRENCE_RESTART: usize = 32;
+
 /// Relative accuracy of located crossings (in time): `τ = TIME_TOLERANCE · t`.
 pub const TIME_TOLERANCE: f64 = 1e-12;
 
@@ -459,13 +463,14 @@ impl ExponentialSum {
         // A maximum on the window's edge is not a local maximum: the window moves on
         // (by its own width, at most MAX_SHIFTS times) until the largest sample is inside
         // it, so that a lobe wider than the window is climbed, not crept along.
+        let mut samples = Vec::with_capacity(count + 1);
         for shift in 0..=MAX_SHIFTS {
             (index, value) = (0, -1.0);
-            for i in 0..=count {
-                let v = self.value(a + i as f64 * step).abs();
-                if v > value {
+            self.samples(a, step, count, &mut samples);
+            for (i, v) in samples.iter().enumerate() {
+                if v.abs() > value {
                     index = i;
-                    value = v;
+                    value = v.abs();
                 }
             }
             let span = b - a;
@@ -493,33 +498,76 @@ impl ExponentialSum {
         }
     }
 
-    /// Golden-section search for the maximum of `|y|` on `[a, b]` (one local maximum).
-    fn refine_max(&self, mut a: f64, mut b: f64) -> Peak {
-        let ratio = 0.5 * (5f64.sqrt() - 1.0);
-        let f = |t: f64| self.value(t).abs();
-        let mut x1 = b - ratio * (b - a);
-        let mut x2 = a + ratio * (b - a);
-        let (mut f1, mut f2) = (f(x1), f(x2));
-        for _ in 0..200 {
-            if (b - a) <= TIME_TOLERANCE * b.abs().max(1e-300) {
-                break;
-            }
-            if f1 < f2 {
-                a = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = a + ratio * (b - a);
-                f2 = f(x2);
-            } else {
-                b = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = b - ratio * (b - a);
-                f1 = f(x1);
+    /// `y(a + j h)`, `j = 0 ..= count`, into `out`: the exponentials by the recurrence
+    /// `e^{λ(t+h)} = e^{λt} e^{λh}`, restarted from the exact exponential every
+    /// [`RECURRENCE_RESTART`] samples (a heuristic scan: its rounding grows by a few ulps per
+    /// step, far below what it is used for).
+    fn samples(&self, a: f64, h: f64, count: usize, out: &mut Vec<f64>) {
+        out.clear();
+        out.resize(count + 1, 0.0);
+        for (amplitude, lambda) in self.amplitudes.iter().zip(&self.rates) {
+            let factor = (lambda * h).exp();
+            let mut z = c64::new(0.0, 0.0);
+            for (j, y) in out.iter_mut().enumerate() {
+                if j % RECURRENCE_RESTART == 0 {
+                    z = amplitude * (lambda * (a + j as f64 * h)).exp();
+                }
+                *y += z.re;
+                z *= factor;
             }
         }
-        let time = 0.5 * (a + b);
-        let value = f(time);
+    }
+
+    /// `(y, y′, y″)` at `t`.
+    fn value_and_derivatives(&self, t: f64) -> (f64, f64, f64) {
+        let (mut y, mut y1, mut y2) = (0.0, 0.0, 0.0);
+        for (amplitude, lambda) in self.amplitudes.iter().zip(&self.rates) {
+            let z = amplitude * (lambda * t).exp();
+            let z1 = z * lambda;
+            y += z.re;
+            y1 += z1.re;
+            y2 += (z1 * lambda).re;
+        }
+        (y, y1, y2)
+    }
+
+    /// The maximum of `|y|` on `[a, b]` (one local maximum inside, as the callers arrange):
+    /// Newton's method on `d|y|/dt = 0` from the midpoint, safeguarded by bisection of the
+    /// bracket on the sign of `d|y|/dt`, to [`TIME_TOLERANCE`]. Returns the better of the
+    /// final point and the midpoint.
+    fn refine_max(&self, mut a: f64, mut b: f64) -> Peak {
+        let start = 0.5 * (a + b);
+        let mut t = start;
+        let (y, _, _) = self.value_and_derivatives(start);
+        let start_value = y.abs();
+        for _ in 0..200 {
+            let (y, y1, y2) = self.value_and_derivatives(t);
+            let sign = if y < 0.0 { -1.0 } else { 1.0 };
+            let (slope, curvature) = (sign * y1, sign * y2);
+            if slope > 0.0 {
+                a = t;
+            } else {
+                b = t;
+            }
+            let newton = t - slope / curvature;
+            let next = if curvature < 0.0 && newton > a && newton < b {
+                newton
+            } else {
+                0.5 * (a + b)
+            };
+            let done = (next - t).abs() <= TIME_TOLERANCE * t.abs().max(1e-300)
+                || (b - a) <= TIME_TOLERANCE * b.abs().max(1e-300);
+            t = next;
+            if done {
+                break;
+            }
+        }
+        let value = self.value(t).abs();
+        let (time, value) = if value >= start_value {
+            (t, value)
+        } else {
+            (start, start_value)
+        };
         Peak {
             time,
             value,
@@ -660,6 +708,35 @@ mod tests {
         );
         let value = (-a * t_star).exp() * (w * t_star).sin();
         assert!((peak.value - value).abs() < 1e-14);
+    }
+
+    #[test]
+    fn the_follower_climbs_a_lobe_wider_than_its_window_to_the_closed_form_peak() {
+        // A slow damped sine (one lobe of 0.79 ms) plus a small fast ripple that sets the
+        // scan's grid; started at a fifth of the peak time with a window 50× narrower than
+        // the lobe. Reference: the closed-form peak of the slow part, moved by the ripple
+        // by less than its amplitude's share.
+        let (a, w) = (30.0, 2000.0);
+        let mut y = damped_sine(a, w);
+        y.amplitudes.push(c64::new(1e-9, 0.0));
+        y.rates.push(c64::new(-10.0, 3e6));
+        let t_star = (w / a).atan() / w;
+        let peak = y.peak_near(0.2 * t_star, 0.02 * t_star);
+        assert!(
+            (peak.time - t_star).abs() < 1e-6 * t_star,
+            "{} vs {t_star}",
+            peak.time
+        );
+        let value = (-a * t_star).exp() * (w * t_star).sin();
+        assert!(
+            (peak.value - value).abs() < 2e-9,
+            "{} vs {value}",
+            peak.value
+        );
+        // Without the ripple the maximum is found to the time tolerance's √ level.
+        let clean = damped_sine(a, w).peak_near(0.2 * t_star, 0.02 * t_star);
+        assert!((clean.time - t_star).abs() < 1e-7 * t_star);
+        assert!((clean.value - value).abs() < 1e-15);
     }
 
     #[test]

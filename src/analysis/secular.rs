@@ -142,24 +142,88 @@ pub struct SecularRoots {
     pub method: RootMethod,
 }
 
-/// The secular sums of one root: `S₀ = Σ βⱼ/Dⱼ`, `S₁ = Σ βⱼ/Dⱼ²` over the modes `j` other
-/// than `skip`, `Dⱼ = λ² + ωⱼ²`.
-fn sums(root: &Root, omegas: &[f64], weights: &[f64], active: &[usize], skip: usize) -> (c64, c64) {
-    let (mut s0re, mut s0im, mut s1re, mut s1im) = (0.0, 0.0, 0.0, 0.0);
+/// The secular sums of one root: `S₀ = Σ βⱼ/Dⱼ`, `S₁ = Σ βⱼ/Dⱼ²` over the coupled modes
+/// (`coupled`: their frequencies and weights, contiguous) other than the one at position
+/// `skip`, `Dⱼ = λ² + ωⱼ²`.
+fn sums(root: &Root, coupled: (&[f64], &[f64]), skip: usize) -> (c64, c64) {
     let e = root.square_offset();
-    for &j in active {
-        if j == skip {
-            continue;
+    let (omegas, weights) = coupled;
+    let ([a0], [a1]) = cauchy_sums(
+        root.pole,
+        e,
+        &omegas[..skip],
+        [&weights[..skip]],
+        [&weights[..skip]],
+    );
+    let ([b0], [b1]) = cauchy_sums(
+        root.pole,
+        e,
+        &omegas[skip + 1..],
+        [&weights[skip + 1..]],
+        [&weights[skip + 1..]],
+    );
+    (a0 + b0, a1 + b1)
+}
+
+/// The Cauchy sums of one root `λ = i·pole + δ` (`e` its [`Root::square_offset`]) over the
+/// modes of `omegas`: `Σᵢ uᵢ / Dᵢ` for each `u` in `first` and `Σᵢ uᵢ / Dᵢ²` for each `u`
+/// in `second`, `Dᵢ = λ² + ωᵢ²` formed as [`Root::square_plus`] does (no cancellation
+/// near the pole). The O(m) kernel of every O(m²) stage of the structured route (Newton,
+/// residues, initial coordinates); written on `LANES` independent accumulators so that
+/// the compiler can keep several terms in flight (and in SIMD registers) at once.
+#[inline]
+pub(crate) fn cauchy_sums<const R: usize, const Q: usize>(
+    pole: f64,
+    e: c64,
+    omegas: &[f64],
+    first: [&[f64]; R],
+    second: [&[f64]; Q],
+) -> ([c64; R], [c64; Q]) {
+    const LANES: usize = 4;
+    let m = omegas.len();
+    debug_assert!(first.iter().chain(&second).all(|u| u.len() == m));
+    let mut f_re = [[0.0f64; LANES]; R];
+    let mut f_im = [[0.0f64; LANES]; R];
+    let mut s_re = [[0.0f64; LANES]; Q];
+    let mut s_im = [[0.0f64; LANES]; Q];
+    let full = m - m % LANES;
+    let mut term = |i: usize, lane: usize| {
+        let w = omegas[i];
+        let (d_re, d_im) = ((w - pole) * (w + pole) + e.re, e.im);
+        let scale = 1.0 / (d_re * d_re + d_im * d_im);
+        let (re, im) = (d_re * scale, -d_im * scale);
+        for r in 0..R {
+            let u = first[r][i];
+            f_re[r][lane] += u * re;
+            f_im[r][lane] += u * im;
         }
-        let d = root.square_plus(e, omegas[j]);
-        let (re, im) = reciprocal(d);
-        let (tre, tim) = (re * weights[j], im * weights[j]);
-        s0re += tre;
-        s0im += tim;
-        s1re += tre * re - tim * im;
-        s1im += tre * im + tim * re;
+        if Q > 0 {
+            let (re2, im2) = (re * re - im * im, 2.0 * re * im);
+            for q in 0..Q {
+                let u = second[q][i];
+                s_re[q][lane] += u * re2;
+                s_im[q][lane] += u * im2;
+            }
+        }
+    };
+    for base in (0..full).step_by(LANES) {
+        for lane in 0..LANES {
+            term(base + lane, lane);
+        }
     }
-    (c64::new(s0re, s0im), c64::new(s1re, s1im))
+    for i in full..m {
+        term(i, i - full);
+    }
+    let total = |re: &[f64; LANES], im: &[f64; LANES]| {
+        c64::new(
+            (re[0] + re[1]) + (re[2] + re[3]),
+            (im[0] + im[1]) + (im[2] + im[3]),
+        )
+    };
+    (
+        std::array::from_fn(|r| total(&f_re[r], &f_im[r])),
+        std::array::from_fn(|q| total(&s_re[q], &s_im[q])),
+    )
 }
 
 /// `1/z` as `(re, im)`, without the overflow guards of a general complex division (the
@@ -174,13 +238,12 @@ pub(crate) fn reciprocal(z: c64) -> (f64, f64) {
 /// near that pole.
 fn newton_from_pole(
     k: usize,
-    omegas: &[f64],
-    weights: &[f64],
-    active: &[usize],
+    position: usize,
+    coupled: (&[f64], &[f64]),
     start: Option<c64>,
 ) -> Option<Root> {
-    let omega = omegas[k];
-    let beta = weights[k];
+    let omega = coupled.0[position];
+    let beta = coupled.1[position];
     let mut root = Root {
         pole: omega,
         offset: c64::new(0.0, 0.0),
@@ -191,7 +254,7 @@ fn newton_from_pole(
         Some(offset) => offset,
         None => {
             // First-order start: δ = −βₖ / (2 rₖ(iωₖ)).
-            let (s0, _) = sums(&root, omegas, weights, active, k);
+            let (s0, _) = sums(&root, coupled, position);
             let lambda = root.value();
             let r = c64::new(1.0, 0.0) + lambda * s0;
             -(r.inv() * (0.5 * beta))
@@ -202,7 +265,7 @@ fn newton_from_pole(
     let reach = omega;
     for _ in 0..MAX_NEWTON_STEPS {
         let lambda = root.value();
-        let (s0, s1) = sums(&root, omegas, weights, active, k);
+        let (s0, s1) = sums(&root, coupled, position);
         let dk = root.shifted_square(omega);
         let r = c64::new(1.0, 0.0) + lambda * s0;
         let f_value = dk * r + lambda * beta;
@@ -431,11 +494,15 @@ fn solve(
                 }
             }
         }
-        let solve = |&k: &usize| newton_from_pole(k, omegas, &weights, &active, starts[k]);
+        let coupled_omegas: Vec<f64> = active.iter().map(|&k| omegas[k]).collect();
+        let coupled_weights: Vec<f64> = active.iter().map(|&k| weights[k]).collect();
+        let coupled = (&coupled_omegas[..], &coupled_weights[..]);
+        let solve =
+            |(position, &k): (usize, &usize)| newton_from_pole(k, position, coupled, starts[k]);
         if active.len() >= 128 {
-            active.par_iter().map(solve).collect()
+            active.par_iter().enumerate().map(solve).collect()
         } else {
-            active.iter().map(solve).collect()
+            active.iter().enumerate().map(solve).collect()
         }
     };
     let pairs =

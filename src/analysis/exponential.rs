@@ -116,7 +116,9 @@ struct BlockBound {
     /// The part of `bound` that only covers rounding: no refinement removes it.
     margin: f64,
     middle: f64,
-    value_middle: f64,
+    /// `|y(middle)|` when every term was slow on the block (else [`ExponentialSum::middle_value`]
+    /// computes it).
+    value_middle: Option<f64>,
 }
 
 /// A block waiting in the branch and bound of the peak, ordered by its bound.
@@ -258,23 +260,25 @@ impl ExponentialSum {
     ) -> Result<BlockBound> {
         let middle = 0.5 * (a + b);
         let r = 0.5 * (b - a);
-        let mut all = c64::new(0.0, 0.0);
         let mut slow = c64::new(0.0, 0.0);
         let mut slow_rate = c64::new(0.0, 0.0);
         let (mut curvature, mut fast, mut moduli) = (0.0, 0.0, 0.0);
+        let mut fast_terms = 0usize;
         for (k, (amplitude, lambda)) in self.amplitudes.iter().zip(&self.rates).enumerate() {
             let worst = if lambda.re > 0.0 { b } else { a };
             let modulus = terms.moduli[k] * (lambda.re * worst).exp();
-            let term = amplitude * (lambda * middle).exp();
-            all += term;
             moduli += modulus;
             let speed = terms.speeds[k];
             if speed * r <= SLOW_LIMIT {
+                let term = amplitude * (lambda * middle).exp();
                 slow += term;
                 slow_rate += term * lambda;
                 curvature += modulus * speed * speed;
             } else {
+                // Only its modulus enters the bound: the complex exponential (the costly
+                // part) is computed only if the block's midpoint value is asked for.
                 fast += modulus;
+                fast_terms += 1;
             }
         }
         let margin = ROUNDING_MARGIN * (self.amplitudes.len() + 4) as f64 * moduli;
@@ -290,8 +294,15 @@ impl ExponentialSum {
             bound,
             margin,
             middle,
-            value_middle: all.re.abs(),
+            value_middle: (fast_terms == 0).then_some(slow.re.abs()),
         })
+    }
+
+    /// `|y|` at the midpoint of `block`.
+    fn middle_value(&self, block: &BlockBound) -> f64 {
+        block
+            .value_middle
+            .unwrap_or_else(|| self.value(block.middle).abs())
     }
 
     /// The first time in `[0, end]` at which the non-increasing `holds` becomes true
@@ -412,10 +423,14 @@ impl ExponentialSum {
                     ));
                 }
                 let half = self.block_bound(&terms, start, end, STAGE)?;
-                if half.value_middle > best.value {
-                    best.value = half.value_middle;
-                    best.time = half.middle;
-                    best_block = (start, end);
+                // Its midpoint can beat the best value only if its bound does.
+                if half.bound > best.value {
+                    let value = self.middle_value(&half);
+                    if value > best.value {
+                        best.value = value;
+                        best.time = half.middle;
+                        best_block = (start, end);
+                    }
                 }
                 if half.bound - half.margin > good_enough(best.value) {
                     heap.push(Block {
@@ -666,7 +681,7 @@ impl ExponentialSum {
                 width = 2.0 * (b - a);
                 continue;
             }
-            if block.value_middle >= level {
+            if self.middle_value(&block) >= level {
                 return Ok(Clearance::Found {
                     point: block.middle,
                     cleared_from: cleared,

@@ -30,6 +30,16 @@ fn dense_eigenvalues(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Vec<c64> {
     (0..2 * n).map(|k| eigen.S()[k]).collect()
 }
 
+/// The eigenvalues with their certified radii.
+fn with_radii(roots: &smartbeam::analysis::secular::SecularRoots) -> Vec<(c64, f64)> {
+    roots
+        .roots
+        .iter()
+        .zip(&roots.radii)
+        .map(|(r, radius)| (r.value(), *radius))
+        .collect()
+}
+
 /// Matches every dense eigenvalue to a distinct structured one (greedy by distance) and
 /// returns the largest `|λ_dense − λ_structured| / max(|λ|, floor)` and the largest
 /// distance beyond the structured radius plus `slack · max(|λ|, floor)`.
@@ -68,12 +78,7 @@ fn one_mode_has_the_roots_of_its_characteristic_polynomial() {
         let disc = c64::new(beta * beta - 4.0 * omega * omega, 0.0).sqrt();
         let exact = [(-beta + disc) * 0.5, (-beta - disc) * 0.5];
         let roots = secular_roots(&[omega], &[b], &[c], g).unwrap();
-        let found: Vec<(c64, f64)> = roots
-            .roots
-            .iter()
-            .zip(&roots.radii)
-            .map(|(r, radius)| (r.value(), *radius))
-            .collect();
+        let found = with_radii(&roots);
         let (worst, outside) = compare(&exact, &found, omega, 0.0);
         assert!(worst < 1e-12, "{omega} {b} {c} {g}: {worst:e}");
         assert!(
@@ -133,12 +138,7 @@ fn random_pencils_match_the_dense_eigen_decomposition() {
             let roots = secular_roots(&omegas, &b, &c, g).unwrap_or_else(|e| {
                 panic!("n = {n}, variant {variant}: {e}");
             });
-            let found: Vec<(c64, f64)> = roots
-                .roots
-                .iter()
-                .zip(&roots.radii)
-                .map(|(r, radius)| (r.value(), *radius))
-                .collect();
+            let found = with_radii(&roots);
             let dense = dense_eigenvalues(&omegas, &b, &c, g);
             // The dense route is accurate to ≈ ε‖A‖ κ; relative to |λ| with a floor of
             // 1e-6‖A‖ for the eigenvalues far below the largest.
@@ -419,12 +419,7 @@ fn strongly_coupled_top_modes_are_recomputed_with_the_others_held_fixed() {
                 RootMethod::Mixed,
                 "n = {n}, {strong} strong, certified {certified}"
             );
-            let found: Vec<(c64, f64)> = roots
-                .roots
-                .iter()
-                .zip(&roots.radii)
-                .map(|(r, radius)| (r.value(), *radius))
-                .collect();
+            let found = with_radii(&roots);
             let (worst, outside) = compare(&dense, &found, 1e-6 * scale, 1e-9);
             assert!(worst < 1e-9, "n = {n}, {strong} strong: {worst:e}");
             if certified {

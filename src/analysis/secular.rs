@@ -524,42 +524,51 @@ fn solve(
             failed.sort_unstable();
         }
     }
-    if failed.is_empty() {
-        if !certified_only {
-            let all = pairs(&found);
-            radii.extend(std::iter::repeat_n(0.0, all.len()));
-            roots.extend(all);
-            return Ok(SecularRoots {
-                roots,
-                radii,
-                clustered: 0,
-                method: RootMethod::Newton,
-            });
+    // The deflated roots followed by `all`, the answer.
+    let answer = |all: Vec<Root>, found_radii: Vec<f64>, clustered: usize, method| {
+        let (mut roots, mut radii) = (roots.clone(), radii.clone());
+        roots.extend(all);
+        radii.extend(found_radii);
+        SecularRoots {
+            roots,
+            radii,
+            clustered,
+            method,
         }
-        let all = pairs(&found);
+    };
+    // Unproven roots (radii 0) without the certificate, else only isolated disks.
+    let check = |all: Vec<Root>| -> std::result::Result<(Vec<Root>, Vec<f64>), Certificate> {
+        if !certified_only {
+            let zeros = vec![0.0; all.len()];
+            return Ok((all, zeros));
+        }
         let certificate = certify(&all, omegas, &weights, &active);
         if certificate.isolated() {
-            roots.extend(all);
-            radii.extend(certificate.radii);
-            return Ok(SecularRoots {
-                roots,
-                radii,
-                clustered: 0,
-                method: RootMethod::Newton,
-            });
+            Ok((all, certificate.radii))
+        } else {
+            Err(certificate)
         }
-        // Recompute the modes whose roots the certificate could not resolve (two poles
-        // that sent their roots to the same place, typically).
-        let mut unresolved: Vec<usize> = all
-            .iter()
-            .zip(&certificate.unresolved)
-            .filter(|(_, u)| **u)
-            .map(|(r, _)| r.mode)
-            .collect();
-        unresolved.sort_unstable();
-        unresolved.dedup();
-        found.retain(|r| unresolved.binary_search(&r.mode).is_err());
-        failed = unresolved;
+    };
+    if failed.is_empty() {
+        let all = pairs(&found);
+        let modes: Vec<usize> = all.iter().map(|r| r.mode).collect();
+        match check(all) {
+            Ok((all, found_radii)) => return Ok(answer(all, found_radii, 0, RootMethod::Newton)),
+            Err(certificate) => {
+                // Recompute the modes whose roots the certificate could not resolve (two
+                // poles that sent their roots to the same place, typically).
+                let mut unresolved: Vec<usize> = modes
+                    .iter()
+                    .zip(&certificate.unresolved)
+                    .filter(|(_, u)| **u)
+                    .map(|(&k, _)| k)
+                    .collect();
+                unresolved.sort_unstable();
+                unresolved.dedup();
+                found.retain(|r| unresolved.binary_search(&r.mode).is_err());
+                failed = unresolved;
+            }
+        }
     }
     // Step 2: Aberth–Ehrlich on the roots of the failed modes only, Newton's roots held
     // fixed (O(m) per root and sweep), when they are few.
@@ -575,26 +584,8 @@ fn solve(
         if let Ok(recomputed) = recomputed {
             let mut all = fixed;
             all.extend(recomputed);
-            if !certified_only {
-                radii.extend(std::iter::repeat_n(0.0, all.len()));
-                roots.extend(all);
-                return Ok(SecularRoots {
-                    roots,
-                    radii,
-                    clustered: 0,
-                    method: RootMethod::Mixed,
-                });
-            }
-            let certificate = certify(&all, omegas, &weights, &active);
-            if certificate.isolated() {
-                roots.extend(all);
-                radii.extend(certificate.radii);
-                return Ok(SecularRoots {
-                    roots,
-                    radii,
-                    clustered: 0,
-                    method: RootMethod::Mixed,
-                });
+            if let Ok((all, found_radii)) = check(all) {
+                return Ok(answer(all, found_radii, 0, RootMethod::Mixed));
             }
         }
     }
@@ -618,14 +609,7 @@ fn solve(
     } else {
         (vec![0.0; all.len()], 0)
     };
-    roots.extend(all);
-    radii.extend(found_radii);
-    Ok(SecularRoots {
-        roots,
-        radii,
-        clustered,
-        method: RootMethod::Aberth,
-    })
+    Ok(answer(all, found_radii, clustered, RootMethod::Aberth))
 }
 
 /// The modes (sorted) of the roots in `found` that coincide with another one to `1e-9` of

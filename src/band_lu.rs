@@ -85,6 +85,46 @@ impl BandLu {
         self.factor_in_place()
     }
 
+    /// Factors the `n × n` band matrix given column by column in the storage layout of the
+    /// module documentation: `fill(j, column)` receives the `2 kl + ku + 1` storage entries
+    /// of column `j` (`column[kl + ku + i − j] = A(i, j)`) and must set *all* of them, zero
+    /// outside the band and for rows outside `0..n` (the first `kl` entries, reserved for
+    /// the fill-in, included).
+    ///
+    /// Errors as [`BandLu::factor`]; a non-finite entry is reported as a non-finite factor
+    /// entry.
+    pub fn from_columns(
+        n: usize,
+        kl: usize,
+        ku: usize,
+        fill: impl FnMut(usize, &mut [f64]),
+    ) -> Result<BandLu, String> {
+        let ldab = 2 * kl + ku + 1;
+        let mut lu = BandLu {
+            n,
+            kl,
+            ku,
+            ldab,
+            ab: vec![0.0; n * ldab],
+            ipiv: vec![0; n],
+        };
+        lu.refactor_columns(fill)?;
+        Ok(lu)
+    }
+
+    /// [`BandLu::from_columns`] into this factorisation's storage (same order and band
+    /// widths, no allocation); on error the factorisation is left unusable until the next
+    /// successful refactorisation.
+    pub fn refactor_columns(
+        &mut self,
+        mut fill: impl FnMut(usize, &mut [f64]),
+    ) -> Result<(), String> {
+        for (j, column) in self.ab.chunks_exact_mut(self.ldab).enumerate() {
+            fill(j, column);
+        }
+        self.factor_in_place()
+    }
+
     /// Factors a dense matrix, reading only its band (`kl` sub-, `ku` super-diagonals).
     pub fn from_dense(a: faer::MatRef<'_, f64>, kl: usize, ku: usize) -> Result<BandLu, String> {
         if a.nrows() != a.ncols() {
@@ -102,68 +142,26 @@ impl BandLu {
         self.n
     }
 
-    #[inline(always)]
-    fn idx(&self, i: usize, j: usize) -> usize {
-        j * self.ldab + self.kl + self.ku + i - j
-    }
-
     fn factor_in_place(&mut self) -> Result<(), String> {
-        let (n, kl, ku) = (self.n, self.kl, self.ku);
-        // Last column touched by the row interchanges so far (LAPACK's JU).
-        let mut ju = 0usize;
-        for j in 0..n {
-            let km = kl.min(n - 1 - j);
-            // Pivot: largest |A(j + p, j)|, p = 0..=km.
-            let base = self.idx(j, j);
-            let mut jp = 0;
-            let mut best = self.ab[base].abs();
-            for p in 1..=km {
-                let v = self.ab[base + p].abs();
-                if v > best {
-                    best = v;
-                    jp = p;
-                }
-            }
-            self.ipiv[j] = j + jp;
-            let pivot = self.ab[base + jp];
-            if pivot == 0.0 {
-                return Err(format!(
-                    "exactly zero pivot in column {j}: matrix is singular"
-                ));
-            }
-            ju = ju.max((j + ku + jp).min(n - 1));
-            if jp != 0 {
-                for c in j..=ju {
-                    let (a, b) = (self.idx(j, c), self.idx(j + jp, c));
-                    self.ab.swap(a, b);
-                }
-            }
-            if km > 0 {
-                let inv = 1.0 / pivot;
-                for p in 1..=km {
-                    self.ab[base + p] *= inv;
-                }
-                // Rank-one update of columns j+1..=ju, rows j+1..=j+km (contiguous in each
-                // column); column j (the multipliers) lies before them in the storage.
-                let ldab = self.ldab;
-                let (left, right) = self.ab.split_at_mut((j + 1) * ldab);
-                let multipliers = &left[base + 1..=base + km];
-                for c in j + 1..=ju {
-                    let top = (c - j - 1) * ldab + kl + ku + j - c;
-                    let u = right[top];
-                    if u != 0.0 {
-                        let column = &mut right[top + 1..=top + km];
-                        for (a, l) in column.iter_mut().zip(multipliers) {
-                            *a -= l * u;
-                        }
-                    }
-                }
+        let (n, kl, ku, ldab) = (self.n, self.kl, self.ku, self.ldab);
+        // kl = ku = 3 (beams, two DOFs per node) with compile-time widths: the loops over
+        // the band unroll. The arithmetic is the same in both branches.
+        if kl == 3 && ku == 3 {
+            factor_fixed::<3, 3>(n, &mut self.ab, &mut self.ipiv)?;
+        } else {
+            // Last column touched by the row interchanges so far (LAPACK's JU).
+            let mut ju = 0usize;
+            for j in 0..n {
+                let km = kl.min(n - 1 - j);
+                self.ipiv[j] = eliminate(&mut self.ab, ldab, kl + ku, ku, n, j, km, &mut ju)?;
             }
         }
-        if let Some(bad) = self.ab.iter().position(|v| !v.is_finite()) {
+        // Non-short-circuiting fold: vectorises, one pass.
+        if self.ab.iter().fold(false, |bad, v| bad | !v.is_finite()) {
+            let bad = self.ab.iter().position(|v| !v.is_finite()).unwrap_or(0);
             return Err(format!(
                 "non-finite factor entry (column {}): overflow",
-                bad / self.ldab
+                bad / ldab
             ));
         }
         Ok(())
@@ -171,7 +169,7 @@ impl BandLu {
 
     /// Solves `A x = b` in place (`b` ← `x`). Errors if `b` has the wrong length.
     pub fn solve_in_place(&self, b: &mut [f64]) -> Result<(), String> {
-        let (n, kl) = (self.n, self.kl);
+        let n = self.n;
         if b.len() != n {
             return Err(format!(
                 "right-hand side has {} entries, matrix order is {n}",
@@ -181,36 +179,161 @@ impl BandLu {
         if n == 0 {
             return Ok(());
         }
-        // L y = P b, interchanges applied step by step.
-        for j in 0..n - 1 {
-            let l = self.ipiv[j];
-            if l != j {
-                b.swap(l, j);
-            }
-            let bj = b[j];
-            if bj != 0.0 {
-                let base = self.idx(j, j);
-                let km = kl.min(n - 1 - j);
-                for p in 1..=km {
-                    b[j + p] -= self.ab[base + p] * bj;
-                }
-            }
-        }
-        // U x = y, U with kl + ku super-diagonals.
-        let kv = self.kl + self.ku;
-        for j in (0..n).rev() {
-            let col = &self.ab[j * self.ldab..j * self.ldab + kv + 1];
-            let xj = b[j] / col[kv];
-            b[j] = xj;
-            if xj != 0.0 {
-                let i0 = j.saturating_sub(kv);
-                let (targets, above) = (&mut b[i0..j], &col[kv + i0 - j..kv]);
-                for (t, a) in targets.iter_mut().zip(above) {
-                    *t -= a * xj;
-                }
-            }
+        if self.kl == 3 && self.ku == 3 {
+            solve_fixed::<3, 3>(n, &self.ab, &self.ipiv, b);
+        } else {
+            solve_generic(n, self.kl, self.ku, &self.ab, &self.ipiv, b);
         }
         Ok(())
+    }
+}
+
+/// Step `j` of the factorisation (DGBTF2): pivot search in column `j` (rows `j ..= j + km`),
+/// interchange of rows `j` and the pivot row in columns `j ..= ju`, scaling of the
+/// multipliers and rank-one update of columns `j + 1 ..= ju`. Returns the pivot row.
+/// Inlined so that a constant `km` (and `ldab`, `kv`, `ku`) unrolls the loops.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn eliminate(
+    ab: &mut [f64],
+    ldab: usize,
+    kv: usize,
+    ku: usize,
+    n: usize,
+    j: usize,
+    km: usize,
+    ju: &mut usize,
+) -> Result<usize, String> {
+    let base = j * ldab + kv;
+    // Pivot: largest |A(j + p, j)|, p = 0..=km.
+    let column = &ab[base..=base + km];
+    let mut jp = 0;
+    let mut best = column[0].abs();
+    for (p, v) in column.iter().enumerate().skip(1) {
+        if v.abs() > best {
+            best = v.abs();
+            jp = p;
+        }
+    }
+    let pivot = column[jp];
+    if pivot == 0.0 {
+        return Err(format!(
+            "exactly zero pivot in column {j}: matrix is singular"
+        ));
+    }
+    *ju = (*ju).max((j + ku + jp).min(n - 1));
+    let ju = *ju;
+    if jp != 0 {
+        for c in j..=ju {
+            let top = c * ldab + kv + j - c;
+            ab.swap(top, top + jp);
+        }
+    }
+    if km > 0 {
+        let inv = 1.0 / pivot;
+        // Rank-one update of columns j+1..=ju, rows j+1..=j+km (contiguous in each
+        // column); column j (the multipliers) lies before them in the storage.
+        let (left, right) = ab.split_at_mut((j + 1) * ldab);
+        let multipliers = &mut left[base + 1..=base + km];
+        multipliers.iter_mut().for_each(|l| *l *= inv);
+        let multipliers = &*multipliers;
+        for c in j + 1..=ju {
+            let top = (c - j - 1) * ldab + kv + j - c;
+            let u = right[top];
+            if u != 0.0 {
+                let column = &mut right[top + 1..=top + km];
+                for (a, l) in column.iter_mut().zip(multipliers) {
+                    *a -= l * u;
+                }
+            }
+        }
+    }
+    Ok(j + jp)
+}
+
+/// The factorisation with compile-time band widths (full-width steps in the interior).
+fn factor_fixed<const KL: usize, const KU: usize>(
+    n: usize,
+    ab: &mut [f64],
+    ipiv: &mut [usize],
+) -> Result<(), String> {
+    let (kv, ldab) = (KL + KU, 2 * KL + KU + 1);
+    let mut ju = 0usize;
+    for (j, pivot_row) in ipiv.iter_mut().enumerate() {
+        *pivot_row = if j + KL < n {
+            eliminate(ab, ldab, kv, KU, n, j, KL, &mut ju)?
+        } else {
+            eliminate(ab, ldab, kv, KU, n, j, n - 1 - j, &mut ju)?
+        };
+    }
+    Ok(())
+}
+
+/// Forward step `j` of the solve: interchange, then `b[j + p] −= L(j + p, j) b[j]`,
+/// `p = 1..=km`.
+#[inline(always)]
+fn forward(ab: &[f64], ldab: usize, kv: usize, ipiv: &[usize], b: &mut [f64], j: usize, km: usize) {
+    let l = ipiv[j];
+    if l != j {
+        b.swap(l, j);
+    }
+    let bj = b[j];
+    if bj != 0.0 {
+        let base = j * ldab + kv;
+        let (targets, multipliers) = (&mut b[j + 1..=j + km], &ab[base + 1..=base + km]);
+        for (t, m) in targets.iter_mut().zip(multipliers) {
+            *t -= m * bj;
+        }
+    }
+}
+
+/// Backward step `j` of the solve: `x_j = b_j / U(j, j)`, then `b[i] −= U(i, j) x_j` for the
+/// `width` rows above `j`.
+#[inline(always)]
+fn backward(ab: &[f64], ldab: usize, kv: usize, b: &mut [f64], j: usize, width: usize) {
+    let column = &ab[j * ldab..j * ldab + kv + 1];
+    let xj = b[j] / column[kv];
+    b[j] = xj;
+    if xj != 0.0 {
+        let (targets, above) = (&mut b[j - width..j], &column[kv - width..kv]);
+        for (t, a) in targets.iter_mut().zip(above) {
+            *t -= a * xj;
+        }
+    }
+}
+
+fn solve_generic(n: usize, kl: usize, ku: usize, ab: &[f64], ipiv: &[usize], b: &mut [f64]) {
+    let (kv, ldab) = (kl + ku, 2 * kl + ku + 1);
+    // L y = P b, interchanges applied step by step.
+    for j in 0..n - 1 {
+        forward(ab, ldab, kv, ipiv, b, j, kl.min(n - 1 - j));
+    }
+    // U x = y, U with kl + ku super-diagonals.
+    for j in (0..n).rev() {
+        backward(ab, ldab, kv, b, j, kv.min(j));
+    }
+}
+
+fn solve_fixed<const KL: usize, const KU: usize>(
+    n: usize,
+    ab: &[f64],
+    ipiv: &[usize],
+    b: &mut [f64],
+) {
+    let (kv, ldab) = (KL + KU, 2 * KL + KU + 1);
+    for j in 0..n - 1 {
+        if j + KL < n {
+            forward(ab, ldab, kv, ipiv, b, j, KL);
+        } else {
+            forward(ab, ldab, kv, ipiv, b, j, n - 1 - j);
+        }
+    }
+    for j in (0..n).rev() {
+        if j >= kv {
+            backward(ab, ldab, kv, b, j, kv);
+        } else {
+            backward(ab, ldab, kv, b, j, j);
+        }
     }
 }
 

@@ -206,7 +206,7 @@ pub(crate) fn modal_projections_with_stats(
     // Pass 1: every mode on its own, except groups of (nearly) multiple banded eigenvalues.
     // The groups are independent: contiguous runs of them go to the threads of rayon's
     // pool, each with its own factorisation storage.
-    let mut lu: Option<BandLu> = None;
+    let mut workspace = Workspace::new(n);
     let mut modes: Vec<Option<ModeResult>> = (0..n).map(|_| None).collect();
     let mut first_pass_clusters = std::collections::HashSet::new();
     let mut groups = Vec::new();
@@ -239,10 +239,10 @@ pub(crate) fn modal_projections_with_stats(
         let results: Vec<Result<Stats>> = slices
             .into_par_iter()
             .map(|(run, offset, slice)| {
-                let mut local_lu: Option<BandLu> = None;
+                let mut workspace = Workspace::new(n);
                 let mut local = Stats::default();
                 for &(lo, hi) in run {
-                    solver.group_into(lo, hi, rows, &mut local_lu, slice, offset, &mut local)?;
+                    solver.group_into(lo, hi, rows, &mut workspace, slice, offset, &mut local)?;
                 }
                 Ok(local)
             })
@@ -289,7 +289,7 @@ pub(crate) fn modal_projections_with_stats(
         }
         if end - start > 1 && !first_pass_clusters.contains(&(start, end)) {
             stats.second_pass_clusters += 1;
-            solver.group_into(start, end, rows, &mut lu, &mut modes, 0, &mut stats)?;
+            solver.group_into(start, end, rows, &mut workspace, &mut modes, 0, &mut stats)?;
         }
         start = end;
     }
@@ -342,21 +342,67 @@ pub(crate) fn modal_projections_with_stats(
     Ok((out, stats))
 }
 
-/// The sign convention of `modal()`: tip deflection (DOF `n − 2`) ≥ 0, or, when it is
-/// negligible, the largest-magnitude entry positive.
-fn apply_sign_convention(x: &mut [f64]) {
+/// The projections `rows[r] · x` with the sign convention of `modal()` applied to `x`: tip
+/// deflection (DOF `n − 2`) ≥ 0, or, when it is negligible, the largest-magnitude entry
+/// positive. One pass over `x` (the dots and the norm interleaved); flipping the sign of a
+/// dot is exact, so this equals flipping `x` first.
+fn signed_projections(rows: &[&[f64]], x: &[f64]) -> Vec<f64> {
     let n = x.len();
+    let mut projections = vec![0.0; rows.len()];
+    let (mut squares, mut largest) = (0.0, 0.0f64);
+    // The dots are interleaved (independent sums), each summed in sequential order.
+    for (i, &xi) in x.iter().enumerate() {
+        squares += xi * xi;
+        // The last entry of largest magnitude, as `Iterator::max_by`.
+        if xi.abs() >= largest.abs() {
+            largest = xi;
+        }
+        for (p, row) in projections.iter_mut().zip(rows) {
+            *p += row[i] * xi;
+        }
+    }
     let tip = if n >= 2 { x[n - 2] } else { 0.0 };
-    let reference = if tip.abs() > 1e-12 * norm2(x) {
+    let reference = if tip.abs() > 1e-12 * squares.sqrt() {
         tip
+    } else if n > 0 {
+        largest
     } else {
-        *x.iter()
-            .max_by(|a, b| a.abs().total_cmp(&b.abs()))
-            .unwrap_or(&1.0)
+        1.0
     };
     if reference < 0.0 {
-        x.iter_mut().for_each(|v| *v = -*v);
+        projections.iter_mut().for_each(|p| *p = -*p);
     }
+    projections
+}
+
+/// Per-thread storage: the factorisation and the vectors of a singleton mode (no allocation
+/// per mode).
+struct Workspace {
+    lu: Option<BandLu>,
+    x: Vec<f64>,
+    mx: Vec<f64>,
+    y: Vec<f64>,
+    my: Vec<f64>,
+}
+
+impl Workspace {
+    fn new(n: usize) -> Workspace {
+        Workspace {
+            lu: None,
+            x: vec![0.0; n],
+            mx: vec![0.0; n],
+            y: vec![0.0; n],
+            my: vec![0.0; n],
+        }
+    }
+}
+
+/// A singleton mode's results; its vector is left in [`Workspace::x`].
+struct Single {
+    theta: f64,
+    residual: f64,
+    error: f64,
+    ok: bool,
 }
 
 /// One computed eigenpair (the vector still attached).
@@ -397,26 +443,32 @@ impl Solver<'_> {
         lo: usize,
         hi: usize,
         rows: &[&[f64]],
-        lu: &mut Option<BandLu>,
+        workspace: &mut Workspace,
         modes: &mut [Option<ModeResult>],
         offset: usize,
         stats: &mut Stats,
     ) -> Result<()> {
         stats.clusters += 1;
         stats.largest_cluster = stats.largest_cluster.max(hi - lo);
-        let pairs = if hi - lo == 1 {
-            vec![self.singleton(lo, lu, stats)?]
-        } else {
-            self.cluster(lo, hi, lu, stats)?
-        };
-        for (k, mut pair) in (lo..hi).zip(pairs) {
-            apply_sign_convention(&mut pair.x);
+        if hi - lo == 1 {
+            let single = self.singleton(lo, workspace, stats)?;
+            modes[lo - offset] = Some(ModeResult {
+                theta: single.theta,
+                error: single.error,
+                residual: single.residual,
+                ok: single.ok,
+                projections: signed_projections(rows, &workspace.x),
+            });
+            return Ok(());
+        }
+        let pairs = self.cluster(lo, hi, &mut workspace.lu, stats)?;
+        for (k, pair) in (lo..hi).zip(pairs) {
             modes[k - offset] = Some(ModeResult {
                 theta: pair.theta,
                 error: pair.error,
                 residual: pair.residual,
                 ok: pair.ok,
-                projections: rows.iter().map(|r| crate::model::dot(r, &pair.x)).collect(),
+                projections: signed_projections(rows, &pair.x),
             });
         }
         Ok(())
@@ -430,12 +482,12 @@ impl Solver<'_> {
         let (k, m) = (self.k, self.m);
         for attempt in 0..4 {
             stats.factorisations += 1;
-            let entry = |i: usize, j: usize| k.get(i, j) - s * m.get(i, j);
-            let result = match lu.as_mut() {
-                Some(f) => f.refactor(entry),
-                None => BandLu::factor(self.n, self.b, self.b, entry).map(|f| {
-                    *lu = Some(f);
-                }),
+            // The band of K − s M straight from the two band arrays (b = 3 with a constant
+            // width: the column loops unroll).
+            let result = if self.b == 3 {
+                factor_shifted(lu, self.n, 3, &k.data, &m.data, s)
+            } else {
+                factor_shifted(lu, self.n, self.b, &k.data, &m.data, s)
             };
             match result {
                 Ok(()) => return Ok(()),
@@ -514,27 +566,16 @@ impl Solver<'_> {
     }
 
     fn start_vector(&self, mode: usize) -> Vec<f64> {
-        let mut state =
-            0x9E37_79B9_7F4A_7C15u64 ^ (mode as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
-        (0..self.n)
-            .map(|_| {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-            })
-            .collect()
+        let mut x = vec![0.0; self.n];
+        start_vector_into(mode, &mut x);
+        x
     }
 
     /// Rayleigh quotient of `x` and its relative rounding bound `β_RQ`; leaves `K x` in
     /// `kx` and `M x` in `mx`.
     fn rayleigh_quotient(&self, x: &[f64], kx: &mut [f64], mx: &mut [f64]) -> (f64, f64) {
-        self.k.matvec(x, kx);
-        let xkx = dot(x, kx);
-        self.m.matvec(x, mx);
-        let xmx = dot(x, mx);
-        let ak = self.k.abs_quadratic_form(x);
-        let am = self.m.abs_quadratic_form(x);
+        let (xkx, ak) = self.k.matvec_forms(x, kx);
+        let (xmx, am) = self.m.matvec_forms(x, mx);
         let bound = (2 * self.b + 1) as f64 * f64::EPSILON * (ak / xkx.abs() + am / xmx);
         (xkx / xmx, bound)
     }
@@ -565,32 +606,27 @@ impl Solver<'_> {
     /// Usually the banded eigenvalue is far closer to λ_k than the gap and one or two solves
     /// suffice; slow convergence switches to Rayleigh-quotient shifts, and a mode that leaves
     /// its interval is flagged (`ok = false`) for pass 2.
-    fn singleton(&self, k: usize, lu: &mut Option<BandLu>, stats: &mut Stats) -> Result<Pair> {
-        let n = self.n;
+    fn singleton(&self, k: usize, ws: &mut Workspace, stats: &mut Stats) -> Result<Single> {
         let lambda = self.lambdas[k];
-        self.factor(lambda, lu, stats)?;
+        self.factor(lambda, &mut ws.lu, stats)?;
+        let Workspace { lu, x, mx, y, my } = ws;
         let mut lu = std::borrow::Cow::Borrowed(lu.as_ref().ok_or_else(|| Error::Numerical {
             stage: STAGE,
             detail: "no factorisation".into(),
         })?);
         // x M-normalised and mx = M x throughout.
-        let mut x = self.start_vector(k);
-        let mut mx = vec![0.0; n];
-        self.m.matvec(&x, &mut mx);
-        let q = dot(&x, &mx);
+        start_vector_into(k, x);
+        let q = self.m.matvec_dot(x, mx);
         let s = 1.0 / q.sqrt();
         x.iter_mut().for_each(|v| *v *= s);
         mx.iter_mut().for_each(|v| *v *= s);
-        let mut y = vec![0.0; n];
-        let mut my = vec![0.0; n];
         for iteration in 0..MAX_ITERATIONS {
             stats.solves += 1;
-            y.copy_from_slice(&mx);
-            lu.solve_in_place(&mut y)
-                .map_err(|detail| Error::Numerical {
-                    stage: STAGE,
-                    detail,
-                })?;
+            y.copy_from_slice(mx);
+            lu.solve_in_place(y).map_err(|detail| Error::Numerical {
+                stage: STAGE,
+                detail,
+            })?;
             let big = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             if !(big > 0.0 && big.is_finite()) {
                 return Err(Error::Numerical {
@@ -598,9 +634,13 @@ impl Solver<'_> {
                     detail: format!("mode {}: inverse iteration broke down", k + 1),
                 });
             }
-            y.iter_mut().for_each(|v| *v /= big);
-            self.m.matvec(&y, &mut my);
-            let q = dot(&y, &my);
+            // y ← y / big and yᵀ M x in one pass
+            let mut ymx = 0.0;
+            for (v, w) in y.iter_mut().zip(mx.iter()) {
+                *v /= big;
+                ymx += *v * w;
+            }
+            let q = self.m.matvec_dot(y, my);
             if q.is_nan() || q <= 0.0 {
                 return Err(Error::Numerical {
                     stage: STAGE,
@@ -608,13 +648,13 @@ impl Solver<'_> {
                 });
             }
             // Scale to M-norm 1 with the sign of the previous iterate.
-            let s = dot(&y, &mx).signum() / q.sqrt();
+            let s = ymx.signum() / q.sqrt();
             let mut change = 0.0;
-            for i in 0..n {
-                let (xi, mxi) = (s * y[i], s * my[i]);
-                change += (xi - x[i]) * (mxi - mx[i]);
-                x[i] = xi;
-                mx[i] = mxi;
+            for (((xi, mxi), yi), myi) in x.iter_mut().zip(mx.iter_mut()).zip(&*y).zip(&*my) {
+                let (a, b) = (s * yi, s * myi);
+                change += (a - *xi) * (b - *mxi);
+                *xi = a;
+                *mxi = b;
             }
             let change = change.max(0.0).sqrt();
             if iteration > 0 && change < CONVERGED {
@@ -624,7 +664,7 @@ impl Solver<'_> {
                 // Slow convergence: the banded eigenvalue is not close enough; continue with
                 // the Rayleigh quotient as shift (Rayleigh-quotient iteration) while it stays
                 // inside this mode's interval.
-                let (rq, _) = self.rayleigh_quotient(&x, &mut y, &mut my);
+                let (rq, _) = self.rayleigh_quotient(x, y, my);
                 if (rq - lambda).abs() < self.half_gap(k, k + 1) {
                     stats.shift_updates += 1;
                     let mut f = Some(BandLu::clone(&lu));
@@ -635,8 +675,8 @@ impl Solver<'_> {
                 }
             }
         }
-        let (mut kx, mut mx) = (y, my);
-        let (rq, rq_bound) = self.rayleigh_quotient(&x, &mut kx, &mut mx);
+        let (kx, mx) = (y, my);
+        let (rq, rq_bound) = self.rayleigh_quotient(x, kx, mx);
         let ok = (rq - lambda).abs() < self.half_gap(k, k + 1);
         let (theta, error) = if rq_bound < self.band_bound(k) {
             stats.rayleigh_quotient_modes += 1;
@@ -649,10 +689,9 @@ impl Solver<'_> {
         } else {
             (lambda, self.band_bound(k) * lambda)
         };
-        let residual = self.residual(theta, &x, &kx, &mx);
-        Ok(Pair {
+        let residual = self.residual(theta, x, kx, mx);
+        Ok(Single {
             theta,
-            x,
             residual,
             error,
             ok,
@@ -787,13 +826,13 @@ impl Solver<'_> {
 
     /// Relative residual `‖(K − θ M) x‖₂ / (‖K‖∞ ‖x‖₂)` from `kx = K x`, `mx = M x`.
     fn residual(&self, theta: f64, x: &[f64], kx: &[f64], mx: &[f64]) -> f64 {
-        let r: f64 = kx
-            .iter()
-            .zip(mx)
-            .map(|(a, b)| (a - theta * b).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        r / (self.k_norm * norm2(x))
+        // ‖K x − θ M x‖² and ‖x‖² in one pass
+        let (mut r, mut xx) = (0.0, 0.0);
+        for ((a, b), v) in kx.iter().zip(mx).zip(x) {
+            r += (a - theta * b).powi(2);
+            xx += v * v;
+        }
+        r.sqrt() / (self.k_norm * xx.sqrt())
     }
 }
 
@@ -801,8 +840,54 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-fn norm2(x: &[f64]) -> f64 {
-    dot(x, x).sqrt()
+/// The deterministic pseudo-random start vector of `mode` (entries in `[−1, 1)`).
+fn start_vector_into(mode: usize, x: &mut [f64]) {
+    let mut state = 0x9E37_79B9_7F4A_7C15u64 ^ (mode as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+    for v in x.iter_mut() {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        *v = ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0;
+    }
+}
+
+/// LU of the band of `K − s M` (lower band storage `k`, `m` of half-bandwidth `b`, as in
+/// [`SymBand`]) into `lu`, its storage reused when present. Inlined so that a constant `b`
+/// unrolls the column loops.
+#[inline(always)]
+fn factor_shifted(
+    lu: &mut Option<BandLu>,
+    n: usize,
+    b: usize,
+    k: &[f64],
+    m: &[f64],
+    s: f64,
+) -> std::result::Result<(), String> {
+    let w = b + 1;
+    // Column j of the LU storage: rows 0..b fill-in space, kv − d ↦ A(j − d, j) = lower
+    // entry (j, j − d), kv + d ↦ A(j + d, j). Entries past the matrix are stored zeros.
+    let fill = |j: usize, column: &mut [f64]| {
+        let (fill_in, band) = column.split_at_mut(b);
+        fill_in.fill(0.0);
+        for d in 1..=b {
+            band[b - d] = if j >= d {
+                let i = (j - d) * w + d;
+                k[i] - s * m[i]
+            } else {
+                0.0
+            };
+        }
+        let (kj, mj) = (&k[j * w..j * w + w], &m[j * w..j * w + w]);
+        for ((t, kd), md) in band[b..].iter_mut().zip(kj).zip(mj) {
+            *t = kd - s * md;
+        }
+    };
+    match lu.as_mut() {
+        Some(f) => f.refactor_columns(fill),
+        None => BandLu::from_columns(n, b, b, fill).map(|f| {
+            *lu = Some(f);
+        }),
+    }
 }
 
 /// Symmetric band matrix, lower band storage `data[j (b + 1) + d] = A(j + d, j)`.
@@ -824,45 +909,40 @@ impl SymBand {
         SymBand { n, b, data }
     }
 
-    #[inline(always)]
-    fn get(&self, i: usize, j: usize) -> f64 {
-        let (i, j) = if i >= j { (i, j) } else { (j, i) };
-        if i - j <= self.b {
-            self.data[j * (self.b + 1) + i - j]
-        } else {
-            0.0
-        }
-    }
-
     /// `y = A x`.
     fn matvec(&self, x: &[f64], y: &mut [f64]) {
-        let (n, b) = (self.n, self.b);
-        y.iter_mut().for_each(|v| *v = 0.0);
-        for j in 0..n {
-            let col = &self.data[j * (b + 1)..(j + 1) * (b + 1)];
-            let xj = x[j];
-            let mut s = col[0] * xj;
-            for d in 1..=b.min(n - 1 - j) {
-                y[j + d] += col[d] * xj;
-                s += col[d] * x[j + d];
-            }
-            y[j] += s;
-        }
+        self.apply::<false>(x, y);
     }
 
-    /// `|x|ᵀ |A| |x|`.
-    fn abs_quadratic_form(&self, x: &[f64]) -> f64 {
+    /// `y = A x`, returns `xᵀ y` (summed in index order, as [`dot`]).
+    fn matvec_dot(&self, x: &[f64], y: &mut [f64]) -> f64 {
+        self.apply::<true>(x, y).0
+    }
+
+    /// `y = A x`, returns `xᵀ y` and `|x|ᵀ |A| |x|`, in one pass.
+    fn matvec_forms(&self, x: &[f64], y: &mut [f64]) -> (f64, f64) {
+        self.apply::<true>(x, y)
+    }
+
+    /// `y = A x` column by column; with `FORMS` also `xᵀ y` and `|x|ᵀ |A| |x|` (the latter
+    /// only used by `matvec_forms`; the compiler drops it where unused).
+    #[inline(always)]
+    fn apply<const FORMS: bool>(&self, x: &[f64], y: &mut [f64]) -> (f64, f64) {
         let (n, b) = (self.n, self.b);
-        let mut s = 0.0;
-        for j in 0..n {
-            let col = &self.data[j * (b + 1)..(j + 1) * (b + 1)];
-            let xj = x[j].abs();
-            s += col[0].abs() * xj * xj;
-            for d in 1..=b.min(n - 1 - j) {
-                s += 2.0 * col[d].abs() * xj * x[j + d].abs();
+        y.iter_mut().for_each(|v| *v = 0.0);
+        let mut forms = (0.0, 0.0);
+        if b == 3 {
+            // constant width in the interior: the loops unroll
+            for j in 0..n {
+                let width = if j + 3 < n { 3 } else { n - 1 - j };
+                band_column::<FORMS>(&self.data, 3, x, y, j, width, &mut forms);
+            }
+        } else {
+            for j in 0..n {
+                band_column::<FORMS>(&self.data, b, x, y, j, b.min(n - 1 - j), &mut forms);
             }
         }
-        s
+        forms
     }
 
     /// `‖A‖∞` (= `‖A‖₁`, symmetric).
@@ -878,6 +958,40 @@ impl SymBand {
             }
         }
         rows.into_iter().fold(0.0, f64::max)
+    }
+}
+
+/// Column `j` of the symmetric band product `y = A x` (lower band storage of half-bandwidth
+/// `b`, `width = min(b, n − 1 − j)` entries below the diagonal): `y[j + d] += A(j + d, j) x_j`
+/// and `y[j] += Σ_d A(j + d, j) x_{j + d}`, after which `y[j]` is final. With `FORMS`,
+/// `forms.0 += x_j y_j` and `forms.1 += |A(j, j)| x_j² + Σ_d 2 |A(j + d, j)| |x_j| |x_{j + d}|`.
+#[inline(always)]
+fn band_column<const FORMS: bool>(
+    data: &[f64],
+    b: usize,
+    x: &[f64],
+    y: &mut [f64],
+    j: usize,
+    width: usize,
+    forms: &mut (f64, f64),
+) {
+    let column = &data[j * (b + 1)..j * (b + 1) + width + 1];
+    let xs = &x[j..=j + width];
+    let ys = &mut y[j..=j + width];
+    let xj = xs[0];
+    let mut s = column[0] * xj;
+    for ((yv, xv), a) in ys[1..].iter_mut().zip(&xs[1..]).zip(&column[1..]) {
+        *yv += a * xj;
+        s += a * xv;
+    }
+    ys[0] += s;
+    if FORMS {
+        forms.0 += xj * ys[0];
+        let axj = xj.abs();
+        forms.1 += column[0].abs() * axj * axj;
+        for (xv, a) in xs[1..].iter().zip(&column[1..]) {
+            forms.1 += 2.0 * a.abs() * axj * xv.abs();
+        }
     }
 }
 
@@ -1045,6 +1159,61 @@ mod tests {
         }
     }
 
+    /// Regression dump: `SMARTBEAM_DUMP=file` writes the frequencies and projections (1000
+    /// elements unless `SMARTBEAM_ELEMENTS`) if `file` does not exist, else compares against
+    /// it and prints the largest relative differences.
+    #[test]
+    #[ignore = "regression dump; run in release mode with --ignored --nocapture"]
+    fn modal_projections_dump() {
+        let Ok(path) = std::env::var("SMARTBEAM_DUMP") else {
+            return;
+        };
+        let elements = std::env::var("SMARTBEAM_ELEMENTS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1000);
+        let model = paper_model(Theory::Timoshenko, elements);
+        let rows: Vec<&[f64]> = vec![
+            &model.actuator,
+            &model.tip_deflection_row,
+            &model.tip_rotation_row,
+            &model.tip_slope_row,
+            &model.sensor_charge_rows[0],
+        ];
+        let p = modal_projections(&model, &rows).unwrap();
+        let mut values = p.angular_frequencies.clone();
+        for r in &p.projections {
+            values.extend_from_slice(r);
+        }
+        let path = std::path::Path::new(&path);
+        if !path.exists() {
+            let text: Vec<String> = values.iter().map(|v| format!("{:e}", v)).collect();
+            std::fs::write(path, text.join("\n")).unwrap();
+            return;
+        }
+        let old: Vec<f64> = std::fs::read_to_string(path)
+            .unwrap()
+            .lines()
+            .map(|l| l.parse().unwrap())
+            .collect();
+        assert_eq!(old.len(), values.len());
+        let n = p.angular_frequencies.len();
+        let freq = (0..n)
+            .map(|k| (values[k] - old[k]).abs() / old[k])
+            .fold(0.0, f64::max);
+        eprintln!("frequencies: max relative difference {freq:.2e}");
+        for r in 0..rows.len() {
+            let range = n * (r + 1)..n * (r + 2);
+            let scale = old[range.clone()]
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            let diff = range
+                .map(|i| (values[i] - old[i]).abs())
+                .fold(0.0, f64::max);
+            eprintln!("row {r}: max difference / max |p| = {:.2e}", diff / scale);
+        }
+    }
+
     /// `SMARTBEAM_ELEMENTS=10000 cargo test --release --lib -- --ignored --nocapture
     /// modal_projections_timing`
     #[test]
@@ -1062,23 +1231,63 @@ mod tests {
             &model.tip_slope_row,
             &model.sensor_charge_rows[0],
         ];
-        let t = std::time::Instant::now();
-        let lambdas = crate::banded::banded_generalized_eigenvalues(
-            model.stiffness.as_ref(),
-            model.mass.as_ref(),
-            HALF_BANDWIDTH,
-        )
-        .unwrap();
-        let banded = t.elapsed().as_secs_f64();
-        let t = std::time::Instant::now();
-        let (p, stats) = modal_projections_with_stats(&model, &rows).unwrap();
-        let total = t.elapsed().as_secs_f64();
+        // Process CPU time (user + system, all threads) from /proc/self/stat, in seconds.
+        let cpu = || -> f64 {
+            let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+            let fields: Vec<&str> = stat
+                .rsplit_once(')')
+                .map_or("", |(_, rest)| rest)
+                .split_whitespace()
+                .collect();
+            let ticks = |i: usize| fields.get(i).and_then(|v| v.parse::<f64>().ok());
+            ticks(11)
+                .zip(ticks(12))
+                .map_or(f64::NAN, |(u, s)| (u + s) / 100.0)
+        };
+        let repeat: usize = std::env::var("SMARTBEAM_REPEAT")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1);
+        let median = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        let (mut banded_wall, mut banded_cpu, mut total_wall, mut total_cpu) =
+            (vec![], vec![], vec![], vec![]);
+        for _ in 0..repeat {
+            let (t, c) = (std::time::Instant::now(), cpu());
+            let lambdas = crate::banded::banded_generalized_eigenvalues(
+                model.stiffness.as_ref(),
+                model.mass.as_ref(),
+                HALF_BANDWIDTH,
+            )
+            .unwrap();
+            banded_wall.push(t.elapsed().as_secs_f64());
+            banded_cpu.push(cpu() - c);
+            let (t, c) = (std::time::Instant::now(), cpu());
+            let (p, stats) = modal_projections_with_stats(&model, &rows).unwrap();
+            total_wall.push(t.elapsed().as_secs_f64());
+            total_cpu.push(cpu() - c);
+            eprintln!(
+                "{elements} elements ({} DOFs): modal_projections {:.3} s wall, {:.2} s CPU \
+                 (banded eigenvalues alone {:.3} s wall, {:.2} s CPU), max residual {:.1e}, \
+                 λ ratio {:.1e}, {stats:?}",
+                model.dofs(),
+                total_wall.last().unwrap(),
+                total_cpu.last().unwrap(),
+                banded_wall.last().unwrap(),
+                banded_cpu.last().unwrap(),
+                p.max_residual,
+                lambdas[lambdas.len() - 1] / lambdas[0]
+            );
+        }
         eprintln!(
-            "{elements} elements ({} DOFs): modal_projections {total:.2} s (banded eigenvalues \
-             alone {banded:.2} s), max residual {:.1e}, λ ratio {:.1e}, {stats:?}",
-            model.dofs(),
-            p.max_residual,
-            lambdas[lambdas.len() - 1] / lambdas[0]
+            "median of {repeat}: modal_projections {:.3} s wall, {:.2} s CPU; banded \
+             eigenvalues {:.3} s wall, {:.2} s CPU",
+            median(total_wall),
+            median(total_cpu),
+            median(banded_wall),
+            median(banded_cpu)
         );
     }
 }

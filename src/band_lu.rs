@@ -180,7 +180,7 @@ impl BandLu {
             return Ok(());
         }
         if self.kl == 3 && self.ku == 3 {
-            solve_fixed::<3, 3>(n, &self.ab, &self.ipiv, b);
+            solve_3_3(n, &self.ab, &self.ipiv, b);
         } else {
             solve_generic(n, self.kl, self.ku, &self.ab, &self.ipiv, b);
         }
@@ -314,25 +314,86 @@ fn solve_generic(n: usize, kl: usize, ku: usize, ab: &[f64], ipiv: &[usize], b: 
     }
 }
 
-fn solve_fixed<const KL: usize, const KU: usize>(
-    n: usize,
-    ab: &[f64],
-    ipiv: &[usize],
-    b: &mut [f64],
-) {
-    let (kv, ldab) = (KL + KU, 2 * KL + KU + 1);
-    for j in 0..n - 1 {
-        if j + KL < n {
-            forward(ab, ldab, kv, ipiv, b, j, KL);
-        } else {
-            forward(ab, ldab, kv, ipiv, b, j, n - 1 - j);
+/// The solve for kl = ku = 3 with the active entries of `b` held in local variables
+/// (registers) in the interior: the critical path per row loses a store and a load. The
+/// zero tests of the generic solve are dropped (a zero times a finite factor changes
+/// nothing). (Multiplying by precomputed reciprocals of the diagonal of `U` instead of
+/// dividing was faster still, but its extra rounding per row was measurable: the
+/// completeness identity of `tests/modal_projections_against_dense.rs` at 50
+/// Euler–Bernoulli elements went from 1.8e-12 to 1.8e-11.)
+fn solve_3_3(n: usize, ab: &[f64], ipiv: &[usize], b: &mut [f64]) {
+    const KL: usize = 3;
+    const KV: usize = 6;
+    const LDAB: usize = 10;
+    // L y = P b: window w[p] = b[j + p], p = 0..=3.
+    let mut j0 = 0;
+    if n > KL + 1 {
+        let mut w = [b[0], b[1], b[2], b[3]];
+        for j in 0..n - KL - 1 {
+            match ipiv[j] - j {
+                1 => w.swap(0, 1),
+                2 => w.swap(0, 2),
+                3 => w.swap(0, 3),
+                _ => {}
+            }
+            let bj = w[0];
+            b[j] = bj;
+            let m: &[f64; 3] = ab[j * LDAB + KV + 1..j * LDAB + KV + 1 + KL]
+                .try_into()
+                .expect("3 multipliers");
+            w = [
+                w[1] - m[0] * bj,
+                w[2] - m[1] * bj,
+                w[3] - m[2] * bj,
+                b[j + KL + 1],
+            ];
+        }
+        j0 = n - KL - 1;
+        b[j0..].copy_from_slice(&w);
+    }
+    for j in j0..n - 1 {
+        forward(ab, LDAB, KV, ipiv, b, j, KL.min(n - 1 - j));
+    }
+    // U x = y: window v[d] = b[j − d], d = 0..=6.
+    let mut j1 = n;
+    if n > KV + 1 {
+        let mut v = [
+            b[n - 1],
+            b[n - 2],
+            b[n - 3],
+            b[n - 4],
+            b[n - 5],
+            b[n - 6],
+            b[n - 7],
+        ];
+        for j in (KV + 1..n).rev() {
+            let u: &[f64; 7] = ab[j * LDAB..j * LDAB + KV + 1]
+                .try_into()
+                .expect("7 entries");
+            let xj = v[0] / u[KV];
+            b[j] = xj;
+            v = [
+                v[1] - u[5] * xj,
+                v[2] - u[4] * xj,
+                v[3] - u[3] * xj,
+                v[4] - u[2] * xj,
+                v[5] - u[1] * xj,
+                v[6] - u[0] * xj,
+                b[j - KV - 1],
+            ];
+        }
+        j1 = KV + 1;
+        for (d, value) in v.iter().enumerate() {
+            b[KV - d] = *value;
         }
     }
-    for j in (0..n).rev() {
-        if j >= kv {
-            backward(ab, ldab, kv, b, j, kv);
-        } else {
-            backward(ab, ldab, kv, b, j, j);
+    for j in (0..j1).rev() {
+        let column = &ab[j * LDAB..j * LDAB + KV + 1];
+        let xj = b[j] / column[KV];
+        b[j] = xj;
+        let width = KV.min(j);
+        for (t, a) in b[j - width..j].iter_mut().zip(&column[KV - width..KV]) {
+            *t -= a * xj;
         }
     }
 }

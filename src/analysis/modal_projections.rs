@@ -924,20 +924,51 @@ impl SymBand {
         self.apply::<true>(x, y)
     }
 
-    /// `y = A x` column by column; with `FORMS` also `xᵀ y` and `|x|ᵀ |A| |x|` (the latter
-    /// only used by `matvec_forms`; the compiler drops it where unused).
+    /// `y = A x`; with `FORMS` also `xᵀ y` and `|x|ᵀ |A| |x|` (the latter only used by
+    /// `matvec_forms`; the compiler drops it where unused).
+    ///
+    /// For `b = 3` row by row: every `y_i` is a sum of seven products, independent of the
+    /// other rows (column by column, each `y_i` is updated four times, a chain of stores and
+    /// loads from one column to the next that made the product latency-bound).
     #[inline(always)]
     fn apply<const FORMS: bool>(&self, x: &[f64], y: &mut [f64]) -> (f64, f64) {
         let (n, b) = (self.n, self.b);
-        y.iter_mut().for_each(|v| *v = 0.0);
         let mut forms = (0.0, 0.0);
-        if b == 3 {
-            // constant width in the interior: the loops unroll
-            for j in 0..n {
-                let width = if j + 3 < n { 3 } else { n - 1 - j };
-                band_column::<FORMS>(&self.data, 3, x, y, j, width, &mut forms);
+        if b == 3 && n >= 7 {
+            let data = &self.data;
+            for i in (0..3).chain(n - 3..n) {
+                band_row::<FORMS>(data, n, x, y, i, &mut forms);
+                if i == 2 {
+                    // interior rows, all seven entries present: A(i, i − d) at
+                    // data[(i − d) 4 + d], A(i, i + d) at data[i 4 + d]
+                    for (i, yi) in y.iter_mut().enumerate().take(n - 3).skip(3) {
+                        let a: &[f64; 16] =
+                            data[(i - 3) * 4..i * 4 + 4].try_into().expect("16 entries");
+                        let xs: &[f64; 7] = x[i - 3..i + 4].try_into().expect("7 entries");
+                        let v = a[3] * xs[0]
+                            + a[6] * xs[1]
+                            + a[9] * xs[2]
+                            + a[12] * xs[3]
+                            + a[13] * xs[4]
+                            + a[14] * xs[5]
+                            + a[15] * xs[6];
+                        *yi = v;
+                        if FORMS {
+                            forms.0 += xs[3] * v;
+                            forms.1 += xs[3].abs()
+                                * (a[3].abs() * xs[0].abs()
+                                    + a[6].abs() * xs[1].abs()
+                                    + a[9].abs() * xs[2].abs()
+                                    + a[12].abs() * xs[3].abs()
+                                    + a[13].abs() * xs[4].abs()
+                                    + a[14].abs() * xs[5].abs()
+                                    + a[15].abs() * xs[6].abs());
+                        }
+                    }
+                }
             }
         } else {
+            y.iter_mut().for_each(|v| *v = 0.0);
             for j in 0..n {
                 band_column::<FORMS>(&self.data, b, x, y, j, b.min(n - 1 - j), &mut forms);
             }
@@ -958,6 +989,35 @@ impl SymBand {
             }
         }
         rows.into_iter().fold(0.0, f64::max)
+    }
+}
+
+/// Row `i` of the product `y = A x` for `b = 3` (lower band storage), any `i < n`; with
+/// `FORMS` adds `x_i y_i` and `|x_i| Σ_j |A(i, j)| |x_j|` to `forms`.
+#[inline(always)]
+fn band_row<const FORMS: bool>(
+    data: &[f64],
+    n: usize,
+    x: &[f64],
+    y: &mut [f64],
+    i: usize,
+    forms: &mut (f64, f64),
+) {
+    let (mut v, mut a) = (0.0, 0.0);
+    for d in (1..=i.min(3)).rev() {
+        let e = data[(i - d) * 4 + d];
+        v += e * x[i - d];
+        a += e.abs() * x[i - d].abs();
+    }
+    for d in 0..=(n - 1 - i).min(3) {
+        let e = data[i * 4 + d];
+        v += e * x[i + d];
+        a += e.abs() * x[i + d].abs();
+    }
+    y[i] = v;
+    if FORMS {
+        forms.0 += x[i] * v;
+        forms.1 += x[i].abs() * a;
     }
 }
 

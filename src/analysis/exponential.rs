@@ -457,8 +457,9 @@ impl ExponentialSum {
         Ok(best)
     }
 
-    /// The local maximum of `|y|` nearest to `time`: a fine-grid scan of `time ± width`,
-    /// then golden-section refinement. A heuristic used to follow a known peak while a
+    /// The local maximum of `|y|` nearest to `time`: a fine-grid scan of `time ± width`
+    /// (moved on while its largest sample is on its edge), then Newton refinement
+    /// (`refine_max`). A heuristic used to follow a known peak while a
     /// parameter changes slightly (not certified: `upper_bound = value`); the certified
     /// [`peak_abs`](Self::peak_abs) must confirm any final answer.
     pub fn peak_near(&self, time: f64, width: f64) -> Peak {

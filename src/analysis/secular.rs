@@ -26,13 +26,18 @@
 //!    `δ = −βₖ / (2 rₖ(iωₖ))` (`rₖ` the secular function without mode `k`). O(m) per step,
 //!    a few steps per root: O(m²) for all. This is the continuation from `g = 0` to first
 //!    order, and it is what the paper's loops need (their damping ratios are ≤ 1 %).
-//! 2. If step 1 fails (a root left its pole's neighbourhood, two poles sent their roots to
-//!    the same place, or roots became real at a large gain), the Aberth–Ehrlich
-//!    simultaneous iteration on `p` finds all `2m` roots at once (O(m²) per sweep).
+//! 2. The modes for which step 1 fails (a root left its pole's neighbourhood or became
+//!    real at a large gain), or whose roots the certificate cannot resolve (two poles sent
+//!    their roots to the same place; without the certificate, coincident roots), are
+//!    recomputed by the Aberth–Ehrlich iteration on `p` with the other roots held fixed
+//!    (O(m) per free root and sweep: [`RootMethod::Mixed`]), when they are at most a
+//!    quarter of the modes; the new roots are paired with the freed modes' poles by
+//!    `attach_poles`.
+//! 3. If that fails too, Aberth–Ehrlich on all `2m` roots at once (O(m²) per sweep).
 //!
 //! # Certificate
 //!
-//! Step 1 or 2 can only *propose* roots; completeness and accuracy are proven afterwards.
+//! Steps 1–3 can only *propose* roots; completeness and accuracy are proven afterwards.
 //! For distinct approximations `z₁ … z_{2m}` of the roots of the monic `p` of degree `2m`,
 //! with the Weierstrass corrections `Wᵢ = p(zᵢ) / Π_{j≠i} (zᵢ − zⱼ)`,
 //!

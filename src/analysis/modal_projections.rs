@@ -1219,6 +1219,26 @@ mod tests {
         }
     }
 
+    /// `SMARTBEAM_ELEMENTS`, default 1000 (the ignored timing and dump tools).
+    fn elements_from_env() -> usize {
+        std::env::var("SMARTBEAM_ELEMENTS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1000)
+    }
+
+    /// The rows the closed loop projects onto: actuator, tip deflection, rotation and slope,
+    /// first sensor charge.
+    fn output_rows(model: &Model) -> Vec<&[f64]> {
+        vec![
+            &model.actuator,
+            &model.tip_deflection_row,
+            &model.tip_rotation_row,
+            &model.tip_slope_row,
+            &model.sensor_charge_rows[0],
+        ]
+    }
+
     /// Regression dump: `SMARTBEAM_DUMP=file` writes the frequencies and projections (1000
     /// elements unless `SMARTBEAM_ELEMENTS`) if `file` does not exist, else compares against
     /// it and prints the largest relative differences.
@@ -1228,18 +1248,9 @@ mod tests {
         let Ok(path) = std::env::var("SMARTBEAM_DUMP") else {
             return;
         };
-        let elements = std::env::var("SMARTBEAM_ELEMENTS")
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(1000);
+        let elements = elements_from_env();
         let model = paper_model(Theory::Timoshenko, elements);
-        let rows: Vec<&[f64]> = vec![
-            &model.actuator,
-            &model.tip_deflection_row,
-            &model.tip_rotation_row,
-            &model.tip_slope_row,
-            &model.sensor_charge_rows[0],
-        ];
+        let rows = output_rows(&model);
         let p = modal_projections(&model, &rows).unwrap();
         let mut values = p.angular_frequencies.clone();
         for r in &p.projections {
@@ -1279,18 +1290,9 @@ mod tests {
     #[test]
     #[ignore = "timing; run in release mode with --ignored --nocapture"]
     fn modal_projections_timing() {
-        let elements = std::env::var("SMARTBEAM_ELEMENTS")
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(1000);
+        let elements = elements_from_env();
         let model = paper_model(Theory::Timoshenko, elements);
-        let rows: Vec<&[f64]> = vec![
-            &model.actuator,
-            &model.tip_deflection_row,
-            &model.tip_rotation_row,
-            &model.tip_slope_row,
-            &model.sensor_charge_rows[0],
-        ];
+        let rows = output_rows(&model);
         // Process CPU time (user + system, all threads) from /proc/self/stat, in seconds.
         let cpu = || -> f64 {
             let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();

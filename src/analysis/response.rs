@@ -661,33 +661,12 @@ fn calibrate_on(
         *last_global.borrow_mut() = Some(response);
         Ok((peak.value, peak.time))
     };
-    // The first trial only proposes where the peak is: its roots are not certified (the
-    // peak search on them is); every answer is confirmed by `global` below.
-    let probe = |g: f64| -> Result<(f64, f64)> {
-        evaluations.set(evaluations.get() + 1);
-        let response = continued_response_of(model, plant, law, g, false, None)?;
-        let peak = response
-            .voltage
-            .peak_abs(windows(&response, options, false)?.peak)?;
-        *previous.borrow_mut() = Some(response.closed);
-        Ok((peak.value, peak.time))
-    };
-    let (p0, t0) = probe(start).map_err(|e| match e {
-        Error::Numerical { detail, .. } => Error::Numerical {
-            stage: "gain calibration",
-            detail: format!(
-                "the first trial gain G = {start:e} (the first-order estimate for \
-                 {voltage_limit} V) failed: {detail}. Lower control.voltage_limit or give \
-                 control.gain"
-            ),
-        },
-        other => other,
-    })?;
-    // Follow the peak locally from where it was last seen; the window is a few periods of
-    // the fastest mode around it. After a failed round the trials search the whole window
-    // instead (`wide`), still on uncertified roots.
-    let last_time = std::cell::Cell::new(t0);
-    let wide = std::cell::Cell::new(false);
+    // The trials run on uncertified roots (their answer is confirmed by `global`). They
+    // follow the peak locally from where it was last seen (the window is a few periods of
+    // the fastest mode around it), or, when `wide`, search the whole window: the first
+    // trial (which only proposes where the peak is) and the trials after a failed round.
+    let last_time = std::cell::Cell::new(f64::NAN);
+    let wide = std::cell::Cell::new(true);
     let follow_width =
         4.0 * std::f64::consts::PI / open.closed.omegas.last().copied().unwrap_or(1.0);
     let local = |g: f64| -> Result<(f64, f64)> {
@@ -706,6 +685,18 @@ fn calibrate_on(
         *previous.borrow_mut() = Some(response.closed);
         Ok((peak.value, peak.time))
     };
+    let (p0, _) = local(start).map_err(|e| match e {
+        Error::Numerical { detail, .. } => Error::Numerical {
+            stage: "gain calibration",
+            detail: format!(
+                "the first trial gain G = {start:e} (the first-order estimate for \
+                 {voltage_limit} V) failed: {detail}. Lower control.voltage_limit or give \
+                 control.gain"
+            ),
+        },
+        other => other,
+    })?;
+    wide.set(false);
     // Follow, confirm globally; when the global maximum has moved to another oscillation,
     // follow again from the confirmed gain and the new maximum. When following does not
     // converge (a lobe wider than the window, or two lobes of nearly equal height that the

@@ -174,6 +174,8 @@ pub(crate) fn modal_projections_with_stats(
         stage: STAGE,
         detail,
     })?;
+    let sparse = sparse_rows(rows);
+    let rows = sparse.as_slice();
     let mut stats = Stats::default();
     let mut out = ModalProjections {
         angular_frequencies: Vec::with_capacity(n),
@@ -342,23 +344,36 @@ pub(crate) fn modal_projections_with_stats(
     Ok((out, stats))
 }
 
+/// The nonzero entries `(index, value)` of each row, in index order: the model's rows touch
+/// a few DOFs near the tip, and a dot over them in index order equals the dense dot exactly
+/// (the omitted products are exact zeros).
+fn sparse_rows(rows: &[&[f64]]) -> Vec<Vec<(usize, f64)>> {
+    rows.iter()
+        .map(|row| {
+            row.iter()
+                .enumerate()
+                .filter(|(_, v)| **v != 0.0)
+                .map(|(i, v)| (i, *v))
+                .collect()
+        })
+        .collect()
+}
+
 /// The projections `rows[r] · x` with the sign convention of `modal()` applied to `x`: tip
 /// deflection (DOF `n − 2`) ≥ 0, or, when it is negligible, the largest-magnitude entry
-/// positive. One pass over `x` (the dots and the norm interleaved); flipping the sign of a
-/// dot is exact, so this equals flipping `x` first.
-fn signed_projections(rows: &[&[f64]], x: &[f64]) -> Vec<f64> {
+/// positive. Flipping the sign of a dot is exact, so this equals flipping `x` first.
+fn signed_projections(rows: &[Vec<(usize, f64)>], x: &[f64]) -> Vec<f64> {
     let n = x.len();
-    let mut projections = vec![0.0; rows.len()];
+    let mut projections: Vec<f64> = rows
+        .iter()
+        .map(|row| row.iter().map(|&(i, v)| v * x[i]).sum())
+        .collect();
     let (mut squares, mut largest) = (0.0, 0.0f64);
-    // The dots are interleaved (independent sums), each summed in sequential order.
-    for (i, &xi) in x.iter().enumerate() {
+    for &xi in x {
         squares += xi * xi;
         // The last entry of largest magnitude, as `Iterator::max_by`.
         if xi.abs() >= largest.abs() {
             largest = xi;
-        }
-        for (p, row) in projections.iter_mut().zip(rows) {
-            *p += row[i] * xi;
         }
     }
     let tip = if n >= 2 { x[n - 2] } else { 0.0 };
@@ -442,7 +457,7 @@ impl Solver<'_> {
         &self,
         lo: usize,
         hi: usize,
-        rows: &[&[f64]],
+        rows: &[Vec<(usize, f64)>],
         workspace: &mut Workspace,
         modes: &mut [Option<ModeResult>],
         offset: usize,

@@ -809,6 +809,7 @@ fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> 
                 "settling_time": sim.settling_time,
                 "settling": sim.settling,
                 "peak_voltage_error": sim.peak_voltage_error,
+                "peak_voltage_data_error": sim.peak_voltage_data_error,
                 "tip_deflection_error": sim.tip_deflection_error,
                 "stable": s.stable,
                 "max_real_eigenvalue": s.max_real_part,

@@ -275,11 +275,26 @@ fn extreme_gains_reach_the_pinned_tip_limit_or_are_errors() {
         };
         match simulate(&model, &controller, &options) {
             Ok(sim) => {
+                // The reported errors must cover the distance to the limit: the certified
+                // part (eigenvalue errors, search gap) and the estimate of the plant data's
+                // effect, which dominates here (the voltage is G times a rate pinned near
+                // zero: at G = 1e16 the data errors move it by about 1e-4).
+                let error = sim.peak_voltage_error.unwrap() + sim.peak_voltage_data_error.unwrap();
+                eprintln!(
+                    "G = {gain:e}: peak {} V, limit {limit} V, difference {:.2e} V, reported \
+                     error {:.2e} V (certified {:.2e} V)",
+                    sim.peak_voltage,
+                    (sim.peak_voltage - limit).abs(),
+                    error,
+                    sim.peak_voltage_error.unwrap()
+                );
                 assert!(
-                    (sim.peak_voltage - limit).abs() <= 1e-4 * limit,
-                    "G = {gain:e}: peak {} V vs pinned-tip limit {limit} V",
+                    (sim.peak_voltage - limit).abs() <= 1e-6 * limit + error,
+                    "G = {gain:e}: peak {} V vs pinned-tip limit {limit} V, reported error \
+                     {error:e} V",
                     sim.peak_voltage
                 );
+                assert!(error <= 1e-3 * limit, "G = {gain:e}: error {error:e} V");
                 assert_eq!(sim.stability.verdict, Verdict::AsymptoticallyStable);
                 assert_ne!(sim.settling, Settling::Settled, "G = {gain:e}");
                 delivered.push((gain, sim.stability.max_real_part));

@@ -273,6 +273,14 @@ pub struct Simulation {
     /// How far the eigenvalue errors can move the peak voltage (V), first order
     /// ([`ClosedLoop::output_error`]); `None` for Newmark.
     pub peak_voltage_error: Option<f64>,
+    /// An estimate (not a bound) of how far the errors of the plant data — the natural
+    /// frequencies and mode shapes, within their error estimates — move the peak voltage
+    /// (V): [`PLANT_PROBE_SAFETY`] times the larger change of the peak under the two
+    /// perturbations [`PlantModes::perturbed`]`(±1)`. It is negligible at the paper's gains
+    /// (about 1e-12 of the peak at 10 elements) and dominates at extreme gains, where the
+    /// voltage is the small difference of large modal terms (1e-4 of the peak at
+    /// `G = 1e16`); `None` for Newmark.
+    pub peak_voltage_data_error: Option<f64>,
     /// ... and `W(L,t)` up to the settling time (m), when it settles.
     pub tip_deflection_error: Option<f64>,
     /// The horizon searched (s).
@@ -471,6 +479,35 @@ struct Windows {
 /// ([`ClosedLoop::output_error`]) plus the search's own certificate gap.
 fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
     response.closed.output_error(&response.voltage, window) + (peak.upper_bound - peak.value)
+}
+
+/// Safety factor of the plant-data probe: the two perturbations have pseudo-random signs, so
+/// their effect is of the order of the root-sum-square of the individual sensitivities, not
+/// their sum.
+pub const PLANT_PROBE_SAFETY: f64 = 3.0;
+
+/// [`Simulation::peak_voltage_data_error`]: the loop at the same gain on the plant data
+/// moved by [`PlantModes::perturbed`]`(±1)` (roots continued from this loop's, uncertified:
+/// an estimate), its peak followed from this peak's time.
+fn plant_data_error(
+    model: &Model,
+    plant: &Plant,
+    response: &ExactResponse,
+    peak: &Peak,
+    options: &ResponseOptions,
+) -> Result<f64> {
+    let closed = &response.closed;
+    let width = 4.0 * std::f64::consts::PI / closed.omegas.last().copied().unwrap_or(1.0);
+    let mut largest: f64 = 0.0;
+    for direction in [1.0, -1.0] {
+        let modes = plant.modes.perturbed(direction);
+        let probe = Plant::with_modes(model, std::borrow::Cow::Owned(modes), options);
+        let moved =
+            continued_response_of(model, &probe, closed.law, closed.gain, false, Some(closed))?;
+        let value = moved.voltage.peak_near(peak.time, width).value;
+        largest = largest.max((value - peak.value).abs());
+    }
+    Ok(PLANT_PROBE_SAFETY * largest)
 }
 
 /// The certified peak `|V(t)|` on `[0, window]`, refused when the closed loop is too
@@ -982,6 +1019,20 @@ fn simulate_exact(
     let end = options.history_end.unwrap_or(shown);
     let peak = checked_peak(&response, peak_window)?;
     let peak_voltage_error = peak_error(&response, &peak, peak_window);
+    let peak_voltage_data_error = plant_data_error(model, plant, &response, &peak, options)?;
+    if peak_voltage_data_error.is_nan()
+        || peak_voltage_error + peak_voltage_data_error > ACCURACY_LIMIT * peak.value
+    {
+        return Err(Error::Numerical {
+            stage: "closed-loop response",
+            detail: format!(
+                "the peak voltage is not accurate at G = {gain:e}: the errors of the plant \
+                 data (frequencies, mode shapes) move it by about {peak_voltage_data_error:e} V \
+                 of {:e} V (the closed loop is too ill-conditioned at this gain)",
+                peak.value
+            ),
+        });
+    }
     let level = SETTLING_BAND * response.initial_tip_deflection.abs();
     let tip_deflection_error = match settling_time {
         Some(t) => {
@@ -1021,6 +1072,7 @@ fn simulate_exact(
         settling_time,
         settling,
         peak_voltage_error: Some(peak_voltage_error),
+        peak_voltage_data_error: Some(peak_voltage_data_error),
         tip_deflection_error,
         horizon,
         stability,
@@ -1444,6 +1496,7 @@ fn simulate_saturated(
             Settling::NotWithinHorizon
         },
         peak_voltage_error: None,
+        peak_voltage_data_error: None,
         tip_deflection_error: None,
         horizon: t,
         stability,

@@ -10,7 +10,7 @@
 //! 1. split Cholesky K = Sᵀ S, then C = Xᵀ M X with X = S⁻¹ Q, Q orthogonal,
 //!    C symmetric with half-bandwidth b                       (Crawford / Kaufman, DSBGST)
 //! 2. C = Zᵀ T Z, Z orthogonal, T tridiagonal                 (Schwarz, DSBTRD)
-//! 3. μ = eig(T) by implicit QR                               (faer)
+//! 3. μ = eig(T) by root-free implicit QL/QR        (Pal–Walker–Kahan, DSTERF)
 //! 4. λ = 1 / μ, sorted ascending
 //! ```
 //!
@@ -76,9 +76,11 @@
 //!
 //! Storage is `n (2b + 1)` numbers (the lower band plus `b` diagonals for the bulge). Step 1
 //! needs `≈ (2b − 1) n² / (4b)` rotations, step 2 `≈ (b − 1) n² / (2b)`, each `O(b)`
-//! flops, and the tridiagonal QR is `O(n²)`: `O(n² b)` in all (n = 2000, b = 3: about
-//! 0.17 s on the development machine, of which 0.11 s is faer's tridiagonal QR; the dense
-//! route takes 1–2 s).
+//! flops, and the tridiagonal QR is `O(n²)`: `O(n² b)` in all. Step 3 was faer's implicit
+//! QR (a `hypot` and two divisions per rotation, 0.11 s of 0.17–0.20 s at n = 2000, b = 3);
+//! for eigenvalues only, the root-free variant of Pal, Walker and Kahan (LAPACK DSTERF,
+//! translated here: faer has no eigenvalues-only variant) needs no square root per
+//! rotation (see the `timing` test; the dense route takes 1–2 s).
 //!
 //! # References
 //!
@@ -86,14 +88,13 @@
 //!   Comm. ACM 16 (1973) 41–44.
 //! - L. Kaufman, "Banded eigenvalue solvers on vector machines", ACM TOMS 10 (1984) 73–86.
 //! - LAPACK DPBSTF (split Cholesky), DSBGST (reduction to standard form), DSBTRD (band
-//!   tridiagonalisation).
+//!   tridiagonalisation), DSTERF (root-free tridiagonal QR).
+//! - B. N. Parlett, "The Symmetric Eigenvalue Problem", SIAM 1998, § 8.15 (the root-free
+//!   QL algorithm of Pal, Walker and Kahan).
 //! - H. R. Schwarz, "Tridiagonalization of a symmetric band matrix", Numer. Math. 12
 //!   (1968) 231–241.
 
-use faer::diag::DiagRef;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::evd::{self, ComputeEigenvectors, SelfAdjointEvdParams};
-use faer::{MatRef, Par};
+use faer::MatRef;
 
 /// Generalized eigenvalues λ (ascending) of K x = λ M x for symmetric positive-definite
 /// banded K and M of half-bandwidth `bandwidth` (entries outside the band are ignored).
@@ -488,40 +489,372 @@ pub(crate) fn tridiagonalize<T: Tracker>(band: &mut SymBand, tracker: &mut T) {
     }
 }
 
-/// Step 3: eigenvalues of the symmetric tridiagonal matrix (faer's implicit QR).
+/// Step 3: eigenvalues of the symmetric tridiagonal matrix by the root-free QL/QR
+/// algorithm of Pal, Walker and Kahan (LAPACK DSTERF), ascending.
 fn tridiagonal_eigenvalues(diag: &[f64], sub: &[f64]) -> Result<Vec<f64>, String> {
     if diag.iter().chain(sub).any(|v| !v.is_finite()) {
         return Err(
             "non-finite entries after the band reduction (is the mass matrix finite?)".into(),
         );
     }
-    let n = diag.len();
-    let params: SelfAdjointEvdParams = faer::Auto::<f64>::auto();
-    let mut buffer = MemBuffer::new(evd::self_adjoint_evd_scratch::<f64>(
-        n,
-        ComputeEigenvectors::No,
-        Par::Seq,
-        params.into(),
-    ));
-    let mut s = faer::diag::Diag::<f64>::zeros(n);
-    evd::tridiagonal_self_adjoint_evd(
-        DiagRef::from_slice(diag),
-        DiagRef::from_slice(sub),
-        s.as_mut(),
-        None,
-        Par::Seq,
-        MemStack::new(&mut buffer),
-        params.into(),
-    )
-    .map_err(|e| format!("tridiagonal QR did not converge: {e:?}"))?;
-    Ok((0..n).map(|i| s[i]).collect())
+    let mut d = diag.to_vec();
+    let mut e = sub[..diag.len().saturating_sub(1)].to_vec();
+    sterf(&mut d, &mut e)?;
+    Ok(d)
+}
+
+/// The eigenvalues of the 2 × 2 symmetric matrix `[a b; b c]`, larger magnitude first
+/// (LAPACK DLAE2).
+fn eigenvalues_2x2(a: f64, b: f64, c: f64) -> (f64, f64) {
+    let (sm, adf, ab) = (a + c, (a - c).abs(), (2.0 * b).abs());
+    let (acmx, acmn) = if a.abs() > c.abs() { (a, c) } else { (c, a) };
+    let rt = if adf > ab {
+        adf * (1.0 + (ab / adf).powi(2)).sqrt()
+    } else if adf < ab {
+        ab * (1.0 + (adf / ab).powi(2)).sqrt()
+    } else {
+        ab * std::f64::consts::SQRT_2
+    };
+    if sm != 0.0 {
+        let rt1 = 0.5 * (sm + rt.copysign(sm));
+        (rt1, (acmx / rt1) * acmn - (b / rt1) * b)
+    } else {
+        (0.5 * rt, -0.5 * rt)
+    }
+}
+
+/// All eigenvalues of the symmetric tridiagonal matrix with diagonal `d` and off-diagonal
+/// `e` (`e.len() = d.len() − 1`), into `d`, ascending; `e` is destroyed. A translation of
+/// LAPACK 3.12's DSTERF: implicit QL or QR (whichever end of an unreduced block is smaller)
+/// with Wilkinson-like shifts, in the root-free form of Pal, Walker and Kahan (the squares
+/// of the off-diagonal entries are iterated, no square root per rotation), blocks scaled
+/// into a safe range first; at most 30 n iterations.
+///
+/// Compared with faer's implicit QR (a `hypot` and two divisions per Givens rotation) it is
+/// about 4 times faster for eigenvalues only (n = 2000, see the tests); eigenvalues agree
+/// to a few `ε ‖T‖`.
+fn sterf(d: &mut [f64], e: &mut [f64]) -> Result<(), String> {
+    let n = d.len();
+    if n <= 1 {
+        return Ok(());
+    }
+    const MAXIT: usize = 30;
+    let eps = f64::EPSILON / 2.0; // LAPACK's DLAMCH('E'): the unit roundoff
+    let eps2 = eps * eps;
+    let safmin = f64::MIN_POSITIVE;
+    let safmax = 1.0 / safmin;
+    let ssfmax = safmax.sqrt() / 3.0;
+    let ssfmin = safmin.sqrt() / eps2;
+    let nmaxit = n * MAXIT;
+    let mut jtot = 0;
+    // 0-based indices: d[0..n], e[0..n-1].
+    let mut l1 = 0;
+    while l1 < n {
+        // Look for a small sub-diagonal entry: the block l1..=m is unreduced.
+        if l1 > 0 {
+            e[l1 - 1] = 0.0;
+        }
+        let mut m = l1;
+        while m < n - 1 {
+            if e[m].abs() <= (d[m].abs().sqrt() * d[m + 1].abs().sqrt()) * eps {
+                e[m] = 0.0;
+                break;
+            }
+            m += 1;
+        }
+        let (mut l, lsv) = (l1, l1);
+        let (mut lend, lendsv) = (m, m);
+        l1 = m + 1;
+        if lend == l {
+            continue;
+        }
+        // Scale the block.
+        let anorm = d[l..=lend]
+            .iter()
+            .chain(&e[l..lend])
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        if anorm == 0.0 {
+            continue;
+        }
+        let scale = if anorm > ssfmax {
+            ssfmax / anorm
+        } else if anorm < ssfmin {
+            ssfmin / anorm
+        } else {
+            1.0
+        };
+        if scale != 1.0 {
+            d[l..=lend].iter_mut().for_each(|v| *v *= scale);
+            e[l..lend].iter_mut().for_each(|v| *v *= scale);
+        }
+        e[l..lend].iter_mut().for_each(|v| *v *= *v);
+        // QL iteration if the top end is the larger one, else QR.
+        if d[lend].abs() < d[l].abs() {
+            lend = lsv;
+            l = lendsv;
+        }
+        if lend >= l {
+            // QL iteration: look for a small squared sub-diagonal entry.
+            loop {
+                let mut m = l;
+                while m < lend {
+                    if e[m].abs() <= eps2 * (d[m] * d[m + 1]).abs() {
+                        break;
+                    }
+                    m += 1;
+                }
+                if m < lend {
+                    e[m] = 0.0;
+                }
+                let p = d[l];
+                if m == l {
+                    // eigenvalue found
+                    d[l] = p;
+                    l += 1;
+                    if l <= lend {
+                        continue;
+                    }
+                    break;
+                }
+                if m == l + 1 {
+                    // a 2 × 2 block
+                    let (rt1, rt2) = eigenvalues_2x2(d[l], e[l].sqrt(), d[l + 1]);
+                    d[l] = rt1;
+                    d[l + 1] = rt2;
+                    e[l] = 0.0;
+                    l += 2;
+                    if l <= lend {
+                        continue;
+                    }
+                    break;
+                }
+                if jtot == nmaxit {
+                    break;
+                }
+                jtot += 1;
+                // shift
+                let rte = e[l].sqrt();
+                let mut sigma = (d[l + 1] - p) / (2.0 * rte);
+                let r = sigma.hypot(1.0);
+                sigma = p - rte / (sigma + r.copysign(sigma));
+                let (mut c, mut s) = (1.0, 0.0);
+                let mut gamma = d[m] - sigma;
+                let mut p = gamma * gamma;
+                // inner loop
+                for i in (l..m).rev() {
+                    let bb = e[i];
+                    let r = p + bb;
+                    if i != m - 1 {
+                        e[i + 1] = s * r;
+                    }
+                    let oldc = c;
+                    c = p / r;
+                    s = bb / r;
+                    let oldgam = gamma;
+                    let alpha = d[i];
+                    gamma = c * (alpha - sigma) - s * oldgam;
+                    d[i + 1] = oldgam + (alpha - gamma);
+                    p = if c != 0.0 {
+                        (gamma * gamma) / c
+                    } else {
+                        oldc * bb
+                    };
+                }
+                e[l] = s * p;
+                d[l] = sigma + gamma;
+            }
+        } else {
+            // QR iteration: look for a small squared super-diagonal entry.
+            loop {
+                let mut m = l;
+                while m > lend {
+                    if e[m - 1].abs() <= eps2 * (d[m] * d[m - 1]).abs() {
+                        break;
+                    }
+                    m -= 1;
+                }
+                if m > lend {
+                    e[m - 1] = 0.0;
+                }
+                let p = d[l];
+                if m == l {
+                    d[l] = p;
+                    if l == lend {
+                        break;
+                    }
+                    l -= 1;
+                    continue;
+                }
+                if m + 1 == l {
+                    let (rt1, rt2) = eigenvalues_2x2(d[l], e[l - 1].sqrt(), d[l - 1]);
+                    d[l] = rt1;
+                    d[l - 1] = rt2;
+                    e[l - 1] = 0.0;
+                    if l < lend + 2 {
+                        break;
+                    }
+                    l -= 2;
+                    continue;
+                }
+                if jtot == nmaxit {
+                    break;
+                }
+                jtot += 1;
+                let rte = e[l - 1].sqrt();
+                let mut sigma = (d[l - 1] - p) / (2.0 * rte);
+                let r = sigma.hypot(1.0);
+                sigma = p - rte / (sigma + r.copysign(sigma));
+                let (mut c, mut s) = (1.0, 0.0);
+                let mut gamma = d[m] - sigma;
+                let mut p = gamma * gamma;
+                for i in m..l {
+                    let bb = e[i];
+                    let r = p + bb;
+                    if i != m {
+                        e[i - 1] = s * r;
+                    }
+                    let oldc = c;
+                    c = p / r;
+                    s = bb / r;
+                    let oldgam = gamma;
+                    let alpha = d[i + 1];
+                    gamma = c * (alpha - sigma) - s * oldgam;
+                    d[i] = oldgam + (alpha - gamma);
+                    p = if c != 0.0 {
+                        (gamma * gamma) / c
+                    } else {
+                        oldc * bb
+                    };
+                }
+                e[l - 1] = s * p;
+                d[l] = sigma + gamma;
+            }
+        }
+        // Undo the scaling.
+        if scale != 1.0 {
+            d[lsv..=lendsv].iter_mut().for_each(|v| *v /= scale);
+        }
+        if jtot >= nmaxit {
+            let unconverged = e.iter().filter(|v| **v != 0.0).count();
+            return Err(format!(
+                "tridiagonal QR did not converge ({unconverged} off-diagonal entries left \
+                 after {nmaxit} iterations)"
+            ));
+        }
+    }
+    d.sort_by(f64::total_cmp);
+    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
-    use faer::{Mat, Side};
+    use faer::{Mat, Par, Side};
+
+    /// faer's implicit tridiagonal QR (the reference for [`sterf`]).
+    fn faer_tridiagonal_eigenvalues(diag: &[f64], sub: &[f64]) -> Vec<f64> {
+        use faer::diag::DiagRef;
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::evd::{self, ComputeEigenvectors, SelfAdjointEvdParams};
+        let n = diag.len();
+        let params: SelfAdjointEvdParams = faer::Auto::<f64>::auto();
+        let mut buffer = MemBuffer::new(evd::self_adjoint_evd_scratch::<f64>(
+            n,
+            ComputeEigenvectors::No,
+            Par::Seq,
+            params.into(),
+        ));
+        let mut s = faer::diag::Diag::<f64>::zeros(n);
+        evd::tridiagonal_self_adjoint_evd(
+            DiagRef::from_slice(diag),
+            DiagRef::from_slice(sub),
+            s.as_mut(),
+            None,
+            Par::Seq,
+            MemStack::new(&mut buffer),
+            params.into(),
+        )
+        .unwrap();
+        let mut v: Vec<f64> = (0..n).map(|i| s[i]).collect();
+        v.sort_by(f64::total_cmp);
+        v
+    }
+
+    /// The root-free QR against faer's QR: random, graded (both directions), split
+    /// (zero off-diagonals), constant (tightly clustered spectrum), tiny and huge scales,
+    /// the 1 × 1 and 2 × 2 cases.
+    #[test]
+    fn root_free_qr_matches_faer() {
+        let mut rng = Rng(21);
+        let mut cases: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+        for &n in &[1usize, 2, 3, 4, 7, 30, 200, 601] {
+            let d: Vec<f64> = (0..n).map(|_| rng.sym()).collect();
+            let e: Vec<f64> = (0..n.saturating_sub(1)).map(|_| rng.sym()).collect();
+            cases.push((d.clone(), e.clone()));
+            // graded, large at the top and at the bottom
+            let g = |i: usize| 10f64.powf(-(i as f64) * 12.0 / n as f64);
+            let dg: Vec<f64> = (0..n).map(|i| g(i) * (1.5 + rng.sym())).collect();
+            let eg: Vec<f64> = (0..n.saturating_sub(1)).map(|i| g(i) * rng.sym()).collect();
+            cases.push((
+                dg.iter().rev().copied().collect(),
+                eg.iter().rev().copied().collect(),
+            ));
+            cases.push((dg, eg));
+            // split into blocks
+            let es: Vec<f64> = e
+                .iter()
+                .enumerate()
+                .map(|(i, v)| if i % 5 == 2 { 0.0 } else { *v })
+                .collect();
+            cases.push((d.clone(), es));
+            // tridiag(1, 2, 1): eigenvalues 2 + 2 cos(kπ/(n+1)), clustered at the ends
+            cases.push((vec![2.0; n], vec![1.0; n.saturating_sub(1)]));
+        }
+        // scales near over- and underflow (where faer's QR loses accuracy: against the
+        // scaled eigenvalues of the unscaled matrix)
+        for &n in &[2usize, 5, 601] {
+            let d: Vec<f64> = (0..n).map(|_| rng.sym()).collect();
+            let e: Vec<f64> = (0..n - 1).map(|_| rng.sym()).collect();
+            let want = faer_tridiagonal_eigenvalues(&d, &e);
+            for scale in [1e-300, 1e300] {
+                let ds: Vec<f64> = d.iter().map(|v| v * scale).collect();
+                let es: Vec<f64> = e.iter().map(|v| v * scale).collect();
+                let got = tridiagonal_eigenvalues(&ds, &es).unwrap();
+                let err = got
+                    .iter()
+                    .zip(&want)
+                    .map(|(a, b)| (a / scale - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(err < 1e-13, "n = {n}, scale {scale:e}: {err:e}");
+            }
+        }
+        for (d, e) in &cases {
+            let n = d.len();
+            let got = tridiagonal_eigenvalues(d, e).unwrap();
+            let want = faer_tridiagonal_eigenvalues(d, e);
+            let norm = d.iter().chain(e).fold(0.0f64, |a, v| a.max(v.abs()));
+            let err = got
+                .iter()
+                .zip(&want)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                err <= 20.0 * f64::EPSILON * norm * (n as f64).sqrt().max(1.0),
+                "n = {n}: max |Δλ| = {err:e}, ‖T‖ = {norm:e}"
+            );
+            assert!(got.windows(2).all(|w| w[0] <= w[1]));
+        }
+        // the exact spectrum of tridiag(1, 2, 1)
+        let n = 50;
+        let got = tridiagonal_eigenvalues(&[2.0; 50], &[1.0; 49]).unwrap();
+        for (k, g) in got.iter().enumerate() {
+            let exact =
+                2.0 - 2.0 * ((k + 1) as f64 * std::f64::consts::PI / (n as f64 + 1.0)).cos();
+            assert!((g - exact).abs() < 1e-14, "{g} vs {exact}");
+        }
+        assert!(tridiagonal_eigenvalues(&[], &[]).unwrap().is_empty());
+    }
 
     /// SplitMix64.
     struct Rng(u64);
@@ -952,13 +1285,16 @@ mod tests {
             let step3 = best_of(&mut || {
                 std::hint::black_box(tridiagonal_eigenvalues(&d, &e).unwrap());
             });
+            let step3_faer = best_of(&mut || {
+                std::hint::black_box(faer_tridiagonal_eigenvalues(&d, &e));
+            });
             let t = std::time::Instant::now();
             let want = dense_reference(k.as_ref(), m.as_ref());
             let dense = t.elapsed().as_secs_f64() * 1e3;
             let got = banded_generalized_eigenvalues(k.as_ref(), m.as_ref(), b).unwrap();
             eprintln!(
                 "n = {n}, b = {b}: banded {random:.1} ms (step 1 {step1:.1}, step 2 {step2:.1}, \
-                 tridiagonal QR {step3:.1}); FE cantilever {fe:.1} ms; dense {dense:.0} ms; \
+                 root-free tridiagonal QR {step3:.1}, faer's QR {step3_faer:.1}); FE cantilever {fe:.1} ms; dense {dense:.0} ms; \
                  max rel err vs dense {:.1e}",
                 max_rel_err(&got, &want)
             );

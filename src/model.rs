@@ -226,6 +226,36 @@ impl Model {
         })
     }
 
+    /// This model with every entry of `K` and `M` in the band multiplied by
+    /// `1 + direction · s_ij · relative`, with fixed pseudo-random signs `s_ij = s_ji = ±1`
+    /// (`direction = ±1` flips them all): the model as known to rounding, for a probe of how
+    /// sensitive a result is to the errors of the model data and of the computations on
+    /// them (whose backward errors are of this kind).
+    pub fn perturbed(&self, relative: f64, direction: f64) -> Model {
+        let mut model = self.clone();
+        let n = self.dofs();
+        let sign = |i: usize, j: usize, salt: u64| {
+            let mut z = ((i as u64) << 32 ^ j as u64 ^ salt).wrapping_add(0x9E37_79B9_7F4A_7C15);
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            if (z ^ (z >> 31)) & 1 == 0 {
+                direction
+            } else {
+                -direction
+            }
+        };
+        for (matrix, salt) in [(&mut model.stiffness, 0x5eed), (&mut model.mass, 0xa11e)] {
+            for j in 0..n {
+                for i in j..(j + HALF_BANDWIDTH + 1).min(n) {
+                    let v = matrix[(i, j)] * (1.0 + sign(i, j, salt) * relative);
+                    matrix[(i, j)] = v;
+                    matrix[(j, i)] = v;
+                }
+            }
+        }
+        model
+    }
+
     /// Number of free DOFs, `2n`.
     pub fn dofs(&self) -> usize {
         2 * self.elements

@@ -275,10 +275,12 @@ fn extreme_gains_reach_the_pinned_tip_limit_or_are_errors() {
         };
         match simulate(&model, &controller, &options) {
             Ok(sim) => {
-                // The reported errors must cover the distance to the limit: the certified
-                // part (eigenvalue errors, search gap) and the estimate of the plant data's
-                // effect, which dominates here (the voltage is G times a rate pinned near
-                // zero: at G = 1e16 the data errors move it by about 1e-4).
+                // The reported errors must cover the distance to the limit, up to the finite
+                // gain's own offset (1.7e-2 V at G = 1e12, inside the 1e-6 of the limit
+                // allowed): the certified part (eigenvalue errors, search gap) and the
+                // estimate of the effect of rounding-level model errors, which dominates
+                // here (the voltage is G times a rate pinned near zero: at G = 1e16 a
+                // relative change of 4 ε in K and M moves it by about 2e-4).
                 let error = sim.peak_voltage_error.unwrap() + sim.peak_voltage_data_error.unwrap();
                 eprintln!(
                     "G = {gain:e}: peak {} V, limit {limit} V, difference {:.2e} V, reported \

@@ -103,9 +103,6 @@ pub struct ModalProjections {
     pub projections: Vec<Vec<f64>>,
     /// Largest relative eigenpair residual ‖(K − ω_k² M) x_k‖₂ / (‖K‖∞ ‖x_k‖₂).
     pub max_residual: f64,
-    /// Relative error bound of each `ω_k` (half the relative bound of `ω_k²`: the banded
-    /// bound `β_band` or the Rayleigh quotient's `β_RQ`, whichever was taken).
-    pub frequency_errors: Vec<f64>,
 }
 
 /// Statistics of a run (for the tests and timing notes).
@@ -184,7 +181,6 @@ pub(crate) fn modal_projections_with_stats(
         angular_frequencies: Vec::with_capacity(n),
         projections: vec![Vec::with_capacity(n); rows.len()],
         max_residual: 0.0,
-        frequency_errors: Vec::with_capacity(n),
     };
     if n == 0 {
         return Ok((out, stats));
@@ -334,18 +330,13 @@ pub(crate) fn modal_projections_with_stats(
             p.push(*v);
         }
         eigenvalues.push(mode.theta);
-        out.frequency_errors.push(0.5 * mode.error / mode.theta);
     }
     // Refinement keeps the order except, at worst, within round-off inside a cluster.
     if eigenvalues.windows(2).any(|w| w[1] < w[0]) {
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&a, &b| eigenvalues[a].total_cmp(&eigenvalues[b]));
         eigenvalues = order.iter().map(|&i| eigenvalues[i]).collect();
-        for p in out
-            .projections
-            .iter_mut()
-            .chain(std::iter::once(&mut out.frequency_errors))
-        {
+        for p in &mut out.projections {
             *p = order.iter().map(|&i| p[i]).collect();
         }
     }

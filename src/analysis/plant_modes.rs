@@ -43,9 +43,6 @@ pub struct PlantModes {
     pub sensor_charges: Vec<Vec<f64>>,
     /// All mode shapes `Φ` (n_dofs × N), dense route only.
     pub shapes: Option<Mat<f64>>,
-    /// Relative error bound of each `ω_k`: from the eigenvalue refinement (structured
-    /// route), or `ε (λ_k/λ_1 + 1)/2`, the bound of the K-Cholesky reduction (dense route).
-    pub frequency_errors: Vec<f64>,
 }
 
 impl PlantModes {
@@ -60,7 +57,6 @@ impl PlantModes {
         ];
         rows.extend(model.sensor_charge_rows.iter().map(|r| r.as_slice()));
         let found = modal_projections(model, &rows)?;
-        let frequency_errors = found.frequency_errors;
         let mut projections = found.projections.into_iter();
         let mut next = || projections.next().expect("one projection per row");
         Ok(PlantModes {
@@ -73,7 +69,6 @@ impl PlantModes {
                 .map(|_| next())
                 .collect(),
             shapes: None,
-            frequency_errors,
         })
     }
 
@@ -83,12 +78,6 @@ impl PlantModes {
         let plant = modal(model, dofs)?;
         let shapes = Mat::<f64>::from_fn(dofs, dofs, |i, k| plant.mode_shapes[k][i]);
         let project = |row: &[f64]| project(&shapes, row);
-        let lambda_1 = plant.angular_frequencies.first().map_or(1.0, |w| w * w);
-        let frequency_errors = plant
-            .angular_frequencies
-            .iter()
-            .map(|w| 0.5 * f64::EPSILON * (w * w / lambda_1 + 1.0))
-            .collect();
         Ok(PlantModes {
             omegas: plant.angular_frequencies,
             actuator: project(&model.actuator),
@@ -101,7 +90,6 @@ impl PlantModes {
                 .map(|r| project(r))
                 .collect(),
             shapes: Some(shapes),
-            frequency_errors,
         })
     }
 
@@ -112,84 +100,6 @@ impl PlantModes {
             Route::Structured => Self::new(model),
             Route::Dense => Self::with_shapes(model),
         }
-    }
-
-    /// A-priori estimate of the error angle between the computed mode shape `k` and the
-    /// plane of modes `k`, `k + 1` (`k < N − 1`), in the mass inner product:
-    ///
-    /// ```text
-    /// θ_k = 16 ε (λ_max/λ_k + 1) / min(1, (λ_{k+1} − λ_k)/λ_k)
-    /// ```
-    ///
-    /// the error of a backward-stable eigenvector computation (a perturbation of `K` by
-    /// `ε ‖K‖`, relative `ε λ_max/λ_k` to mode `k`'s stiffness) divided by the relative gap;
-    /// the factor 16 covers the measured errors of both routes against refined dense
-    /// vectors (`tests/modal_projections_against_dense.rs`: at 200 Euler–Bernoulli elements
-    /// the lowest mode's projections are off by 4.5e-9 of the largest, the estimate is 6e-8).
-    pub fn shape_errors(&self) -> Vec<f64> {
-        let n = self.len();
-        let lambda_max = self.omegas.last().map_or(0.0, |w| w * w);
-        (0..n.saturating_sub(1))
-            .map(|k| {
-                let (l, next) = (self.omegas[k].powi(2), self.omegas[k + 1].powi(2));
-                let gap = ((next - l) / l).min(1.0);
-                (16.0 * f64::EPSILON * (lambda_max / l + 1.0) / gap).min(1.0)
-            })
-            .collect()
-    }
-
-    /// The plant with its data moved within their error estimates, for a sensitivity probe
-    /// of a result to the plant data: every `ω_k` by `direction · sₖ ·`
-    /// [`frequency_errors`](Self::frequency_errors)`[k]` relative, and every pair of modes
-    /// `k`, `k + 1` (in turn, `k = 0 … N − 2`) rotated in its plane by the angle
-    /// `direction · tₖ ·` [`shape_errors`](Self::shape_errors)`[k]`, with fixed pseudo-random
-    /// signs `sₖ, tₖ = ±1` and `direction = ±1`. The rotations keep the shapes
-    /// mass-orthonormal and act on every row alike, so a collocated loop stays collocated.
-    pub fn perturbed(&self, direction: f64) -> PlantModes {
-        let sign = |k: usize, salt: u64| {
-            let mut z = (k as u64 ^ salt).wrapping_add(0x9E37_79B9_7F4A_7C15);
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            if (z ^ (z >> 31)) & 1 == 0 {
-                direction
-            } else {
-                -direction
-            }
-        };
-        let mut p = self.clone();
-        for (k, (w, e)) in p.omegas.iter_mut().zip(&self.frequency_errors).enumerate() {
-            *w *= 1.0 + sign(k, 0x5eed) * e;
-        }
-        let angles = self.shape_errors();
-        let rotate = |v: &mut [f64]| {
-            for (k, a) in angles.iter().enumerate() {
-                let (c, s) = (a.cos(), sign(k, 0xa11e) * a.sin());
-                let (x, y) = (v[k], v[k + 1]);
-                v[k] = c * x + s * y;
-                v[k + 1] = c * y - s * x;
-            }
-        };
-        for row in [
-            &mut p.actuator,
-            &mut p.tip_deflection,
-            &mut p.tip_rotation,
-            &mut p.tip_slope,
-        ]
-        .into_iter()
-        .chain(p.sensor_charges.iter_mut())
-        {
-            rotate(row);
-        }
-        if let Some(shapes) = p.shapes.as_mut() {
-            for i in 0..shapes.nrows() {
-                let mut v: Vec<f64> = (0..shapes.ncols()).map(|k| shapes[(i, k)]).collect();
-                rotate(&mut v);
-                for (k, x) in v.into_iter().enumerate() {
-                    shapes[(i, k)] = x;
-                }
-            }
-        }
-        p
     }
 
     /// Number of modes `N`.

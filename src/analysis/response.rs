@@ -273,13 +273,13 @@ pub struct Simulation {
     /// How far the eigenvalue errors can move the peak voltage (V), first order
     /// ([`ClosedLoop::output_error`]); `None` for Newmark.
     pub peak_voltage_error: Option<f64>,
-    /// An estimate (not a bound) of how far the errors of the plant data — the natural
-    /// frequencies and mode shapes, within their error estimates — move the peak voltage
-    /// (V): [`PLANT_PROBE_SAFETY`] times the larger change of the peak under the two
-    /// perturbations [`PlantModes::perturbed`]`(±1)`. It is negligible at the paper's gains
-    /// (about 1e-12 of the peak at 10 elements) and dominates at extreme gains, where the
-    /// voltage is the small difference of large modal terms (1e-4 of the peak at
-    /// `G = 1e16`); `None` for Newmark.
+    /// An estimate (not a bound) of how far rounding-level errors of the model move the
+    /// peak voltage (V): [`MODEL_PROBE_SAFETY`] times the larger change of the peak when
+    /// every entry of `K` and `M` is moved by [`MODEL_PROBE_RELATIVE`] (two pseudo-random
+    /// sign patterns, [`Model::perturbed`]), which covers the errors of the plant modes
+    /// computed from them. It is negligible at the paper's gains and dominates at extreme
+    /// gains, where the voltage is the small difference of large modal terms; `None` for
+    /// Newmark.
     pub peak_voltage_data_error: Option<f64>,
     /// ... and `W(L,t)` up to the settling time (m), when it settles.
     pub tip_deflection_error: Option<f64>,
@@ -481,14 +481,19 @@ fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
     response.closed.output_error(&response.voltage, window) + (peak.upper_bound - peak.value)
 }
 
-/// Safety factor of the plant-data probe: the two perturbations have pseudo-random signs, so
-/// their effect is of the order of the root-sum-square of the individual sensitivities, not
-/// their sum.
-pub const PLANT_PROBE_SAFETY: f64 = 3.0;
+/// Relative size of the perturbations of the probe [`plant_data_error`]: the entries of `K`
+/// and `M` moved by a few rounding errors (each entry is a sum of a few rounded element
+/// terms; the backward errors of the factorisations that follow are of the same order).
+pub const MODEL_PROBE_RELATIVE: f64 = 4.0 * f64::EPSILON;
 
-/// [`Simulation::peak_voltage_data_error`]: the loop at the same gain on the plant data
-/// moved by [`PlantModes::perturbed`]`(±1)` (roots continued from this loop's, uncertified:
-/// an estimate), its peak followed from this peak's time.
+/// Safety factor of the probe: its two perturbations have pseudo-random signs, so their
+/// effect is of the order of the root-sum-square of the individual sensitivities, not
+/// their sum.
+pub const MODEL_PROBE_SAFETY: f64 = 3.0;
+
+/// [`Simulation::peak_voltage_data_error`]: the loop at the same gain on the models
+/// [`Model::perturbed`]`(MODEL_PROBE_RELATIVE, ±1)` (plant modes recomputed, roots continued
+/// from this loop's, uncertified: an estimate), its peak followed from this peak's time.
 fn plant_data_error(
     model: &Model,
     plant: &Plant,
@@ -498,16 +503,26 @@ fn plant_data_error(
 ) -> Result<f64> {
     let closed = &response.closed;
     let width = 4.0 * std::f64::consts::PI / closed.omegas.last().copied().unwrap_or(1.0);
+    // The moved peaks are compared with this loop's peak found the same way (the follower's
+    // maximum and the certified search's differ within their tolerances).
+    let base = response.voltage.peak_near(peak.time, width).value;
     let mut largest: f64 = 0.0;
     for direction in [1.0, -1.0] {
-        let modes = plant.modes.perturbed(direction);
-        let probe = Plant::with_modes(model, std::borrow::Cow::Owned(modes), options);
-        let moved =
-            continued_response_of(model, &probe, closed.law, closed.gain, false, Some(closed))?;
+        let moved_model = model.perturbed(MODEL_PROBE_RELATIVE, direction);
+        let modes = PlantModes::for_route(&moved_model, plant.route)?;
+        let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options);
+        let moved = continued_response_of(
+            &moved_model,
+            &probe,
+            closed.law,
+            closed.gain,
+            true,
+            Some(closed),
+        )?;
         let value = moved.voltage.peak_near(peak.time, width).value;
-        largest = largest.max((value - peak.value).abs());
+        largest = largest.max((value - base).abs());
     }
-    Ok(PLANT_PROBE_SAFETY * largest)
+    Ok(MODEL_PROBE_SAFETY * largest)
 }
 
 /// The certified peak `|V(t)|` on `[0, window]`, refused when the closed loop is too

@@ -266,7 +266,7 @@ fn extreme_gains_reach_the_pinned_tip_limit_or_are_errors() {
     let model = paper_model(Theory::Timoshenko, 10.0, 10, Some(paper_tip_mass()));
     let limit = pinned_tip_peak_voltage(&model);
     let mut delivered = Vec::new();
-    for gain in [1e12, 1e16, 1e20, 1e25, 1e30, 1e300] {
+    for gain in [1e12, 1e14, 1e16, 1e20, 1e25, 1e30, 1e300] {
         let controller = Controller::new(ControlLaw::Timoshenko, Some(gain), None, false).unwrap();
         let start = std::time::Instant::now();
         let options = ResponseOptions {
@@ -280,7 +280,7 @@ fn extreme_gains_reach_the_pinned_tip_limit_or_are_errors() {
                 // allowed): the certified part (eigenvalue errors, search gap) and the
                 // estimate of the effect of rounding-level model errors, which dominates
                 // here (the voltage is G times a rate pinned near zero: at G = 1e16 a
-                // relative change of 4 ε in K and M moves it by about 2e-4).
+                // relative change of 4 ε in K and M moves it by about 1e-4).
                 let error = sim.peak_voltage_error.unwrap() + sim.peak_voltage_data_error.unwrap();
                 eprintln!(
                     "G = {gain:e}: peak {} V, limit {limit} V, difference {:.2e} V, reported \

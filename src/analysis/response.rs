@@ -274,10 +274,10 @@ pub struct Simulation {
     /// ([`ClosedLoop::output_error`]); `None` for Newmark.
     pub peak_voltage_error: Option<f64>,
     /// An estimate (not a bound) of how far rounding-level errors of the model move the
-    /// peak voltage (V): [`MODEL_PROBE_SAFETY`] times the larger change of the peak when
-    /// every entry of `K` and `M` is moved by [`MODEL_PROBE_RELATIVE`] (two pseudo-random
-    /// sign patterns, [`Model::perturbed`]), which covers the errors of the plant modes
-    /// computed from them. It is negligible at the paper's gains and dominates at extreme
+    /// peak voltage (V): [`MODEL_PROBE_SAFETY`] times the change of the peak when every
+    /// entry of `K` and `M` is moved by [`MODEL_PROBE_RELATIVE`] with pseudo-random signs
+    /// ([`Model::perturbed`]), which covers the errors of the plant modes computed from
+    /// them. It is negligible at the paper's gains and dominates at extreme
     /// gains, where the voltage is the small difference of large modal terms; `None` for
     /// Newmark.
     pub peak_voltage_data_error: Option<f64>,
@@ -486,14 +486,16 @@ fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
 /// terms; the backward errors of the factorisations that follow are of the same order).
 pub const MODEL_PROBE_RELATIVE: f64 = 4.0 * f64::EPSILON;
 
-/// Safety factor of the probe: its two perturbations have pseudo-random signs, so their
-/// effect is of the order of the root-sum-square of the individual sensitivities, not
-/// their sum.
-pub const MODEL_PROBE_SAFETY: f64 = 3.0;
+/// Safety factor of the probe. Its perturbation has pseudo-random signs, so its effect is
+/// one draw of a sum of many small independent contributions, roughly normal with the
+/// root-sum-square σ of the sensitivities as standard deviation; so is the effect of the
+/// computation's own rounding errors. The probe's change times 10 falls short of another
+/// draw's in `(2/π) atan(1/10) ≈ 6 %` of cases.
+pub const MODEL_PROBE_SAFETY: f64 = 10.0;
 
-/// [`Simulation::peak_voltage_data_error`]: the loop at the same gain on the models
-/// [`Model::perturbed`]`(MODEL_PROBE_RELATIVE, ±1)` (plant modes recomputed, roots continued
-/// from this loop's, uncertified: an estimate), its peak followed from this peak's time.
+/// [`Simulation::peak_voltage_data_error`]: the loop at the same gain on the model
+/// [`Model::perturbed`]`(MODEL_PROBE_RELATIVE, 1)` (plant modes recomputed, certified roots
+/// continued from this loop's), its peak followed from this peak's time; an estimate.
 fn plant_data_error(
     model: &Model,
     plant: &Plant,
@@ -506,23 +508,19 @@ fn plant_data_error(
     // The moved peaks are compared with this loop's peak found the same way (the follower's
     // maximum and the certified search's differ within their tolerances).
     let base = response.voltage.peak_near(peak.time, width).value;
-    let mut largest: f64 = 0.0;
-    for direction in [1.0, -1.0] {
-        let moved_model = model.perturbed(MODEL_PROBE_RELATIVE, direction);
-        let modes = PlantModes::for_route(&moved_model, plant.route)?;
-        let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options);
-        let moved = continued_response_of(
-            &moved_model,
-            &probe,
-            closed.law,
-            closed.gain,
-            true,
-            Some(closed),
-        )?;
-        let value = moved.voltage.peak_near(peak.time, width).value;
-        largest = largest.max((value - base).abs());
-    }
-    Ok(MODEL_PROBE_SAFETY * largest)
+    let moved_model = model.perturbed(MODEL_PROBE_RELATIVE, 1.0);
+    let modes = PlantModes::for_route(&moved_model, plant.route)?;
+    let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options);
+    let moved = continued_response_of(
+        &moved_model,
+        &probe,
+        closed.law,
+        closed.gain,
+        true,
+        Some(closed),
+    )?;
+    let value = moved.voltage.peak_near(peak.time, width).value;
+    Ok(MODEL_PROBE_SAFETY * (value - base).abs())
 }
 
 /// The certified peak `|V(t)|` on `[0, window]`, refused when the closed loop is too

@@ -95,6 +95,19 @@ fn a_compared_sweep_writes_its_files_and_the_ratio_is_eb_over_timoshenko() {
         assert_eq!(&row[column("verdict_timoshenko")], "stable");
         let gain: f64 = row[column("gain_timoshenko")].parse().unwrap();
         assert!(gain > 0.0);
+        // the peak and the mode whose crest it is, per theory
+        for theory in ["euler_bernoulli", "timoshenko"] {
+            let time: f64 = row[column(&format!("peak_time_{theory}"))].parse().unwrap();
+            let frequency: f64 = row[column(&format!("peak_frequency_{theory}"))]
+                .parse()
+                .unwrap();
+            let settling = if theory == "timoshenko" { t } else { eb };
+            assert!(
+                time > 0.0 && time < settling,
+                "row {i} {theory}: peak at {time}"
+            );
+            assert!(frequency > 0.0 && frequency.is_finite(), "row {i} {theory}");
+        }
     }
 }
 
@@ -157,7 +170,8 @@ fn a_plain_sweep_reports_gain_peak_settling_and_stability() {
     let header = text.lines().next().unwrap();
     assert_eq!(
         header,
-        "beam.elements,tip_mass,gain,peak_voltage,settling_time,stable,verdict,status"
+        "beam.elements,tip_mass,gain,peak_voltage,settling_time,stable,verdict,peak_time,\
+         peak_frequency,status"
     );
     for line in text.lines().skip(1) {
         let cells: Vec<&str> = line.split(',').collect();

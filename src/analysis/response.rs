@@ -260,6 +260,12 @@ pub struct Simulation {
     pub peak_voltage: f64,
     /// Time of the peak voltage (s).
     pub peak_voltage_time: f64,
+    /// Frequency `|Im λ|/2π` (Hz) of the closed-loop mode whose crest is the peak voltage:
+    /// the term with the largest share of the curvature `V″` at `peak_voltage_time` (the
+    /// first mode carries most of the value of the early peak; a fast mode's crest decides
+    /// where it sits). `None` for Newmark. The calibrated gain jumps between neighbouring
+    /// cases when the peak moves to another crest or another mode.
+    pub peak_voltage_frequency: Option<f64>,
     /// The peak was searched on `[0, peak_window]` (s): the whole response when it settles,
     /// the initial transient when it does not, `end_time` when given.
     pub peak_window: f64,
@@ -479,6 +485,23 @@ struct Windows {
 /// ([`ClosedLoop::output_error`]) plus the search's own certificate gap.
 fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
     response.closed.output_error(&response.voltage, window) + (peak.upper_bound - peak.value)
+}
+
+/// The frequency `|Im λₖ|/2π` (Hz) of the oscillation whose crest a peak of `|y|` at `t`
+/// is: the term with the largest share of the curvature `y″(t) = Re Σ aₖ λₖ² e^{λₖt}` in the
+/// direction that makes `t` a maximum of `|y|` (the term's own curvature of the sign
+/// opposite to `y(t)`). A slow mode usually carries most of the value; the curvature
+/// tells which fast mode's crest decides where the maximum sits.
+fn carrying_frequency(y: &ExponentialSum, t: f64) -> f64 {
+    let direction = -y.value(t).signum();
+    let mut best = (f64::NEG_INFINITY, 0.0);
+    for (a, l) in y.amplitudes.iter().zip(&y.rates) {
+        let curvature = (a * l * l * (l * t).exp()).re * direction;
+        if curvature > best.0 {
+            best = (curvature, l.im.abs() / (2.0 * std::f64::consts::PI));
+        }
+    }
+    best.1
 }
 
 /// Relative size of the perturbations of the probe [`plant_data_error`]: the entries of `K`
@@ -1080,6 +1103,7 @@ fn simulate_exact(
         method: Method::Exact,
         peak_voltage: peak.value,
         peak_voltage_time: peak.time,
+        peak_voltage_frequency: Some(carrying_frequency(&response.voltage, peak.time)),
         peak_window,
         initial_tip_deflection: response.initial_tip_deflection,
         settling_time,
@@ -1500,6 +1524,7 @@ fn simulate_saturated(
         method: Method::Newmark,
         peak_voltage: peak.0,
         peak_voltage_time: peak.1,
+        peak_voltage_frequency: None,
         peak_window: t,
         initial_tip_deflection: initial,
         settling_time,

@@ -29,8 +29,20 @@ pub fn sweep_header(result: &SweepResult) -> Vec<String> {
             "stable_timoshenko",
             "verdict_euler_bernoulli",
             "verdict_timoshenko",
+            "peak_time_euler_bernoulli",
+            "peak_time_timoshenko",
+            "peak_frequency_euler_bernoulli",
+            "peak_frequency_timoshenko",
         ],
-        Compare::Nothing => &["gain", "peak_voltage", "settling_time", "stable", "verdict"],
+        Compare::Nothing => &[
+            "gain",
+            "peak_voltage",
+            "settling_time",
+            "stable",
+            "verdict",
+            "peak_time",
+            "peak_frequency",
+        ],
     };
     header.extend(rest.iter().map(|s| s.to_string()));
     header.push("status".into());
@@ -77,6 +89,10 @@ fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<String> {
                 flag(t.stable),
                 verdict_key(e.verdict),
                 verdict_key(t.verdict),
+                csv_number(Some(e.peak_time)),
+                csv_number(Some(t.peak_time)),
+                csv_number(e.peak_frequency),
+                csv_number(t.peak_frequency),
                 "ok".into(),
             ]);
         }
@@ -87,11 +103,14 @@ fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<String> {
                 csv_number(s.settling_time),
                 flag(s.stable),
                 verdict_key(s.verdict),
+                csv_number(Some(s.peak_time)),
+                csv_number(s.peak_frequency),
                 "ok".into(),
             ]);
         }
-        (Outcome::Failed(_) | Outcome::Refused(_), compare) => {
-            let empty = if compare == Compare::Theory { 9 } else { 5 };
+        (Outcome::Failed(_) | Outcome::Refused(_), _) => {
+            // every result column empty: all but the axes, tip_mass and status
+            let empty = sweep_header(result).len() - cells.len() - 1;
             cells.extend(std::iter::repeat_n(String::new(), empty));
             cells.push(row.outcome.status());
         }

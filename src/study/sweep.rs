@@ -226,6 +226,13 @@ pub struct Summary {
     pub gain: f64,
     /// Peak |V| (V).
     pub peak_voltage: f64,
+    /// Time of the peak voltage (s).
+    #[serde(default)]
+    pub peak_time: f64,
+    /// Frequency (Hz) of the closed-loop mode that carries the peak voltage
+    /// ([`Simulation::peak_voltage_frequency`](crate::analysis::response::Simulation)).
+    #[serde(default)]
+    pub peak_frequency: Option<f64>,
     /// 2 % settling time (s), if settled.
     pub settling_time: Option<f64>,
     /// Asymptotically stable.
@@ -421,6 +428,8 @@ pub fn summarise(case: &Case) -> Result<Summary> {
     Ok(Summary {
         gain: sim.gain,
         peak_voltage: sim.peak_voltage,
+        peak_time: sim.peak_voltage_time,
+        peak_frequency: sim.peak_voltage_frequency,
         settling_time: sim.settling_time,
         stable: sim.stability.stable,
         verdict: sim.stability.verdict,

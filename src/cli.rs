@@ -156,11 +156,12 @@ enum Command {
         /// Figure 4's aspect ratios, start:stop:step or a list.
         #[arg(long, value_name = "RANGE", default_value = "5:50:0.5")]
         aspect_ratios: String,
-        /// Meshes of the mesh study (comma-separated element counts).
+        /// Meshes of the Figure 4 convergence study and of the Figure 5 mesh study
+        /// (comma-separated element counts).
         #[arg(
             long,
             value_name = "LIST",
-            default_value = "5,10,20,40",
+            default_value = "10,20,40,80,160",
             value_delimiter = ','
         )]
         meshes: Vec<usize>,
@@ -1149,7 +1150,7 @@ fn paper_command(
         meshes: meshes.to_vec(),
         ..PaperOptions::default()
     };
-    let bar = progress(work_units(&options), run.quiet, "paper");
+    let bar = progress(work_units(&options, base.beam.elements), run.quiet, "paper");
     let study = with_threads(run.threads, || {
         run_paper(&base, &options, &|| bar.inc(1), &interrupted)
     })?;
@@ -1174,7 +1175,9 @@ fn paper_command(
             out.join("report.md").display()
         );
     }
-    let failed = study.figure4.failed_points() + study.failed_mesh_rows();
-    let total = study.figure4.rows.len() + study.mesh_study.len() + study.mesh_failures.len();
-    Ok(failed_points_code(io, failed, total))
+    Ok(failed_points_code(
+        io,
+        study.failed_points(),
+        study.points(),
+    ))
 }

@@ -143,7 +143,7 @@ fn sweep_finishes_other_points_when_one_is_too_large() {
         "{csv}"
     );
     assert!(
-        lines[2].starts_with("100000,on,,,,,,\"refused: beam.elements: "),
+        lines[2].starts_with("100000,on,,,,,,,,\"refused: beam.elements: "),
         "{csv}"
     );
 }
@@ -163,7 +163,7 @@ fn sweep_refuses_an_invalid_point_and_runs_the_valid_ones() {
     assert_eq!(code, 1, "{err}");
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     assert!(
-        csv.contains("-3,on,,,,,,refused: beam.aspect_ratio: must be a finite number > 0"),
+        csv.contains("-3,on,,,,,,,,refused: beam.aspect_ratio: must be a finite number > 0"),
         "{csv}"
     );
     assert!(csv.contains("\n10,on,") && csv.contains(",ok\n"), "{csv}");
@@ -183,7 +183,15 @@ fn paper_mesh_study_keeps_the_other_meshes_when_one_is_refused() {
         dir.to_str().unwrap(),
     ]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("4 of 10 points"), "{err}");
+    // Figure 4 on the base mesh (2 points) and on 5 and 100000 elements (2 + 2, the
+    // latter refused), the mesh study (8 runs, 4 refused)
+    assert!(err.contains("6 of 14 points"), "{err}");
+    let meshes = std::fs::read_to_string(dir.join("figure4_meshes.csv")).unwrap();
+    assert_eq!(
+        meshes.matches("refused: beam.elements: ").count(),
+        2,
+        "{meshes}"
+    );
     let mesh = std::fs::read_to_string(dir.join("mesh_study.csv")).unwrap();
     assert_eq!(mesh.lines().count(), 1 + 8, "{mesh}");
     assert_eq!(mesh.matches(",ok\n").count(), 4, "{mesh}");

@@ -250,6 +250,12 @@ fn the_paper_command_writes_figures_data_and_report_on_a_reduced_grid() {
     assert_eq!(csv.lines().count(), 1 + 3 * 2);
     let mesh = read(&dir.join("mesh_study.csv"));
     assert_eq!(mesh.lines().count(), 1 + 2 * 4);
+    // Figure 4 against the mesh: the whole sweep on each mesh, with an elements column.
+    let meshes = read(&dir.join("figure4_meshes.csv"));
+    assert!(meshes.starts_with("elements,beam.aspect_ratio,tip_mass,gain_euler_bernoulli,"));
+    assert_eq!(meshes.lines().count(), 1 + 2 * 3 * 2);
+    assert_eq!(meshes.lines().filter(|l| l.starts_with("5,")).count(), 6);
+    assert!(report.contains("## Figure 4 against the mesh"));
     // PNGs are real PNGs.
     let png = std::fs::read(dir.join("figure5.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");

@@ -1,6 +1,7 @@
 //! Presentation of results: text tables, CSV files and atomic file output. No computation
 //! happens here.
 
+pub mod convergence;
 pub mod paper;
 pub mod plot;
 pub mod response;

@@ -17,11 +17,14 @@ use crate::study::paper::{ControllerRun, MeshFailure, MeshRow, PaperStudy};
 use crate::study::sweep::PointResult;
 
 /// Files written by [`write_paper`].
-pub const FILES: [&str; 11] = [
+pub const FILES: [&str; 14] = [
     "report.md",
     "figure4.svg",
     "figure4.png",
     "figure4.csv",
+    "figure4_meshes.svg",
+    "figure4_meshes.png",
+    "figure4_meshes.csv",
     "figure5.svg",
     "figure5.png",
     "figure5.csv",
@@ -299,6 +302,7 @@ pub fn write_paper(study: &PaperStudy, dir: &Path) -> Result<()> {
         sweep_csv(&study.figure4)?.as_bytes(),
     )?;
     write_figure(&figure4_charts(study), &dir.join("figure4"))?;
+    crate::report::convergence::write_convergence(study, dir)?;
     write_atomic(&dir.join("figure5.csv"), figure5_csv(study)?.as_bytes())?;
     write_figure(&figure5_charts(study), &dir.join("figure5"))?;
     write_atomic(
@@ -469,6 +473,12 @@ pub fn report_markdown(study: &PaperStudy) -> String {
          The paper's tip sphere is light (about 0.2 % of the beam's mass at L/h = 10), so the tip mass \
          moves the curves only slightly; the paper's figure is drawn from its own code, and its \
          precise numbers are not given, so only the trends can be compared.\n"
+    );
+
+    let _ = write!(
+        w,
+        "{}",
+        crate::report::convergence::convergence_markdown(study)
     );
 
     // ---------------- Figure 5

@@ -118,10 +118,14 @@ fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<String> {
     cells
 }
 
+/// The cells of `sweep.csv`, one row per point (the columns of [`sweep_header`]).
+pub fn sweep_rows(result: &SweepResult) -> Vec<Vec<String>> {
+    result.rows.iter().map(|r| row_cells(result, r)).collect()
+}
+
 /// `sweep.csv`: one row per point; empty cells where a value does not exist.
 pub fn sweep_csv(result: &SweepResult) -> Result<String> {
-    let rows: Vec<Vec<String>> = result.rows.iter().map(|r| row_cells(result, r)).collect();
-    csv_string(&sweep_header(result), &rows)
+    csv_string(&sweep_header(result), &sweep_rows(result))
 }
 
 /// The figure of a sweep: the settling-time ratio (with `--compare theory`) or the settling

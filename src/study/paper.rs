@@ -18,12 +18,16 @@ use crate::element::Theory;
 use crate::error::{Error, Result};
 use crate::study::sweep::{run_sweep, Axis, Compare, SweepResult, SweepSpec};
 
+/// The default meshes of the convergence studies (elements).
+pub const DEFAULT_MESHES: [usize; 5] = [10, 20, 40, 80, 160];
+
 /// What to run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PaperOptions {
     /// Figure 4's aspect ratios (default `5:50:0.5`, 91 values).
     pub aspect_ratios: Axis,
-    /// Meshes of the mesh study (default 5, 10, 20, 40 elements).
+    /// Meshes of the convergence study of Figure 4 (the whole sweep on each) and of the
+    /// Figure 5 mesh study (default 10, 20, 40, 80, 160 elements).
     pub meshes: Vec<usize>,
     /// Aspect ratio of Figure 5 and the mesh study (the paper's 10).
     pub figure5_aspect_ratio: f64,
@@ -37,7 +41,7 @@ impl Default for PaperOptions {
     fn default() -> Self {
         PaperOptions {
             aspect_ratios: Axis::parse("beam.aspect_ratio=5:50:0.5").expect("valid built-in axis"),
-            meshes: vec![5, 10, 20, 40],
+            meshes: DEFAULT_MESHES.to_vec(),
             figure5_aspect_ratio: 10.0,
             frequency_aspect_ratios: vec![5.0, 10.0, 20.0, 50.0],
             frequency_modes: 3,
@@ -102,6 +106,15 @@ pub struct MeshFailure {
     pub status: String,
 }
 
+/// Figure 4 on one mesh of the convergence study.
+#[derive(Debug, Clone, Serialize)]
+pub struct Figure4Mesh {
+    /// Elements.
+    pub elements: usize,
+    /// The whole Figure 4 sweep (both tip-mass settings) on this mesh.
+    pub sweep: SweepResult,
+}
+
 /// One row of the frequency check.
 #[derive(Debug, Clone, Serialize)]
 pub struct FrequencyRow {
@@ -135,6 +148,8 @@ pub struct PaperStudy {
     pub tip_mass_ratio: f64,
     /// Figure 4: settling-time ratio sweep, both tip-mass settings.
     pub figure4: SweepResult,
+    /// Figure 4 on every mesh of `options.meshes` (the base mesh's is `figure4` again).
+    pub figure4_meshes: Vec<Figure4Mesh>,
     /// Figure 5: tip mass off/on × law (Euler–Bernoulli, Timoshenko) on the Timoshenko beam.
     pub figure5: Vec<ControllerRun>,
     /// Mesh study of the Figure 5 cases.
@@ -197,6 +212,17 @@ pub fn run_paper(
     };
     let figure4 = run_sweep(base, &spec, None, tick, interrupted)?;
     let elements = base.beam.elements;
+    // Figure 4 against the mesh: the same sweep on every mesh of the list.
+    let mut figure4_meshes = Vec::with_capacity(options.meshes.len());
+    for &n in &options.meshes {
+        let sweep = if n == elements {
+            figure4.clone()
+        } else {
+            let case = base.with_overrides(&[format!("beam.elements={n}")])?;
+            run_sweep(&case, &spec, None, tick, interrupted)?
+        };
+        figure4_meshes.push(Figure4Mesh { elements: n, sweep });
+    }
     let a = options.figure5_aspect_ratio;
     // Figure 5: own law first, to fix the display window.
     let runs: Vec<(bool, ControlLaw)> = [false, true]
@@ -275,10 +301,32 @@ pub fn run_paper(
                 gain: Gain::Fixed(gain_of(tip_mass, law)),
                 saturation: None,
             };
-            let sim = simulate(&model, &controller, &response)?;
+            // A loop that grows by more than e^709 within the peak window (the
+            // Euler–Bernoulli law on a fine Timoshenko mesh) has no finite peak to report,
+            // but its verdict and growth rates are still results.
+            let (settling_time, stability) = match simulate(&model, &controller, &response) {
+                Ok(sim) => (sim.settling_time, sim.stability),
+                Err(e) => {
+                    let stability = crate::analysis::closed_loop::ClosedLoop::with_route(
+                        &model,
+                        &crate::analysis::plant_modes::PlantModes::for_route(
+                            &model,
+                            response.route,
+                        )?,
+                        law,
+                        gain_of(tip_mass, law),
+                        response.route,
+                    )?
+                    .stability();
+                    if stability.verdict != Verdict::Unstable {
+                        return Err(e);
+                    }
+                    (None, stability)
+                }
+            };
             let plant = modal(&model, 0)?;
             // Growing modes: certified Re λ > 0 (the same definition as the verdict).
-            let unstable = &sim.stability.growing_modes;
+            let unstable = &stability.growing_modes;
             let lowest = unstable
                 .iter()
                 .min_by(|a, b| a[1].total_cmp(&b[1]))
@@ -288,12 +336,12 @@ pub fn run_paper(
                 elements,
                 tip_mass,
                 law,
-                gain: sim.gain,
-                settling_time: sim.settling_time,
-                stable: sim.stability.stable,
-                verdict: sim.stability.verdict,
-                max_real_part: sim.stability.max_real_part,
-                least_stable_frequency_hz: sim.stability.least_stable.frequency_hz,
+                gain: gain_of(tip_mass, law),
+                settling_time,
+                stable: stability.stable,
+                verdict: stability.verdict,
+                max_real_part: stability.max_real_part,
+                least_stable_frequency_hz: stability.least_stable.frequency_hz,
                 highest_frequency_hz: *plant.frequencies_hz.last().expect("at least one mode"),
                 unstable_modes: unstable.len(),
                 lowest_unstable_frequency_hz: lowest
@@ -329,6 +377,7 @@ pub fn run_paper(
             / (2.0 * std::f64::consts::PI),
         tip_mass_ratio: base.tip_mass.map_or(0.0, |t| t.mass / beam_mass),
         figure4,
+        figure4_meshes,
         figure5,
         mesh_study,
         mesh_failures,
@@ -341,11 +390,35 @@ impl PaperStudy {
     pub fn failed_mesh_rows(&self) -> usize {
         self.mesh_failures.len()
     }
+
+    /// The sweeps of the study, each once: Figure 4 on the base mesh and on the other
+    /// meshes of the convergence study.
+    fn sweeps(&self) -> impl Iterator<Item = &SweepResult> {
+        std::iter::once(&self.figure4).chain(
+            self.figure4_meshes
+                .iter()
+                .filter(|m| m.elements != self.elements)
+                .map(|m| &m.sweep),
+        )
+    }
+
+    /// Points (sweep points and mesh-study runs) that gave no result.
+    pub fn failed_points(&self) -> usize {
+        self.sweeps().map(|s| s.failed_points()).sum::<usize>() + self.failed_mesh_rows()
+    }
+
+    /// All points (sweep points and mesh-study runs).
+    pub fn points(&self) -> usize {
+        self.sweeps().map(|s| s.rows.len()).sum::<usize>()
+            + self.mesh_study.len()
+            + self.mesh_failures.len()
+    }
 }
 
-/// Units of work [`run_paper`] reports through `tick`.
-pub fn work_units(options: &PaperOptions) -> usize {
-    2 * options.aspect_ratios.values.len() + 4 + 4 * options.meshes.len() + 1
+/// Units of work [`run_paper`] reports through `tick` for a base case of `elements`.
+pub fn work_units(options: &PaperOptions, elements: usize) -> usize {
+    let sweeps = 1 + options.meshes.iter().filter(|&&n| n != elements).count();
+    2 * options.aspect_ratios.values.len() * sweeps + 4 + 4 * options.meshes.len() + 1
 }
 
 fn frequency_check(base: &Case, options: &PaperOptions) -> Result<Vec<FrequencyRow>> {

@@ -1,0 +1,208 @@
+//! Presentation of Figure 4 against the mesh (issue 9): `figure4_meshes.csv`, the overlay
+//! figure of the ratio curves, and the report's section with its table and the changes
+//! between the two finest meshes, all computed from the study's sweeps.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::error::Result;
+use crate::report::plot::{write_figure, Chart, Series};
+use crate::report::sweep::{sweep_header, sweep_rows};
+use crate::report::{csv_string, write_atomic};
+use crate::study::paper::{Figure4Mesh, PaperStudy};
+use crate::study::sweep::{Outcome, PointResult, Summary};
+
+/// The aspect ratios of the report's table (those on the study's grid).
+pub const TABLE_ASPECT_RATIOS: [f64; 7] = [5.0, 7.5, 10.0, 15.0, 20.0, 30.0, 50.0];
+
+/// Writes `figure4_meshes.csv` (an `elements` column, then the sweep columns) and
+/// `figure4_meshes.svg` / `.png`.
+pub fn write_convergence(study: &PaperStudy, dir: &Path) -> Result<()> {
+    let Some(first) = study.figure4_meshes.first() else {
+        return Ok(());
+    };
+    let mut header = vec!["elements".to_string()];
+    header.extend(sweep_header(&first.sweep));
+    let mut rows = Vec::new();
+    for mesh in &study.figure4_meshes {
+        for mut row in sweep_rows(&mesh.sweep) {
+            row.insert(0, mesh.elements.to_string());
+            rows.push(row);
+        }
+    }
+    write_atomic(
+        &dir.join("figure4_meshes.csv"),
+        csv_string(&header, &rows)?.as_bytes(),
+    )?;
+    write_figure(&charts(study), &dir.join("figure4_meshes"))
+}
+
+/// `(L/h, ratio)` of one mesh and tip-mass setting, in aspect-ratio order.
+fn ratios(mesh: &Figure4Mesh, tip: bool) -> Vec<(f64, f64)> {
+    mesh.sweep
+        .rows
+        .iter()
+        .filter(|r| r.tip_mass == tip)
+        .filter_map(|r| Some((r.values[0].number()?, r.settling_ratio()?)))
+        .collect()
+}
+
+fn charts(study: &PaperStudy) -> Vec<Chart> {
+    [false, true]
+        .into_iter()
+        .map(|tip| Chart {
+            title: format!(
+                "Figure 4 against the mesh, {} tip mass",
+                if tip { "with" } else { "without" }
+            ),
+            x_label: "aspect ratio L/h".into(),
+            y_label: "t_EB / t_T (2 % settling)".into(),
+            series: study
+                .figure4_meshes
+                .iter()
+                .map(|mesh| Series {
+                    label: format!("{} elements", mesh.elements),
+                    points: ratios(mesh, tip),
+                    dashed: false,
+                    markers: false,
+                })
+                .collect(),
+            references: vec![(1.0, "ratio 1".into())],
+            y_range: headroom(study, tip),
+            legend_left: false,
+        })
+        .collect()
+}
+
+/// A y range with room above the curves for the legend (one entry per mesh).
+fn headroom(study: &PaperStudy, tip: bool) -> Option<(f64, f64)> {
+    let values: Vec<f64> = study
+        .figure4_meshes
+        .iter()
+        .flat_map(|m| ratios(m, tip).into_iter().map(|(_, r)| r))
+        .chain([1.0])
+        .collect();
+    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let span = (hi - lo).max(1e-3);
+    Some((lo - 0.05 * span, hi + 0.6 * span))
+}
+
+fn point(mesh: &Figure4Mesh, aspect: f64, tip: bool) -> Option<&PointResult> {
+    mesh.sweep.rows.iter().find(|r| {
+        r.tip_mass == tip
+            && r.values[0]
+                .number()
+                .is_some_and(|a| (a - aspect).abs() < 1e-9)
+    })
+}
+
+fn compared(row: &PointResult) -> Option<(&Summary, &Summary)> {
+    match &row.outcome {
+        Outcome::Compared {
+            euler_bernoulli,
+            timoshenko,
+        } => Some((euler_bernoulli, timoshenko)),
+        _ => None,
+    }
+}
+
+/// The largest `|Δ ratio|` between two meshes over the common aspect ratios, and where.
+fn largest_change(coarse: &Figure4Mesh, fine: &Figure4Mesh, tip: bool) -> Option<(f64, f64)> {
+    let fine_ratios = ratios(fine, tip);
+    ratios(coarse, tip)
+        .into_iter()
+        .filter_map(|(a, r)| {
+            let (_, f) = fine_ratios.iter().find(|(b, _)| (a - b).abs() < 1e-9)?;
+            Some(((f - r).abs(), a))
+        })
+        .max_by(|x, y| x.0.total_cmp(&y.0))
+}
+
+/// The report's section on Figure 4 against the mesh.
+pub fn convergence_markdown(study: &PaperStudy) -> String {
+    let mut md = String::new();
+    let w = &mut md;
+    let meshes = &study.figure4_meshes;
+    if meshes.len() < 2 {
+        return md;
+    }
+    let list: Vec<String> = meshes.iter().map(|m| m.elements.to_string()).collect();
+    let _ = writeln!(w, "## Figure 4 against the mesh\n");
+    let _ = writeln!(
+        w,
+        "The whole Figure 4 sweep again on {} elements, every gain calibrated anew on each \
+         mesh. Data: `figure4_meshes.csv` (the sweep columns with an `elements` column).\n",
+        list.join(", ")
+    );
+    let _ = writeln!(
+        w,
+        "![Figure 4 against the mesh](figure4_meshes.png)\n\n([SVG](figure4_meshes.svg))\n"
+    );
+    let (coarse, fine) = (&meshes[meshes.len() - 2], &meshes[meshes.len() - 1]);
+    for tip in [false, true] {
+        let setting = if tip { "with" } else { "without" };
+        match largest_change(coarse, fine, tip) {
+            Some((change, at)) => {
+                let _ = writeln!(
+                    w,
+                    "- {setting} the tip mass, from {} to {} elements the ratio changes by up \
+                     to {change:.4} (at L/h = {at}); from the first to the last mesh by up to \
+                     {:.4}.",
+                    coarse.elements,
+                    fine.elements,
+                    largest_change(&meshes[0], fine, tip).map_or(f64::NAN, |c| c.0)
+                );
+            }
+            None => {
+                let _ = writeln!(w, "- {setting} the tip mass: no common settled points.");
+            }
+        }
+    }
+    let _ = writeln!(w);
+    let _ = writeln!(
+        w,
+        "Per mesh at selected L/h: gains, when the voltage peaks (and the frequency of the \
+         mode whose crest the peak is), 2 % settling times and their ratio.\n"
+    );
+    let _ = writeln!(
+        w,
+        "| L/h | tip mass | elements | G_EB | G_T | peak t_EB (ms) | peak t_T (ms) | f_peak,T \
+         (kHz) | t_EB (ms) | t_T (ms) | ratio |"
+    );
+    let _ = writeln!(w, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let ms = |t: Option<f64>| t.map_or("–".into(), |t| format!("{:.3}", t * 1e3));
+    for a in TABLE_ASPECT_RATIOS {
+        for tip in [false, true] {
+            for mesh in meshes {
+                let Some(row) = point(mesh, a, tip) else {
+                    continue;
+                };
+                let cells = match compared(row) {
+                    Some((e, t)) => format!(
+                        "{:.1} | {:.1} | {:.4} | {:.4} | {} | {} | {} | {}",
+                        e.gain,
+                        t.gain,
+                        e.peak_time * 1e3,
+                        t.peak_time * 1e3,
+                        t.peak_frequency
+                            .map_or("–".into(), |f| format!("{:.0}", f / 1e3)),
+                        ms(e.settling_time),
+                        ms(t.settling_time),
+                        row.settling_ratio()
+                            .map_or("–".into(), |r| format!("{r:.4}"))
+                    ),
+                    None => format!("{} | | | | | | |", row.outcome.status()),
+                };
+                let _ = writeln!(
+                    w,
+                    "| {a} | {} | {} | {cells} |",
+                    if tip { "on" } else { "off" },
+                    mesh.elements
+                );
+            }
+        }
+    }
+    let _ = writeln!(w);
+    md
+}

@@ -516,9 +516,12 @@ pub const MODEL_PROBE_RELATIVE: f64 = 4.0 * f64::EPSILON;
 /// draw's in `(2/π) atan(1/10) ≈ 6 %` of cases.
 pub const MODEL_PROBE_SAFETY: f64 = 10.0;
 
+/// Relative change of the probe's peak below which its uncertified roots are accepted.
+const PROBE_RECHECK: f64 = 1e-8;
+
 /// [`Simulation::peak_voltage_data_error`]: the loop at the same gain on the model
-/// [`Model::perturbed`]`(MODEL_PROBE_RELATIVE, 1)` (plant modes recomputed, certified roots
-/// continued from this loop's), its peak followed from this peak's time; an estimate.
+/// [`Model::perturbed`]`(MODEL_PROBE_RELATIVE, 1)` (plant modes recomputed, roots continued
+/// from this loop's), its peak followed from this peak's time; an estimate.
 fn plant_data_error(
     model: &Model,
     plant: &Plant,
@@ -534,16 +537,27 @@ fn plant_data_error(
     let moved_model = model.perturbed(MODEL_PROBE_RELATIVE, 1.0);
     let modes = PlantModes::for_route(&moved_model, plant.route)?;
     let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options);
-    let moved = continued_response_of(
-        &moved_model,
-        &probe,
-        closed.law,
-        closed.gain,
-        true,
-        Some(closed),
-    )?;
-    let value = moved.voltage.peak_near(peak.time, width).value;
-    Ok(MODEL_PROBE_SAFETY * (value - base).abs())
+    let change = |certified: bool| -> Result<f64> {
+        let moved = continued_response_of(
+            &moved_model,
+            &probe,
+            closed.law,
+            closed.gain,
+            certified,
+            Some(closed),
+        )?;
+        Ok((moved.voltage.peak_near(peak.time, width).value - base).abs())
+    };
+    // Uncertified roots continued from this loop's first; a change that is not negligible
+    // (or a failure) is recomputed on certified roots, since a wrong root set shows up as a
+    // large change (seen once, at G = 1e12: 5.6e4 V instead of 2e-5 V).
+    let quick = change(false).unwrap_or(f64::INFINITY);
+    let change = if quick <= PROBE_RECHECK * base {
+        quick
+    } else {
+        change(true)?
+    };
+    Ok(MODEL_PROBE_SAFETY * change)
 }
 
 /// The certified peak `|V(t)|` on `[0, window]`, refused when the closed loop is too

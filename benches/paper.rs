@@ -1,6 +1,7 @@
 //! The full `smartbeam paper` study (Figure 4 at 91 aspect ratios × 2 tip-mass settings ×
-//! 2 theories with calibration, Figure 5, mesh study, frequency check) and the Figure 4
-//! sweep alone, on rayon's default pool (all cores). Results in `benches/README.md`.
+//! 2 theories with calibration, on the base mesh and on 20, 40, 80 and 160 elements;
+//! Figure 5, mesh study, frequency check; about 50 s per sample) and the Figure 4 sweep
+//! alone, on rayon's default pool (all cores). Results in `benches/README.md`.
 
 use divan::Bencher;
 use smartbeam::case;

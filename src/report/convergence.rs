@@ -6,9 +6,11 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::Result;
+use crate::report::paper::tip_setting;
 use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::report::{csv_string, write_atomic};
+use crate::study::claims::HOLDS_FRACTION;
 use crate::study::paper::{Figure4Mesh, PaperStudy};
 use crate::study::sweep::{Outcome, PointResult, Summary};
 
@@ -119,6 +121,58 @@ fn largest_change(coarse: &Figure4Mesh, fine: &Figure4Mesh, tip: bool) -> Option
         .max_by(|x, y| x.0.total_cmp(&y.0))
 }
 
+/// The paper's claims on every mesh, and whether each survives refinement: it holds on the
+/// paper's mesh and on the two finest meshes.
+fn claims_against_mesh(study: &PaperStudy) -> String {
+    let mut md = String::new();
+    let w = &mut md;
+    let meshes = &study.figure4_meshes;
+    let _ = write!(w, "| the paper says | tip mass |");
+    for m in meshes {
+        let _ = write!(w, " {} elements |", m.elements);
+    }
+    let _ = writeln!(w, " under refinement |");
+    let _ = writeln!(w, "|---|---|{}---|", "---|".repeat(meshes.len()));
+    let finest = &meshes[meshes.len().saturating_sub(2)..];
+    for (i, base) in study.claims.iter().enumerate() {
+        let _ = write!(
+            w,
+            "| {} | {} |",
+            base.claim.text(),
+            tip_setting(base.tip_mass)
+        );
+        for m in meshes {
+            match m.claims.get(i) {
+                Some(c) => {
+                    let _ = write!(w, " {}/{} |", c.holding, c.points);
+                }
+                None => {
+                    let _ = write!(w, " – |");
+                }
+            }
+        }
+        let fine = finest
+            .iter()
+            .all(|m| m.claims.get(i).is_some_and(|c| c.holds()));
+        let words = match (base.holds(), fine) {
+            (true, true) => "survives",
+            (true, false) => "does not survive",
+            (false, true) => "holds only on the fine meshes",
+            (false, false) => "holds on neither",
+        };
+        let _ = writeln!(w, " {words} |");
+    }
+    let _ = writeln!(
+        w,
+        "\nPoints of each claim's range where it holds, per mesh (the ranges as in the \
+         Figure 4 table above); a claim survives refinement when it holds (at {:.0} % of its \
+         points) on the paper's {}-element mesh and on the two finest meshes.\n",
+        HOLDS_FRACTION * 100.0,
+        study.elements
+    );
+    md
+}
+
 /// The report's section on Figure 4 against the mesh.
 pub fn convergence_markdown(study: &PaperStudy) -> String {
     let mut md = String::new();
@@ -160,6 +214,7 @@ pub fn convergence_markdown(study: &PaperStudy) -> String {
         }
     }
     let _ = writeln!(w);
+    let _ = write!(w, "{}", claims_against_mesh(study));
     let _ = writeln!(
         w,
         "Per mesh at selected L/h: gains, when the voltage peaks (and the frequency of the \

@@ -13,6 +13,7 @@ use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::sweep::{sweep_charts, sweep_csv};
 use crate::report::table::num;
 use crate::report::{csv_number, csv_string, write_atomic};
+use crate::study::claims::{ClaimCheck, HOLDS_FRACTION};
 use crate::study::paper::{ControllerRun, MeshFailure, MeshRow, PaperStudy};
 use crate::study::sweep::PointResult;
 
@@ -317,15 +318,101 @@ pub fn write_paper(study: &PaperStudy, dir: &Path) -> Result<()> {
     write_atomic(&dir.join("report.md"), report_markdown(study).as_bytes())
 }
 
-/// Ratios of one tip-mass setting, in aspect-ratio order: `(L/h, ratio)`.
-fn ratios(study: &PaperStudy, tip: bool) -> Vec<(f64, f64)> {
-    study
-        .figure4
-        .rows
-        .iter()
-        .filter(|r| r.tip_mass == tip)
-        .filter_map(|r| Some((r.values[0].number()?, r.settling_ratio()?)))
-        .collect()
+/// The claims table of one sweep: what the paper says, the points tested, where it holds.
+fn claims_markdown(checks: &[ClaimCheck]) -> String {
+    let mut md = String::new();
+    let w = &mut md;
+    let _ = writeln!(
+        w,
+        "| the paper says | tip mass | L/h tested | holds at | verdict |\n|---|---|---|---|---|"
+    );
+    for c in checks {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {}–{} | {} of {} points | {} |",
+            c.claim.text(),
+            tip_setting(c.tip_mass),
+            c.range.0,
+            c.range.1,
+            c.holding,
+            c.points,
+            claim_verdict(c)
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nA claim holds when it holds at {:.0} % of the points of its range or more.\n",
+        HOLDS_FRACTION * 100.0
+    );
+    md
+}
+
+/// `without`, `with` or `with vs without`.
+pub(crate) fn tip_setting(tip: Option<bool>) -> &'static str {
+    match tip {
+        Some(false) => "without",
+        Some(true) => "with",
+        None => "with vs without",
+    }
+}
+
+/// `holds`, `mostly` (at least half of the points) or `does not hold`.
+pub(crate) fn claim_verdict(c: &ClaimCheck) -> &'static str {
+    if c.holds() {
+        "holds"
+    } else if c.points > 0 && c.fraction() >= 0.5 {
+        "mostly, not throughout"
+    } else {
+        "does not hold"
+    }
+}
+
+/// Why the curve is jagged, from the data: the largest jump of `t_T` between neighbouring
+/// aspect ratios and what the calibration did there.
+fn jaggedness_markdown(study: &PaperStudy) -> String {
+    use crate::study::sweep::Outcome;
+    // (relative change, L/h before, L/h after, t_T before, t_T after, G_T before, G_T after)
+    let mut jump: Option<(f64, f64, f64, f64, f64, f64, f64)> = None;
+    for tip in [false, true] {
+        let points: Vec<(f64, f64, f64)> = study
+            .figure4
+            .rows
+            .iter()
+            .filter(|r| r.tip_mass == tip)
+            .filter_map(|r| match &r.outcome {
+                Outcome::Compared { timoshenko: t, .. } => {
+                    Some((r.values[0].number()?, t.settling_time?, t.gain))
+                }
+                _ => None,
+            })
+            .collect();
+        for p in points.windows(2) {
+            let ((a0, t0, g0), (a1, t1, g1)) = (p[0], p[1]);
+            let change = (t1 - t0).abs() / t0;
+            if jump.is_none_or(|j| change > j.0) {
+                jump = Some((change, a0, a1, t0, t1, g0, g1));
+            }
+        }
+    }
+    let Some((_, a0, a1, t0, t1, g0, g1)) = jump else {
+        return String::new();
+    };
+    format!(
+        "Why the curves are jagged. The largest jump of the Timoshenko settling time between \
+         neighbouring points is from {:.1} ms at L/h = {a0} to {:.1} ms at L/h = {a1} \
+         ({:+.1} %), while the calibrated gain changes by {:+.1} %. Two things make such jumps. \
+         The 2 % settling time is the *last* time |W(L,t)| reaches 2 % of W(L,0), so a small \
+         change of the decay moves it by whole oscillations; and the gain is set by the 500 V \
+         peak, which sits on a crest of a fast mode (the `peak_frequency_*` columns of \
+         `figure4.csv`: on the Timoshenko beam a mode above the shear cut-off), so where that \
+         crest is highest changes from one L/h to the next, and with it the gain. The first is a \
+         property of the criterion; the second is why the Timoshenko curve changes with the mesh \
+         (next section).\n\n",
+        t0 * 1e3,
+        t1 * 1e3,
+        100.0 * (t1 - t0) / t0,
+        100.0 * (g1 - g0) / g0
+    )
 }
 
 /// The report.
@@ -333,17 +420,6 @@ pub fn report_markdown(study: &PaperStudy) -> String {
     let mut md = String::new();
     let w = &mut md;
     let n = study.elements;
-    let aspects: Vec<f64> = study
-        .options
-        .aspect_ratios
-        .values
-        .iter()
-        .filter_map(|v| v.number())
-        .collect();
-    let (a_min, a_max) = (
-        aspects.first().copied().unwrap_or(0.0),
-        aspects.last().copied().unwrap_or(0.0),
-    );
     let _ = writeln!(w, "# The paper's study, reproduced by smartbeam\n");
     let _ = writeln!(
         w,
@@ -386,93 +462,18 @@ pub fn report_markdown(study: &PaperStudy) -> String {
         let _ = writeln!(w, "| {a} | {} | {} |", cell(false), cell(true));
     }
     let _ = writeln!(w);
-    let off = ratios(study, false);
-    let on = ratios(study, true);
-    let short = |r: &[(f64, f64)]| {
-        r.iter()
-            .filter(|(a, _)| *a <= a_min + 2.5)
-            .map(|(_, v)| *v)
-            .fold(f64::NEG_INFINITY, f64::max)
-    };
-    let minimum = |r: &[(f64, f64)]| {
-        r.iter().copied().fold(
-            (f64::NAN, f64::INFINITY),
-            |m, p| if p.1 < m.1 { p } else { m },
-        )
-    };
-    let long = |r: &[(f64, f64)]| r.last().map_or(f64::NAN, |p| p.1);
-    let (min_off, min_on) = (minimum(&off), minimum(&on));
-    let _ = writeln!(w, "| the paper says | the model gives |\n|---|---|");
+    let _ = write!(w, "{}", claims_markdown(&study.claims));
+    let _ = write!(w, "{}", jaggedness_markdown(study));
     let _ = writeln!(
         w,
-        "| the ratio exceeds 1 for short beams | largest ratio for L/h ≤ {}: {:.4} without, {:.4} with the tip mass — {} |",
-        a_min + 2.5,
-        short(&off),
-        short(&on),
-        if short(&off) > 1.0 && short(&on) > 1.0 {
-            "above 1, as the paper says, but only just"
-        } else if short(&off) > 1.0 || short(&on) > 1.0 {
-            "above 1 in one setting only"
-        } else {
-            "not above 1"
-        }
-    );
-    let _ = writeln!(
-        w,
-        "| the ratio is below 1 at intermediate L/h | minimum {:.4} at L/h = {} (no tip mass), {:.4} at L/h = {} (tip mass) — {} |",
-        min_off.1,
-        min_off.0,
-        min_on.1,
-        min_on.0,
-        if min_off.1 < 1.0 && min_on.1 < 1.0 { "below 1, as the paper says" } else { "not below 1" }
-    );
-    let _ = writeln!(
-        w,
-        "| the ratio tends to 1 for long beams | at L/h = {a_max}: {:.4} without, {:.4} with the tip mass — {} |",
-        long(&off),
-        long(&on),
-        if (long(&off) - 1.0).abs() < 0.02 && (long(&on) - 1.0).abs() < 0.02 { "within 2 % of 1, as the paper says" } else { "not yet 1" }
-    );
-    // "Up": the tip-mass curve above the bare one for short beams; "right": it first drops
-    // below 1 at a larger L/h.
-    let first_below = |r: &[(f64, f64)]| r.iter().find(|p| p.1 < 1.0).map(|p| p.0);
-    let short_gap: Vec<f64> = off
-        .iter()
-        .zip(&on)
-        .filter(|(p, _)| p.0 <= a_min + 10.0)
-        .map(|(p, q)| q.1 - p.1)
-        .collect();
-    let up = short_gap.iter().sum::<f64>() / short_gap.len().max(1) as f64;
-    let (cross_off, cross_on) = (first_below(&off), first_below(&on));
-    let right = matches!((cross_off, cross_on), (Some(x), Some(y)) if y > x);
-    let fmt = |x: Option<f64>| x.map_or("–".into(), |v| format!("{v}"));
-    let _ = writeln!(
-        w,
-        "| the tip mass shifts the curve up and to the right | for L/h ≤ {}: the tip-mass ratio is {:+.4} higher on average; the ratio first drops below 1 at L/h = {} without and {} with the tip mass — {} |\n",
-        a_min + 10.0,
-        up,
-        fmt(cross_off),
-        fmt(cross_on),
-        match (up > 0.0, right) {
-            (true, true) => "up and to the right, as the paper says",
-            (true, false) => "up, as the paper says, but not to the right",
-            (false, true) => "to the right but not up",
-            (false, false) => "neither up nor right",
-        }
-    );
-    let _ = writeln!(
-        w,
-        "Why the curves look as they do. The 2 % settling time is the *last* time |W(L,t)| reaches \
-         2 % of W(L,0): as L/h changes, the oscillation peak that last touches the band changes, so \
-         each settling time, and their ratio, jumps by fractions of a period. The curves are therefore \
-         jagged at the scale of 1/(number of periods to settle) ≈ 1/130, a property of the criterion, \
-         not noise. The trend follows the paper's energy argument: the Euler–Bernoulli beam is stiffer \
-         (no shear strain energy) and lighter in rotation (no rotary inertia), so it oscillates faster \
-         and, with the gain set by the same 500 V peak, its tip-rotation damping acts over more cycles \
-         per unit time: it settles sooner at intermediate L/h. For long beams both models coincide. \
-         The paper's tip sphere is light (about 0.2 % of the beam's mass at L/h = 10), so the tip mass \
-         moves the curves only slightly; the paper's figure is drawn from its own code, and its \
-         precise numbers are not given, so only the trends can be compared.\n"
+        "The trend follows the paper's energy argument: the Euler–Bernoulli beam is stiffer \
+         (no shear strain energy) and lighter in rotation (no rotary inertia), so it oscillates \
+         faster and, with the gain set by the same 500 V peak, its tip-rotation damping acts over \
+         more cycles per unit time: it settles sooner at intermediate L/h. For long beams both \
+         models coincide. The paper's tip sphere is light (about 0.2 % of the beam's mass at \
+         L/h = 10), so the tip mass moves the curves only slightly; the paper's figure is drawn \
+         from its own code, and its precise numbers are not given, so only the trends can be \
+         compared.\n"
     );
 
     let _ = write!(

@@ -1,4 +1,5 @@
 //! Studies over many cases: parameter sweeps and the paper's numerical study.
 
+pub mod claims;
 pub mod paper;
 pub mod sweep;

@@ -16,6 +16,7 @@ use crate::case::Case;
 use crate::control::{ControlLaw, Controller, Gain};
 use crate::element::Theory;
 use crate::error::{Error, Result};
+use crate::study::claims::{check_claims, ClaimCheck};
 use crate::study::sweep::{run_sweep, Axis, Compare, SweepResult, SweepSpec};
 
 /// The default meshes of the convergence studies (elements).
@@ -113,6 +114,8 @@ pub struct Figure4Mesh {
     pub elements: usize,
     /// The whole Figure 4 sweep (both tip-mass settings) on this mesh.
     pub sweep: SweepResult,
+    /// The paper's trend claims tested on it.
+    pub claims: Vec<ClaimCheck>,
 }
 
 /// One row of the frequency check.
@@ -148,6 +151,8 @@ pub struct PaperStudy {
     pub tip_mass_ratio: f64,
     /// Figure 4: settling-time ratio sweep, both tip-mass settings.
     pub figure4: SweepResult,
+    /// The paper's trend claims tested on `figure4`.
+    pub claims: Vec<ClaimCheck>,
     /// Figure 4 on every mesh of `options.meshes` (the base mesh's is `figure4` again).
     pub figure4_meshes: Vec<Figure4Mesh>,
     /// Figure 5: tip mass off/on × law (Euler–Bernoulli, Timoshenko) on the Timoshenko beam.
@@ -221,7 +226,12 @@ pub fn run_paper(
             let case = base.with_overrides(&[format!("beam.elements={n}")])?;
             run_sweep(&case, &spec, None, tick, interrupted)?
         };
-        figure4_meshes.push(Figure4Mesh { elements: n, sweep });
+        let claims = check_claims(&sweep);
+        figure4_meshes.push(Figure4Mesh {
+            elements: n,
+            sweep,
+            claims,
+        });
     }
     let a = options.figure5_aspect_ratio;
     // Figure 5: own law first, to fix the display window.
@@ -376,6 +386,7 @@ pub fn run_paper(
         shear_cutoff_hz: (section.shear_stiffness / section.rotary_inertia).sqrt()
             / (2.0 * std::f64::consts::PI),
         tip_mass_ratio: base.tip_mass.map_or(0.0, |t| t.mass / beam_mass),
+        claims: check_claims(&figure4),
         figure4,
         figure4_meshes,
         figure5,

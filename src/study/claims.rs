@@ -1,0 +1,261 @@
+//! The paper's four trend claims about Figure 4, tested on a sweep over the range each
+//! claim names: the fraction of the points there that satisfy it, not one value picked
+//! from the range (issue 9). The report only words these results.
+//!
+//! The claims (paper, Numerical simulation), with the ranges used here for a grid from
+//! `a_min` to `a_max`:
+//!
+//! | claim | points tested | holds at a point when |
+//! |---|---|---|
+//! | the ratio exceeds 1 for short beams | `L/h ≤ a_min + 2.5` | `t_EB/t_T > 1` |
+//! | the ratio is below 1 at intermediate L/h | `10 ≤ L/h ≤ 30` | `t_EB/t_T < 1` |
+//! | the ratio tends to 1 for long beams | `L/h ≥ a_max − 10` | `abs(t_EB/t_T − 1) ≤ 0.02` |
+//! | the tip mass shifts the curve up | `L/h ≤ a_min + 10` | ratio with tip mass > without |
+//!
+//! (The paper's "and to the right" is part of the fourth claim's wording; a shift to the
+//! right of a curve this jagged has no robust pointwise test, and is not scored.)
+
+use serde::Serialize;
+
+use crate::study::sweep::{PointResult, SweepResult};
+
+/// One of the paper's claims about Figure 4.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Claim {
+    /// The ratio exceeds 1 for short beams.
+    AboveOneForShortBeams,
+    /// The ratio is below 1 at intermediate aspect ratios.
+    BelowOneAtIntermediate,
+    /// The ratio tends to 1 for long beams.
+    OneForLongBeams,
+    /// The tip mass shifts the curve up.
+    TipMassShiftsUp,
+}
+
+impl Claim {
+    /// All claims, in the paper's order.
+    pub const ALL: [Claim; 4] = [
+        Claim::AboveOneForShortBeams,
+        Claim::BelowOneAtIntermediate,
+        Claim::OneForLongBeams,
+        Claim::TipMassShiftsUp,
+    ];
+
+    /// The claim in words.
+    pub fn text(self) -> &'static str {
+        match self {
+            Claim::AboveOneForShortBeams => "the ratio exceeds 1 for short beams",
+            Claim::BelowOneAtIntermediate => "the ratio is below 1 at intermediate L/h",
+            Claim::OneForLongBeams => "the ratio tends to 1 for long beams",
+            Claim::TipMassShiftsUp => "the tip mass shifts the curve up",
+        }
+    }
+}
+
+/// Fraction of the tested points at which a claim must hold for it to count as holding.
+pub const HOLDS_FRACTION: f64 = 0.9;
+/// Long beams: `abs(ratio − 1)` at most this.
+pub const LONG_BEAM_TOLERANCE: f64 = 0.02;
+
+/// A claim tested on one sweep (one tip-mass setting; the tip-mass claim compares both).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClaimCheck {
+    /// The claim.
+    pub claim: Claim,
+    /// The tip-mass setting tested (`None`: the claim compares the two).
+    pub tip_mass: Option<bool>,
+    /// The L/h range tested.
+    pub range: (f64, f64),
+    /// Points of the range with a settled ratio (both settings for the tip-mass claim).
+    pub points: usize,
+    /// Of those, the points where the claim holds.
+    pub holding: usize,
+}
+
+impl ClaimCheck {
+    /// `holding / points` (NaN without points).
+    pub fn fraction(&self) -> f64 {
+        self.holding as f64 / self.points as f64
+    }
+
+    /// Whether it holds at [`HOLDS_FRACTION`] of its points.
+    pub fn holds(&self) -> bool {
+        self.points > 0 && self.fraction() >= HOLDS_FRACTION
+    }
+}
+
+/// `(L/h, ratio)` of one tip-mass setting, in aspect-ratio order.
+fn ratios(sweep: &SweepResult, tip: bool) -> Vec<(f64, f64)> {
+    sweep
+        .rows
+        .iter()
+        .filter(|r: &&PointResult| r.tip_mass == tip)
+        .filter_map(|r| Some((r.values[0].number()?, r.settling_ratio()?)))
+        .collect()
+}
+
+/// The four claims on a Figure 4 sweep (first axis L/h, second the tip mass): claims 1–3
+/// once per tip-mass setting, the tip-mass claim once.
+pub fn check_claims(sweep: &SweepResult) -> Vec<ClaimCheck> {
+    let aspects: Vec<f64> = sweep
+        .spec
+        .axes
+        .first()
+        .map(|a| a.values.iter().filter_map(|v| v.number()).collect())
+        .unwrap_or_default();
+    let a_min = aspects.iter().copied().fold(f64::INFINITY, f64::min);
+    let a_max = aspects.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut checks = Vec::new();
+    let count = |r: &[(f64, f64)], range: (f64, f64), holds: &dyn Fn(f64) -> bool| {
+        let inside: Vec<f64> = r
+            .iter()
+            .filter(|(a, _)| *a >= range.0 - 1e-9 && *a <= range.1 + 1e-9)
+            .map(|(_, v)| *v)
+            .collect();
+        (inside.len(), inside.iter().filter(|v| holds(**v)).count())
+    };
+    for tip in [false, true] {
+        let r = ratios(sweep, tip);
+        let tests: [(Claim, (f64, f64), &dyn Fn(f64) -> bool); 3] = [
+            (Claim::AboveOneForShortBeams, (a_min, a_min + 2.5), &|v| {
+                v > 1.0
+            }),
+            (Claim::BelowOneAtIntermediate, (10.0, 30.0), &|v| v < 1.0),
+            (Claim::OneForLongBeams, (a_max - 10.0, a_max), &|v| {
+                (v - 1.0).abs() <= LONG_BEAM_TOLERANCE
+            }),
+        ];
+        for (claim, range, holds) in tests {
+            let (points, holding) = count(&r, range, holds);
+            checks.push(ClaimCheck {
+                claim,
+                tip_mass: Some(tip),
+                range,
+                points,
+                holding,
+            });
+        }
+    }
+    let (off, on) = (ratios(sweep, false), ratios(sweep, true));
+    let range = (a_min, a_min + 10.0);
+    let pairs: Vec<(f64, f64)> = off
+        .iter()
+        .filter(|(a, _)| *a <= range.1 + 1e-9)
+        .filter_map(|(a, v)| {
+            let (_, w) = on.iter().find(|(b, _)| (a - b).abs() < 1e-9)?;
+            Some((*v, *w))
+        })
+        .collect();
+    checks.push(ClaimCheck {
+        claim: Claim::TipMassShiftsUp,
+        tip_mass: None,
+        range,
+        points: pairs.len(),
+        holding: pairs.iter().filter(|(v, w)| w > v).count(),
+    });
+    checks
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::closed_loop::Verdict;
+    use crate::study::sweep::{Axis, AxisValue, Compare, Outcome, Summary, SweepSpec};
+
+    fn summary(settling_time: f64) -> Summary {
+        Summary {
+            gain: 1.0,
+            peak_voltage: 500.0,
+            peak_time: 1e-4,
+            peak_frequency: None,
+            settling_time: Some(settling_time),
+            stable: true,
+            verdict: Verdict::AsymptoticallyStable,
+            max_real_part: -1.0,
+        }
+    }
+
+    /// A Figure 4 sweep whose ratio is `ratio(L/h, tip)` on L/h = 5, 6, …, 50.
+    fn sweep(ratio: impl Fn(f64, bool) -> f64) -> SweepResult {
+        let aspects: Vec<f64> = (5..=50).map(f64::from).collect();
+        let mut rows = Vec::new();
+        for &a in &aspects {
+            for tip in [false, true] {
+                rows.push(PointResult {
+                    index: rows.len(),
+                    values: vec![
+                        AxisValue::Number(a),
+                        AxisValue::Word(if tip { "on" } else { "off" }.into()),
+                    ],
+                    tip_mass: tip,
+                    outcome: Outcome::Compared {
+                        euler_bernoulli: summary(ratio(a, tip)),
+                        timoshenko: summary(1.0),
+                    },
+                });
+            }
+        }
+        SweepResult {
+            spec: SweepSpec {
+                axes: vec![
+                    Axis {
+                        key: "beam.aspect_ratio".into(),
+                        values: aspects.iter().map(|&a| AxisValue::Number(a)).collect(),
+                    },
+                    Axis::parse("tip_mass=off,on").unwrap(),
+                ],
+                compare: Compare::Theory,
+            },
+            total_points: rows.len(),
+            shard: None,
+            rows,
+            base_case: String::new(),
+        }
+    }
+
+    fn find(checks: &[ClaimCheck], claim: Claim, tip: Option<bool>) -> &ClaimCheck {
+        checks
+            .iter()
+            .find(|c| c.claim == claim && c.tip_mass == tip)
+            .unwrap()
+    }
+
+    #[test]
+    fn the_paper_shaped_curve_satisfies_every_claim() {
+        // above 1 up to L/h = 8, a dip to 0.9 around 20, back to 1 beyond 40; the tip mass
+        // adds 0.02 for short beams
+        let checks = check_claims(&sweep(|a, tip| {
+            let base = if a <= 8.0 {
+                1.05
+            } else if a < 40.0 {
+                0.9 + 0.1 * ((a - 20.0) / 20.0).powi(2)
+            } else {
+                0.995
+            };
+            base + if tip && a <= 15.0 { 0.02 } else { 0.0 }
+        }));
+        assert_eq!(checks.len(), 7);
+        assert!(checks.iter().all(|c| c.holds()), "{checks:?}");
+        // L/h = 5, 6, 7 are the short beams
+        assert_eq!(
+            find(&checks, Claim::AboveOneForShortBeams, Some(false)).points,
+            3
+        );
+        assert_eq!(find(&checks, Claim::TipMassShiftsUp, None).points, 11);
+    }
+
+    #[test]
+    fn a_claim_that_holds_at_one_point_of_its_range_does_not_hold() {
+        // above 1 only at L/h = 6 among the short beams (the pattern of issue 9: a maximum
+        // picked from the range is not the claim)
+        let checks = check_claims(&sweep(|a, _| if a == 6.0 { 1.03 } else { 0.95 }));
+        let short = find(&checks, Claim::AboveOneForShortBeams, Some(false));
+        assert_eq!((short.points, short.holding), (3, 1));
+        assert!(!short.holds());
+        // 0.95 everywhere: not within 2 % of 1 for long beams; no tip-mass shift
+        assert_eq!(find(&checks, Claim::OneForLongBeams, Some(true)).holding, 0);
+        assert_eq!(find(&checks, Claim::TipMassShiftsUp, None).holding, 0);
+        assert!(find(&checks, Claim::BelowOneAtIntermediate, Some(true)).holds());
+    }
+}

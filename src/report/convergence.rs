@@ -71,7 +71,7 @@ fn charts(study: &PaperStudy) -> Vec<Chart> {
                 .collect(),
             references: vec![(1.0, "ratio 1".into())],
             y_range: headroom(study, tip),
-            legend_left: false,
+            ..Chart::default()
         })
         .collect()
 }

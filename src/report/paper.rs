@@ -9,7 +9,7 @@ use crate::analysis::closed_loop::Verdict;
 use crate::control::ControlLaw;
 use crate::element::Theory;
 use crate::error::Result;
-use crate::report::plot::{write_figure, Chart, Series};
+use crate::report::plot::{write_figure, Chart, LegendPosition, Scale, Series};
 use crate::report::sweep::{sweep_charts, sweep_csv};
 use crate::report::table::num;
 use crate::report::{csv_number, csv_string, write_atomic};
@@ -140,7 +140,7 @@ fn figure5_charts(study: &PaperStudy) -> Vec<Chart> {
                 series,
                 references: vec![(0.02 * w0, "±2 % band".into()), (-0.02 * w0, String::new())],
                 y_range: Some((-1.3 * w0, 1.3 * w0)),
-                legend_left: false,
+                ..Chart::default()
             }
         })
         .collect()
@@ -173,12 +173,16 @@ fn mesh_chart(study: &PaperStudy) -> Vec<Chart> {
             "Mesh study: largest closed-loop Re λ, Timoshenko beam L/h = {}",
             study.options.figure5_aspect_ratio
         ),
-        x_label: "elements n (–)".into(),
-        y_label: "largest Re λ (1/s)".into(),
+        x_label: "elements n (–), log scale".into(),
+        y_label: "largest Re λ (1/s), symmetric log".into(),
         series,
         references: vec![(0.0, "stability boundary".into())],
         y_range: None,
-        legend_left: true,
+        legend: LegendPosition::MiddleRight,
+        // signs and decades on one axis: −51 → +42 1/s and 1e6 1/s both show
+        x_scale: Scale::Log2,
+        y_scale: Scale::SymLog(1.0),
+        ..Chart::default()
     }]
 }
 
@@ -715,8 +719,9 @@ fn mesh_conclusion(study: &PaperStudy) -> String {
          elements impose Q(L) = 0 only weakly; their shear strain is constant per element, so the \
          last element's γ — the average over it, not the tip value — is far from zero in the \
          shear-dominated modes above the cut-off, whose shear strain varies within a single \
-         element. Refining resolves more modes in that band (the lowest growing mode approaches \
-         the cut-off from above) instead of removing it. *With* the \
+         element. Refining resolves more modes in that band, and more of them grow (the counts \
+         above), instead of removing it, and the largest growth rate rises with the mesh (the table). \
+         *With* the \
          tip mass γ(L) = −M_t (Ẅ − c φ̈)(L)/kGA ≠ 0 in the continuum too, so the non-collocation is \
          **physical**, as the paper argues, and it grows with the tip inertia (a short beam with a heavy \
          tip mass is unstable, see `tests/control_closed_loop_eigenvalues.rs`); the paper's sphere \

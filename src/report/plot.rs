@@ -39,8 +39,93 @@ pub struct Chart {
     pub references: Vec<(f64, String)>,
     /// Fixed y range (points outside are clipped); `None`: fit the data.
     pub y_range: Option<(f64, f64)>,
-    /// Put the legend in the upper left corner instead of the upper right.
-    pub legend_left: bool,
+    /// Where the legend goes (clear of the data).
+    pub legend: LegendPosition,
+    /// How the x axis maps the data.
+    pub x_scale: Scale,
+    /// How the y axis maps the data.
+    pub y_scale: Scale,
+}
+
+/// Where a chart's legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LegendPosition {
+    /// Upper right corner.
+    #[default]
+    UpperRight,
+    /// Upper left corner.
+    UpperLeft,
+    /// Right edge, halfway up.
+    MiddleRight,
+}
+
+/// An axis scale. The data are mapped before drawing and the tick labels show the data
+/// values at the mapped ticks.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Scale {
+    /// Linear.
+    #[default]
+    Linear,
+    /// `log₂ v` (for positive data such as element counts: one tick per doubling).
+    Log2,
+    /// Symmetric log with a linear part: `v / c` for `|v| ≤ c`, else
+    /// `sign(v) (1 + log₁₀(|v|/c))`, so that signs and decades of growth and decay rates
+    /// show on one axis (ticks at `0, ±c, ±10c, …`).
+    SymLog(f64),
+}
+
+impl Scale {
+    /// Data value to axis coordinate (NaN where the scale has none).
+    pub fn map(self, v: f64) -> f64 {
+        match self {
+            Scale::Linear => v,
+            Scale::Log2 => {
+                if v > 0.0 {
+                    v.log2()
+                } else {
+                    f64::NAN
+                }
+            }
+            Scale::SymLog(c) => {
+                if v.abs() <= c {
+                    v / c
+                } else {
+                    v.signum() * (1.0 + (v.abs() / c).log10())
+                }
+            }
+        }
+    }
+
+    /// Axis coordinate to data value.
+    pub fn unmap(self, t: f64) -> f64 {
+        match self {
+            Scale::Linear => t,
+            Scale::Log2 => t.exp2(),
+            Scale::SymLog(c) => {
+                if t.abs() <= 1.0 {
+                    t * c
+                } else {
+                    t.signum() * c * 10f64.powf(t.abs() - 1.0)
+                }
+            }
+        }
+    }
+}
+
+/// The chart with its data mapped to axis coordinates.
+fn mapped(chart: &Chart) -> Chart {
+    let (sx, sy) = (chart.x_scale, chart.y_scale);
+    let mut c = chart.clone();
+    for s in &mut c.series {
+        for p in &mut s.points {
+            *p = (sx.map(p.0), sy.map(p.1));
+        }
+    }
+    for r in &mut c.references {
+        r.0 = sy.map(r.0);
+    }
+    c.y_range = chart.y_range.map(|(a, b)| (sy.map(a), sy.map(b)));
+    c
 }
 
 /// Pixel size of a figure of `panels` stacked charts: 800 wide, 500 per chart (or 320 per
@@ -159,6 +244,8 @@ fn draw_chart<DB: DrawingBackend>(
     chart: &Chart,
 ) -> std::result::Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let (sx, sy) = (chart.x_scale, chart.y_scale);
+    let chart = &mapped(chart);
     let (x, y) = bounds(chart);
     let y = chart.y_range.unwrap_or(y);
     let mut ctx = ChartBuilder::on(area)
@@ -174,8 +261,14 @@ fn draw_chart<DB: DrawingBackend>(
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 15))
         .light_line_style(RGBColor(235, 235, 235))
-        .y_label_formatter(&|v| format_tick(*v))
-        .x_label_formatter(&|v| format_tick(*v))
+        .y_label_formatter(&|v| format_tick(sy.unmap(*v)))
+        .x_label_formatter(&|v| format_tick(sx.unmap(*v)))
+        // a log₂ axis: ticks at the doublings only
+        .x_labels(if sx == Scale::Log2 {
+            (x.1 - x.0).ceil() as usize + 1
+        } else {
+            10
+        })
         .draw()
         .map_err(e)?;
     for (i, s) in chart.series.iter().enumerate() {
@@ -234,10 +327,10 @@ fn draw_chart<DB: DrawingBackend>(
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180))
             .label_font((FONT, 14))
-            .position(if chart.legend_left {
-                SeriesLabelPosition::UpperLeft
-            } else {
-                SeriesLabelPosition::UpperRight
+            .position(match chart.legend {
+                LegendPosition::UpperRight => SeriesLabelPosition::UpperRight,
+                LegendPosition::UpperLeft => SeriesLabelPosition::UpperLeft,
+                LegendPosition::MiddleRight => SeriesLabelPosition::MiddleRight,
             })
             .draw()
             .map_err(e)?;

@@ -86,7 +86,7 @@ pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
             }],
             references: vec![(band, "±2 % band".into()), (-band, String::new())],
             y_range: None,
-            legend_left: false,
+            ..Chart::default()
         },
         Chart {
             title: format!(
@@ -111,7 +111,7 @@ pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
             }],
             references: Vec::new(),
             y_range: None,
-            legend_left: false,
+            ..Chart::default()
         },
     ]
 }

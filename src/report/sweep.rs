@@ -192,7 +192,7 @@ pub fn sweep_charts(result: &SweepResult) -> Vec<Chart> {
         series,
         references,
         y_range: None,
-        legend_left: false,
+        ..Chart::default()
     }]
 }
 

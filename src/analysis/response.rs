@@ -504,7 +504,8 @@ fn carrying_frequency(y: &ExponentialSum, t: f64) -> f64 {
     best.1
 }
 
-/// Relative size of the perturbations of the probe [`plant_data_error`]: the entries of `K`
+/// Relative size of the perturbations of the probe of
+/// [`Simulation::peak_voltage_data_error`]: the entries of `K`
 /// and `M` moved by a few rounding errors (each entry is a sum of a few rounded element
 /// terms; the backward errors of the factorisations that follow are of the same order).
 pub const MODEL_PROBE_RELATIVE: f64 = 4.0 * f64::EPSILON;

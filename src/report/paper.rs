@@ -182,7 +182,6 @@ fn mesh_chart(study: &PaperStudy) -> Vec<Chart> {
         // signs and decades on one axis: −51 → +42 1/s and 1e6 1/s both show
         x_scale: Scale::Log2,
         y_scale: Scale::SymLog(1.0),
-        ..Chart::default()
     }]
 }
 

@@ -85,6 +85,9 @@ impl ClaimCheck {
     }
 }
 
+/// A claim, the L/h range it names and when it holds at a point (from the ratio).
+type ClaimTest<'a> = (Claim, (f64, f64), &'a dyn Fn(f64) -> bool);
+
 /// `(L/h, ratio)` of one tip-mass setting, in aspect-ratio order.
 fn ratios(sweep: &SweepResult, tip: bool) -> Vec<(f64, f64)> {
     sweep
@@ -117,7 +120,7 @@ pub fn check_claims(sweep: &SweepResult) -> Vec<ClaimCheck> {
     };
     for tip in [false, true] {
         let r = ratios(sweep, tip);
-        let tests: [(Claim, (f64, f64), &dyn Fn(f64) -> bool); 3] = [
+        let tests: [ClaimTest; 3] = [
             (Claim::AboveOneForShortBeams, (a_min, a_min + 2.5), &|v| {
                 v > 1.0
             }),

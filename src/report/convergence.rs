@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::Result;
-use crate::report::paper::tip_setting;
+use crate::report::paper::{figure4_point, tip_setting};
 use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::report::{csv_string, write_atomic};
@@ -88,15 +88,6 @@ fn headroom(study: &PaperStudy, tip: bool) -> Option<(f64, f64)> {
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let span = (hi - lo).max(1e-3);
     Some((lo - 0.05 * span, hi + 0.6 * span))
-}
-
-fn point(mesh: &Figure4Mesh, aspect: f64, tip: bool) -> Option<&PointResult> {
-    mesh.sweep.rows.iter().find(|r| {
-        r.tip_mass == tip
-            && r.values[0]
-                .number()
-                .is_some_and(|a| (a - aspect).abs() < 1e-9)
-    })
 }
 
 fn compared(row: &PointResult) -> Option<(&Summary, &Summary)> {
@@ -230,7 +221,7 @@ pub fn convergence_markdown(study: &PaperStudy) -> String {
     for a in TABLE_ASPECT_RATIOS {
         for tip in [false, true] {
             for mesh in meshes {
-                let Some(row) = point(mesh, a, tip) else {
+                let Some(row) = figure4_point(&mesh.sweep, a, tip) else {
                     continue;
                 };
                 let cells = match compared(row) {

@@ -15,7 +15,7 @@ use crate::report::table::num;
 use crate::report::{csv_number, csv_string, write_atomic};
 use crate::study::claims::{ClaimCheck, HOLDS_FRACTION};
 use crate::study::paper::{ControllerRun, MeshFailure, MeshRow, PaperStudy};
-use crate::study::sweep::PointResult;
+use crate::study::sweep::{PointResult, SweepResult};
 
 /// Files written by [`write_paper`].
 pub const FILES: [&str; 14] = [
@@ -56,13 +56,18 @@ fn verdict(v: Verdict) -> &'static str {
     }
 }
 
-fn ratio_at(study: &PaperStudy, aspect: f64, tip: bool) -> Option<&PointResult> {
-    study.figure4.rows.iter().find(|r| {
+/// The point of a Figure 4 sweep (first axis L/h) at `aspect` with or without the tip mass.
+pub(crate) fn figure4_point(sweep: &SweepResult, aspect: f64, tip: bool) -> Option<&PointResult> {
+    sweep.rows.iter().find(|r| {
         r.tip_mass == tip
             && r.values[0]
                 .number()
                 .is_some_and(|a| (a - aspect).abs() < 1e-9)
     })
+}
+
+fn ratio_at(study: &PaperStudy, aspect: f64, tip: bool) -> Option<&PointResult> {
+    figure4_point(&study.figure4, aspect, tip)
 }
 
 fn figure4_charts(study: &PaperStudy) -> Vec<Chart> {

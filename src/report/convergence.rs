@@ -100,18 +100,6 @@ fn compared(row: &PointResult) -> Option<(&Summary, &Summary)> {
     }
 }
 
-/// The largest `|Δ ratio|` between two meshes over the common aspect ratios, and where.
-fn largest_change(coarse: &Figure4Mesh, fine: &Figure4Mesh, tip: bool) -> Option<(f64, f64)> {
-    let fine_ratios = ratios(fine, tip);
-    ratios(coarse, tip)
-        .into_iter()
-        .filter_map(|(a, r)| {
-            let (_, f) = fine_ratios.iter().find(|(b, _)| (a - b).abs() < 1e-9)?;
-            Some(((f - r).abs(), a))
-        })
-        .max_by(|x, y| x.0.total_cmp(&y.0))
-}
-
 /// The paper's claims on every mesh, and whether each survives refinement: it holds on the
 /// paper's mesh and on the two finest meshes.
 fn claims_against_mesh(study: &PaperStudy) -> String {
@@ -185,21 +173,25 @@ pub fn convergence_markdown(study: &PaperStudy) -> String {
         "![Figure 4 against the mesh](figure4_meshes.png)\n\n([SVG](figure4_meshes.svg))\n"
     );
     let (coarse, fine) = (&meshes[meshes.len() - 2], &meshes[meshes.len() - 1]);
-    for tip in [false, true] {
+    for (tip, (finest, overall)) in [false, true].into_iter().zip(&study.ratio_changes) {
         let setting = if tip { "with" } else { "without" };
-        match largest_change(coarse, fine, tip) {
-            Some((change, at)) => {
+        match (finest, overall) {
+            (Some(finest), Some(overall)) => {
                 let _ = writeln!(
                     w,
                     "- {setting} the tip mass, from {} to {} elements the ratio changes by up \
-                     to {change:.4} (at L/h = {at}); from the first to the last mesh by up to \
-                     {:.4}.",
+                     to {:.4} (at L/h = {}); from {} to {} elements by up to {:.4} (at L/h = {}).",
                     coarse.elements,
                     fine.elements,
-                    largest_change(&meshes[0], fine, tip).map_or(f64::NAN, |c| c.0)
+                    finest.largest,
+                    finest.at,
+                    meshes[0].elements,
+                    fine.elements,
+                    overall.largest,
+                    overall.at
                 );
             }
-            None => {
+            _ => {
                 let _ = writeln!(w, "- {setting} the tip mass: no common settled points.");
             }
         }

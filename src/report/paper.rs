@@ -378,33 +378,10 @@ pub(crate) fn claim_verdict(c: &ClaimCheck) -> &'static str {
 /// Why the curve is jagged, from the data: the largest jump of `t_T` between neighbouring
 /// aspect ratios and what the calibration did there.
 fn jaggedness_markdown(study: &PaperStudy) -> String {
-    use crate::study::sweep::Outcome;
-    // (relative change, L/h before, L/h after, t_T before, t_T after, G_T before, G_T after)
-    let mut jump: Option<(f64, f64, f64, f64, f64, f64, f64)> = None;
-    for tip in [false, true] {
-        let points: Vec<(f64, f64, f64)> = study
-            .figure4
-            .rows
-            .iter()
-            .filter(|r| r.tip_mass == tip)
-            .filter_map(|r| match &r.outcome {
-                Outcome::Compared { timoshenko: t, .. } => {
-                    Some((r.values[0].number()?, t.settling_time?, t.gain))
-                }
-                _ => None,
-            })
-            .collect();
-        for p in points.windows(2) {
-            let ((a0, t0, g0), (a1, t1, g1)) = (p[0], p[1]);
-            let change = (t1 - t0).abs() / t0;
-            if jump.is_none_or(|j| change > j.0) {
-                jump = Some((change, a0, a1, t0, t1, g0, g1));
-            }
-        }
-    }
-    let Some((_, a0, a1, t0, t1, g0, g1)) = jump else {
+    let Some(jump) = study.settling_jump else {
         return String::new();
     };
+    let ((a0, a1), (t0, t1), (g0, g1)) = (jump.aspect_ratios, jump.settling_times, jump.gains);
     format!(
         "Why the curves are jagged. The largest jump of the Timoshenko settling time between \
          neighbouring points is from {:.1} ms at L/h = {a0} to {:.1} ms at L/h = {a1} \

@@ -17,7 +17,7 @@
 
 use serde::Serialize;
 
-use crate::study::sweep::{PointResult, SweepResult};
+use crate::study::sweep::{Outcome, PointResult, SweepResult};
 
 /// One of the paper's claims about Figure 4.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -160,6 +160,83 @@ pub fn check_claims(sweep: &SweepResult) -> Vec<ClaimCheck> {
     checks
 }
 
+/// The largest change of the settling-time ratio between two Figure 4 sweeps (meshes) over
+/// their common settled points of one tip-mass setting.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RatioChange {
+    /// The tip-mass setting.
+    pub tip_mass: bool,
+    /// `max |ratio_fine − ratio_coarse|`.
+    pub largest: f64,
+    /// The L/h where it occurs.
+    pub at: f64,
+}
+
+/// [`RatioChange`] from `coarse` to `fine` (`None` without common settled points).
+pub fn ratio_change(coarse: &SweepResult, fine: &SweepResult, tip: bool) -> Option<RatioChange> {
+    let fine_ratios = ratios(fine, tip);
+    ratios(coarse, tip)
+        .into_iter()
+        .filter_map(|(a, r)| {
+            let (_, f) = fine_ratios.iter().find(|(b, _)| (a - b).abs() < 1e-9)?;
+            Some(((f - r).abs(), a))
+        })
+        .max_by(|x, y| x.0.total_cmp(&y.0))
+        .map(|(largest, at)| RatioChange {
+            tip_mass: tip,
+            largest,
+            at,
+        })
+}
+
+/// The largest relative jump of the Timoshenko settling time between neighbouring aspect
+/// ratios of a Figure 4 sweep, and the calibrated gains on both sides.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SettlingJump {
+    /// The tip-mass setting.
+    pub tip_mass: bool,
+    /// L/h before and after.
+    pub aspect_ratios: (f64, f64),
+    /// `t_T` before and after (s).
+    pub settling_times: (f64, f64),
+    /// `G_T` before and after.
+    pub gains: (f64, f64),
+}
+
+/// [`SettlingJump`] of a Figure 4 sweep (`None` without two neighbouring settled points).
+pub fn largest_settling_jump(sweep: &SweepResult) -> Option<SettlingJump> {
+    let mut best: Option<(f64, SettlingJump)> = None;
+    for tip in [false, true] {
+        let points: Vec<(f64, f64, f64)> = sweep
+            .rows
+            .iter()
+            .filter(|r| r.tip_mass == tip)
+            .filter_map(|r| match &r.outcome {
+                Outcome::Compared { timoshenko: t, .. } => {
+                    Some((r.values[0].number()?, t.settling_time?, t.gain))
+                }
+                _ => None,
+            })
+            .collect();
+        for p in points.windows(2) {
+            let ((a0, t0, g0), (a1, t1, g1)) = (p[0], p[1]);
+            let change = (t1 - t0).abs() / t0;
+            if best.is_none_or(|b| change > b.0) {
+                best = Some((
+                    change,
+                    SettlingJump {
+                        tip_mass: tip,
+                        aspect_ratios: (a0, a1),
+                        settling_times: (t0, t1),
+                        gains: (g0, g1),
+                    },
+                ));
+            }
+        }
+    }
+    best.map(|b| b.1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -260,5 +337,29 @@ mod tests {
         assert_eq!(find(&checks, Claim::OneForLongBeams, Some(true)).holding, 0);
         assert_eq!(find(&checks, Claim::TipMassShiftsUp, None).holding, 0);
         assert!(find(&checks, Claim::BelowOneAtIntermediate, Some(true)).holds());
+    }
+
+    #[test]
+    fn the_largest_ratio_change_and_settling_jump_are_found_where_they_are() {
+        let coarse = sweep(|_, _| 0.95);
+        let fine = sweep(|a, _| if a == 12.0 { 0.90 } else { 0.96 });
+        let change = ratio_change(&coarse, &fine, true).unwrap();
+        assert!(
+            (change.largest - 0.05).abs() < 1e-12 && change.at == 12.0,
+            "{change:?}"
+        );
+        let mut jumpy = sweep(|_, _| 1.0);
+        for row in &mut jumpy.rows {
+            if let (Some(20.0), false, Outcome::Compared { timoshenko, .. }) =
+                (row.values[0].number(), row.tip_mass, &mut row.outcome)
+            {
+                timoshenko.settling_time = Some(2.0);
+                timoshenko.gain = 1.5;
+            }
+        }
+        let jump = largest_settling_jump(&jumpy).unwrap();
+        assert_eq!(jump.aspect_ratios, (19.0, 20.0));
+        assert_eq!((jump.settling_times, jump.gains), ((1.0, 2.0), (1.0, 1.5)));
+        assert!(!jump.tip_mass);
     }
 }

@@ -16,7 +16,9 @@ use crate::case::Case;
 use crate::control::{ControlLaw, Controller, Gain};
 use crate::element::Theory;
 use crate::error::{Error, Result};
-use crate::study::claims::{check_claims, ClaimCheck};
+use crate::study::claims::{
+    check_claims, largest_settling_jump, ratio_change, ClaimCheck, RatioChange, SettlingJump,
+};
 use crate::study::sweep::{run_sweep, Axis, Compare, SweepResult, SweepSpec};
 
 /// The default meshes of the convergence studies (elements).
@@ -153,6 +155,11 @@ pub struct PaperStudy {
     pub figure4: SweepResult,
     /// The paper's trend claims tested on `figure4`.
     pub claims: Vec<ClaimCheck>,
+    /// The largest jump of the Timoshenko settling time between neighbours in `figure4`.
+    pub settling_jump: Option<SettlingJump>,
+    /// Per tip-mass setting: the largest change of the ratio between the two finest meshes
+    /// of `figure4_meshes`, and between the first and the last.
+    pub ratio_changes: Vec<(Option<RatioChange>, Option<RatioChange>)>,
     /// Figure 4 on every mesh of `options.meshes` (the base mesh's is `figure4` again).
     pub figure4_meshes: Vec<Figure4Mesh>,
     /// Figure 5: tip mass off/on × law (Euler–Bernoulli, Timoshenko) on the Timoshenko beam.
@@ -387,6 +394,21 @@ pub fn run_paper(
             / (2.0 * std::f64::consts::PI),
         tip_mass_ratio: base.tip_mass.map_or(0.0, |t| t.mass / beam_mass),
         claims: check_claims(&figure4),
+        settling_jump: largest_settling_jump(&figure4),
+        ratio_changes: [false, true]
+            .into_iter()
+            .map(|tip| match figure4_meshes.as_slice() {
+                [first, .., fine] => (
+                    ratio_change(
+                        &figure4_meshes[figure4_meshes.len() - 2].sweep,
+                        &fine.sweep,
+                        tip,
+                    ),
+                    ratio_change(&first.sweep, &fine.sweep, tip),
+                ),
+                _ => (None, None),
+            })
+            .collect(),
         figure4,
         figure4_meshes,
         figure5,

@@ -1077,9 +1077,9 @@ fn simulate_exact(
         return Err(Error::Numerical {
             stage: "closed-loop response",
             detail: format!(
-                "the peak voltage is not accurate at G = {gain:e}: the errors of the plant \
-                 data (frequencies, mode shapes) move it by about {peak_voltage_data_error:e} V \
-                 of {:e} V (the closed loop is too ill-conditioned at this gain)",
+                "the peak voltage is not accurate at G = {gain:e}: rounding-level errors of \
+                 K and M move it by about {peak_voltage_data_error:e} V of {:e} V (the closed \
+                 loop is too ill-conditioned at this gain)",
                 peak.value
             ),
         });

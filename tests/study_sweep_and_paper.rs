@@ -260,3 +260,32 @@ fn the_paper_command_writes_figures_data_and_report_on_a_reduced_grid() {
     let png = std::fs::read(dir.join("figure5.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
+
+#[test]
+fn the_paper_report_words_the_inputs_it_was_run_on() {
+    // issue 9: with a 300 V limit the report said "calibrated so that the largest |V(t)| is
+    // 500 V" above a table of 300 V peaks
+    let dir = scratch("paper-300");
+    ok(&[
+        "paper",
+        "--aspect-ratios",
+        "10",
+        "--meshes",
+        "10",
+        "--set",
+        "control.voltage_limit=300",
+        "--set",
+        "initial.tip_deflection_ratio=0.02",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let report = read(&dir.join("report.md"));
+    assert!(report.contains("the largest |V(t)| is 300 V"), "{report}");
+    assert!(report.contains("W(L,0) = 2 % of L"), "{report}");
+    assert!(report.contains("PVF2/PZT/Al/PZT/PVF2 laminate (0.11/0.5/2.5/0.5/0.11 mm, b = 2h)"));
+    assert!(
+        !report.contains("500 V"),
+        "a fixed 500 V is left in the report"
+    );
+}

@@ -35,6 +35,20 @@ pub const FILES: [&str; 14] = [
     "figure5_mesh.png",
 ];
 
+/// A number in running text: 4 significant digits, trailing zeros dropped (0.11, 2.5, 500).
+fn text_number(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 fn ms(t: Option<f64>) -> String {
     t.map_or("not settled".into(), |t| format!("{:.2} ms", t * 1e3))
 }
@@ -74,8 +88,9 @@ fn figure4_charts(study: &PaperStudy) -> Vec<Chart> {
     let mut charts = sweep_charts(&study.figure4);
     for chart in &mut charts {
         chart.title = format!(
-            "Figure 4: Euler–Bernoulli / Timoshenko 2 % settling time ({} elements, 500 V)",
-            study.elements
+            "Figure 4: Euler–Bernoulli / Timoshenko 2 % settling time ({} elements, {} V)",
+            study.elements,
+            text_number(study.inputs.voltage_limit)
         );
         for s in &mut chart.series {
             s.label = if s.label.ends_with("on") {
@@ -387,7 +402,7 @@ fn jaggedness_markdown(study: &PaperStudy) -> String {
          neighbouring points is from {:.1} ms at L/h = {a0} to {:.1} ms at L/h = {a1} \
          ({:+.1} %), while the calibrated gain changes by {:+.1} %. Two things make such jumps. \
          The 2 % settling time is the *last* time |W(L,t)| reaches 2 % of W(L,0), so a small \
-         change of the decay moves it by whole oscillations; and the gain is set by the 500 V \
+         change of the decay moves it by whole oscillations; and the gain is set by the {} V \
          peak, which sits on a crest of a fast mode (the `peak_frequency_*` columns of \
          `figure4.csv`: on the Timoshenko beam a mode above the shear cut-off), so where that \
          crest is highest changes from one L/h to the next, and with it the gain. The first is a \
@@ -396,7 +411,8 @@ fn jaggedness_markdown(study: &PaperStudy) -> String {
         t0 * 1e3,
         t1 * 1e3,
         100.0 * (t1 - t0) / t0,
-        100.0 * (g1 - g0) / g0
+        100.0 * (g1 - g0) / g0,
+        text_number(study.inputs.voltage_limit)
     )
 }
 
@@ -405,17 +421,37 @@ pub fn report_markdown(study: &PaperStudy) -> String {
     let mut md = String::new();
     let w = &mut md;
     let n = study.elements;
+    let inputs = &study.inputs;
     let _ = writeln!(w, "# The paper's study, reproduced by smartbeam\n");
     let _ = writeln!(
         w,
         "Aldraihem, Wetherhold & Singh, *Distributed Control of Laminated Beams: Timoshenko Theory vs. \
-         Euler–Bernoulli Theory*. Cantilever PVF2/PZT/Al/PZT/PVF2 laminate (0.11/0.5/2.5/0.5/0.11 mm, \
-         b = 2h), Table 1 materials, {n} equal elements, aluminium tip sphere of radius h/4 where \
-         present, initial deflection the tip-load shape with W(L,0) = 5 % of L, every gain calibrated \
-         so that the largest |V(t)| is 500 V. Responses are exact (eigen-decomposition of the closed \
-         loop in modal coordinates); settling times are the last crossing of the 2 % band on the \
-         continuous response. Data: `figure4.csv` (sweep format), `figure5.csv`, `mesh_study.csv`, \
-         `frequencies.csv`.\n"
+         Euler–Bernoulli Theory*. Cantilever {} laminate ({} mm, b = {}h), {n} equal elements, {} \
+         where present, initial deflection the tip-load shape with W(L,0) = {} % of L, every gain \
+         calibrated so that the largest |V(t)| is {} V. Responses are exact (eigen-decomposition of \
+         the closed loop in modal coordinates); settling times are the last crossing of the 2 % band \
+         on the continuous response. Data: `figure4.csv` (sweep format), `figure4_meshes.csv`, \
+         `figure5.csv`, `mesh_study.csv`, `frequencies.csv`.\n",
+        inputs
+            .layers
+            .iter()
+            .map(|(m, _)| m.as_str())
+            .collect::<Vec<_>>()
+            .join("/"),
+        inputs
+            .layers
+            .iter()
+            .map(|(_, t)| text_number(t * 1e3))
+            .collect::<Vec<_>>()
+            .join("/"),
+        text_number(inputs.width / inputs.thickness),
+        inputs.tip_mass.map_or("no tip mass".into(), |(mass, offset)| format!(
+            "a tip mass of {} mg centred {}h beyond the tip",
+            text_number(mass * 1e6),
+            text_number(offset / inputs.thickness)
+        )),
+        text_number(100.0 * inputs.tip_deflection_ratio),
+        text_number(inputs.voltage_limit)
     );
 
     // ---------------- Figure 4
@@ -453,12 +489,14 @@ pub fn report_markdown(study: &PaperStudy) -> String {
         w,
         "The trend follows the paper's energy argument: the Euler–Bernoulli beam is stiffer \
          (no shear strain energy) and lighter in rotation (no rotary inertia), so it oscillates \
-         faster and, with the gain set by the same 500 V peak, its tip-rotation damping acts over \
+         faster and, with the gain set by the same {} V peak, its tip-rotation damping acts over \
          more cycles per unit time: it settles sooner at intermediate L/h. For long beams both \
-         models coincide. The paper's tip sphere is light (about 0.2 % of the beam's mass at \
-         L/h = 10), so the tip mass moves the curves only slightly; the paper's figure is drawn \
-         from its own code, and its precise numbers are not given, so only the trends can be \
-         compared.\n"
+         models coincide. The tip mass is light ({:.2} % of the beam's mass at L/h = {}), so it \
+         moves the curves only slightly; the paper's figure is drawn from its own code, and its \
+         precise numbers are not given, so only the trends can be compared.\n",
+        text_number(inputs.voltage_limit),
+        100.0 * study.tip_mass_ratio,
+        study.options.figure5_aspect_ratio
     );
 
     let _ = write!(
@@ -478,8 +516,9 @@ pub fn report_markdown(study: &PaperStudy) -> String {
         w,
         "The Euler–Bernoulli law feeds back V = +G J1 dW′(L)/dt with W′ the slope of the Timoshenko \
          element interpolation at the tip; the Timoshenko law feeds back −G J1 dφ(L)/dt. Each gain is \
-         calibrated to 500 V on its own loop (for a loop that does not settle, on the initial \
-         transient: one period of the fundamental).\n"
+         calibrated to {} V on its own loop (for a loop that does not settle, on the initial \
+         transient: one period of the fundamental).\n",
+        text_number(inputs.voltage_limit)
     );
     let _ = writeln!(w, "| tip mass | law | gain G | peak V | 2 % settling | closed loop | largest Re λ (1/s) | at (kHz) |");
     let _ = writeln!(w, "|---|---|---|---|---|---|---|---|");

@@ -139,11 +139,32 @@ pub struct FrequencyRow {
     pub relative_error: f64,
 }
 
+/// What the study was run on, for the report's text (every number there comes from here or
+/// from the results).
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyInputs {
+    /// The layers, bottom to top: material name and thickness (m).
+    pub layers: Vec<(String, f64)>,
+    /// Beam width `b` (m).
+    pub width: f64,
+    /// Total thickness `h` (m).
+    pub thickness: f64,
+    /// The tip mass of the base case: mass (kg) and the offset of its centre beyond the
+    /// tip (m; the radius of a sphere touching the tip).
+    pub tip_mass: Option<(f64, f64)>,
+    /// Initial tip deflection over the length, `W(L,0)/L`.
+    pub tip_deflection_ratio: f64,
+    /// The voltage limit every gain is calibrated to (V).
+    pub voltage_limit: f64,
+}
+
 /// The whole study.
 #[derive(Debug, Clone, Serialize)]
 pub struct PaperStudy {
     /// Options used.
     pub options: PaperOptions,
+    /// What it was run on.
+    pub inputs: StudyInputs,
     /// Elements of the base case (the paper's 10).
     pub elements: usize,
     /// Shear cut-off frequency `√(kGA/I3)/2π` of the Timoshenko beam (Hz): above it lies
@@ -387,8 +408,25 @@ pub fn run_paper(
     tick();
     let section = &base.section;
     let beam_mass = section.mass_per_length * a * section.thickness;
+    let inputs = StudyInputs {
+        layers: base
+            .laminate
+            .layers
+            .iter()
+            .map(|l| (l.material.name.clone(), l.thickness))
+            .collect(),
+        width: section.width,
+        thickness: section.thickness,
+        tip_mass: base.tip_mass.map(|t| (t.mass, t.offset)),
+        tip_deflection_ratio: base.response.tip_deflection_ratio,
+        voltage_limit: match base.controller.gain {
+            Gain::Calibrated { voltage_limit } => voltage_limit,
+            Gain::Fixed(_) => f64::NAN,
+        },
+    };
     Ok(PaperStudy {
         options: options.clone(),
+        inputs,
         elements,
         shear_cutoff_hz: (section.shear_stiffness / section.rotary_inertia).sqrt()
             / (2.0 * std::f64::consts::PI),

@@ -104,12 +104,24 @@ pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
             x_label: "time t (ms)".into(),
             y_label: "voltage V(t) (V)".into(),
             series: vec![Series {
-                label: "V(t)".into(),
+                label: "V(t), sampled".into(),
                 points: ms.iter().zip(&h.voltage).map(|(t, v)| (*t, *v)).collect(),
                 dashed: false,
                 markers: false,
             }],
-            references: Vec::new(),
+            // The sampled curve misses the crest of the fast mode the peak sits on (40
+            // samples per first-mode period): the certified continuous peak as a level.
+            references: vec![
+                (
+                    simulation.peak_voltage,
+                    format!(
+                        "peak |V| = {:.1} V at {:.4} ms (continuous)",
+                        simulation.peak_voltage,
+                        simulation.peak_voltage_time * 1e3
+                    ),
+                ),
+                (-simulation.peak_voltage, String::new()),
+            ],
             y_range: None,
             ..Chart::default()
         },

@@ -10,8 +10,8 @@ use crate::report::paper::{figure4_point, tip_setting};
 use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::report::{csv_string, write_atomic};
-use crate::study::claims::HOLDS_FRACTION;
-use crate::study::paper::{Figure4Mesh, PaperStudy};
+use crate::study::claims::{ratios, Refinement, HOLDS_FRACTION};
+use crate::study::paper::PaperStudy;
 use crate::study::sweep::{Outcome, PointResult, Summary};
 
 /// The aspect ratios of the report's table (those on the study's grid).
@@ -39,16 +39,6 @@ pub fn write_convergence(study: &PaperStudy, dir: &Path) -> Result<()> {
     write_figure(&charts(study), &dir.join("figure4_meshes"))
 }
 
-/// `(L/h, ratio)` of one mesh and tip-mass setting, in aspect-ratio order.
-fn ratios(mesh: &Figure4Mesh, tip: bool) -> Vec<(f64, f64)> {
-    mesh.sweep
-        .rows
-        .iter()
-        .filter(|r| r.tip_mass == tip)
-        .filter_map(|r| Some((r.values[0].number()?, r.settling_ratio()?)))
-        .collect()
-}
-
 fn charts(study: &PaperStudy) -> Vec<Chart> {
     [false, true]
         .into_iter()
@@ -64,7 +54,7 @@ fn charts(study: &PaperStudy) -> Vec<Chart> {
                 .iter()
                 .map(|mesh| Series {
                     label: format!("{} elements", mesh.elements),
-                    points: ratios(mesh, tip),
+                    points: ratios(&mesh.sweep, tip),
                     dashed: false,
                     markers: false,
                 })
@@ -81,7 +71,7 @@ fn headroom(study: &PaperStudy, tip: bool) -> Option<(f64, f64)> {
     let values: Vec<f64> = study
         .figure4_meshes
         .iter()
-        .flat_map(|m| ratios(m, tip).into_iter().map(|(_, r)| r))
+        .flat_map(|m| ratios(&m.sweep, tip).into_iter().map(|(_, r)| r))
         .chain([1.0])
         .collect();
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
@@ -112,8 +102,12 @@ fn claims_against_mesh(study: &PaperStudy) -> String {
     }
     let _ = writeln!(w, " under refinement |");
     let _ = writeln!(w, "|---|---|{}---|", "---|".repeat(meshes.len()));
-    let finest = &meshes[meshes.len().saturating_sub(2)..];
-    for (i, base) in study.claims.iter().enumerate() {
+    for (i, (base, under)) in study
+        .claims
+        .iter()
+        .zip(&study.claims_under_refinement)
+        .enumerate()
+    {
         let _ = write!(
             w,
             "| {} | {} |",
@@ -130,14 +124,11 @@ fn claims_against_mesh(study: &PaperStudy) -> String {
                 }
             }
         }
-        let fine = finest
-            .iter()
-            .all(|m| m.claims.get(i).is_some_and(|c| c.holds()));
-        let words = match (base.holds(), fine) {
-            (true, true) => "survives",
-            (true, false) => "does not survive",
-            (false, true) => "holds only on the fine meshes",
-            (false, false) => "holds on neither",
+        let words = match under {
+            Refinement::Survives => "survives",
+            Refinement::DoesNotSurvive => "does not survive",
+            Refinement::OnlyWhenRefined => "holds only on the fine meshes",
+            Refinement::Neither => "holds on neither",
         };
         let _ = writeln!(w, " {words} |");
     }

@@ -403,16 +403,24 @@ fn jaggedness_markdown(study: &PaperStudy) -> String {
          ({:+.1} %), while the calibrated gain changes by {:+.1} %. Two things make such jumps. \
          The 2 % settling time is the *last* time |W(L,t)| reaches 2 % of W(L,0), so a small \
          change of the decay moves it by whole oscillations; and the gain is set by the {} V \
-         peak, which sits on a crest of a fast mode (the `peak_frequency_*` columns of \
-         `figure4.csv`: on the Timoshenko beam a mode above the shear cut-off), so where that \
-         crest is highest changes from one L/h to the next, and with it the gain. The first is a \
-         property of the criterion; the second is why the Timoshenko curve changes with the mesh \
-         (next section).\n\n",
+         peak, which sits on a crest of a faster mode (the `peak_frequency_*` columns of \
+         `figure4.csv`), so where that crest is highest changes from one L/h to the next, and \
+         with it the gain. On the Timoshenko beam that mode lies above the shear cut-off \
+         ({:.0} kHz, the second spectrum) at {} of {} points, {}; elsewhere it is a mode of \
+         the bending spectrum. The first mechanism is a property of the criterion; the second \
+         is why the Timoshenko curve changes with the mesh (next section).\n\n",
         t0 * 1e3,
         t1 * 1e3,
         100.0 * (t1 - t0) / t0,
         100.0 * (g1 - g0) / g0,
-        text_number(study.inputs.voltage_limit)
+        text_number(study.inputs.voltage_limit),
+        study.shear_cutoff_hz / 1e3,
+        study.shear_peaks.above,
+        study.shear_peaks.points,
+        study
+            .shear_peaks
+            .largest_aspect_ratio
+            .map_or("none".into(), |a| format!("every one of them at L/h ≤ {a}"))
     )
 }
 

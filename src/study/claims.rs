@@ -89,7 +89,7 @@ impl ClaimCheck {
 type ClaimTest<'a> = (Claim, (f64, f64), &'a dyn Fn(f64) -> bool);
 
 /// `(L/h, ratio)` of one tip-mass setting, in aspect-ratio order.
-fn ratios(sweep: &SweepResult, tip: bool) -> Vec<(f64, f64)> {
+pub fn ratios(sweep: &SweepResult, tip: bool) -> Vec<(f64, f64)> {
     sweep
         .rows
         .iter()
@@ -160,6 +160,40 @@ pub fn check_claims(sweep: &SweepResult) -> Vec<ClaimCheck> {
     checks
 }
 
+/// What refinement does to a claim: whether it holds on the paper's (base) mesh and on
+/// each of the two finest meshes of the convergence study.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Refinement {
+    /// Holds on the base mesh and on the two finest.
+    Survives,
+    /// Holds on the base mesh, not on both finest.
+    DoesNotSurvive,
+    /// Holds on both finest meshes, not on the base mesh.
+    OnlyWhenRefined,
+    /// Holds on neither.
+    Neither,
+}
+
+/// [`Refinement`] of each claim of `base` (the checks of the base mesh), from the checks of
+/// the meshes of the convergence study (in mesh order; the claims in the same order).
+pub fn refinement(base: &[ClaimCheck], meshes: &[&[ClaimCheck]]) -> Vec<Refinement> {
+    let finest = &meshes[meshes.len().saturating_sub(2)..];
+    base.iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let fine =
+                !finest.is_empty() && finest.iter().all(|m| m.get(i).is_some_and(|c| c.holds()));
+            match (b.holds(), fine) {
+                (true, true) => Refinement::Survives,
+                (true, false) => Refinement::DoesNotSurvive,
+                (false, true) => Refinement::OnlyWhenRefined,
+                (false, false) => Refinement::Neither,
+            }
+        })
+        .collect()
+}
+
 /// The largest change of the settling-time ratio between two Figure 4 sweeps (meshes) over
 /// their common settled points of one tip-mass setting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -201,6 +235,41 @@ pub struct SettlingJump {
     pub settling_times: (f64, f64),
     /// `G_T` before and after.
     pub gains: (f64, f64),
+}
+
+/// How many Timoshenko peaks of a Figure 4 sweep sit on the crest of a mode above the shear
+/// cut-off (the second spectrum), and the largest L/h where one does.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ShearPeaks {
+    /// Points whose Timoshenko peak frequency exceeds the cut-off.
+    pub above: usize,
+    /// Points with a Timoshenko peak frequency.
+    pub points: usize,
+    /// The largest L/h among the `above` points.
+    pub largest_aspect_ratio: Option<f64>,
+}
+
+/// [`ShearPeaks`] of a Figure 4 sweep for the cut-off `cut_off_hz`.
+pub fn shear_peaks(sweep: &SweepResult, cut_off_hz: f64) -> ShearPeaks {
+    let mut peaks = ShearPeaks {
+        above: 0,
+        points: 0,
+        largest_aspect_ratio: None,
+    };
+    for row in &sweep.rows {
+        let Outcome::Compared { timoshenko, .. } = &row.outcome else {
+            continue;
+        };
+        let (Some(f), Some(a)) = (timoshenko.peak_frequency, row.values[0].number()) else {
+            continue;
+        };
+        peaks.points += 1;
+        if f > cut_off_hz {
+            peaks.above += 1;
+            peaks.largest_aspect_ratio = Some(peaks.largest_aspect_ratio.map_or(a, |b| b.max(a)));
+        }
+    }
+    peaks
 }
 
 /// [`SettlingJump`] of a Figure 4 sweep (`None` without two neighbouring settled points).
@@ -361,5 +430,47 @@ mod tests {
         assert_eq!(jump.aspect_ratios, (19.0, 20.0));
         assert_eq!((jump.settling_times, jump.gains), ((1.0, 2.0), (1.0, 1.5)));
         assert!(!jump.tip_mass);
+    }
+
+    #[test]
+    fn shear_peaks_count_the_crests_above_the_cut_off() {
+        let mut s = sweep(|_, _| 1.0);
+        for row in &mut s.rows {
+            let a = row.values[0].number().unwrap();
+            if let Outcome::Compared { timoshenko, .. } = &mut row.outcome {
+                // above the cut-off (300 kHz) for L/h <= 12, below beyond
+                timoshenko.peak_frequency = Some(if a <= 12.0 { 5e5 } else { 1e4 });
+            }
+        }
+        let peaks = shear_peaks(&s, 3e5);
+        // L/h = 5 … 12, both tip-mass settings, of 46 × 2 points
+        assert_eq!((peaks.above, peaks.points), (16, 92));
+        assert_eq!(peaks.largest_aspect_ratio, Some(12.0));
+    }
+
+    #[test]
+    fn refinement_compares_the_base_mesh_with_the_two_finest() {
+        let check = |holding| ClaimCheck {
+            claim: Claim::OneForLongBeams,
+            tip_mass: Some(false),
+            range: (40.0, 50.0),
+            points: 10,
+            holding,
+        };
+        let base = [check(10), check(10), check(2), check(2)];
+        // meshes coarse → fine; only the last two count
+        let coarse = [check(0), check(0), check(10), check(0)];
+        let finer = [check(10), check(2), check(10), check(2)];
+        let finest = [check(9), check(10), check(9), check(10)];
+        let meshes: [&[ClaimCheck]; 3] = [&coarse, &finer, &finest];
+        assert_eq!(
+            refinement(&base, &meshes),
+            [
+                Refinement::Survives,
+                Refinement::DoesNotSurvive,
+                Refinement::OnlyWhenRefined,
+                Refinement::Neither
+            ]
+        );
     }
 }

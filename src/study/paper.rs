@@ -17,7 +17,8 @@ use crate::control::{ControlLaw, Controller, Gain};
 use crate::element::Theory;
 use crate::error::{Error, Result};
 use crate::study::claims::{
-    check_claims, largest_settling_jump, ratio_change, ClaimCheck, RatioChange, SettlingJump,
+    check_claims, largest_settling_jump, ratio_change, refinement, shear_peaks, ClaimCheck,
+    RatioChange, Refinement, SettlingJump, ShearPeaks,
 };
 use crate::study::sweep::{run_sweep, Axis, Compare, SweepResult, SweepSpec};
 
@@ -176,8 +177,12 @@ pub struct PaperStudy {
     pub figure4: SweepResult,
     /// The paper's trend claims tested on `figure4`.
     pub claims: Vec<ClaimCheck>,
+    /// What refinement does to each of `claims` (`figure4_meshes`' two finest meshes).
+    pub claims_under_refinement: Vec<Refinement>,
     /// The largest jump of the Timoshenko settling time between neighbours in `figure4`.
     pub settling_jump: Option<SettlingJump>,
+    /// Which Timoshenko peaks of `figure4` sit on a crest above the shear cut-off.
+    pub shear_peaks: ShearPeaks,
     /// Per tip-mass setting: the largest change of the ratio between the two finest meshes
     /// of `figure4_meshes`, and between the first and the last.
     pub ratio_changes: Vec<(Option<RatioChange>, Option<RatioChange>)>,
@@ -408,6 +413,9 @@ pub fn run_paper(
     tick();
     let section = &base.section;
     let beam_mass = section.mass_per_length * a * section.thickness;
+    let shear_cutoff_hz =
+        (section.shear_stiffness / section.rotary_inertia).sqrt() / (2.0 * std::f64::consts::PI);
+    let claims = check_claims(&figure4);
     let inputs = StudyInputs {
         layers: base
             .laminate
@@ -428,11 +436,18 @@ pub fn run_paper(
         options: options.clone(),
         inputs,
         elements,
-        shear_cutoff_hz: (section.shear_stiffness / section.rotary_inertia).sqrt()
-            / (2.0 * std::f64::consts::PI),
+        shear_cutoff_hz,
         tip_mass_ratio: base.tip_mass.map_or(0.0, |t| t.mass / beam_mass),
-        claims: check_claims(&figure4),
+        claims_under_refinement: refinement(
+            &claims,
+            &figure4_meshes
+                .iter()
+                .map(|m| m.claims.as_slice())
+                .collect::<Vec<_>>(),
+        ),
+        claims,
         settling_jump: largest_settling_jump(&figure4),
+        shear_peaks: shear_peaks(&figure4, shear_cutoff_hz),
         ratio_changes: [false, true]
             .into_iter()
             .map(|tip| match figure4_meshes.as_slice() {

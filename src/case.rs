@@ -26,6 +26,7 @@ use crate::analysis::closed_loop::Route;
 use crate::analysis::response::{ResponseOptions, DEFAULT_TIP_DEFLECTION_RATIO};
 use crate::budget::{Limits, Work};
 use crate::control::{ControlLaw, Controller};
+use crate::dynamics::{Amplifier, Damping, LoopDynamics, Truncation};
 use crate::element::Theory;
 use crate::error::{require_positive, CaseError, Error, Result};
 use crate::laminate::{Laminate, Layer, Role, Section, DEFAULT_SHEAR_CORRECTION};
@@ -283,6 +284,15 @@ struct CaseInput {
     initial: InitialInput,
     #[serde(default)]
     simulation: SimulationInput,
+    #[serde(default)]
+    damping: DampingInput,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DampingInput {
+    modal_ratio: Option<f64>,
+    rayleigh: Option<[f64; 2]>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -292,6 +302,8 @@ struct ControlInput {
     gain: Option<f64>,
     voltage_limit: Option<f64>,
     saturate: Option<bool>,
+    bandwidth: Option<f64>,
+    filter_order: Option<u8>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -335,6 +347,8 @@ struct BeamInput {
     #[serde(default = "default_elements")]
     elements: usize,
     shear_correction: Option<f64>,
+    max_frequency: Option<f64>,
+    modes: Option<usize>,
 }
 
 fn default_theory() -> Theory {
@@ -468,8 +482,17 @@ fn resolve(
         history_end: None,
         limits: Limits::default(),
         route: input.simulation.closed_loop.unwrap_or_default(),
+        dynamics: resolve_dynamics(&input)?,
     };
     response.validate()?;
+    if controller.saturation.is_some() && !response.dynamics.is_ideal() {
+        return Err(Error::invalid(
+            "control.saturate",
+            "the saturated (Newmark) simulation has neither damping, nor an amplifier filter, \
+             nor a modal truncation: remove [damping], control.bandwidth and \
+             beam.max_frequency/beam.modes, or the saturation",
+        ));
+    }
     let aspect_ratio = length / thickness;
     let mut warnings = Vec::new();
     let length_key = if input.beam.length.is_some() {
@@ -521,6 +544,53 @@ fn resolve(
         controller,
         response,
     })
+}
+
+/// The loop's regularisations: `[damping]`, `control.bandwidth`/`filter_order`,
+/// `beam.max_frequency`/`beam.modes` ([`crate::dynamics`]).
+fn resolve_dynamics(input: &CaseInput) -> Result<LoopDynamics> {
+    let damping = match (input.damping.modal_ratio, input.damping.rayleigh) {
+        (None, None) => Damping::None,
+        (Some(ratio), None) => Damping::Modal { ratio },
+        (None, Some([alpha, beta])) => Damping::Rayleigh { alpha, beta },
+        (Some(_), Some(_)) => {
+            return Err(Error::invalid(
+                "damping.modal_ratio",
+                "give one of `modal_ratio` (ζ of every mode) and `rayleigh = [α, β]`, not both",
+            ))
+        }
+    };
+    let amplifier = match (input.control.bandwidth, input.control.filter_order) {
+        (None, None) => None,
+        (None, Some(_)) => {
+            return Err(Error::invalid(
+                "control.filter_order",
+                "needs control.bandwidth (the amplifier's cut-off frequency, Hz)",
+            ))
+        }
+        (Some(bandwidth), order) => Some(Amplifier {
+            bandwidth,
+            order: order.unwrap_or(1),
+        }),
+    };
+    let truncation = match (input.beam.max_frequency, input.beam.modes) {
+        (None, None) => Truncation::All,
+        (Some(hz), None) => Truncation::MaxFrequency(hz),
+        (None, Some(n)) => Truncation::Modes(n),
+        (Some(_), Some(_)) => {
+            return Err(Error::invalid(
+                "beam.max_frequency",
+                "give one of `max_frequency` (Hz) and `modes` (a count), not both",
+            ))
+        }
+    };
+    let dynamics = LoopDynamics {
+        damping,
+        amplifier,
+        truncation,
+    };
+    dynamics.validate()?;
+    Ok(dynamics)
 }
 
 /// `value` in plain notation for moderate magnitudes, else in exponent form (`1e300`).
@@ -652,6 +722,10 @@ const ALTERNATIVES: &[(&str, &[&str])] = &[
     ("beam.aspect_ratio", &["beam.length"]),
     ("laminate.width", &["laminate.width_ratio"]),
     ("laminate.width_ratio", &["laminate.width"]),
+    ("damping.modal_ratio", &["damping.rayleigh"]),
+    ("damping.rayleigh", &["damping.modal_ratio"]),
+    ("beam.max_frequency", &["beam.modes"]),
+    ("beam.modes", &["beam.max_frequency"]),
     (
         "tip_mass.radius",
         &[
@@ -1069,13 +1143,14 @@ fn blame_changed_mirror(error: Error, count: usize, layers: &[OverrideLayer]) ->
 /// serde's "expected struct BeamInput" in the words of the case file.
 fn expected_in_words(message: &str) -> String {
     const TABLES: &[(&str, &str)] = &[
-        ("struct CaseInput", "tables [laminate], [beam], [tip_mass], [materials.NAME], [control], [initial], [simulation]"),
+        ("struct CaseInput", "tables [laminate], [beam], [tip_mass], [materials.NAME], [control], [damping], [initial], [simulation]"),
+        ("struct DampingInput", "keys `modal_ratio` or `rayleigh`"),
         ("struct LaminateInput", "keys `width` or `width_ratio` and [[laminate.layers]]"),
         ("struct LayerInput", "keys `material`, `thickness`, `role`"),
-        ("struct BeamInput", "keys `theory`, `aspect_ratio` or `length`, `elements`, `shear_correction`"),
+        ("struct BeamInput", "keys `theory`, `aspect_ratio` or `length`, `elements`, `shear_correction`, `max_frequency` or `modes`"),
         ("struct TipMassInput", "keys `material` with `radius` or `radius_ratio`, or `mass`, `offset`, `rotary_inertia`"),
         ("struct MaterialInput", "keys `youngs_modulus`, `shear_modulus`, `density`, `d31`, `permittivity`"),
-        ("struct ControlInput", "keys `law`, `gain`, `voltage_limit`, `saturate`"),
+        ("struct ControlInput", "keys `law`, `gain`, `voltage_limit`, `saturate`, `bandwidth`, `filter_order`"),
         ("struct InitialInput", "key `tip_deflection_ratio`"),
         ("struct SimulationInput", "keys `end_time`, `output_step`, `time_step`, `closed_loop`"),
     ];

@@ -18,7 +18,6 @@ use serde_json::json;
 
 use crate::analysis::closed_loop::{ClosedLoop, Stability};
 use crate::analysis::modal::modal;
-use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::response::{
     calibrate_gain_with_modes, simulate_into, with_calibration_hint, Settling, Simulation,
 };
@@ -902,7 +901,7 @@ fn stability_command(io: &mut Io, case: &Case) -> Result<u8> {
     let c = &case.controller;
     // One set of plant modes, on the case's route, for the calibration and the loop.
     let route = case.response.route;
-    let plant = PlantModes::for_route(&model, route)?;
+    let plant = crate::analysis::response::plant_modes(&model, &case.response)?;
     let gain = match c.gain {
         Gain::Fixed(g) => g,
         Gain::Calibrated { voltage_limit } => {

@@ -31,6 +31,7 @@ pub mod budget;
 pub mod case;
 pub mod cli;
 pub mod control;
+pub mod dynamics;
 pub mod element;
 pub mod error;
 pub mod laminate;

@@ -38,8 +38,10 @@ use serde::Serialize;
 
 use crate::analysis::exponential::ExponentialSum;
 use crate::analysis::plant_modes::PlantModes;
+use crate::analysis::regularised::{self, Filter, LoopData, RegularisedLoop};
 use crate::analysis::secular::{self, secular_roots_with, Root, SecularRoots};
 use crate::control::ControlLaw;
+use crate::dynamics::Amplifier;
 use crate::error::{Error, Result};
 use crate::model::Model;
 
@@ -124,6 +126,13 @@ pub struct ClosedLoop {
     pub dense: Option<DenseLoop>,
     /// The roots in pole-offset form (structured route only), in `eigenvalues`' order.
     roots: Option<Vec<Root>>,
+    /// Structural damping ratio of each plant mode (zeros: the paper's undamped beam).
+    pub damping_ratios: Vec<f64>,
+    /// The amplifier's low-pass (`None`: instantaneous).
+    pub amplifier: Option<Amplifier>,
+    /// The regularised loop's roots and explicit eigenvectors (structured route of a loop
+    /// with damping or a filter, [`crate::analysis::regularised`]).
+    regularised: Option<RegularisedLoop>,
 }
 
 /// The modal coordinates of an initial state `z₀`, in the form the route needs:
@@ -271,6 +280,9 @@ impl ClosedLoop {
             return Err(Error::invalid("control.gain", "must be finite and ≥ 0"));
         }
         match route {
+            Route::Structured if plant.regularised() => {
+                Self::regularised(plant, law, gain, j1, true, None)
+            }
             Route::Structured => Self::structured(plant, law, gain, j1, true, None),
             Route::Dense if plant.shapes.is_none() => Err(Error::Numerical {
                 stage: "closed-loop eigen-decomposition",
@@ -299,6 +311,14 @@ impl ClosedLoop {
         previous: Option<&ClosedLoop>,
     ) -> Result<Self> {
         match route {
+            Route::Structured if plant.regularised() => {
+                let j1 = model.section.actuation_coefficient;
+                let hint = previous.and_then(|p| {
+                    let g = p.gain * p.actuation_coefficient * p.actuation_coefficient;
+                    p.regularised.as_ref().map(|r| (&r.roots[..], g))
+                });
+                Self::regularised(plant, law, gain, j1, certified, hint)
+            }
             Route::Structured => {
                 let j1 = model.section.actuation_coefficient;
                 let hint = previous.and_then(|p| {
@@ -400,6 +420,7 @@ impl ClosedLoop {
             &deflated,
             no_feedback,
             symmetric_damping,
+            false,
             gain,
         )?;
         Ok(ClosedLoop {
@@ -420,6 +441,101 @@ impl ClosedLoop {
             certified,
             dense: None,
             roots: Some(roots),
+            damping_ratios: plant.damping_ratios.clone(),
+            amplifier: None,
+            regularised: None,
+        })
+    }
+
+    /// The structured route of a loop with damping or an amplifier filter: certified
+    /// roots of the general secular equation and explicit eigenvectors
+    /// ([`crate::analysis::regularised`]), O(N²) per gain.
+    fn regularised(
+        plant: &PlantModes,
+        law: ControlLaw,
+        gain: f64,
+        j1: f64,
+        certified: bool,
+        hint: Option<(&[regularised::PoleRoot], f64)>,
+    ) -> Result<Self> {
+        use rayon::prelude::*;
+        let omegas = plant.omegas.clone();
+        let modal_actuator = plant.actuator.clone();
+        let modal_feedback = plant.feedback(law);
+        let g = gain * j1 * j1;
+        let stage = "closed-loop eigenvalues (regularised secular equation)";
+        let numerical = |detail: String| Error::Numerical { stage, detail };
+        let data = LoopData::new(
+            omegas.clone(),
+            plant.damping_ratios.clone(),
+            modal_actuator.clone(),
+            modal_feedback.clone(),
+            g,
+            plant.amplifier.as_ref().map(Filter::new),
+        )
+        .map_err(numerical)?;
+        let solved = regularised::solve(data, certified, hint).map_err(numerical)?;
+        let count = solved.roots.len();
+        let eigenvalues: Vec<c64> = (0..count).map(|k| solved.eigenvalue(k)).collect();
+        let state_norm = regularised_state_norm(&solved.data);
+        let diagnose = |k: usize| -> (f64, f64) {
+            let (_, condition) = solved.coordinate(k, &[]);
+            (solved.residual(k) / state_norm, condition)
+        };
+        let diagnostics: Vec<(f64, f64)> = if !certified {
+            vec![(0.0, f64::NAN); count]
+        } else if count >= 256 {
+            (0..count).into_par_iter().map(diagnose).collect()
+        } else {
+            (0..count).map(diagnose).collect()
+        };
+        let eigen_residual = diagnostics.iter().map(|d| d.0).fold(0.0, f64::max);
+        if eigen_residual.is_nan() || eigen_residual > EIGEN_RESIDUAL_TOLERANCE {
+            return Err(numerical(format!(
+                "eigenpair residual {eigen_residual:.2e} exceeds {EIGEN_RESIDUAL_TOLERANCE:.0e}"
+            )));
+        }
+        let exact: Vec<bool> = solved
+            .roots
+            .iter()
+            .zip(&eigenvalues)
+            .map(|(r, l)| r.exact && l.re == 0.0)
+            .collect();
+        let no_feedback = g == 0.0 || modal_feedback.iter().all(|x| *x == 0.0);
+        let damped = plant.damping_ratios.iter().any(|z| *z > 0.0);
+        // A filter breaks the symmetry of the damping block (no energy argument).
+        let symmetric_damping = plant.amplifier.is_none()
+            && (no_feedback || collocated(&modal_actuator, &modal_feedback));
+        let (signs, basis) = decide_signs(
+            &eigenvalues,
+            &solved.radii,
+            &exact,
+            no_feedback && plant.amplifier.is_none(),
+            symmetric_damping,
+            damped,
+            gain,
+        )?;
+        Ok(ClosedLoop {
+            law,
+            gain,
+            actuation_coefficient: j1,
+            omegas,
+            modal_actuator,
+            modal_feedback,
+            route: Route::Structured,
+            eigenvalues,
+            error_bounds: solved.radii.clone(),
+            condition_numbers: diagnostics.iter().map(|d| d.1).collect(),
+            signs,
+            basis,
+            eigen_residual,
+            state_norm,
+            certified,
+            dense: None,
+            roots: None,
+            damping_ratios: plant.damping_ratios.clone(),
+            amplifier: plant.amplifier,
+            regularised: Some(solved),
         })
     }
 
@@ -430,16 +546,38 @@ impl ClosedLoop {
         let modal_actuator = plant.actuator.clone();
         let modal_feedback = plant.feedback(law);
         let damping = gain * j1 * j1;
-        let size = 2 * n_modes;
-        let state_matrix =
-            Mat::<f64>::from_fn(size, size, |i, j| match (i < n_modes, j < n_modes) {
+        let regularised_data = if plant.regularised() {
+            Some(
+                LoopData::new(
+                    omegas.clone(),
+                    plant.damping_ratios.clone(),
+                    modal_actuator.clone(),
+                    modal_feedback.clone(),
+                    damping,
+                    plant.amplifier.as_ref().map(Filter::new),
+                )
+                .map_err(|detail| Error::Numerical {
+                    stage: "closed-loop eigen-decomposition",
+                    detail,
+                })?,
+            )
+        } else {
+            None
+        };
+        let size = regularised_data
+            .as_ref()
+            .map_or(2 * n_modes, LoopData::state_size);
+        let state_matrix = match &regularised_data {
+            Some(data) => regularised_state_matrix(data),
+            None => Mat::<f64>::from_fn(size, size, |i, j| match (i < n_modes, j < n_modes) {
                 (true, false) if j - n_modes == i => omegas[i],
                 (false, true) if i - n_modes == j => -omegas[j],
                 (false, false) => {
                     -damping * modal_actuator[i - n_modes] * modal_feedback[j - n_modes]
                 }
                 _ => 0.0,
-            });
+            }),
+        };
         let eigen =
             faer::linalg::solvers::Eigen::new_from_real(state_matrix.as_ref()).map_err(|e| {
                 Error::Numerical {
@@ -450,10 +588,28 @@ impl ClosedLoop {
         let eigenvectors = eigen.U().to_owned();
         let eigenvalues: Vec<c64> = (0..size).map(|k| eigen.S()[k]).collect();
         let state_norm = state_matrix.norm_l2();
-        // Residuals with the structure of A (diagonal blocks Ω and rank-one Ĉ): O(N²).
+        // Residuals with the structure of A (diagonal blocks Ω and rank-one Ĉ): O(N²);
+        // for a regularised loop, from the product A V (O(N³), as the decomposition).
         let mut eigen_residual: f64 = 0.0;
         let mut backward_errors = vec![0.0; size];
-        for k in 0..size {
+        if regularised_data.is_some() {
+            let complex = Mat::<c64>::from_fn(size, size, |i, j| {
+                c64::new(state_matrix[(i, j)], 0.0)
+            });
+            let product = &complex * &eigenvectors;
+            for k in 0..size {
+                let (mut residual, mut norm_v) = (0.0, 0.0);
+                for i in 0..size {
+                    residual += (product[(i, k)] - eigenvectors[(i, k)] * eigenvalues[k])
+                        .norm_sqr();
+                    norm_v += eigenvectors[(i, k)].norm_sqr();
+                }
+                backward_errors[k] = residual.sqrt() / norm_v.sqrt();
+                eigen_residual =
+                    eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
+            }
+        }
+        for k in (0..size).filter(|_| regularised_data.is_none()) {
             let v = |i: usize| eigenvectors[(i, k)];
             let sy: c64 = (0..n_modes)
                 .map(|j| v(n_modes + j) * modal_feedback[j])
@@ -481,7 +637,9 @@ impl ClosedLoop {
         }
         // Left eigenvectors and first-order error bounds: |δλ| ≤ κ η.
         let no_feedback = damping == 0.0 || modal_feedback.iter().all(|x| *x == 0.0);
-        let symmetric_damping = no_feedback || collocated(&modal_actuator, &modal_feedback);
+        let symmetric_damping = plant.amplifier.is_none()
+            && (no_feedback || collocated(&modal_actuator, &modal_feedback));
+        let damped = plant.damping_ratios.iter().any(|z| *z > 0.0);
         let floor = size as f64 * f64::EPSILON * state_norm;
         let (left_eigenvectors, conditions) = if symmetric_damping {
             // Aᵀ = P A P with P = diag(I, −I) when Ĉ is symmetric, so the left eigenvector
@@ -531,8 +689,9 @@ impl ClosedLoop {
             &eigenvalues,
             &error_bounds,
             &vec![false; size],
-            no_feedback,
+            no_feedback && plant.amplifier.is_none(),
             symmetric_damping,
+            damped,
             gain,
         )?;
         Ok(ClosedLoop {
@@ -551,6 +710,9 @@ impl ClosedLoop {
                 left_eigenvectors,
             }),
             roots: None,
+            damping_ratios: plant.damping_ratios.clone(),
+            amplifier: plant.amplifier,
+            regularised: None,
             error_bounds,
             condition_numbers: conditions,
             signs,
@@ -564,6 +726,10 @@ impl ClosedLoop {
     /// (`|bₖ| > OBSERVABILITY_TOLERANCE ‖b‖`) and no plant frequency repeats, i.e. (Hautus
     /// test on the undamped modes) whether `Re λ < 0` for every closed-loop eigenvalue.
     fn every_mode_damped(&self) -> bool {
+        if self.damping_ratios.iter().all(|z| *z > 0.0) {
+            // Positive definite structural damping: dF/dt < 0 for every motion.
+            return true;
+        }
         let b = &self.modal_actuator;
         let norm = b.iter().map(|x| x * x).sum::<f64>().sqrt();
         let observable = b.iter().all(|x| x.abs() > OBSERVABILITY_TOLERANCE * norm);
@@ -593,27 +759,39 @@ impl ClosedLoop {
         self.omegas.len()
     }
 
-    /// Output vector `h` (2N) with `row · Δ = h · z`, from the row's projection `Φᵀ row`.
+    /// Size of the state `z`: `2N`, plus the amplifier filter's states.
+    pub fn state_size(&self) -> usize {
+        2 * self.modes_count() + self.amplifier.map_or(0, |a| a.order as usize)
+    }
+
+    /// Output vector `h` with `row · Δ = h · z`, from the row's projection `Φᵀ row`.
     pub fn displacement_output(&self, projection: &[f64]) -> Vec<f64> {
-        let n = self.modes_count();
-        let mut h = vec![0.0; 2 * n];
+        let mut h = vec![0.0; self.state_size()];
         for (k, p) in projection.iter().enumerate() {
             h[k] = p / self.omegas[k];
         }
         h
     }
 
-    /// Output vector `h` (2N) with `row · Δ′ = h · z`, from the row's projection `Φᵀ row`.
+    /// Output vector `h` with `row · Δ′ = h · z`, from the row's projection `Φᵀ row`.
     pub fn rate_output(&self, projection: &[f64]) -> Vec<f64> {
-        let mut h = vec![0.0; self.modes_count()];
-        h.extend_from_slice(projection);
+        let n = self.modes_count();
+        let mut h = vec![0.0; self.state_size()];
+        h[n..2 * n].copy_from_slice(projection);
         h
     }
 
-    /// Output vector of the actuator voltage `V = −G J1 (s · z₂)` (V).
+    /// Output vector of the applied actuator voltage (V): `V = −G J1 (s · z₂)`, or with an
+    /// amplifier filter its output `V = σ x₁ / J1` ([`crate::analysis::regularised`]).
     pub fn voltage_output(&self) -> Vec<f64> {
         let n = self.modes_count();
-        let mut h = vec![0.0; 2 * n];
+        let mut h = vec![0.0; self.state_size()];
+        if let Some(amplifier) = &self.amplifier {
+            let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
+            let sigma = (amplifier.angular_cutoff() * g).sqrt();
+            h[2 * n] = sigma / self.actuation_coefficient;
+            return h;
+        }
         let g = -self.gain * self.actuation_coefficient;
         for k in 0..n {
             h[n + k] = g * self.modal_feedback[k];
@@ -626,6 +804,18 @@ impl ClosedLoop {
     /// structured route the error of the initial-value identity `Σₖ aₖ = h·z₀` of the output
     /// `h = z₀`, relative to `max(‖z₀‖², Σ |aₖ|)` (large only for a nearly defective `A`).
     pub fn initial_coordinates(&self, z0: &[f64]) -> (Coordinates, f64) {
+        // A plant state is extended by the amplifier's states, at rest.
+        let mut padded;
+        let z0 = if z0.len() < self.state_size() {
+            padded = z0.to_vec();
+            padded.resize(self.state_size(), 0.0);
+            &padded[..]
+        } else {
+            z0
+        };
+        if let Some(solved) = &self.regularised {
+            return self.regularised_coordinates(solved, z0);
+        }
         match (&self.dense, &self.roots) {
             (Some(dense), _) => self.dense_coordinates(dense, z0),
             (None, Some(roots)) => self.structured_coordinates(roots, z0),
@@ -662,6 +852,36 @@ impl ClosedLoop {
             z0: z0.to_vec(),
         };
         (coordinates, error.sqrt() / norm.max(f64::MIN_POSITIVE))
+    }
+
+    fn regularised_coordinates(&self, solved: &RegularisedLoop, z0: &[f64]) -> (Coordinates, f64) {
+        use rayon::prelude::*;
+        let count = solved.roots.len();
+        let coordinate = |k: usize| -> c64 {
+            if self.eigenvalues[k].im < 0.0 {
+                return c64::new(0.0, 0.0);
+            }
+            solved.coordinate(k, z0).0
+        };
+        let weights: Vec<c64> = if count >= 256 {
+            (0..count).into_par_iter().map(coordinate).collect()
+        } else {
+            (0..count).map(coordinate).collect()
+        };
+        let coordinates = Coordinates {
+            weights,
+            extra: Vec::new(),
+            z0: z0.to_vec(),
+        };
+        if !self.certified {
+            return (coordinates, 0.0);
+        }
+        let y = self.output(z0, &coordinates);
+        let at_zero: f64 = y.amplitudes.iter().map(|a| a.re).sum();
+        let size: f64 = y.amplitudes.iter().map(|a| a.norm()).sum();
+        let target: f64 = z0.iter().map(|x| x * x).sum();
+        let error = (at_zero - target).abs() / target.max(size).max(f64::MIN_POSITIVE);
+        (coordinates, error)
     }
 
     fn structured_coordinates(&self, roots: &[Root], z0: &[f64]) -> (Coordinates, f64) {
@@ -826,9 +1046,14 @@ impl ClosedLoop {
     /// residue vector of eigenvalue `k` in the state `z(t) = Σₖ rₖ e^{λₖt}`.
     fn residues(&self, k: usize, c: &Coordinates, mut visit: impl FnMut(usize, c64)) {
         let n = self.modes_count();
+        if let Some(solved) = &self.regularised {
+            let weight = c.weights[k];
+            solved.right(k, |i, v| visit(i, v * weight));
+            return;
+        }
         if let Some(dense) = &self.dense {
             let vectors = &dense.eigenvectors;
-            for i in 0..2 * n {
+            for i in 0..vectors.nrows() {
                 visit(i, vectors[(i, k)] * c.weights[k]);
             }
             return;
@@ -922,7 +1147,7 @@ impl ClosedLoop {
     /// The residue vectors `rₖ` of the state (×2 for a conjugate pair), one per
     /// [`pair_representatives`](Self::pair_representatives): `z(t) = Re Σ rₖ e^{λₖt}`.
     pub fn state_modes(&self, c: &Coordinates) -> Vec<Vec<c64>> {
-        let size = 2 * self.modes_count();
+        let size = self.state_size();
         self.pair_representatives()
             .map(|(k, weight)| {
                 let mut r = vec![c64::new(0.0, 0.0); size];
@@ -934,7 +1159,7 @@ impl ClosedLoop {
 
     /// The state `z(t)` (O(N²)).
     pub fn state_at(&self, c: &Coordinates, t: f64) -> Vec<f64> {
-        let mut z = vec![0.0; 2 * self.modes_count()];
+        let mut z = vec![0.0; self.state_size()];
         for (k, weight) in self.pair_representatives() {
             let phase = (self.eigenvalues[k] * t).exp() * weight;
             self.residues(k, c, |i, r| z[i] += (r * phase).re);
@@ -1061,15 +1286,17 @@ fn decide_signs(
     deflated: &[bool],
     no_feedback: bool,
     symmetric_damping: bool,
+    damped: bool,
     gain: f64,
 ) -> Result<(Vec<Sign>, VerdictBasis)> {
-    let dissipative = !no_feedback && symmetric_damping;
+    let skew = no_feedback && !damped;
+    let dissipative = !skew && symmetric_damping;
     let signs: Vec<Sign> = eigenvalues
         .iter()
         .zip(bounds)
         .zip(deflated)
         .map(|((l, bound), deflated)| {
-            if no_feedback || *deflated {
+            if skew || *deflated {
                 Sign::Zero
             } else if l.re < -bound {
                 Sign::Negative
@@ -1092,7 +1319,7 @@ fn decide_signs(
             });
         }
     }
-    let basis = if no_feedback {
+    let basis = if skew {
         VerdictBasis::NoFeedback
     } else if dissipative {
         VerdictBasis::Structure
@@ -1100,4 +1327,68 @@ fn decide_signs(
         VerdictBasis::ErrorBounds
     };
     Ok((signs, basis))
+}
+
+/// `‖A‖_F` of the regularised loop's state matrix ([`regularised_state_matrix`]).
+fn regularised_state_norm(data: &LoopData) -> f64 {
+    let n = data.modes();
+    let g = data.g;
+    let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let (b, s) = (norm(&data.actuator), norm(&data.feedback));
+    let mut sum: f64 = (0..n)
+        .map(|k| {
+            let w = data.omegas[k];
+            2.0 * w * w + (2.0 * data.zetas[k] * w).powi(2)
+        })
+        .sum();
+    match &data.filter {
+        None => sum += (g * b * s).powi(2),
+        Some(f) => {
+            let sigma = data.filter_scale();
+            sum += sigma * sigma * (b * b + s * s);
+            let w = f.cutoff;
+            sum += if f.order == 1 { w * w } else { 4.0 * w * w };
+        }
+    }
+    sum.sqrt()
+}
+
+/// The regularised loop's state matrix `A` (M × M, [`crate::analysis::regularised`]):
+/// the dense route's check of the structured one.
+pub fn regularised_state_matrix(data: &LoopData) -> Mat<f64> {
+    let n = data.modes();
+    let size = data.state_size();
+    let mut a = Mat::<f64>::zeros(size, size);
+    for k in 0..n {
+        let w = data.omegas[k];
+        a[(k, n + k)] = w;
+        a[(n + k, k)] = -w;
+        a[(n + k, n + k)] = -2.0 * data.zetas[k] * w;
+    }
+    match &data.filter {
+        None => {
+            for i in 0..n {
+                for j in 0..n {
+                    a[(n + i, n + j)] -= data.g * data.actuator[i] * data.feedback[j];
+                }
+            }
+        }
+        Some(f) => {
+            let sigma = data.filter_scale();
+            let last = 2 * n + f.count() - 1;
+            for k in 0..n {
+                a[(n + k, 2 * n)] = sigma * data.actuator[k];
+                a[(last, n + k)] = -sigma * data.feedback[k];
+            }
+            let w = f.cutoff;
+            if f.order == 1 {
+                a[(2 * n, 2 * n)] = -w;
+            } else {
+                a[(2 * n, 2 * n + 1)] = w;
+                a[(2 * n + 1, 2 * n)] = -w;
+                a[(2 * n + 1, 2 * n + 1)] = -std::f64::consts::SQRT_2 * w;
+            }
+        }
+    }
+    a
 }

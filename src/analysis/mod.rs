@@ -5,6 +5,7 @@ pub mod exponential;
 pub mod modal;
 pub mod modal_projections;
 pub mod plant_modes;
+pub mod regularised;
 pub mod response;
 pub mod secular;
 pub mod statics;

@@ -11,6 +11,11 @@
 //! - the dense route ([`PlantModes::with_shapes`]) also keeps all mode shapes `Φ`: the
 //!   check of the structured route, and what a physical state needs.
 //!
+//! [`PlantModes::with_dynamics`] applies the loop's regularisations
+//! ([`crate::dynamics`]): it drops the modes beyond a truncation (the initial state below
+//! is then the truncated model's own static shape, scaled to the same tip deflection) and
+//! attaches the modal damping ratios and the amplifier.
+//!
 //! The initial state is the static deflection under a tip load (paper, Numerical
 //! simulation): `Δ₀ = K⁻¹ f`, `f` the unit load on the tip deflection (whose load vector is
 //! the tip-deflection row `c_W`), so that its modal coordinates are
@@ -23,7 +28,8 @@ use crate::analysis::closed_loop::Route;
 use crate::analysis::modal::modal;
 use crate::analysis::modal_projections::modal_projections;
 use crate::control::ControlLaw;
-use crate::error::Result;
+use crate::dynamics::{Amplifier, LoopDynamics, Truncation};
+use crate::error::{Error, Result};
 use crate::model::Model;
 
 /// All plant modes of a model, mass-normalised (`ΦᵀMΦ = I`), as projections.
@@ -43,6 +49,12 @@ pub struct PlantModes {
     pub sensor_charges: Vec<Vec<f64>>,
     /// All mode shapes `Φ` (n_dofs × N), dense route only.
     pub shapes: Option<Mat<f64>>,
+    /// Structural damping ratio `ζₖ` of each mode (N; zeros for the paper's undamped
+    /// beam), set by [`PlantModes::with_dynamics`].
+    pub damping_ratios: Vec<f64>,
+    /// The amplifier's low-pass between the commanded and the applied voltage (`None`:
+    /// instantaneous), set by [`PlantModes::with_dynamics`].
+    pub amplifier: Option<Amplifier>,
 }
 
 impl PlantModes {
@@ -69,6 +81,8 @@ impl PlantModes {
                 .map(|_| next())
                 .collect(),
             shapes: None,
+            damping_ratios: vec![0.0; model.dofs()],
+            amplifier: None,
         })
     }
 
@@ -90,6 +104,8 @@ impl PlantModes {
                 .map(|r| project(r))
                 .collect(),
             shapes: Some(shapes),
+            damping_ratios: vec![0.0; dofs],
+            amplifier: None,
         })
     }
 
@@ -100,6 +116,58 @@ impl PlantModes {
             Route::Structured => Self::new(model),
             Route::Dense => Self::with_shapes(model),
         }
+    }
+
+    /// The plant with the loop's regularisations ([`LoopDynamics`]): the modes beyond the
+    /// truncation dropped (with their projections and shapes), every kept mode's damping
+    /// ratio, the amplifier. Errors when no mode is kept.
+    pub fn with_dynamics(mut self, dynamics: &LoopDynamics) -> Result<Self> {
+        dynamics.validate()?;
+        let kept = dynamics.truncation.kept(&self.omegas);
+        if kept == 0 {
+            let key = match dynamics.truncation {
+                Truncation::Modes(_) => "beam.modes",
+                _ => "beam.max_frequency",
+            };
+            return Err(Error::invalid(
+                key,
+                format!(
+                    "keeps no plant mode (the lowest is at {:.4} Hz)",
+                    self.omegas.first().copied().unwrap_or(0.0) / (2.0 * std::f64::consts::PI)
+                ),
+            ));
+        }
+        if kept < self.omegas.len() {
+            for v in [
+                &mut self.omegas,
+                &mut self.actuator,
+                &mut self.tip_deflection,
+                &mut self.tip_rotation,
+                &mut self.tip_slope,
+            ] {
+                v.truncate(kept);
+            }
+            for v in &mut self.sensor_charges {
+                v.truncate(kept);
+            }
+            if let Some(shapes) = &self.shapes {
+                let dofs = shapes.nrows();
+                self.shapes = Some(Mat::<f64>::from_fn(dofs, kept, |i, k| shapes[(i, k)]));
+            }
+        }
+        self.damping_ratios = self
+            .omegas
+            .iter()
+            .map(|w| dynamics.damping.ratio(*w))
+            .collect();
+        self.amplifier = dynamics.amplifier;
+        Ok(self)
+    }
+
+    /// Whether the loop on these modes has more than the paper's ideal dynamics: some
+    /// structural damping or an amplifier filter (a truncation alone keeps the loop's form).
+    pub fn regularised(&self) -> bool {
+        self.amplifier.is_some() || self.damping_ratios.iter().any(|z| *z != 0.0)
     }
 
     /// Number of modes `N`.

@@ -13,6 +13,7 @@ use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::statics::{solve_static, StaticLoad};
 use crate::budget::Limits;
 use crate::control::{ControlLaw, Controller, Gain};
+use crate::dynamics::LoopDynamics;
 use crate::error::{require_positive, Error, Result};
 use crate::linalg;
 use crate::model::Model;
@@ -93,6 +94,9 @@ pub struct ResponseOptions {
     pub limits: Limits,
     /// How the linear closed loop is solved (the dense route is the check).
     pub route: Route,
+    /// The loop's regularisations (damping, amplifier bandwidth, modal truncation); the
+    /// default is the paper's ideal loop.
+    pub dynamics: LoopDynamics,
 }
 
 impl Default for ResponseOptions {
@@ -106,6 +110,7 @@ impl Default for ResponseOptions {
             history_end: None,
             limits: Limits::default(),
             route: Route::Structured,
+            dynamics: LoopDynamics::default(),
         }
     }
 }
@@ -123,7 +128,7 @@ impl ResponseOptions {
         if let Some(t) = self.time_step {
             require_positive("simulation.time_step", t)?;
         }
-        Ok(())
+        self.dynamics.validate()
     }
 }
 
@@ -335,27 +340,48 @@ struct Plant<'a> {
 impl Plant<'static> {
     fn new(model: &Model, options: &ResponseOptions) -> Result<Self> {
         let modes = PlantModes::for_route(model, options.route)?;
-        Ok(Plant::with_modes(
-            model,
-            std::borrow::Cow::Owned(modes),
-            options,
-        ))
+        Plant::with_modes(model, std::borrow::Cow::Owned(modes), options)
     }
 }
 
 impl<'a> Plant<'a> {
+    /// With the loop's regularisations of `options.dynamics` applied to `modes`
+    /// ([`PlantModes::with_dynamics`], idempotent).
     fn with_modes(
         model: &Model,
         modes: std::borrow::Cow<'a, PlantModes>,
         options: &ResponseOptions,
-    ) -> Self {
+    ) -> Result<Self> {
+        let modes = if options.dynamics.is_ideal() {
+            modes
+        } else {
+            std::borrow::Cow::Owned(modes.into_owned().with_dynamics(&options.dynamics)?)
+        };
         let z0 = modes.initial_state(options.tip_deflection_ratio, model.length);
-        Plant {
+        Ok(Plant {
             modes,
             z0,
             route: options.route,
-        }
+        })
     }
+}
+
+/// The plant modes of `model` on `options.route` with the regularisations of
+/// `options.dynamics` ([`PlantModes::with_dynamics`]).
+pub fn plant_modes(model: &Model, options: &ResponseOptions) -> Result<PlantModes> {
+    Ok(Plant::new(model, options)?.modes.into_owned())
+}
+
+/// The linear closed loop of `model` under `law` at `gain`, on `options.route` with the
+/// regularisations of `options.dynamics`.
+pub fn closed_loop(
+    model: &Model,
+    law: ControlLaw,
+    gain: f64,
+    options: &ResponseOptions,
+) -> Result<ClosedLoop> {
+    let plant = Plant::new(model, options)?;
+    ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)
 }
 
 fn exact_response(
@@ -537,7 +563,7 @@ fn plant_data_error(
     let base = response.voltage.peak_near(peak.time, width).value;
     let moved_model = model.perturbed(MODEL_PROBE_RELATIVE, 1.0);
     let modes = PlantModes::for_route(&moved_model, plant.route)?;
-    let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options);
+    let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options)?;
     let change = |certified: bool| -> Result<f64> {
         let moved = continued_response_of(
             &moved_model,
@@ -682,7 +708,7 @@ pub fn calibrate_gain_with_modes(
     voltage_limit: f64,
     options: &ResponseOptions,
 ) -> Result<Calibration> {
-    let plant = Plant::with_modes(model, std::borrow::Cow::Borrowed(modes), options);
+    let plant = Plant::with_modes(model, std::borrow::Cow::Borrowed(modes), options)?;
     Ok(calibrate_on(model, &plant, law, voltage_limit, options)?.0)
 }
 

@@ -382,7 +382,7 @@ fn aberth(
 /// Conjugate-symmetric form of a root set of a real polynomial: the roots with `Im > 0`,
 /// each followed by its conjugate, then the real ones (those whose `|Im|` is at the
 /// rounding level of their modulus, paired up by the symmetry of the set).
-fn symmetrise(z: &[c64]) -> Result<Vec<c64>, String> {
+pub(crate) fn symmetrise(z: &[c64]) -> Result<Vec<c64>, String> {
     let tolerance = |x: &c64| 1e-9 * x.norm();
     let mut upper: Vec<c64> = z.iter().filter(|x| x.im > tolerance(x)).copied().collect();
     let lower = z.iter().filter(|x| x.im < -tolerance(x)).count();

@@ -350,15 +350,11 @@ pub fn run_paper(
             let (settling_time, stability) = match simulate(&model, &controller, &response) {
                 Ok(sim) => (sim.settling_time, sim.stability),
                 Err(e) => {
-                    let stability = crate::analysis::closed_loop::ClosedLoop::with_route(
+                    let stability = crate::analysis::response::closed_loop(
                         &model,
-                        &crate::analysis::plant_modes::PlantModes::for_route(
-                            &model,
-                            response.route,
-                        )?,
                         law,
                         gain_of(tip_mass, law),
-                        response.route,
+                        &response,
                     )?
                     .stability();
                     if stability.verdict != Verdict::Unstable {

@@ -1,0 +1,950 @@
+//! The closed loop with structural damping and an amplifier filter
+//! ([`crate::dynamics`]): certified eigenvalues by a secular equation with general poles,
+//! and explicit eigenvectors, O(N²) per gain.
+//!
+//! In mass-normalised modal coordinates the plant is `q″ + 2ZΩ q′ + Ω² q = b u`
+//! (`Z = diag(ζₖ)`), the actuator moment is `u = J1 V`, and the applied voltage follows
+//! the commanded one `V_cmd = −G J1 sᵀq′` through the amplifier `H(λ) = c_H / d_H(λ)`
+//! (`H = 1` without a filter; `ω_c/(λ + ω_c)`; or `ω_c²/(λ² + √2 ω_c λ + ω_c²)`). The
+//! state is `z = [Ω q; q′; x]`, `x` the filter states scaled by `σ = √(ω_c g)`
+//! (`u = σ x₁`; second order `x₂ = x₁′/ω_c`), `g = G J1²`:
+//!
+//! ```text
+//! ωₖqₖ′ = ωₖ q′ₖ
+//! q″ₖ   = −ωₖ(ωₖqₖ) − 2ζₖωₖ q′ₖ + bₖ u,      u = −g sᵀq′  (no filter)  or  σ x₁
+//! x₁′   = −ω_c x₁ − σ sᵀq′                               (first order)
+//! x₁′   = ω_c x₂,  x₂′ = −ω_c x₁ − √2 ω_c x₂ − σ sᵀq′     (Butterworth)
+//! ```
+//!
+//! By the determinant lemma its eigenvalues are the roots of
+//!
+//! ```text
+//! f(λ) = 1 + H(λ) λ Σₖ βₖ / dₖ(λ),   dₖ(λ) = λ² + 2ζₖωₖλ + ωₖ² = (λ − pₖ)(λ − p̄ₖ),  βₖ = g bₖ sₖ
+//! ```
+//!
+//! whose poles are the damped plant poles `pₖ = −ζₖωₖ ± iωₖ√(1 − ζₖ²)` (two real ones for
+//! an overdamped mode) and the filter's poles. `det(λ − A) = d_H Πₖ dₖ f` is monic of
+//! degree `M = 2N + m`. A mode with `bₖ = sₖ = 0` (or every mode at `g = 0`) keeps its
+//! poles exactly.
+//!
+//! The method is that of [`crate::analysis::secular`] with complex poles: each root is
+//! stored as an offset from a pole (`λ = πᵢ + δ`, every difference `λ − πⱼ` formed as
+//! `(πᵢ − πⱼ) + δ`), found by Newton's method on the pole-free `Fᵢ = (λ − πᵢ) f(λ)` from
+//! `δ = 0`, with the Aberth–Ehrlich iteration on all roots when Newton fails, and then
+//! certified by the Weierstrass–Gerschgorin disks of `det(λ − A)` (exactly one eigenvalue
+//! in each isolated disk, `k` in a component of `k`; rounding bounded, radius doubled).
+//!
+//! The eigenvectors are explicit (columns of `λ − A` solved mode by mode):
+//!
+//! ```text
+//! right  v: mode k  bₖ [ωₖ; λ] / dₖ(λ)  (× σ with a filter),  x = 1  (x₂ = λ/ω_c)
+//! left   y: mode k  sₖ [−ωₖ; λ] / dₖ(λ)  (× −σ with a filter), x₁ = 1 or (λ + √2ω_c)/ω_c, x₂ = 1
+//! ```
+//!
+//! so the modal coordinates of an initial state are `yᵀz₀ / yᵀv` and every output is a
+//! sum over the eigenvalues, O(M) per eigenvalue.
+
+use faer::c64;
+
+use crate::dynamics::Amplifier;
+
+/// Most Newton steps per root.
+const MAX_NEWTON_STEPS: usize = 80;
+
+/// Most Aberth sweeps.
+const MAX_ABERTH_SWEEPS: usize = 600;
+
+/// Damping ratios within this of 1 are refused (a double pole: a defective plant block).
+const CRITICAL_DAMPING_GAP: f64 = 1e-9;
+
+/// The amplifier filter as the loop sees it.
+#[derive(Debug, Clone, Copy)]
+pub struct Filter {
+    /// 1 or 2.
+    pub order: u8,
+    /// `ω_c` (rad/s).
+    pub cutoff: f64,
+    /// The numerator `c_H` of `H = c_H / d_H`.
+    pub numerator: f64,
+    /// Its poles (the second unused for order 1).
+    pub poles: [c64; 2],
+}
+
+impl Filter {
+    /// From the amplifier.
+    pub fn new(amplifier: &Amplifier) -> Self {
+        let (poles, numerator) = amplifier.poles();
+        Filter {
+            order: amplifier.order,
+            cutoff: amplifier.angular_cutoff(),
+            numerator,
+            poles: [poles[0], *poles.get(1).unwrap_or(&poles[0])],
+        }
+    }
+
+    /// Number of filter states (its order).
+    pub fn count(&self) -> usize {
+        self.order as usize
+    }
+}
+
+/// The open loop: plant modes, damping, feedback and filter.
+#[derive(Debug, Clone)]
+pub struct LoopData {
+    /// `ωₖ` (rad/s), ascending.
+    pub omegas: Vec<f64>,
+    /// `ζₖ`.
+    pub zetas: Vec<f64>,
+    /// `b = Φᵀ D`.
+    pub actuator: Vec<f64>,
+    /// `s = Φᵀ r`.
+    pub feedback: Vec<f64>,
+    /// `g = G J1²`.
+    pub g: f64,
+    /// The amplifier, if any.
+    pub filter: Option<Filter>,
+    /// The two poles of each mode: `[p, p̄]` (`Im p > 0`) or two real ones.
+    mode_poles: Vec<[c64; 2]>,
+}
+
+impl LoopData {
+    /// Checks and completes the data.
+    pub fn new(
+        omegas: Vec<f64>,
+        zetas: Vec<f64>,
+        actuator: Vec<f64>,
+        feedback: Vec<f64>,
+        g: f64,
+        filter: Option<Filter>,
+    ) -> Result<Self, String> {
+        let n = omegas.len();
+        if zetas.len() != n || actuator.len() != n || feedback.len() != n {
+            return Err("inconsistent modal data".into());
+        }
+        if !g.is_finite()
+            || g < 0.0
+            || omegas
+                .iter()
+                .chain(&zetas)
+                .chain(&actuator)
+                .chain(&feedback)
+                .any(|x| !x.is_finite())
+        {
+            return Err("non-finite modal data or gain".into());
+        }
+        if omegas.iter().any(|w| *w <= 0.0) || zetas.iter().any(|z| *z < 0.0) {
+            return Err("the plant frequencies must be positive, the damping ratios ≥ 0".into());
+        }
+        let mut mode_poles = Vec::with_capacity(n);
+        for (&w, &z) in omegas.iter().zip(&zetas) {
+            if (z - 1.0).abs() <= CRITICAL_DAMPING_GAP {
+                return Err(format!(
+                    "a mode at {:.6e} Hz is critically damped (ζ = {z}): its double pole makes \
+                     the loop defective; change the damping slightly",
+                    w / (2.0 * std::f64::consts::PI)
+                ));
+            }
+            mode_poles.push(if z < 1.0 {
+                let p = c64::new(-z * w, w * ((1.0 - z) * (1.0 + z)).sqrt());
+                [p, p.conj()]
+            } else {
+                let root = ((z - 1.0) * (z + 1.0)).sqrt();
+                // The slow pole without cancellation: −ω/(ζ + √(ζ² − 1)).
+                [
+                    c64::new(-w / (z + root), 0.0),
+                    c64::new(-w * (z + root), 0.0),
+                ]
+            });
+        }
+        Ok(LoopData {
+            omegas,
+            zetas,
+            actuator,
+            feedback,
+            g,
+            filter,
+            mode_poles,
+        })
+    }
+
+    /// Number of modes `N`.
+    pub fn modes(&self) -> usize {
+        self.omegas.len()
+    }
+
+    /// The state's size `M = 2N + m`.
+    pub fn state_size(&self) -> usize {
+        2 * self.modes() + self.filter.map_or(0, |f| f.count())
+    }
+
+    /// `σ = √(ω_c g)` (1 without a filter).
+    pub fn filter_scale(&self) -> f64 {
+        self.filter.map_or(1.0, |f| (f.cutoff * self.g).sqrt())
+    }
+
+    /// Pole `j`: `2k`, `2k + 1` those of mode `k`, `2N + i` the filter's.
+    pub fn pole(&self, j: usize) -> c64 {
+        let n2 = 2 * self.modes();
+        if j < n2 {
+            self.mode_poles[j / 2][j % 2]
+        } else {
+            self.filter.expect("a filter pole").poles[j - n2]
+        }
+    }
+
+    fn weight(&self, k: usize) -> f64 {
+        self.g * self.actuator[k] * self.feedback[k]
+    }
+
+    /// Whether mode `k` is outside the loop (`βₖ = 0`): its poles are eigenvalues.
+    fn decoupled(&self, k: usize) -> bool {
+        self.weight(k) == 0.0
+    }
+
+    /// `(F, F′, bound of the rounding of F)` of `Fᵢ(λ) = (λ − πᵢ) f(λ)` at `λ = πᵢ + δ`.
+    fn pole_free(&self, i: usize, delta: c64) -> (c64, c64, f64) {
+        let n = self.modes();
+        let pi = self.pole(i);
+        let lambda = pi + delta;
+        let own_mode = (i < 2 * n).then_some(i / 2);
+        let one = c64::new(1.0, 0.0);
+        let (mut s, mut ds, mut size) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0), 0.0);
+        let (mut own, mut own_prime) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
+        for k in 0..n {
+            let beta = self.weight(k);
+            if beta == 0.0 {
+                continue;
+            }
+            let [p0, p1] = self.mode_poles[k];
+            let a = (pi - p0) + delta;
+            let c = (pi - p1) + delta;
+            if Some(k) == own_mode {
+                let other = if i % 2 == 0 { c } else { a };
+                let inv = other.inv();
+                own = inv * beta;
+                own_prime = -(inv * inv) * beta;
+                continue;
+            }
+            let (ia, ic) = (a.inv(), c.inv());
+            let t = ia * ic * beta;
+            s += t;
+            ds -= t * (ia + ic);
+            size += t.norm();
+        }
+        // The filter factor without the own pole: Φ̃ = c_H / Π (λ − hⱼ), L = Σ 1/(λ − hⱼ).
+        let (mut phi, mut log) = (one, c64::new(0.0, 0.0));
+        if let Some(filter) = &self.filter {
+            phi = c64::new(filter.numerator, 0.0);
+            for (j, h) in filter.poles.iter().take(filter.count()).enumerate() {
+                if i == 2 * n + j {
+                    continue;
+                }
+                let e = (pi - h) + delta;
+                phi /= e;
+                log += e.inv();
+            }
+        }
+        let phi_lambda = phi * lambda;
+        let phi_lambda_prime = phi * (one - lambda * log);
+        let (f, f_prime, magnitude) = if own_mode.is_some() {
+            let inner = delta * s + own;
+            (
+                delta + phi_lambda * inner,
+                one + phi_lambda_prime * inner + phi_lambda * (s + delta * ds + own_prime),
+                delta.norm() + phi_lambda.norm() * (delta.norm() * size + own.norm()),
+            )
+        } else {
+            (
+                delta + phi_lambda * s,
+                one + phi_lambda_prime * s + phi_lambda * ds,
+                delta.norm() + phi_lambda.norm() * size,
+            )
+        };
+        let terms = n as f64 + 8.0;
+        (f, f_prime, 16.0 * terms * f64::EPSILON * magnitude)
+    }
+
+    /// `p(λ)/p′(λ)` of `p = d_H Π dₖ f` over the coupled modes, and whether `f(λ)` is at
+    /// its rounding level.
+    fn newton_correction(&self, lambda: c64) -> (c64, bool) {
+        let one = c64::new(1.0, 0.0);
+        let (mut s, mut ds, mut log, mut size) = (
+            c64::new(0.0, 0.0),
+            c64::new(0.0, 0.0),
+            c64::new(0.0, 0.0),
+            0.0,
+        );
+        for k in 0..self.modes() {
+            let beta = self.weight(k);
+            if beta == 0.0 {
+                continue;
+            }
+            let [p0, p1] = self.mode_poles[k];
+            let (ia, ic) = ((lambda - p0).inv(), (lambda - p1).inv());
+            let t = ia * ic * beta;
+            s += t;
+            ds -= t * (ia + ic);
+            log += ia + ic;
+            size += t.norm();
+        }
+        let (mut phi, mut phi_log) = (one, c64::new(0.0, 0.0));
+        if let Some(filter) = &self.filter {
+            phi = c64::new(filter.numerator, 0.0);
+            for h in filter.poles.iter().take(filter.count()) {
+                let e = lambda - h;
+                phi /= e;
+                phi_log += e.inv();
+            }
+            log += phi_log;
+        }
+        let f = one + phi * lambda * s;
+        let f_prime = phi * (one - lambda * phi_log) * s + phi * lambda * ds;
+        let at_rounding = f.norm()
+            <= 16.0 * (self.modes() as f64 + 8.0) * f64::EPSILON * (1.0 + (phi * lambda).norm() * size);
+        (f / (f_prime + f * log), at_rounding)
+    }
+
+    /// The poles of the coupled part, as indices.
+    fn coupled_poles(&self) -> Vec<usize> {
+        let n = self.modes();
+        let mut poles: Vec<usize> = (0..n)
+            .filter(|&k| !self.decoupled(k))
+            .flat_map(|k| [2 * k, 2 * k + 1])
+            .collect();
+        if self.g > 0.0 {
+            if let Some(f) = &self.filter {
+                poles.extend((0..f.count()).map(|j| 2 * n + j));
+            }
+        }
+        poles
+    }
+}
+
+/// One eigenvalue `λ = π + δ` of the loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoleRoot {
+    /// Index of its reference pole ([`LoopData::pole`]).
+    pub pole: usize,
+    /// `λ − π` (1/s).
+    pub offset: c64,
+    /// `true` when `λ` is the pole exactly (a decoupled mode, or `g = 0`).
+    pub exact: bool,
+}
+
+/// The solved regularised loop.
+#[derive(Debug, Clone)]
+pub struct RegularisedLoop {
+    /// The data.
+    pub data: LoopData,
+    /// Every eigenvalue (conjugate pairs adjacent, `Im > 0` first; real ones once).
+    pub roots: Vec<PoleRoot>,
+    /// Certified radius of each (0 for an exact one; 0 everywhere when not certified).
+    pub radii: Vec<f64>,
+    /// Roots in clusters of overlapping disks.
+    pub clustered: usize,
+}
+
+impl RegularisedLoop {
+    /// `λ` of root `k`.
+    pub fn eigenvalue(&self, k: usize) -> c64 {
+        let r = &self.roots[k];
+        let v = self.data.pole(r.pole) + r.offset;
+        if v.im.abs() <= 1e-300 {
+            c64::new(v.re, 0.0)
+        } else {
+            v
+        }
+    }
+
+    /// `dₖ(λ)` factors of root `r` for every mode: `(λ − pₖ, λ − p̄ₖ)`.
+    fn mode_factors(&self, r: &PoleRoot, k: usize) -> (c64, c64) {
+        let pi = self.data.pole(r.pole);
+        let [p0, p1] = self.data.mode_poles[k];
+        ((pi - p0) + r.offset, (pi - p1) + r.offset)
+    }
+
+    /// Calls `visit(index, component)` with the right eigenvector of root `k`.
+    pub fn right(&self, k: usize, mut visit: impl FnMut(usize, c64)) {
+        let d = &self.data;
+        let n = d.modes();
+        let r = &self.roots[k];
+        let lambda = self.eigenvalue(k);
+        if let Some(exact) = self.exact_vectors(r, lambda) {
+            for (i, v, _) in exact {
+                visit(i, v);
+            }
+            return;
+        }
+        let scale = d.filter_scale();
+        for m in 0..n {
+            let b = d.actuator[m];
+            if b == 0.0 {
+                continue;
+            }
+            let (a, c) = self.mode_factors(r, m);
+            let x = (a * c).inv() * (b * scale);
+            visit(m, x * d.omegas[m]);
+            visit(n + m, x * lambda);
+        }
+        if let Some(f) = &d.filter {
+            visit(2 * n, c64::new(1.0, 0.0));
+            if f.order == 2 {
+                visit(2 * n + 1, lambda / f.cutoff);
+            }
+        }
+    }
+
+    /// `Σ yᵢ wᵢ` of the left eigenvector `y` of root `k` with `w`, and `‖y‖²`.
+    fn left_dot(&self, k: usize, w: &[c64]) -> (c64, f64) {
+        let d = &self.data;
+        let n = d.modes();
+        let r = &self.roots[k];
+        let lambda = self.eigenvalue(k);
+        let at = |i: usize| w.get(i).copied().unwrap_or(c64::new(0.0, 0.0));
+        if let Some(exact) = self.exact_vectors(r, lambda) {
+            let mut sum = c64::new(0.0, 0.0);
+            let mut norm = 0.0;
+            for (i, _, y) in exact {
+                sum += y * at(i);
+                norm += y.norm_sqr();
+            }
+            return (sum, norm);
+        }
+        let scale = if d.filter.is_some() {
+            -d.filter_scale()
+        } else {
+            1.0
+        };
+        let (mut sum, mut norm) = (c64::new(0.0, 0.0), 0.0);
+        for m in 0..n {
+            let s = d.feedback[m];
+            if s == 0.0 {
+                continue;
+            }
+            let (a, c) = self.mode_factors(r, m);
+            let x = (a * c).inv() * (s * scale);
+            let (y1, y2) = (x * (-d.omegas[m]), x * lambda);
+            sum += y1 * at(m) + y2 * at(n + m);
+            norm += y1.norm_sqr() + y2.norm_sqr();
+        }
+        if let Some(f) = &d.filter {
+            let (y1, y2) = if f.order == 1 {
+                (c64::new(1.0, 0.0), None)
+            } else {
+                (
+                    (lambda + std::f64::consts::SQRT_2 * f.cutoff) / f.cutoff,
+                    Some(c64::new(1.0, 0.0)),
+                )
+            };
+            sum += y1 * at(2 * n);
+            norm += y1.norm_sqr();
+            if let Some(y2) = y2 {
+                sum += y2 * at(2 * n + 1);
+                norm += y2.norm_sqr();
+            }
+        }
+        (sum, norm)
+    }
+
+    /// For an exact root (a decoupled mode's or filter's pole): its `(index, v, y)`
+    /// components (the eigenvectors of its own block).
+    fn exact_vectors(&self, r: &PoleRoot, lambda: c64) -> Option<Vec<(usize, c64, c64)>> {
+        if !r.exact {
+            return None;
+        }
+        let d = &self.data;
+        let n = d.modes();
+        if r.pole < 2 * n {
+            let m = r.pole / 2;
+            let w = c64::new(d.omegas[m], 0.0);
+            Some(vec![(m, w, -w), (n + m, lambda, lambda)])
+        } else {
+            let f = d.filter.expect("a filter pole");
+            if f.order == 1 {
+                Some(vec![(2 * n, c64::new(1.0, 0.0), c64::new(1.0, 0.0))])
+            } else {
+                let h = lambda / f.cutoff;
+                Some(vec![
+                    (2 * n, c64::new(1.0, 0.0), c64::new(1.0, 0.0)),
+                    (2 * n + 1, h, -h),
+                ])
+            }
+        }
+    }
+
+    /// `(yᵀz / yᵀv, κ)` of root `k`: its modal coordinate of the state `z` and its
+    /// condition number `‖y‖‖v‖/|yᵀv|`.
+    pub fn coordinate(&self, k: usize, z: &[f64]) -> (c64, f64) {
+        let size = self.data.state_size();
+        let mut v = vec![c64::new(0.0, 0.0); size];
+        self.right(k, |i, x| v[i] += x);
+        let (yv, yy) = self.left_dot(k, &v);
+        let zc: Vec<c64> = z.iter().map(|x| c64::new(*x, 0.0)).collect();
+        let (yz, _) = self.left_dot(k, &zc);
+        let vv: f64 = v.iter().map(|x| x.norm_sqr()).sum();
+        (yz / yv, (yy * vv).sqrt() / yv.norm())
+    }
+
+    /// `‖A v − λ v‖ / ‖v‖` of root `k`'s explicit eigenvector: only the row that closes
+    /// the loop is not satisfied identically, by `f(λ)` times a known factor.
+    pub fn residual(&self, k: usize) -> f64 {
+        let r = &self.roots[k];
+        if r.exact {
+            return 0.0;
+        }
+        let d = &self.data;
+        let (big_f, _, _) = d.pole_free(r.pole, r.offset);
+        let lambda = self.eigenvalue(k);
+        // f = F/δ; the row's factor: ‖b‖ (no filter), |λ + ω_c| or |d_H(λ)|/ω_c.
+        let f = if r.offset == c64::new(0.0, 0.0) {
+            f64::INFINITY
+        } else {
+            (big_f / r.offset).norm()
+        };
+        let factor = match &d.filter {
+            None => d.actuator.iter().map(|b| b * b).sum::<f64>().sqrt(),
+            Some(filter) => {
+                let mut p = c64::new(1.0, 0.0);
+                for h in filter.poles.iter().take(filter.count()) {
+                    p *= lambda - h;
+                }
+                if filter.order == 2 {
+                    p.norm() / filter.cutoff
+                } else {
+                    p.norm()
+                }
+            }
+        };
+        let mut vv = 0.0;
+        self.right(k, |_, x| vv += x.norm_sqr());
+        factor * f / vv.sqrt()
+    }
+}
+
+/// Solves the loop: Newton from every pole (continued from `hint`, the roots at gain
+/// `hint_g`, when given), Aberth–Ehrlich when that fails, certified unless `certified` is
+/// `false`.
+pub fn solve(
+    data: LoopData,
+    certified: bool,
+    hint: Option<(&[PoleRoot], f64)>,
+) -> Result<RegularisedLoop, String> {
+    let n = data.modes();
+    let mut roots: Vec<PoleRoot> = Vec::new();
+    // Exact roots: decoupled modes, and the filter when nothing reaches it.
+    for k in (0..n).filter(|&k| data.decoupled(k)) {
+        if data.actuator[k] != 0.0 || data.feedback[k] != 0.0 {
+            if data.g > 0.0 {
+                return Err(format!(
+                    "mode {k} is actuated but not sensed (or sensed but not actuated): the \
+                     regularised loop needs bₖ and sₖ both zero or both nonzero; use \
+                     simulation.closed_loop = \"dense\""
+                ));
+            }
+        }
+        for side in 0..2 {
+            roots.push(PoleRoot {
+                pole: 2 * k + side,
+                offset: c64::new(0.0, 0.0),
+                exact: true,
+            });
+        }
+    }
+    if let Some(f) = &data.filter {
+        if data.g == 0.0 {
+            for j in 0..f.count() {
+                roots.push(PoleRoot {
+                    pole: 2 * n + j,
+                    offset: c64::new(0.0, 0.0),
+                    exact: true,
+                });
+            }
+        }
+    }
+    let exact_count = roots.len();
+    let coupled = data.coupled_poles();
+    if coupled.is_empty() {
+        let radii = vec![0.0; roots.len()];
+        return Ok(RegularisedLoop {
+            data,
+            roots,
+            radii,
+            clustered: 0,
+        });
+    }
+    let mut starts = vec![c64::new(0.0, 0.0); data.state_size()];
+    if let Some((previous, previous_g)) = hint {
+        if previous_g > 0.0 && data.g > 0.0 {
+            let size = starts.len();
+            for r in previous.iter().filter(|r| !r.exact && r.pole < size) {
+                starts[r.pole] = r.offset * (data.g / previous_g);
+            }
+        }
+    }
+    // Newton from the poles with Im ≥ 0; the conjugates follow.
+    let upper: Vec<usize> = coupled
+        .iter()
+        .copied()
+        .filter(|&j| data.pole(j).im >= 0.0)
+        .collect();
+    let newton = |&j: &usize| newton_from_pole(&data, j, starts[j]);
+    let found: Vec<Option<PoleRoot>> = {
+        use rayon::prelude::*;
+        if upper.len() >= 128 {
+            upper.par_iter().map(newton).collect()
+        } else {
+            upper.iter().map(newton).collect()
+        }
+    };
+    let mut candidate: Option<Vec<PoleRoot>> = None;
+    if found.iter().all(Option::is_some) {
+        let mut all = Vec::with_capacity(coupled.len());
+        for r in found.into_iter().flatten() {
+            all.push(r);
+            if data.pole(r.pole).im > 0.0 {
+                all.push(PoleRoot {
+                    pole: conjugate_pole(&data, r.pole),
+                    offset: r.offset.conj(),
+                    exact: false,
+                });
+            }
+        }
+        if all.len() == coupled.len() && !has_coincident(&data, &all) {
+            candidate = Some(all);
+        }
+    }
+    let finish = |all: Vec<PoleRoot>| -> Result<(Vec<PoleRoot>, Vec<f64>, usize), String> {
+        if !certified {
+            let zeros = vec![0.0; all.len()];
+            return Ok((all, zeros, 0));
+        }
+        let (radii, clustered) = certify(&data, &all);
+        if radii.iter().any(|r| !r.is_finite()) {
+            return Err("an eigenvalue enclosure is not finite (coincident roots)".into());
+        }
+        Ok((all, radii, clustered))
+    };
+    let mut result = None;
+    if let Some(all) = candidate.clone() {
+        let (all, radii, clustered) = finish(all)?;
+        if clustered == 0 {
+            result = Some((all, radii, clustered));
+        } else {
+            candidate = Some(all);
+        }
+    }
+    if result.is_none() {
+        // Aberth on all coupled roots, from Newton's roots where there are some.
+        let mut z: Vec<c64> = match &candidate {
+            Some(all) => all.iter().map(|r| data.pole(r.pole) + r.offset).collect(),
+            None => coupled.iter().map(|&j| data.pole(j) + starts[j]).collect(),
+        };
+        aberth(&data, &mut z)?;
+        let z = crate::analysis::secular::symmetrise(&z)?;
+        let all = attach(&data, &z, &coupled);
+        result = Some(finish(all)?);
+    }
+    let (all, radii, clustered) = result.expect("a root set");
+    let mut all_radii = vec![0.0; exact_count];
+    roots.extend(all);
+    all_radii.extend(radii);
+    // Each eigenvalue is reported as fl(π + δ): add that rounding.
+    let data_ref = &data;
+    for (r, radius) in roots.iter().zip(all_radii.iter_mut()) {
+        if !r.exact && certified {
+            *radius += 2.0 * f64::EPSILON * (data_ref.pole(r.pole) + r.offset).norm();
+        }
+    }
+    Ok(RegularisedLoop {
+        data,
+        roots,
+        radii: all_radii,
+        clustered,
+    })
+}
+
+fn conjugate_pole(data: &LoopData, j: usize) -> usize {
+    let n2 = 2 * data.modes();
+    if j < n2 {
+        j ^ 1
+    } else {
+        n2 + ((j - n2) ^ 1)
+    }
+}
+
+/// Newton on `Fⱼ` from `δ = start`; `None` when it does not converge near the pole.
+fn newton_from_pole(data: &LoopData, j: usize, start: c64) -> Option<PoleRoot> {
+    let pole = data.pole(j);
+    let real = pole.im == 0.0;
+    let reach = pole.norm().max(data.filter.map_or(0.0, |f| f.cutoff));
+    let mut delta = start;
+    let mut small_steps = 0;
+    for _ in 0..MAX_NEWTON_STEPS {
+        let (f, f_prime, _) = data.pole_free(j, delta);
+        let mut step = f / f_prime;
+        if real {
+            step.im = 0.0;
+        }
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            return None;
+        }
+        delta -= step;
+        if delta.norm() > reach {
+            return None;
+        }
+        let lambda = pole + delta;
+        if step.norm() <= 4.0 * f64::EPSILON * delta.norm() {
+            return Some(PoleRoot {
+                pole: j,
+                offset: delta,
+                exact: false,
+            });
+        }
+        if step.norm() <= 4.0 * f64::EPSILON * lambda.norm() {
+            small_steps += 1;
+            if small_steps >= 3 {
+                return Some(PoleRoot {
+                    pole: j,
+                    offset: delta,
+                    exact: false,
+                });
+            }
+        }
+    }
+    None
+}
+
+/// Whether two roots coincide to `1e-9` of their modulus (Newton from two poles met).
+fn has_coincident(data: &LoopData, all: &[PoleRoot]) -> bool {
+    let mut values: Vec<c64> = all.iter().map(|r| data.pole(r.pole) + r.offset).collect();
+    values.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
+    for (a, z) in values.iter().enumerate() {
+        let tolerance = 1e-9 * z.norm();
+        for w in &values[a + 1..] {
+            if w.im - z.im > tolerance {
+                break;
+            }
+            if (w - z).norm() <= tolerance {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// The Aberth–Ehrlich iteration on all the coupled roots `z`.
+fn aberth(data: &LoopData, z: &mut [c64]) -> Result<(), String> {
+    let scale = z.iter().map(|x| x.norm()).fold(0.0, f64::max);
+    for (rank, x) in z.iter_mut().enumerate() {
+        let angle = 2.0 * std::f64::consts::PI * (rank as f64 * 0.618_033_988_75).fract();
+        *x += c64::new(angle.cos(), angle.sin()) * (1e-7 * (x.norm() + 1e-3 * scale));
+    }
+    let mut done = vec![false; z.len()];
+    for _ in 0..MAX_ABERTH_SWEEPS {
+        let mut all = true;
+        for i in 0..z.len() {
+            if done[i] {
+                continue;
+            }
+            let (nc, at_rounding) = data.newton_correction(z[i]);
+            let zi = z[i];
+            let mut repulsion = c64::new(0.0, 0.0);
+            for (j, zj) in z.iter().enumerate() {
+                if j != i {
+                    repulsion += (zi - zj).inv();
+                }
+            }
+            let step = nc / (c64::new(1.0, 0.0) - nc * repulsion);
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return Err("the Aberth iteration produced a non-finite step".into());
+            }
+            z[i] -= step;
+            if at_rounding || step.norm() <= 4.0 * f64::EPSILON * z[i].norm() {
+                done[i] = true;
+            } else {
+                all = false;
+            }
+        }
+        if all {
+            return Ok(());
+        }
+    }
+    Err(format!(
+        "the Aberth iteration did not converge in {MAX_ABERTH_SWEEPS} sweeps"
+    ))
+}
+
+/// Pairs each root (conjugate-symmetric, as `symmetrise` orders them) with a pole,
+/// nearest first (greedy), conjugate roots with conjugate poles.
+fn attach(data: &LoopData, z: &[c64], poles: &[usize]) -> Vec<PoleRoot> {
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(z.len() * poles.len());
+    for (a, zi) in z.iter().enumerate() {
+        for (b, &j) in poles.iter().enumerate() {
+            pairs.push(((zi - data.pole(j)).norm(), a, b));
+        }
+    }
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut root_pole = vec![usize::MAX; z.len()];
+    let mut used = vec![false; poles.len()];
+    for (_, a, b) in pairs {
+        if root_pole[a] == usize::MAX && !used[b] {
+            root_pole[a] = poles[b];
+            used[b] = true;
+        }
+    }
+    z.iter()
+        .zip(root_pole)
+        .map(|(zi, j)| PoleRoot {
+            pole: j,
+            offset: zi - data.pole(j),
+            exact: false,
+        })
+        .collect()
+}
+
+/// Certified radii (`2 · M · |Wᵢ|`, rounding bounded, doubled; merged over clusters of
+/// overlapping disks) of the coupled roots `all`, and how many are clustered.
+fn certify(data: &LoopData, all: &[PoleRoot]) -> (Vec<f64>, usize) {
+    use rayon::prelude::*;
+    let count = all.len();
+    let values: Vec<c64> = all.iter().map(|r| data.pole(r.pole) + r.offset).collect();
+    let disk = |i: usize| -> f64 {
+        let eps = f64::EPSILON;
+        let ri = &all[i];
+        let pi = data.pole(ri.pole);
+        let (big_f, _, f_error) = data.pole_free(ri.pole, ri.offset);
+        let delta = ri.offset;
+        let delta_size = delta.re.abs() + delta.im.abs();
+        let (mut pre, mut pim, mut exponent) = (1.0f64, 0.0f64, 0i64);
+        let mut product_error = 0.0;
+        for (j, rj) in all.iter().enumerate() {
+            if j == i {
+                continue;
+            }
+            let dp = pi - data.pole(rj.pole);
+            let num = dp + delta;
+            let den = dp + (delta - rj.offset);
+            let q = num / den;
+            let (a, b) = (pre * q.re - pim * q.im, pre * q.im + pim * q.re);
+            pre = a;
+            pim = b;
+            let n_floor = num.re.abs().max(num.im.abs());
+            let d_floor = den.re.abs().max(den.im.abs());
+            let dp_size = dp.re.abs() + dp.im.abs();
+            let offset_size = rj.offset.re.abs() + rj.offset.im.abs();
+            let (n_size, d_size) = (dp_size + delta_size, dp_size + delta_size + offset_size);
+            product_error += 16.0 + 3.0 * (n_size / n_floor + d_size / d_floor);
+            if j % 32 == 0 {
+                rescale(&mut pre, &mut pim, &mut exponent);
+            }
+        }
+        rescale(&mut pre, &mut pim, &mut exponent);
+        let magnitude = (big_f.norm() + f_error)
+            * (pre * pre + pim * pim).sqrt()
+            * (1.0 + eps * product_error + 1e-12)
+            * 2f64.powi(exponent.clamp(-2000, 2000) as i32);
+        let radius = 2.0 * count as f64 * magnitude * 2.0;
+        if radius.is_nan() {
+            f64::INFINITY
+        } else {
+            radius
+        }
+    };
+    let radii: Vec<f64> = if count >= 256 {
+        (0..count).into_par_iter().map(disk).collect()
+    } else {
+        (0..count).map(disk).collect()
+    };
+    // Union–find over overlapping disks (sweep in the order of the real parts).
+    let mut parent: Vec<usize> = (0..count).collect();
+    fn find(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
+    }
+    let mut order: Vec<usize> = (0..count).collect();
+    order.sort_by(|&a, &b| values[a].re.total_cmp(&values[b].re));
+    let reach = radii.iter().copied().fold(0.0, f64::max);
+    for (a, &i) in order.iter().enumerate() {
+        for &j in &order[a + 1..] {
+            if values[j].re - values[i].re > radii[i] + reach {
+                break;
+            }
+            if (values[i] - values[j]).norm() <= radii[i] + radii[j] {
+                let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
+                parent[ri] = rj;
+            }
+        }
+    }
+    let roots: Vec<usize> = (0..count).map(|i| find(&mut parent, i)).collect();
+    let mut diameter = vec![0.0; count];
+    let mut members = vec![0usize; count];
+    for i in 0..count {
+        diameter[roots[i]] += 2.0 * radii[i];
+        members[roots[i]] += 1;
+    }
+    let mut clustered = 0;
+    let radii = (0..count)
+        .map(|i| {
+            if members[roots[i]] > 1 {
+                clustered += 1;
+                // Any point of a connected union of disks is within the sum of their
+                // diameters of every centre.
+                diameter[roots[i]]
+            } else {
+                radii[i]
+            }
+        })
+        .collect();
+    (radii, clustered)
+}
+
+fn rescale(re: &mut f64, im: &mut f64, exponent: &mut i64) {
+    let magnitude = re.abs().max(im.abs());
+    if magnitude == 0.0 || !magnitude.is_finite() {
+        return;
+    }
+    let e = magnitude.log2().round() as i64;
+    if e.abs() > 64 {
+        let scale = 2f64.powi(-e as i32);
+        *re *= scale;
+        *im *= scale;
+        *exponent += e;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn solve_one(omega: f64, zeta: f64, b: f64, g: f64, filter: Option<Filter>) -> Vec<c64> {
+        let data = LoopData::new(vec![omega], vec![zeta], vec![b], vec![b], g, filter).unwrap();
+        let solved = solve(data, true, None).unwrap();
+        (0..solved.roots.len()).map(|k| solved.eigenvalue(k)).collect()
+    }
+
+    #[test]
+    fn damped_mode_without_feedback_keeps_its_poles() {
+        let roots = solve_one(100.0, 0.02, 1.0, 0.0, None);
+        let expected = c64::new(-2.0, 100.0 * (1.0f64 - 0.0004).sqrt());
+        assert!(roots.iter().any(|r| (r - expected).norm() < 1e-12));
+        assert!(roots.iter().any(|r| (r - expected.conj()).norm() < 1e-12));
+    }
+
+    #[test]
+    fn one_mode_with_damping_is_the_quadratic() {
+        // λ² + (2ζω + g b²) λ + ω² = 0.
+        for (omega, zeta, b, g) in [(3.0, 0.01, 0.5, 0.1), (1e4, 0.05, 2e3, 8e-5)] {
+            let roots = solve_one(omega, zeta, b, g, None);
+            let c = 2.0 * zeta * omega + g * b * b;
+            let disc: f64 = c * c - 4.0 * omega * omega;
+            let exact = c64::new(-c / 2.0, (-disc).sqrt() / 2.0);
+            assert!(
+                roots.iter().any(|r| (r - exact).norm() < 1e-12 * omega),
+                "{roots:?} vs {exact:?}"
+            );
+        }
+    }
+}

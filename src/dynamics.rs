@@ -132,10 +132,7 @@ impl Amplifier {
             1 => (vec![faer::c64::new(-w, 0.0)], w),
             _ => {
                 let r = w * std::f64::consts::FRAC_1_SQRT_2;
-                (
-                    vec![faer::c64::new(-r, r), faer::c64::new(-r, -r)],
-                    w * w,
-                )
+                (vec![faer::c64::new(-r, r), faer::c64::new(-r, -r)], w * w)
             }
         }
     }

@@ -593,20 +593,18 @@ impl ClosedLoop {
         let mut eigen_residual: f64 = 0.0;
         let mut backward_errors = vec![0.0; size];
         if regularised_data.is_some() {
-            let complex = Mat::<c64>::from_fn(size, size, |i, j| {
-                c64::new(state_matrix[(i, j)], 0.0)
-            });
+            let complex =
+                Mat::<c64>::from_fn(size, size, |i, j| c64::new(state_matrix[(i, j)], 0.0));
             let product = &complex * &eigenvectors;
             for k in 0..size {
                 let (mut residual, mut norm_v) = (0.0, 0.0);
                 for i in 0..size {
-                    residual += (product[(i, k)] - eigenvectors[(i, k)] * eigenvalues[k])
-                        .norm_sqr();
+                    residual +=
+                        (product[(i, k)] - eigenvectors[(i, k)] * eigenvalues[k]).norm_sqr();
                     norm_v += eigenvectors[(i, k)].norm_sqr();
                 }
                 backward_errors[k] = residual.sqrt() / norm_v.sqrt();
-                eigen_residual =
-                    eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
+                eigen_residual = eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
             }
         }
         for k in (0..size).filter(|_| regularised_data.is_none()) {

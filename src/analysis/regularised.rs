@@ -300,7 +300,10 @@ impl LoopData {
         let f = one + phi * lambda * s;
         let f_prime = phi * (one - lambda * phi_log) * s + phi * lambda * ds;
         let at_rounding = f.norm()
-            <= 16.0 * (self.modes() as f64 + 8.0) * f64::EPSILON * (1.0 + (phi * lambda).norm() * size);
+            <= 16.0
+                * (self.modes() as f64 + 8.0)
+                * f64::EPSILON
+                * (1.0 + (phi * lambda).norm() * size);
         (f / (f_prime + f * log), at_rounding)
     }
 
@@ -533,14 +536,12 @@ pub fn solve(
     let mut roots: Vec<PoleRoot> = Vec::new();
     // Exact roots: decoupled modes, and the filter when nothing reaches it.
     for k in (0..n).filter(|&k| data.decoupled(k)) {
-        if data.actuator[k] != 0.0 || data.feedback[k] != 0.0 {
-            if data.g > 0.0 {
-                return Err(format!(
-                    "mode {k} is actuated but not sensed (or sensed but not actuated): the \
-                     regularised loop needs bₖ and sₖ both zero or both nonzero; use \
-                     simulation.closed_loop = \"dense\""
-                ));
-            }
+        if (data.actuator[k] != 0.0 || data.feedback[k] != 0.0) && data.g > 0.0 {
+            return Err(format!(
+                "mode {k} is actuated but not sensed (or sensed but not actuated): the \
+                 regularised loop needs bₖ and sₖ both zero or both nonzero; use \
+                 simulation.closed_loop = \"dense\""
+            ));
         }
         for side in 0..2 {
             roots.push(PoleRoot {
@@ -922,7 +923,9 @@ mod tests {
     fn solve_one(omega: f64, zeta: f64, b: f64, g: f64, filter: Option<Filter>) -> Vec<c64> {
         let data = LoopData::new(vec![omega], vec![zeta], vec![b], vec![b], g, filter).unwrap();
         let solved = solve(data, true, None).unwrap();
-        (0..solved.roots.len()).map(|k| solved.eigenvalue(k)).collect()
+        (0..solved.roots.len())
+            .map(|k| solved.eigenvalue(k))
+            .collect()
     }
 
     #[test]

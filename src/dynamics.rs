@@ -84,7 +84,9 @@ impl Damping {
     pub fn describe(&self) -> String {
         match *self {
             Damping::None => "undamped".into(),
-            Damping::Modal { ratio } => format!("modal damping ζ = {ratio}"),
+            Damping::Modal { ratio } => {
+                format!("modal damping ζ = {} %", significant(100.0 * ratio))
+            }
             Damping::Rayleigh { alpha, beta } => {
                 format!("Rayleigh damping α = {alpha} 1/s, β = {beta:e} s")
             }
@@ -144,7 +146,10 @@ impl Amplifier {
         } else {
             "Butterworth"
         };
-        format!("{kind} amplifier, f_c = {} kHz", self.bandwidth / 1e3)
+        format!(
+            "{kind} amplifier, f_c = {} kHz",
+            significant(self.bandwidth / 1e3)
+        )
     }
 }
 
@@ -192,9 +197,23 @@ impl Truncation {
     pub fn describe(&self) -> String {
         match *self {
             Truncation::All => "every mode".into(),
-            Truncation::MaxFrequency(hz) => format!("modes up to {} kHz", hz / 1e3),
+            Truncation::MaxFrequency(hz) => format!("modes up to {} kHz", significant(hz / 1e3)),
             Truncation::Modes(n) => format!("the first {n} modes"),
         }
+    }
+}
+
+/// `value` with 4 significant digits, trailing zeros dropped (`307.9`, `20`).
+fn significant(value: f64) -> String {
+    if !value.is_finite() || value == 0.0 {
+        return format!("{value}");
+    }
+    let digits = (3 - value.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{value:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
     }
 }
 

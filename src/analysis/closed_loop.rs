@@ -479,8 +479,8 @@ impl ClosedLoop {
         let eigenvalues: Vec<c64> = (0..count).map(|k| solved.eigenvalue(k)).collect();
         let state_norm = regularised_state_norm(&solved.data);
         let diagnose = |k: usize| -> (f64, f64) {
-            let (_, condition) = solved.coordinate(k, &[]);
-            (solved.residual(k) / state_norm, condition)
+            let (_, condition, vv) = solved.coordinate(k, &[]);
+            (solved.residual(k, vv) / state_norm, condition)
         };
         let diagnostics: Vec<(f64, f64)> = if !certified {
             vec![(0.0, f64::NAN); count]

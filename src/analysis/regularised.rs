@@ -225,11 +225,12 @@ impl LoopData {
                 own_prime = -(inv * inv) * beta;
                 continue;
             }
-            let (ia, ic) = (a.inv(), c.inv());
-            let t = ia * ic * beta;
+            // 1/(a c) once; (1/a + 1/c) = (a + c)/(a c).
+            let inv = (a * c).inv();
+            let t = inv * beta;
             s += t;
-            ds -= t * (ia + ic);
-            size += t.norm();
+            ds -= t * (a + c) * inv;
+            size += t.re.abs() + t.im.abs();
         }
         // The filter factor without the own pole: Φ̃ = c_H / Π (λ − hⱼ), L = Σ 1/(λ − hⱼ).
         let (mut phi, mut log) = (one, c64::new(0.0, 0.0));
@@ -285,7 +286,7 @@ impl LoopData {
             s += t;
             ds -= t * (ia + ic);
             log += ia + ic;
-            size += t.norm();
+            size += t.re.abs() + t.im.abs();
         }
         let (mut phi, mut phi_log) = (one, c64::new(0.0, 0.0));
         if let Some(filter) = &self.filter {
@@ -397,58 +398,6 @@ impl RegularisedLoop {
         }
     }
 
-    /// `Σ yᵢ wᵢ` of the left eigenvector `y` of root `k` with `w`, and `‖y‖²`.
-    fn left_dot(&self, k: usize, w: &[c64]) -> (c64, f64) {
-        let d = &self.data;
-        let n = d.modes();
-        let r = &self.roots[k];
-        let lambda = self.eigenvalue(k);
-        let at = |i: usize| w.get(i).copied().unwrap_or(c64::new(0.0, 0.0));
-        if let Some(exact) = self.exact_vectors(r, lambda) {
-            let mut sum = c64::new(0.0, 0.0);
-            let mut norm = 0.0;
-            for (i, _, y) in exact {
-                sum += y * at(i);
-                norm += y.norm_sqr();
-            }
-            return (sum, norm);
-        }
-        let scale = if d.filter.is_some() {
-            -d.filter_scale()
-        } else {
-            1.0
-        };
-        let (mut sum, mut norm) = (c64::new(0.0, 0.0), 0.0);
-        for m in 0..n {
-            let s = d.feedback[m];
-            if s == 0.0 {
-                continue;
-            }
-            let (a, c) = self.mode_factors(r, m);
-            let x = (a * c).inv() * (s * scale);
-            let (y1, y2) = (x * (-d.omegas[m]), x * lambda);
-            sum += y1 * at(m) + y2 * at(n + m);
-            norm += y1.norm_sqr() + y2.norm_sqr();
-        }
-        if let Some(f) = &d.filter {
-            let (y1, y2) = if f.order == 1 {
-                (c64::new(1.0, 0.0), None)
-            } else {
-                (
-                    (lambda + std::f64::consts::SQRT_2 * f.cutoff) / f.cutoff,
-                    Some(c64::new(1.0, 0.0)),
-                )
-            };
-            sum += y1 * at(2 * n);
-            norm += y1.norm_sqr();
-            if let Some(y2) = y2 {
-                sum += y2 * at(2 * n + 1);
-                norm += y2.norm_sqr();
-            }
-        }
-        (sum, norm)
-    }
-
     /// For an exact root (a decoupled mode's or filter's pole): its `(index, v, y)`
     /// components (the eigenvectors of its own block).
     fn exact_vectors(&self, r: &PoleRoot, lambda: c64) -> Option<Vec<(usize, c64, c64)>> {
@@ -475,22 +424,71 @@ impl RegularisedLoop {
         }
     }
 
-    /// `(yᵀz / yᵀv, κ)` of root `k`: its modal coordinate of the state `z` and its
-    /// condition number `‖y‖‖v‖/|yᵀv|`.
-    pub fn coordinate(&self, k: usize, z: &[f64]) -> (c64, f64) {
-        let size = self.data.state_size();
-        let mut v = vec![c64::new(0.0, 0.0); size];
-        self.right(k, |i, x| v[i] += x);
-        let (yv, yy) = self.left_dot(k, &v);
-        let zc: Vec<c64> = z.iter().map(|x| c64::new(*x, 0.0)).collect();
-        let (yz, _) = self.left_dot(k, &zc);
-        let vv: f64 = v.iter().map(|x| x.norm_sqr()).sum();
-        (yz / yv, (yy * vv).sqrt() / yv.norm())
+    /// `(yᵀz / yᵀv, κ, ‖v‖²)` of root `k`: its modal coordinate of the state `z` (zeros
+    /// beyond `z.len()`), its condition number `‖y‖‖v‖/|yᵀv|` and the squared norm of its
+    /// right eigenvector, in one pass over the modes.
+    pub fn coordinate(&self, k: usize, z: &[f64]) -> (c64, f64, f64) {
+        let d = &self.data;
+        let n = d.modes();
+        let r = &self.roots[k];
+        let lambda = self.eigenvalue(k);
+        let at = |i: usize| z.get(i).copied().unwrap_or(0.0);
+        let zero = c64::new(0.0, 0.0);
+        let (mut yv, mut yz, mut yy, mut vv) = (zero, zero, 0.0, 0.0);
+        if let Some(exact) = self.exact_vectors(r, lambda) {
+            for (i, v, y) in exact {
+                yv += y * v;
+                yz += y * at(i);
+                yy += y.norm_sqr();
+                vv += v.norm_sqr();
+            }
+            return (yz / yv, (yy * vv).sqrt() / yv.norm(), vv);
+        }
+        let right_scale = d.filter_scale();
+        let left_scale = if d.filter.is_some() {
+            -right_scale
+        } else {
+            1.0
+        };
+        for m in 0..n {
+            let (b, s) = (d.actuator[m], d.feedback[m]);
+            if b == 0.0 && s == 0.0 {
+                continue;
+            }
+            let (a, c) = self.mode_factors(r, m);
+            let inv = (a * c).inv();
+            let (vb, ys) = (inv * (b * right_scale), inv * (s * left_scale));
+            let (v1, v2) = (vb * d.omegas[m], vb * lambda);
+            let (y1, y2) = (ys * (-d.omegas[m]), ys * lambda);
+            yv += y1 * v1 + y2 * v2;
+            yz += y1 * at(m) + y2 * at(n + m);
+            yy += y1.norm_sqr() + y2.norm_sqr();
+            vv += v1.norm_sqr() + v2.norm_sqr();
+        }
+        if let Some(f) = &d.filter {
+            let one = c64::new(1.0, 0.0);
+            let (v1, v2, y1, y2) = if f.order == 1 {
+                (one, zero, one, zero)
+            } else {
+                (
+                    one,
+                    lambda / f.cutoff,
+                    (lambda + std::f64::consts::SQRT_2 * f.cutoff) / f.cutoff,
+                    one,
+                )
+            };
+            yv += y1 * v1 + y2 * v2;
+            yz += y1 * at(2 * n) + y2 * at(2 * n + 1);
+            yy += y1.norm_sqr() + y2.norm_sqr();
+            vv += v1.norm_sqr() + v2.norm_sqr();
+        }
+        (yz / yv, (yy * vv).sqrt() / yv.norm(), vv)
     }
 
     /// `‖A v − λ v‖ / ‖v‖` of root `k`'s explicit eigenvector: only the row that closes
     /// the loop is not satisfied identically, by `f(λ)` times a known factor.
-    pub fn residual(&self, k: usize) -> f64 {
+    /// `vv`: `‖v‖²` from [`RegularisedLoop::coordinate`].
+    pub fn residual(&self, k: usize, vv: f64) -> f64 {
         let r = &self.roots[k];
         if r.exact {
             return 0.0;
@@ -518,8 +516,6 @@ impl RegularisedLoop {
                 }
             }
         };
-        let mut vv = 0.0;
-        self.right(k, |_, x| vv += x.norm_sqr());
         factor * f / vv.sqrt()
     }
 }
@@ -597,11 +593,10 @@ pub fn solve(
             upper.iter().map(newton).collect()
         }
     };
-    let mut candidate: Option<Vec<PoleRoot>> = None;
-    if found.iter().all(Option::is_some) {
-        let mut all = Vec::with_capacity(coupled.len());
-        for r in found.into_iter().flatten() {
-            all.push(r);
+    let with_conjugates = |roots: &[PoleRoot]| -> Vec<PoleRoot> {
+        let mut all = Vec::with_capacity(2 * roots.len());
+        for r in roots {
+            all.push(*r);
             if data.pole(r.pole).im > 0.0 {
                 all.push(PoleRoot {
                     pole: conjugate_pole(&data, r.pole),
@@ -610,10 +605,8 @@ pub fn solve(
                 });
             }
         }
-        if all.len() == coupled.len() && !has_coincident(&data, &all) {
-            candidate = Some(all);
-        }
-    }
+        all
+    };
     let finish = |all: Vec<PoleRoot>| -> Result<(Vec<PoleRoot>, Vec<f64>, usize), String> {
         if !certified {
             let zeros = vec![0.0; all.len()];
@@ -625,22 +618,82 @@ pub fn solve(
         }
         Ok((all, radii, clustered))
     };
+    // The upper poles to recompute: Newton failed, or two poles sent their roots to the
+    // same place.
+    let good: Vec<PoleRoot> = found.iter().flatten().copied().collect();
+    let mut bad: Vec<usize> = upper
+        .iter()
+        .zip(&found)
+        .filter(|(_, r)| r.is_none())
+        .map(|(&j, _)| j)
+        .collect();
+    let coincident = coincident_poles(&data, &good);
+    bad.extend(coincident.iter().copied());
+    bad.sort_unstable();
+    bad.dedup();
     let mut result = None;
-    if let Some(all) = candidate.clone() {
-        let (all, radii, clustered) = finish(all)?;
+    if bad.is_empty() {
+        let (all, radii, clustered) = finish(with_conjugates(&good))?;
         if clustered == 0 {
             result = Some((all, radii, clustered));
         } else {
-            candidate = Some(all);
+            // Recompute the clustered roots' poles.
+            bad = all
+                .iter()
+                .zip(&radii)
+                .zip(&all_isolated(&data, &all, &radii))
+                .filter(|(_, isolated)| !**isolated)
+                .map(|((r, _), _)| upper_of(&data, r.pole))
+                .collect();
+            bad.sort_unstable();
+            bad.dedup();
+        }
+    }
+    // Step 2: Aberth on the bad poles' roots only, the others held fixed (O(M) per free
+    // root and sweep), when they are few.
+    if result.is_none() && !bad.is_empty() && 4 * bad.len() <= upper.len() {
+        let fixed: Vec<PoleRoot> = with_conjugates(
+            &good
+                .iter()
+                .filter(|r| bad.binary_search(&r.pole).is_err())
+                .copied()
+                .collect::<Vec<_>>(),
+        );
+        let freed: Vec<usize> = bad
+            .iter()
+            .flat_map(|&j| {
+                if data.pole(j).im > 0.0 {
+                    vec![j, conjugate_pole(&data, j)]
+                } else {
+                    vec![j]
+                }
+            })
+            .collect();
+        let mut z: Vec<c64> = fixed.iter().map(|r| data.pole(r.pole) + r.offset).collect();
+        z.extend(freed.iter().map(|&j| data.pole(j) + starts[j]));
+        let free: Vec<usize> = (fixed.len()..z.len()).collect();
+        let recomputed = aberth(&data, &mut z, &free)
+            .and_then(|()| crate::analysis::secular::symmetrise(&z[fixed.len()..]));
+        if let Ok(free_roots) = recomputed {
+            let mut all = fixed;
+            all.extend(attach(&data, &free_roots, &freed));
+            let (all, radii, clustered) = finish(all)?;
+            if clustered == 0 {
+                result = Some((all, radii, clustered));
+            }
         }
     }
     if result.is_none() {
-        // Aberth on all coupled roots, from Newton's roots where there are some.
-        let mut z: Vec<c64> = match &candidate {
-            Some(all) => all.iter().map(|r| data.pole(r.pole) + r.offset).collect(),
-            None => coupled.iter().map(|&j| data.pole(j) + starts[j]).collect(),
-        };
-        aberth(&data, &mut z)?;
+        // Step 3: Aberth on all coupled roots, from Newton's roots where there are some.
+        let mut z: Vec<c64> = coupled
+            .iter()
+            .map(|&j| {
+                let from_newton = good.iter().find(|r| r.pole == j).map(|r| r.offset);
+                data.pole(j) + from_newton.unwrap_or(starts[j])
+            })
+            .collect();
+        let free: Vec<usize> = (0..z.len()).collect();
+        aberth(&data, &mut z, &free)?;
         let z = crate::analysis::secular::symmetrise(&z)?;
         let all = attach(&data, &z, &coupled);
         result = Some(finish(all)?);
@@ -715,36 +768,80 @@ fn newton_from_pole(data: &LoopData, j: usize, start: c64) -> Option<PoleRoot> {
     None
 }
 
-/// Whether two roots coincide to `1e-9` of their modulus (Newton from two poles met).
-fn has_coincident(data: &LoopData, all: &[PoleRoot]) -> bool {
-    let mut values: Vec<c64> = all.iter().map(|r| data.pole(r.pole) + r.offset).collect();
-    values.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
-    for (a, z) in values.iter().enumerate() {
+/// The upper pole (`Im ≥ 0`) of pole `j`'s conjugate pair.
+fn upper_of(data: &LoopData, j: usize) -> usize {
+    if data.pole(j).im < 0.0 {
+        conjugate_pole(data, j)
+    } else {
+        j
+    }
+}
+
+/// The upper poles of the roots (and their conjugates) of `roots` that coincide with
+/// another to `1e-9` of their modulus: Newton from two poles met.
+fn coincident_poles(data: &LoopData, roots: &[PoleRoot]) -> Vec<usize> {
+    let mut values: Vec<(c64, usize)> = roots
+        .iter()
+        .flat_map(|r| {
+            let z = data.pole(r.pole) + r.offset;
+            [(z, r.pole), (z.conj(), r.pole)]
+        })
+        .collect();
+    values.sort_by(|a, b| a.0.im.total_cmp(&b.0.im).then(a.0.re.total_cmp(&b.0.re)));
+    let mut out = Vec::new();
+    for (a, (z, j)) in values.iter().enumerate() {
         let tolerance = 1e-9 * z.norm();
-        for w in &values[a + 1..] {
+        for (w, k) in &values[a + 1..] {
             if w.im - z.im > tolerance {
                 break;
             }
-            if (w - z).norm() <= tolerance {
-                return true;
+            // A real pole's real root meets its own conjugate: not a coincidence (a
+            // complex pole's root on the real axis is: its pair's other root is missing).
+            if (j != k || data.pole(*j).im != 0.0) && (w - z).norm() <= tolerance {
+                out.extend([upper_of(data, *j), upper_of(data, *k)]);
             }
         }
     }
-    false
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
-/// The Aberth–Ehrlich iteration on all the coupled roots `z`.
-fn aberth(data: &LoopData, z: &mut [c64]) -> Result<(), String> {
-    let scale = z.iter().map(|x| x.norm()).fold(0.0, f64::max);
-    for (rank, x) in z.iter_mut().enumerate() {
-        let angle = 2.0 * std::f64::consts::PI * (rank as f64 * 0.618_033_988_75).fract();
-        *x += c64::new(angle.cos(), angle.sin()) * (1e-7 * (x.norm() + 1e-3 * scale));
+/// Whether each root's disk meets no other (O(M log M) by a sweep over real parts).
+fn all_isolated(data: &LoopData, all: &[PoleRoot], radii: &[f64]) -> Vec<bool> {
+    let values: Vec<c64> = all.iter().map(|r| data.pole(r.pole) + r.offset).collect();
+    let mut order: Vec<usize> = (0..all.len()).collect();
+    order.sort_by(|&a, &b| values[a].re.total_cmp(&values[b].re));
+    let reach = radii.iter().copied().fold(0.0, f64::max);
+    let mut isolated = vec![true; all.len()];
+    for (a, &i) in order.iter().enumerate() {
+        for &j in &order[a + 1..] {
+            if values[j].re - values[i].re > radii[i] + reach {
+                break;
+            }
+            if (values[i] - values[j]).norm() <= radii[i] + radii[j] {
+                isolated[i] = false;
+                isolated[j] = false;
+            }
+        }
     }
-    let mut done = vec![false; z.len()];
+    isolated
+}
+
+/// The Aberth–Ehrlich iteration on the roots `z[i]`, `i ∈ free`, the others held fixed
+/// (they repel the free ones: implicit deflation).
+fn aberth(data: &LoopData, z: &mut [c64], free: &[usize]) -> Result<(), String> {
+    let scale = z.iter().map(|x| x.norm()).fold(0.0, f64::max);
+    for (rank, &i) in free.iter().enumerate() {
+        let angle = 2.0 * std::f64::consts::PI * (rank as f64 * 0.618_033_988_75).fract();
+        let x = z[i];
+        z[i] = x + c64::new(angle.cos(), angle.sin()) * (1e-7 * (x.norm() + 1e-3 * scale));
+    }
+    let mut done = vec![false; free.len()];
     for _ in 0..MAX_ABERTH_SWEEPS {
         let mut all = true;
-        for i in 0..z.len() {
-            if done[i] {
+        for (slot, &i) in free.iter().enumerate() {
+            if done[slot] {
                 continue;
             }
             let (nc, at_rounding) = data.newton_correction(z[i]);
@@ -761,7 +858,7 @@ fn aberth(data: &LoopData, z: &mut [c64]) -> Result<(), String> {
             }
             z[i] -= step;
             if at_rounding || step.norm() <= 4.0 * f64::EPSILON * z[i].norm() {
-                done[i] = true;
+                done[slot] = true;
             } else {
                 all = false;
             }
@@ -840,11 +937,12 @@ fn certify(data: &LoopData, all: &[PoleRoot]) -> (Vec<f64>, usize) {
             }
         }
         rescale(&mut pre, &mut pim, &mut exponent);
-        let magnitude = (big_f.norm() + f_error)
-            * (pre * pre + pim * pim).sqrt()
-            * (1.0 + eps * product_error + 1e-12)
-            * 2f64.powi(exponent.clamp(-2000, 2000) as i32);
-        let radius = 2.0 * count as f64 * magnitude * 2.0;
+        // |Wᵢ| in log₂ so that the kept power of two cannot overflow on its own.
+        let log_magnitude = (big_f.norm() + f_error).log2()
+            + (pre * pre + pim * pim).sqrt().log2()
+            + (1.0 + eps * product_error + 1e-12).log2()
+            + exponent as f64;
+        let radius = 2.0 * count as f64 * 2.0 * log_magnitude.clamp(-1100.0, 1100.0).exp2();
         if radius.is_nan() {
             f64::INFINITY
         } else {

@@ -4,6 +4,7 @@
 pub mod convergence;
 pub mod paper;
 pub mod plot;
+pub mod regularised;
 pub mod response;
 pub mod sweep;
 pub mod table;

@@ -36,7 +36,7 @@ pub const FILES: [&str; 14] = [
 ];
 
 /// A number in running text: 4 significant digits, trailing zeros dropped (0.11, 2.5, 500).
-fn text_number(v: f64) -> String {
+pub(crate) fn text_number(v: f64) -> String {
     if !v.is_finite() || v == 0.0 {
         return format!("{v}");
     }
@@ -327,6 +327,7 @@ pub fn write_paper(study: &PaperStudy, dir: &Path) -> Result<()> {
     )?;
     write_figure(&figure4_charts(study), &dir.join("figure4"))?;
     crate::report::convergence::write_convergence(study, dir)?;
+    crate::report::regularised::write_regularised(study, dir)?;
     write_atomic(&dir.join("figure5.csv"), figure5_csv(study)?.as_bytes())?;
     write_figure(&figure5_charts(study), &dir.join("figure5"))?;
     write_atomic(
@@ -627,6 +628,13 @@ pub fn report_markdown(study: &PaperStudy) -> String {
             f.status
         );
     }
+
+    // ---------------- regularisations
+    let _ = write!(
+        w,
+        "{}",
+        crate::report::regularised::regularised_markdown(study)
+    );
 
     // ---------------- frequencies
     let _ = writeln!(

@@ -2,4 +2,5 @@
 
 pub mod claims;
 pub mod paper;
+pub mod regularisations;
 pub mod sweep;

@@ -17,8 +17,11 @@ use crate::control::{ControlLaw, Controller, Gain};
 use crate::element::Theory;
 use crate::error::{Error, Result};
 use crate::study::claims::{
-    check_claims, largest_settling_jump, ratio_change, refinement, shear_peaks, ClaimCheck,
-    RatioChange, Refinement, SettlingJump, ShearPeaks,
+    check_claims, largest_settling_jump, refinement, shear_peaks, ClaimCheck, RatioChange,
+    Refinement, SettlingJump, ShearPeaks,
+};
+use crate::study::regularisations::{
+    default_regularisations, ratio_changes, run_regularisation, RegularisedStudy,
 };
 use crate::study::sweep::{run_sweep, Axis, Compare, SweepResult, SweepSpec};
 
@@ -39,6 +42,12 @@ pub struct PaperOptions {
     pub frequency_aspect_ratios: Vec<f64>,
     /// Modes of the frequency check.
     pub frequency_modes: usize,
+    /// Figure 4's aspect ratios under the regularisations (default `5:50:2.5`, 19 values,
+    /// the paper's 5, 7.5, 10, 15, 20, 30, 50 among them).
+    pub regularisation_aspect_ratios: Axis,
+    /// Run the regularisation study (Figure 4 and the Figure 5 question under damping,
+    /// amplifier bandwidth and modal truncation, on every mesh of `meshes`).
+    pub regularisations: bool,
 }
 
 impl Default for PaperOptions {
@@ -49,6 +58,9 @@ impl Default for PaperOptions {
             figure5_aspect_ratio: 10.0,
             frequency_aspect_ratios: vec![5.0, 10.0, 20.0, 50.0],
             frequency_modes: 3,
+            regularisation_aspect_ratios: Axis::parse("beam.aspect_ratio=5:50:2.5")
+                .expect("valid built-in axis"),
+            regularisations: true,
         }
     }
 }
@@ -196,6 +208,8 @@ pub struct PaperStudy {
     pub mesh_failures: Vec<MeshFailure>,
     /// FE against exact frequencies.
     pub frequencies: Vec<FrequencyRow>,
+    /// Figure 4 and the Figure 5 question under each regularisation (empty when not run).
+    pub regularised: Vec<RegularisedStudy>,
 }
 
 /// The Timoshenko beam of `base` at `aspect_ratio` under `law`, with or without the tip mass,
@@ -411,6 +425,21 @@ pub fn run_paper(
     let beam_mass = section.mass_per_length * a * section.thickness;
     let shear_cutoff_hz =
         (section.shear_stiffness / section.rotary_inertia).sqrt() / (2.0 * std::f64::consts::PI);
+    let regularised = if options.regularisations {
+        let coarse = SweepSpec {
+            axes: vec![
+                options.regularisation_aspect_ratios.clone(),
+                Axis::parse("tip_mass=off,on").expect("valid built-in axis"),
+            ],
+            compare: Compare::Theory,
+        };
+        default_regularisations(shear_cutoff_hz)
+            .iter()
+            .map(|r| run_regularisation(base, r, &coarse, &options.meshes, a, tick, interrupted))
+            .collect::<Result<Vec<_>>>()?
+    } else {
+        Vec::new()
+    };
     let claims = check_claims(&figure4);
     let inputs = StudyInputs {
         layers: base
@@ -444,26 +473,14 @@ pub fn run_paper(
         claims,
         settling_jump: largest_settling_jump(&figure4),
         shear_peaks: shear_peaks(&figure4, shear_cutoff_hz),
-        ratio_changes: [false, true]
-            .into_iter()
-            .map(|tip| match figure4_meshes.as_slice() {
-                [first, .., fine] => (
-                    ratio_change(
-                        &figure4_meshes[figure4_meshes.len() - 2].sweep,
-                        &fine.sweep,
-                        tip,
-                    ),
-                    ratio_change(&first.sweep, &fine.sweep, tip),
-                ),
-                _ => (None, None),
-            })
-            .collect(),
+        ratio_changes: ratio_changes(&figure4_meshes.iter().map(|m| &m.sweep).collect::<Vec<_>>()),
         figure4,
         figure4_meshes,
         figure5,
         mesh_study,
         mesh_failures,
         frequencies,
+        regularised,
     })
 }
 
@@ -474,14 +491,20 @@ impl PaperStudy {
     }
 
     /// The sweeps of the study, each once: Figure 4 on the base mesh and on the other
-    /// meshes of the convergence study.
+    /// meshes of the convergence study, and those of the regularisation study.
     fn sweeps(&self) -> impl Iterator<Item = &SweepResult> {
-        std::iter::once(&self.figure4).chain(
-            self.figure4_meshes
-                .iter()
-                .filter(|m| m.elements != self.elements)
-                .map(|m| &m.sweep),
-        )
+        std::iter::once(&self.figure4)
+            .chain(
+                self.figure4_meshes
+                    .iter()
+                    .filter(|m| m.elements != self.elements)
+                    .map(|m| &m.sweep),
+            )
+            .chain(
+                self.regularised
+                    .iter()
+                    .flat_map(|r| r.meshes.iter().map(|m| &m.sweep)),
+            )
     }
 
     /// Points (sweep points and mesh-study runs) that gave no result.
@@ -500,7 +523,15 @@ impl PaperStudy {
 /// Units of work [`run_paper`] reports through `tick` for a base case of `elements`.
 pub fn work_units(options: &PaperOptions, elements: usize) -> usize {
     let sweeps = 1 + options.meshes.iter().filter(|&&n| n != elements).count();
-    2 * options.aspect_ratios.values.len() * sweeps + 4 + 4 * options.meshes.len() + 1
+    let regularised = if options.regularisations {
+        let settings = default_regularisations(0.0).len();
+        settings
+            * options.meshes.len()
+            * (2 * options.regularisation_aspect_ratios.values.len() + 2)
+    } else {
+        0
+    };
+    2 * options.aspect_ratios.values.len() * sweeps + 4 + 4 * options.meshes.len() + 1 + regularised
 }
 
 fn frequency_check(base: &Case, options: &PaperOptions) -> Result<Vec<FrequencyRow>> {

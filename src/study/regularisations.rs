@@ -1,0 +1,235 @@
+//! Figure 4 and the Figure 5 question under physical regularisations of the loop
+//! ([`crate::dynamics`]): which of structural damping, a finite amplifier bandwidth and a
+//! modal truncation make the 500 V calibration, and so Figure 4, converge under mesh
+//! refinement, and whether the Euler–Bernoulli controller still destabilises the
+//! Timoshenko beam with them.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::analysis::closed_loop::Verdict;
+use crate::analysis::response::simulate;
+use crate::case::Case;
+use crate::control::ControlLaw;
+use crate::error::Result;
+use crate::study::claims::{
+    check_claims, ratio_change, refinement, ClaimCheck, RatioChange, Refinement,
+};
+use crate::study::sweep::{run_sweep, status_of_error, SweepResult, SweepSpec};
+
+/// The largest change of the ratio between the two finest meshes (both tip-mass settings)
+/// below which a regularised Figure 4 counts as converged.
+pub const CONVERGED_CHANGE: f64 = 0.005;
+
+/// One regularisation of the study: case overrides and their description.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Regularisation {
+    /// Short name, used in file names (`damping`, `bandwidth`, `truncation`).
+    pub name: String,
+    /// What it is, in words (set from the resolved case by [`run_regularisation`]).
+    pub label: String,
+    /// The `--set` overrides that apply it.
+    pub overrides: Vec<String>,
+}
+
+/// The study's regularisations at physically stated settings: 1 % modal damping (a
+/// laminated beam with bonded piezo layers: 0.5–2 %), a first-order amplifier of 20 kHz
+/// bandwidth (piezo drive amplifiers: 10–50 kHz into a few nF), and the reduced-order
+/// model of the modes below the shear cut-off `shear_cutoff_hz`.
+pub fn default_regularisations(shear_cutoff_hz: f64) -> Vec<Regularisation> {
+    vec![
+        Regularisation {
+            name: "damping".into(),
+            label: "modal damping ζ = 1 %".into(),
+            overrides: vec!["damping.modal_ratio=0.01".into()],
+        },
+        Regularisation {
+            name: "bandwidth".into(),
+            label: "first-order amplifier, f_c = 20 kHz".into(),
+            overrides: vec!["control.bandwidth=20000".into()],
+        },
+        Regularisation {
+            name: "truncation".into(),
+            label: format!(
+                "modes below the shear cut-off ({:.0} kHz) only",
+                shear_cutoff_hz / 1e3
+            ),
+            overrides: vec![format!("beam.max_frequency={shear_cutoff_hz}")],
+        },
+    ]
+}
+
+/// Figure 4 (coarse grid) on one mesh under one regularisation.
+#[derive(Debug, Clone, Serialize)]
+pub struct RegularisedMesh {
+    /// Elements.
+    pub elements: usize,
+    /// The sweep (both tip-mass settings, both theories).
+    pub sweep: SweepResult,
+    /// The paper's claims on it.
+    pub claims: Vec<ClaimCheck>,
+}
+
+/// The Figure 5 question on one mesh under one regularisation: the Euler–Bernoulli law on
+/// the Timoshenko beam, gain calibrated to the case's limit.
+#[derive(Debug, Clone, Serialize)]
+pub struct Figure5Check {
+    /// Elements.
+    pub elements: usize,
+    /// With the tip mass.
+    pub tip_mass: bool,
+    /// Calibrated gain, if the run gave a result.
+    pub gain: Option<f64>,
+    /// Verdict.
+    pub verdict: Option<Verdict>,
+    /// Largest closed-loop real part (1/s) and its error bound.
+    pub max_real_part: Option<(f64, f64)>,
+    /// Frequency of the mode with the largest real part (Hz).
+    pub least_stable_frequency_hz: Option<f64>,
+    /// 2 % settling time (s), if it settles.
+    pub settling_time: Option<f64>,
+    /// `ok`, or why there is no result.
+    pub status: String,
+}
+
+/// One regularisation's study.
+#[derive(Debug, Clone, Serialize)]
+pub struct RegularisedStudy {
+    /// The regularisation.
+    pub regularisation: Regularisation,
+    /// Figure 4 per mesh.
+    pub meshes: Vec<RegularisedMesh>,
+    /// What refinement does to each claim (the first mesh against the two finest).
+    pub claims_under_refinement: Vec<Refinement>,
+    /// Per tip-mass setting (off, on): the largest ratio change between the two finest
+    /// meshes, and between the first and the finest.
+    pub ratio_changes: Vec<(Option<RatioChange>, Option<RatioChange>)>,
+    /// The Figure 5 question per mesh and tip-mass setting.
+    pub figure5: Vec<Figure5Check>,
+}
+
+impl RegularisedStudy {
+    /// The largest ratio change between the two finest meshes over both tip-mass settings
+    /// (`None` without one).
+    pub fn finest_change(&self) -> Option<f64> {
+        let changes: Vec<f64> = self
+            .ratio_changes
+            .iter()
+            .filter_map(|(finest, _)| finest.as_ref().map(|c| c.largest))
+            .collect();
+        (changes.len() == self.ratio_changes.len() && !changes.is_empty())
+            .then(|| changes.iter().copied().fold(0.0, f64::max))
+    }
+
+    /// Whether Figure 4 converged under this regularisation ([`CONVERGED_CHANGE`]).
+    pub fn converged(&self) -> bool {
+        self.finest_change().is_some_and(|c| c <= CONVERGED_CHANGE)
+    }
+}
+
+/// Per tip-mass setting (off, on): the largest ratio change between the two last sweeps,
+/// and between the first and the last.
+pub fn ratio_changes(sweeps: &[&SweepResult]) -> Vec<(Option<RatioChange>, Option<RatioChange>)> {
+    [false, true]
+        .into_iter()
+        .map(|tip| match sweeps {
+            [first, .., fine] => (
+                ratio_change(sweeps[sweeps.len() - 2], fine, tip),
+                ratio_change(first, fine, tip),
+            ),
+            _ => (None, None),
+        })
+        .collect()
+}
+
+/// Runs one regularisation: Figure 4 (`spec`) on every mesh, and the Figure 5 question at
+/// `figure5_aspect_ratio` on every mesh; refinement is judged from the first mesh to the
+/// two finest.
+pub fn run_regularisation(
+    base: &Case,
+    regularisation: &Regularisation,
+    spec: &SweepSpec,
+    meshes: &[usize],
+    figure5_aspect_ratio: f64,
+    tick: &(dyn Fn() + Sync),
+    interrupted: &(dyn Fn() -> bool + Sync),
+) -> Result<RegularisedStudy> {
+    let regularised = base.with_overrides(&regularisation.overrides)?;
+    let regularisation = &Regularisation {
+        label: regularised.response.dynamics.describe(),
+        ..regularisation.clone()
+    };
+    let mut runs = Vec::with_capacity(meshes.len());
+    for &n in meshes {
+        let case = regularised.with_overrides(&[format!("beam.elements={n}")])?;
+        let sweep = run_sweep(&case, spec, None, tick, interrupted)?;
+        let claims = check_claims(&sweep);
+        runs.push(RegularisedMesh {
+            elements: n,
+            sweep,
+            claims,
+        });
+    }
+    let cases: Vec<(usize, bool)> = meshes
+        .iter()
+        .flat_map(|&n| [false, true].map(|tip| (n, tip)))
+        .collect();
+    let figure5 = cases
+        .par_iter()
+        .map(|&(elements, tip_mass)| -> Result<Figure5Check> {
+            let mut sets = vec![
+                "beam.theory=\"timoshenko\"".to_string(),
+                format!("beam.aspect_ratio={figure5_aspect_ratio}"),
+                format!("beam.elements={elements}"),
+                format!("control.law=\"{}\"", ControlLaw::EulerBernoulli.key()),
+            ];
+            if !tip_mass {
+                sets.push("tip_mass=none".into());
+            }
+            let case = regularised.with_overrides(&sets)?;
+            let mut response = case.response;
+            response.record_history = false;
+            let outcome = case
+                .model()
+                .and_then(|model| simulate(&model, &case.controller, &response));
+            tick();
+            Ok(match outcome {
+                Ok(sim) => Figure5Check {
+                    elements,
+                    tip_mass,
+                    gain: Some(sim.gain),
+                    verdict: Some(sim.stability.verdict),
+                    max_real_part: Some((
+                        sim.stability.max_real_part,
+                        sim.stability.max_real_part_error,
+                    )),
+                    least_stable_frequency_hz: Some(sim.stability.least_stable.frequency_hz),
+                    settling_time: sim.settling_time,
+                    status: "ok".into(),
+                },
+                Err(e) => Figure5Check {
+                    elements,
+                    tip_mass,
+                    gain: None,
+                    verdict: None,
+                    max_real_part: None,
+                    least_stable_frequency_hz: None,
+                    settling_time: None,
+                    status: status_of_error(&e),
+                },
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let sweeps: Vec<&SweepResult> = runs.iter().map(|m| &m.sweep).collect();
+    let base_claims = runs.first().map(|m| m.claims.clone()).unwrap_or_default();
+    Ok(RegularisedStudy {
+        regularisation: regularisation.clone(),
+        claims_under_refinement: refinement(
+            &base_claims,
+            &runs.iter().map(|m| m.claims.as_slice()).collect::<Vec<_>>(),
+        ),
+        ratio_changes: ratio_changes(&sweeps),
+        meshes: runs,
+        figure5,
+    })
+}

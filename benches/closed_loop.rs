@@ -65,7 +65,20 @@ fn row(what: &str, structured: Duration, dense: Option<Duration>) {
 
 /// `simulate` of the calibrated paper case (summary, no history) on `route`.
 fn simulate_calibrated(elements: usize, route: Route, runs: usize) -> Duration {
-    let case = paper_case(&[&format!("beam.elements={elements}")]);
+    simulate_calibrated_with(elements, route, runs, &[])
+}
+
+/// [`simulate_calibrated`] with extra case overrides (a regularisation).
+fn simulate_calibrated_with(
+    elements: usize,
+    route: Route,
+    runs: usize,
+    extra: &[&str],
+) -> Duration {
+    let elements_key = format!("beam.elements={elements}");
+    let mut overrides = vec![elements_key.as_str()];
+    overrides.extend_from_slice(extra);
+    let case = paper_case(&overrides);
     let options = ResponseOptions {
         record_history: false,
         route,
@@ -138,6 +151,24 @@ fn main() {
             simulate_calibrated(elements, Route::Dense, if elements >= 200 { 1 } else { 3 })
         });
         row(&format!("simulate, calibrated, {elements} elements"), s, d);
+    }
+    // The regularised loops (issue 9): the general-pole secular route against the dense
+    // eigen-decomposition of the augmented state matrix; the ideal loop's row above is the
+    // reference for the structured cost.
+    for (name, extra) in [
+        ("ζ = 1 %", "damping.modal_ratio=0.01"),
+        ("20 kHz amplifier", "control.bandwidth=20000"),
+    ] {
+        for elements in [10, 100, 200] {
+            let s = simulate_calibrated_with(elements, Route::Structured, 3, &[extra]);
+            let d = (elements <= dense_up_to.min(100))
+                .then(|| simulate_calibrated_with(elements, Route::Dense, 1, &[extra]));
+            row(
+                &format!("simulate, calibrated, {name}, {elements} elements"),
+                s,
+                d,
+            );
+        }
     }
     for elements in [100, 1000] {
         let s = stability(elements, Route::Structured, 3);

@@ -34,6 +34,8 @@ use crate::{Error, Result};
 /// The paper's case, also written by `smartbeam init`.
 const PAPER_CASE: &str = include_str!("../cases/paper.toml");
 
+/// `paper --aspect-ratios` by default (Figure 4's grid).
+const DEFAULT_PAPER_ASPECT_RATIOS: &str = "5:50:0.5";
 #[derive(Parser)]
 #[command(
     name = "smartbeam",
@@ -153,7 +155,7 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "results")]
         out: PathBuf,
         /// Figure 4's aspect ratios, start:stop:step or a list.
-        #[arg(long, value_name = "RANGE", default_value = "5:50:0.5")]
+        #[arg(long, value_name = "RANGE", default_value = DEFAULT_PAPER_ASPECT_RATIOS)]
         aspect_ratios: String,
         /// Meshes of the Figure 4 convergence study and of the Figure 5 mesh study
         /// (comma-separated element counts).
@@ -164,6 +166,11 @@ enum Command {
             value_delimiter = ','
         )]
         meshes: Vec<usize>,
+        /// Skip the regularisation study (Figure 4 and the Figure 5 question under
+        /// damping, amplifier bandwidth and modal truncation on every mesh): the paper's
+        /// own study in about half the time.
+        #[arg(long)]
+        no_regularisations: bool,
         #[command(flatten)]
         run: RunArgs,
     },
@@ -470,8 +477,17 @@ fn run(io: &mut Io, cli: &Cli) -> Result<u8> {
             out,
             aspect_ratios,
             meshes,
+            no_regularisations,
             run,
-        } => paper_command(io, case.as_deref(), set, out, aspect_ratios, meshes, run),
+        } => paper_command(
+            io,
+            case.as_deref(),
+            set,
+            out,
+            aspect_ratios,
+            (meshes, !no_regularisations),
+            run,
+        ),
         Command::Init {
             preset,
             force,
@@ -1121,7 +1137,7 @@ fn paper_command(
     set: &[String],
     out: &Path,
     aspect_ratios: &str,
-    meshes: &[usize],
+    (meshes, regularisations): (&[usize], bool),
     run: &RunArgs,
 ) -> Result<u8> {
     use crate::study::paper::{run_paper, work_units, PaperOptions};
@@ -1147,7 +1163,18 @@ fn paper_command(
             other => other,
         })?,
         meshes: meshes.to_vec(),
+        regularisations,
         ..PaperOptions::default()
+    };
+    // Aspect ratios given: the regularisation study runs on them too (by default it runs on
+    // its own coarser grid).
+    let options = if aspect_ratios == DEFAULT_PAPER_ASPECT_RATIOS {
+        options
+    } else {
+        PaperOptions {
+            regularisation_aspect_ratios: options.aspect_ratios.clone(),
+            ..options
+        }
     };
     let bar = progress(work_units(&options, base.beam.elements), run.quiet, "paper");
     let study = with_threads(run.threads, || {

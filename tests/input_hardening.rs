@@ -178,6 +178,7 @@ fn paper_mesh_study_keeps_the_other_meshes_when_one_is_refused() {
         "10",
         "--meshes",
         "5,100000",
+        "--no-regularisations",
         "--quiet",
         "--out",
         dir.to_str().unwrap(),

@@ -113,6 +113,10 @@ pub struct ClosedLoop {
     pub condition_numbers: Vec<f64>,
     /// The sign of each `Re λₖ`, decided by its error bound or by the structure of the loop.
     pub signs: Vec<Sign>,
+    /// Bound of the error of each `Re λₖ` (1/s): `error_bounds`, except on the regularised
+    /// structured route, where the rounding of the reported value counts only in the real
+    /// part ([`RegularisedLoop::real_part_bound`]).
+    pub real_part_bounds: Vec<f64>,
     /// How the stability verdict is decided.
     pub basis: VerdictBasis,
     /// Largest eigenpair residual `‖A v − λ v‖ / (‖A‖ ‖v‖)`.
@@ -432,6 +436,7 @@ impl ClosedLoop {
             modal_feedback,
             route: Route::Structured,
             eigenvalues,
+            real_part_bounds: radii.clone(),
             error_bounds: radii,
             condition_numbers: diagnostics.iter().map(|d| d.1).collect(),
             signs,
@@ -506,9 +511,11 @@ impl ClosedLoop {
         // A filter breaks the symmetry of the damping block (no energy argument).
         let symmetric_damping = plant.amplifier.is_none()
             && (no_feedback || collocated(&modal_actuator, &modal_feedback));
+        let error_bounds: Vec<f64> = (0..count).map(|k| solved.error_bound(k)).collect();
+        let sign_bounds: Vec<f64> = (0..count).map(|k| solved.real_part_bound(k)).collect();
         let (signs, basis) = decide_signs(
             &eigenvalues,
-            &solved.radii,
+            &sign_bounds,
             &exact,
             no_feedback && plant.amplifier.is_none(),
             symmetric_damping,
@@ -524,7 +531,8 @@ impl ClosedLoop {
             modal_feedback,
             route: Route::Structured,
             eigenvalues,
-            error_bounds: solved.radii.clone(),
+            error_bounds,
+            real_part_bounds: sign_bounds,
             condition_numbers: diagnostics.iter().map(|d| d.1).collect(),
             signs,
             basis,
@@ -711,6 +719,7 @@ impl ClosedLoop {
             damping_ratios: plant.damping_ratios.clone(),
             amplifier: plant.amplifier,
             regularised: None,
+            real_part_bounds: error_bounds.clone(),
             error_bounds,
             condition_numbers: conditions,
             signs,
@@ -1238,7 +1247,7 @@ impl ClosedLoop {
         let max_real_part_error = self
             .eigenvalues
             .iter()
-            .zip(&self.error_bounds)
+            .zip(&self.real_part_bounds)
             .max_by(|a, b| a.0.re.total_cmp(&b.0.re))
             .map_or(0.0, |(_, bound)| *bound);
         Stability {

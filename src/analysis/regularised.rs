@@ -342,7 +342,8 @@ pub struct RegularisedLoop {
     pub data: LoopData,
     /// Every eigenvalue (conjugate pairs adjacent, `Im > 0` first; real ones once).
     pub roots: Vec<PoleRoot>,
-    /// Certified radius of each (0 for an exact one; 0 everywhere when not certified).
+    /// Certified radius of each about the exact `π + δ` (0 for an exact one; 0 everywhere
+    /// when not certified); [`RegularisedLoop::error_bound`] adds the rounding of `fl(π + δ)`.
     pub radii: Vec<f64>,
     /// Roots in clusters of overlapping disks.
     pub clustered: usize,
@@ -358,6 +359,27 @@ impl RegularisedLoop {
         } else {
             v
         }
+    }
+
+    /// `|λ_true − fl(π + δ)|` bound of root `k` (1/s): its radius and the rounding of the
+    /// reported value.
+    pub fn error_bound(&self, k: usize) -> f64 {
+        let r = &self.roots[k];
+        if r.exact || self.radii[k] == 0.0 {
+            return self.radii[k];
+        }
+        self.radii[k] + 2.0 * f64::EPSILON * self.eigenvalue(k).norm()
+    }
+
+    /// `|Re λ_true − Re fl(π + δ)|` bound of root `k` (1/s): the radius and the rounding of
+    /// `Re π + Re δ` only, which decides the sign of a weakly coupled undamped mode
+    /// (`Re π = 0`, `Re λ = Re δ`) however small it is next to `|λ|`.
+    pub fn real_part_bound(&self, k: usize) -> f64 {
+        let r = &self.roots[k];
+        if r.exact || self.radii[k] == 0.0 {
+            return self.radii[k];
+        }
+        self.radii[k] + 2.0 * f64::EPSILON * self.eigenvalue(k).re.abs()
     }
 
     /// `dₖ(λ)` factors of root `r` for every mode: `(λ − pₖ, λ − p̄ₖ)`.
@@ -702,13 +724,6 @@ pub fn solve(
     let mut all_radii = vec![0.0; exact_count];
     roots.extend(all);
     all_radii.extend(radii);
-    // Each eigenvalue is reported as fl(π + δ): add that rounding.
-    let data_ref = &data;
-    for (r, radius) in roots.iter().zip(all_radii.iter_mut()) {
-        if !r.exact && certified {
-            *radius += 2.0 * f64::EPSILON * (data_ref.pole(r.pole) + r.offset).norm();
-        }
-    }
     Ok(RegularisedLoop {
         data,
         roots,

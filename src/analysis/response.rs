@@ -296,6 +296,11 @@ pub struct Simulation {
     pub tip_deflection_error: Option<f64>,
     /// The horizon searched (s).
     pub horizon: f64,
+    /// The fastest-growing component of `W(L, t)` of an unstable loop,
+    /// `[Re λ (1/s), |Im λ|/2π (Hz), |a| (m)]` with `Re(a e^{λt})` its term: what the
+    /// instability looks like at the tip, however small. `None` when nothing grows (and for
+    /// Newmark).
+    pub growing_tip_component: Option<[f64; 3]>,
     /// Closed-loop eigenvalues of the linear loop (the unsaturated loop for `Newmark`).
     pub stability: Stability,
     /// Sampled histories (empty when none was recorded or they were streamed to a
@@ -1137,11 +1142,23 @@ fn simulate_exact(
         exact_history(model, plant, &response, end, step, sink)?;
     }
     let history = TimeHistory::default();
+    let growing_tip_component = (stability.verdict == Verdict::Unstable)
+        .then(|| {
+            let y = &response.tip_deflection;
+            y.amplitudes
+                .iter()
+                .zip(&y.rates)
+                .filter(|(a, l)| l.re > 0.0 && a.norm() > 0.0)
+                .max_by(|x, y| x.1.re.total_cmp(&y.1.re))
+                .map(|(a, l)| [l.re, l.im.abs() / (2.0 * std::f64::consts::PI), a.norm()])
+        })
+        .flatten();
     Ok(Simulation {
         law,
         gain,
         saturation: None,
         method: Method::Exact,
+        growing_tip_component,
         peak_voltage: peak.value,
         peak_voltage_time: peak.time,
         peak_voltage_frequency: Some(carrying_frequency(&response.voltage, peak.time)),
@@ -1563,6 +1580,7 @@ fn simulate_saturated(
         gain,
         saturation: Some(limit),
         method: Method::Newmark,
+        growing_tip_component: None,
         peak_voltage: peak.0,
         peak_voltage_time: peak.1,
         peak_voltage_frequency: None,

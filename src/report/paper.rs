@@ -120,32 +120,87 @@ fn run_label(run: &ControllerRun) -> String {
     format!("{} ({state})", law_name(run.law))
 }
 
+/// The running envelope of a sampled signal: `max |y|` over consecutive windows of
+/// `window`, at each window's centre.
+fn running_envelope(time: &[f64], y: &[f64], window: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let (mut start, mut peak) = (time.first().copied().unwrap_or(0.0), 0.0f64);
+    for (&t, &v) in time.iter().zip(y) {
+        if t >= start + window {
+            out.push((start + 0.5 * window, peak));
+            start += window * ((t - start) / window).floor();
+            peak = 0.0;
+        }
+        peak = peak.max(v.abs());
+    }
+    if peak > 0.0 {
+        out.push((start + 0.5 * window, peak));
+    }
+    out
+}
+
+/// Figure 5 as a reader needs it: the running envelope of `W(L, t)` (its peak over each
+/// period of the fundamental) relative to `W(L, 0)`, on a log axis, so that decay and
+/// growth both show and the ±2 % band is a line; the Euler–Bernoulli law dashed; an
+/// unstable loop's fastest-growing component `|a| e^{Re λ t}` drawn where it is too small
+/// to see in the envelope.
 fn figure5_charts(study: &PaperStudy) -> Vec<Chart> {
     let a = study.options.figure5_aspect_ratio;
     [false, true]
         .into_iter()
         .map(|tip| {
-            let runs: Vec<&ControllerRun> =
+            // The Timoshenko law first, so that the dashed Euler–Bernoulli curve is drawn
+            // over it where the two coincide.
+            let mut runs: Vec<&ControllerRun> =
                 study.figure5.iter().filter(|r| r.tip_mass == tip).collect();
-            let w0 = runs
-                .first()
-                .map_or(1.0, |r| r.simulation.initial_tip_deflection.abs() * 1e3);
-            let series = runs
-                .iter()
-                .map(|run| Series {
-                    label: run_label(run),
-                    points: run
-                        .simulation
-                        .history
-                        .time
+            runs.sort_by_key(|r| r.law != ControlLaw::Timoshenko);
+            let mut series = Vec::new();
+            let mut floor = 1e-3f64;
+            // Above CEILING × W(L,0) a curve is left off (a growing loop leaves linear
+            // theory long before): the room above is the legend's.
+            const CEILING: f64 = 10.0;
+            let cut = |v: f64| if v <= CEILING { v } else { f64::NAN };
+            for run in &runs {
+                let h = &run.simulation.history;
+                let w0 = run.simulation.initial_tip_deflection.abs();
+                if h.time.len() < 2 || w0 == 0.0 {
+                    continue;
+                }
+                // The histories have DEFAULT_POINTS_PER_PERIOD samples per period of the
+                // fundamental: the window is that period.
+                let step = h.time[1] - h.time[0];
+                let period = step * crate::analysis::response::DEFAULT_POINTS_PER_PERIOD;
+                let envelope = running_envelope(&h.time, &h.tip_deflection, period);
+                series.push(Series {
+                    label: format!("{}: envelope of |W(L,t)|", run_label(run)),
+                    points: envelope
                         .iter()
-                        .zip(&run.simulation.history.tip_deflection)
-                        .map(|(t, w)| (t * 1e3, w * 1e3))
+                        .map(|(t, v)| (t * 1e3, cut(v / w0)))
                         .collect(),
                     dashed: run.law == ControlLaw::EulerBernoulli,
                     markers: false,
-                })
-                .collect();
+                });
+                if let Some([rate, frequency, amplitude]) = run.simulation.growing_tip_component {
+                    let end = *h.time.last().expect("two samples");
+                    floor = floor.min(0.1 * amplitude / w0);
+                    series.push(Series {
+                        label: format!(
+                            "{}: growing mode {:.0} kHz, Re λ = {} 1/s",
+                            law_short(run.law),
+                            frequency / 1e3,
+                            text_number(rate)
+                        ),
+                        points: (0..=50)
+                            .map(|k| {
+                                let t = end * k as f64 / 50.0;
+                                (t * 1e3, cut(amplitude * (rate * t).exp() / w0))
+                            })
+                            .collect(),
+                        dashed: true,
+                        markers: false,
+                    });
+                }
+            }
             Chart {
                 title: format!(
                     "Figure 5: Timoshenko beam, L/h = {a}, {}",
@@ -156,14 +211,23 @@ fn figure5_charts(study: &PaperStudy) -> Vec<Chart> {
                     }
                 ),
                 x_label: "time t (ms)".into(),
-                y_label: "tip deflection W(L, t) (mm)".into(),
+                y_label: "|W(L, t)| / W(L, 0), log scale".into(),
                 series,
-                references: vec![(0.02 * w0, "±2 % band".into()), (-0.02 * w0, String::new())],
-                y_range: Some((-1.3 * w0, 1.3 * w0)),
+                references: vec![(0.02, "2 % band".into())],
+                y_range: Some((floor.max(1e-16), 1e4)),
+                y_scale: Scale::Log10,
                 ..Chart::default()
             }
         })
         .collect()
+}
+
+fn law_short(law: ControlLaw) -> &'static str {
+    match law {
+        ControlLaw::EulerBernoulli => "Euler–Bernoulli law",
+        ControlLaw::Timoshenko => "Timoshenko law",
+        ControlLaw::None => "no control",
+    }
 }
 
 fn mesh_chart(study: &PaperStudy) -> Vec<Chart> {
@@ -521,6 +585,52 @@ pub fn report_markdown(study: &PaperStudy) -> String {
         "## Figure 5: the Euler–Bernoulli controller on the Timoshenko beam (L/h = {a})\n"
     );
     let _ = writeln!(w, "![Figure 5](figure5.png)\n\n([SVG](figure5.svg))\n");
+    let _ = writeln!(
+        w,
+        "The figure plots the running envelope of the tip deflection (its largest |W(L,t)| over \
+         each period of the fundamental) relative to the initial deflection, on a log axis: \
+         decay and growth are straight lines there, and the 2 % settling band is the dotted \
+         line. Dashed: the Euler–Bernoulli law.\n"
+    );
+    for run in &study.figure5 {
+        let Some([rate, frequency, amplitude]) = run.simulation.growing_tip_component else {
+            continue;
+        };
+        let w0 = run.simulation.initial_tip_deflection.abs();
+        let relative = amplitude / w0;
+        let reach = ((0.02 / relative).ln() / rate).max(0.0);
+        let shown = run.simulation.history.time.last().copied().unwrap_or(0.0);
+        let when = if reach > shown {
+            format!(
+                "only after about {} s, beyond the {} ms shown: in the figure the envelope \
+                 decays into the band although the loop is unstable, and the settling time \
+                 is reported as never",
+                num(reach),
+                num(shown * 1e3)
+            )
+        } else {
+            format!(
+                "after about {} ms, within the window shown",
+                num(reach * 1e3)
+            )
+        };
+        let _ = writeln!(
+            w,
+            "- {} {}: unstable. Its fastest-growing mode ({:.1} kHz, Re λ = {} 1/s) enters \
+             W(L,t) with {:.2e} of the initial deflection (the rising dashed line); growing at \
+             that rate it reaches the 2 % band {when}.",
+            law_name(run.law),
+            if run.tip_mass {
+                "with the tip mass"
+            } else {
+                "without the tip mass"
+            },
+            frequency / 1e3,
+            num(rate),
+            relative,
+        );
+    }
+    let _ = writeln!(w);
     let _ = writeln!(
         w,
         "The Euler–Bernoulli law feeds back V = +G J1 dW′(L)/dt with W′ the slope of the Timoshenko \

@@ -68,6 +68,8 @@ pub enum Scale {
     Linear,
     /// `log₂ v` (for positive data such as element counts: one tick per doubling).
     Log2,
+    /// `log₁₀ v` (positive data: amplitudes over decades; one tick per decade).
+    Log10,
     /// Symmetric log with a linear part: `v / c` for `|v| ≤ c`, else
     /// `sign(v) (1 + log₁₀(|v|/c))`, so that signs and decades of growth and decay rates
     /// show on one axis (ticks at `0, ±c, ±10c, …`).
@@ -82,6 +84,13 @@ impl Scale {
             Scale::Log2 => {
                 if v > 0.0 {
                     v.log2()
+                } else {
+                    f64::NAN
+                }
+            }
+            Scale::Log10 => {
+                if v > 0.0 {
+                    v.log10()
                 } else {
                     f64::NAN
                 }
@@ -101,6 +110,7 @@ impl Scale {
         match self {
             Scale::Linear => t,
             Scale::Log2 => t.exp2(),
+            Scale::Log10 => 10f64.powf(t),
             Scale::SymLog(c) => {
                 if t.abs() <= 1.0 {
                     t * c
@@ -264,8 +274,14 @@ fn draw_chart<DB: DrawingBackend>(
         .y_label_formatter(&|v| format_tick(sy.unmap(*v)))
         .x_label_formatter(&|v| format_tick(sx.unmap(*v)))
         // a log₂ axis: ticks at the doublings only
-        .x_labels(if sx == Scale::Log2 {
+        .x_labels(if matches!(sx, Scale::Log2 | Scale::Log10) {
             (x.1 - x.0).ceil() as usize + 1
+        } else {
+            10
+        })
+        // a log₁₀ axis: ticks at the decades
+        .y_labels(if sy == Scale::Log10 {
+            ((y.1 - y.0).ceil() as usize + 1).min(16)
         } else {
             10
         })

@@ -79,7 +79,7 @@ fn charts(r: &RegularisedStudy) -> Vec<Chart> {
                 y_label: "t_EB / t_T (2 % settling)".into(),
                 series,
                 references: vec![(1.0, "ratio 1".into())],
-                y_range: Some((lo - 0.05 * span, hi + 0.6 * span)),
+                y_range: Some((lo - 0.05 * span, hi + 1.0 * span)),
                 ..Chart::default()
             }
         })

@@ -465,7 +465,7 @@ fn report(failures: &[(Recipe, Case, Outcome)], stats: &Stats) {
     eprintln!("passing cases: {stats:?}");
     for (recipe, case, outcome) in failures {
         eprintln!("FAIL {recipe:?}");
-        if case.omegas.len() <= 4 {
+        if case.omegas.len() <= 6 {
             eprintln!("  {case:?}");
         } else {
             eprintln!("  g = {:e}, filter = {:?}", case.g, case.filter);
@@ -524,4 +524,36 @@ fn explore_repeated() {
             eprintln!("   {f}");
         }
     }
+}
+
+fn debug_case(case: &Case) {
+    let data = case.data().unwrap();
+    let a = regularised_state_matrix(&data);
+    let eigen = faer::linalg::solvers::Eigen::new_from_real(a.as_ref()).unwrap();
+    let mut dense: Vec<c64> = (0..data.state_size()).map(|k| eigen.S()[k]).collect();
+    dense.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+    eprintln!("dense: {dense:?}");
+    for certified in [false, true] {
+        match solve(data.clone(), certified, None) {
+            Ok(s) => {
+                for k in 0..s.roots.len() {
+                    eprintln!(
+                        "  cert={certified} root {k}: {:?} pole {} r {:e} κ {:e}",
+                        s.eigenvalue(k),
+                        s.roots[k].pole,
+                        s.radii[k],
+                        s.coordinate(k, &[]).1
+                    );
+                }
+            }
+            Err(e) => eprintln!("  cert={certified} Err {e}"),
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn debug_b() {
+    debug_case(&Case { omegas: vec![10000.0, 10000.00000001], zetas: vec![1.001, 1.001], b: vec![1.8958570150790965, 1.3156170544344366], s: vec![-1.7206886056519006, 1.9209210161404942], g: 3.0654351805136094e-9, filter: Some((1000.0, 1)) });
+    debug_case(&Case { omegas: vec![10000.0, 10000.000000000011], zetas: vec![0.3, 0.3], b: vec![1.9731641599365082, 1.9815691139909155], s: vec![0.010740775392496626, 1.1217801740959417], g: 4.7184694409649067e-7, filter: Some((1000.0, 1)) });
 }

@@ -126,8 +126,11 @@ fn check(case: &Case) -> Outcome {
     }));
     out.seconds = start.elapsed().as_secs_f64();
     if out.seconds > 10.0 {
-        out.problems
-            .push(format!("solve took {:.1} s (N = {})", out.seconds, case.omegas.len()));
+        out.problems.push(format!(
+            "solve took {:.1} s (N = {})",
+            out.seconds,
+            case.omegas.len()
+        ));
     }
     let solved: RegularisedLoop = match solved {
         Err(_) => {
@@ -163,8 +166,10 @@ fn check(case: &Case) -> Outcome {
         .collect();
     for k in 0..m {
         if !(lambdas[k].re.is_finite() && lambdas[k].im.is_finite()) || !(bounds[k] >= 0.0) {
-            out.problems
-                .push(format!("root {k}: non-finite {:?} ± {:e}", lambdas[k], bounds[k]));
+            out.problems.push(format!(
+                "root {k}: non-finite {:?} ± {:e}",
+                lambdas[k], bounds[k]
+            ));
             return out;
         }
     }
@@ -193,7 +198,8 @@ fn check(case: &Case) -> Outcome {
     let eigen = match faer::linalg::solvers::Eigen::new_from_real(a.as_ref()) {
         Ok(e) => e,
         Err(e) => {
-            out.problems.push(format!("(reference) dense eigen failed: {e:?}"));
+            out.problems
+                .push(format!("(reference) dense eigen failed: {e:?}"));
             return out;
         }
     };
@@ -341,15 +347,25 @@ fn build(rng: &mut Rng, r: &Recipe) -> Case {
             omegas
                 .iter()
                 .map(|w| scale * (aa / (2.0 * w) + bb * w / 2.0))
-                .map(|z| if (z - 1.0).abs() <= 2e-9 { 1.0 + 3e-9 } else { z })
+                .map(|z| {
+                    if (z - 1.0).abs() <= 2e-9 {
+                        1.0 + 3e-9
+                    } else {
+                        z
+                    }
+                })
                 .collect()
         }
     };
-    let mut b: Vec<f64> = (0..r.n).map(|_| rng.normal() * rng.log_uniform(0.1, 10.0)).collect();
+    let mut b: Vec<f64> = (0..r.n)
+        .map(|_| rng.normal() * rng.log_uniform(0.1, 10.0))
+        .collect();
     let mut s: Vec<f64> = if r.collocated {
         b.clone()
     } else {
-        (0..r.n).map(|_| rng.normal() * rng.log_uniform(0.1, 10.0)).collect()
+        (0..r.n)
+            .map(|_| rng.normal() * rng.log_uniform(0.1, 10.0))
+            .collect()
     };
     for k in 0..r.n {
         if rng.uniform() < r.decoupled_fraction {
@@ -479,9 +495,18 @@ fn report(failures: &[(Recipe, Case, Outcome)], stats: &Stats) {
 #[test]
 #[ignore]
 fn explore() {
-    let seed: u64 = std::env::var("SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
-    let count: usize = std::env::var("COUNT").ok().and_then(|s| s.parse().ok()).unwrap_or(300);
-    let max_n: usize = std::env::var("MAXN").ok().and_then(|s| s.parse().ok()).unwrap_or(40);
+    let seed: u64 = std::env::var("SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let count: usize = std::env::var("COUNT")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(300);
+    let max_n: usize = std::env::var("MAXN")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(40);
     let (failures, stats) = sweep(seed, count, max_n);
     report(&failures, &stats);
     eprintln!("{} failures of {count}", failures.len());
@@ -491,7 +516,9 @@ fn explore() {
 #[ignore]
 fn explore_repeated() {
     let mut rng = Rng(7);
-    for &gap in &[0.0, 1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6] {
+    for &gap in &[
+        0.0, 1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6,
+    ] {
         let mut fails = Vec::new();
         let mut total = 0;
         for &zeta in &[0.0, 1e-4, 0.01, 0.3, 0.999, 1.001, 5.0] {
@@ -501,7 +528,11 @@ fn explore_repeated() {
                         total += 1;
                         let w = 1e4;
                         let b = vec![rng.range(0.5, 2.0), rng.range(0.5, 2.0)];
-                        let s = if collocated { b.clone() } else { vec![rng.range(-2.0, 2.0), rng.range(0.5, 2.0)] };
+                        let s = if collocated {
+                            b.clone()
+                        } else {
+                            vec![rng.range(-2.0, 2.0), rng.range(0.5, 2.0)]
+                        };
                         let case = Case {
                             omegas: vec![w, w * (1.0 + gap)],
                             zetas: vec![zeta, zeta],
@@ -512,8 +543,13 @@ fn explore_repeated() {
                         };
                         let o = check(&case);
                         if !o.problems.is_empty() {
-                            if gap != 0.0 { eprintln!("{case:?}"); }
-                            fails.push(format!("ζ={zeta} coll={collocated} γ={gamma} filt={filter:?}: {}", o.problems[0]));
+                            if gap != 0.0 {
+                                eprintln!("{case:?}");
+                            }
+                            fails.push(format!(
+                                "ζ={zeta} coll={collocated} γ={gamma} filt={filter:?}: {}",
+                                o.problems[0]
+                            ));
                         }
                     }
                 }
@@ -554,6 +590,155 @@ fn debug_case(case: &Case) {
 #[test]
 #[ignore]
 fn debug_b() {
-    debug_case(&Case { omegas: vec![10000.0, 10000.00000001], zetas: vec![1.001, 1.001], b: vec![1.8958570150790965, 1.3156170544344366], s: vec![-1.7206886056519006, 1.9209210161404942], g: 3.0654351805136094e-9, filter: Some((1000.0, 1)) });
-    debug_case(&Case { omegas: vec![10000.0, 10000.000000000011], zetas: vec![0.3, 0.3], b: vec![1.9731641599365082, 1.9815691139909155], s: vec![0.010740775392496626, 1.1217801740959417], g: 4.7184694409649067e-7, filter: Some((1000.0, 1)) });
+    debug_case(&Case {
+        omegas: vec![10000.0, 10000.00000001],
+        zetas: vec![1.001, 1.001],
+        b: vec![1.8958570150790965, 1.3156170544344366],
+        s: vec![-1.7206886056519006, 1.9209210161404942],
+        g: 3.0654351805136094e-9,
+        filter: Some((1000.0, 1)),
+    });
+    debug_case(&Case {
+        omegas: vec![10000.0, 10000.000000000011],
+        zetas: vec![0.3, 0.3],
+        b: vec![1.9731641599365082, 1.9815691139909155],
+        s: vec![0.010740775392496626, 1.1217801740959417],
+        g: 4.7184694409649067e-7,
+        filter: Some((1000.0, 1)),
+    });
+}
+
+/// The first word-class of a problem (for "still fails the same way").
+fn kind(o: &Outcome) -> Option<String> {
+    o.problems.first().map(|p| p.chars().take(28).collect())
+}
+
+/// Greedy delta-debugging: drops modes while the case fails the same way.
+fn minimise(case: &Case) -> Case {
+    let target = kind(&check(case));
+    let mut best = case.clone();
+    loop {
+        let mut improved = false;
+        for k in 0..best.omegas.len() {
+            if best.omegas.len() == 1 {
+                break;
+            }
+            let mut c = best.clone();
+            c.omegas.remove(k);
+            c.zetas.remove(k);
+            c.b.remove(k);
+            c.s.remove(k);
+            if kind(&check(&c)) == target {
+                best = c;
+                improved = true;
+                break;
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    if best.filter.is_some() {
+        let mut c = best.clone();
+        c.filter = None;
+        if kind(&check(&c)) == target {
+            best = c;
+        }
+    }
+    best
+}
+
+#[test]
+#[ignore]
+fn explore_minimise() {
+    let seed: u64 = std::env::var("SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2);
+    let count: usize = std::env::var("COUNT")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(300);
+    let max_n: usize = std::env::var("MAXN")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(40);
+    let (failures, _) = sweep(seed, count, max_n);
+    for (_, case, o) in failures.iter() {
+        if o.problems[0].contains("radius") {
+            continue;
+        }
+        let m = minimise(case);
+        let mo = check(&m);
+        eprintln!(
+            "MIN {:?}\n   {}",
+            m,
+            mo.problems.first().cloned().unwrap_or_default()
+        );
+    }
+}
+
+#[test]
+#[ignore]
+fn debug_c() {
+    let base = Case {
+        omegas: vec![361797082.31054, 361797082.31415796],
+        zetas: vec![0.0001, 0.0001],
+        b: vec![-0.14678314890723193, -0.942624057515135],
+        s: vec![-0.16540063957980772, 0.4858648527077496],
+        g: 1.5049318812194639,
+        filter: Some((40.40939654601623, 1)),
+    };
+    debug_case(&base);
+    for (label, f) in [
+        ("no filter", None),
+        ("filter 1e4", Some((1e4, 1u8))),
+        ("filter 1e8", Some((1e8, 1u8))),
+        ("bw 40", Some((40.4, 2u8))),
+    ] {
+        let mut c = base.clone();
+        c.filter = f;
+        eprintln!("--- {label}: {:?}", check(&c).problems);
+    }
+    for g in [1e-6, 1e-3, 1e-1, 1.0, 10.0, 1e3] {
+        let mut c = base.clone();
+        c.g = g;
+        eprintln!("--- g {g}: {:?}", check(&c).problems);
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_gap_map() {
+    for &zeta in &[0.0, 0.01, 2.0] {
+        for &colloc in &[true, false] {
+            eprintln!("ζ = {zeta}, collocated = {colloc}: rows gap, cols γ = 1e-16..1e-2 step 1e2  (. ok, E err, X wrong)");
+            for &gap in &[1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 3e-9, 1e-8] {
+                let mut line = format!("  gap {gap:7.0e} ");
+                for e in (-16..=-2).step_by(2) {
+                    let gamma = 10f64.powi(e);
+                    let w = 1e6;
+                    let case = Case {
+                        omegas: vec![w, w * (1.0 + gap)],
+                        zetas: vec![zeta, zeta],
+                        b: vec![1.0, 0.7],
+                        s: if colloc {
+                            vec![1.0, 0.7]
+                        } else {
+                            vec![1.0, -0.7]
+                        },
+                        g: gamma * w,
+                        filter: None,
+                    };
+                    let o = check(&case);
+                    line.push(match o.problems.first() {
+                        None => '.',
+                        Some(p) if p.contains("Err") => 'E',
+                        Some(_) => 'X',
+                    });
+                }
+                eprintln!("{line}");
+            }
+        }
+    }
 }

@@ -256,12 +256,12 @@ fn the_paper_command_writes_figures_data_and_report_on_a_reduced_grid() {
     assert_eq!(meshes.lines().count(), 1 + 2 * 3 * 2);
     assert_eq!(meshes.lines().filter(|l| l.starts_with("5,")).count(), 6);
     assert!(report.contains("## Figure 4 against the mesh"));
-    // The regularisation study on the same grid and meshes: three settings × two meshes ×
+    // The regularisation study on the same grid and meshes: four settings × two meshes ×
     // (3 L/h × 2 tip-mass settings), its figures, and the Figure 5 question per mesh.
     let regularised = read(&dir.join("figure4_regularised.csv"));
     assert!(regularised.starts_with("regularisation,elements,beam.aspect_ratio,"));
-    assert_eq!(regularised.lines().count(), 1 + 3 * 2 * 3 * 2);
-    for name in ["damping", "bandwidth", "truncation"] {
+    assert_eq!(regularised.lines().count(), 1 + 4 * 2 * 3 * 2);
+    for name in ["damping", "rayleigh", "bandwidth", "truncation"] {
         assert!(dir.join(format!("figure4_{name}.png")).exists(), "{name}");
         assert_eq!(
             regularised
@@ -275,6 +275,7 @@ fn the_paper_command_writes_figures_data_and_report_on_a_reduced_grid() {
         "## Physical regularisations",
         "### The Figure 5 question with regularisations",
         "modal damping ζ = 1 %",
+        "stiffness-proportional damping",
         "first-order amplifier, f_c = 20 kHz",
     ] {
         assert!(report.contains(needle), "report.md lacks {needle}");

@@ -26,34 +26,45 @@ pub const CONVERGED_CHANGE: f64 = 0.005;
 pub struct Regularisation {
     /// Short name, used in file names (`damping`, `bandwidth`, `truncation`).
     pub name: String,
-    /// What it is, in words (set from the resolved case by [`run_regularisation`]).
+    /// What it is, in words (with the resolved case's values appended by
+    /// [`run_regularisation`]).
     pub label: String,
     /// The `--set` overrides that apply it.
     pub overrides: Vec<String>,
 }
 
 /// The study's regularisations at physically stated settings: 1 % modal damping (a
-/// laminated beam with bonded piezo layers: 0.5–2 %), a first-order amplifier of 20 kHz
-/// bandwidth (piezo drive amplifiers: 10–50 kHz into a few nF), and the reduced-order
-/// model of the modes below the shear cut-off `shear_cutoff_hz`.
+/// laminated beam with bonded piezo layers: 0.5–2 %); stiffness-proportional (Rayleigh
+/// `β`) damping of 1 % at the shear cut-off `shear_cutoff_hz`, which damps the mesh's
+/// high modes and leaves the fundamental's (ζ ≈ 6e-5 at 1.7 kHz) to the controller; a
+/// first-order amplifier of 20 kHz bandwidth (piezo drive amplifiers: 10–50 kHz into a few
+/// nF); and the reduced-order model of the modes below the shear cut-off.
 pub fn default_regularisations(shear_cutoff_hz: f64) -> Vec<Regularisation> {
     vec![
         Regularisation {
             name: "damping".into(),
-            label: "modal damping ζ = 1 %".into(),
+            label: "the same damping ratio in every mode".into(),
             overrides: vec!["damping.modal_ratio=0.01".into()],
         },
         Regularisation {
+            name: "rayleigh".into(),
+            label: format!(
+                "stiffness-proportional damping, ζ = 1 % at the shear cut-off ({:.0} kHz)",
+                shear_cutoff_hz / 1e3
+            ),
+            overrides: vec![format!(
+                "damping.rayleigh=[0, {:e}]",
+                2.0 * 0.01 / (2.0 * std::f64::consts::PI * shear_cutoff_hz)
+            )],
+        },
+        Regularisation {
             name: "bandwidth".into(),
-            label: "first-order amplifier, f_c = 20 kHz".into(),
+            label: "a piezo drive amplifier's bandwidth".into(),
             overrides: vec!["control.bandwidth=20000".into()],
         },
         Regularisation {
             name: "truncation".into(),
-            label: format!(
-                "modes below the shear cut-off ({:.0} kHz) only",
-                shear_cutoff_hz / 1e3
-            ),
+            label: "the bending spectrum only (a designer's reduced-order model)".into(),
             overrides: vec![format!("beam.max_frequency={shear_cutoff_hz}")],
         },
     ]
@@ -156,7 +167,11 @@ pub fn run_regularisation(
 ) -> Result<RegularisedStudy> {
     let regularised = base.with_overrides(&regularisation.overrides)?;
     let regularisation = &Regularisation {
-        label: regularised.response.dynamics.describe(),
+        label: format!(
+            "{}: {}",
+            regularisation.label,
+            regularised.response.dynamics.describe()
+        ),
         ..regularisation.clone()
     };
     let mut runs = Vec::with_capacity(meshes.len());

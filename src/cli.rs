@@ -772,7 +772,13 @@ fn describe_controller(case: &Case) -> String {
         Some(limit) => format!(", clipped at ±{} V", num(limit)),
         None => String::new(),
     };
-    format!("control law: {}, {gain}{clip}", c.law)
+    let dynamics = &case.response.dynamics;
+    let loop_line = if dynamics.is_ideal() {
+        String::new()
+    } else {
+        format!("\nloop: {}", dynamics.describe())
+    };
+    format!("control law: {}, {gain}{clip}{loop_line}", c.law)
 }
 
 fn verdict_words(stability: &Stability) -> String {
@@ -834,6 +840,8 @@ fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> 
                 "verdict_basis": s.basis,
                 "growing_modes": s.growing_modes.len(),
                 "undecided_modes": s.undecided_modes,
+                "dynamics": case.response.dynamics,
+                "growing_tip_component": sim.growing_tip_component,
                 "law": case.controller.law.key(),
                 "theory": case.beam.theory.key(),
                 "method": sim.method,
@@ -942,6 +950,7 @@ fn stability_command(io: &mut Io, case: &Case) -> Result<u8> {
                 "verdict_basis": s.basis,
                 "growing_modes": s.growing_modes.len(),
                 "undecided_modes": s.undecided_modes,
+                "dynamics": case.response.dynamics,
                 "least_stable_frequency_hz": s.least_stable.frequency_hz,
                 "least_damped_frequency_hz": s.least_damped.frequency_hz,
                 "least_damped_damping_ratio": s.least_damped.damping_ratio,

@@ -88,7 +88,10 @@ impl Damping {
                 format!("modal damping ζ = {} %", significant(100.0 * ratio))
             }
             Damping::Rayleigh { alpha, beta } => {
-                format!("Rayleigh damping α = {alpha} 1/s, β = {beta:e} s")
+                format!(
+                    "Rayleigh damping α = {} 1/s, β = {beta:.4e} s",
+                    significant(alpha)
+                )
             }
         }
     }

@@ -470,15 +470,7 @@ impl ClosedLoop {
         let g = gain * j1 * j1;
         let stage = "closed-loop eigenvalues (regularised secular equation)";
         let numerical = |detail: String| Error::Numerical { stage, detail };
-        let data = LoopData::new(
-            omegas.clone(),
-            plant.damping_ratios.clone(),
-            modal_actuator.clone(),
-            modal_feedback.clone(),
-            g,
-            plant.amplifier.as_ref().map(Filter::new),
-        )
-        .map_err(numerical)?;
+        let data = loop_data(plant, &modal_feedback, g).map_err(numerical)?;
         let solved = regularised::solve(data, certified, hint).map_err(numerical)?;
         let count = solved.roots.len();
         let eigenvalues: Vec<c64> = (0..count).map(|k| solved.eigenvalue(k)).collect();
@@ -556,15 +548,7 @@ impl ClosedLoop {
         let damping = gain * j1 * j1;
         let regularised_data = if plant.regularised() {
             Some(
-                LoopData::new(
-                    omegas.clone(),
-                    plant.damping_ratios.clone(),
-                    modal_actuator.clone(),
-                    modal_feedback.clone(),
-                    damping,
-                    plant.amplifier.as_ref().map(Filter::new),
-                )
-                .map_err(|detail| Error::Numerical {
+                loop_data(plant, &modal_feedback, damping).map_err(|detail| Error::Numerical {
                     stage: "closed-loop eigen-decomposition",
                     detail,
                 })?,
@@ -1334,6 +1318,22 @@ fn decide_signs(
         VerdictBasis::ErrorBounds
     };
     Ok((signs, basis))
+}
+
+/// The regularised loop's data from the plant modes, feedback row `s` and `g = G J1²`.
+fn loop_data(
+    plant: &PlantModes,
+    feedback: &[f64],
+    g: f64,
+) -> std::result::Result<LoopData, String> {
+    LoopData::new(
+        plant.omegas.clone(),
+        plant.damping_ratios.clone(),
+        plant.actuator.clone(),
+        feedback.to_vec(),
+        g,
+        plant.amplifier.as_ref().map(Filter::new),
+    )
 }
 
 /// `‖A‖_F` of the regularised loop's state matrix ([`regularised_state_matrix`]).

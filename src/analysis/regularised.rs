@@ -46,6 +46,7 @@
 
 use faer::c64;
 
+use crate::analysis::secular::rescale;
 use crate::dynamics::Amplifier;
 
 /// Most Newton steps per root.
@@ -1013,20 +1014,6 @@ fn certify(data: &LoopData, all: &[PoleRoot]) -> (Vec<f64>, usize) {
         })
         .collect();
     (radii, clustered)
-}
-
-fn rescale(re: &mut f64, im: &mut f64, exponent: &mut i64) {
-    let magnitude = re.abs().max(im.abs());
-    if magnitude == 0.0 || !magnitude.is_finite() {
-        return;
-    }
-    let e = magnitude.log2().round() as i64;
-    if e.abs() > 64 {
-        let scale = 2f64.powi(-e as i32);
-        *re *= scale;
-        *im *= scale;
-        *exponent += e;
-    }
 }
 
 #[cfg(test)]

@@ -994,7 +994,7 @@ fn disk_of(
 }
 
 /// Keeps a running product near 1 in magnitude, the power of two kept in `exponent`.
-fn rescale(re: &mut f64, im: &mut f64, exponent: &mut i64) {
+pub(crate) fn rescale(re: &mut f64, im: &mut f64, exponent: &mut i64) {
     let magnitude = re.abs().max(im.abs());
     if magnitude == 0.0 || !magnitude.is_finite() {
         return;

@@ -202,27 +202,15 @@ pub fn run_regularisation(
                 sets.push("tip_mass=none".into());
             }
             let case = regularised.with_overrides(&sets)?;
-            let refused = case.check(crate::budget::Work::ClosedLoop {
-                calibrate: true,
-                dense: case.response.route == crate::analysis::closed_loop::Route::Dense,
-            });
-            if let Err(e) = refused {
-                tick();
-                return Ok(Figure5Check {
-                    elements,
-                    tip_mass,
-                    gain: None,
-                    verdict: None,
-                    max_real_part: None,
-                    least_stable_frequency_hz: None,
-                    settling_time: None,
-                    status: status_of_error(&e),
-                });
-            }
             let mut response = case.response;
             response.record_history = false;
+            // Refused by the budget, or failed: a row with its status.
             let outcome = case
-                .model()
+                .check(crate::budget::Work::ClosedLoop {
+                    calibrate: true,
+                    dense: case.response.route == crate::analysis::closed_loop::Route::Dense,
+                })
+                .and_then(|()| case.model())
                 .and_then(|model| simulate(&model, &case.controller, &response));
             tick();
             Ok(match outcome {

@@ -557,9 +557,11 @@ pub fn solve(
     for k in (0..n).filter(|&k| data.decoupled(k)) {
         if (data.actuator[k] != 0.0 || data.feedback[k] != 0.0) && data.g > 0.0 {
             return Err(format!(
-                "mode {k} is actuated but not sensed (or sensed but not actuated): the \
-                 regularised loop needs bₖ and sₖ both zero or both nonzero; use \
-                 simulation.closed_loop = \"dense\""
+                "mode {k} has g bₖ sₖ = 0 with bₖ = {:e}, sₖ = {:e} (one of them zero, or \
+                 their product below the floating-point range): the regularised loop needs \
+                 both zero or the product representable; use simulation.closed_loop = \
+                 \"dense\"",
+                data.actuator[k], data.feedback[k]
             ));
         }
         for side in 0..2 {
@@ -583,15 +585,6 @@ pub fn solve(
     }
     let exact_count = roots.len();
     let coupled = data.coupled_poles();
-    if coupled.is_empty() {
-        let radii = vec![0.0; roots.len()];
-        return Ok(RegularisedLoop {
-            data,
-            roots,
-            radii,
-            clustered: 0,
-        });
-    }
     let mut starts = vec![c64::new(0.0, 0.0); data.state_size()];
     if let Some((previous, previous_g)) = hint {
         if previous_g > 0.0 && data.g > 0.0 {
@@ -716,8 +709,14 @@ pub fn solve(
             })
             .collect();
         let free: Vec<usize> = (0..z.len()).collect();
-        aberth(&data, &mut z, &free)?;
-        let z = crate::analysis::secular::symmetrise(&z)?;
+        let hint = |e: String| {
+            format!(
+                "{e} (nearly repeated open-loop poles, or a complex pair within 1e-9 of the \
+                 real axis); simulation.closed_loop = \"dense\" solves such loops"
+            )
+        };
+        aberth(&data, &mut z, &free).map_err(hint)?;
+        let z = crate::analysis::secular::symmetrise(&z).map_err(hint)?;
         let all = attach(&data, &z, &coupled);
         result = Some(finish(all)?);
     }

@@ -1,0 +1,1315 @@
+//! Adversarial tests of `smartbeam::analysis::regularised` (the general-pole secular
+//! equation of the damped, optionally filtered rank-one loop).
+//!
+//! Two independent references:
+//!
+//! - faer's dense eigenvalues of `closed_loop::regularised_state_matrix`: every dense
+//!   eigenvalue must be matched (greedily, nearest first) to a distinct computed root
+//!   within its `error_bound` plus the dense solver's own error `64 ε ‖A‖₂ κ + 1e-9 |λ|`
+//!   (faer has no balancing; `κ` is the root's condition number from the explicit
+//!   eigenvectors, `RegularisedLoop::coordinate`);
+//! - a direct evaluation of `f(λ) = 1 + H(λ) λ Σ βₖ/dₖ(λ)` at every root that is not next
+//!   to a pole (written here, no pole offsets): the Newton distance `|f/f′|` must be within
+//!   the root's `error_bound` plus twice the evaluation's own rounding. This checks the
+//!   roots the dense solver cannot resolve (e.g. a root near 0 in a matrix of norm 1e10).
+//!
+//! Plus: `2N + m` roots, finite values, a conjugate-symmetric set, no
+//! `Err` (except "coincident roots" on a nearly defective loop, dense κ > 1e8), no panic, `solve` under 10 s, and a radius ≤ `1e-6 |λ|` on roots with `κ < 1e3`
+//! (floored at `1e-12 ×` the largest pole modulus: the near-zero roots are a separate
+//! defect below).
+//!
+//! The tests marked `#[ignore]` named `defect_*` reproduce defects found (they fail
+//! today); `explore` is a seeded random sweep for further search (`SEED`, `COUNT`, `MAXN`).
+
+// `!(x <= y)` is meant: it is true for NaN as well (a non-finite result is a failure).
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::nonminimal_bool)]
+
+use std::time::Instant;
+
+use faer::c64;
+use smartbeam::analysis::closed_loop::regularised_state_matrix;
+use smartbeam::analysis::regularised::{solve, Filter, LoopData, RegularisedLoop};
+use smartbeam::dynamics::Amplifier;
+
+// ---------------------------------------------------------------------------------------
+// Deterministic PRNG (splitmix64).
+
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.uniform()
+    }
+    fn log_uniform(&mut self, a: f64, b: f64) -> f64 {
+        (a.ln() + (b.ln() - a.ln()) * self.uniform()).exp()
+    }
+    fn normal(&mut self) -> f64 {
+        let u = self.uniform().max(1e-300);
+        let v = self.uniform();
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+    fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
+        xs[self.below(xs.len())]
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// A case and its check.
+
+#[derive(Clone, Debug)]
+struct Case {
+    omegas: Vec<f64>,
+    zetas: Vec<f64>,
+    b: Vec<f64>,
+    s: Vec<f64>,
+    g: f64,
+    /// `(ω_c rad/s, order)`.
+    filter: Option<(f64, u8)>,
+}
+
+impl Case {
+    fn new(
+        omegas: &[f64],
+        zetas: &[f64],
+        b: &[f64],
+        s: &[f64],
+        g: f64,
+        filter: Option<(f64, u8)>,
+    ) -> Self {
+        Case {
+            omegas: omegas.to_vec(),
+            zetas: zetas.to_vec(),
+            b: b.to_vec(),
+            s: s.to_vec(),
+            g,
+            filter,
+        }
+    }
+
+    /// Sorts the modes by frequency (the API wants ascending `omegas`).
+    fn sorted(mut self) -> Self {
+        let mut idx: Vec<usize> = (0..self.omegas.len()).collect();
+        idx.sort_by(|&i, &j| self.omegas[i].total_cmp(&self.omegas[j]));
+        let p = |v: &Vec<f64>| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+        self.zetas = p(&self.zetas);
+        self.b = p(&self.b);
+        self.s = p(&self.s);
+        self.omegas = p(&self.omegas);
+        self
+    }
+
+    fn data(&self) -> Result<LoopData, String> {
+        let filter = self.filter.map(|(wc, order)| {
+            Filter::new(&Amplifier {
+                bandwidth: wc / (2.0 * std::f64::consts::PI),
+                order,
+            })
+        });
+        LoopData::new(
+            self.omegas.clone(),
+            self.zetas.clone(),
+            self.b.clone(),
+            self.s.clone(),
+            self.g,
+            filter,
+        )
+    }
+}
+
+#[derive(Debug, Default)]
+struct Outcome {
+    problems: Vec<String>,
+    /// Worst `|λ_dense − λ| / (error_bound + dense tolerance)`.
+    worst_dense: f64,
+    /// Worst `|f/f′| / (error_bound + 2 rounding/|f′|)` of the direct evaluation.
+    worst_direct: f64,
+    /// Worst `radius / |λ|` over roots with `κ < 1e3` and `|λ| ≥ 1e-6 ×` the pole scale.
+    worst_radius: f64,
+    /// The same over all roots with `κ < 1e3` (includes the near-zero roots).
+    worst_radius_any: f64,
+    clustered: usize,
+    seconds: f64,
+    /// `solve` refused ("coincident roots") a nearly defective loop (dense κ > 1e8).
+    refused_near_defective: bool,
+}
+
+/// The largest eigenvalue condition number of the dense state matrix.
+fn dense_max_condition(data: &LoopData) -> f64 {
+    use faer::linalg::solvers::DenseSolveCore;
+    let a = regularised_state_matrix(data);
+    let Ok(eigen) = faer::linalg::solvers::Eigen::new_from_real(a.as_ref()) else {
+        return f64::INFINITY;
+    };
+    let u = eigen.U();
+    let y = u.partial_piv_lu().inverse();
+    (0..u.ncols())
+        .map(|i| u.col(i).norm_l2() * y.row(i).norm_l2())
+        .fold(0.0, f64::max)
+}
+
+/// `(f, f′, rounding bound of f)` of `f(λ) = 1 + H(λ) λ Σ βₖ/dₖ(λ)` evaluated directly at
+/// `λ` (no pole offsets; `dₖ = (λ − pₖ)(λ − p̄ₖ)` from the data's poles).
+fn direct_f(data: &LoopData, lambda: c64) -> (c64, c64, f64) {
+    let eps = f64::EPSILON;
+    let one = c64::new(1.0, 0.0);
+    let (mut s, mut ds, mut err, mut abs_sum) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0), 0.0, 0.0);
+    for k in 0..data.modes() {
+        let beta = data.g * data.actuator[k] * data.feedback[k];
+        if beta == 0.0 {
+            continue;
+        }
+        let (p0, p1) = (data.pole(2 * k), data.pole(2 * k + 1));
+        let (a, c) = (lambda - p0, lambda - p1);
+        let t = (a * c).inv() * beta;
+        s += t;
+        ds -= t * (a.inv() + c.inv());
+        let rel = 8.0
+            + lambda.norm() / a.norm()
+            + lambda.norm() / c.norm()
+            + p0.norm() / a.norm()
+            + p1.norm() / c.norm();
+        err += eps * rel * t.norm();
+        abs_sum += t.norm();
+    }
+    let (mut h, mut dlog, mut h_rel) = (one, c64::new(0.0, 0.0), 0.0);
+    if let Some(f) = &data.filter {
+        h = c64::new(f.numerator, 0.0);
+        for p in f.poles.iter().take(f.count()) {
+            let e = lambda - p;
+            h /= e;
+            dlog += e.inv();
+            h_rel += eps * (4.0 + (lambda.norm() + p.norm()) / e.norm());
+        }
+    }
+    let f = one + h * lambda * s;
+    let f_prime = h * (one - lambda * dlog) * s + h * lambda * ds;
+    let hl = (h * lambda).norm();
+    let bound = 4.0 * eps
+        + hl * (err + (h_rel + 8.0 * eps) * abs_sum + 2.0 * data.modes() as f64 * eps * abs_sum);
+    (f, f_prime, bound)
+}
+
+/// The dense solver's error model: `DENSE_FACTOR ε ‖A‖₂ κ`, plus `1e-9 |λ|`.
+const DENSE_FACTOR: f64 = 64.0;
+
+fn check(case: &Case) -> Outcome {
+    let mut out = Outcome::default();
+    let data = match case.data() {
+        Ok(d) => d,
+        Err(e) => {
+            out.problems.push(format!("LoopData::new refused: {e}"));
+            return out;
+        }
+    };
+    let m = data.state_size();
+    let start = Instant::now();
+    let solved = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        solve(data.clone(), true, None)
+    }));
+    out.seconds = start.elapsed().as_secs_f64();
+    if out.seconds > 10.0 {
+        out.problems.push(format!(
+            "solve took {:.1} s (N = {})",
+            out.seconds,
+            case.omegas.len()
+        ));
+    }
+    let solved: RegularisedLoop = match solved {
+        Err(_) => {
+            out.problems.push("solve panicked".into());
+            return out;
+        }
+        Ok(Err(e)) => {
+            // A refusal is excused only when the loop is nearly defective: some dense
+            // eigenvalue with κ = ‖xᵢ‖‖yᵢ‖/|yᵢᴴxᵢ| > 1e8 (from U and U⁻¹).
+            let kappa = dense_max_condition(&data);
+            if e.contains("coincident roots") && kappa > 1e8 {
+                out.refused_near_defective = true;
+            } else {
+                out.problems
+                    .push(format!("solve returned Err: {e} (max dense κ {kappa:.1e})"));
+            }
+            return out;
+        }
+        Ok(Ok(s)) => s,
+    };
+    out.clustered = solved.clustered;
+    if solved.roots.len() != m || solved.radii.len() != m {
+        out.problems.push(format!(
+            "{} roots / {} radii, expected 2N + m = {m}",
+            solved.roots.len(),
+            solved.radii.len()
+        ));
+        return out;
+    }
+    let lambdas: Vec<c64> = (0..m).map(|k| solved.eigenvalue(k)).collect();
+    let bounds: Vec<f64> = (0..m).map(|k| solved.error_bound(k)).collect();
+    let kappas: Vec<f64> = (0..m)
+        .map(|k| {
+            let kappa = solved.coordinate(k, &[]).1;
+            if kappa.is_finite() {
+                kappa.max(1.0)
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect();
+    for k in 0..m {
+        if !(lambdas[k].re.is_finite() && lambdas[k].im.is_finite()) || !(bounds[k] >= 0.0) {
+            out.problems.push(format!(
+                "root {k}: non-finite {:?} ± {:e}",
+                lambdas[k], bounds[k]
+            ));
+            return out;
+        }
+    }
+    let pole_of = |k: usize| data.pole(solved.roots[k].pole);
+    let scale = (0..m).map(|j| data.pole(j).norm()).fold(0.0, f64::max);
+    // Conjugate symmetry (to the rounding of `π + δ`; exactness and the documented order
+    // "pairs adjacent, Im > 0 first": defect_conjugate_pairs_not_exactly_symmetric).
+    let mut paired = vec![false; m];
+    for k in 0..m {
+        let l = lambdas[k];
+        if l.im == 0.0 || paired[k] {
+            continue;
+        }
+        let partner = (0..m).find(|&j| {
+            let tol =
+                1e-12 * l.norm() + 8.0 * f64::EPSILON * (pole_of(k).norm() + pole_of(j).norm());
+            j != k && !paired[j] && (lambdas[j] - l.conj()).norm() <= tol
+        });
+        match partner {
+            Some(j) => {
+                paired[j] = true;
+                paired[k] = true;
+            }
+            None => out
+                .problems
+                .push(format!("root {k} = {l:?} has no conjugate")),
+        }
+    }
+    // Dense reference.
+    let a = regularised_state_matrix(&data);
+    let norm_a = a.norm_l2();
+    let eigen = match faer::linalg::solvers::Eigen::new_from_real(a.as_ref()) {
+        Ok(e) => e,
+        Err(e) => {
+            out.problems
+                .push(format!("(reference) dense eigen failed: {e:?}"));
+            return out;
+        }
+    };
+    let dense: Vec<c64> = (0..m).map(|k| eigen.S()[k]).collect();
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(m * m);
+    for (i, d) in dense.iter().enumerate() {
+        for (k, l) in lambdas.iter().enumerate() {
+            pairs.push(((d - l).norm(), i, k));
+        }
+    }
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut dense_of = vec![usize::MAX; m];
+    let mut used = vec![false; m];
+    for (_, i, k) in pairs {
+        if dense_of[i] == usize::MAX && !used[k] {
+            dense_of[i] = k;
+            used[k] = true;
+        }
+    }
+    let mut reported = 0;
+    for i in 0..m {
+        let k = dense_of[i];
+        let dist = (dense[i] - lambdas[k]).norm();
+        let tol = 1e-9 * lambdas[k].norm() + DENSE_FACTOR * f64::EPSILON * norm_a * kappas[k];
+        let ratio = dist / (bounds[k] + tol);
+        out.worst_dense = out.worst_dense.max(ratio);
+        if !(ratio <= 1.0) && reported < 6 {
+            reported += 1;
+            out.problems.push(format!(
+                "dense {:?} vs root {k} = {:?} (pole {}): |Δ| = {dist:.3e} > bound {:.3e} + \
+                 dense tol {tol:.3e} (κ = {:.2e})",
+                dense[i], lambdas[k], solved.roots[k].pole, bounds[k], kappas[k]
+            ));
+        }
+    }
+    // Direct evaluation of f at the roots away from every coupled pole.
+    let coupled_poles: Vec<c64> = (0..data.modes())
+        .filter(|&k| data.g * data.actuator[k] * data.feedback[k] != 0.0)
+        .flat_map(|k| [data.pole(2 * k), data.pole(2 * k + 1)])
+        .chain(
+            data.filter
+                .iter()
+                .flat_map(|f| f.poles.into_iter().take(f.count())),
+        )
+        .collect();
+    let mut reported = 0;
+    for k in 0..m {
+        let l = lambdas[k];
+        let size = l.norm();
+        if solved.roots[k].exact || size == 0.0 {
+            continue;
+        }
+        let near = coupled_poles
+            .iter()
+            .map(|p| (l - p).norm())
+            .fold(f64::INFINITY, f64::min);
+        if !(near > 1e-6 * size) {
+            continue;
+        }
+        let (f, fp, rounding) = direct_f(&data, l);
+        let dist = (f / fp).norm();
+        let uncertainty = rounding / fp.norm();
+        let ratio = dist / (bounds[k] + 2.0 * uncertainty + 1e-300);
+        out.worst_direct = out.worst_direct.max(ratio);
+        if !(ratio <= 1.0) && reported < 4 {
+            reported += 1;
+            out.problems.push(format!(
+                "direct f at root {k} = {l:?}: Newton distance {dist:.3e} > bound {:.3e} + \
+                 2·rounding {:.3e}",
+                bounds[k], uncertainty
+            ));
+        }
+    }
+    // Radius sanity on well-conditioned roots.
+    let mut reported = 0;
+    for k in 0..m {
+        let size = lambdas[k].norm();
+        if kappas[k] >= 1e3 || size == 0.0 {
+            continue;
+        }
+        let rel = solved.radii[k] / size;
+        out.worst_radius_any = out.worst_radius_any.max(rel);
+        if size >= 1e-6 * scale {
+            out.worst_radius = out.worst_radius.max(rel);
+        }
+        if solved.radii[k] > (1e-6 * size).max(1e-12 * scale) && reported < 4 {
+            reported += 1;
+            out.problems.push(format!(
+                "root {k} = {:?}: radius {:.3e} = {rel:.2e}|λ| with κ = {:.2e}",
+                lambdas[k], solved.radii[k], kappas[k]
+            ));
+        }
+    }
+    out
+}
+
+/// Runs the cases and panics with every problem found; prints the worst ratios.
+fn assert_all_clean(label: &str, cases: &[Case]) -> Stats {
+    let mut stats = Stats::default();
+    let mut failures = Vec::new();
+    for case in cases {
+        let o = check(case);
+        if o.problems.is_empty() {
+            stats.add(&o);
+        } else {
+            failures.push((case.clone(), o));
+        }
+    }
+    eprintln!("{label}: {} cases, {stats:?}", cases.len());
+    if !failures.is_empty() {
+        let mut msg = format!(
+            "{label}: {} of {} cases fail\n",
+            failures.len(),
+            cases.len()
+        );
+        for (case, o) in failures.iter().take(8) {
+            if case.omegas.len() <= 6 {
+                msg.push_str(&format!("  {case:?}\n"));
+            } else {
+                msg.push_str(&format!(
+                    "  N = {}, g = {:e}, filter = {:?}\n",
+                    case.omegas.len(),
+                    case.g,
+                    case.filter
+                ));
+            }
+            for p in o.problems.iter().take(3) {
+                msg.push_str(&format!("    - {p}\n"));
+            }
+        }
+        panic!("{msg}");
+    }
+    stats
+}
+
+#[derive(Debug, Default)]
+struct Stats {
+    cases: usize,
+    worst_dense: f64,
+    worst_direct: f64,
+    worst_radius: f64,
+    worst_radius_any: f64,
+    clustered_cases: usize,
+    refused_near_defective: usize,
+    slowest: f64,
+}
+
+impl Stats {
+    fn add(&mut self, o: &Outcome) {
+        self.cases += 1;
+        self.worst_dense = self.worst_dense.max(o.worst_dense);
+        self.worst_direct = self.worst_direct.max(o.worst_direct);
+        self.worst_radius = self.worst_radius.max(o.worst_radius);
+        self.worst_radius_any = self.worst_radius_any.max(o.worst_radius_any);
+        self.clustered_cases += (o.clustered > 0) as usize;
+        self.refused_near_defective += o.refused_near_defective as usize;
+        self.slowest = self.slowest.max(o.seconds);
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Case generators.
+
+const DAMPINGS: [f64; 8] = [0.0, 1e-4, 0.01, 0.3, 0.999, 1.001, 5.0, 2.0];
+
+#[derive(Clone, Copy, Debug)]
+enum Spread {
+    LogUniform,
+    /// Relative gaps 1e-6..1e-3 (10 % of them 0.1..1).
+    Clustered,
+    /// Pairs with a relative gap from `gaps`.
+    NearlyRepeated,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Damp {
+    Fixed(f64),
+    Mixed,
+    /// `ζ = a/(2ω) + bω/2`, crossing 1 inside the band (or scaled below it).
+    Rayleigh,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum FilterAt {
+    None,
+    Below(u8),
+    Among(u8),
+    Above(u8),
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Recipe {
+    n: usize,
+    spread: Spread,
+    damp: Damp,
+    collocated: bool,
+    decoupled_fraction: f64,
+    /// `|βₖ| ~ gamma ω_ref`.
+    gamma: f64,
+    filter: FilterAt,
+}
+
+fn frequencies(rng: &mut Rng, n: usize, spread: Spread, gaps: &[f64]) -> Vec<f64> {
+    match spread {
+        Spread::LogUniform => (0..n).map(|_| rng.log_uniform(1e2, 1e9)).collect(),
+        Spread::Clustered => {
+            let mut w = rng.log_uniform(1e2, 1e8);
+            let mut out = Vec::with_capacity(n);
+            for _ in 0..n {
+                out.push(w);
+                let gap = if rng.uniform() < 0.1 {
+                    rng.log_uniform(1e-1, 1.0)
+                } else {
+                    rng.log_uniform(1e-6, 1e-3)
+                };
+                w *= 1.0 + gap;
+            }
+            out
+        }
+        Spread::NearlyRepeated => {
+            let mut out = Vec::with_capacity(n);
+            while out.len() < n {
+                let w = rng.log_uniform(1e2, 1e9);
+                out.push(w);
+                if out.len() < n {
+                    out.push(w * (1.0 + rng.pick(gaps)));
+                }
+            }
+            out
+        }
+    }
+}
+
+fn build(rng: &mut Rng, r: &Recipe, gaps: &[f64]) -> Case {
+    let omegas = frequencies(rng, r.n, r.spread, gaps);
+    let zetas: Vec<f64> = match r.damp {
+        Damp::Fixed(z) => vec![z; r.n],
+        Damp::Mixed => (0..r.n).map(|_| rng.pick(&DAMPINGS)).collect(),
+        Damp::Rayleigh => {
+            let lo = omegas.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = omegas.iter().copied().fold(0.0, f64::max);
+            let w1 = lo * (hi / lo).powf(rng.range(-0.1, 0.4));
+            let w2 = lo * (hi / lo).powf(rng.range(0.6, 1.1));
+            // a/(2w) + b w/2 = 1 at w1 and w2.
+            let bb = 2.0 / (w1 + w2);
+            let aa = bb * w1 * w2;
+            let zeta_min = (aa * bb).sqrt();
+            let scale = rng.pick(&[1.0, 0.2, 0.01 / zeta_min.max(1e-300)]);
+            omegas
+                .iter()
+                .map(|w| scale * (aa / (2.0 * w) + bb * w / 2.0))
+                .map(|z| {
+                    if (z - 1.0).abs() <= 2e-9 {
+                        1.0 + 3e-9
+                    } else {
+                        z
+                    }
+                })
+                .collect()
+        }
+    };
+    let mut b: Vec<f64> = (0..r.n)
+        .map(|_| rng.normal() * rng.log_uniform(0.1, 10.0))
+        .collect();
+    let mut s: Vec<f64> = if r.collocated {
+        b.clone()
+    } else {
+        (0..r.n)
+            .map(|_| rng.normal() * rng.log_uniform(0.1, 10.0))
+            .collect()
+    };
+    for k in 0..r.n {
+        if rng.uniform() < r.decoupled_fraction {
+            b[k] = 0.0;
+            s[k] = 0.0;
+        }
+    }
+    let coupled: Vec<usize> = (0..r.n).filter(|&k| b[k] != 0.0).collect();
+    let mean_bs = if coupled.is_empty() {
+        1.0
+    } else {
+        coupled.iter().map(|&k| (b[k] * s[k]).abs()).sum::<f64>() / coupled.len() as f64
+    };
+    let lo = omegas.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = omegas.iter().copied().fold(0.0, f64::max);
+    let w_ref = match rng.below(3) {
+        0 => lo,
+        1 => hi,
+        _ => (lo * hi).sqrt(),
+    };
+    let g = r.gamma * w_ref / mean_bs;
+    let filter = match r.filter {
+        FilterAt::None => None,
+        FilterAt::Below(o) => Some((lo * rng.log_uniform(1e-3, 0.5), o)),
+        FilterAt::Among(o) => Some((rng.log_uniform(lo, hi), o)),
+        FilterAt::Above(o) => Some((hi * rng.log_uniform(2.0, 1e3), o)),
+    };
+    Case {
+        omegas,
+        zetas,
+        b,
+        s,
+        g,
+        filter,
+    }
+    .sorted()
+}
+
+fn random_recipe(rng: &mut Rng, max_n: usize, gammas: &[f64]) -> Recipe {
+    let n = if rng.uniform() < 0.5 {
+        1 + rng.below(6.min(max_n))
+    } else {
+        1 + rng.below(max_n)
+    };
+    let spread = match rng.below(3) {
+        0 => Spread::LogUniform,
+        1 => Spread::Clustered,
+        _ => Spread::NearlyRepeated,
+    };
+    let damp = match rng.below(3) {
+        0 => Damp::Fixed(rng.pick(&DAMPINGS)),
+        1 => Damp::Mixed,
+        _ => Damp::Rayleigh,
+    };
+    let order = 1 + rng.below(2) as u8;
+    let filter = match rng.below(4) {
+        0 => FilterAt::None,
+        1 => FilterAt::Below(order),
+        2 => FilterAt::Among(order),
+        _ => FilterAt::Above(order),
+    };
+    Recipe {
+        n,
+        spread,
+        damp,
+        collocated: rng.uniform() < 0.5,
+        decoupled_fraction: rng.pick(&[0.0, 0.0, 0.2, 0.7]),
+        gamma: rng.pick(gammas),
+        filter,
+    }
+}
+
+fn random_cases(
+    seed: u64,
+    count: usize,
+    min_n: usize,
+    max_n: usize,
+    gammas: &[f64],
+    gaps: &[f64],
+) -> Vec<Case> {
+    let mut rng = Rng(seed);
+    (0..count)
+        .map(|_| {
+            let mut recipe = random_recipe(&mut rng, max_n, gammas);
+            recipe.n = recipe.n.max(min_n);
+            build(&mut rng, &recipe, gaps)
+        })
+        .collect()
+}
+
+/// Gains (in units of `ω_ref / mean |bₖsₖ|`) of the regression sweeps: from none to
+/// gains that send roots far onto the real axis.
+const GAMMAS: [f64; 11] = [0.0, 1e-12, 1e-8, 1e-4, 1e-2, 0.3, 1.0, 3.0, 30.0, 1e3, 1e6];
+
+/// Relative gaps of nearly repeated pairs that the routine handles (smaller ones, where
+/// near-equal real poles also make complex pairs with |Im| < 1e-9|λ|: the `defect_*` tests).
+const SAFE_GAPS: [f64; 3] = [1e-8, 1e-7, 1e-6];
+
+const SQRT_HALF: f64 = std::f64::consts::FRAC_1_SQRT_2;
+
+// ---------------------------------------------------------------------------------------
+// Regression tests (pass today).
+
+#[test]
+fn one_mode_every_damping_gain_and_filter() {
+    let mut cases = Vec::new();
+    let zetas = [
+        0.0,
+        1e-4,
+        0.01,
+        0.3,
+        SQRT_HALF,
+        0.999,
+        1.0 - 1.1e-9,
+        1.0 + 1.1e-9,
+        1.0 - 1e-6,
+        1.0 + 1e-6,
+        1.001,
+        2.0,
+        5.0,
+    ];
+    for &w in &[1e2, 1e5, 1e9] {
+        for &z in &zetas {
+            for &sign in &[1.0, -1.0] {
+                for &gamma in &[0.0, 1e-12, 1e-6, 1e-3, 0.1, 1.0, 2.0, 10.0, 1e3] {
+                    for filter in [
+                        None,
+                        Some((1e-2, 1u8)),
+                        Some((1.0, 1)),
+                        Some((1e2, 1)),
+                        Some((1e-2, 2)),
+                        Some((1.0, 2)),
+                        Some((1e2, 2)),
+                    ] {
+                        let filter = filter.map(|(r, o)| (r * w, o));
+                        cases.push(Case::new(
+                            &[w],
+                            &[z],
+                            &[1.3],
+                            &[1.3 * sign],
+                            gamma * w,
+                            filter,
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    assert_all_clean("one mode", &cases);
+}
+
+#[test]
+fn random_sweep_small_n() {
+    // N ≤ 40: spreads 1e2..1e9, clustered, nearly repeated (gaps ≥ 1e-8); every damping,
+    // Rayleigh crossing 1; collocated or not; decoupled modes; γ from 0 to 1e6; filters
+    // below, among and above the modes.
+    let cases = random_cases(1, 1500, 1, 40, &GAMMAS, &SAFE_GAPS);
+    assert_all_clean("random N ≤ 40", &cases);
+}
+
+#[test]
+fn random_sweep_large_n() {
+    let cases = random_cases(2, 14, 100, 300, &GAMMAS, &SAFE_GAPS);
+    let stats = assert_all_clean("random 100 ≤ N ≤ 300", &cases);
+    assert!(stats.slowest < 10.0);
+}
+
+#[test]
+fn two_close_modes_without_filter() {
+    // Relative gaps down to 1e-14 are solved without a filter for these dampings (with a
+    // filter, or ζ = 0.3/0.5 at γ = 1e-16: defect_near_repeated_frequencies_err).
+    let mut cases = Vec::new();
+    for &zeta in &[0.0, 0.01, 0.1, 0.9, 0.999] {
+        for &s2 in &[0.7, -0.7] {
+            for &gap in &[1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 3e-9, 1e-8, 1e-6] {
+                for e in (-16..=-2).step_by(2) {
+                    let w = 1e6;
+                    cases.push(Case::new(
+                        &[w, w * (1.0 + gap)],
+                        &[zeta; 2],
+                        &[1.0, 0.7],
+                        &[1.0, s2],
+                        10f64.powi(e) * w,
+                        None,
+                    ));
+                }
+            }
+        }
+    }
+    for &gap in &[1e-10, 1e-8, 1e-6] {
+        for filter in [Some((1e6, 1u8)), Some((1e3, 2)), Some((1e9, 2))] {
+            for &g in &[1e-2, 1.0, 1e2, 1e4] {
+                cases.push(Case::new(
+                    &[1e6, 1e6 * (1.0 + gap)],
+                    &[1e-4; 2],
+                    &[1.0, 0.7],
+                    &[1.0, -0.7],
+                    g * 1e6,
+                    filter,
+                ));
+            }
+        }
+    }
+    assert_all_clean("two close modes", &cases);
+}
+
+#[test]
+fn same_frequency_different_damping_and_coincident_filter_poles() {
+    let mut cases = Vec::new();
+    // Same ω, different ζ (distinct poles).
+    for &gap in &[0.0, 1e-15, 1e-11, 1e-8] {
+        for &g in &[1e-6, 1.0, 1e3] {
+            cases.push(Case::new(
+                &[1e3, 1e3 * (1.0 + gap)],
+                &[2.0, 3.0],
+                &[1.0, 1.0],
+                &[1.0, 1.0],
+                g,
+                None,
+            ));
+            cases.push(Case::new(
+                &[1e3, 1e3 * (1.0 + gap)],
+                &[0.01, 0.3],
+                &[1.0, 1.0],
+                &[1.0, -1.0],
+                g,
+                Some((2e3, 2)),
+            ));
+        }
+    }
+    // A mode with the Butterworth filter's poles (ζ = 1/√2, ω = ω_c) and an overdamped
+    // mode with a real pole at the first-order filter's pole.
+    for &g in &[1e-12, 1e-6, 1e-2, 1.0, 1e2, 1e4] {
+        for &wc in &[1e3, 1e3 * (1.0 + 1e-12), 1e3 * (1.0 + 1e-8), 2e3] {
+            cases.push(Case::new(
+                &[1e3],
+                &[SQRT_HALF],
+                &[1.0],
+                &[1.0],
+                g,
+                Some((wc, 2)),
+            ));
+            cases.push(Case::new(
+                &[1e3],
+                &[SQRT_HALF],
+                &[1.0],
+                &[-1.0],
+                g,
+                Some((wc, 2)),
+            ));
+        }
+        let (w, z) = (1e3, 2.0f64);
+        let r = z + (z * z - 1.0).sqrt();
+        for wc in [w / r, w * r, w / r * (1.0 + 1e-10)] {
+            cases.push(Case::new(&[w], &[z], &[1.0], &[1.0], g, Some((wc, 1))));
+            cases.push(Case::new(&[w], &[z], &[1.0], &[-1.0], g, Some((wc, 1))));
+        }
+    }
+    // The fast pole of one overdamped mode a few ulps from the slow pole of another.
+    let r = 2.0 + 3f64.sqrt();
+    for &rel in &[1e-15, 1e-13, 1e-11, 1e-9, 1e-6] {
+        for &g in &[1e-6, 1.0, 1e2] {
+            cases.push(Case::new(
+                &[1e3, 1e3 * r * r * (1.0 + rel)],
+                &[2.0, 2.0],
+                &[1.0, 1.0],
+                &[1.0, 1.0],
+                g,
+                None,
+            ));
+        }
+    }
+    assert_all_clean("coincident-looking poles", &cases);
+}
+
+#[test]
+fn decoupled_modes_zero_gain_and_all_decoupled() {
+    let mut cases = Vec::new();
+    for &g in &[0.0, 1e-12, 1e-3, 1.0, 1e3] {
+        // A decoupled mode at exactly the frequency and damping of a coupled one.
+        cases.push(Case::new(
+            &[1e3, 1e3],
+            &[0.01, 0.01],
+            &[1.0, 0.0],
+            &[1.0, 0.0],
+            g,
+            None,
+        ));
+        cases.push(Case::new(
+            &[1e3, 1e3],
+            &[0.01, 0.01],
+            &[0.0, 1.0],
+            &[0.0, 1.0],
+            g,
+            Some((1e3, 2)),
+        ));
+        cases.push(Case::new(
+            &[1e3, 1e3, 2e3],
+            &[5.0, 5.0, 0.0],
+            &[0.0, 2.0, 0.0],
+            &[0.0, -1.0, 0.0],
+            g,
+            Some((1e2, 1)),
+        ));
+    }
+    for f in [None, Some((1e3, 1u8)), Some((1e3, 2u8))] {
+        // Nothing in the loop at g > 0 (the filter alone) and g = 0 with coupled modes.
+        cases.push(Case::new(
+            &[1e3, 2e3],
+            &[0.01, 5.0],
+            &[0.0, 0.0],
+            &[0.0, 0.0],
+            1.0,
+            f,
+        ));
+        cases.push(Case::new(
+            &[1e3, 2e3],
+            &[0.0, 5.0],
+            &[1.0, 2.0],
+            &[1.0, -2.0],
+            0.0,
+            f,
+        ));
+    }
+    assert_all_clean("decoupled / g = 0", &cases);
+}
+
+#[test]
+fn rayleigh_damping_crossing_one_and_high_gains() {
+    // 60 modes 1e2..1e9 with ζ = a/(2ω) + bω/2 equal to 1 at 1e3 and 1e8 (overdamped at
+    // both ends), gains sending several closed-loop roots far onto the real axis.
+    let n = 60;
+    let omegas: Vec<f64> = (0..n)
+        .map(|k| 1e2 * 10f64.powf(7.0 * k as f64 / (n - 1) as f64))
+        .collect();
+    let (w1, w2) = (1e3, 1e8);
+    let bb = 2.0 / (w1 + w2);
+    let aa = bb * w1 * w2;
+    let zetas: Vec<f64> = omegas
+        .iter()
+        .map(|w| aa / (2.0 * w) + bb * w / 2.0)
+        .collect();
+    let mut rng = Rng(3);
+    let b: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+    let s_non: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+    let mut cases = Vec::new();
+    for &g in &[1e-6, 1e-2, 1.0, 1e2, 1e4, 1e6, 1e8] {
+        for filter in [None, Some((3e2, 1u8)), Some((1e5, 2)), Some((1e10, 1))] {
+            cases.push(Case::new(&omegas, &zetas, &b, &b, g, filter));
+            cases.push(Case::new(&omegas, &zetas, &b, &s_non, g, filter));
+        }
+    }
+    assert_all_clean("Rayleigh crossing 1", &cases);
+}
+
+#[test]
+fn three_hundred_modes_in_a_tight_cluster_within_ten_seconds() {
+    // All 300 modes within 3e-8 relative (spacing 1e-10): Newton's roots coincide to 1e-9
+    // and the Aberth–Ehrlich path runs on all 600 roots.
+    let n = 300;
+    let mut rng = Rng(5);
+    let omegas: Vec<f64> = (0..n).map(|k| 1e6 * (1.0 + 1e-10 * k as f64)).collect();
+    let b: Vec<f64> = (0..n).map(|_| rng.range(0.5, 2.0)).collect();
+    let cases = vec![
+        Case::new(&omegas, &vec![0.01; n], &b, &b, 1e-3 * 1e6 / n as f64, None),
+        Case::new(
+            &omegas,
+            &vec![0.01; n],
+            &b,
+            &b,
+            1e-3 * 1e6 / n as f64,
+            Some((1e6, 2)),
+        ),
+    ];
+    let stats = assert_all_clean("N = 300 cluster", &cases);
+    assert!(stats.slowest < 10.0, "slowest solve {:.1} s", stats.slowest);
+}
+
+// ---------------------------------------------------------------------------------------
+// Defects (fail today).
+
+/// Two coupled modes with bitwise-identical poles (same ω and ζ; or the fast pole of one
+/// overdamped mode equal to the slow pole of another) are always refused: Err "the Aberth
+/// iteration produced a non-finite step" or "an eigenvalue enclosure is not finite
+/// (coincident roots)". 149 of 168 (ζ, b, s, g, filter) combinations of the exactly
+/// repeated pair fail. The loop is diagonalisable with well-separated eigenvalues (the pole
+/// is an exact eigenvalue of the combination orthogonal to the loop) and the dense
+/// eigenvalues are fine. Expected: Ok, matching the dense eigenvalues.
+#[test]
+#[ignore]
+fn defect_exactly_repeated_coupled_poles_err() {
+    let r = 2.0 + 3f64.sqrt();
+    let cases = vec![
+        Case::new(
+            &[1e3, 1e3],
+            &[0.01, 0.01],
+            &[1.0, 1.0],
+            &[1.0, 1.0],
+            1.0,
+            None,
+        ),
+        Case::new(
+            &[1e3, 1e3],
+            &[0.01, 0.01],
+            &[1.0, 2.0],
+            &[1.0, -1.0],
+            10.0,
+            Some((1e3, 2)),
+        ),
+        Case::new(
+            &[1e3, 1e3 * r * r],
+            &[2.0, 2.0],
+            &[1.0, 1.0],
+            &[1.0, 1.0],
+            1.0,
+            None,
+        ),
+    ];
+    assert_all_clean("exactly repeated poles", &cases);
+}
+
+/// With any filter, two coupled modes whose frequencies differ by a relative 1e-13..1e-10
+/// (well above rounding: 1e-10 × 1e6 = 1e-4 rad/s, about 8·10⁵ ulps) are refused when the
+/// loop moves their roots little: Err "the Aberth iteration produced a non-finite step".
+/// Without a filter the same pairs are solved for ζ = 0, 0.01, 0.1, 0.9 (two_close_modes_
+/// without_filter) but not for ζ = 0.3 or 0.5 at βₖ/ω = 1e-16 (ω = [1e6, 1e6(1 + 1e-12)],
+/// ζ = 0.3, b = s = [1, 0.7], g = 1e-10: same Err). Newton's two
+/// roots agree to the 1e-9 relative coincidence tolerance, so they go to Aberth–Ehrlich,
+/// which works on absolute values and lands a few ulps from (or on) a pole. The failing
+/// region grows as the filter moves below the modes: ω_c = 1e-9 ω fails up to βₖ/ω = 1e-2.
+/// Also: N ≥ 200 modes spaced 1e-12·ω (300 spaced 1e-11·ω) → "the Aberth iteration did not
+/// converge in 600 sweeps", with or without a filter. Expected: Ok.
+#[test]
+#[ignore]
+fn defect_near_repeated_frequencies_err() {
+    let w = 1e6;
+    let mut cases = vec![
+        Case::new(
+            &[w, w * (1.0 + 1e-10)],
+            &[0.01, 0.01],
+            &[1.0, 1.0],
+            &[1.0, 1.0],
+            1e-6,
+            Some((1e3, 2)),
+        ),
+        Case::new(
+            &[w, w * (1.0 + 1e-10)],
+            &[0.01, 0.01],
+            &[1.0, 1.0],
+            &[1.0, 1.0],
+            1e-10,
+            Some((1e6, 2)),
+        ),
+        Case::new(
+            &[w, w * (1.0 + 1e-11)],
+            &[1e-4, 1e-4],
+            &[1.0, 0.7],
+            &[1.0, -0.7],
+            1e-6,
+            Some((1e-5 * w, 2)),
+        ),
+        Case::new(
+            &[w, w * (1.0 + 1e-12)],
+            &[0.3, 0.3],
+            &[1.0, 0.7],
+            &[1.0, 0.7],
+            1e-10,
+            None,
+        ),
+        // From the random sweep (non-collocated, first-order filter far below).
+        Case::new(
+            &[361797082.31054, 361797082.31415796],
+            &[1e-4, 1e-4],
+            &[-0.14678314890723193, -0.942624057515135],
+            &[-0.16540063957980772, 0.4858648527077496],
+            1.5049318812194639,
+            Some((40.40939654601623, 1)),
+        ),
+    ];
+    let n = 200;
+    let omegas: Vec<f64> = (0..n).map(|k| 1e6 * (1.0 + 1e-12 * k as f64)).collect();
+    let b: Vec<f64> = (0..n)
+        .map(|k| 0.5 + 1.5 * ((k * 7919) % 13) as f64 / 13.0)
+        .collect();
+    cases.push(Case::new(
+        &omegas,
+        &vec![0.01; n],
+        &b,
+        &b,
+        1e3 * 1e6 / n as f64,
+        None,
+    ));
+    assert_all_clean("near-repeated frequencies", &cases);
+}
+
+/// A closed-loop root near 0 is stored as `π + δ` with `π` a far pole (here the
+/// first-order filter's, −8.6e9 rad/s), so its value is quantised to ulp(8.6e9) ≈ 1.9e-6
+/// and its radius is of that size. Inputs: ω = [1e-4, 200, 700, 2e7] rad/s, ζ = [0.1,
+/// 0.999, 0.3, 0.01], b = s = [1e-6, −1.5, −0.1, 0.2], g = 1e9, first order ω_c = 8.6e9.
+/// Observed: root −5.7220458984375e-6 (= −6 × 2⁻²⁰), radius 3.15e-5 = 5.5|λ| (the disk
+/// contains 0: the sign of a stable real root is undecided), κ = 1.0; the direct
+/// evaluation of f puts the true root 6.4e-7 away (11 % error) with an evaluation error of
+/// 5e-20. Without the first mode (3 modes): −1.7166e-5, radius 0.99|λ|, 3.5 % error.
+/// Expected: radius ≲ 1e-12 |λ| (the root is perfectly conditioned; the dense solver
+/// cannot check it: ε‖A‖ ≈ 1e-6). Milder everywhere else: near-zero roots at high gain
+/// (|λ| ≲ 1e-8 × the pole scale) get radii 1e-6..1e-1 |λ|.
+#[test]
+#[ignore]
+fn defect_near_zero_root_quantised_on_a_far_pole() {
+    let cases = [
+        Case::new(
+            &[1e-4, 200.0, 700.0, 2e7],
+            &[0.1, 0.999, 0.3, 0.01],
+            &[1e-6, -1.5, -0.1, 0.2],
+            &[1e-6, -1.5, -0.1, 0.2],
+            1e9,
+            Some((8.6e9, 1)),
+        ),
+        Case::new(
+            &[200.0, 700.0, 2e7],
+            &[0.999, 0.3, 0.01],
+            &[-1.5, -0.1, 0.2],
+            &[-1.5, -0.1, 0.2],
+            1e9,
+            Some((8.6e9, 1)),
+        ),
+    ];
+    let mut msg = String::new();
+    for case in &cases {
+        let data = case.data().unwrap();
+        let solved = solve(data.clone(), true, None).unwrap();
+        for k in 0..solved.roots.len() {
+            let l = solved.eigenvalue(k);
+            if solved.roots[k].exact {
+                continue;
+            }
+            let (f, fp, rounding) = direct_f(&data, l);
+            let truth = l - f / fp;
+            let well_conditioned = rounding / fp.norm() < 1e-12 * l.norm();
+            if well_conditioned
+                && (solved.radii[k] > 1e-6 * l.norm() || (truth - l).norm() > 1e-9 * l.norm())
+            {
+                msg.push_str(&format!(
+                    "N = {}: root {k} = {l:?} on pole {} = {:?}: radius {:.2e} = {:.2}|λ|, the direct Newton step gives {truth:?} ({:.1e} relative error)\n",
+                    case.omegas.len(), solved.roots[k].pole, data.pole(solved.roots[k].pole), solved.radii[k],
+                    solved.radii[k] / l.norm(), (truth - l).norm() / l.norm()
+                ));
+            }
+        }
+    }
+    assert!(msg.is_empty(), "{msg}");
+}
+
+/// The same quantisation makes a near-zero root coincide (in `π + δ` arithmetic) with the
+/// root of a weakly coupled overdamped mode whose slow pole is 1 % away: Err "an eigenvalue
+/// enclosure is not finite (coincident roots)". Inputs: the 3-mode case above plus a first
+/// mode ω = 1.7e-4, ζ = 5 (slow pole −1.717e-5), b = s = 1e-10. The two roots are 2e-7
+/// apart and well conditioned. Expected: Ok. (ω = 1e-4 or 3e-4 instead: Ok.)
+#[test]
+#[ignore]
+fn defect_near_zero_root_next_to_a_weak_overdamped_mode_err() {
+    let case = Case::new(
+        &[1.7e-4, 200.0, 700.0, 2e7],
+        &[5.0, 0.999, 0.3, 0.01],
+        &[1e-10, -1.5, -0.1, 0.2],
+        &[1e-10, -1.5, -0.1, 0.2],
+        1e9,
+        Some((8.6e9, 1)),
+    );
+    assert_all_clean("near-zero root next to a weak overdamped mode", &[case]);
+}
+
+/// The root set is not exactly conjugate-symmetric, contrary to the docs of `roots`
+/// ("conjugate pairs adjacent") and of `attach` ("conjugate roots with conjugate poles"):
+/// after the Aberth–Ehrlich path a pair can be attached to non-conjugate poles (even an
+/// `Im > 0` root to an `Im < 0` pole, or to two real poles of different modes), and
+/// `π + δ` rounds differently for the two. Inputs: N = 1, ω = 5e4, ζ = 0.999, b = s = 10,
+/// g = 6.8e10, Butterworth ω_c = 3 rad/s. Observed: −11006.172563503802 + 25781.87i on
+/// pole 1 (the mode's lower pole), −11006.172563503806 − 25781.87i on pole 3 (the filter's
+/// lower pole); the real root −77891.9 is on pole 0. Harmless in size (1e-16..5e-14
+/// relative, within the radii) but exact pairing by equality fails. Also the order: after
+/// Newton from an upper pole lands in the lower half-plane, the pair is stored `Im < 0`
+/// first (ω = [680, 2.6e4, 6.5e4, 6.1e5, 2.2e7], ζ = [18, 0.48, 0.21, 0.25, 8], b = [−1,
+/// 0.8, 2, 0.4, 0.76], s = [0.4, 2.96, 0.32, 0.08, −7], g = 1.5e7, Butterworth 2e8: roots 2,
+/// 3 = −5.917e7 ∓ 6.688e7i, root 2 on the upper pole 2). Expected: λ, then λ̄ exactly.
+#[test]
+#[ignore]
+fn defect_conjugate_pairs_not_exactly_symmetric() {
+    let cases = [
+        Case::new(&[5e4], &[0.999], &[10.0], &[10.0], 6.8e10, Some((3.0, 2))),
+        Case::new(
+            &[2000.0, 70000.0],
+            &[2.0, 0.999],
+            &[-0.68, 10.0],
+            &[-0.7, 10.0],
+            3e4,
+            None,
+        ),
+        Case::new(
+            &[680.0, 26000.0, 65000.0, 610000.0, 22000000.0],
+            &[18.0, 0.48, 0.21, 0.25, 8.0],
+            &[-1.0, 0.8, 2.0, 0.4, 0.76],
+            &[0.4, 2.96, 0.32, 0.08, -7.0],
+            1.5e7,
+            Some((2e8, 2)),
+        ),
+    ];
+    let mut msg = String::new();
+    for case in &cases {
+        let solved = solve(case.data().unwrap(), true, None).unwrap();
+        let l: Vec<c64> = (0..solved.roots.len())
+            .map(|k| solved.eigenvalue(k))
+            .collect();
+        let mut k = 0;
+        while k < l.len() {
+            if l[k].im == 0.0 {
+                k += 1;
+                continue;
+            }
+            if l[k].im > 0.0 && k + 1 < l.len() && l[k + 1] == l[k].conj() {
+                k += 2;
+                continue;
+            }
+            msg.push_str(&format!(
+                "{:?}: root {k} = {:?} (pole {}), next {:?} (pole {:?})\n",
+                case.omegas,
+                l[k],
+                solved.roots[k].pole,
+                l.get(k + 1),
+                solved.roots.get(k + 1).map(|r| r.pole)
+            ));
+            k += 2;
+        }
+    }
+    assert!(msg.is_empty(), "{msg}");
+}
+
+/// A genuinely complex, well-conditioned pair with |Im λ| < 1e-9 |λ| is forced onto the
+/// real axis (`secular::symmetrise` treats |Im| ≤ 1e-9 |λ| as real), which duplicates a
+/// real root: Err "an eigenvalue enclosure is not finite (coincident roots)". It arises
+/// when two overdamped modes have nearly equal real poles and opposite-sign weights.
+/// Inputs: ω = [1e4, 1e4(1 + 1e-10)], ζ = [1.001, 1.001], b = [1.9, 1.3], s = [−1.7, 1.9],
+/// g = 1e-7, no filter. Dense: −9562.674615957443 ± 1.5873e-6i (Im/|λ| = 1.7e-10, every
+/// dense κ ≤ 44, dense error ≈ 6e-9); `solve(.., false, ..)` returns the real double root
+/// −9562.674615957429 twice. Same at gap 1e-12 (g 9e-10..9e-9) and 1e-9 (g 3e-7); with
+/// Im/|λ| ≥ 1.7e-9 it is solved. Seen in the random sweep with ζ ≈ 6.8 modes 1e-7 apart.
+/// Expected: Ok with the complex pair (or a clustered disk).
+#[test]
+#[ignore]
+fn defect_complex_pair_with_tiny_imaginary_part_err() {
+    let cases = [
+        Case::new(
+            &[1e4, 1e4 * (1.0 + 1e-10)],
+            &[1.001, 1.001],
+            &[1.9, 1.3],
+            &[-1.7, 1.9],
+            1e-7,
+            None,
+        ),
+        Case::new(
+            &[935902618.1094184, 935902711.6996802],
+            &[6.803728846937718, 6.8037295267961175],
+            &[0.9062557390419983, 0.003934617794479768],
+            &[0.22556111526180822, -1.6631484821441291],
+            15672283.8669266,
+            Some((121879.54443590235, 2)),
+        ),
+    ];
+    assert_all_clean("complex pair with tiny Im", &cases);
+}
+
+/// Minor: `bₖsₖ` underflowing to 0 with both nonzero makes the mode "decoupled", then the
+/// data are refused with a wrong message ("mode 1 is actuated but not sensed ...").
+/// Inputs: ω = [1e2, 1e3], ζ = 0.01, b = s = [1, 1e-170], g = 1. Expected: Ok (the mode is
+/// decoupled to rounding) or a message that says what is wrong.
+#[test]
+#[ignore]
+fn defect_underflowing_weight_refused_as_not_sensed() {
+    let case = Case::new(
+        &[1e2, 1e3],
+        &[0.01, 0.01],
+        &[1.0, 1e-170],
+        &[1.0, 1e-170],
+        1.0,
+        None,
+    );
+    assert_all_clean("b·s underflow", &[case]);
+}
+
+// ---------------------------------------------------------------------------------------
+// Exploration (slow; prints).
+
+/// Seeded random sweep over everything, including gaps down to exact repeats: prints the
+/// failures and the worst ratios of the passing cases. `SEED`, `COUNT`, `MAXN`.
+#[test]
+#[ignore]
+fn explore() {
+    let env = |k: &str, d: u64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
+    let (seed, count, max_n) = (
+        env("SEED", 1),
+        env("COUNT", 300) as usize,
+        env("MAXN", 40) as usize,
+    );
+    let all_gaps = [0.0, 1e-15, 1e-13, 1e-11, 1e-9, 1e-7];
+    let cases = random_cases(seed, count, 1, max_n, &GAMMAS, &all_gaps);
+    let mut stats = Stats::default();
+    let mut failures = 0;
+    for case in &cases {
+        let o = check(case);
+        if o.problems.is_empty() {
+            stats.add(&o);
+        } else {
+            failures += 1;
+            eprintln!(
+                "FAIL N = {}, g = {:e}, filter = {:?}",
+                case.omegas.len(),
+                case.g,
+                case.filter
+            );
+            if case.omegas.len() <= 6 {
+                eprintln!("  {case:?}");
+            }
+            for p in o.problems.iter().take(3) {
+                eprintln!("  - {p}");
+            }
+        }
+    }
+    eprintln!("{failures} failures of {count}; passing: {stats:?}");
+}

@@ -605,13 +605,13 @@ pub fn report_markdown(study: &PaperStudy) -> String {
                 "only after about {} s, beyond the {} ms shown: in the figure the envelope \
                  decays into the band although the loop is unstable, and the settling time \
                  is reported as never",
-                num(reach),
-                num(shown * 1e3)
+                text_number(reach),
+                text_number(shown * 1e3)
             )
         } else {
             format!(
                 "after about {} ms, within the window shown",
-                num(reach * 1e3)
+                text_number(reach * 1e3)
             )
         };
         let _ = writeln!(

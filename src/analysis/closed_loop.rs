@@ -416,17 +416,8 @@ impl ClosedLoop {
         }
         let eigenvalues: Vec<c64> = roots.iter().map(Root::value).collect();
         let deflated: Vec<bool> = roots.iter().map(|r| r.deflated).collect();
-        let no_feedback = damping == 0.0 || modal_feedback.iter().all(|x| *x == 0.0);
-        let symmetric_damping = no_feedback || collocated(&modal_actuator, &modal_feedback);
-        let (signs, basis) = decide_signs(
-            &eigenvalues,
-            &radii,
-            &deflated,
-            no_feedback,
-            symmetric_damping,
-            false,
-            gain,
-        )?;
+        let structure = LoopStructure::of(plant, &modal_feedback, damping);
+        let (signs, basis) = decide_signs(&eigenvalues, &radii, &deflated, structure, gain)?;
         Ok(ClosedLoop {
             law,
             gain,
@@ -498,22 +489,10 @@ impl ClosedLoop {
             .zip(&eigenvalues)
             .map(|(r, l)| r.exact && l.re == 0.0)
             .collect();
-        let no_feedback = g == 0.0 || modal_feedback.iter().all(|x| *x == 0.0);
-        let damped = plant.damping_ratios.iter().any(|z| *z > 0.0);
-        // A filter breaks the symmetry of the damping block (no energy argument).
-        let symmetric_damping = plant.amplifier.is_none()
-            && (no_feedback || collocated(&modal_actuator, &modal_feedback));
         let error_bounds: Vec<f64> = (0..count).map(|k| solved.error_bound(k)).collect();
         let sign_bounds: Vec<f64> = (0..count).map(|k| solved.real_part_bound(k)).collect();
-        let (signs, basis) = decide_signs(
-            &eigenvalues,
-            &sign_bounds,
-            &exact,
-            no_feedback && plant.amplifier.is_none(),
-            symmetric_damping,
-            damped,
-            gain,
-        )?;
+        let structure = LoopStructure::of(plant, &modal_feedback, g);
+        let (signs, basis) = decide_signs(&eigenvalues, &sign_bounds, &exact, structure, gain)?;
         Ok(ClosedLoop {
             law,
             gain,
@@ -626,12 +605,9 @@ impl ClosedLoop {
             });
         }
         // Left eigenvectors and first-order error bounds: |δλ| ≤ κ η.
-        let no_feedback = damping == 0.0 || modal_feedback.iter().all(|x| *x == 0.0);
-        let symmetric_damping = plant.amplifier.is_none()
-            && (no_feedback || collocated(&modal_actuator, &modal_feedback));
-        let damped = plant.damping_ratios.iter().any(|z| *z > 0.0);
+        let structure = LoopStructure::of(plant, &modal_feedback, damping);
         let floor = size as f64 * f64::EPSILON * state_norm;
-        let (left_eigenvectors, conditions) = if symmetric_damping {
+        let (left_eigenvectors, conditions) = if structure.symmetric_damping {
             // Aᵀ = P A P with P = diag(I, −I) when Ĉ is symmetric, so the left eigenvector
             // of λ is y = P v̄ and κ = ‖v‖² / |vᵀ P v|: O(N) per eigenvalue, no inverse.
             let conditions = (0..size)
@@ -679,9 +655,7 @@ impl ClosedLoop {
             &eigenvalues,
             &error_bounds,
             &vec![false; size],
-            no_feedback && plant.amplifier.is_none(),
-            symmetric_damping,
-            damped,
+            structure,
             gain,
         )?;
         Ok(ClosedLoop {
@@ -1268,6 +1242,32 @@ fn fast_inverse(z: c64) -> c64 {
     c64::new(re, im)
 }
 
+/// What the form of the loop decides about the signs of `Re λ`, for every route.
+#[derive(Debug, Clone, Copy)]
+struct LoopStructure {
+    /// No feedback reaches the plant and no filter adds states: with no damping either,
+    /// `A` is skew-symmetric.
+    no_feedback: bool,
+    /// The damping block is symmetric (collocated feedback or none, and no filter, which
+    /// would break the symmetry): `Aᵀ = P A P`, and `A + Aᵀ ⪯ 0` with `G ≥ 0`.
+    symmetric_damping: bool,
+    /// Some structural damping.
+    damped: bool,
+}
+
+impl LoopStructure {
+    /// Of the loop on `plant` with feedback row `feedback` and `g = G J1²`.
+    fn of(plant: &PlantModes, feedback: &[f64], g: f64) -> Self {
+        let no_feedback = g == 0.0 || feedback.iter().all(|x| *x == 0.0);
+        let unfiltered = plant.amplifier.is_none();
+        LoopStructure {
+            no_feedback: no_feedback && unfiltered,
+            symmetric_damping: unfiltered && (no_feedback || collocated(&plant.actuator, feedback)),
+            damped: plant.damping_ratios.iter().any(|z| *z > 0.0),
+        }
+    }
+}
+
 /// The sign of each `Re λ` and the basis of the verdict: exactly zero for a loop without
 /// feedback and for deflated modes, else from the error bound; a dissipative loop with a
 /// certified positive real part is an error (the eigenvalues have lost their accuracy).
@@ -1275,13 +1275,11 @@ fn decide_signs(
     eigenvalues: &[c64],
     bounds: &[f64],
     deflated: &[bool],
-    no_feedback: bool,
-    symmetric_damping: bool,
-    damped: bool,
+    structure: LoopStructure,
     gain: f64,
 ) -> Result<(Vec<Sign>, VerdictBasis)> {
-    let skew = no_feedback && !damped;
-    let dissipative = !skew && symmetric_damping;
+    let skew = structure.no_feedback && !structure.damped;
+    let dissipative = !skew && structure.symmetric_damping;
     let signs: Vec<Sign> = eigenvalues
         .iter()
         .zip(bounds)

@@ -46,7 +46,7 @@
 
 use faer::c64;
 
-use crate::analysis::secular::rescale;
+use crate::analysis::secular::{aberth_sweeps, rescale};
 use crate::dynamics::Amplifier;
 
 /// Most Newton steps per root.
@@ -844,47 +844,13 @@ fn all_isolated(data: &LoopData, all: &[PoleRoot], radii: &[f64]) -> Vec<bool> {
 }
 
 /// The Aberth–Ehrlich iteration on the roots `z[i]`, `i ∈ free`, the others held fixed
-/// (they repel the free ones: implicit deflation).
+/// (they repel the free ones: implicit deflation): [`aberth_sweeps`] with this loop's
+/// Newton correction.
 fn aberth(data: &LoopData, z: &mut [c64], free: &[usize]) -> Result<(), String> {
     let scale = z.iter().map(|x| x.norm()).fold(0.0, f64::max);
-    for (rank, &i) in free.iter().enumerate() {
-        let angle = 2.0 * std::f64::consts::PI * (rank as f64 * 0.618_033_988_75).fract();
-        let x = z[i];
-        z[i] = x + c64::new(angle.cos(), angle.sin()) * (1e-7 * (x.norm() + 1e-3 * scale));
-    }
-    let mut done = vec![false; free.len()];
-    for _ in 0..MAX_ABERTH_SWEEPS {
-        let mut all = true;
-        for (slot, &i) in free.iter().enumerate() {
-            if done[slot] {
-                continue;
-            }
-            let (nc, at_rounding) = data.newton_correction(z[i]);
-            let zi = z[i];
-            let mut repulsion = c64::new(0.0, 0.0);
-            for (j, zj) in z.iter().enumerate() {
-                if j != i {
-                    repulsion += (zi - zj).inv();
-                }
-            }
-            let step = nc / (c64::new(1.0, 0.0) - nc * repulsion);
-            if !(step.re.is_finite() && step.im.is_finite()) {
-                return Err("the Aberth iteration produced a non-finite step".into());
-            }
-            z[i] -= step;
-            if at_rounding || step.norm() <= 4.0 * f64::EPSILON * z[i].norm() {
-                done[slot] = true;
-            } else {
-                all = false;
-            }
-        }
-        if all {
-            return Ok(());
-        }
-    }
-    Err(format!(
-        "the Aberth iteration did not converge in {MAX_ABERTH_SWEEPS} sweeps"
-    ))
+    aberth_sweeps(z, free, scale, MAX_ABERTH_SWEEPS, |x| {
+        data.newton_correction(x)
+    })
 }
 
 /// Pairs each root (conjugate-symmetric, as `symmetrise` orders them) with a pole,

@@ -335,6 +335,21 @@ fn aberth(
     active: &[usize],
 ) -> Result<(), String> {
     let scale = omegas[*active.last().expect("active modes")];
+    aberth_sweeps(z, free, scale, MAX_ABERTH_SWEEPS, |x| {
+        newton_correction(x, omegas, weights, active)
+    })
+}
+
+/// The sweeps of [`aberth`] for any polynomial: `correction(z)` gives `p(z)/p′(z)` and
+/// whether `p(z)` is at its rounding level; `scale` sizes the starting perturbation of
+/// roots near 0 (the secular equations' largest pole modulus, or the largest start).
+pub(crate) fn aberth_sweeps(
+    z: &mut [c64],
+    free: &[usize],
+    scale: f64,
+    max_sweeps: usize,
+    correction: impl Fn(c64) -> (c64, bool),
+) -> Result<(), String> {
     for (rank, &i) in free.iter().enumerate() {
         // A small, asymmetric perturbation breaks ties and the real-axis symmetry.
         let angle = 2.0 * std::f64::consts::PI * (rank as f64 * 0.618_033_988_75).fract();
@@ -342,13 +357,13 @@ fn aberth(
         z[i] = s + c64::new(angle.cos(), angle.sin()) * (1e-7 * (s.norm() + 1e-3 * scale));
     }
     let mut done = vec![false; free.len()];
-    for _ in 0..MAX_ABERTH_SWEEPS {
+    for _ in 0..max_sweeps {
         let mut all = true;
         for (slot, &i) in free.iter().enumerate() {
             if done[slot] {
                 continue;
             }
-            let (n, at_rounding) = newton_correction(z[i], omegas, weights, active);
+            let (n, at_rounding) = correction(z[i]);
             let (mut rre, mut rim) = (0.0, 0.0);
             let zi = z[i];
             for (j, zj) in z.iter().enumerate() {
@@ -375,7 +390,7 @@ fn aberth(
         }
     }
     Err(format!(
-        "the Aberth iteration did not converge in {MAX_ABERTH_SWEEPS} sweeps"
+        "the Aberth iteration did not converge in {max_sweeps} sweeps"
     ))
 }
 

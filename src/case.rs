@@ -584,13 +584,12 @@ fn resolve_dynamics(input: &CaseInput) -> Result<LoopDynamics> {
             ))
         }
     };
-    let dynamics = LoopDynamics {
+    // (Its values are checked with the other response options, `ResponseOptions::validate`.)
+    Ok(LoopDynamics {
         damping,
         amplifier,
         truncation,
-    };
-    dynamics.validate()?;
-    Ok(dynamics)
+    })
 }
 
 /// `value` in plain notation for moderate magnitudes, else in exponent form (`1e300`).

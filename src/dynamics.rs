@@ -19,6 +19,7 @@
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::text::text_number;
 
 /// Structural damping, diagonal in the undamped plant modes.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -85,12 +86,12 @@ impl Damping {
         match *self {
             Damping::None => "undamped".into(),
             Damping::Modal { ratio } => {
-                format!("modal damping ζ = {} %", significant(100.0 * ratio))
+                format!("modal damping ζ = {} %", text_number(100.0 * ratio))
             }
             Damping::Rayleigh { alpha, beta } => {
                 format!(
                     "Rayleigh damping α = {} 1/s, β = {beta:.4e} s",
-                    significant(alpha)
+                    text_number(alpha)
                 )
             }
         }
@@ -151,7 +152,7 @@ impl Amplifier {
         };
         format!(
             "{kind} amplifier, f_c = {} kHz",
-            significant(self.bandwidth / 1e3)
+            text_number(self.bandwidth / 1e3)
         )
     }
 }
@@ -200,23 +201,9 @@ impl Truncation {
     pub fn describe(&self) -> String {
         match *self {
             Truncation::All => "every mode".into(),
-            Truncation::MaxFrequency(hz) => format!("modes up to {} kHz", significant(hz / 1e3)),
+            Truncation::MaxFrequency(hz) => format!("modes up to {} kHz", text_number(hz / 1e3)),
             Truncation::Modes(n) => format!("the first {n} modes"),
         }
-    }
-}
-
-/// `value` with 4 significant digits, trailing zeros dropped (`307.9`, `20`).
-fn significant(value: f64) -> String {
-    if !value.is_finite() || value == 0.0 {
-        return format!("{value}");
-    }
-    let digits = (3 - value.abs().log10().floor() as i32).max(0) as usize;
-    let s = format!("{value:.digits$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
     }
 }
 

@@ -40,5 +40,6 @@ pub mod material;
 pub mod model;
 pub mod report;
 pub mod study;
+pub mod text;
 
 pub use error::{Error, Result};

@@ -48,29 +48,43 @@ fn elementary(z: &[c64]) -> Vec<c64> {
     e
 }
 
+/// The Timoshenko-law loop on `model`'s first mode with modal damping `zeta` and an
+/// amplifier of `order` at `bandwidth` (Hz), and that mode's `[ω, b, s, ω_c, g = G J1²]`.
+fn one_mode_loop(
+    model: &smartbeam::model::Model,
+    zeta: f64,
+    bandwidth: f64,
+    order: u8,
+    gain: f64,
+) -> (ClosedLoop, [f64; 5]) {
+    let dynamics = LoopDynamics {
+        damping: Damping::Modal { ratio: zeta },
+        amplifier: Some(Amplifier { bandwidth, order }),
+        truncation: Truncation::Modes(1),
+    };
+    let modes = PlantModes::new(model)
+        .unwrap()
+        .with_dynamics(&dynamics)
+        .unwrap();
+    let closed = ClosedLoop::with_plant(model, &modes, ControlLaw::Timoshenko, gain).unwrap();
+    let j1 = model.section.actuation_coefficient;
+    let data = [
+        modes.omegas[0],
+        modes.actuator[0],
+        modes.tip_rotation[0],
+        2.0 * std::f64::consts::PI * bandwidth,
+        gain * j1 * j1,
+    ];
+    (closed, data)
+}
+
 #[test]
 fn one_mode_with_a_first_order_amplifier_is_the_cubic() {
     // (λ + ω_c)(λ² + 2ζωλ + ω²) + ω_c g b s λ = 0.
     let model = model();
     for (zeta, bandwidth, gain) in [(0.0, 2e4, 1700.0), (0.01, 5e3, 1e4), (0.3, 1e5, 50.0)] {
-        let dynamics = LoopDynamics {
-            damping: Damping::Modal { ratio: zeta },
-            amplifier: Some(Amplifier {
-                bandwidth,
-                order: 1,
-            }),
-            truncation: Truncation::Modes(1),
-        };
-        let modes = PlantModes::new(&model)
-            .unwrap()
-            .with_dynamics(&dynamics)
-            .unwrap();
-        let closed = ClosedLoop::with_plant(&model, &modes, ControlLaw::Timoshenko, gain).unwrap();
+        let (closed, [w, b, s, wc, g]) = one_mode_loop(&model, zeta, bandwidth, 1, gain);
         assert_eq!(closed.eigenvalues.len(), 3);
-        let j1 = model.section.actuation_coefficient;
-        let (w, b, s) = (modes.omegas[0], modes.actuator[0], modes.tip_rotation[0]);
-        let wc = 2.0 * std::f64::consts::PI * bandwidth;
-        let g = gain * j1 * j1;
         let expected = [
             wc + 2.0 * zeta * w,
             w * w + 2.0 * zeta * w * wc + wc * g * b * s,
@@ -105,24 +119,8 @@ fn one_mode_with_a_butterworth_amplifier_is_the_quartic() {
     // (λ² + √2ω_cλ + ω_c²)(λ² + 2ζωλ + ω²) + ω_c² g b s λ = 0.
     let model = model();
     let (zeta, bandwidth, gain) = (0.02, 2e4, 3000.0);
-    let dynamics = LoopDynamics {
-        damping: Damping::Modal { ratio: zeta },
-        amplifier: Some(Amplifier {
-            bandwidth,
-            order: 2,
-        }),
-        truncation: Truncation::Modes(1),
-    };
-    let modes = PlantModes::new(&model)
-        .unwrap()
-        .with_dynamics(&dynamics)
-        .unwrap();
-    let closed = ClosedLoop::with_plant(&model, &modes, ControlLaw::Timoshenko, gain).unwrap();
+    let (closed, [w, b, s, wc, g]) = one_mode_loop(&model, zeta, bandwidth, 2, gain);
     assert_eq!(closed.eigenvalues.len(), 4);
-    let j1 = model.section.actuation_coefficient;
-    let (w, b, s) = (modes.omegas[0], modes.actuator[0], modes.tip_rotation[0]);
-    let wc = 2.0 * std::f64::consts::PI * bandwidth;
-    let g = gain * j1 * j1;
     let r2 = std::f64::consts::SQRT_2;
     // Coefficients a₃ … a₀ of λ⁴ + a₃λ³ + a₂λ² + a₁λ + a₀.
     let c = 2.0 * zeta * w;

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::paper::{figure4_point, tip_setting};
-use crate::report::plot::{write_figure, Chart, Series};
+use crate::report::plot::{range_with_room, write_figure, Chart, Series};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::report::{csv_string, write_atomic};
 use crate::study::claims::{ratios, Refinement, HOLDS_FRACTION};
@@ -68,16 +68,12 @@ fn charts(study: &PaperStudy) -> Vec<Chart> {
 
 /// A y range with room above the curves for the legend (one entry per mesh).
 fn headroom(study: &PaperStudy, tip: bool) -> Option<(f64, f64)> {
-    let values: Vec<f64> = study
+    let values = study
         .figure4_meshes
         .iter()
         .flat_map(|m| ratios(&m.sweep, tip).into_iter().map(|(_, r)| r))
-        .chain([1.0])
-        .collect();
-    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let span = (hi - lo).max(1e-3);
-    Some((lo - 0.05 * span, hi + 0.6 * span))
+        .chain([1.0]);
+    Some(range_with_room(values, 0.6))
 }
 
 fn compared(row: &PointResult) -> Option<(&Summary, &Summary)> {

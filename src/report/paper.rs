@@ -35,19 +35,7 @@ pub const FILES: [&str; 14] = [
     "figure5_mesh.png",
 ];
 
-/// A number in running text: 4 significant digits, trailing zeros dropped (0.11, 2.5, 500).
-pub(crate) fn text_number(v: f64) -> String {
-    if !v.is_finite() || v == 0.0 {
-        return format!("{v}");
-    }
-    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
-    let s = format!("{v:.digits$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
+pub(crate) use crate::text::text_number;
 
 fn ms(t: Option<f64>) -> String {
     t.map_or("not settled".into(), |t| format!("{:.2} ms", t * 1e3))

@@ -122,6 +122,18 @@ impl Scale {
     }
 }
 
+/// A y range fitting `values` with `room_above` × their span left free above them (for
+/// the legend) and 5 % below.
+pub fn range_with_room(values: impl IntoIterator<Item = f64>, room_above: f64) -> (f64, f64) {
+    let (lo, hi) = values
+        .into_iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    let span = (hi - lo).max(1e-3);
+    (lo - 0.05 * span, hi + room_above * span)
+}
+
 /// The chart with its data mapped to axis coordinates.
 fn mapped(chart: &Chart) -> Chart {
     let (sx, sy) = (chart.x_scale, chart.y_scale);

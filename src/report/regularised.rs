@@ -10,7 +10,7 @@ use crate::analysis::closed_loop::Verdict;
 use crate::error::Result;
 use crate::report::convergence::TABLE_ASPECT_RATIOS;
 use crate::report::paper::{figure4_point, tip_setting};
-use crate::report::plot::{write_figure, Chart, Series};
+use crate::report::plot::{range_with_room, write_figure, Chart, Series};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::report::{csv_string, write_atomic};
 use crate::study::claims::{ratios, Refinement, HOLDS_FRACTION};
@@ -66,9 +66,6 @@ fn charts(r: &RegularisedStudy) -> Vec<Chart> {
                 .flat_map(|s| s.points.iter().map(|p| p.1))
                 .chain([1.0])
                 .collect();
-            let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let span = (hi - lo).max(1e-3);
             Chart {
                 title: format!(
                     "Figure 4, {}, {} tip mass",
@@ -79,7 +76,7 @@ fn charts(r: &RegularisedStudy) -> Vec<Chart> {
                 y_label: "t_EB / t_T (2 % settling)".into(),
                 series,
                 references: vec![(1.0, "ratio 1".into())],
-                y_range: Some((lo - 0.05 * span, hi + 1.0 * span)),
+                y_range: Some(range_with_room(values, 1.0)),
                 ..Chart::default()
             }
         })

@@ -69,7 +69,7 @@ fn charts(r: &RegularisedStudy) -> Vec<Chart> {
             Chart {
                 title: format!(
                     "Figure 4, {}, {} tip mass",
-                    r.regularisation.label,
+                    r.setting,
                     if tip { "with" } else { "without" }
                 ),
                 x_label: "aspect ratio L/h".into(),
@@ -140,7 +140,7 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
          elements, at L/h = {}, every gain calibrated anew on each mesh. Data: \
          `figure4_regularised.csv`.\n",
         regs.iter()
-            .map(|r| format!("**{}** ({})", r.regularisation.name, r.regularisation.label))
+            .map(|r| format!("**{}** ({})", r.regularisation.name, r.description()))
             .collect::<Vec<_>>()
             .join("; "),
         meshes.join(", "),
@@ -206,7 +206,7 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
             "Figure 4 converges under refinement with: {}.\n",
             converged
                 .iter()
-                .map(|r| format!("{} ({})", r.regularisation.name, r.regularisation.label))
+                .map(|r| format!("{} ({})", r.regularisation.name, r.description()))
                 .collect::<Vec<_>>()
                 .join(", ")
         );
@@ -338,7 +338,7 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
             w,
             "- {} ({}): {}",
             r.regularisation.name,
-            r.regularisation.label,
+            r.description(),
             if unstable.is_empty() {
                 format!("stable in all {results} runs with a result")
             } else {

@@ -26,8 +26,7 @@ pub const CONVERGED_CHANGE: f64 = 0.005;
 pub struct Regularisation {
     /// Short name, used in file names (`damping`, `bandwidth`, `truncation`).
     pub name: String,
-    /// What it is, in words (with the resolved case's values appended by
-    /// [`run_regularisation`]).
+    /// What it stands for, in words (its values: [`RegularisedStudy::setting`]).
     pub label: String,
     /// The `--set` overrides that apply it.
     pub overrides: Vec<String>,
@@ -108,6 +107,8 @@ pub struct Figure5Check {
 pub struct RegularisedStudy {
     /// The regularisation.
     pub regularisation: Regularisation,
+    /// Its values as the resolved case has them (`modal damping ζ = 1 %`, …).
+    pub setting: String,
     /// Figure 4 per mesh.
     pub meshes: Vec<RegularisedMesh>,
     /// What refinement does to each claim (the first mesh against the two finest).
@@ -120,6 +121,11 @@ pub struct RegularisedStudy {
 }
 
 impl RegularisedStudy {
+    /// `label: setting`, for running text.
+    pub fn description(&self) -> String {
+        format!("{}: {}", self.regularisation.label, self.setting)
+    }
+
     /// The largest ratio change between the two finest meshes over both tip-mass settings
     /// (`None` without one).
     pub fn finest_change(&self) -> Option<f64> {
@@ -166,14 +172,6 @@ pub fn run_regularisation(
     interrupted: &(dyn Fn() -> bool + Sync),
 ) -> Result<RegularisedStudy> {
     let regularised = base.with_overrides(&regularisation.overrides)?;
-    let regularisation = &Regularisation {
-        label: format!(
-            "{}: {}",
-            regularisation.label,
-            regularised.response.dynamics.describe()
-        ),
-        ..regularisation.clone()
-    };
     let mut runs = Vec::with_capacity(meshes.len());
     for &n in meshes {
         let case = regularised.with_overrides(&[format!("beam.elements={n}")])?;
@@ -244,6 +242,7 @@ pub fn run_regularisation(
     let base_claims = runs.first().map(|m| m.claims.clone()).unwrap_or_default();
     Ok(RegularisedStudy {
         regularisation: regularisation.clone(),
+        setting: regularised.response.dynamics.describe(),
         claims_under_refinement: refinement(
             &base_claims,
             &runs.iter().map(|m| m.claims.as_slice()).collect::<Vec<_>>(),

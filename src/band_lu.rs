@@ -29,6 +29,7 @@ pub struct BandLu {
 }
 
 impl BandLu {
+    #[cfg(test)]
     /// Factors the `n × n` band matrix whose entry `(i, j)` (`j − ku ≤ i ≤ j + kl`) is
     /// `entry(i, j)`; entries outside the band are taken as zero and `entry` is not called
     /// for them.
@@ -66,6 +67,7 @@ impl BandLu {
         Ok(lu)
     }
 
+    #[cfg(test)]
     /// Factors another matrix of the same order and band widths into this factorisation's
     /// storage (no allocation); on error the factorisation is left unusable until the next
     /// successful `refactor`.
@@ -125,6 +127,7 @@ impl BandLu {
         self.factor_in_place()
     }
 
+    #[cfg(test)]
     /// Factors a dense matrix, reading only its band (`kl` sub-, `ku` super-diagonals).
     pub fn from_dense(a: faer::MatRef<'_, f64>, kl: usize, ku: usize) -> Result<BandLu, String> {
         if a.nrows() != a.ncols() {
@@ -137,6 +140,7 @@ impl BandLu {
         BandLu::factor(a.nrows(), kl, ku, |i, j| a[(i, j)])
     }
 
+    #[cfg(test)]
     /// Order `n`.
     pub fn dim(&self) -> usize {
         self.n

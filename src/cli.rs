@@ -16,23 +16,18 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde_json::json;
 
-use crate::analysis::closed_loop::{ClosedLoop, Stability};
-use crate::analysis::modal::modal;
-use crate::analysis::response::{
-    calibrate_gain_with_modes, simulate_into, with_calibration_hint, Settling, Simulation,
-};
-use crate::analysis::statics::{solve_static, StaticLoad};
-use crate::budget::{Limits, Work};
+use crate::analysis::response::HistorySink;
+use crate::analysis::state_space::{Coordinates, LoopKind};
+use crate::analysis::statics::StaticLoad;
+use crate::budget::Limits;
 use crate::case::{self, Case};
-use crate::control::{ControlLaw, Gain};
 use crate::report::plot::write_figure;
 use crate::report::response::{response_charts, ResponseWriter};
-use crate::report::table::{num, Table};
-use crate::report::{csv_number, csv_string, write_atomic};
+use crate::report::runs as runs_report;
+use crate::report::table::num;
+use crate::report::write_atomic;
+use crate::runs::{CaseSummary, PAPER_CASE_NAME, PAPER_CASE_TEXT};
 use crate::{Error, Result};
-
-/// The paper's case, also written by `smartbeam init`.
-const PAPER_CASE: &str = include_str!("../cases/paper.toml");
 
 /// `paper --aspect-ratios` by default (Figure 4's grid).
 const DEFAULT_PAPER_ASPECT_RATIOS: &str = "5:50:0.5";
@@ -174,6 +169,25 @@ enum Command {
         #[command(flatten)]
         run: RunArgs,
     },
+    /// The linear state-space model (A, B, C, D, x0 and signal names) of the open or closed
+    /// loop, for control toolboxes: npz (NumPy, SciPy) or json (MATLAB's jsondecode).
+    Export {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Which loop: the plant alone, or with the case's law at its gain.
+        #[arg(long = "loop", value_enum, default_value_t = LoopArg::Closed)]
+        loop_kind: LoopArg,
+        /// State coordinates: the solvers' mass-normalised modal ones, or nodal W, phi.
+        #[arg(long, value_enum, default_value_t = CoordinatesArg::Modal)]
+        coordinates: CoordinatesArg,
+        /// File format (mat is refused, with the reason).
+        #[arg(long, value_enum, default_value_t = ExportFormat::Npz)]
+        format: ExportFormat,
+        /// The file to write; without it, a summary (or with --json the whole model) on
+        /// stdout.
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
     /// Write a commented starting case file (to FILE, or to stdout).
     Init {
         /// Which case to start from.
@@ -201,6 +215,32 @@ struct RunArgs {
 enum CompareWhat {
     /// Euler–Bernoulli against Timoshenko, each with its own law.
     Theory,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LoopArg {
+    /// The plant (and amplifier): inputs voltage and tip load.
+    Open,
+    /// With the law at the case's gain.
+    Closed,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CoordinatesArg {
+    /// [Omega q; q'] of the mass-normalised plant modes.
+    Modal,
+    /// Nodal W, phi and their rates (every mode kept).
+    Physical,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ExportFormat {
+    /// NumPy .npz: arrays A, B, C, D, x0 and the names.
+    Npz,
+    /// One JSON object (MATLAB: jsondecode(fileread(FILE))).
+    Json,
+    /// MATLAB .mat (not written: see the message).
+    Mat,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -414,12 +454,26 @@ fn ready(io: &mut Io, mut case: Case) -> Case {
     case
 }
 
-fn print_json(io: &mut Io, value: serde_json::Value) {
+fn print_json(io: &mut Io, value: &impl serde::Serialize) {
     outln!(
         io,
         "{}",
-        serde_json::to_string_pretty(&value).expect("JSON of plain data")
+        serde_json::to_string_pretty(value).expect("JSON of plain data")
     );
+}
+
+/// The title of the response figure.
+fn response_title(case: &CaseSummary) -> String {
+    format!(
+        "{} beam, L/h = {}, {}",
+        case.theory,
+        num(case.aspect_ratio),
+        if case.tip_mass.is_some() {
+            "tip mass"
+        } else {
+            "no tip mass"
+        }
+    )
 }
 
 fn run(io: &mut Io, cli: &Cli) -> Result<u8> {
@@ -471,6 +525,24 @@ fn run(io: &mut Io, cli: &Cli) -> Result<u8> {
             sweep_command(io, &case, over, *compare, shard.as_deref(), out, run)
         }
         Command::Merge { dirs, out } => merge_command(io, dirs, out),
+        Command::Export {
+            case,
+            loop_kind,
+            coordinates,
+            format,
+            out,
+        } => {
+            let case = load(io, case)?;
+            let kind = match loop_kind {
+                LoopArg::Open => LoopKind::Open,
+                LoopArg::Closed => LoopKind::Closed,
+            };
+            let coordinates = match coordinates {
+                CoordinatesArg::Modal => Coordinates::Modal,
+                CoordinatesArg::Physical => Coordinates::Physical,
+            };
+            export_command(io, &case, (kind, coordinates), *format, out.as_deref())
+        }
         Command::Paper {
             case,
             set,
@@ -496,240 +568,42 @@ fn run(io: &mut Io, cli: &Cli) -> Result<u8> {
     }
 }
 
-fn describe(case: &Case) -> String {
-    let tip = match &case.tip_mass {
-        Some(t) => format!("tip mass {} kg", num(t.mass)),
-        None => "no tip mass".into(),
-    };
-    format!(
-        "{}: {} beam, L = {} m (L/h = {}), {} elements, {}",
-        case.file.display(),
-        case.beam.theory,
-        num(case.beam.length),
-        num(case.aspect_ratio),
-        case.beam.elements,
-        tip
-    )
-}
-
 fn section(io: &mut Io, case: &Case) -> Result<u8> {
-    let s = &case.section;
-    let length = case.beam.length;
-    let sensors: Vec<_> = s
-        .sensors
-        .iter()
-        .map(|k| {
-            json!({
-                "layer": k.layer,
-                "material": k.material,
-                "centroid": k.centroid,
-                "thickness": k.thickness,
-                "charge_coefficient": k.charge_coefficient,
-                "capacitance_per_length": k.capacitance_per_length,
-                "capacitance": k.capacitance_per_length * length,
-            })
-        })
-        .collect();
+    let run = case.section_properties();
     if io.json {
-        print_json(
-            io,
-            json!({
-                "I1": s.mass_per_length,
-                "I3": s.rotary_inertia,
-                "EI": s.bending_stiffness,
-                "kGA": s.shear_stiffness,
-                "J1": s.actuation_coefficient,
-                "thickness": s.thickness,
-                "width": s.width,
-                "mass_per_length": s.mass_per_length,
-                "shear_correction": s.shear_correction,
-                "length": length,
-                "sensors": sensors,
-            }),
-        );
-        return Ok(0);
-    }
-    let mut t = Table::new(describe(case), &["property", "value", "unit"]);
-    let mut add = |name: &str, value: f64, unit: &str| {
-        t.row(vec![name.into(), num(value), unit.into()]);
-    };
-    add("thickness h", s.thickness, "m");
-    add("width b", s.width, "m");
-    add("I1 (mass per length)", s.mass_per_length, "kg/m");
-    add("I3 (rotary inertia)", s.rotary_inertia, "kg m");
-    add("EI (bending stiffness)", s.bending_stiffness, "N m^2");
-    add("kGA (shear stiffness)", s.shear_stiffness, "N");
-    add("k (shear correction)", s.shear_correction, "-");
-    add(
-        "J1 (actuation moment per volt)",
-        s.actuation_coefficient,
-        "N m/V",
-    );
-    out!(io, "{}", t.render());
-    if !s.sensors.is_empty() {
-        let mut t = Table::new(
-            "\nsensor layers",
-            &["layer", "material", "z (m)", "b d31 Y z (C/rad)", "C_s (F)"],
-        );
-        for k in &s.sensors {
-            t.row(vec![
-                k.layer.to_string(),
-                k.material.clone(),
-                num(k.centroid),
-                num(k.charge_coefficient),
-                num(k.capacitance_per_length * length),
-            ]);
-        }
-        out!(io, "{}", t.render());
+        print_json(io, &run);
+    } else {
+        out!(io, "{}", runs_report::section_text(&run));
     }
     Ok(0)
 }
 
 fn statics(io: &mut Io, case: &Case, load: StaticLoad) -> Result<u8> {
-    if matches!(load, StaticLoad::Voltage(_)) && case.section.actuation_coefficient == 0.0 {
-        return Err(Error::invalid(
-            "--voltage",
-            "the laminate has no actuator layers (J1 = 0): a voltage does nothing; give a \
-             symmetric pair of layers with role = \"actuator\" and a piezoelectric material, \
-             or use --tip-load",
-        ));
-    }
-    let model = case.model()?;
-    let result = solve_static(&model, load)?;
+    let run = case.statics(load).map_err(|e| match e {
+        Error::Invalid { key, rule } if key == "voltage" => Error::invalid("--voltage", rule),
+        other => other,
+    })?;
     if io.json {
-        print_json(
-            io,
-            json!({
-                "tip_deflection": result.tip_deflection,
-                "tip_rotation": result.tip_rotation,
-                "tip_slope": result.tip_slope,
-                "sensor_charges": result.sensor_charges,
-                "sensor_voltages": result.sensor_voltages,
-                "shape": result.shape,
-            }),
-        );
-        return Ok(0);
+        print_json(io, &run);
+    } else {
+        out!(io, "{}", runs_report::static_text(&run));
     }
-    let what = match load {
-        StaticLoad::TipLoad(p) => format!("tip load P = {} N", num(p)),
-        StaticLoad::Voltage(v) => format!("actuator voltage V = {} V", num(v)),
-    };
-    let mut t = Table::new(
-        format!("{}\n{what}", describe(case)),
-        &["quantity", "value", "unit"],
-    );
-    t.row(vec![
-        "tip deflection W(L)".into(),
-        num(result.tip_deflection),
-        "m".into(),
-    ]);
-    t.row(vec![
-        "tip rotation phi(L)".into(),
-        num(result.tip_rotation),
-        "rad".into(),
-    ]);
-    t.row(vec![
-        "tip slope W'(L)".into(),
-        num(result.tip_slope),
-        "rad".into(),
-    ]);
-    for (k, (q, v)) in result
-        .sensor_charges
-        .iter()
-        .zip(&result.sensor_voltages)
-        .enumerate()
-    {
-        t.row(vec![
-            format!("sensor {} charge", k + 1),
-            num(*q),
-            "C".into(),
-        ]);
-        t.row(vec![
-            format!("sensor {} voltage", k + 1),
-            num(*v),
-            "V".into(),
-        ]);
-    }
-    out!(io, "{}", t.render());
-    let mut shape = Table::new("\ndeflected shape", &["x (m)", "W (m)", "phi (rad)"]);
-    for p in &result.shape {
-        shape.row(vec![num(p.x), num(p.deflection), num(p.rotation)]);
-    }
-    out!(io, "{}", shape.render());
     Ok(0)
 }
 
 fn modal_command(io: &mut Io, case: &Case, modes: usize, out: Option<&Path>) -> Result<u8> {
-    if out.is_some() {
-        case.check(Work::ModeShapes)?;
-    }
-    let model = case.model()?;
-    let modes = modes.clamp(1, model.dofs());
-    let shapes = if out.is_some() { modes } else { 0 };
-    let result = modal(&model, shapes)?;
+    let run = match out {
+        Some(_) => case.modal(modes)?,
+        None => case.frequencies(modes)?,
+    };
     if let Some(dir) = out {
-        let nodes = model.node_positions();
-        let mut header = vec!["x".to_string()];
-        for k in 1..=modes {
-            header.push(format!("mode{k}_deflection"));
-            header.push(format!("mode{k}_rotation"));
-        }
-        let rows: Vec<Vec<String>> = nodes
-            .iter()
-            .enumerate()
-            .map(|(i, x)| {
-                let mut row = vec![csv_number(Some(*x))];
-                for shape in &result.mode_shapes {
-                    let (w, p) = if i == 0 {
-                        (0.0, 0.0)
-                    } else {
-                        (shape[2 * (i - 1)], shape[2 * (i - 1) + 1])
-                    };
-                    row.push(csv_number(Some(w)));
-                    row.push(csv_number(Some(p)));
-                }
-                row
-            })
-            .collect();
-        write_atomic(
-            &dir.join("mode_shapes.csv"),
-            csv_string(&header, &rows)?.as_bytes(),
-        )?;
-        let rows: Vec<Vec<String>> = (0..modes)
-            .map(|k| {
-                vec![
-                    (k + 1).to_string(),
-                    csv_number(Some(result.frequencies_hz[k])),
-                    csv_number(Some(result.angular_frequencies[k])),
-                ]
-            })
-            .collect();
-        let header = ["mode", "frequency_hz", "angular_frequency"].map(String::from);
-        write_atomic(
-            &dir.join("frequencies.csv"),
-            csv_string(&header, &rows)?.as_bytes(),
-        )?;
+        runs_report::write_modes(&run, dir)?;
     }
     if io.json {
-        print_json(
-            io,
-            json!({
-                "frequencies_hz": &result.frequencies_hz[..modes],
-                "theory": case.beam.theory.key(),
-                "elements": case.beam.elements,
-            }),
-        );
+        print_json(io, &run);
         return Ok(0);
     }
-    let mut t = Table::new(describe(case), &["mode", "f (Hz)", "omega (rad/s)"]);
-    for k in 0..modes {
-        t.row(vec![
-            (k + 1).to_string(),
-            num(result.frequencies_hz[k]),
-            num(result.angular_frequencies[k]),
-        ]);
-    }
-    out!(io, "{}", t.render());
+    out!(io, "{}", runs_report::modal_text(&run));
     if let Some(dir) = out {
         outln!(
             io,
@@ -742,7 +616,7 @@ fn modal_command(io: &mut Io, case: &Case, modes: usize, out: Option<&Path>) -> 
 
 fn init(io: &mut Io, preset: Preset, force: bool, file: Option<&Path>) -> Result<u8> {
     let text = match preset {
-        Preset::Paper => PAPER_CASE,
+        Preset::Paper => PAPER_CASE_TEXT,
     };
     match file {
         None => out!(io, "{text}"),
@@ -760,159 +634,34 @@ fn init(io: &mut Io, preset: Preset, force: bool, file: Option<&Path>) -> Result
     Ok(0)
 }
 
-fn describe_controller(case: &Case) -> String {
-    let c = &case.controller;
-    let gain = match c.gain {
-        Gain::Fixed(g) => format!("G = {}", num(g)),
-        Gain::Calibrated { voltage_limit } => {
-            format!("G calibrated to {} V peak", num(voltage_limit))
-        }
-    };
-    let clip = match c.saturation {
-        Some(limit) => format!(", clipped at ±{} V", num(limit)),
-        None => String::new(),
-    };
-    let dynamics = &case.response.dynamics;
-    let loop_line = if dynamics.is_ideal() {
-        String::new()
-    } else {
-        format!("\nloop: {}", dynamics.describe())
-    };
-    format!("control law: {}, {gain}{clip}{loop_line}", c.law)
-}
-
-fn verdict_words(stability: &Stability) -> String {
-    stability.describe()
-}
-
 fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> {
-    case.check(case.closed_loop_work())?;
-    let model = case.model()?;
     // Without --out no history is kept at all; with it, response.csv is streamed (constant
     // memory) and the figure drawn from a decimated copy.
-    let mut options = case.response;
-    options.record_history = false;
     let mut writer = match out {
-        Some(dir) => Some(ResponseWriter::create(
-            dir,
-            model.sensor_charge_rows.len(),
-            io.limits.output_bytes,
-        )?),
+        Some(dir) => {
+            case.check(case.closed_loop_work())?;
+            Some(ResponseWriter::create(
+                dir,
+                case.section.sensors.len(),
+                io.limits.output_bytes,
+            )?)
+        }
         None => None,
     };
-    let sink = writer
-        .as_mut()
-        .map(|w| w as &mut dyn crate::analysis::response::HistorySink);
-    let mut sim: Simulation =
-        simulate_into(&model, &case.controller, &options, sink).map_err(|e| case.locate(e))?;
+    let sink = writer.as_mut().map(|w| w as &mut dyn HistorySink);
+    let mut run = case.simulate_into(sink)?;
     if let (Some(dir), Some(writer)) = (out, writer) {
-        sim.history = writer.finish()?;
-        let title = format!(
-            "{} beam, L/h = {}, {}",
-            case.beam.theory,
-            num(case.aspect_ratio),
-            if case.tip_mass.is_some() {
-                "tip mass"
-            } else {
-                "no tip mass"
-            }
-        );
-        write_figure(&response_charts(&sim, &title), &dir.join("response"))?;
+        run.result.history = writer.finish()?;
+        write_figure(
+            &response_charts(&run.result, &response_title(&run.case)),
+            &dir.join("response"),
+        )?;
     }
-    let s = &sim.stability;
     if io.json {
-        print_json(
-            io,
-            json!({
-                "gain": sim.gain,
-                "peak_voltage": sim.peak_voltage,
-                "peak_voltage_time": sim.peak_voltage_time,
-                "peak_window": sim.peak_window,
-                "settling_time": sim.settling_time,
-                "settling": sim.settling,
-                "peak_voltage_error": sim.peak_voltage_error,
-                "peak_voltage_data_error": sim.peak_voltage_data_error,
-                "tip_deflection_error": sim.tip_deflection_error,
-                "stable": s.stable,
-                "max_real_eigenvalue": s.max_real_part,
-                "max_real_eigenvalue_error": s.max_real_part_error,
-                "verdict": s.verdict,
-                "verdict_basis": s.basis,
-                "growing_modes": s.growing_modes.len(),
-                "undecided_modes": s.undecided_modes,
-                "dynamics": case.response.dynamics,
-                "growing_tip_component": sim.growing_tip_component,
-                "law": case.controller.law.key(),
-                "theory": case.beam.theory.key(),
-                "method": sim.method,
-                "initial_tip_deflection": sim.initial_tip_deflection,
-                "horizon": sim.horizon,
-            }),
-        );
+        print_json(io, &run);
         return Ok(0);
     }
-    let mut t = Table::new(
-        format!("{}\n{}", describe(case), describe_controller(case)),
-        &["quantity", "value", "unit"],
-    );
-    t.row(vec!["gain G".into(), num(sim.gain), "V s/(N m rad)".into()]);
-    t.row(vec![
-        "peak |V(t)|".into(),
-        num(sim.peak_voltage),
-        "V".into(),
-    ]);
-    t.row(vec![
-        "  at t".into(),
-        num(sim.peak_voltage_time),
-        "s".into(),
-    ]);
-    t.row(vec![
-        "  searched on [0, T], T".into(),
-        num(sim.peak_window),
-        "s".into(),
-    ]);
-    t.row(vec![
-        "initial tip deflection W(L,0)".into(),
-        num(sim.initial_tip_deflection),
-        "m".into(),
-    ]);
-    t.row(vec![
-        "2 % settling time".into(),
-        match (sim.settling_time, sim.settling) {
-            (Some(ts), _) => num(ts),
-            (None, Settling::Never) => "never (a mode grows)".into(),
-            (None, Settling::Undecided) => {
-                "undecided (decay rates below their error bounds)".into()
-            }
-            (None, _) => format!("not settled within {} s", num(sim.horizon)),
-        },
-        if sim.settling_time.is_some() {
-            "s".into()
-        } else {
-            String::new()
-        },
-    ]);
-    t.row(vec!["closed loop".into(), verdict_words(s), String::new()]);
-    t.row(vec![
-        "largest Re(lambda)".into(),
-        format!("{} ± {}", num(s.max_real_part), num(s.max_real_part_error)),
-        "1/s".into(),
-    ]);
-    t.row(vec![
-        "least damped mode".into(),
-        format!(
-            "{} Hz, zeta = {}",
-            num(s.least_damped.frequency_hz),
-            num(s.least_damped.damping_ratio)
-        ),
-        String::new(),
-    ]);
-    t.row(vec![
-        "method".into(),
-        format!("{:?}", sim.method).to_lowercase(),
-        String::new(),
-    ]);
-    out!(io, "{}", t.render());
+    out!(io, "{}", runs_report::simulation_text(&run));
     if let Some(dir) = out {
         outln!(io, "wrote {}", dir.join("response.{csv,svg,png}").display());
     }
@@ -920,68 +669,54 @@ fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> 
 }
 
 fn stability_command(io: &mut Io, case: &Case) -> Result<u8> {
-    case.check(case.closed_loop_work())?;
-    let model = case.model()?;
-    let c = &case.controller;
-    // One set of plant modes, on the case's route, for the calibration and the loop.
-    let route = case.response.route;
-    let plant = crate::analysis::response::plant_modes(&model, &case.response)?;
-    let gain = match c.gain {
-        Gain::Fixed(g) => g,
-        Gain::Calibrated { voltage_limit } => {
-            calibrate_gain_with_modes(&model, &plant, c.law, voltage_limit, &case.response)
-                .map_err(|e| case.locate(with_calibration_hint(e, &model, voltage_limit)))?
-                .gain
+    let run = case.stability()?;
+    if io.json {
+        print_json(io, &run);
+    } else {
+        out!(io, "{}", runs_report::stability_text(&run));
+    }
+    Ok(0)
+}
+
+fn export_command(
+    io: &mut Io,
+    case: &Case,
+    (kind, coordinates): (LoopKind, Coordinates),
+    format: ExportFormat,
+    out: Option<&Path>,
+) -> Result<u8> {
+    let format = match format {
+        ExportFormat::Npz => runs_report::ExportFormat::Npz,
+        ExportFormat::Json => runs_report::ExportFormat::Json,
+        ExportFormat::Mat => {
+            return Err(Error::invalid(
+                "--format mat",
+                "MATLAB .mat files are not written: no maintained Rust crate writes them \
+                 (matfile only reads). Use --format json (MATLAB: jsondecode(fileread(F))) \
+                 or --format npz (Python: numpy.load; MATLAB: readNPY per array after \
+                 unzipping)",
+            ))
         }
     };
-    let law: ControlLaw = c.law;
-    let s = ClosedLoop::with_route(&model, &plant, law, gain, route)?.stability();
+    let run = case.state_space(kind, coordinates)?;
+    if let Some(path) = out {
+        runs_report::write_state_space(&run, format, path)?;
+    }
     if io.json {
-        print_json(
-            io,
-            json!({
-                "eigenvalues": s.eigenvalues,
-                "max_real_part": s.max_real_part,
-                "max_real_part_error": s.max_real_part_error,
-                "error_bounds": s.error_bounds,
-                "signs": s.signs,
-                "stable": s.stable,
-                "verdict": s.verdict,
-                "verdict_basis": s.basis,
-                "growing_modes": s.growing_modes.len(),
-                "undecided_modes": s.undecided_modes,
-                "dynamics": case.response.dynamics,
-                "least_stable_frequency_hz": s.least_stable.frequency_hz,
-                "least_damped_frequency_hz": s.least_damped.frequency_hz,
-                "least_damped_damping_ratio": s.least_damped.damping_ratio,
-                "gain": gain,
-            }),
-        );
+        if out.is_none() {
+            print_json(io, &run);
+        } else {
+            print_json(
+                io,
+                &serde_json::json!({ "out": out, "states": run.states.len() }),
+            );
+        }
         return Ok(0);
     }
-    let mut t = Table::new(
-        format!(
-            "{}\n{}, G = {}\nclosed loop: {}, largest Re(lambda) = {} ± {} 1/s at {} Hz",
-            describe(case),
-            describe_controller(case),
-            num(gain),
-            verdict_words(&s),
-            num(s.max_real_part),
-            num(s.max_real_part_error),
-            num(s.least_stable.frequency_hz)
-        ),
-        &["Re(lambda) (1/s)", "Im(lambda) (rad/s)", "f (Hz)", "zeta"],
-    );
-    for [re, im] in s.eigenvalues.iter().filter(|l| l[1] >= 0.0) {
-        let norm = (re * re + im * im).sqrt();
-        t.row(vec![
-            num(*re),
-            num(*im),
-            num(im / (2.0 * std::f64::consts::PI)),
-            num(-re / norm),
-        ]);
+    out!(io, "{}", runs_report::state_space_text(&run));
+    if let Some(path) = out {
+        outln!(io, "wrote {}", path.display());
     }
-    out!(io, "{}", t.render());
     Ok(0)
 }
 
@@ -1060,7 +795,7 @@ fn sweep_command(
     if io.json {
         print_json(
             io,
-            json!({
+            &json!({
                 "points": result.rows.len(),
                 "total_points": result.total_points,
                 "failed": failed,
@@ -1120,7 +855,7 @@ fn merge_command(io: &mut Io, dirs: &[PathBuf], out: &Path) -> Result<u8> {
     let merged = crate::study::sweep::merge(parts)?;
     write_sweep(&merged, out)?;
     if io.json {
-        print_json(io, json!({ "points": merged.rows.len(), "out": out }));
+        print_json(io, &json!({ "points": merged.rows.len(), "out": out }));
     } else {
         outln!(
             io,
@@ -1152,7 +887,7 @@ fn paper_command(
     use crate::study::paper::{run_paper, work_units, PaperOptions};
     let base = match case {
         Some(path) => case::load(path, set)?,
-        None => case::parse(PAPER_CASE, Path::new("cases/paper.toml (built in)"), set)?,
+        None => case::parse(PAPER_CASE_TEXT, Path::new(PAPER_CASE_NAME), set)?,
     };
     let base = ready(io, base);
     if meshes.is_empty() || meshes.contains(&0) {
@@ -1197,7 +932,7 @@ fn paper_command(
     if io.json {
         print_json(
             io,
-            json!({
+            &json!({
                 "out": out,
                 "files": crate::report::paper::FILES,
                 "figure4_points": study.figure4.rows.len(),

@@ -39,10 +39,43 @@ pub enum Error {
         /// What happened.
         detail: String,
     },
+    /// A matrix that must be symmetric positive definite (a stiffness or mass matrix, a
+    /// reduced pencil) is not, to working precision.
+    #[error("numerical failure in {stage}: matrix is not positive definite ({detail})")]
+    NotPositiveDefinite {
+        /// Which computation failed.
+        stage: &'static str,
+        /// What the factorisation said.
+        detail: String,
+    },
+    /// Computed eigenpairs failed their backward-error check `‖A v − λ v‖ / (‖A‖ ‖v‖)`.
+    #[error(
+        "numerical failure in {stage}: eigenpair residual {residual:.2e} exceeds {tolerance:.0e}"
+    )]
+    EigenResidual {
+        /// Which computation failed.
+        stage: &'static str,
+        /// The largest residual found.
+        residual: f64,
+        /// The accepted residual.
+        tolerance: f64,
+    },
+    /// A state matrix whose eigenvectors do not form a basis (infinite condition numbers):
+    /// its response has no modal form.
+    #[error("numerical failure in {stage}: defective state matrix ({detail})")]
+    Defective {
+        /// Which computation failed.
+        stage: &'static str,
+        /// Where (the gain).
+        detail: String,
+    },
+    /// The run was stopped (Ctrl-C) before it finished; nothing was written.
+    #[error("interrupted")]
+    Interrupted,
 }
 
-/// An error located in a case file.
-#[derive(Debug, Clone, PartialEq)]
+/// An error located in a case file. (`Debug` leaves out the file's text.)
+#[derive(Clone, PartialEq)]
 pub struct CaseError {
     /// The case file.
     pub file: PathBuf,
@@ -60,6 +93,20 @@ pub struct CaseError {
     /// The override the offending value came from, with its flag: `--set KEY=VALUE` or
     /// `--over KEY=VALUE`.
     pub from_override: Option<String>,
+}
+
+impl std::fmt::Debug for CaseError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CaseError")
+            .field("file", &self.file)
+            .field("key", &self.key)
+            .field("location", &self.location)
+            .field("span", &self.span)
+            .field("source", &format_args!("<{} bytes>", self.source.len()))
+            .field("rule", &self.rule)
+            .field("from_override", &self.from_override)
+            .finish()
+    }
 }
 
 impl std::fmt::Display for CaseError {

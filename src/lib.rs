@@ -4,7 +4,26 @@
 //! after Aldraihem, Wetherhold & Singh, *Distributed Control of Laminated Beams: Timoshenko
 //! Theory vs. Euler–Bernoulli Theory* (the paper; equation numbers refer to it).
 //!
-//! The pipeline, in the order data flows:
+//! ## From a case to a settling time
+//!
+//! ```
+//! // The paper's beam (or smartbeam::Case::load("cases/paper.toml")?), made shorter.
+//! let case = smartbeam::paper_case().with_set("example", &["beam.aspect_ratio=8".into()])?;
+//! let run = case.simulate()?;                 // the gain calibrated to 500 V peak
+//! assert_eq!(run.status, "settled");
+//! let settling = run.settling_time.expect("a stable loop settles");
+//! assert!(settling > 0.01 && settling < 0.1, "{settling} s");
+//! println!("{}", run.to_json());              // what `smartbeam simulate --json` prints
+//! # Ok::<(), smartbeam::Error>(())
+//! ```
+//!
+//! Every one-call analysis of a [`Case`] ([`runs`]) returns a [`Described`] result that
+//! carries the case's summary and a status: [`Case::section_properties`], [`Case::modal`],
+//! [`Case::frequencies`], [`Case::statics`], [`Case::simulate`], [`Case::stability`],
+//! [`Case::state_space`] (A, B, C, D for control toolboxes). Studies: [`study::sweep`],
+//! [`study::paper`].
+//!
+//! ## The pipeline, in the order data flows
 //!
 //! 1. [`material::Material`]: Table 1 (PVF2, PZT, Al) or user materials.
 //! 2. [`laminate::Laminate`] → [`laminate::Section`]: `I1, I3, EI, kGA, J1` and the
@@ -13,8 +32,16 @@
 //!    (eqs. 24, 26–28).
 //! 4. [`model::Model`]: the cantilever `M Δ″ + K Δ = D J1 V` with an optional
 //!    [`model::TipMass`], actuator vector `D`, output rows.
-//! 5. [`analysis`]: statics and modal analysis.
-//! 6. [`case`]: TOML case files → validated input; [`analytical`]: closed-form references.
+//! 5. [`analysis`]: statics, modes, the plant modes of the closed loop, the closed loop's
+//!    certified eigenvalues ([`analysis::closed_loop`]), its exact response
+//!    ([`analysis::response`]), the state-space model ([`analysis::state_space`]).
+//! 6. [`control`]: the laws (eqs. 21a, 21b) and the gain.
+//! 7. [`case`]: TOML case files → validated input; [`analytical`]: closed-form references.
+//! 8. [`study`]: sweeps and the paper's study; `report` (feature `cli`): tables, CSV,
+//!    figures; `cli` (feature `cli`): the command line.
+//!
+//! With `default-features = false` the crate is the numerical library alone (no clap,
+//! plotters, indicatif, miette, csv): case files, models, analyses, studies, serde results.
 //!
 //! DOFs: per node `(W, φ)`, deflection (m) and rotation about +y (rad) with `u = zφ`;
 //! node 0 is clamped and removed, node `i` has `W` at `2(i−1)` and `φ` at `2(i−1)+1`.
@@ -25,21 +52,28 @@
 
 pub mod analysis;
 pub mod analytical;
-pub mod band_lu;
-pub mod banded;
+pub(crate) mod band_lu;
+pub(crate) mod banded;
 pub mod budget;
 pub mod case;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod control;
 pub mod dynamics;
 pub mod element;
 pub mod error;
 pub mod laminate;
-pub mod linalg;
+pub(crate) mod linalg;
 pub mod material;
 pub mod model;
+#[cfg(feature = "cli")]
 pub mod report;
+pub mod runs;
 pub mod study;
-pub mod text;
+pub(crate) mod text;
 
+pub use analysis::state_space::{Coordinates, LoopKind, StateSpace};
+pub use analysis::statics::StaticLoad;
+pub use case::Case;
 pub use error::{Error, Result};
+pub use runs::{paper_case, CaseSummary, Described};

@@ -16,9 +16,9 @@ use crate::error::{Error, Result};
 
 /// Cholesky factor `L` of a symmetric positive-definite matrix (`A = L Lᵀ`).
 pub fn cholesky_lower(a: MatRef<'_, f64>, stage: &'static str) -> Result<Mat<f64>> {
-    let llt = a.llt(Side::Lower).map_err(|e| Error::Numerical {
+    let llt = a.llt(Side::Lower).map_err(|e| Error::NotPositiveDefinite {
         stage,
-        detail: format!("matrix is not positive definite ({e:?})"),
+        detail: format!("{e:?}"),
     })?;
     Ok(llt.L().to_owned())
 }

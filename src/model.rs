@@ -77,6 +77,30 @@ pub struct Beam {
     pub elements: usize,
 }
 
+impl Beam {
+    /// A beam of `elements` elements whose length is `aspect_ratio` times the laminate's
+    /// total thickness: `L = (L/h) h`.
+    ///
+    /// ```
+    /// use smartbeam::{element::Theory, model::Beam};
+    /// let laminate = &smartbeam::paper_case().laminate;
+    /// let beam = Beam::from_aspect_ratio(Theory::Timoshenko, laminate, 10.0, 10);
+    /// assert!((beam.length - 10.0 * 3.72e-3).abs() < 1e-12 * beam.length);
+    /// ```
+    pub fn from_aspect_ratio(
+        theory: Theory,
+        laminate: &crate::laminate::Laminate,
+        aspect_ratio: f64,
+        elements: usize,
+    ) -> Beam {
+        Beam {
+            theory,
+            length: aspect_ratio * laminate.thickness(),
+            elements,
+        }
+    }
+}
+
 /// The assembled cantilever model.
 #[derive(Debug, Clone)]
 pub struct Model {

@@ -27,28 +27,35 @@ fn scratch(name: &str) -> PathBuf {
 #[test]
 fn section_json_has_the_documented_keys() {
     let v = json(&["section", "cases/paper.toml", "--json"]);
+    // I1, I3, EI, kGA, J1 under their physical names, with the case and the status.
+    let s = &v["section"];
     for key in [
-        "I1",
-        "I3",
-        "EI",
-        "kGA",
-        "J1",
+        "mass_per_length",
+        "rotary_inertia",
+        "bending_stiffness",
+        "shear_stiffness",
+        "actuation_coefficient",
+        "shear_correction",
         "thickness",
         "width",
-        "mass_per_length",
     ] {
-        assert!(v[key].as_f64().is_some(), "missing {key}");
+        assert!(s[key].as_f64().is_some(), "missing section.{key}");
     }
-    assert_eq!(v["sensors"].as_array().unwrap().len(), 2);
-    assert!((v["width"].as_f64().unwrap() - 7.44e-3).abs() < 1e-15);
+    assert_eq!(s["sensors"].as_array().unwrap().len(), 2);
+    assert_eq!(v["sensor_capacitances"].as_array().unwrap().len(), 2);
+    assert!((s["width"].as_f64().unwrap() - 7.44e-3).abs() < 1e-15);
+    assert_eq!(v["status"], "ok");
+    assert_eq!(v["case"]["elements"], 10);
+    assert_eq!(v["case"]["stack"][1]["material"], "PZT");
 }
 
 #[test]
 fn static_json_gives_the_exact_tip_deflection() {
     let s = json(&["section", "cases/paper.toml", "--json"]);
+    let s = &s["section"];
     let (ei, kga, h) = (
-        s["EI"].as_f64().unwrap(),
-        s["kGA"].as_f64().unwrap(),
+        s["bending_stiffness"].as_f64().unwrap(),
+        s["shear_stiffness"].as_f64().unwrap(),
         s["thickness"].as_f64().unwrap(),
     );
     let v = json(&["static", "cases/paper.toml", "--tip-load", "2.0", "--json"]);

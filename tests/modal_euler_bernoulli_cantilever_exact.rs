@@ -105,7 +105,11 @@ fn mode_shapes_are_mass_normalised_eigenpairs_on_fine_meshes() {
         );
         for (a, xa) in result.mode_shapes.iter().enumerate() {
             for (b, xb) in result.mode_shapes.iter().enumerate() {
-                let m = smartbeam::linalg::quadratic_form(model.mass.as_ref(), xa, xb);
+                let n = xa.len();
+                let m: f64 = (0..n)
+                    .flat_map(|i| (0..n).map(move |j| (i, j)))
+                    .map(|(i, j)| xa[i] * model.mass[(i, j)] * xb[j])
+                    .sum();
                 let expected = if a == b { 1.0 } else { 0.0 };
                 assert!((m - expected).abs() < 1e-9, "{theory} ΦᵀMΦ[{a}][{b}] = {m}");
             }

@@ -9,7 +9,6 @@ mod common;
 
 use common::{paper_model, paper_tip_mass};
 use smartbeam::element::Theory;
-use smartbeam::linalg::cholesky_lower;
 
 #[test]
 fn mass_and_stiffness_are_symmetric_and_positive_definite() {
@@ -24,7 +23,10 @@ fn mass_and_stiffness_are_symmetric_and_positive_definite() {
                         assert!((matrix[(i, j)] - matrix[(j, i)]).abs() <= 1e-14 * scale);
                     }
                 }
-                cholesky_lower(matrix.as_ref(), "test").expect("positive definite");
+                matrix
+                    .as_ref()
+                    .llt(faer::Side::Lower)
+                    .expect("positive definite");
             }
         }
     }

@@ -407,11 +407,10 @@ impl ClosedLoop {
         };
         let eigen_residual = diagnostics.iter().map(|d| d.0).fold(0.0, f64::max);
         if eigen_residual.is_nan() || eigen_residual > EIGEN_RESIDUAL_TOLERANCE {
-            return Err(Error::Numerical {
+            return Err(Error::EigenResidual {
                 stage: "closed-loop eigenvalues (secular equation)",
-                detail: format!(
-                    "eigenpair residual {eigen_residual:.2e} exceeds {EIGEN_RESIDUAL_TOLERANCE:.0e}"
-                ),
+                residual: eigen_residual,
+                tolerance: EIGEN_RESIDUAL_TOLERANCE,
             });
         }
         let eigenvalues: Vec<c64> = roots.iter().map(Root::value).collect();
@@ -597,11 +596,10 @@ impl ClosedLoop {
             eigen_residual = eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
         }
         if eigen_residual.is_nan() || eigen_residual > EIGEN_RESIDUAL_TOLERANCE {
-            return Err(Error::Numerical {
+            return Err(Error::EigenResidual {
                 stage: "closed-loop eigen-decomposition",
-                detail: format!(
-                    "eigenpair residual {eigen_residual:.2e} exceeds {EIGEN_RESIDUAL_TOLERANCE:.0e}"
-                ),
+                residual: eigen_residual,
+                tolerance: EIGEN_RESIDUAL_TOLERANCE,
             });
         }
         // Left eigenvectors and first-order error bounds: |δλ| ≤ κ η.
@@ -643,12 +641,9 @@ impl ClosedLoop {
             .map(|(condition, eta)| ERROR_BOUND_SAFETY * condition * eta.max(floor))
             .collect();
         if error_bounds.iter().any(|b| !b.is_finite()) {
-            return Err(Error::Numerical {
+            return Err(Error::Defective {
                 stage: "closed-loop eigen-decomposition",
-                detail: format!(
-                    "eigenvalue condition numbers are not finite at G = {gain:e} (defective \
-                     state matrix)"
-                ),
+                detail: format!("eigenvalue condition numbers are not finite at G = {gain:e}"),
             });
         }
         let (signs, basis) = decide_signs(

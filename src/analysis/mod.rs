@@ -8,4 +8,5 @@ pub mod plant_modes;
 pub mod regularised;
 pub mod response;
 pub mod secular;
+pub mod state_space;
 pub mod statics;

@@ -119,11 +119,10 @@ pub fn modal(model: &Model, shapes: usize) -> Result<ModalResult> {
             mode_shapes.push(shape);
         }
         if max_residual > RESIDUAL_TOLERANCE {
-            return Err(Error::Numerical {
+            return Err(Error::EigenResidual {
                 stage: "modal analysis",
-                detail: format!(
-                    "eigenpair residual {max_residual:.2e} exceeds {RESIDUAL_TOLERANCE:.0e}"
-                ),
+                residual: max_residual,
+                tolerance: RESIDUAL_TOLERANCE,
             });
         }
     }

@@ -6,6 +6,7 @@ pub mod paper;
 pub mod plot;
 pub mod regularised;
 pub mod response;
+pub mod runs;
 pub mod sweep;
 pub mod table;
 

@@ -2,120 +2,31 @@
 
 use std::path::Path;
 
-use crate::analysis::closed_loop::Verdict;
 use crate::error::Result;
 use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::{csv_number, csv_string, write_atomic};
-use crate::study::sweep::{Compare, Outcome, PointResult, SweepResult, TIP_MASS_AXIS};
+use crate::study::sweep::{Compare, Outcome, PointResult, SweepResult};
+use crate::study::sweep_columns::Cell;
 
-/// Column names of `sweep.csv`.
-pub fn sweep_header(result: &SweepResult) -> Vec<String> {
-    let mut header: Vec<String> = result
-        .spec
-        .axes
-        .iter()
-        .filter(|a| a.key != TIP_MASS_AXIS)
-        .map(|a| a.key.clone())
-        .collect();
-    header.push("tip_mass".into());
-    let rest: &[&str] = match result.spec.compare {
-        Compare::Theory => &[
-            "gain_euler_bernoulli",
-            "gain_timoshenko",
-            "settling_time_euler_bernoulli",
-            "settling_time_timoshenko",
-            "settling_ratio",
-            "stable_euler_bernoulli",
-            "stable_timoshenko",
-            "verdict_euler_bernoulli",
-            "verdict_timoshenko",
-            "peak_time_euler_bernoulli",
-            "peak_time_timoshenko",
-            "peak_frequency_euler_bernoulli",
-            "peak_frequency_timoshenko",
-        ],
-        Compare::Nothing => &[
-            "gain",
-            "peak_voltage",
-            "settling_time",
-            "stable",
-            "verdict",
-            "peak_time",
-            "peak_frequency",
-        ],
-    };
-    header.extend(rest.iter().map(|s| s.to_string()));
-    header.push("status".into());
-    header
-}
+pub use crate::study::sweep_columns::sweep_header;
 
-/// The verdict as a CSV word: `stable`, `marginal`, `unstable`, `undecided`.
-fn verdict_key(verdict: Verdict) -> String {
-    match verdict {
-        Verdict::AsymptoticallyStable => "stable",
-        Verdict::Marginal => "marginal",
-        Verdict::Unstable => "unstable",
-        Verdict::Undecided => "undecided",
+/// A cell as written into `sweep.csv`: numbers in shortest round-trip form, nothing where a
+/// value does not exist.
+fn csv_cell(cell: &Cell) -> String {
+    match cell {
+        Cell::Axis(v) => v.text(),
+        Cell::Number(v) => csv_number(*v),
+        Cell::Flag(b) => b.to_string(),
+        Cell::Word(w) => w.clone(),
+        Cell::Empty => String::new(),
     }
-    .to_string()
 }
 
 fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<String> {
-    let mut cells: Vec<String> = result
-        .spec
-        .axes
+    crate::study::sweep_columns::row_cells(result, row)
         .iter()
-        .zip(&row.values)
-        .filter(|(a, _)| a.key != TIP_MASS_AXIS)
-        .map(|(_, v)| v.text())
-        .collect();
-    cells.push(if row.tip_mass { "on" } else { "off" }.into());
-    let flag = |b: bool| if b { "true" } else { "false" }.to_string();
-    match (&row.outcome, result.spec.compare) {
-        (
-            Outcome::Compared {
-                euler_bernoulli: e,
-                timoshenko: t,
-            },
-            _,
-        ) => {
-            cells.extend([
-                csv_number(Some(e.gain)),
-                csv_number(Some(t.gain)),
-                csv_number(e.settling_time),
-                csv_number(t.settling_time),
-                csv_number(row.settling_ratio()),
-                flag(e.stable),
-                flag(t.stable),
-                verdict_key(e.verdict),
-                verdict_key(t.verdict),
-                csv_number(Some(e.peak_time)),
-                csv_number(Some(t.peak_time)),
-                csv_number(e.peak_frequency),
-                csv_number(t.peak_frequency),
-                "ok".into(),
-            ]);
-        }
-        (Outcome::Single(s), _) => {
-            cells.extend([
-                csv_number(Some(s.gain)),
-                csv_number(Some(s.peak_voltage)),
-                csv_number(s.settling_time),
-                flag(s.stable),
-                verdict_key(s.verdict),
-                csv_number(Some(s.peak_time)),
-                csv_number(s.peak_frequency),
-                "ok".into(),
-            ]);
-        }
-        (Outcome::Failed(_) | Outcome::Refused(_), _) => {
-            // every result column empty: all but the axes, tip_mass and status
-            let empty = sweep_header(result).len() - cells.len() - 1;
-            cells.extend(std::iter::repeat_n(String::new(), empty));
-            cells.push(row.outcome.status());
-        }
-    }
-    cells
+        .map(csv_cell)
+        .collect()
 }
 
 /// The cells of `sweep.csv`, one row per point (the columns of [`sweep_header`]).

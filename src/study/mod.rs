@@ -4,3 +4,4 @@ pub mod claims;
 pub mod paper;
 pub mod regularisations;
 pub mod sweep;
+pub mod sweep_columns;

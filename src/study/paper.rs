@@ -340,10 +340,7 @@ pub fn run_paper(
         .par_iter()
         .map(|&(elements, tip_mass, law)| {
             if interrupted() {
-                return Err(Error::Numerical {
-                    stage: "paper study",
-                    detail: "interrupted".into(),
-                });
+                return Err(Error::Interrupted);
             }
             let case = timoshenko_beam_under(base, a, tip_mass, law, elements)?;
             case.check(crate::budget::Work::ClosedLoop {

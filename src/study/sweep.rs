@@ -536,10 +536,7 @@ pub fn run_sweep(
         .into_par_iter()
         .map(|(index, values, case)| {
             if interrupted() {
-                return Err(Error::Numerical {
-                    stage: "sweep",
-                    detail: "interrupted".into(),
-                });
+                return Err(Error::Interrupted);
             }
             let (tip_mass, outcome) = match &case {
                 Ok(case) => (

@@ -1,0 +1,496 @@
+"""smartbeam: laminated piezoelectric ("smart") beams, Timoshenko vs Euler-Bernoulli.
+
+Models, statics, modes, active vibration control and state-space export, computed by the
+smartbeam Rust library (the same numbers as the ``smartbeam`` command line).
+
+>>> import smartbeam as sb
+>>> case = sb.paper_case()                      # or sb.load("cases/paper.toml", set={...})
+>>> run = case.simulate()
+>>> run.settling_time, run.peak_voltage         # doctest: +SKIP
+>>> sys = case.state_space(loop="open").to_control()   # a python-control StateSpace
+
+Every result carries the inputs that produced it (``.case``, a dict: stack, voltage limit,
+tip mass, initial ratio, mesh, fingerprint) and its ``.status``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _native
+
+__version__ = _native.__version__
+
+__all__ = [
+    "Case",
+    "load",
+    "paper_case",
+    "from_dict",
+    "from_toml",
+    "sweep",
+    "SmartbeamError",
+    "InputError",
+    "NumericalError",
+    "Result",
+    "Section",
+    "Modes",
+    "Statics",
+    "Simulation",
+    "History",
+    "Stability",
+    "StateSpace",
+]
+
+
+# --------------------------------------------------------------------------- errors
+
+
+class SmartbeamError(Exception):
+    """Any error raised by smartbeam. ``details`` holds what the library said."""
+
+    def __init__(self, message: str, details: Optional[Dict[str, Any]] = None):
+        super().__init__(message)
+        self.details: Dict[str, Any] = details or {}
+        self.message = message
+
+    @property
+    def key(self) -> Optional[str]:
+        """The case key of the offending value (``beam.elements``), when known."""
+        return self.details.get("key")
+
+    @property
+    def rule(self) -> Optional[str]:
+        """The rule that was broken, in words."""
+        return self.details.get("rule")
+
+    @property
+    def file(self) -> Optional[str]:
+        """The case file (or the name of an in-memory case)."""
+        return self.details.get("file")
+
+    @property
+    def line(self) -> Optional[int]:
+        """1-based line of the offending text in the case file, when known."""
+        return self.details.get("line")
+
+    @property
+    def column(self) -> Optional[int]:
+        """1-based column of the offending text, when known."""
+        return self.details.get("column")
+
+
+class InputError(SmartbeamError, ValueError):
+    """Bad input: a case file, key or value that breaks a rule (the CLI's exit code 2)."""
+
+
+class NumericalError(SmartbeamError, RuntimeError):
+    """A computation that failed or could not be certified accurate (the CLI's exit 1)."""
+
+
+def _raise(error: Exception) -> None:
+    args = error.args
+    details: Dict[str, Any] = {}
+    if len(args) == 2 and isinstance(args[1], str):
+        try:
+            details = json.loads(args[1])
+        except ValueError:
+            details = {}
+    message = args[0] if args else str(error)
+    if isinstance(error, ValueError):
+        raise InputError(message, details) from None
+    raise NumericalError(message, details) from None
+
+
+def _call(fn, *args, **kwargs):
+    try:
+        return fn(*args, **kwargs)
+    except (ValueError, RuntimeError) as error:
+        if type(error) in (ValueError, RuntimeError):
+            _raise(error)
+        raise
+
+
+# --------------------------------------------------------------------------- results
+
+
+def _arrays(raw: Mapping[str, Any]) -> Dict[str, np.ndarray]:
+    out = {}
+    for name, (data, shape) in raw.items():
+        out[name] = np.frombuffer(data, dtype="<f8").reshape(shape)
+    return out
+
+
+class Result:
+    """A result: attribute access to the library's fields, plus ``case`` and ``status``.
+
+    ``as_dict()`` is the same object the command line's ``--json`` prints.
+    """
+
+    def __init__(self, data: Dict[str, Any]):
+        self._data = data
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self._data[name]
+        except KeyError:
+            raise AttributeError(
+                f"{type(self).__name__} has no field {name!r}; fields: {sorted(self._data)}"
+            ) from None
+
+    def __dir__(self) -> Iterable[str]:
+        return list(super().__dir__()) + list(self._data)
+
+    @property
+    def case(self) -> Dict[str, Any]:
+        """The inputs that produced this result (stack, mesh, controller, fingerprint)."""
+        return self._data["case"]
+
+    @property
+    def status(self) -> str:
+        """One word on the outcome (``ok``, ``settled``, ``asymptotically_stable``, ...)."""
+        return self._data["status"]
+
+    def as_dict(self) -> Dict[str, Any]:
+        """The result as plain data (the CLI's ``--json``)."""
+        return self._data
+
+    def __repr__(self) -> str:
+        case = self._data.get("case", {})
+        return (
+            f"<{type(self).__name__} {self._data.get('status')}: {case.get('theory')} beam, "
+            f"L/h = {case.get('aspect_ratio')}, {case.get('elements')} elements>"
+        )
+
+
+class Section(Result):
+    """Section properties (paper eqs. 8-9, 14, 20): ``section`` holds I1, I3, EI, kGA, J1
+    under their physical names (``mass_per_length``, ``bending_stiffness``, ...)."""
+
+
+class Modes(Result):
+    """Natural frequencies (``frequencies_hz``, ``angular_frequencies``) and, when asked
+    for, the mass-normalised shapes at the nodes (``x``, ``deflection``, ``rotation``)."""
+
+    def __init__(self, data: Dict[str, Any]):
+        super().__init__(data)
+        self.frequencies_hz = np.asarray(data["frequencies_hz"], dtype=float)
+        self.angular_frequencies = np.asarray(data["angular_frequencies"], dtype=float)
+        shapes = data.get("mode_shapes") or []
+        if shapes:
+            self.x = np.asarray(shapes[0]["x"], dtype=float)
+            self.deflection = np.array([s["deflection"] for s in shapes], dtype=float)
+            self.rotation = np.array([s["rotation"] for s in shapes], dtype=float)
+        else:
+            self.x = self.deflection = self.rotation = None
+
+
+class Statics(Result):
+    """Static response: ``tip_deflection`` (m), ``tip_rotation`` (rad), ``tip_slope``,
+    ``sensor_charges`` (C), ``sensor_voltages`` (V), the nodal ``shape``."""
+
+
+class History:
+    """Sampled time histories (NumPy arrays of one length): ``t`` (s), ``tip_deflection``
+    (m), ``tip_rotation`` (rad), ``voltage`` (V), ``energy`` (J), ``energy_rate`` (W), and
+    ``sensor_voltages`` / ``sensor_currents`` (one row per sensor)."""
+
+    def __init__(self, arrays: Dict[str, np.ndarray]):
+        self.t = arrays["t"]
+        self.tip_deflection = arrays["tip_deflection"]
+        self.tip_rotation = arrays["tip_rotation"]
+        self.voltage = arrays["voltage"]
+        self.energy = arrays["energy"]
+        self.energy_rate = arrays["energy_rate"]
+        self.sensor_voltages = arrays["sensor_voltages"]
+        self.sensor_currents = arrays["sensor_currents"]
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def __repr__(self) -> str:
+        end = self.t[-1] if len(self.t) else 0.0
+        return f"<History {len(self.t)} samples on [0, {end:.6g}] s>"
+
+
+class Simulation(Result):
+    """The closed-loop response from the paper's initial condition: ``gain``,
+    ``peak_voltage`` (V), ``settling_time`` (s, None when it does not settle), ``settling``,
+    ``stable``, ``stability`` (dict), and ``history`` (a :class:`History`, or None)."""
+
+    def __init__(self, data: Dict[str, Any], arrays: Dict[str, np.ndarray]):
+        data = dict(data)
+        data.pop("history", None)
+        super().__init__(data)
+        self.history: Optional[History] = History(arrays) if arrays else None
+
+    @property
+    def stable(self) -> bool:
+        """Whether the linear loop is asymptotically stable (certified)."""
+        return bool(self._data["stability"]["stable"])
+
+
+class Stability(Result):
+    """Closed-loop eigenvalues at the case's gain: ``eigenvalues`` (complex array, 1/s),
+    ``max_real_part``, ``stable``, ``verdict``, ``error_bounds``, ``gain``."""
+
+    def __init__(self, data: Dict[str, Any]):
+        super().__init__(data)
+        pairs = np.asarray(data["eigenvalues"], dtype=float).reshape(-1, 2)
+        self.eigenvalues = pairs[:, 0] + 1j * pairs[:, 1]
+        self.error_bounds = np.asarray(data["error_bounds"], dtype=float)
+
+
+class StateSpace(Result):
+    """The linear model ``x' = A x + B u``, ``y = C x + D u`` with named signals.
+
+    ``A, B, C, D`` and ``x0`` (the paper's initial state in the same coordinates) are NumPy
+    arrays; ``states``, ``inputs`` (``voltage``, ``tip_load``) and ``outputs``
+    (``tip_deflection``, ``tip_rotation``, ``sensorK_charge``, ``sensorK_voltage``,
+    ``feedback_rate``, ``voltage``) are lists of names. The closed loop is
+    ``V = -G * feedback_rate + voltage`` (the input).
+    """
+
+    def __init__(self, data: Dict[str, Any], arrays: Dict[str, np.ndarray]):
+        super().__init__(data)
+        self.A = arrays["A"]
+        self.B = arrays["B"]
+        self.C = arrays["C"]
+        self.D = arrays["D"]
+        self.x0 = arrays["x0"]
+        self.states = list(data["states"])
+        self.inputs = list(data["inputs"])
+        self.outputs = list(data["outputs"])
+
+    def to_control(self, name: Optional[str] = None):
+        """The model as a python-control ``StateSpace`` with these signal names."""
+        try:
+            import control  # type: ignore
+        except ImportError:
+            raise ImportError(
+                "StateSpace.to_control() needs python-control: pip install control "
+                "(or pip install 'smartbeam[control]')"
+            ) from None
+        kind = self._data.get("kind", "open")
+        return control.ss(
+            self.A,
+            self.B,
+            self.C,
+            self.D,
+            states=self.states,
+            inputs=self.inputs,
+            outputs=self.outputs,
+            name=name or f"smartbeam_{kind}_loop",
+        )
+
+
+# --------------------------------------------------------------------------- cases
+
+
+def _value_text(value: Any) -> str:
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        return repr(float(value))
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_value_text(v) for v in value) + "]"
+    raise InputError(
+        f"{value!r}: an override value must be a number, a string, a bool, a list or None",
+        {"rule": "unsupported value type"},
+    )
+
+
+def _overrides(set: Optional[Mapping[str, Any]]) -> list:
+    if not set:
+        return []
+    return [f"{key}={_value_text(value)}" for key, value in set.items()]
+
+
+class Case:
+    """A validated case: one beam, its controller and its settings.
+
+    Make one with :func:`load`, :func:`paper_case`, :func:`from_dict` or :func:`from_toml`.
+    """
+
+    def __init__(self, native: "_native.NativeCase"):
+        self._native = native
+
+    def __repr__(self) -> str:
+        s = self.summary()
+        return (
+            f"<smartbeam.Case {s['file']}: {s['theory']} beam, L/h = {s['aspect_ratio']:g}, "
+            f"{s['elements']} elements>"
+        )
+
+    def summary(self) -> Dict[str, Any]:
+        """What results of this case carry of it (stack, mesh, controller, ...)."""
+        return json.loads(self._native.summary())
+
+    def with_set(self, set: Mapping[str, Any]) -> "Case":
+        """The same case with more overrides (``{"beam.elements": 20}``)."""
+        return Case(_call(self._native.with_set, _overrides(set)))
+
+    def section(self) -> Section:
+        """Section properties I1, I3, EI, kGA, J1 and the sensor constants."""
+        return Section(json.loads(_call(self._native.section)))
+
+    def modal(self, modes: int = 6, shapes: bool = True) -> Modes:
+        """The lowest ``modes`` natural frequencies, with mode shapes unless ``shapes=False``."""
+        return Modes(json.loads(_call(self._native.modal, int(modes), bool(shapes))))
+
+    def statics(self, tip_load: Optional[float] = None, voltage: Optional[float] = None) -> Statics:
+        """The static response to a tip load ``P`` (N) or an actuator voltage ``V`` (V)."""
+        return Statics(json.loads(_call(self._native.statics, tip_load, voltage)))
+
+    def simulate(self, history: bool = True) -> Simulation:
+        """The closed-loop response from the paper's initial condition (gain calibrated as
+        the case says), with its time histories unless ``history=False``."""
+        data, arrays = _call(self._native.simulate, bool(history))
+        return Simulation(json.loads(data), _arrays(arrays))
+
+    def stability(self) -> Stability:
+        """Closed-loop eigenvalues and the certified stability verdict."""
+        return Stability(json.loads(_call(self._native.stability)))
+
+    def state_space(
+        self,
+        loop: str = "closed",
+        inputs: Optional[Sequence[str]] = None,
+        outputs: Optional[Sequence[str]] = None,
+        coordinates: str = "modal",
+    ) -> StateSpace:
+        """The linear state-space model of the open or closed loop.
+
+        ``inputs`` / ``outputs`` select signals by name (default: all). ``coordinates`` is
+        ``"modal"`` (the solvers' mass-normalised modal coordinates) or ``"physical"``
+        (nodal W, phi and their rates).
+        """
+        data, arrays = _call(self._native.state_space, loop, coordinates)
+        system = StateSpace(json.loads(data), _arrays(arrays))
+        return _select(system, inputs, outputs)
+
+
+def _select(system: StateSpace, inputs, outputs) -> StateSpace:
+    def indices(wanted, names, what):
+        if wanted is None:
+            return list(range(len(names)))
+        if isinstance(wanted, str):
+            wanted = [wanted]
+        unknown = [w for w in wanted if w not in names]
+        if unknown:
+            raise InputError(
+                f"{what}: unknown signal(s) {unknown}; the model has {names}",
+                {"key": what, "rule": f"must be among {names}"},
+            )
+        return [names.index(w) for w in wanted]
+
+    i = indices(inputs, system.inputs, "inputs")
+    o = indices(outputs, system.outputs, "outputs")
+    data = dict(system.as_dict())
+    data["inputs"] = [system.inputs[k] for k in i]
+    data["outputs"] = [system.outputs[k] for k in o]
+    arrays = {
+        "A": system.A,
+        "B": system.B[:, i],
+        "C": system.C[o, :],
+        "D": system.D[np.ix_(o, i)],
+        "x0": system.x0,
+    }
+    return StateSpace(data, arrays)
+
+
+def load(path: Union[str, "os.PathLike[str]"], set: Optional[Mapping[str, Any]] = None) -> Case:
+    """Reads and validates a case file, with optional overrides
+    (``set={"beam.aspect_ratio": 12, "tip_mass": None}``)."""
+    import os
+
+    return Case(_call(_native.load, os.fspath(path), _overrides(set)))
+
+
+def paper_case(set: Optional[Mapping[str, Any]] = None) -> Case:
+    """The paper's beam (PVF2/PZT/Al/PZT/PVF2, L/h = 10, tip sphere, 500 V), built in."""
+    return Case(_call(_native.paper_case, _overrides(set)))
+
+
+def from_toml(text: str, name: str = "<string>", set: Optional[Mapping[str, Any]] = None) -> Case:
+    """A case from the text of a case file."""
+    return Case(_call(_native.from_toml, text, name, _overrides(set)))
+
+
+def from_dict(
+    tables: Mapping[str, Any], name: str = "<dict>", set: Optional[Mapping[str, Any]] = None
+) -> Case:
+    """A case from a dict with the case file's tables and keys, e.g.
+    ``{"laminate": {"width_ratio": 2, "layers": [...]}, "beam": {"aspect_ratio": 10}}``."""
+
+    def plain(value):
+        if isinstance(value, Mapping):
+            return {str(k): plain(v) for k, v in value.items()}
+        if isinstance(value, (list, tuple, np.ndarray)):
+            return [plain(v) for v in value]
+        if isinstance(value, np.generic):
+            return value.item()
+        return value
+
+    return Case(_call(_native.from_json, json.dumps(plain(tables)), name, _overrides(set)))
+
+
+# --------------------------------------------------------------------------- sweeps
+
+
+def _axis_text(key: str, values: Any) -> str:
+    if isinstance(values, str):
+        return f"{key}={values}"
+    items = list(np.asarray(values).tolist()) if isinstance(values, np.ndarray) else list(values)
+    if not items:
+        raise InputError(f"over: {key} has no values", {"key": key, "rule": "give at least one value"})
+    words = []
+    for v in items:
+        if isinstance(v, bool):
+            words.append("true" if v else "false")
+        elif isinstance(v, (int, float)):
+            if isinstance(v, float) and not math.isfinite(v):
+                raise InputError(
+                    f"over: {key} = {v}: values must be finite",
+                    {"key": key, "rule": "must be finite"},
+                )
+            words.append(repr(v))
+        else:
+            words.append(str(v))
+    return f"{key}={','.join(words)}"
+
+
+def sweep(
+    case: Case,
+    over: Mapping[str, Any],
+    compare: Optional[str] = None,
+    threads: Optional[int] = None,
+) -> Dict[str, Any]:
+    """Runs ``case`` over a grid (first axis slowest), in parallel in Rust with the GIL
+    released; Ctrl-C stops it between points (``KeyboardInterrupt``).
+
+    ``over`` maps case keys to values (``{"beam.aspect_ratio": np.arange(5, 50.5, 0.5)}``;
+    ``"tip_mass": ["off", "on"]``); ``compare="theory"`` runs each point with both theories.
+    Returns the columns of ``sweep.csv`` as a dict of arrays (float arrays with NaN where a
+    value does not exist; lists for words and flags), so ``pandas.DataFrame(result)`` works.
+    """
+    axes = [_axis_text(key, values) for key, values in over.items()]
+    summary, columns = _call(case._native.sweep, axes, compare, threads)
+    out: Dict[str, Any] = {}
+    for name, value in columns:
+        if isinstance(value, bytes):
+            out[name] = np.frombuffer(value, dtype="<f8")
+        elif all(isinstance(v, bool) for v in value):
+            out[name] = np.array(value, dtype=bool)
+        else:
+            out[name] = np.array(value, dtype=object)
+    return out

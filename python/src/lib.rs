@@ -1,0 +1,448 @@
+//! `smartbeam._native`: the Python module's thin shell over the smartbeam library.
+//!
+//! Every analysis returns `(json, arrays)`: the JSON of the library's self-describing result
+//! (the same `serde_json` the command line's `--json` prints) and, for the large series, a
+//! dict of little-endian float64 bytes that the Python layer views as NumPy arrays without
+//! a copy or a parse. Errors are raised as `ValueError` (input) or `RuntimeError` (numerical
+//! failure) whose second argument is a JSON object with the key, file, line, column and
+//! rule; `smartbeam/__init__.py` turns them into its typed exceptions. Long calls release
+//! the GIL.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyBytes;
+
+use smartbeam::analysis::response::TimeHistory;
+use smartbeam::case::{self, OverrideLayer};
+use smartbeam::study::sweep::{run_sweep, Axis, Compare, SweepSpec};
+use smartbeam::study::sweep_columns::{columns, Cell};
+use smartbeam::{Coordinates, Error, LoopKind, StaticLoad};
+
+/// Where overrides given from Python are said to come from in messages.
+const ORIGIN: &str = "set";
+
+/// The error as a Python exception: `(message, details_json)`.
+fn to_py(error: Error) -> PyErr {
+    let mut details = serde_json::json!({
+        "kind": if error.is_input_error() { "input" } else { "numerical" },
+        "message": error.to_string(),
+    });
+    match &error {
+        Error::Invalid { key, rule } => {
+            details["key"] = key.clone().into();
+            details["rule"] = rule.clone().into();
+        }
+        Error::Case(c) => {
+            details["key"] = c.key.clone().into();
+            details["rule"] = c.rule.clone().into();
+            details["file"] = c.file.display().to_string().into();
+            if let Some((line, column)) = c.location {
+                details["line"] = line.into();
+                details["column"] = column.into();
+            }
+            details["override"] = c.from_override.clone().into();
+        }
+        Error::Io { path, message } => {
+            details["file"] = path.display().to_string().into();
+            details["rule"] = message.clone().into();
+        }
+        _ => {}
+    }
+    let args = (error.to_string(), details.to_string());
+    if error.is_input_error() {
+        PyValueError::new_err(args)
+    } else {
+        PyRuntimeError::new_err(args)
+    }
+}
+
+fn json<T: serde::Serialize>(value: &T) -> String {
+    serde_json::to_string(value).expect("results are plain data")
+}
+
+/// Float64 little-endian bytes of a series.
+fn bytes<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyBytes> {
+    let raw: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    PyBytes::new(py, &raw)
+}
+
+type Arrays<'py> = BTreeMap<String, (Bound<'py, PyBytes>, Vec<usize>)>;
+
+/// A validated case.
+#[pyclass(module = "smartbeam._native", name = "NativeCase", frozen)]
+struct NativeCase {
+    inner: smartbeam::Case,
+}
+
+fn layered(text: &str, name: &str, overrides: Vec<String>) -> PyResult<NativeCase> {
+    let layers = if overrides.is_empty() {
+        Vec::new()
+    } else {
+        vec![OverrideLayer {
+            origin: ORIGIN.into(),
+            sets: overrides,
+        }]
+    };
+    case::parse_layers(text, Path::new(name), &layers)
+        .map(|inner| NativeCase { inner })
+        .map_err(to_py)
+}
+
+/// Reads a case file with `key=value` overrides.
+#[pyfunction]
+fn load(path: &str, overrides: Vec<String>) -> PyResult<NativeCase> {
+    let base = smartbeam::Case::load(path).map_err(to_py)?;
+    if overrides.is_empty() {
+        return Ok(NativeCase { inner: base });
+    }
+    base.with_set(ORIGIN, &overrides)
+        .map(|inner| NativeCase { inner })
+        .map_err(to_py)
+}
+
+/// The paper's case with overrides.
+#[pyfunction]
+fn paper_case(overrides: Vec<String>) -> PyResult<NativeCase> {
+    layered(
+        smartbeam::runs::PAPER_CASE_TEXT,
+        smartbeam::runs::PAPER_CASE_NAME,
+        overrides,
+    )
+}
+
+/// A case from TOML text.
+#[pyfunction]
+fn from_toml(text: &str, name: &str, overrides: Vec<String>) -> PyResult<NativeCase> {
+    layered(text, name, overrides)
+}
+
+/// A case from the JSON of a dict with the case file's keys (converted to TOML).
+#[pyfunction]
+fn from_json(text: &str, name: &str, overrides: Vec<String>) -> PyResult<NativeCase> {
+    let value: toml::Value = serde_json::from_str(text).map_err(|e| {
+        to_py(Error::invalid(
+            "case",
+            format!("not a case: {e} (give a dict of the case file's tables)"),
+        ))
+    })?;
+    let toml = toml::to_string(&value).map_err(|e| {
+        to_py(Error::invalid(
+            "case",
+            format!("cannot be written as a case file: {e} (a value that TOML has no type for, such as None?)"),
+        ))
+    })?;
+    layered(&toml, name, overrides)
+}
+
+fn history_arrays<'py>(py: Python<'py>, history: &TimeHistory) -> Arrays<'py> {
+    let mut arrays = Arrays::new();
+    let n = history.time.len();
+    let mut add = |name: String, values: &[f64]| {
+        arrays.insert(name, (bytes(py, values), vec![values.len()]));
+    };
+    add("t".into(), &history.time);
+    add("tip_deflection".into(), &history.tip_deflection);
+    add("tip_rotation".into(), &history.tip_rotation);
+    add("voltage".into(), &history.voltage);
+    add("energy".into(), &history.energy);
+    add("energy_rate".into(), &history.energy_rate);
+    let flat = |series: &[Vec<f64>]| -> Vec<f64> { series.iter().flatten().copied().collect() };
+    arrays.insert(
+        "sensor_voltages".into(),
+        (
+            bytes(py, &flat(&history.sensor_voltages)),
+            vec![history.sensor_voltages.len(), n],
+        ),
+    );
+    arrays.insert(
+        "sensor_currents".into(),
+        (
+            bytes(py, &flat(&history.sensor_currents)),
+            vec![history.sensor_currents.len(), n],
+        ),
+    );
+    arrays
+}
+
+fn matrix_arrays<'py>(
+    py: Python<'py>,
+    name: &str,
+    m: &[Vec<f64>],
+    cols: usize,
+    arrays: &mut Arrays<'py>,
+) {
+    let flat: Vec<f64> = m.iter().flatten().copied().collect();
+    arrays.insert(name.into(), (bytes(py, &flat), vec![m.len(), cols]));
+}
+
+#[pymethods]
+impl NativeCase {
+    /// The case summary (JSON).
+    fn summary(&self) -> String {
+        json(&self.inner.summary())
+    }
+
+    /// The same case with more overrides.
+    fn with_set(&self, overrides: Vec<String>) -> PyResult<NativeCase> {
+        self.inner
+            .with_set(ORIGIN, &overrides)
+            .map(|inner| NativeCase { inner })
+            .map_err(to_py)
+    }
+
+    fn section(&self) -> String {
+        json(&self.inner.section_properties())
+    }
+
+    /// Modes: `(json, {})`; the shapes are in the JSON (small).
+    fn modal(&self, py: Python<'_>, modes: usize, shapes: bool) -> PyResult<String> {
+        let case = &self.inner;
+        let run = py
+            .detach(|| {
+                if shapes {
+                    case.modal(modes)
+                } else {
+                    case.frequencies(modes)
+                }
+            })
+            .map_err(to_py)?;
+        Ok(json(&run))
+    }
+
+    /// Statics under `tip_load` (N) or `voltage` (V).
+    fn statics(&self, tip_load: Option<f64>, voltage: Option<f64>) -> PyResult<String> {
+        let load = match (tip_load, voltage) {
+            (Some(p), None) => StaticLoad::TipLoad(p),
+            (None, Some(v)) => StaticLoad::Voltage(v),
+            _ => {
+                return Err(to_py(Error::invalid(
+                    "statics",
+                    "give exactly one of tip_load (N) and voltage (V)",
+                )))
+            }
+        };
+        self.inner.statics(load).map(|r| json(&r)).map_err(to_py)
+    }
+
+    /// The closed-loop response: JSON without the history, and the history's arrays.
+    fn simulate<'py>(&self, py: Python<'py>, history: bool) -> PyResult<(String, Arrays<'py>)> {
+        let case = &self.inner;
+        let mut run = py
+            .detach(|| {
+                if history {
+                    case.simulate()
+                } else {
+                    case.simulate_into(None)
+                }
+            })
+            .map_err(to_py)?;
+        let series = std::mem::take(&mut run.result.history);
+        let arrays = if history {
+            history_arrays(py, &series)
+        } else {
+            Arrays::new()
+        };
+        Ok((json(&run), arrays))
+    }
+
+    /// Benchmark support: the seconds of each of `repeats` Rust calls of the simulation
+    /// (with its history, or without), timed in Rust with no Python in between; the
+    /// comparison for `python/benches/overhead.py`.
+    fn _bench_simulate(&self, py: Python<'_>, repeats: usize, history: bool) -> PyResult<Vec<f64>> {
+        let case = &self.inner;
+        py.detach(|| {
+            (0..repeats)
+                .map(|_| {
+                    let start = std::time::Instant::now();
+                    let run = if history {
+                        case.simulate()
+                    } else {
+                        case.simulate_into(None)
+                    };
+                    run.map(|r| {
+                        std::hint::black_box(&r);
+                        start.elapsed().as_secs_f64()
+                    })
+                })
+                .collect::<smartbeam::Result<Vec<f64>>>()
+        })
+        .map_err(to_py)
+    }
+
+    fn stability(&self, py: Python<'_>) -> PyResult<String> {
+        let case = &self.inner;
+        py.detach(|| case.stability())
+            .map(|r| json(&r))
+            .map_err(to_py)
+    }
+
+    /// The state-space model: JSON without the matrices, and the matrices' arrays.
+    fn state_space<'py>(
+        &self,
+        py: Python<'py>,
+        kind: &str,
+        coordinates: &str,
+    ) -> PyResult<(String, Arrays<'py>)> {
+        let kind: LoopKind = kind.parse().map_err(to_py)?;
+        let coordinates: Coordinates = coordinates.parse().map_err(to_py)?;
+        let case = &self.inner;
+        let mut run = py
+            .detach(|| case.state_space(kind, coordinates))
+            .map_err(to_py)?;
+        let ss = &mut run.result;
+        let (n, inputs) = (ss.states.len(), ss.inputs.len());
+        let mut arrays = Arrays::new();
+        matrix_arrays(py, "A", &std::mem::take(&mut ss.a), n, &mut arrays);
+        matrix_arrays(py, "B", &std::mem::take(&mut ss.b), inputs, &mut arrays);
+        matrix_arrays(py, "C", &std::mem::take(&mut ss.c), n, &mut arrays);
+        matrix_arrays(py, "D", &std::mem::take(&mut ss.d), inputs, &mut arrays);
+        let x0 = std::mem::take(&mut ss.x0);
+        arrays.insert("x0".into(), (bytes(py, &x0), vec![n]));
+        Ok((json(&run), arrays))
+    }
+
+    /// A sweep over `axes` (`key=values` as the command line's `--over`): the columns of
+    /// `sweep.csv`, numbers as float arrays (NaN where none), the rest as lists.
+    #[pyo3(signature = (axes, compare, threads=None))]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        axes: Vec<String>,
+        compare: Option<&str>,
+        threads: Option<usize>,
+    ) -> PyResult<(String, Vec<(String, Bound<'py, PyAny>)>)> {
+        let compare = match compare {
+            None => Compare::Nothing,
+            Some("theory") => Compare::Theory,
+            Some(other) => {
+                return Err(to_py(Error::invalid(
+                    "compare",
+                    format!("must be None or \"theory\" (got {other:?})"),
+                )))
+            }
+        };
+        let spec = SweepSpec {
+            axes: axes
+                .iter()
+                .map(|a| Axis::parse(a))
+                .collect::<smartbeam::Result<_>>()
+                .map_err(to_py)?,
+            compare,
+        };
+        spec.validate().map_err(to_py)?;
+        if threads == Some(0) {
+            return Err(to_py(Error::invalid("threads", "must be at least 1")));
+        }
+        let stop = AtomicBool::new(false);
+        let case = &self.inner;
+        let mut signal: Option<PyErr> = None;
+        let result = py.detach(|| {
+            std::thread::scope(|scope| {
+                let stop = &stop;
+                let work = scope.spawn(move || {
+                    let run = || {
+                        faer::set_global_parallelism(faer::Par::Seq);
+                        run_sweep(case, &spec, None, &|| {}, &|| stop.load(Ordering::SeqCst))
+                    };
+                    match threads {
+                        None => run(),
+                        Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
+                            Ok(pool) => pool.install(run),
+                            Err(e) => Err(Error::Numerical {
+                                stage: "thread pool",
+                                detail: e.to_string(),
+                            }),
+                        },
+                    }
+                });
+                // Ctrl-C reaches Python's signal handler on the main thread: look every
+                // 50 ms, and stop the sweep between points when it came.
+                while !work.is_finished() {
+                    std::thread::sleep(std::time::Duration::from_millis(50));
+                    if signal.is_none() {
+                        if let Err(e) = Python::attach(|py| py.check_signals()) {
+                            signal = Some(e);
+                            stop.store(true, Ordering::SeqCst);
+                        }
+                    }
+                }
+                work.join()
+            })
+        });
+        if let Some(e) = signal {
+            return Err(e);
+        }
+        let result = match result {
+            Ok(r) => r.map_err(to_py)?,
+            Err(_) => return Err(PyRuntimeError::new_err("the sweep's worker panicked")),
+        };
+        if stop.load(Ordering::SeqCst) {
+            return Err(PyKeyboardInterrupt::new_err("sweep interrupted"));
+        }
+        let mut out = Vec::new();
+        for (name, cells) in columns(&result) {
+            let numeric = cells.iter().all(|c| {
+                matches!(c, Cell::Number(_) | Cell::Empty)
+                    || matches!(c, Cell::Axis(v) if v.number().is_some())
+            });
+            let flags = cells
+                .iter()
+                .all(|c| matches!(c, Cell::Flag(_) | Cell::Empty))
+                && cells.iter().any(|c| matches!(c, Cell::Flag(_)));
+            let value: Bound<'py, PyAny> = if flags {
+                let values: Vec<Option<bool>> = cells
+                    .iter()
+                    .map(|c| match c {
+                        Cell::Flag(b) => Some(*b),
+                        _ => None,
+                    })
+                    .collect();
+                values.into_pyobject(py)?.into_any()
+            } else if numeric {
+                let values: Vec<f64> = cells
+                    .iter()
+                    .map(|c| match c {
+                        Cell::Number(Some(v)) => *v,
+                        Cell::Axis(v) => v.number().unwrap_or(f64::NAN),
+                        _ => f64::NAN,
+                    })
+                    .collect();
+                bytes(py, &values).into_any()
+            } else {
+                let values: Vec<Option<String>> = cells
+                    .iter()
+                    .map(|c| match c {
+                        Cell::Axis(v) => Some(v.text()),
+                        Cell::Flag(b) => Some(b.to_string()),
+                        Cell::Word(w) => Some(w.clone()),
+                        Cell::Number(v) => v.map(|v| v.to_string()),
+                        Cell::Empty => None,
+                    })
+                    .collect();
+                values.into_pyobject(py)?.into_any()
+            };
+            out.push((name, value));
+        }
+        let summary = serde_json::json!({
+            "case": self.inner.summary(),
+            "points": result.rows.len(),
+            "failed": result.failed_points(),
+        });
+        Ok((summary.to_string(), out))
+    }
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<NativeCase>()?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(paper_case, m)?)?;
+    m.add_function(wrap_pyfunction!(from_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(from_json, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,410 @@
+//! Text tables and files of the one-call results ([`crate::runs`]): what `section`,
+//! `static`, `modal`, `simulate`, `stability` and `export` print and write.
+
+use std::path::Path;
+
+use crate::analysis::response::{Settling, Simulation};
+use crate::analysis::state_space::{Coordinates, LoopKind, StateSpace};
+use crate::analysis::statics::{StaticLoad, StaticResult};
+use crate::control::Gain;
+use crate::error::Result;
+use crate::report::table::{num, Table};
+use crate::report::{csv_number, csv_string, write_atomic};
+use crate::runs::{CaseSummary, Described, Modes, SectionProperties, StabilityRun};
+
+/// The case line above a table: file, theory, length, mesh, tip mass.
+pub fn describe_case(case: &CaseSummary) -> String {
+    let tip = match &case.tip_mass {
+        Some(t) => format!("tip mass {} kg", num(t.mass)),
+        None => "no tip mass".into(),
+    };
+    format!(
+        "{}: {} beam, L = {} m (L/h = {}), {} elements, {}",
+        case.file,
+        case.theory,
+        num(case.length),
+        num(case.aspect_ratio),
+        case.elements,
+        tip
+    )
+}
+
+/// The controller line: law, gain or its calibration, clip, loop dynamics.
+pub fn describe_controller(case: &CaseSummary) -> String {
+    let gain = match case.gain {
+        Gain::Fixed(g) => format!("G = {}", num(g)),
+        Gain::Calibrated { voltage_limit } => {
+            format!("G calibrated to {} V peak", num(voltage_limit))
+        }
+    };
+    let clip = match case.saturation {
+        Some(limit) => format!(", clipped at ±{} V", num(limit)),
+        None => String::new(),
+    };
+    let loop_line = if case.dynamics.is_ideal() {
+        String::new()
+    } else {
+        format!("\nloop: {}", case.dynamics.describe())
+    };
+    format!("control law: {}, {gain}{clip}{loop_line}", case.law)
+}
+
+/// `smartbeam section`.
+pub fn section_text(run: &Described<SectionProperties>) -> String {
+    let s = &run.section;
+    let mut t = Table::new(describe_case(&run.case), &["property", "value", "unit"]);
+    let mut add = |name: &str, value: f64, unit: &str| {
+        t.row(vec![name.into(), num(value), unit.into()]);
+    };
+    add("thickness h", s.thickness, "m");
+    add("width b", s.width, "m");
+    add("I1 (mass per length)", s.mass_per_length, "kg/m");
+    add("I3 (rotary inertia)", s.rotary_inertia, "kg m");
+    add("EI (bending stiffness)", s.bending_stiffness, "N m^2");
+    add("kGA (shear stiffness)", s.shear_stiffness, "N");
+    add("k (shear correction)", s.shear_correction, "-");
+    add(
+        "J1 (actuation moment per volt)",
+        s.actuation_coefficient,
+        "N m/V",
+    );
+    let mut text = t.render();
+    if !s.sensors.is_empty() {
+        let mut t = Table::new(
+            "\nsensor layers",
+            &["layer", "material", "z (m)", "b d31 Y z (C/rad)", "C_s (F)"],
+        );
+        for (k, c) in s.sensors.iter().zip(&run.sensor_capacitances) {
+            t.row(vec![
+                k.layer.to_string(),
+                k.material.clone(),
+                num(k.centroid),
+                num(k.charge_coefficient),
+                num(*c),
+            ]);
+        }
+        text.push_str(&t.render());
+    }
+    text
+}
+
+/// `smartbeam static`.
+pub fn static_text(run: &Described<StaticResult>) -> String {
+    let what = match run.load {
+        StaticLoad::TipLoad(p) => format!("tip load P = {} N", num(p)),
+        StaticLoad::Voltage(v) => format!("actuator voltage V = {} V", num(v)),
+    };
+    let mut t = Table::new(
+        format!("{}\n{what}", describe_case(&run.case)),
+        &["quantity", "value", "unit"],
+    );
+    let mut add = |name: String, value: f64, unit: &str| {
+        t.row(vec![name, num(value), unit.into()]);
+    };
+    add("tip deflection W(L)".into(), run.tip_deflection, "m");
+    add("tip rotation phi(L)".into(), run.tip_rotation, "rad");
+    add("tip slope W'(L)".into(), run.tip_slope, "rad");
+    for (k, (q, v)) in run
+        .sensor_charges
+        .iter()
+        .zip(&run.sensor_voltages)
+        .enumerate()
+    {
+        add(format!("sensor {} charge", k + 1), *q, "C");
+        add(format!("sensor {} voltage", k + 1), *v, "V");
+    }
+    let mut text = t.render();
+    let mut shape = Table::new("\ndeflected shape", &["x (m)", "W (m)", "phi (rad)"]);
+    for p in &run.shape {
+        shape.row(vec![num(p.x), num(p.deflection), num(p.rotation)]);
+    }
+    text.push_str(&shape.render());
+    text
+}
+
+/// `smartbeam modal`.
+pub fn modal_text(run: &Described<Modes>) -> String {
+    let mut t = Table::new(
+        describe_case(&run.case),
+        &["mode", "f (Hz)", "omega (rad/s)"],
+    );
+    for (k, (f, w)) in run
+        .frequencies_hz
+        .iter()
+        .zip(&run.angular_frequencies)
+        .enumerate()
+    {
+        t.row(vec![(k + 1).to_string(), num(*f), num(*w)]);
+    }
+    t.render()
+}
+
+/// Writes `mode_shapes.csv` (x, then W and φ of every mode at the nodes) and
+/// `frequencies.csv` into `dir`.
+pub fn write_modes(modes: &Modes, dir: &Path) -> Result<()> {
+    let mut header = vec!["x".to_string()];
+    for k in 1..=modes.mode_shapes.len() {
+        header.push(format!("mode{k}_deflection"));
+        header.push(format!("mode{k}_rotation"));
+    }
+    let nodes = modes.mode_shapes.first().map_or(0, |s| s.x.len());
+    let rows: Vec<Vec<String>> = (0..nodes)
+        .map(|i| {
+            let mut row = vec![csv_number(Some(modes.mode_shapes[0].x[i]))];
+            for shape in &modes.mode_shapes {
+                row.push(csv_number(Some(shape.deflection[i])));
+                row.push(csv_number(Some(shape.rotation[i])));
+            }
+            row
+        })
+        .collect();
+    write_atomic(
+        &dir.join("mode_shapes.csv"),
+        csv_string(&header, &rows)?.as_bytes(),
+    )?;
+    let rows: Vec<Vec<String>> = modes
+        .frequencies_hz
+        .iter()
+        .zip(&modes.angular_frequencies)
+        .enumerate()
+        .map(|(k, (f, w))| {
+            vec![
+                (k + 1).to_string(),
+                csv_number(Some(*f)),
+                csv_number(Some(*w)),
+            ]
+        })
+        .collect();
+    let header = ["mode", "frequency_hz", "angular_frequency"].map(String::from);
+    write_atomic(
+        &dir.join("frequencies.csv"),
+        csv_string(&header, &rows)?.as_bytes(),
+    )
+}
+
+/// The settling cell of a simulation table.
+fn settling_words(sim: &Simulation) -> String {
+    match (sim.settling_time, sim.settling) {
+        (Some(ts), _) => num(ts),
+        (None, Settling::Never) => "never (a mode grows)".into(),
+        (None, Settling::Undecided) => "undecided (decay rates below their error bounds)".into(),
+        (None, _) => format!("not settled within {} s", num(sim.horizon)),
+    }
+}
+
+/// `smartbeam simulate`.
+pub fn simulation_text(run: &Described<Simulation>) -> String {
+    let sim = &run.result;
+    let s = &sim.stability;
+    let mut t = Table::new(
+        format!(
+            "{}\n{}",
+            describe_case(&run.case),
+            describe_controller(&run.case)
+        ),
+        &["quantity", "value", "unit"],
+    );
+    let mut add = |name: &str, value: String, unit: &str| {
+        t.row(vec![name.into(), value, unit.into()]);
+    };
+    add("gain G", num(sim.gain), "V s/(N m rad)");
+    add("peak |V(t)|", num(sim.peak_voltage), "V");
+    add("  at t", num(sim.peak_voltage_time), "s");
+    add("  searched on [0, T], T", num(sim.peak_window), "s");
+    add(
+        "initial tip deflection W(L,0)",
+        num(sim.initial_tip_deflection),
+        "m",
+    );
+    add(
+        "2 % settling time",
+        settling_words(sim),
+        if sim.settling_time.is_some() { "s" } else { "" },
+    );
+    add("closed loop", s.describe(), "");
+    add(
+        "largest Re(lambda)",
+        format!("{} ± {}", num(s.max_real_part), num(s.max_real_part_error)),
+        "1/s",
+    );
+    add(
+        "least damped mode",
+        format!(
+            "{} Hz, zeta = {}",
+            num(s.least_damped.frequency_hz),
+            num(s.least_damped.damping_ratio)
+        ),
+        "",
+    );
+    add("method", format!("{:?}", sim.method).to_lowercase(), "");
+    t.render()
+}
+
+/// `smartbeam stability`: the verdict and the eigenvalues with `Im λ ≥ 0`, each with its
+/// frequency and damping ratio `ζ = −Re λ/|λ|`.
+pub fn stability_text(run: &Described<StabilityRun>) -> String {
+    let s = &run.stability;
+    let mut t = Table::new(
+        format!(
+            "{}\n{}, G = {}\nclosed loop: {}, largest Re(lambda) = {} ± {} 1/s at {} Hz",
+            describe_case(&run.case),
+            describe_controller(&run.case),
+            num(run.gain.gain),
+            s.describe(),
+            num(s.max_real_part),
+            num(s.max_real_part_error),
+            num(s.least_stable.frequency_hz)
+        ),
+        &["Re(lambda) (1/s)", "Im(lambda) (rad/s)", "f (Hz)", "zeta"],
+    );
+    for [re, im] in s.eigenvalues.iter().filter(|l| l[1] >= 0.0) {
+        let norm = re.hypot(*im);
+        t.row(vec![
+            num(*re),
+            num(*im),
+            num(im / (2.0 * std::f64::consts::PI)),
+            num(-re / norm),
+        ]);
+    }
+    t.render()
+}
+
+/// `smartbeam export` without `--out`: the model's size and signals.
+pub fn state_space_text(run: &Described<StateSpace>) -> String {
+    let ss = &run.result;
+    let gain = match ss.gain {
+        Some(g) => format!(", G = {}", num(g)),
+        None => String::new(),
+    };
+    let kind = match ss.kind {
+        LoopKind::Open => "open",
+        LoopKind::Closed => "closed",
+    };
+    let coordinates = match ss.coordinates {
+        Coordinates::Modal => "modal",
+        Coordinates::Physical => "physical",
+    };
+    let mut t = Table::new(
+        format!(
+            "{}\n{kind} loop in {coordinates} coordinates{gain}: {} states, {} inputs, {} outputs",
+            describe_case(&run.case),
+            ss.states.len(),
+            ss.inputs.len(),
+            ss.outputs.len()
+        ),
+        &["signal", "names"],
+    );
+    t.row(vec!["inputs".into(), ss.inputs.join(", ")]);
+    t.row(vec!["outputs".into(), ss.outputs.join(", ")]);
+    let states = if ss.states.len() <= 6 {
+        ss.states.join(", ")
+    } else {
+        format!(
+            "{}, …, {}",
+            ss.states[..3].join(", "),
+            ss.states[ss.states.len() - 2..].join(", ")
+        )
+    };
+    t.row(vec!["states".into(), states]);
+    t.render()
+}
+
+/// File formats of `smartbeam export`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExportFormat {
+    /// NumPy `.npz`: float64 arrays `A, B, C, D, x0` and unicode arrays `states, inputs,
+    /// outputs`, plus `gain` (NaN for the open loop) and `case` (the case summary as
+    /// JSON text).
+    Npz,
+    /// One JSON object: the serialised [`Described<StateSpace>`].
+    Json,
+}
+
+/// Writes the state-space model to `path` (atomically).
+pub fn write_state_space(
+    run: &Described<StateSpace>,
+    format: ExportFormat,
+    path: &Path,
+) -> Result<()> {
+    let bytes = match format {
+        ExportFormat::Json => run.to_json().into_bytes(),
+        ExportFormat::Npz => npz_bytes(run).map_err(|e| crate::Error::Io {
+            path: path.to_path_buf(),
+            message: format!("cannot encode the npz file: {e}"),
+        })?,
+    };
+    write_atomic(path, &bytes)
+}
+
+/// The `.npy` bytes of a float64 array of `shape` (C order).
+fn npy_f64(shape: &[u64], data: &[f64]) -> std::io::Result<Vec<u8>> {
+    use npyz::WriterBuilder;
+    let mut bytes = Vec::new();
+    let mut writer = npyz::WriteOptions::new()
+        .default_dtype()
+        .shape(shape)
+        .writer(&mut bytes)
+        .begin_nd()?;
+    writer.extend(data.iter().copied())?;
+    writer.finish()?;
+    Ok(bytes)
+}
+
+/// The `.npy` bytes of a 1-D unicode array (`<U{longest}`).
+fn npy_strings(names: &[String]) -> std::io::Result<Vec<u8>> {
+    use npyz::WriterBuilder;
+    let longest = names
+        .iter()
+        .map(|n| n.chars().count())
+        .max()
+        .unwrap_or(1)
+        .max(1);
+    let dtype = npyz::DType::Plain(
+        format!("<U{longest}")
+            .parse::<npyz::TypeStr>()
+            .map_err(|e| std::io::Error::other(e.to_string()))?,
+    );
+    let mut bytes = Vec::new();
+    let mut writer = npyz::WriteOptions::<str>::new()
+        .dtype(dtype)
+        .shape(&[names.len() as u64])
+        .writer(&mut bytes)
+        .begin_nd()?;
+    for name in names {
+        writer.push(name.as_str())?;
+    }
+    writer.finish()?;
+    Ok(bytes)
+}
+
+fn npz_bytes(run: &Described<StateSpace>) -> std::io::Result<Vec<u8>> {
+    let ss = &run.result;
+    let matrix = |m: &Vec<Vec<f64>>, cols: usize| -> std::io::Result<Vec<u8>> {
+        let data: Vec<f64> = m.iter().flatten().copied().collect();
+        npy_f64(&[m.len() as u64, cols as u64], &data)
+    };
+    let (n, inputs) = (ss.states.len(), ss.inputs.len());
+    let mut arrays: Vec<(&str, Vec<u8>)> = vec![
+        ("A", matrix(&ss.a, n)?),
+        ("B", matrix(&ss.b, inputs)?),
+        ("C", matrix(&ss.c, n)?),
+        ("D", matrix(&ss.d, inputs)?),
+        ("x0", npy_f64(&[n as u64], &ss.x0)?),
+        ("gain", npy_f64(&[], &[ss.gain.unwrap_or(f64::NAN)])?),
+    ];
+    arrays.push(("states", npy_strings(&ss.states)?));
+    arrays.push(("inputs", npy_strings(&ss.inputs)?));
+    arrays.push(("outputs", npy_strings(&ss.outputs)?));
+    let case = serde_json::to_string(&run.case).map_err(std::io::Error::other)?;
+    arrays.push(("case", npy_strings(&[case])?));
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Stored)
+        .large_file(true);
+    for (name, bytes) in arrays {
+        zip.start_file(format!("{name}.npy"), options)
+            .map_err(std::io::Error::other)?;
+        std::io::Write::write_all(&mut zip, &bytes)?;
+    }
+    Ok(zip.finish().map_err(std::io::Error::other)?.into_inner())
+}

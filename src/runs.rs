@@ -1,0 +1,467 @@
+//! One-call analyses of a case, and results that describe themselves.
+//!
+//! ```no_run
+//! # fn main() -> smartbeam::Result<()> {
+//! let case = smartbeam::Case::load("cases/paper.toml")?;
+//! let run = case.simulate()?;
+//! println!("G = {}, settles in {:?} s", run.gain, run.settling_time);
+//! # Ok(()) }
+//! ```
+//!
+//! Every analysis returns a [`Described`] result: the numbers ([`Described::result`],
+//! reachable directly through `Deref`), the inputs that produced them
+//! ([`Described::case`], a [`CaseSummary`]) and a one-word [`Described::status`]. The
+//! command line's `--json` and the Python module are `serde_json` of these structs.
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::analysis::closed_loop::{ClosedLoop, Stability, Verdict};
+use crate::analysis::modal::modal;
+use crate::analysis::plant_modes::PlantModes;
+use crate::analysis::response::{
+    calibrate_gain_with_modes, plant_modes, simulate, simulate_into, with_calibration_hint,
+    Calibration, HistorySink, Settling, Simulation,
+};
+use crate::analysis::state_space::{self, Coordinates, LoopKind, StateSpace};
+use crate::analysis::statics::{solve_static, StaticLoad, StaticResult};
+use crate::case::{self, Case};
+use crate::control::{ControlLaw, Gain};
+use crate::dynamics::LoopDynamics;
+use crate::element::Theory;
+use crate::error::{Error, Result};
+use crate::laminate::{Role, Section};
+use crate::model::{Model, TipMass};
+
+/// The paper's case file (`cases/paper.toml`), built into the library.
+pub const PAPER_CASE_TEXT: &str = include_str!("../cases/paper.toml");
+
+/// The name the built-in paper case carries in messages.
+pub const PAPER_CASE_NAME: &str = "cases/paper.toml (built in)";
+
+/// The paper's beam: five layers PVF2/PZT/Al/PZT/PVF2, `L/h = 10`, Timoshenko elements,
+/// the aluminium tip sphere, the Timoshenko law calibrated to 500 V.
+///
+/// ```
+/// let case = smartbeam::paper_case();
+/// assert_eq!(case.beam.elements, 10);
+/// ```
+pub fn paper_case() -> Case {
+    case::parse(PAPER_CASE_TEXT, Path::new(PAPER_CASE_NAME), &[])
+        .expect("the built-in paper case is valid (tested)")
+}
+
+/// A result with the inputs that produced it and its status.
+#[derive(Debug, Clone, Serialize)]
+pub struct Described<T> {
+    /// The case the result is of.
+    pub case: CaseSummary,
+    /// One word on the outcome: `ok` for section, statics and modes; the settling of a
+    /// simulation (`settled`, `never`, `not_within_horizon`, `undecided`); the verdict of a
+    /// stability analysis (`asymptotically_stable`, `marginal`, `unstable`, `undecided`).
+    pub status: &'static str,
+    /// The numbers.
+    #[serde(flatten)]
+    pub result: T,
+}
+
+impl<T> std::ops::Deref for Described<T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        &self.result
+    }
+}
+
+impl<T: Serialize> Described<T> {
+    /// The result as pretty-printed JSON (what `--json` prints).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("results are plain data")
+    }
+}
+
+/// One layer of the stack, as summarised.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LayerSummary {
+    /// Material name.
+    pub material: String,
+    /// Thickness (m).
+    pub thickness: f64,
+    /// Role in the stack.
+    pub role: Role,
+}
+
+/// The inputs of a result: what a reader needs to know which beam and controller it is of.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseSummary {
+    /// The case file (or the name of a built-in or in-memory case).
+    pub file: String,
+    /// The overrides applied, each as `origin key=value` (`--set beam.elements=20`).
+    pub overrides: Vec<String>,
+    /// The element theory.
+    pub theory: Theory,
+    /// The control law.
+    pub law: ControlLaw,
+    /// The gain or how it is chosen (`fixed` or `calibrated` to a voltage limit).
+    pub gain: Gain,
+    /// The voltage clip (V) of a saturated controller.
+    pub saturation: Option<f64>,
+    /// The layers, bottom to top.
+    pub stack: Vec<LayerSummary>,
+    /// Width `b` (m).
+    pub width: f64,
+    /// Thickness `h` (m).
+    pub thickness: f64,
+    /// Length `L` (m).
+    pub length: f64,
+    /// `L/h`.
+    pub aspect_ratio: f64,
+    /// Number of elements.
+    pub elements: usize,
+    /// The tip mass, if any.
+    pub tip_mass: Option<TipMass>,
+    /// The initial tip deflection `W(L,0)/L`.
+    pub initial_tip_deflection_ratio: f64,
+    /// The loop's regularisations (none: the paper's ideal loop).
+    pub dynamics: LoopDynamics,
+    /// The fingerprint of the resolved case ([`Case::fingerprint`]).
+    pub fingerprint: String,
+}
+
+/// Section properties with the beam length that the sensor capacitances need.
+#[derive(Debug, Clone, Serialize)]
+pub struct SectionProperties {
+    /// The section (eqs. 8–9, 14, 20).
+    pub section: Section,
+    /// Length `L` (m).
+    pub length: f64,
+    /// Capacitance `C_s = ε33 b L / t_s` of each sensor layer (F).
+    pub sensor_capacitances: Vec<f64>,
+}
+
+/// A mode shape at the nodes, clamp included.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModeShape {
+    /// Natural frequency (Hz).
+    pub frequency_hz: f64,
+    /// Node positions `x` (m).
+    pub x: Vec<f64>,
+    /// Deflection `W(x)` (m per unit modal coordinate; `ΦᵀMΦ = I`).
+    pub deflection: Vec<f64>,
+    /// Rotation `φ(x)` (rad per unit modal coordinate).
+    pub rotation: Vec<f64>,
+}
+
+/// The lowest natural frequencies, and their shapes when asked for.
+#[derive(Debug, Clone, Serialize)]
+pub struct Modes {
+    /// Natural frequencies `f = ω/2π` (Hz), ascending.
+    pub frequencies_hz: Vec<f64>,
+    /// Angular frequencies `ω` (rad/s).
+    pub angular_frequencies: Vec<f64>,
+    /// Mass-normalised shapes of the same modes (empty when not asked for).
+    pub mode_shapes: Vec<ModeShape>,
+    /// Largest backward error of the shapes in the reduced eigenproblem (0 without shapes).
+    pub max_residual: f64,
+}
+
+/// The gain a case's controller uses.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GainChoice {
+    /// `G` (V s/(N m rad) per unit `J1`: `V = −G J1 φ̇`).
+    pub gain: f64,
+    /// The calibration that found it (`None` for a fixed gain).
+    pub calibration: Option<Calibration>,
+}
+
+/// A stability analysis at the case's gain.
+#[derive(Debug, Clone, Serialize)]
+pub struct StabilityRun {
+    /// The gain and how it was found.
+    #[serde(flatten)]
+    pub gain: GainChoice,
+    /// The eigenvalues and the verdict.
+    #[serde(flatten)]
+    pub stability: Stability,
+}
+
+impl std::ops::Deref for StabilityRun {
+    type Target = Stability;
+    fn deref(&self) -> &Stability {
+        &self.stability
+    }
+}
+
+/// The one word of a settling outcome.
+pub fn settling_status(settling: Settling) -> &'static str {
+    match settling {
+        Settling::Settled => "settled",
+        Settling::Never => "never",
+        Settling::NotWithinHorizon => "not_within_horizon",
+        Settling::Undecided => "undecided",
+    }
+}
+
+/// The one word of a verdict.
+pub fn verdict_status(verdict: Verdict) -> &'static str {
+    match verdict {
+        Verdict::AsymptoticallyStable => "asymptotically_stable",
+        Verdict::Marginal => "marginal",
+        Verdict::Unstable => "unstable",
+        Verdict::Undecided => "undecided",
+    }
+}
+
+impl Case {
+    /// Reads and validates a case file (no overrides; see [`crate::case::load`]).
+    pub fn load(path: impl AsRef<Path>) -> Result<Case> {
+        case::load(path.as_ref(), &[])
+    }
+
+    /// Validates a case given as TOML text; `name` stands for the file in messages.
+    pub fn from_toml(text: &str, name: &str) -> Result<Case> {
+        case::parse(text, Path::new(name), &[])
+    }
+
+    /// The same case with `key=value` overrides applied (`beam.aspect_ratio=12`), named
+    /// `origin` in messages (the command line's is `--set`).
+    pub fn with_set(&self, origin: &str, overrides: &[String]) -> Result<Case> {
+        self.with_overrides_from(origin, overrides)
+    }
+
+    /// What a result of this case carries of it.
+    pub fn summary(&self) -> CaseSummary {
+        CaseSummary {
+            file: self.file.display().to_string(),
+            overrides: self
+                .layers
+                .iter()
+                .flat_map(|l| l.sets.iter().map(move |s| format!("{} {s}", l.origin)))
+                .collect(),
+            theory: self.beam.theory,
+            law: self.controller.law,
+            gain: self.controller.gain,
+            saturation: self.controller.saturation,
+            stack: self
+                .laminate
+                .layers
+                .iter()
+                .map(|l| LayerSummary {
+                    material: l.material.name.clone(),
+                    thickness: l.thickness,
+                    role: l.role,
+                })
+                .collect(),
+            width: self.section.width,
+            thickness: self.section.thickness,
+            length: self.beam.length,
+            aspect_ratio: self.aspect_ratio,
+            elements: self.beam.elements,
+            tip_mass: self.tip_mass,
+            initial_tip_deflection_ratio: self.response.tip_deflection_ratio,
+            dynamics: self.response.dynamics,
+            fingerprint: self.fingerprint(),
+        }
+    }
+
+    fn described<T>(&self, status: &'static str, result: T) -> Described<T> {
+        Described {
+            case: self.summary(),
+            status,
+            result,
+        }
+    }
+
+    /// Section properties (eqs. 8–9, 14, 20) and the sensors' capacitances.
+    pub fn section_properties(&self) -> Described<SectionProperties> {
+        let length = self.beam.length;
+        let result = SectionProperties {
+            section: self.section.clone(),
+            length,
+            sensor_capacitances: self
+                .section
+                .sensors
+                .iter()
+                .map(|k| k.capacitance_per_length * length)
+                .collect(),
+        };
+        self.described("ok", result)
+    }
+
+    /// The lowest `modes` natural frequencies with their mass-normalised shapes (the dense
+    /// route, O(n³)); [`Case::frequencies`] without shapes is O(n²).
+    pub fn modal(&self, modes: usize) -> Result<Described<Modes>> {
+        self.modes_with(modes, true)
+    }
+
+    /// The lowest `modes` natural frequencies, without shapes.
+    pub fn frequencies(&self, modes: usize) -> Result<Described<Modes>> {
+        self.modes_with(modes, false)
+    }
+
+    fn modes_with(&self, modes: usize, shapes: bool) -> Result<Described<Modes>> {
+        if modes == 0 {
+            return Err(Error::invalid(
+                "modes",
+                "must be at least 1 (the number of modes to report)",
+            ));
+        }
+        if shapes {
+            self.check(crate::budget::Work::ModeShapes)?;
+        }
+        let model = self.model()?;
+        let modes = modes.min(model.dofs());
+        let found = modal(&model, if shapes { modes } else { 0 })?;
+        let x = model.node_positions();
+        let mode_shapes = found
+            .mode_shapes
+            .iter()
+            .enumerate()
+            .map(|(k, shape)| {
+                let at = |i: usize, dof: usize| {
+                    if i == 0 {
+                        0.0
+                    } else {
+                        shape[2 * (i - 1) + dof]
+                    }
+                };
+                ModeShape {
+                    frequency_hz: found.frequencies_hz[k],
+                    x: x.clone(),
+                    deflection: (0..x.len()).map(|i| at(i, 0)).collect(),
+                    rotation: (0..x.len()).map(|i| at(i, 1)).collect(),
+                }
+            })
+            .collect();
+        let result = Modes {
+            frequencies_hz: found.frequencies_hz[..modes].to_vec(),
+            angular_frequencies: found.angular_frequencies[..modes].to_vec(),
+            mode_shapes,
+            max_residual: found.max_residual,
+        };
+        Ok(self.described("ok", result))
+    }
+
+    /// The static response to a tip load or an actuator voltage.
+    pub fn statics(&self, load: StaticLoad) -> Result<Described<StaticResult>> {
+        if matches!(load, StaticLoad::Voltage(_)) && self.section.actuation_coefficient == 0.0 {
+            return Err(Error::invalid(
+                "voltage",
+                "the laminate has no actuator layers (J1 = 0): a voltage does nothing; give a \
+                 symmetric pair of layers with role = \"actuator\" and a piezoelectric \
+                 material, or apply a tip load",
+            ));
+        }
+        let model = self.model()?;
+        Ok(self.described("ok", solve_static(&model, load)?))
+    }
+
+    /// The closed-loop response from the paper's initial condition, its histories kept
+    /// (see [`Case::simulate_into`] to stream them or to skip them).
+    pub fn simulate(&self) -> Result<Described<Simulation>> {
+        self.check(self.closed_loop_work())?;
+        let model = self.model()?;
+        let mut options = self.response;
+        options.record_history = true;
+        let sim = simulate(&model, &self.controller, &options).map_err(|e| self.locate(e))?;
+        Ok(self.described(settling_status(sim.settling), sim))
+    }
+
+    /// [`Case::simulate`], handing the history samples to `sink` as they are computed
+    /// (`None`: no history at all, the fastest).
+    pub fn simulate_into(
+        &self,
+        sink: Option<&mut dyn HistorySink>,
+    ) -> Result<Described<Simulation>> {
+        self.check(self.closed_loop_work())?;
+        let model = self.model()?;
+        let mut options = self.response;
+        options.record_history = false;
+        let sim =
+            simulate_into(&model, &self.controller, &options, sink).map_err(|e| self.locate(e))?;
+        Ok(self.described(settling_status(sim.settling), sim))
+    }
+
+    /// The gain of the case's controller on `plant` (of `model`): the given one, or the
+    /// calibration to the voltage limit.
+    pub fn gain_on(&self, model: &Model, plant: &PlantModes) -> Result<GainChoice> {
+        match self.controller.gain {
+            Gain::Fixed(gain) => Ok(GainChoice {
+                gain,
+                calibration: None,
+            }),
+            Gain::Calibrated { voltage_limit } => {
+                let calibration = calibrate_gain_with_modes(
+                    model,
+                    plant,
+                    self.controller.law,
+                    voltage_limit,
+                    &self.response,
+                )
+                .map_err(|e| self.locate(with_calibration_hint(e, model, voltage_limit)))?;
+                Ok(GainChoice {
+                    gain: calibration.gain,
+                    calibration: Some(calibration),
+                })
+            }
+        }
+    }
+
+    /// The closed-loop eigenvalues at the case's gain (calibrated as the case says) and the
+    /// certified verdict.
+    pub fn stability(&self) -> Result<Described<StabilityRun>> {
+        self.check(self.closed_loop_work())?;
+        let model = self.model()?;
+        let plant = plant_modes(&model, &self.response)?;
+        let gain = self.gain_on(&model, &plant)?;
+        let stability = ClosedLoop::with_route(
+            &model,
+            &plant,
+            self.controller.law,
+            gain.gain,
+            self.response.route,
+        )?
+        .stability();
+        Ok(self.described(
+            verdict_status(stability.verdict),
+            StabilityRun { gain, stability },
+        ))
+    }
+
+    /// The linear state-space model `x′ = A x + B u`, `y = C x + D u` of the open or closed
+    /// loop ([`crate::analysis::state_space`]), at the case's gain for the closed loop.
+    pub fn state_space(
+        &self,
+        kind: LoopKind,
+        coordinates: Coordinates,
+    ) -> Result<Described<StateSpace>> {
+        if kind == LoopKind::Closed && self.controller.saturation.is_some() {
+            return Err(self.locate(Error::invalid(
+                "control.saturate",
+                "a clipped voltage makes the closed loop nonlinear: it has no state-space \
+                 model; export the open loop, or remove saturate for the linear loop",
+            )));
+        }
+        self.check(self.closed_loop_work())?;
+        let model = self.model()?;
+        let mut options = self.response;
+        if coordinates == Coordinates::Physical {
+            options.route = crate::analysis::closed_loop::Route::Dense;
+        }
+        let plant = plant_modes(&model, &options)?;
+        let gain = match kind {
+            LoopKind::Open => None,
+            LoopKind::Closed => Some(self.gain_on(&model, &plant)?.gain),
+        };
+        let system = state_space::build(
+            &model,
+            &plant,
+            self.controller.law,
+            gain,
+            self.response.tip_deflection_ratio,
+            coordinates,
+        )
+        .map_err(|e| self.locate(e))?;
+        Ok(self.described("ok", system))
+    }
+}

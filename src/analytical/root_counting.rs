@@ -1,0 +1,431 @@
+//! The Wittrick–Williams count of the natural frequencies below a trial `λ`: the number of
+//! segments, the exact segment dynamic stiffness (from a transfer-matrix exponential), the
+//! inertia of the block `LDLᵀ` pivots, the public `*_modes_below` wrappers, and the small
+//! 2×2 and 4×4 matrix helpers the count needs.
+
+use std::f64::consts::PI;
+
+use super::{frequency_scale, Params, Theory, TipBody, UniformBeam};
+
+/// Number of natural frequencies of the Timoshenko cantilever strictly below `omega`
+/// (rad/s), by the Wittrick–Williams algorithm (exact up to rounding when `omega` is within
+/// rounding distance of a natural frequency).
+///
+/// # Panics
+///
+/// As [`timoshenko_cantilever_frequencies`](super::timoshenko_cantilever_frequencies),
+/// and if `omega` is not finite.
+pub fn timoshenko_modes_below(beam: &UniformBeam, tip: Option<&TipBody>, omega: f64) -> usize {
+    assert!(omega.is_finite(), "omega must be finite");
+    let p = Params::new(beam, tip, Theory::Timoshenko);
+    modes_below(&p, (omega.abs() / frequency_scale(beam)).sqrt())
+}
+
+/// Number of natural frequencies of the Euler–Bernoulli cantilever strictly below `omega`
+/// (rad/s), by the Wittrick–Williams algorithm.
+///
+/// # Panics
+///
+/// As [`euler_bernoulli_cantilever_frequencies`](super::euler_bernoulli_cantilever_frequencies),
+/// and if `omega` is not finite.
+pub fn euler_bernoulli_modes_below(beam: &UniformBeam, tip: Option<&TipBody>, omega: f64) -> usize {
+    assert!(omega.is_finite(), "omega must be finite");
+    let p = Params::new(beam, tip, Theory::EulerBernoulli);
+    modes_below(&p, (omega.abs() / frequency_scale(beam)).sqrt())
+}
+
+type Mat4 = [[f64; 4]; 4];
+type Mat2 = [[f64; 2]; 2];
+
+/// Number of equal segments such that every segment's clamped–clamped fundamental
+/// frequency exceeds `√2 ω` (so that `J₀ = 0`).
+///
+/// For a segment of dimensionless length `ℓ` with `w = ψ = 0` at both ends (`w` here is
+/// `w/L`), the Poincaré inequality `∫g² ≤ (ℓ/π)² ∫g′²` and `w′ = γ − ψ` give, for any
+/// `t > 0`,
+///
+/// ```text
+/// ∫w² ≤ (ℓ/π)² [(1 + t) ∫γ² + (1 + 1/t)(ℓ/π)² ∫ψ′²],   r² ∫ψ² ≤ r² (ℓ/π)² ∫ψ′²
+/// ⇒ ∫(w² + r²ψ²) ≤ max(A(1 + t), B(1 + 1/t) + C) · ∫(ψ′² + γ²/s²)
+/// A = s²ℓ²/π²,  B = ℓ⁴/π⁴,  C = r²ℓ²/π²,
+/// ```
+///
+/// so `λ⁴_cc ≥ 1/K` with `K = min_t max(…) = ½[(A + B + C) + √((A + B + C)² − 4AC)]`.
+/// `λ⁴ K ≤ ½` with `x = ℓ²` is the quadratic condition
+/// `(a₁c₁ − κb₁) x² − κ(a₁ + c₁) x + κ² ≥ 0`, `κ = 1/(2λ⁴)`, whose smallest positive root
+/// bounds `ℓ²`.
+fn segment_count(lam4: f64, p: &Params) -> usize {
+    let kappa = 0.5 / lam4;
+    let a1 = p.s2 / (PI * PI);
+    let c1 = p.r2 / (PI * PI);
+    let b1 = 1.0 / PI.powi(4);
+    let disc = (a1 - c1).powi(2) + 4.0 * kappa * b1;
+    let x = 2.0 * kappa / ((a1 + c1) + disc.sqrt());
+    let n = (1.0 / x.sqrt()).ceil();
+    assert!(
+        n < 1e7,
+        "frequency too high for the Wittrick–Williams count ({n} segments)"
+    );
+    // A prime number of segments: the elimination passes through tip-side cantilevers of
+    // length m/N, and for Euler–Bernoulli without tip body (λ_j ≈ (j − ½)π) a rational
+    // m/N = (2j − 1)/(2k − 1) would make one of them share the k-th frequency of the whole
+    // beam to O(e^{−λ}), i.e. a near-singular pivot right at the root. With N prime that
+    // needs N | 2k − 1, which (checked for k < 3000) never happens with this segment rule
+    // near a root.
+    let mut n = (n as usize).max(1);
+    while !is_prime(n) {
+        n += 1;
+    }
+    n
+}
+
+fn is_prime(n: usize) -> bool {
+    n == 1 || (n >= 2 && (2..).take_while(|d| d * d <= n).all(|d| n % d > 0))
+}
+
+fn mat4_mul(a: &Mat4, b: &Mat4) -> Mat4 {
+    let mut c = [[0.0; 4]; 4];
+    for (ci, ai) in c.iter_mut().zip(a.iter()) {
+        for (k, aik) in ai.iter().enumerate() {
+            for (cij, bkj) in ci.iter_mut().zip(b[k].iter()) {
+                *cij += aik * bkj;
+            }
+        }
+    }
+    c
+}
+
+/// `exp(A)` by scaling and squaring of the Taylor series.
+fn mat4_exp(a: &Mat4) -> Mat4 {
+    let norm = a
+        .iter()
+        .map(|row| row.iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let mut squarings = 0;
+    let mut scale = 1.0;
+    while norm * scale > 0.25 {
+        scale *= 0.5;
+        squarings += 1;
+    }
+    let mut x = *a;
+    for row in x.iter_mut() {
+        for v in row.iter_mut() {
+            *v *= scale;
+        }
+    }
+    let mut result = [[0.0; 4]; 4];
+    let mut term = [[0.0; 4]; 4];
+    for i in 0..4 {
+        result[i][i] = 1.0;
+        term[i][i] = 1.0;
+    }
+    for k in 1..=20 {
+        term = mat4_mul(&term, &x);
+        let inv = 1.0 / k as f64;
+        for (row_t, row_r) in term.iter_mut().zip(result.iter_mut()) {
+            for (t, r) in row_t.iter_mut().zip(row_r.iter_mut()) {
+                *t *= inv;
+                *r += *t;
+            }
+        }
+    }
+    for _ in 0..squarings {
+        result = mat4_mul(&result, &result);
+    }
+    result
+}
+
+fn mat2_mul(a: &Mat2, b: &Mat2) -> Mat2 {
+    [
+        [
+            a[0][0] * b[0][0] + a[0][1] * b[1][0],
+            a[0][0] * b[0][1] + a[0][1] * b[1][1],
+        ],
+        [
+            a[1][0] * b[0][0] + a[1][1] * b[1][0],
+            a[1][0] * b[0][1] + a[1][1] * b[1][1],
+        ],
+    ]
+}
+
+fn mat2_sub(a: &Mat2, b: &Mat2) -> Mat2 {
+    [
+        [a[0][0] - b[0][0], a[0][1] - b[0][1]],
+        [a[1][0] - b[1][0], a[1][1] - b[1][1]],
+    ]
+}
+
+pub(super) fn mat2_inv(a: &Mat2) -> Mat2 {
+    let mut det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    if det == 0.0 {
+        // Exactly singular (measure zero): any tiny perturbation keeps the inertia count.
+        det = f64::MIN_POSITIVE;
+    }
+    [
+        [a[1][1] / det, -a[0][1] / det],
+        [-a[1][0] / det, a[0][0] / det],
+    ]
+}
+
+/// Number of negative eigenvalues of a symmetric 2×2 matrix.
+fn negative_eigenvalues(a: &Mat2) -> usize {
+    let off = 0.5 * (a[0][1] + a[1][0]);
+    let det = a[0][0] * a[1][1] - off * off;
+    let trace = a[0][0] + a[1][1];
+    if det < 0.0 {
+        1
+    } else if det > 0.0 {
+        if trace < 0.0 {
+            2
+        } else {
+            0
+        }
+    } else {
+        usize::from(trace < 0.0)
+    }
+}
+
+/// Exact dynamic stiffness of one segment in local coordinates (see `modes_below`):
+/// blocks `(K₁₁, K₁₂, K₂₁, K₂₂)` relating the end forces `(−V, −M)(0), (V, M)(1)` to the end
+/// displacements `(w, ψ)(0), (w, ψ)(1)`.
+///
+/// Kept out of line: with rustc 1.95 / opt-level 3, an earlier version of this function
+/// inlined into `modes_below_with` was miscompiled (wrong, asymmetric `K`; correct with
+/// `-C llvm-args=-vectorize-slp=false`, `-C codegen-units=1` or `opt-level=2`), hence also
+/// the symmetry check below.
+#[inline(never)]
+pub(super) fn segment_stiffness(lam4: f64, s2: f64, r2: f64) -> (Mat2, Mat2, Mat2, Mat2) {
+    // y = (w, ψ, V, M):  w′ = s²V − ψ,  ψ′ = M,  V′ = −λ⁴w,  M′ = V − λ⁴r²ψ.
+    // Balance V by σ (ỹ = diag(1, 1, σ, 1) y) so that all entries are O(1).
+    let sigma = if lam4 > 1e-200 {
+        (s2.max(1.0) / lam4).sqrt()
+    } else {
+        1.0
+    };
+    let a: Mat4 = [
+        [0.0, -1.0, s2 / sigma, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+        [-lam4 * sigma, 0.0, 0.0, 0.0],
+        [0.0, -lam4 * r2, 1.0 / sigma, 0.0],
+    ];
+    let mut t = mat4_exp(&a);
+    // Undo the balancing: T = S⁻¹ T̃ S (row 2 divided by σ, column 2 multiplied by σ).
+    for v in t[2].iter_mut() {
+        *v /= sigma;
+    }
+    for row in t.iter_mut() {
+        row[2] *= sigma;
+    }
+    let block =
+        |r: usize, c: usize| -> Mat2 { [[t[r][c], t[r][c + 1]], [t[r + 1][c], t[r + 1][c + 1]]] };
+    let (t11, t12, t21, t22) = (block(0, 0), block(0, 2), block(2, 0), block(2, 2));
+    let t12_inv = mat2_inv(&t12);
+    let k11 = mat2_mul(&t12_inv, &t11);
+    let k12 = [
+        [-t12_inv[0][0], -t12_inv[0][1]],
+        [-t12_inv[1][0], -t12_inv[1][1]],
+    ];
+    let k21 = mat2_sub(&t21, &mat2_mul(&t22, &k11));
+    let k22 = mat2_mul(&t22, &t12_inv);
+    // K is symmetric (the segment Lagrangian is a quadratic form). A violation beyond
+    // rounding would mean a wrong transfer matrix and hence a wrong mode count: fail loudly.
+    let size = [k11, k12, k22]
+        .iter()
+        .flatten()
+        .flatten()
+        .fold(0.0_f64, |m, x| m.max(x.abs()));
+    let asymmetry = (k11[0][1] - k11[1][0])
+        .abs()
+        .max((k22[0][1] - k22[1][0]).abs())
+        .max((0..2).fold(0.0_f64, |m, i| {
+            m.max((k12[i][0] - k21[0][i]).abs())
+                .max((k12[i][1] - k21[1][i]).abs())
+        }));
+    assert!(
+        asymmetry <= 1e-6 * size,
+        "internal error: segment dynamic stiffness not symmetric ({asymmetry:e} of {size:e})"
+    );
+    let sym = |m: Mat2| -> Mat2 {
+        let off = 0.5 * (m[0][1] + m[1][0]);
+        [[m[0][0], off], [off, m[1][1]]]
+    };
+    let k12 = [
+        [0.5 * (k12[0][0] + k21[0][0]), 0.5 * (k12[0][1] + k21[1][0])],
+        [0.5 * (k12[1][0] + k21[0][1]), 0.5 * (k12[1][1] + k21[1][1])],
+    ];
+    let k21 = [[k12[0][0], k12[1][0]], [k12[0][1], k12[1][1]]];
+    (sym(k11), k12, k21, sym(k22))
+}
+
+/// Wittrick–Williams count of natural frequencies below `λ` (dimensionless).
+///
+/// The beam is cut into `N` segments of length `ℓ = 1/N`. In each segment the local
+/// coordinate `η = ξ/ℓ` and `w̄ = (w/L)/ℓ` turn `ℓ` times the dimensionless Lagrangian
+/// `∫(ψ′² + γ²/s² − λ⁴(w² + r²ψ²)) dξ` into the same form on `[0, 1]` with
+/// `λ̄⁴ = λ⁴ℓ⁴`, `s̄² = s²/ℓ²`, `r̄² = r²/ℓ²`; the tip body contributes
+/// `−ℓλ⁴ [μ(ℓw̄ − ĉψ)² + ĵψ²]` at the last node. The inertia of the assembled block
+/// tridiagonal matrix is the sum of the inertias of its 2×2 Schur-complement pivots.
+pub(super) fn modes_below(p: &Params, lam: f64) -> usize {
+    if lam <= 0.0 {
+        return 0;
+    }
+    modes_below_with(p, lam, segment_count(lam.powi(4), p))
+}
+
+/// `modes_below` with a given number of segments `n` (valid when `n ≥ segment_count`).
+fn modes_below_with(p: &Params, lam: f64, n: usize) -> usize {
+    let lam4 = lam.powi(4);
+    let l = 1.0 / n as f64;
+    let (k11, k12, k21, k22) = segment_stiffness(lam4 * l.powi(4), p.s2 / (l * l), p.r2 / (l * l));
+    let tip_factor = l * lam4;
+    let tip: Mat2 = [
+        [tip_factor * p.mu * l * l, -tip_factor * p.mu * p.c * l],
+        [
+            -tip_factor * p.mu * p.c * l,
+            tip_factor * (p.mu * p.c * p.c + p.j),
+        ],
+    ];
+    let interior = [
+        [k22[0][0] + k11[0][0], k22[0][1] + k11[0][1]],
+        [k22[1][0] + k11[1][0], k22[1][1] + k11[1][1]],
+    ];
+    let last = mat2_sub(&k22, &tip);
+    // Eliminate from the tip (node N) towards the clamp (node 1; node 0 is clamped):
+    // S_N = D_N, S_i = D_i − K₁₂ S_{i+1}⁻¹ K₂₁. The leading blocks are then tip-side
+    // cantilevers of length (N − i + 1)ℓ, whose spectra do not systematically coincide
+    // with that of the whole cantilever. (Eliminating from the clamp instead passes through
+    // the clamped–clamped beam, whose high frequencies agree with the cantilever's to
+    // O(e^{−λ}) and would make the count noisy right next to each root.)
+    let mut schur = last;
+    let mut count = negative_eigenvalues(&schur);
+    for _ in 1..n {
+        let coupling = mat2_mul(&mat2_mul(&k12, &mat2_inv(&schur)), &k21);
+        schur = mat2_sub(&interior, &coupling);
+        count += negative_eigenvalues(&schur);
+    }
+    count
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analytical::test_beams::{heavy, lambda, rect, BODY};
+    use crate::analytical::{
+        euler_bernoulli_cantilever_frequencies, timoshenko_cantilever_frequencies,
+        timoshenko_cutoff_frequency,
+    };
+
+    /// Strictly ascending, and the Wittrick–Williams count and the sign of the closed-form
+    /// determinant agree between and around every root.
+    fn check_spectrum(p: &Params, lams: &[f64], what: &str) {
+        for (k, &l) in lams.iter().enumerate() {
+            assert!(l.is_finite() && l > 0.0, "{what}: mode {}", k + 1);
+            if k > 0 {
+                assert!(
+                    l > lams[k - 1] * (1.0 + 1e-9),
+                    "{what}: modes {k}, {}",
+                    k + 1
+                );
+            }
+            assert_eq!(
+                modes_below(p, l * (1.0 - 1e-9)),
+                k,
+                "{what}: below mode {}",
+                k + 1
+            );
+            assert_eq!(
+                modes_below(p, l * (1.0 + 1e-9)),
+                k + 1,
+                "{what}: above {}",
+                k + 1
+            );
+            // Exactly one sign change of Δ between the neighbouring midpoints.
+            let left = if k == 0 {
+                0.5 * l
+            } else {
+                0.5 * (lams[k - 1] + l)
+            };
+            let right = match lams.get(k + 1) {
+                Some(&next) => 0.5 * (l + next),
+                None => l * (1.0 + 1e-6),
+            };
+            let (fl, fr) = (p.determinant(left), p.determinant(right));
+            assert!(fl * fr < 0.0, "{what}: mode {}: no sign change", k + 1);
+        }
+    }
+
+    #[test]
+    fn root_counts_across_slenderness_and_tip_bodies() {
+        // L/h from 2 to 100 (40 values, geometric), 20 modes, with and without tip bodies
+        // (including a pure rotary inertia and a negative offset), well above the cut-off
+        // for thick beams. Reference for completeness: Wittrick–Williams count, checked
+        // against the Chebyshev collocation spectra (see header) for L/h = 2, 3, 5, 10, 20,
+        // 50, 100 with tips none/body/heavy, where the first 12 values agreed.
+        for i in 0..40 {
+            let slenderness = 2.0 * 50f64.powf(i as f64 / 39.0);
+            let beam = rect(slenderness);
+            let m1l = beam.mass_per_length * beam.length;
+            let tips = [
+                None,
+                Some(BODY),
+                Some(heavy(&beam)),
+                Some(TipBody {
+                    mass: 0.0,
+                    offset: 0.0,
+                    rotary_inertia: 0.5 * m1l * beam.length.powi(2),
+                }),
+                Some(TipBody {
+                    mass: 0.3 * m1l,
+                    offset: -0.05,
+                    rotary_inertia: 1e-4,
+                }),
+            ];
+            for tip in tips {
+                for theory in [Theory::Timoshenko, Theory::EulerBernoulli] {
+                    let p = Params::new(&beam, tip.as_ref(), theory);
+                    let omega = match theory {
+                        Theory::Timoshenko => {
+                            timoshenko_cantilever_frequencies(&beam, tip.as_ref(), 20)
+                        }
+                        Theory::EulerBernoulli => {
+                            euler_bernoulli_cantilever_frequencies(&beam, tip.as_ref(), 20)
+                        }
+                    };
+                    assert_eq!(omega.len(), 20);
+                    let lams: Vec<f64> = omega.iter().map(|&w| lambda(&beam, w)).collect();
+                    check_spectrum(
+                        &p,
+                        &lams,
+                        &format!("L/h = {slenderness:.3}, {tip:?}, {theory:?}"),
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn count_function_public_wrappers() {
+        let beam = rect(3.0);
+        let omega = timoshenko_cantilever_frequencies(&beam, Some(&BODY), 10);
+        for (k, w) in omega.iter().enumerate() {
+            assert_eq!(
+                timoshenko_modes_below(&beam, Some(&BODY), w * (1.0 - 1e-9)),
+                k
+            );
+        }
+        assert_eq!(timoshenko_modes_below(&beam, Some(&BODY), 0.0), 0);
+        let omega = euler_bernoulli_cantilever_frequencies(&beam, None, 10);
+        for (k, w) in omega.iter().enumerate() {
+            assert_eq!(
+                euler_bernoulli_modes_below(&beam, None, w * (1.0 + 1e-9)),
+                k + 1
+            );
+        }
+        assert!(timoshenko_cantilever_frequencies(&beam, None, 0).is_empty());
+        let no_rotary = UniformBeam {
+            rotary_inertia_per_length: 0.0,
+            ..beam
+        };
+        assert_eq!(timoshenko_cutoff_frequency(&no_rotary), f64::INFINITY);
+    }
+}

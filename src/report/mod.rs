@@ -3,6 +3,7 @@
 
 pub mod convergence;
 pub mod paper;
+mod paper_markdown;
 pub mod plot;
 pub mod regularised;
 pub mod response;

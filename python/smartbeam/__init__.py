@@ -127,13 +127,25 @@ def _arrays(raw: Mapping[str, Any]) -> Dict[str, np.ndarray]:
 class Result:
     """A result: attribute access to the library's fields, plus ``case`` and ``status``.
 
-    ``as_dict()`` is the same object the command line's ``--json`` prints.
+    ``as_dict()`` is the same object the command line's ``--json`` prints. The JSON from
+    the library is decoded on first use.
     """
 
-    def __init__(self, data: Dict[str, Any]):
-        self._data = data
+    def __init__(self, data: Union[str, Dict[str, Any]]):
+        self._raw = data
+
+    @property
+    def _data(self) -> Dict[str, Any]:
+        if isinstance(self._raw, str):
+            self._raw = self._decode(json.loads(self._raw))
+        return self._raw
+
+    def _decode(self, data: Dict[str, Any]) -> Dict[str, Any]:
+        return data
 
     def __getattr__(self, name: str) -> Any:
+        if name.startswith("_"):
+            raise AttributeError(name)
         try:
             return self._data[name]
         except KeyError:
@@ -221,11 +233,13 @@ class Simulation(Result):
     ``peak_voltage`` (V), ``settling_time`` (s, None when it does not settle), ``settling``,
     ``stable``, ``stability`` (dict), and ``history`` (a :class:`History`, or None)."""
 
-    def __init__(self, data: Dict[str, Any], arrays: Dict[str, np.ndarray]):
-        data = dict(data)
-        data.pop("history", None)
+    def __init__(self, data: Union[str, Dict[str, Any]], arrays: Dict[str, np.ndarray]):
         super().__init__(data)
         self.history: Optional[History] = History(arrays) if arrays else None
+
+    def _decode(self, data: Dict[str, Any]) -> Dict[str, Any]:
+        data.pop("history", None)  # the arrays are in .history
+        return data
 
     @property
     def stable(self) -> bool:
@@ -355,7 +369,7 @@ class Case:
         """The closed-loop response from the paper's initial condition (gain calibrated as
         the case says), with its time histories unless ``history=False``."""
         data, arrays = _call(self._native.simulate, bool(history))
-        return Simulation(json.loads(data), _arrays(arrays))
+        return Simulation(data, _arrays(arrays))
 
     def stability(self) -> Stability:
         """Closed-loop eigenvalues and the certified stability verdict."""

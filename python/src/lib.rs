@@ -64,10 +64,15 @@ fn json<T: serde::Serialize>(value: &T) -> String {
     serde_json::to_string(value).expect("results are plain data")
 }
 
-/// Float64 little-endian bytes of a series.
+/// Float64 little-endian bytes of a series, written straight into the Python object.
 fn bytes<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyBytes> {
-    let raw: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
-    PyBytes::new(py, &raw)
+    PyBytes::new_with(py, 8 * values.len(), |buffer| {
+        for (chunk, v) in buffer.chunks_exact_mut(8).zip(values) {
+            chunk.copy_from_slice(&v.to_le_bytes());
+        }
+        Ok(())
+    })
+    .expect("allocating a bytes object")
 }
 
 type Arrays<'py> = BTreeMap<String, (Bound<'py, PyBytes>, Vec<usize>)>;

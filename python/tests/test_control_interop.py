@@ -40,20 +40,25 @@ def test_initial_response_equals_exact_response(overrides):
     case = sb.paper_case(set=overrides)
     run = case.simulate()
     system = case.state_space(loop="closed")
+    # The history is sampled at equal steps, plus its end time (a shorter last step);
+    # python-control wants equal steps.
     t = run.history.t
+    n = len(t) if np.allclose(np.diff(t), t[1] - t[0], rtol=1e-9, atol=0) else len(t) - 1
+    assert n > 1000
+    t = t[:n]
     response = control.initial_response(system.to_control(), T=t, X0=system.x0)
     outputs = system.outputs
     w = response.outputs[outputs.index("tip_deflection")]
     w0 = run.initial_tip_deflection
     assert abs(w[0] - w0) <= 1e-12 * abs(w0)
-    error = np.max(np.abs(w - run.history.tip_deflection)) / abs(w0)
+    error = np.max(np.abs(w - run.history.tip_deflection[:n])) / abs(w0)
     assert error < 1e-8, f"tip deflection differs by {error:.3e} of W(L,0)"
     v = response.outputs[outputs.index("voltage")]
-    verror = np.max(np.abs(v - run.history.voltage)) / run.peak_voltage
+    verror = np.max(np.abs(v - run.history.voltage[:n])) / run.peak_voltage
     assert verror < 1e-8, f"voltage differs by {verror:.3e} of the peak"
     phi = response.outputs[outputs.index("tip_rotation")]
     scale = np.max(np.abs(run.history.tip_rotation))
-    assert np.max(np.abs(phi - run.history.tip_rotation)) < 1e-8 * scale
+    assert np.max(np.abs(phi - run.history.tip_rotation[:n])) < 1e-8 * scale
 
 
 def test_poles_equal_stability_eigenvalues(case, closed):

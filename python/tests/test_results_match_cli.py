@@ -28,43 +28,46 @@ def case(root, request):
 SET = ["--set", "beam.aspect_ratio=12"]
 
 
+def assert_same(ours, theirs):
+    """Equal results; the case summaries name where the override came from (the Python
+    keyword set= against the CLI's --set), everything else is identical."""
+    ours, theirs = dict(ours), dict(theirs)
+    ours["case"], theirs["case"] = dict(ours["case"]), dict(theirs["case"])
+    assert ours["case"].pop("overrides") == ["set beam.aspect_ratio=12"]
+    assert theirs["case"].pop("overrides") == ["--set beam.aspect_ratio=12"]
+    assert ours == theirs
+
+
 def test_section(cli, case):
-    assert case.section().as_dict() == cli_json(cli, "section", "cases/paper.toml", *SET)
+    assert_same(case.section().as_dict(), cli_json(cli, "section", "cases/paper.toml", *SET))
 
 
 def test_modal(cli, case):
-    assert case.modal(6, shapes=False).as_dict() == cli_json(
-        cli, "modal", "cases/paper.toml", *SET
+    assert_same(
+        case.modal(6, shapes=False).as_dict(), cli_json(cli, "modal", "cases/paper.toml", *SET)
     )
 
 
 def test_statics(cli, case):
     ours = case.statics(voltage=100.0).as_dict()
     theirs = cli_json(cli, "static", "cases/paper.toml", *SET, "--voltage", "100")
-    assert ours == theirs
-    assert case.statics(tip_load=-0.5).as_dict() == cli_json(
-        cli, "static", "cases/paper.toml", *SET, "--tip-load", "-0.5"
+    assert_same(ours, theirs)
+    assert_same(
+        case.statics(tip_load=-0.5).as_dict(),
+        cli_json(cli, "static", "cases/paper.toml", *SET, "--tip-load", "-0.5"),
     )
 
 
 def test_simulate(cli, case):
     ours = case.simulate(history=False).as_dict()
     theirs = cli_json(cli, "simulate", "cases/paper.toml", *SET)
-    theirs.pop("history")
-    # the summaries name where the override came from (set= against --set)
-    assert ours["case"].pop("overrides") == ["set beam.aspect_ratio=12"]
-    assert theirs["case"].pop("overrides") == ["--set beam.aspect_ratio=12"]
-    assert ours == theirs
+    assert theirs.pop("history")["time"] == []
+    assert_same(ours, theirs)
     assert ours["status"] == "settled"
 
 
 def test_stability(cli, case):
-    ours = case.stability().as_dict()
-    theirs = cli_json(cli, "stability", "cases/paper.toml", *SET)
-    # the summaries name where the override came from (--set against set)
-    ours["case"].pop("overrides")
-    theirs["case"].pop("overrides")
-    assert ours == theirs
+    assert_same(case.stability().as_dict(), cli_json(cli, "stability", "cases/paper.toml", *SET))
 
 
 def test_export_files(cli, case, tmp_path):

@@ -332,7 +332,7 @@ fn frequencies_markdown(study: &PaperStudy) -> String {
     let _ = writeln!(
         w,
         "Exact: the Euler–Bernoulli and Timoshenko (Huang 1961) cantilever frequency equations with the \
-         rigid tip body, `src/analytical.rs`.\n"
+         rigid tip body, `src/analytical/`.\n"
     );
     let _ = writeln!(
         w,

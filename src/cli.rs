@@ -639,7 +639,9 @@ fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> 
     // memory) and the figure drawn from a decimated copy.
     let mut writer = match out {
         Some(dir) => {
+            // Refuse a bad model or a run over budget before the directory is made.
             case.check(case.closed_loop_work())?;
+            case.model()?;
             Some(ResponseWriter::create(
                 dir,
                 case.section.sensors.len(),
@@ -658,6 +660,8 @@ fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> 
         )?;
     }
     if io.json {
+        // the history went to response.csv (the copy kept is the figure's decimated one)
+        run.result.history = Default::default();
         print_json(io, &run);
         return Ok(0);
     }
@@ -698,9 +702,14 @@ fn export_command(
             ))
         }
     };
-    let run = case.state_space(kind, coordinates)?;
+    let run = case.state_space(kind, coordinates).map_err(|e| match e {
+        Error::Invalid { key, rule } if key == "coordinates" => {
+            Error::invalid("--coordinates physical", rule)
+        }
+        other => other,
+    })?;
     if let Some(path) = out {
-        runs_report::write_state_space(&run, format, path)?;
+        runs_report::write_state_space(&run, format, path, io.limits.output_bytes)?;
     }
     if io.json {
         if out.is_none() {

@@ -136,6 +136,32 @@ impl Error {
         }
     }
 
+    /// Whether the error is a numerical failure (any of [`Error::Numerical`],
+    /// [`Error::NotPositiveDefinite`], [`Error::EigenResidual`], [`Error::Defective`]): a
+    /// computation that failed or could not be certified, never bad input.
+    pub fn is_numerical(&self) -> bool {
+        matches!(
+            self,
+            Error::Numerical { .. }
+                | Error::NotPositiveDefinite { .. }
+                | Error::EigenResidual { .. }
+                | Error::Defective { .. }
+        )
+    }
+
+    /// `stage: what happened` of a numerical failure (`None` for other errors).
+    pub fn numerical_reason(&self) -> Option<String> {
+        if !self.is_numerical() {
+            return None;
+        }
+        let text = self.to_string();
+        Some(
+            text.strip_prefix("numerical failure in ")
+                .unwrap_or(&text)
+                .to_string(),
+        )
+    }
+
     /// Whether the error is the user's input (exit code 2) rather than a failure of ours.
     pub fn is_input_error(&self) -> bool {
         matches!(

@@ -289,7 +289,9 @@ impl Case {
     }
 
     /// The lowest `modes` natural frequencies with their mass-normalised shapes (the dense
-    /// route, O(n³)); [`Case::frequencies`] without shapes is O(n²).
+    /// route, O(n³): frequencies and shapes from one dense eigen-decomposition);
+    /// [`Case::frequencies`] without shapes is the banded route, O(n² b). The two agree to
+    /// rounding, not bit for bit.
     pub fn modal(&self, modes: usize) -> Result<Described<Modes>> {
         self.modes_with(modes, true)
     }
@@ -412,7 +414,7 @@ impl Case {
     pub fn stability(&self) -> Result<Described<StabilityRun>> {
         self.check(self.closed_loop_work())?;
         let model = self.model()?;
-        let plant = plant_modes(&model, &self.response)?;
+        let plant = plant_modes(&model, &self.response).map_err(|e| self.locate(e))?;
         let gain = self.gain_on(&model, &plant)?;
         let stability = ClosedLoop::with_route(
             &model,
@@ -420,7 +422,8 @@ impl Case {
             self.controller.law,
             gain.gain,
             self.response.route,
-        )?
+        )
+        .map_err(|e| self.locate(e))?
         .stability();
         Ok(self.described(
             verdict_status(stability.verdict),
@@ -442,17 +445,43 @@ impl Case {
                  model; export the open loop, or remove saturate for the linear loop",
             )));
         }
-        self.check(self.closed_loop_work())?;
-        let model = self.model()?;
-        let mut options = self.response;
-        if coordinates == Coordinates::Physical {
-            options.route = crate::analysis::closed_loop::Route::Dense;
+        let calibrate =
+            kind == LoopKind::Closed && matches!(self.controller.gain, Gain::Calibrated { .. });
+        let physical = coordinates == Coordinates::Physical;
+        self.check(crate::budget::Work::ClosedLoop {
+            calibrate,
+            dense: physical || self.response.route == crate::analysis::closed_loop::Route::Dense,
+        })?;
+        if physical {
+            // the dense modes and the products T A T⁻¹
+            self.check(crate::budget::Work::ModeShapes)?;
         }
-        let plant = plant_modes(&model, &options)?;
+        let model = self.model()?;
+        // The gain on the case's own route (as simulate and stability find it); the
+        // physical coordinates need the dense modes besides.
+        let plant = plant_modes(&model, &self.response).map_err(|e| self.locate(e))?;
         let gain = match kind {
             LoopKind::Open => None,
             LoopKind::Closed => Some(self.gain_on(&model, &plant)?.gain),
         };
+        let plant = if physical && plant.shapes.is_none() {
+            let mut options = self.response;
+            options.route = crate::analysis::closed_loop::Route::Dense;
+            plant_modes(&model, &options).map_err(|e| self.locate(e))?
+        } else {
+            plant
+        };
+        if physical && plant.len() < model.dofs() {
+            return Err(Error::invalid(
+                "coordinates",
+                format!(
+                    "physical coordinates need every plant mode, and the case keeps {} of {} \
+                     (beam.max_frequency or beam.modes): export in modal coordinates",
+                    plant.len(),
+                    model.dofs()
+                ),
+            ));
+        }
         let system = state_space::build(
             &model,
             &plant,
@@ -460,8 +489,7 @@ impl Case {
             gain,
             self.response.tip_deflection_ratio,
             coordinates,
-        )
-        .map_err(|e| self.locate(e))?;
+        )?;
         Ok(self.described("ok", system))
     }
 }

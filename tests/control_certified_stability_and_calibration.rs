@@ -164,7 +164,7 @@ fn results_never_contradict_their_verdict() {
             let controller = Controller::new(law, Some(gain), None, false).unwrap();
             let sim = match simulate(&model, &controller, &options) {
                 Ok(sim) => sim,
-                Err(Error::Numerical { .. }) => continue, // refused: fine, never garbage
+                Err(e) if e.is_numerical() => continue, // refused: fine, never garbage
                 Err(e) => panic!("{e}"),
             };
             let v = sim.stability.verdict;
@@ -301,7 +301,7 @@ fn extreme_gains_reach_the_pinned_tip_limit_or_are_errors() {
                 assert_ne!(sim.settling, Settling::Settled, "G = {gain:e}");
                 delivered.push((gain, sim.stability.max_real_part));
             }
-            Err(e) => assert!(matches!(e, Error::Numerical { .. }), "G = {gain:e}: {e}"),
+            Err(e) => assert!(e.is_numerical(), "G = {gain:e}: {e}"),
         }
         assert!(
             start.elapsed().as_secs_f64() < 5.0,
@@ -331,7 +331,7 @@ fn an_unreachable_voltage_limit_is_an_error_that_says_what_to_change() {
     )
     .unwrap_err();
     let text = err.to_string();
-    assert!(matches!(err, Error::Numerical { .. }));
+    assert!(err.is_numerical());
     assert!(text.contains("control.voltage_limit"), "{text}");
 }
 

@@ -127,8 +127,10 @@ def _arrays(raw: Mapping[str, Any]) -> Dict[str, np.ndarray]:
 class Result:
     """A result: attribute access to the library's fields, plus ``case`` and ``status``.
 
-    ``as_dict()`` is the same object the command line's ``--json`` prints. The JSON from
-    the library is decoded on first use.
+    ``as_dict()`` is the object the command line's ``--json`` prints for the same case,
+    without the long series (a simulation's history, a model's matrices), which are
+    read-only NumPy arrays on the result instead. The JSON from the library is decoded on
+    first use.
     """
 
     def __init__(self, data: Union[str, Dict[str, Any]]):
@@ -313,8 +315,10 @@ def _value_text(value: Any) -> str:
         return str(int(value))
     if isinstance(value, (float, np.floating)):
         return repr(float(value))
+    if isinstance(value, np.bool_):
+        return "true" if value else "false"
     if isinstance(value, str):
-        return json.dumps(value)
+        return json.dumps(value, ensure_ascii=False)
     if isinstance(value, (list, tuple, np.ndarray)):
         return "[" + ", ".join(_value_text(v) for v in value) + "]"
     raise InputError(
@@ -447,8 +451,9 @@ def from_dict(
     ``{"laminate": {"width_ratio": 2, "layers": [...]}, "beam": {"aspect_ratio": 10}}``."""
 
     def plain(value):
+        # None means "absent", as in set=; NumPy scalars become Python numbers.
         if isinstance(value, Mapping):
-            return {str(k): plain(v) for k, v in value.items()}
+            return {str(k): plain(v) for k, v in value.items() if v is not None}
         if isinstance(value, (list, tuple, np.ndarray)):
             return [plain(v) for v in value]
         if isinstance(value, np.generic):
@@ -469,6 +474,8 @@ def _axis_text(key: str, values: Any) -> str:
         raise InputError(f"over: {key} has no values", {"key": key, "rule": "give at least one value"})
     words = []
     for v in items:
+        if isinstance(v, np.generic):
+            v = v.item()
         if isinstance(v, bool):
             words.append("true" if v else "false")
         elif isinstance(v, (int, float)):
@@ -477,7 +484,7 @@ def _axis_text(key: str, values: Any) -> str:
                     f"over: {key} = {v}: values must be finite",
                     {"key": key, "rule": "must be finite"},
                 )
-            words.append(repr(v))
+            words.append(repr(int(v)) if isinstance(v, int) else repr(float(v)))
         else:
             words.append(str(v))
     return f"{key}={','.join(words)}"
@@ -495,7 +502,11 @@ def sweep(
     ``over`` maps case keys to values (``{"beam.aspect_ratio": np.arange(5, 50.5, 0.5)}``;
     ``"tip_mass": ["off", "on"]``); ``compare="theory"`` runs each point with both theories.
     Returns the columns of ``sweep.csv`` as a dict of arrays (float arrays with NaN where a
-    value does not exist; lists for words and flags), so ``pandas.DataFrame(result)`` works.
+    value does not exist; bool arrays for flags; object arrays for words), so
+    ``pandas.DataFrame(result)`` works.
+
+    Ctrl-C is seen when the sweep runs on the main thread (where Python handles signals);
+    the points already computed are then discarded.
     """
     axes = [_axis_text(key, values) for key, values in over.items()]
     summary, columns = _call(case._native.sweep, axes, compare, threads)

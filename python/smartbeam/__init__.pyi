@@ -42,6 +42,7 @@ class Section(Result):
     sensor_capacitances: List[float]
 
 class Modes(Result):
+    mode_shapes: List[Dict[str, Any]]
     frequencies_hz: _Array
     angular_frequencies: _Array
     x: Optional[_Array]
@@ -101,6 +102,13 @@ class Stability(Result):
     verdict: str
     gain: float
     calibration: Optional[Dict[str, Any]]
+    basis: str
+    signs: List[str]
+    growing_modes: List[List[float]]
+    undecided_modes: int
+    least_damped: Dict[str, float]
+    least_stable: Dict[str, float]
+    eigen_residual: float
 
 class StateSpace(Result):
     A: _Array
@@ -113,6 +121,7 @@ class StateSpace(Result):
     outputs: List[str]
     kind: str
     coordinates: str
+    law: str
     gain: Optional[float]
     def to_control(self, name: Optional[str] = None) -> Any: ...
 

@@ -77,6 +77,9 @@ fn bytes<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyBytes> {
 
 type Arrays<'py> = BTreeMap<String, (Bound<'py, PyBytes>, Vec<usize>)>;
 
+/// The columns of a sweep: name and values (float64 bytes, or a list).
+type Columns<'py> = Vec<(String, Bound<'py, PyAny>)>;
+
 /// A validated case.
 #[pyclass(module = "smartbeam._native", name = "NativeCase", frozen)]
 struct NativeCase {
@@ -137,7 +140,7 @@ fn from_json(text: &str, name: &str, overrides: Vec<String>) -> PyResult<NativeC
     let toml = toml::to_string(&value).map_err(|e| {
         to_py(Error::invalid(
             "case",
-            format!("cannot be written as a case file: {e} (a value that TOML has no type for, such as None?)"),
+            format!("cannot be written as a case file: {e}"),
         ))
     })?;
     layered(&toml, name, overrides)
@@ -319,7 +322,7 @@ impl NativeCase {
         axes: Vec<String>,
         compare: Option<&str>,
         threads: Option<usize>,
-    ) -> PyResult<(String, Vec<(String, Bound<'py, PyAny>)>)> {
+    ) -> PyResult<(String, Columns<'py>)> {
         let compare = match compare {
             None => Compare::Nothing,
             Some("theory") => Compare::Theory,

@@ -190,3 +190,15 @@ def test_results_describe_themselves():
     assert run.status == "settled" and run.stable
     assert len(run.history) == len(run.history.voltage) == run.history.sensor_voltages.shape[1]
     assert np.max(np.abs(run.history.voltage)) <= run.peak_voltage * (1 + 1e-9)
+
+
+def test_numpy_values_and_none_in_dicts():
+    """NumPy scalars in overrides and sweep axes, None as an absent key in from_dict."""
+    a = sb.paper_case(set={"beam.aspect_ratio": np.float64(9.5), "beam.elements": np.int64(6)})
+    assert a.summary()["aspect_ratio"] == 9.5 and a.summary()["elements"] == 6
+    columns = sb.sweep(a, over={"beam.aspect_ratio": [np.float64(8.0), np.float64(9.0)]})
+    assert list(columns["beam.aspect_ratio"]) == [8.0, 9.0]
+    tomllib = pytest.importorskip("tomllib")
+    tables = tomllib.loads(_paper_path().read_text())
+    tables["tip_mass"] = None
+    assert sb.from_dict(tables).summary()["tip_mass"] is None

@@ -38,7 +38,7 @@ pub struct ModalResult {
 
 /// Computes all natural frequencies and the lowest `shapes` mass-normalised mode shapes.
 ///
-/// Without mode shapes (`shapes == 0`) the banded route of [`crate::banded`] is used
+/// Without mode shapes (`shapes == 0`) the banded route (`src/banded.rs`, crate-private) is used
 /// (O(n² b), the same K-Cholesky reduction done in band storage); with shapes, the dense
 /// route below.
 pub fn modal(model: &Model, shapes: usize) -> Result<ModalResult> {

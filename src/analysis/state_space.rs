@@ -305,8 +305,10 @@ pub fn build(
         outputs,
     };
     let finite = |m: &Vec<Vec<f64>>| m.iter().flatten().all(|v| v.is_finite());
-    if !(finite(&system.a) && finite(&system.b) && finite(&system.c))
-        || !system.x0.iter().all(|v| v.is_finite())
+    if !(finite(&system.a)
+        && finite(&system.b)
+        && finite(&system.c)
+        && system.x0.iter().all(|v| v.is_finite()))
     {
         return Err(Error::Numerical {
             stage: "state-space model",

@@ -284,18 +284,6 @@ pub fn state_space_text(run: &Described<StateSpace>) -> String {
         Coordinates::Modal => "modal",
         Coordinates::Physical => "physical",
     };
-    let mut t = Table::new(
-        format!(
-            "{}\n{kind} loop in {coordinates} coordinates{gain}: {} states, {} inputs, {} outputs",
-            describe_case(&run.case),
-            ss.states.len(),
-            ss.inputs.len(),
-            ss.outputs.len()
-        ),
-        &["signal", "names"],
-    );
-    t.row(vec!["inputs".into(), ss.inputs.join(", ")]);
-    t.row(vec!["outputs".into(), ss.outputs.join(", ")]);
     let states = if ss.states.len() <= 6 {
         ss.states.join(", ")
     } else {
@@ -305,8 +293,16 @@ pub fn state_space_text(run: &Described<StateSpace>) -> String {
             ss.states[ss.states.len() - 2..].join(", ")
         )
     };
-    t.row(vec!["states".into(), states]);
-    t.render()
+    format!(
+        "{}\n{kind} loop in {coordinates} coordinates{gain}: {} states, {} inputs, {} \
+         outputs\n  inputs:  {}\n  outputs: {}\n  states:  {states}\n",
+        describe_case(&run.case),
+        ss.states.len(),
+        ss.inputs.len(),
+        ss.outputs.len(),
+        ss.inputs.join(", "),
+        ss.outputs.join(", "),
+    )
 }
 
 /// File formats of `smartbeam export`.
@@ -320,12 +316,39 @@ pub enum ExportFormat {
     Json,
 }
 
-/// Writes the state-space model to `path` (atomically).
+/// Writes the state-space model to `path` (atomically), refusing a file larger than
+/// `output_limit` bytes before it is encoded.
 pub fn write_state_space(
     run: &Described<StateSpace>,
     format: ExportFormat,
     path: &Path,
+    output_limit: u64,
 ) -> Result<()> {
+    let ss = &run.result;
+    let (n, i, o) = (ss.states.len(), ss.inputs.len(), ss.outputs.len());
+    let numbers = (n * n + n * i + o * n + o * i + n) as f64;
+    // 8 bytes a number in npz; up to 25 characters in JSON
+    let per_number = match format {
+        ExportFormat::Npz => 8.0,
+        ExportFormat::Json => 25.0,
+    };
+    let estimate = numbers * per_number;
+    if estimate > output_limit as f64 {
+        return Err(crate::Error::invalid(
+            "--output-limit",
+            format!(
+                "the {n}-state model needs about {} in {} and the limit is {}: raise \
+                 --output-limit, use --format npz, or fewer elements",
+                crate::budget::bytes_text(estimate),
+                if format == ExportFormat::Npz {
+                    "npz"
+                } else {
+                    "JSON"
+                },
+                crate::budget::bytes_text(output_limit as f64)
+            ),
+        ));
+    }
     let bytes = match format {
         ExportFormat::Json => run.to_json().into_bytes(),
         ExportFormat::Npz => npz_bytes(run).map_err(|e| crate::Error::Io {

@@ -465,17 +465,19 @@ fn evaluate(case: &Case, compare: Compare) -> Result<Outcome> {
 fn outcome_of(result: Result<Outcome>) -> Outcome {
     match result {
         Ok(o) => o,
-        Err(Error::Numerical { stage, detail }) => Outcome::Failed(format!("{stage}: {detail}")),
-        Err(e) => Outcome::Refused(point_reason(&e)),
+        Err(e) => match e.numerical_reason() {
+            Some(reason) => Outcome::Failed(reason),
+            None => Outcome::Refused(point_reason(&e)),
+        },
     }
 }
 
 /// The status cell of a run that gave no result: `failed: …` (numerical) or `refused: …`
 /// (input, resource limit).
 pub fn status_of_error(error: &Error) -> String {
-    match error {
-        Error::Numerical { stage, detail } => format!("failed: {stage}: {detail}"),
-        other => format!("refused: {}", point_reason(other)),
+    match error.numerical_reason() {
+        Some(reason) => format!("failed: {reason}"),
+        None => format!("refused: {}", point_reason(error)),
     }
 }
 

@@ -19,6 +19,10 @@
 //! mechanical energy (eq. 17). The Euler–Bernoulli law on a Timoshenko plant feeds back
 //! `W′(L) = −φ(L) + γ(L)` (γ the last element's shear strain): `C` is not symmetric and the
 //! loop may be unstable (the paper's Figure 5).
+//!
+//! The calibration of the gain to a voltage limit is in [`calibration`].
+
+pub mod calibration;
 
 use serde::{Deserialize, Serialize};
 

@@ -1,0 +1,579 @@
+//! The exact response of the linear loop: its outputs as exponential sums over the
+//! closed-loop eigen-decomposition, the certified peak voltage and settling time with
+//! their accuracy checks, and the sampled histories.
+
+use faer::{c64, Mat};
+
+use super::options::{
+    check_history, HistorySample, HistorySink, Method, ResponseOptions, Settling, Simulation,
+    TimeHistory, ACCURACY_LIMIT, DEFAULT_POINTS_PER_PERIOD, SETTLING_ACCURACY_LIMIT, SETTLING_BAND,
+    TRANSIENT_PERIODS, UNSETTLED_WINDOW_PERIODS,
+};
+use super::{default_horizon, first_period, Plant};
+use crate::analysis::closed_loop::{ClosedLoop, Coordinates, Stability, Verdict};
+use crate::analysis::exponential::{ExponentialSum, Peak};
+use crate::analysis::plant_modes::PlantModes;
+use crate::control::ControlLaw;
+use crate::error::{Error, Result};
+use crate::model::Model;
+
+/// Accepted `‖V c − z₀‖/‖z₀‖` of the modal initial coordinates.
+const RECONSTRUCTION_TOLERANCE: f64 = 1e-8;
+
+/// The exact linear response: outputs as exponential sums.
+pub(crate) struct ExactResponse {
+    pub(crate) closed: ClosedLoop,
+    /// The certified peak `|V|` and the window it was searched on, once computed.
+    peak: std::cell::Cell<Option<(f64, Peak)>>,
+    pub(crate) coordinates: Coordinates,
+    tip_deflection: ExponentialSum,
+    pub(crate) voltage: ExponentialSum,
+    initial_tip_deflection: f64,
+}
+
+fn exact_response(
+    model: &Model,
+    law: ControlLaw,
+    gain: f64,
+    options: &ResponseOptions,
+) -> Result<ExactResponse> {
+    exact_response_of(model, &Plant::new(model, options)?, law, gain)
+}
+
+pub(crate) fn exact_response_of(
+    model: &Model,
+    plant: &Plant,
+    law: ControlLaw,
+    gain: f64,
+) -> Result<ExactResponse> {
+    continued_response_of(model, plant, law, gain, true, None)
+}
+
+/// [`exact_response_of`] for the calibration's trials ([`ClosedLoop::continued`]):
+/// continued from the previous trial's loop, and uncertified (`certified = false`) for
+/// its local steps, whose answer is confirmed by a certified global search.
+pub(crate) fn continued_response_of(
+    model: &Model,
+    plant: &Plant,
+    law: ControlLaw,
+    gain: f64,
+    certified: bool,
+    previous: Option<&ClosedLoop>,
+) -> Result<ExactResponse> {
+    let closed = ClosedLoop::continued(
+        model,
+        &plant.modes,
+        law,
+        gain,
+        plant.route,
+        certified,
+        previous,
+    )?;
+    response_of(plant, closed)
+}
+
+fn response_of(plant: &Plant, closed: ClosedLoop) -> Result<ExactResponse> {
+    let gain = closed.gain;
+    let (coordinates, error) = closed.initial_coordinates(&plant.z0);
+    if error.is_nan() || error > RECONSTRUCTION_TOLERANCE {
+        return Err(Error::Numerical {
+            stage: "closed-loop response",
+            detail: format!(
+                "the closed-loop state matrix is (nearly) defective at G = {gain:e}: modal \
+                 reconstruction error {error:.1e}"
+            ),
+        });
+    }
+    let tip = closed.displacement_output(&plant.modes.tip_deflection);
+    let initial_tip_deflection = tip.iter().zip(&plant.z0).map(|(h, z)| h * z).sum();
+    let mut outputs = closed.outputs(&[&tip, &closed.voltage_output()], &coordinates);
+    let voltage = outputs.pop().expect("two outputs");
+    let tip_deflection = outputs.pop().expect("two outputs");
+    Ok(ExactResponse {
+        closed,
+        peak: std::cell::Cell::new(None),
+        coordinates,
+        tip_deflection,
+        voltage,
+        initial_tip_deflection,
+    })
+}
+
+/// Horizon, settling time, the window shown, and the window searched for the peak voltage:
+///
+/// - `end_time` if given, for both windows;
+/// - else, when the loop settles: shown until 1.25 × the settling time, peak searched over
+///   the whole horizon (the envelope stops the search early);
+/// - else (unstable or marginal): shown for [`UNSETTLED_WINDOW_PERIODS`], peak searched over
+///   the initial transient, [`TRANSIENT_PERIODS`] first-mode periods.
+pub(crate) fn windows(
+    response: &ExactResponse,
+    options: &ResponseOptions,
+    locate_settling: bool,
+) -> Result<Windows> {
+    let horizon = default_horizon(&response.closed, options);
+    let level = SETTLING_BAND * response.initial_tip_deflection.abs();
+    let period = first_period(&response.closed);
+    // Whether it settles is cheap (envelope); where, only when asked (a backward search).
+    let settles = response.tip_deflection.settles_by(level, horizon);
+    let settling = if settles && locate_settling {
+        response.tip_deflection.last_crossing(level, horizon)?
+    } else {
+        None
+    };
+    let (shown, peak) = match (options.end_time, settles) {
+        (Some(t), _) => (t, t),
+        (None, true) => (
+            (1.25 * settling.unwrap_or(horizon)).max(4.0 * period),
+            horizon,
+        ),
+        (None, false) => (
+            horizon.min(UNSETTLED_WINDOW_PERIODS * period),
+            horizon.min(TRANSIENT_PERIODS * period),
+        ),
+    };
+    Ok(Windows {
+        horizon,
+        settling,
+        shown,
+        peak,
+    })
+}
+
+/// See [`windows`].
+pub(crate) struct Windows {
+    horizon: f64,
+    settling: Option<f64>,
+    shown: f64,
+    pub(crate) peak: f64,
+}
+
+/// How far the peak voltage may be off: the eigenvalue errors' effect
+/// ([`ClosedLoop::output_error`]) plus the search's own certificate gap.
+fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
+    response.closed.output_error(&response.voltage, window) + (peak.upper_bound - peak.value)
+}
+
+/// The frequency `|Im λₖ|/2π` (Hz) of the oscillation whose crest a peak of `|y|` at `t`
+/// is: the term with the largest share of the curvature `y″(t) = Re Σ aₖ λₖ² e^{λₖt}` in the
+/// direction that makes `t` a maximum of `|y|` (the term's own curvature of the sign
+/// opposite to `y(t)`). A slow mode usually carries most of the value; the curvature
+/// tells which fast mode's crest decides where the maximum sits.
+fn carrying_frequency(y: &ExponentialSum, t: f64) -> f64 {
+    let direction = -y.value(t).signum();
+    let mut best = (f64::NEG_INFINITY, 0.0);
+    for (a, l) in y.amplitudes.iter().zip(&y.rates) {
+        let curvature = (a * l * l * (l * t).exp()).re * direction;
+        if curvature > best.0 {
+            best = (curvature, l.im.abs() / (2.0 * std::f64::consts::PI));
+        }
+    }
+    best.1
+}
+
+/// Relative size of the perturbations of the probe of
+/// [`Simulation::peak_voltage_data_error`]: the entries of `K`
+/// and `M` moved by a few rounding errors (each entry is a sum of a few rounded element
+/// terms; the backward errors of the factorisations that follow are of the same order).
+pub const MODEL_PROBE_RELATIVE: f64 = 4.0 * f64::EPSILON;
+
+/// Safety factor of the probe. Its perturbation has pseudo-random signs, so its effect is
+/// one draw of a sum of many small independent contributions, roughly normal with the
+/// root-sum-square σ of the sensitivities as standard deviation; so is the effect of the
+/// computation's own rounding errors. The probe's change times 10 falls short of another
+/// draw's in `(2/π) atan(1/10) ≈ 6 %` of cases.
+pub const MODEL_PROBE_SAFETY: f64 = 10.0;
+
+/// Relative change of the probe's peak below which its uncertified roots are accepted.
+const PROBE_RECHECK: f64 = 1e-8;
+
+/// [`Simulation::peak_voltage_data_error`]: the loop at the same gain on the model
+/// [`Model::perturbed`]`(MODEL_PROBE_RELATIVE, 1)` (plant modes recomputed, roots continued
+/// from this loop's), its peak followed from this peak's time; an estimate.
+fn plant_data_error(
+    model: &Model,
+    plant: &Plant,
+    response: &ExactResponse,
+    peak: &Peak,
+    options: &ResponseOptions,
+) -> Result<f64> {
+    let closed = &response.closed;
+    let width = 4.0 * std::f64::consts::PI / closed.omegas.last().copied().unwrap_or(1.0);
+    // The moved peaks are compared with this loop's peak found the same way (the follower's
+    // maximum and the certified search's differ within their tolerances).
+    let base = response.voltage.peak_near(peak.time, width).value;
+    let moved_model = model.perturbed(MODEL_PROBE_RELATIVE, 1.0);
+    let modes = PlantModes::for_route(&moved_model, plant.route)?;
+    let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options)?;
+    let change = |certified: bool| -> Result<f64> {
+        let moved = continued_response_of(
+            &moved_model,
+            &probe,
+            closed.law,
+            closed.gain,
+            certified,
+            Some(closed),
+        )?;
+        Ok((moved.voltage.peak_near(peak.time, width).value - base).abs())
+    };
+    // Uncertified roots continued from this loop's first; a change that is not negligible
+    // (or a failure) is recomputed on certified roots, since a wrong root set shows up as a
+    // large change (seen once, at G = 1e12: 5.6e4 V instead of 2e-5 V).
+    let quick = change(false).unwrap_or(f64::INFINITY);
+    let change = if quick <= PROBE_RECHECK * base {
+        quick
+    } else {
+        change(true)?
+    };
+    Ok(MODEL_PROBE_SAFETY * change)
+}
+
+/// The certified peak `|V(t)|` on `[0, window]`, refused when the closed loop is too
+/// ill-conditioned for it to mean anything: before the search when the eigenvalue errors
+/// can move `V` by more than [`ACCURACY_LIMIT`] of its envelope `max(E(0), E(window))`
+/// (an upper bound of the peak), after it when they can move the peak by more than that fraction of it.
+pub(crate) fn checked_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
+    if let Some((searched, peak)) = response.peak.get() {
+        if searched == window {
+            return Ok(peak);
+        }
+    }
+    let peak = search_peak(response, window)?;
+    response.peak.set(Some((window, peak)));
+    Ok(peak)
+}
+
+fn search_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
+    let gain = response.closed.gain;
+    let inaccurate = |error: f64, of: f64| Error::Numerical {
+        stage: "closed-loop response",
+        detail: format!(
+            "the peak voltage is not accurate at G = {gain:e}: the eigenvalue errors can move \
+             V(t) by {error:e} V against {of:e} V (the closed loop is too ill-conditioned at \
+             this gain)"
+        ),
+    };
+    let envelope = response
+        .voltage
+        .envelope(0.0)
+        .max(response.voltage.envelope(window));
+    let a_priori = response.closed.output_error(&response.voltage, window);
+    if a_priori.is_nan() || a_priori > ACCURACY_LIMIT * envelope {
+        return Err(inaccurate(a_priori, envelope));
+    }
+    let peak = response.voltage.peak_abs(window)?;
+    let error = peak_error(response, &peak, window);
+    if error.is_nan() || error > ACCURACY_LIMIT * peak.value {
+        return Err(inaccurate(error, peak.value));
+    }
+    Ok(peak)
+}
+
+/// Peak `|V(t)|` of the exact linear response at gain `gain`: `(peak, time)`, over the
+/// window described at `windows`.
+pub fn peak_voltage(
+    model: &Model,
+    law: ControlLaw,
+    gain: f64,
+    options: &ResponseOptions,
+) -> Result<(f64, f64)> {
+    let response = exact_response(model, law, gain, options)?;
+    let peak = checked_peak(&response, windows(&response, options, false)?.peak)?;
+    Ok((peak.value, peak.time))
+}
+
+/// Number of output intervals of `[0, end]` at `step` (the times are `i·step`, the last
+/// clipped to `end`).
+fn output_intervals(end: f64, step: f64) -> f64 {
+    (end / step).ceil()
+}
+
+pub(super) fn simulate_exact(
+    model: &Model,
+    plant: &Plant,
+    response: ExactResponse,
+    options: &ResponseOptions,
+    sink: Option<&mut dyn HistorySink>,
+) -> Result<Simulation> {
+    let closed = &response.closed;
+    let (law, gain) = (closed.law, closed.gain);
+    let stability = closed.stability();
+    let Windows {
+        horizon,
+        settling: settling_time,
+        shown,
+        peak: peak_window,
+    } = windows(&response, options, true)?;
+    let end = options.history_end.unwrap_or(shown);
+    let peak = checked_peak(&response, peak_window)?;
+    let peak_voltage_error = peak_error(&response, &peak, peak_window);
+    let peak_voltage_data_error = plant_data_error(model, plant, &response, &peak, options)?;
+    if peak_voltage_data_error.is_nan()
+        || peak_voltage_error + peak_voltage_data_error > ACCURACY_LIMIT * peak.value
+    {
+        return Err(Error::Numerical {
+            stage: "closed-loop response",
+            detail: format!(
+                "the peak voltage is not accurate at G = {gain:e}: rounding-level errors of \
+                 K and M move it by about {peak_voltage_data_error:e} V of {:e} V (the closed \
+                 loop is too ill-conditioned at this gain)",
+                peak.value
+            ),
+        });
+    }
+    let level = SETTLING_BAND * response.initial_tip_deflection.abs();
+    let tip_deflection_error = match settling_time {
+        Some(t) => {
+            let error = closed.output_error(&response.tip_deflection, t.max(first_period(closed)));
+            if error.is_nan() || error > SETTLING_ACCURACY_LIMIT * level {
+                return Err(Error::Numerical {
+                    stage: "closed-loop response",
+                    detail: format!(
+                        "the settling time is not accurate at G = {gain:e}: the eigenvalue \
+                         errors can move W(L,t) by {error:e} m against a band of {level:e} m"
+                    ),
+                });
+            }
+            Some(error)
+        }
+        None => None,
+    };
+    let settling = settling_status(settling_time, &stability, &response.tip_deflection);
+    let period = first_period(closed);
+    let step = options
+        .output_step
+        .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
+    if let Some(sink) = sink {
+        check_history(model, options, sink, output_intervals(end, step) + 1.0)?;
+        exact_history(model, plant, &response, end, step, sink)?;
+    }
+    let history = TimeHistory::default();
+    let growing_tip_component = (stability.verdict == Verdict::Unstable)
+        .then(|| {
+            let y = &response.tip_deflection;
+            y.amplitudes
+                .iter()
+                .zip(&y.rates)
+                .filter(|(a, l)| l.re > 0.0 && a.norm() > 0.0)
+                .max_by(|x, y| x.1.re.total_cmp(&y.1.re))
+                .map(|(a, l)| [l.re, l.im.abs() / (2.0 * std::f64::consts::PI), a.norm()])
+        })
+        .flatten();
+    Ok(Simulation {
+        law,
+        gain,
+        saturation: None,
+        method: Method::Exact,
+        growing_tip_component,
+        peak_voltage: peak.value,
+        peak_voltage_time: peak.time,
+        peak_voltage_frequency: Some(carrying_frequency(&response.voltage, peak.time)),
+        peak_window,
+        initial_tip_deflection: response.initial_tip_deflection,
+        settling_time,
+        settling,
+        peak_voltage_error: Some(peak_voltage_error),
+        peak_voltage_data_error: Some(peak_voltage_data_error),
+        tip_deflection_error,
+        horizon,
+        stability,
+        history,
+    })
+}
+
+/// What a missing settling time means.
+fn settling_status(
+    settling_time: Option<f64>,
+    stability: &Stability,
+    tip_deflection: &ExponentialSum,
+) -> Settling {
+    if settling_time.is_some() {
+        Settling::Settled
+    } else if tip_deflection.grows() && stability.verdict == Verdict::Unstable {
+        Settling::Never
+    } else if stability.undecided_modes > 0 {
+        Settling::Undecided
+    } else {
+        Settling::NotWithinHorizon
+    }
+}
+
+/// Samples every history of the exact response on the output times: linear outputs from
+/// their exponential sums (all share the exponents, advanced by the recurrence
+/// `e^{λ(t+Δt)} = e^{λt} e^{λΔt}` and re-seeded every 256 steps), `F = ½‖z‖²` from the
+/// state, `dF/dt = −G J1² (D·Δ′)(r·Δ′)`.
+fn exact_history(
+    model: &Model,
+    plant: &Plant,
+    response: &ExactResponse,
+    end: f64,
+    step: f64,
+    sink: &mut dyn HistorySink,
+) -> Result<()> {
+    let closed = &response.closed;
+    let c = &response.coordinates;
+    let modes = &plant.modes;
+    // Outputs in a fixed order: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
+    let mut rows = vec![
+        closed.displacement_output(&modes.tip_rotation),
+        closed.rate_output(&modes.actuator),
+        closed.rate_output(&modes.feedback(closed.law)),
+    ];
+    for charge in &modes.sensor_charges {
+        rows.push(closed.displacement_output(charge));
+        rows.push(closed.rate_output(charge));
+    }
+    let row_refs: Vec<&[f64]> = rows.iter().map(|r| r.as_slice()).collect();
+    let mut computed = closed.outputs(&row_refs, c).into_iter();
+    let mut outputs = vec![response.tip_deflection.clone()];
+    outputs.push(computed.next().expect("tip rotation"));
+    outputs.push(response.voltage.clone());
+    outputs.extend(computed);
+    let rates = outputs[0].rates.clone();
+    // The state's residue vectors rₖ (×2 for a conjugate pair) as the columns of R, so that
+    // z(t) = Re R e(t), e(t) = (e^{λₖt})ₖ: a chunk of samples at once is one product R E.
+    let size = 2 * closed.modes_count();
+    let reps = rates.len();
+    let state_bytes = (size * reps * std::mem::size_of::<c64>()) as f64;
+    if state_bytes > MAX_STATE_BYTES {
+        return Err(Error::invalid(
+            "simulation",
+            format!(
+                "the energy history F(t) of {} modes needs the {size} × {reps} closed-loop \
+                 state modes ({}): above {}; refine less, or run without the history \
+                 (--json summary)",
+                closed.modes_count(),
+                crate::budget::bytes_text(state_bytes),
+                crate::budget::bytes_text(MAX_STATE_BYTES)
+            ),
+        ));
+    }
+    let state_modes = closed.state_modes(c);
+    // Re z = Re R Re e − Im R Im e: two real products instead of one complex one.
+    let residues_re = Mat::<f64>::from_fn(size, reps, |i, k| state_modes[k][i].re);
+    let residues_im = Mat::<f64>::from_fn(size, reps, |i, k| -state_modes[k][i].im);
+    drop(state_modes);
+    let j1 = closed.actuation_coefficient;
+    let damping = closed.gain * j1 * j1;
+    let sensors = model.sensor_capacitances.len();
+    let mut sensor_voltages = vec![0.0; sensors];
+    let mut sensor_currents = vec![0.0; sensors];
+    let mut exps: Vec<c64> = Vec::new();
+    // Times i·step, the last clipped to `end`, without repeats; the first gap is the
+    // uniform step of the recurrence.
+    let intervals = output_intervals(end, step) as usize;
+    let uniform_step = if intervals >= 1 { step.min(end) } else { 0.0 };
+    let factors: Vec<c64> = rates.iter().map(|l| (l * uniform_step).exp()).collect();
+    let mut previous: Option<f64> = None;
+    let mut n = 0usize;
+    let mut times: Vec<f64> = Vec::with_capacity(HISTORY_CHUNK);
+    let mut values: Vec<Vec<f64>> = Vec::with_capacity(HISTORY_CHUNK);
+    let mut chunk = Mat::<c64>::zeros(reps, HISTORY_CHUNK);
+    // F = ½ ‖Re R e‖² of every column of a chunk, the columns split over rayon's threads.
+    let energies = |chunk: &Mat<c64>, columns: usize| -> Vec<f64> {
+        use rayon::prelude::*;
+        let block = columns.div_ceil(2 * rayon::current_num_threads()).max(1);
+        (0..columns)
+            .step_by(block)
+            .collect::<Vec<usize>>()
+            .into_par_iter()
+            .flat_map_iter(|first| {
+                let width = block.min(columns - first);
+                let part = chunk.subcols(first, width);
+                let (re, im) = (
+                    Mat::<f64>::from_fn(reps, width, |k, s| part[(k, s)].re),
+                    Mat::<f64>::from_fn(reps, width, |k, s| part[(k, s)].im),
+                );
+                let mut z = Mat::<f64>::zeros(size, width);
+                let product = |z: &mut Mat<f64>, a: &Mat<f64>, b: &Mat<f64>, accum| {
+                    faer::linalg::matmul::matmul(
+                        z.as_mut(),
+                        accum,
+                        a.as_ref(),
+                        b.as_ref(),
+                        1.0,
+                        faer::Par::Seq,
+                    )
+                };
+                product(&mut z, &residues_re, &re, faer::Accum::Replace);
+                product(&mut z, &residues_im, &im, faer::Accum::Add);
+                (0..width)
+                    .map(|s| 0.5 * (0..size).map(|i| z[(i, s)].powi(2)).sum::<f64>())
+                    .collect::<Vec<f64>>()
+            })
+            .collect()
+    };
+    let mut flush =
+        |times: &mut Vec<f64>, values: &mut Vec<Vec<f64>>, chunk: &Mat<c64>| -> Result<()> {
+            let columns = times.len();
+            let energy_of = energies(chunk, columns);
+            for (s, (t, values)) in times.iter().zip(values.iter()).enumerate() {
+                let energy = energy_of[s];
+                // Outputs: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
+                for (k, capacitance) in model.sensor_capacitances.iter().enumerate() {
+                    sensor_voltages[k] = values[5 + 2 * k] / capacitance;
+                    sensor_currents[k] = values[6 + 2 * k];
+                }
+                sink.record(&HistorySample {
+                    time: *t,
+                    tip_deflection: values[0],
+                    tip_rotation: values[1],
+                    voltage: values[2],
+                    energy,
+                    energy_rate: -damping * values[3] * values[4],
+                    sensor_voltages: &sensor_voltages,
+                    sensor_currents: &sensor_currents,
+                })?;
+            }
+            times.clear();
+            values.clear();
+            Ok(())
+        };
+    for i in 0..=intervals {
+        let t = (i as f64 * step).min(end);
+        if previous == Some(t) {
+            continue;
+        }
+        let uniform =
+            previous.is_some_and(|p| n % 256 != 0 && (t - p - uniform_step).abs() < 1e-9 * t);
+        if uniform {
+            for (e, f) in exps.iter_mut().zip(&factors) {
+                *e *= f;
+            }
+        } else {
+            exps = rates.iter().map(|l| (l * t).exp()).collect();
+        }
+        let column = times.len();
+        for (k, e) in exps.iter().enumerate() {
+            chunk[(k, column)] = *e;
+        }
+        values.push(
+            outputs
+                .iter()
+                .map(|y| {
+                    y.amplitudes
+                        .iter()
+                        .zip(&exps)
+                        .map(|(a, e)| (a * e).re)
+                        .sum()
+                })
+                .collect(),
+        );
+        times.push(t);
+        if times.len() == HISTORY_CHUNK {
+            flush(&mut times, &mut values, &chunk)?;
+        }
+        previous = Some(t);
+        n += 1;
+    }
+    if !times.is_empty() {
+        flush(&mut times, &mut values, &chunk)?;
+    }
+    Ok(())
+}
+
+/// Samples per product `R E` of [`exact_history`].
+const HISTORY_CHUNK: usize = 256;
+
+/// The largest matrix of closed-loop state modes [`exact_history`] holds for `F(t)` (B).
+const MAX_STATE_BYTES: f64 = 2.0 * 1024.0 * 1024.0 * 1024.0;

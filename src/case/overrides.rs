@@ -1,0 +1,352 @@
+//! Overrides (`--set key.path=value`, a study's `--over`): applied to the text of a case
+//! file, in layers, before it is read.
+
+use super::OverrideLayer;
+
+/// Alternatives: setting the key on the left removes the keys on the right.
+const ALTERNATIVES: &[(&str, &[&str])] = &[
+    ("beam.length", &["beam.aspect_ratio"]),
+    ("beam.aspect_ratio", &["beam.length"]),
+    ("laminate.width", &["laminate.width_ratio"]),
+    ("laminate.width_ratio", &["laminate.width"]),
+    ("damping.modal_ratio", &["damping.rayleigh"]),
+    ("damping.rayleigh", &["damping.modal_ratio"]),
+    ("beam.max_frequency", &["beam.modes"]),
+    ("beam.modes", &["beam.max_frequency"]),
+    (
+        "tip_mass.radius",
+        &[
+            "tip_mass.radius_ratio",
+            "tip_mass.mass",
+            "tip_mass.offset",
+            "tip_mass.rotary_inertia",
+        ],
+    ),
+    (
+        "tip_mass.radius_ratio",
+        &[
+            "tip_mass.radius",
+            "tip_mass.mass",
+            "tip_mass.offset",
+            "tip_mass.rotary_inertia",
+        ],
+    ),
+    (
+        "tip_mass.material",
+        &[
+            "tip_mass.mass",
+            "tip_mass.offset",
+            "tip_mass.rotary_inertia",
+        ],
+    ),
+    (
+        "tip_mass.mass",
+        &[
+            "tip_mass.material",
+            "tip_mass.radius",
+            "tip_mass.radius_ratio",
+        ],
+    ),
+    (
+        "tip_mass.offset",
+        &[
+            "tip_mass.material",
+            "tip_mass.radius",
+            "tip_mass.radius_ratio",
+        ],
+    ),
+    (
+        "tip_mass.rotary_inertia",
+        &[
+            "tip_mass.material",
+            "tip_mass.radius",
+            "tip_mass.radius_ratio",
+        ],
+    ),
+];
+
+/// Whether `doc` asks for saturation (then `gain` and `voltage_limit` coexist).
+fn saturates(doc: &toml_edit::DocumentMut) -> bool {
+    doc.get("control")
+        .and_then(|c| c.get("saturate"))
+        .and_then(|v| v.as_bool())
+        .unwrap_or(false)
+}
+
+/// One step of a key path: a key and an optional array index (`layers[2]`).
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Segment {
+    pub(super) key: String,
+    pub(super) index: Option<usize>,
+}
+
+pub(super) fn parse_path(path: &str) -> std::result::Result<Vec<Segment>, String> {
+    if path.is_empty() {
+        return Err("the key is empty; write KEY=VALUE, e.g. beam.aspect_ratio=5".into());
+    }
+    path.split('.')
+        .map(|part| {
+            let (key, index) = match part.split_once('[') {
+                Some((key, rest)) => {
+                    let digits = rest
+                        .strip_suffix(']')
+                        .ok_or_else(|| format!("malformed index in `{part}`"))?;
+                    let index = digits
+                        .parse::<usize>()
+                        .map_err(|_| format!("malformed index in `{part}`"))?;
+                    (key, Some(index))
+                }
+                None => (part, None),
+            };
+            if key.is_empty() {
+                return Err(format!("empty key segment in `{path}`"));
+            }
+            Ok(Segment {
+                key: key.to_string(),
+                index,
+            })
+        })
+        .collect()
+}
+
+/// An override that could not be applied.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct OverrideFailure {
+    /// Its flag (`--set`).
+    pub origin: String,
+    /// The override as given.
+    pub set: String,
+    /// What is wrong.
+    pub rule: String,
+}
+
+/// One parsed override.
+struct Parsed<'a> {
+    set: &'a str,
+    path: String,
+    segments: Vec<Segment>,
+    /// `None`: remove the key.
+    value: Option<toml_edit::Value>,
+}
+
+/// Applies layers of overrides to the text, in layer order. Within a layer the order of
+/// the overrides does not matter:
+///
+/// 1. a key may be given only once per layer;
+/// 2. setting one of a pair of alternatives (see `ALTERNATIVES`; `control.gain` ↔
+///    `control.voltage_limit` unless saturation is on after the layer) removes the other
+///    from the text *below* the layer (the file and earlier layers), never one set in
+///    the same layer: giving both in one layer keeps both, and the case rules then say
+///    whether that is valid (`gain` with `voltage_limit` needs `saturate = true`);
+///    `control.law=none` likewise removes the gain settings below the layer;
+/// 3. then values are set, tables before the keys inside them;
+/// 4. last, `none` removes keys: `tip_mass=none` wins over `tip_mass.mass=…`.
+///
+/// A later layer (a sweep's `--over`) overrides an earlier one (`--set`) key by key.
+pub(crate) fn apply_layers(
+    text: &str,
+    layers: &[OverrideLayer],
+) -> std::result::Result<String, OverrideFailure> {
+    if layers.iter().all(|l| l.sets.is_empty()) {
+        return Ok(text.to_string());
+    }
+    let mut doc: toml_edit::DocumentMut =
+        text.parse()
+            .map_err(|e: toml_edit::TomlError| OverrideFailure {
+                origin: String::new(),
+                set: String::new(),
+                rule: e.to_string(),
+            })?;
+    for layer in layers {
+        apply_layer(&mut doc, layer)?;
+    }
+    Ok(doc.to_string())
+}
+
+fn apply_layer(
+    doc: &mut toml_edit::DocumentMut,
+    layer: &OverrideLayer,
+) -> std::result::Result<(), OverrideFailure> {
+    let fail = |set: &str, rule: String| OverrideFailure {
+        origin: layer.origin.clone(),
+        set: set.to_string(),
+        rule,
+    };
+    let mut parsed: Vec<Parsed> = Vec::with_capacity(layer.sets.len());
+    for set in &layer.sets {
+        let (path, raw) = set.split_once('=').ok_or_else(|| {
+            fail(
+                set,
+                "an override is written KEY=VALUE, e.g. beam.aspect_ratio=5".into(),
+            )
+        })?;
+        let path = path.trim();
+        let raw = raw.trim();
+        let segments = parse_path(path).map_err(|rule| fail(set, rule))?;
+        if let Some(first) = parsed.iter().find(|p| p.path == path) {
+            return Err(fail(
+                set,
+                format!(
+                    "`{path}` is given twice ({} {} and {} {set}): give each key once",
+                    layer.origin, first.set, layer.origin
+                ),
+            ));
+        }
+        // `none` removes a key, except where it is a value of the key (`control.law`).
+        let value = if raw == "none" && path != "control.law" {
+            None
+        } else {
+            Some(
+                raw.parse::<toml_edit::Value>()
+                    .unwrap_or_else(|_| toml_edit::Value::from(raw)),
+            )
+        };
+        parsed.push(Parsed {
+            set,
+            path: path.to_string(),
+            segments,
+            value,
+        });
+    }
+    let in_layer = |key: &str| parsed.iter().any(|p| p.path == key);
+    // Saturation after this layer decides whether gain and voltage_limit are alternatives.
+    let saturated = match parsed.iter().find(|p| p.path == "control.saturate") {
+        Some(p) => p.value.as_ref().and_then(|v| v.as_bool()).unwrap_or(false),
+        None => saturates(doc),
+    };
+    let mut removals: Vec<&str> = Vec::new();
+    for p in parsed.iter().filter(|p| p.value.is_some()) {
+        let is_none_law =
+            p.path == "control.law" && p.value.as_ref().and_then(|v| v.as_str()) == Some("none");
+        if is_none_law {
+            // `control.law=none` takes no gain: drop the gain settings below it.
+            removals.extend(["control.gain", "control.voltage_limit", "control.saturate"]);
+        }
+        match p.path.as_str() {
+            "control.gain" if !saturated => removals.push("control.voltage_limit"),
+            "control.voltage_limit" if !saturated => removals.push("control.gain"),
+            _ => {}
+        }
+        if let Some((_, others)) = ALTERNATIVES.iter().find(|(k, _)| *k == p.path) {
+            removals.extend(others.iter().copied());
+        }
+    }
+    for key in removals {
+        if !in_layer(key) {
+            let segs = parse_path(key).expect("valid built-in path");
+            // The alternative may be absent: nothing to remove then.
+            let _ = set_path(doc.as_table_mut(), &segs, None);
+        }
+    }
+    // Values first, shallow keys before deep ones; removals last.
+    let mut order: Vec<&Parsed> = parsed.iter().collect();
+    order.sort_by_key(|p| (p.value.is_none(), p.segments.len()));
+    for p in order {
+        set_path(doc.as_table_mut(), &p.segments, p.value.clone())
+            .map_err(|rule| fail(p.set, rule))?;
+    }
+    Ok(())
+}
+
+fn set_path(
+    table: &mut dyn toml_edit::TableLike,
+    segments: &[Segment],
+    value: Option<toml_edit::Value>,
+) -> std::result::Result<(), String> {
+    let (first, rest) = segments.split_first().ok_or("empty key")?;
+    match (first.index, rest.is_empty()) {
+        (None, true) => {
+            match value {
+                Some(v) => {
+                    table.insert(&first.key, toml_edit::Item::Value(v));
+                }
+                None => {
+                    table.remove(&first.key);
+                }
+            }
+            Ok(())
+        }
+        (None, false) => {
+            if !table.contains_key(&first.key) {
+                if value.is_none() {
+                    return Ok(());
+                }
+                let mut child = toml_edit::Table::new();
+                child.set_implicit(true);
+                table.insert(&first.key, toml_edit::Item::Table(child));
+            }
+            let child = table
+                .get_mut(&first.key)
+                .and_then(|item| item.as_table_like_mut())
+                .ok_or_else(|| format!("`{}` is not a table", first.key))?;
+            set_path(child, rest, value)
+        }
+        (Some(i), _) => {
+            let item = table
+                .get_mut(&first.key)
+                .ok_or_else(|| format!("there is no array `{}` to index", first.key))?;
+            match item {
+                toml_edit::Item::ArrayOfTables(array) => {
+                    let len = array.len();
+                    let child = array.get_mut(i).ok_or_else(|| {
+                        format!(
+                            "index {i} is out of range: `{}` has {len} entries",
+                            first.key
+                        )
+                    })?;
+                    if rest.is_empty() {
+                        return Err(format!("cannot set a whole table `{}[{i}]`", first.key));
+                    }
+                    set_path(child, rest, value)
+                }
+                toml_edit::Item::Value(toml_edit::Value::Array(array)) => {
+                    let len = array.len();
+                    if i >= len {
+                        return Err(format!(
+                            "index {i} is out of range: `{}` has {len} entries",
+                            first.key
+                        ));
+                    }
+                    if rest.is_empty() {
+                        match value {
+                            Some(v) => {
+                                array.replace(i, v);
+                            }
+                            None => {
+                                array.remove(i);
+                            }
+                        }
+                        return Ok(());
+                    }
+                    let child = array
+                        .get_mut(i)
+                        .and_then(|v| v.as_inline_table_mut())
+                        .ok_or_else(|| format!("`{}[{i}]` is not a table", first.key))?;
+                    set_path(child, rest, value)
+                }
+                _ => Err(format!("`{}` is not an array", first.key)),
+            }
+        }
+    }
+}
+
+/// The override that set `key` (or a table containing it, or a key inside it) as
+/// `(origin, set)`, the latest layer first.
+pub(super) fn override_for(layers: &[OverrideLayer], key: &str) -> Option<(String, String)> {
+    layers.iter().rev().find_map(|layer| {
+        layer
+            .sets
+            .iter()
+            .rev()
+            .find(|set| {
+                let path = set.split('=').next().unwrap_or("").trim();
+                !path.is_empty()
+                    && (key == path
+                        || key.starts_with(&format!("{path}."))
+                        || key.starts_with(&format!("{path}["))
+                        || path.starts_with(&format!("{key}."))
+                        || path.starts_with(&format!("{key}[")))
+            })
+            .map(|set| (layer.origin.clone(), set.clone()))
+    })
+}

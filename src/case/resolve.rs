@@ -1,0 +1,349 @@
+//! Resolution: a case file read into its schema → a validated [`Case`] (materials,
+//! laminate, beam, tip mass, controller, response options and the warnings).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use super::locate::blame_changed_mirror;
+use super::schema::{CaseInput, MaterialInput, TipMassInput};
+use super::{
+    Case, OverrideLayer, DEFAULT_VOLTAGE_LIMIT, MAX_CALIBRATED_ASPECT_RATIO,
+    MAX_LINEAR_TIP_DEFLECTION_RATIO, MIN_BEAM_ASPECT_RATIO,
+};
+use crate::analysis::response::{ResponseOptions, DEFAULT_TIP_DEFLECTION_RATIO};
+use crate::budget::Limits;
+use crate::control::{ControlLaw, Controller};
+use crate::dynamics::{Amplifier, Damping, LoopDynamics, Truncation};
+use crate::error::{require_positive, Error, Result};
+use crate::laminate::{Laminate, Layer, DEFAULT_SHEAR_CORRECTION};
+use crate::material::{builtin_material, builtin_materials, Material};
+use crate::model::{Beam, TipMass};
+
+pub(super) fn resolve(
+    input: CaseInput,
+    file: &Path,
+    text: &str,
+    overrides: &[String],
+    override_layers: &[OverrideLayer],
+) -> Result<Case> {
+    let materials = resolve_materials(&input.materials)?;
+    let find = |key: String, name: &str| {
+        materials
+            .iter()
+            .find(|m| m.name == name)
+            .cloned()
+            .ok_or_else(|| {
+                let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+                Error::invalid(
+                    key,
+                    format!(
+                        "unknown material `{name}`; known materials: {} (define others in \
+                         [materials.NAME])",
+                        known.join(", ")
+                    ),
+                )
+            })
+    };
+    let lam = &input.laminate;
+    let mut layers = Vec::with_capacity(lam.layers.len());
+    for (i, layer) in lam.layers.iter().enumerate() {
+        layers.push(Layer {
+            material: find(format!("laminate.layers[{i}].material"), &layer.material)?,
+            thickness: layer.thickness,
+            role: layer.role,
+        });
+    }
+    if layers.is_empty() {
+        return Err(Error::invalid(
+            "laminate.layers",
+            "the laminate needs at least one layer: add [[laminate.layers]] tables with \
+             `material`, `thickness` and `role`, bottom to top",
+        ));
+    }
+    for (i, layer) in layers.iter().enumerate() {
+        require_positive(&format!("laminate.layers[{i}].thickness"), layer.thickness)?;
+    }
+    let layer_count = layers.len();
+    let thickness: f64 = layers.iter().map(|l| l.thickness).sum();
+    let width = absolute_or_ratio(
+        ("laminate", "width", "m", lam.width),
+        ("width_ratio", "b/h", lam.width_ratio),
+        thickness,
+    )?;
+    let laminate = Laminate::new(layers, width)
+        .map_err(|e| blame_changed_mirror(e, layer_count, override_layers))?;
+    let shear_correction = input
+        .beam
+        .shear_correction
+        .unwrap_or(DEFAULT_SHEAR_CORRECTION);
+    let section = laminate.section(shear_correction)?;
+    let length = absolute_or_ratio(
+        ("beam", "length", "m", input.beam.length),
+        ("aspect_ratio", "L/h", input.beam.aspect_ratio),
+        thickness,
+    )?;
+    if input.beam.elements == 0 {
+        return Err(Error::invalid("beam.elements", "must be at least 1"));
+    }
+    let tip_mass = input
+        .tip_mass
+        .as_ref()
+        .map(|t| resolve_tip_mass(t, thickness, &find))
+        .transpose()?;
+    let control = &input.control;
+    let law = control
+        .law
+        .unwrap_or(ControlLaw::designed_for(input.beam.theory));
+    let voltage_limit = match (control.gain, control.voltage_limit, law) {
+        (None, None, ControlLaw::Timoshenko | ControlLaw::EulerBernoulli) => {
+            Some(DEFAULT_VOLTAGE_LIMIT)
+        }
+        (_, limit, _) => limit,
+    };
+    let controller = Controller::new(
+        law,
+        control.gain,
+        voltage_limit,
+        control.saturate.unwrap_or(false),
+    )?;
+    let response = ResponseOptions {
+        tip_deflection_ratio: input
+            .initial
+            .tip_deflection_ratio
+            .unwrap_or(DEFAULT_TIP_DEFLECTION_RATIO),
+        end_time: input.simulation.end_time,
+        output_step: input.simulation.output_step,
+        time_step: input.simulation.time_step,
+        record_history: true,
+        history_end: None,
+        limits: Limits::default(),
+        route: input.simulation.closed_loop.unwrap_or_default(),
+        dynamics: resolve_dynamics(&input)?,
+    };
+    response.validate()?;
+    if controller.saturation.is_some() && !response.dynamics.is_ideal() {
+        return Err(Error::invalid(
+            "control.saturate",
+            "the saturated (Newmark) simulation has neither damping, nor an amplifier filter, \
+             nor a modal truncation: remove [damping], control.bandwidth and \
+             beam.max_frequency/beam.modes, or the saturation",
+        ));
+    }
+    let aspect_ratio = length / thickness;
+    let mut warnings = Vec::new();
+    let length_key = if input.beam.length.is_some() {
+        "beam.length"
+    } else {
+        "beam.aspect_ratio"
+    };
+    if aspect_ratio < MIN_BEAM_ASPECT_RATIO {
+        warnings.push(format!(
+            "{length_key}: L/h = {} is not a beam: beam theories (Timoshenko and \
+             Euler–Bernoulli alike) need a length of at least a few thicknesses \
+             (L/h ≥ {MIN_BEAM_ASPECT_RATIO}); the results are not physical",
+            short_number(aspect_ratio)
+        ));
+    }
+    if aspect_ratio > MAX_CALIBRATED_ASPECT_RATIO {
+        warnings.push(format!(
+            "{length_key}: L/h = {} is very slender: above L/h ≈ \
+             {MAX_CALIBRATED_ASPECT_RATIO} the gain calibration to a voltage limit may find no \
+             gain (the peak voltage no longer reaches the limit); give control.gain instead, \
+             or a smaller L/h",
+            short_number(aspect_ratio)
+        ));
+    }
+    if response.tip_deflection_ratio > MAX_LINEAR_TIP_DEFLECTION_RATIO {
+        warnings.push(format!(
+            "initial.tip_deflection_ratio: W(L,0)/L = {} is far outside linear \
+             (small-deflection) theory, which the model is (valid for W/L ≲ \
+             {MAX_LINEAR_TIP_DEFLECTION_RATIO}); the response only scales with it",
+            short_number(response.tip_deflection_ratio)
+        ));
+    }
+    Ok(Case {
+        file: file.to_path_buf(),
+        text: text.to_string(),
+        overrides: overrides.to_vec(),
+        layers: override_layers.to_vec(),
+        limits: Limits::default(),
+        warnings,
+        laminate,
+        section,
+        beam: Beam {
+            theory: input.beam.theory,
+            length,
+            elements: input.beam.elements,
+        },
+        aspect_ratio,
+        tip_mass,
+        controller,
+        response,
+    })
+}
+
+/// The loop's regularisations: `[damping]`, `control.bandwidth`/`filter_order`,
+/// `beam.max_frequency`/`beam.modes` ([`crate::dynamics`]).
+fn resolve_dynamics(input: &CaseInput) -> Result<LoopDynamics> {
+    let damping = match (input.damping.modal_ratio, input.damping.rayleigh) {
+        (None, None) => Damping::None,
+        (Some(ratio), None) => Damping::Modal { ratio },
+        (None, Some([alpha, beta])) => Damping::Rayleigh { alpha, beta },
+        (Some(_), Some(_)) => {
+            return Err(Error::invalid(
+                "damping.modal_ratio",
+                "give one of `modal_ratio` (ζ of every mode) and `rayleigh = [α, β]`, not both",
+            ))
+        }
+    };
+    let amplifier = match (input.control.bandwidth, input.control.filter_order) {
+        (None, None) => None,
+        (None, Some(_)) => {
+            return Err(Error::invalid(
+                "control.filter_order",
+                "needs control.bandwidth (the amplifier's cut-off frequency, Hz)",
+            ))
+        }
+        (Some(bandwidth), order) => Some(Amplifier {
+            bandwidth,
+            order: order.unwrap_or(1),
+        }),
+    };
+    let truncation = match (input.beam.max_frequency, input.beam.modes) {
+        (None, None) => Truncation::All,
+        (Some(hz), None) => Truncation::MaxFrequency(hz),
+        (None, Some(n)) => Truncation::Modes(n),
+        (Some(_), Some(_)) => {
+            return Err(Error::invalid(
+                "beam.max_frequency",
+                "give one of `max_frequency` (Hz) and `modes` (a count), not both",
+            ))
+        }
+    };
+    // (Its values are checked with the other response options, `ResponseOptions::validate`.)
+    Ok(LoopDynamics {
+        damping,
+        amplifier,
+        truncation,
+    })
+}
+
+/// `value` in plain notation for moderate magnitudes, else in exponent form (`1e300`).
+fn short_number(value: f64) -> String {
+    if value == 0.0 || (1e-3..1e6).contains(&value.abs()) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
+/// A length given either absolutely (`table.key`, m) or as a ratio to the laminate
+/// thickness (`table.ratio_key`): exactly one of the two, positive.
+fn absolute_or_ratio(
+    (table, key, unit, absolute): (&str, &str, &str, Option<f64>),
+    (ratio_key, ratio_meaning, ratio): (&str, &str, Option<f64>),
+    thickness: f64,
+) -> Result<f64> {
+    match (absolute, ratio) {
+        (Some(value), None) => {
+            require_positive(&format!("{table}.{key}"), value)?;
+            Ok(value)
+        }
+        (None, Some(r)) => {
+            require_positive(&format!("{table}.{ratio_key}"), r)?;
+            Ok(r * thickness)
+        }
+        (Some(_), Some(_)) => Err(Error::invalid(
+            format!("{table}.{key}"),
+            format!("give exactly one of `{key}` ({unit}) and `{ratio_key}` ({ratio_meaning}), not both"),
+        )),
+        (None, None) => Err(Error::invalid(
+            table,
+            format!("give exactly one of `{key}` ({unit}) and `{ratio_key}` ({ratio_meaning})"),
+        )),
+    }
+}
+
+fn resolve_materials(inputs: &BTreeMap<String, MaterialInput>) -> Result<Vec<Material>> {
+    let mut materials = builtin_materials();
+    for (name, input) in inputs {
+        let key = format!("materials.{name}");
+        let base = builtin_material(name);
+        let need = |field: &str, value: Option<f64>, base: Option<f64>| {
+            value.or(base).ok_or_else(|| {
+                Error::invalid(
+                    key.clone(),
+                    format!("`{field}` is required for `{name}`, which is not a built-in material"),
+                )
+            })
+        };
+        let material = Material {
+            name: name.clone(),
+            youngs_modulus: need(
+                "youngs_modulus",
+                input.youngs_modulus,
+                base.as_ref().map(|b| b.youngs_modulus),
+            )?,
+            shear_modulus: need(
+                "shear_modulus",
+                input.shear_modulus,
+                base.as_ref().map(|b| b.shear_modulus),
+            )?,
+            density: need("density", input.density, base.as_ref().map(|b| b.density))?,
+            d31: input.d31.or(base.as_ref().map(|b| b.d31)).unwrap_or(0.0),
+            permittivity: input
+                .permittivity
+                .or(base.as_ref().and_then(|b| b.permittivity)),
+        };
+        material.validate(&key)?;
+        materials.retain(|m| m.name != *name);
+        materials.push(material);
+    }
+    Ok(materials)
+}
+
+fn resolve_tip_mass(
+    input: &TipMassInput,
+    thickness: f64,
+    find: &dyn Fn(String, &str) -> Result<Material>,
+) -> Result<TipMass> {
+    let sphere = input.material.is_some() || input.radius.is_some() || input.radius_ratio.is_some();
+    let explicit = input.mass.is_some() || input.offset.is_some() || input.rotary_inertia.is_some();
+    match (sphere, explicit) {
+        (true, true) => Err(Error::invalid(
+            "tip_mass",
+            "give either a sphere (`material` with `radius` or `radius_ratio`) or an explicit \
+             body (`mass`, `offset`, `rotary_inertia`), not both",
+        )),
+        (false, false) => Err(Error::invalid(
+            "tip_mass",
+            "give a sphere (`material` with `radius` or `radius_ratio`) or an explicit body \
+             (`mass`, optional `offset` and `rotary_inertia`); leave the table out for no tip \
+             mass",
+        )),
+        (true, false) => {
+            let name = input.material.as_deref().ok_or_else(|| {
+                Error::invalid("tip_mass", "a spherical tip mass needs a `material`")
+            })?;
+            let material = find("tip_mass.material".into(), name)?;
+            let radius = absolute_or_ratio(
+                ("tip_mass", "radius", "m", input.radius),
+                ("radius_ratio", "c/h", input.radius_ratio),
+                thickness,
+            )?;
+            Ok(TipMass::sphere(material.density, radius))
+        }
+        (false, true) => {
+            let mass = input.mass.ok_or_else(|| {
+                Error::invalid("tip_mass", "an explicit tip body needs its `mass` (kg)")
+            })?;
+            let tip = TipMass {
+                mass,
+                offset: input.offset.unwrap_or(0.0),
+                rotary_inertia: input.rotary_inertia.unwrap_or(0.0),
+            };
+            tip.validate()?;
+            Ok(tip)
+        }
+    }
+}

@@ -1,0 +1,143 @@
+//! The schema of a case file: the serde structs it is read into (unknown keys are
+//! errors), and serde's messages about them in the words of the file.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+
+use super::DEFAULT_ELEMENTS;
+use crate::analysis::closed_loop::Route;
+use crate::control::ControlLaw;
+use crate::element::Theory;
+use crate::laminate::Role;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct CaseInput {
+    pub(super) laminate: LaminateInput,
+    pub(super) beam: BeamInput,
+    pub(super) tip_mass: Option<TipMassInput>,
+    #[serde(default)]
+    pub(super) materials: BTreeMap<String, MaterialInput>,
+    #[serde(default)]
+    pub(super) control: ControlInput,
+    #[serde(default)]
+    pub(super) initial: InitialInput,
+    #[serde(default)]
+    pub(super) simulation: SimulationInput,
+    #[serde(default)]
+    pub(super) damping: DampingInput,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct DampingInput {
+    pub(super) modal_ratio: Option<f64>,
+    pub(super) rayleigh: Option<[f64; 2]>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ControlInput {
+    pub(super) law: Option<ControlLaw>,
+    pub(super) gain: Option<f64>,
+    pub(super) voltage_limit: Option<f64>,
+    pub(super) saturate: Option<bool>,
+    pub(super) bandwidth: Option<f64>,
+    pub(super) filter_order: Option<u8>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct InitialInput {
+    pub(super) tip_deflection_ratio: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SimulationInput {
+    pub(super) end_time: Option<f64>,
+    pub(super) output_step: Option<f64>,
+    pub(super) time_step: Option<f64>,
+    pub(super) closed_loop: Option<Route>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LaminateInput {
+    pub(super) width: Option<f64>,
+    pub(super) width_ratio: Option<f64>,
+    pub(super) layers: Vec<LayerInput>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LayerInput {
+    pub(super) material: String,
+    pub(super) thickness: f64,
+    pub(super) role: Role,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct BeamInput {
+    #[serde(default = "default_theory")]
+    pub(super) theory: Theory,
+    pub(super) aspect_ratio: Option<f64>,
+    pub(super) length: Option<f64>,
+    #[serde(default = "default_elements")]
+    pub(super) elements: usize,
+    pub(super) shear_correction: Option<f64>,
+    pub(super) max_frequency: Option<f64>,
+    pub(super) modes: Option<usize>,
+}
+
+fn default_theory() -> Theory {
+    Theory::Timoshenko
+}
+
+fn default_elements() -> usize {
+    DEFAULT_ELEMENTS
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TipMassInput {
+    pub(super) material: Option<String>,
+    pub(super) radius_ratio: Option<f64>,
+    pub(super) radius: Option<f64>,
+    pub(super) mass: Option<f64>,
+    pub(super) offset: Option<f64>,
+    pub(super) rotary_inertia: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct MaterialInput {
+    pub(super) youngs_modulus: Option<f64>,
+    pub(super) shear_modulus: Option<f64>,
+    pub(super) density: Option<f64>,
+    pub(super) d31: Option<f64>,
+    pub(super) permittivity: Option<f64>,
+}
+
+/// serde's "expected struct BeamInput" in the words of the case file.
+pub(super) fn expected_in_words(message: &str) -> String {
+    const TABLES: &[(&str, &str)] = &[
+        ("struct CaseInput", "tables [laminate], [beam], [tip_mass], [materials.NAME], [control], [damping], [initial], [simulation]"),
+        ("struct DampingInput", "keys `modal_ratio` or `rayleigh`"),
+        ("struct LaminateInput", "keys `width` or `width_ratio` and [[laminate.layers]]"),
+        ("struct LayerInput", "keys `material`, `thickness`, `role`"),
+        ("struct BeamInput", "keys `theory`, `aspect_ratio` or `length`, `elements`, `shear_correction`, `max_frequency` or `modes`"),
+        ("struct TipMassInput", "keys `material` with `radius` or `radius_ratio`, or `mass`, `offset`, `rotary_inertia`"),
+        ("struct MaterialInput", "keys `youngs_modulus`, `shear_modulus`, `density`, `d31`, `permittivity`"),
+        ("struct ControlInput", "keys `law`, `gain`, `voltage_limit`, `saturate`, `bandwidth`, `filter_order`"),
+        ("struct InitialInput", "key `tip_deflection_ratio`"),
+        ("struct SimulationInput", "keys `end_time`, `output_step`, `time_step`, `closed_loop`"),
+    ];
+    let mut out = message.to_string();
+    for (name, keys) in TABLES {
+        out = out.replace(name, &format!("a table with {keys}"));
+    }
+    out.replace("a sequence", "an array")
+}

@@ -162,6 +162,25 @@ impl Error {
         )
     }
 
+    /// What happened in a numerical failure, without the stage (`None` for other errors).
+    pub fn numerical_detail(&self) -> Option<String> {
+        match self {
+            Error::Numerical { detail, .. } => Some(detail.clone()),
+            Error::NotPositiveDefinite { detail, .. } => {
+                Some(format!("matrix is not positive definite ({detail})"))
+            }
+            Error::EigenResidual {
+                residual,
+                tolerance,
+                ..
+            } => Some(format!(
+                "eigenpair residual {residual:.2e} exceeds {tolerance:.0e}"
+            )),
+            Error::Defective { detail, .. } => Some(format!("defective state matrix ({detail})")),
+            _ => None,
+        }
+    }
+
     /// Whether the error is the user's input (exit code 2) rather than a failure of ours.
     pub fn is_input_error(&self) -> bool {
         matches!(

@@ -181,8 +181,8 @@ pub(crate) fn calibrate_on(
         *previous.borrow_mut() = Some(response.closed);
         Ok((peak.value, peak.time))
     };
-    let (p0, _) = local(start).map_err(|e| match e {
-        Error::Numerical { detail, .. } => Error::Numerical {
+    let (p0, _) = local(start).map_err(|e| match e.numerical_detail() {
+        Some(detail) => Error::Numerical {
             stage: "gain calibration",
             detail: format!(
                 "the first trial gain G = {start:e} (the first-order estimate for \
@@ -190,7 +190,7 @@ pub(crate) fn calibrate_on(
                  control.gain"
             ),
         },
-        other => other,
+        None => e,
     })?;
     wide.set(false);
     // Follow, confirm globally; when the global maximum has moved to another oscillation,
@@ -288,7 +288,8 @@ fn solve_for_limit(
             g *= (voltage_limit / p.max(f64::MIN_POSITIVE)).clamp(1.05, 3.0);
             p = match peak_at(g) {
                 Ok((peak, _)) => peak,
-                Err(Error::Numerical { detail, .. }) => {
+                Err(e) if e.is_numerical() => {
+                    let detail = e.numerical_detail().unwrap_or_default();
                     return Err(Error::Numerical {
                         stage: "gain calibration",
                         detail: format!(
@@ -298,7 +299,7 @@ fn solve_for_limit(
                              pins the tip rotation) or give control.gain",
                             previous.0, previous.1
                         ),
-                    })
+                    });
                 }
                 Err(e) => return Err(e),
             };

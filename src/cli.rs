@@ -403,41 +403,11 @@ where
 }
 
 fn report_error(io: &mut Io, error: &Error) {
-    if let Error::Case(case) = error {
-        if let (Some(span), false) = (&case.span, case.source.is_empty()) {
-            let label = if case.rule.chars().count() <= 60 {
-                case.rule.clone()
-            } else {
-                "here".to_string()
-            };
-            let diagnostic = miette::MietteDiagnostic::new(case.to_string())
-                .with_label(miette::LabeledSpan::at(span.clone(), label));
-            // An override is shown as itself, not as a line of a rewritten file.
-            let name = if case.from_override.is_some() {
-                "command line".to_string()
-            } else {
-                case.file.display().to_string()
-            };
-            let report = miette::Report::new(diagnostic)
-                .with_source_code(miette::NamedSource::new(name, case.source.clone()));
-            // Colour on a terminal only; the message is not wrapped (keys and flags stay
-            // whole for whoever searches the output).
-            let theme = if std::io::stderr().is_terminal() {
-                miette::GraphicalTheme::unicode()
-            } else {
-                miette::GraphicalTheme::unicode_nocolor()
-            };
-            let mut text = String::new();
-            let rendered = miette::GraphicalReportHandler::new_themed(theme)
-                .with_wrap_lines(false)
-                .render_report(&mut text, report.as_ref());
-            if rendered.is_ok() {
-                errln!(io, "{text}");
-                return;
-            }
-        }
-    }
-    errln!(io, "error: {error}");
+    errln!(
+        io,
+        "{}",
+        crate::report::diagnostic::error_text(error, std::io::stderr().is_terminal())
+    );
 }
 
 /// Loads the case with the command line's limits; prints its warnings on stderr.

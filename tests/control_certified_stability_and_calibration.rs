@@ -19,7 +19,6 @@ use smartbeam::analysis::response::{
 };
 use smartbeam::control::{ControlLaw, Controller};
 use smartbeam::element::Theory;
-use smartbeam::Error;
 
 #[test]
 fn fine_mesh_collocated_loop_is_asymptotically_stable_not_marginal() {

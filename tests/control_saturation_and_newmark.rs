@@ -35,6 +35,7 @@ fn newmark_converges_to_the_exact_linear_response_at_second_order() {
         &ResponseOptions {
             end_time: Some(3.0 * period),
             output_step: Some(output_step),
+            record_history: true,
             ..Default::default()
         },
     )
@@ -61,6 +62,7 @@ fn newmark_converges_to_the_exact_linear_response_at_second_order() {
                 end_time: Some(3.0 * period),
                 output_step: Some(output_step),
                 time_step: Some(dt),
+                record_history: true,
                 ..Default::default()
             },
         )
@@ -88,7 +90,15 @@ fn saturated_voltage_never_exceeds_the_limit_and_the_loop_settles() {
     let limit = 500.0;
     let controller =
         Controller::new(ControlLaw::Timoshenko, Some(8000.0), Some(limit), true).unwrap();
-    let sim = simulate(&model, &controller, &ResponseOptions::default()).unwrap();
+    let sim = simulate(
+        &model,
+        &controller,
+        &ResponseOptions {
+            record_history: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert_eq!(sim.method, Method::Newmark);
     assert!(sim
         .history
@@ -131,6 +141,7 @@ fn the_default_step_for_the_carrying_modes_matches_a_step_that_resolves_every_mo
             &controller,
             &ResponseOptions {
                 time_step,
+                record_history: true,
                 ..Default::default()
             },
         )

@@ -111,7 +111,7 @@ impl Case {
         self
     }
 
-    fn data(&self) -> Result<LoopData, String> {
+    fn data(&self) -> smartbeam::Result<LoopData> {
         let filter = self.filter.map(|(wc, order)| {
             Filter::new(&Amplifier {
                 bandwidth: wc / (2.0 * std::f64::consts::PI),
@@ -236,7 +236,7 @@ fn check(case: &Case) -> Outcome {
             // A refusal is excused only when the loop is nearly defective: some dense
             // eigenvalue with κ = ‖xᵢ‖‖yᵢ‖/|yᵢᴴxᵢ| > 1e8 (from U and U⁻¹).
             let kappa = dense_max_condition(&data);
-            if e.contains("coincident roots") && kappa > 1e8 {
+            if e.to_string().contains("coincident roots") && kappa > 1e8 {
                 out.refused_near_defective = true;
             } else {
                 out.problems

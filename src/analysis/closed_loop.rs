@@ -360,10 +360,7 @@ impl ClosedLoop {
             certified,
             hint,
         );
-        let SecularRoots { roots, radii, .. } = found.map_err(|detail| Error::Numerical {
-            stage: "closed-loop eigenvalues (secular equation)",
-            detail,
-        })?;
+        let SecularRoots { roots, radii, .. } = found?;
         let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
         let (b_norm, s_norm) = (norm(&modal_actuator), norm(&modal_feedback));
         let state_norm = (2.0 * omegas.iter().map(|w| w * w).sum::<f64>()
@@ -458,10 +455,8 @@ impl ClosedLoop {
         let modal_actuator = plant.actuator.clone();
         let modal_feedback = plant.feedback(law);
         let g = gain * j1 * j1;
-        let stage = "closed-loop eigenvalues (regularised secular equation)";
-        let numerical = |detail: String| Error::Numerical { stage, detail };
-        let data = loop_data(plant, &modal_feedback, g).map_err(numerical)?;
-        let solved = regularised::solve(data, certified, hint).map_err(numerical)?;
+        let data = loop_data(plant, &modal_feedback, g)?;
+        let solved = regularised::solve(data, certified, hint)?;
         let count = solved.roots.len();
         let eigenvalues: Vec<c64> = (0..count).map(|k| solved.eigenvalue(k)).collect();
         let state_norm = regularised_state_norm(&solved.data);
@@ -478,9 +473,11 @@ impl ClosedLoop {
         };
         let eigen_residual = diagnostics.iter().map(|d| d.0).fold(0.0, f64::max);
         if eigen_residual.is_nan() || eigen_residual > EIGEN_RESIDUAL_TOLERANCE {
-            return Err(numerical(format!(
-                "eigenpair residual {eigen_residual:.2e} exceeds {EIGEN_RESIDUAL_TOLERANCE:.0e}"
-            )));
+            return Err(Error::EigenResidual {
+                stage: regularised::STAGE,
+                residual: eigen_residual,
+                tolerance: EIGEN_RESIDUAL_TOLERANCE,
+            });
         }
         let exact: Vec<bool> = solved
             .roots
@@ -525,12 +522,7 @@ impl ClosedLoop {
         let modal_feedback = plant.feedback(law);
         let damping = gain * j1 * j1;
         let regularised_data = if plant.regularised() {
-            Some(
-                loop_data(plant, &modal_feedback, damping).map_err(|detail| Error::Numerical {
-                    stage: "closed-loop eigen-decomposition",
-                    detail,
-                })?,
-            )
+            Some(loop_data(plant, &modal_feedback, damping)?)
         } else {
             None
         };
@@ -1314,11 +1306,7 @@ fn decide_signs(
 }
 
 /// The regularised loop's data from the plant modes, feedback row `s` and `g = G J1²`.
-fn loop_data(
-    plant: &PlantModes,
-    feedback: &[f64],
-    g: f64,
-) -> std::result::Result<LoopData, String> {
+fn loop_data(plant: &PlantModes, feedback: &[f64], g: f64) -> Result<LoopData> {
     LoopData::new(
         plant.omegas.clone(),
         plant.damping_ratios.clone(),

@@ -117,6 +117,17 @@ impl LoopData {
         feedback: Vec<f64>,
         g: f64,
         filter: Option<Filter>,
+    ) -> crate::Result<Self> {
+        Self::checked(omegas, zetas, actuator, feedback, g, filter).map_err(numerical)
+    }
+
+    fn checked(
+        omegas: Vec<f64>,
+        zetas: Vec<f64>,
+        actuator: Vec<f64>,
+        feedback: Vec<f64>,
+        g: f64,
+        filter: Option<Filter>,
     ) -> Result<Self, String> {
         let n = omegas.len();
         if zetas.len() != n || actuator.len() != n || feedback.len() != n {
@@ -547,6 +558,24 @@ impl RegularisedLoop {
 /// `hint_g`, when given), Aberth–Ehrlich when that fails, certified unless `certified` is
 /// `false`.
 pub fn solve(
+    data: LoopData,
+    certified: bool,
+    hint: Option<(&[PoleRoot], f64)>,
+) -> crate::Result<RegularisedLoop> {
+    solve_checked(data, certified, hint).map_err(numerical)
+}
+
+/// The stage of this module's failures.
+pub const STAGE: &str = "closed-loop eigenvalues (regularised secular equation)";
+
+fn numerical(detail: String) -> crate::Error {
+    crate::Error::Numerical {
+        stage: STAGE,
+        detail,
+    }
+}
+
+fn solve_checked(
     data: LoopData,
     certified: bool,
     hint: Option<(&[PoleRoot], f64)>,

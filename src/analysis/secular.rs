@@ -428,8 +428,18 @@ pub(crate) fn symmetrise(z: &[c64]) -> Result<Vec<c64>, String> {
 /// Errors (with a message) when the roots cannot be found or certified: repeated
 /// frequencies among coupled modes, non-finite data, or a failed iteration. The caller
 /// then has the dense route.
-pub fn secular_roots(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Result<SecularRoots, String> {
-    solve(omegas, b, c, g, true, None)
+pub fn secular_roots(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> crate::Result<SecularRoots> {
+    solve(omegas, b, c, g, true, None).map_err(numerical)
+}
+
+/// The stage of this module's failures.
+pub const STAGE: &str = "closed-loop eigenvalues (secular equation)";
+
+fn numerical(detail: String) -> crate::Error {
+    crate::Error::Numerical {
+        stage: STAGE,
+        detail,
+    }
 }
 
 /// [`secular_roots`] with its two options:
@@ -448,8 +458,8 @@ pub fn secular_roots_with(
     g: f64,
     certified: bool,
     previous: Option<(&[Root], f64)>,
-) -> Result<SecularRoots, String> {
-    solve(omegas, b, c, g, certified, previous)
+) -> crate::Result<SecularRoots> {
+    solve(omegas, b, c, g, certified, previous).map_err(numerical)
 }
 
 fn solve(

@@ -2,6 +2,7 @@
 //! happens here.
 
 pub mod convergence;
+pub mod diagnostic;
 pub mod paper;
 mod paper_markdown;
 pub mod plot;

@@ -72,7 +72,9 @@ pub struct ResponseOptions {
     /// Time step of the Newmark integrator for saturated loops (s); `None`: the step for
     /// the modes that carry the response (see `simulate_saturated`'s documentation).
     pub time_step: Option<f64>,
-    /// Sample the time histories (`false` for sweeps that need only the summary numbers).
+    /// Sample the time histories (`false`, the default, for runs that need only the
+    /// summary numbers: a history can be long; case files and [`crate::Case::simulate`]
+    /// turn it on).
     pub record_history: bool,
     /// End of the sampled histories (s), overriding the automatic window (to show several
     /// runs over a common window); it does not change the horizon or the peak window.
@@ -93,7 +95,7 @@ impl Default for ResponseOptions {
             end_time: None,
             output_step: None,
             time_step: None,
-            record_history: true,
+            record_history: false,
             history_end: None,
             limits: Limits::default(),
             route: Route::Structured,

@@ -66,6 +66,75 @@ impl TipMass {
     }
 }
 
+/// A rigid body attached to the beam at `x` (`[[masses]]`): a point mass with its centre
+/// `offset` from the beam axis along `x` and its rotary inertia, like [`TipMass`] but
+/// anywhere. Its kinetic energy `½ m (Ẇ − c φ̇)² + ½ I_o φ̇²` at `x` enters `M` through the
+/// element's shape functions at `x`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PointMass {
+    /// Position `x` along the beam (m), `0 ≤ x ≤ L`.
+    pub x: f64,
+    /// The body as a tip body: mass, offset, rotary inertia.
+    pub body: TipMass,
+}
+
+/// Grounded springs at `x` (`[[springs]]`): a translational `k_t` (N/m) on `W(x)` and a
+/// rotational `k_r` (N·m/rad) on `φ(x)`, strain energy `½ k_t W(x)² + ½ k_r φ(x)²`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Spring {
+    /// Position `x` along the beam (m), `0 ≤ x ≤ L`.
+    pub x: f64,
+    /// Translational stiffness `k_t` (N/m).
+    pub translational: f64,
+    /// Rotational stiffness `k_r` (N·m/rad).
+    pub rotational: f64,
+}
+
+/// Point masses and grounded springs along the beam (none: the paper's beam).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Attachments {
+    /// Point masses, in the order given.
+    pub masses: Vec<PointMass>,
+    /// Grounded springs, in the order given.
+    pub springs: Vec<Spring>,
+}
+
+impl Attachments {
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.masses.is_empty() && self.springs.is_empty()
+    }
+
+    /// Checks the values against the beam length `length` (keys of the case file).
+    pub fn validate(&self, length: f64) -> Result<()> {
+        let inside = |key: String, x: f64| -> Result<()> {
+            if x.is_finite() && (0.0..=length * (1.0 + 4.0 * f64::EPSILON)).contains(&x) {
+                Ok(())
+            } else {
+                Err(Error::invalid(
+                    key,
+                    format!("must lie on the beam, 0 ≤ x ≤ L = {length:e} m (got {x:e} m)"),
+                ))
+            }
+        };
+        for (i, m) in self.masses.iter().enumerate() {
+            inside(format!("masses[{i}].position"), m.x)?;
+            m.body.validate().map_err(|e| match e {
+                Error::Invalid { key, rule } => {
+                    Error::invalid(key.replacen("tip_mass", &format!("masses[{i}]"), 1), rule)
+                }
+                other => other,
+            })?;
+        }
+        for (i, k) in self.springs.iter().enumerate() {
+            inside(format!("springs[{i}].position"), k.x)?;
+            require_non_negative(&format!("springs[{i}].translational"), k.translational)?;
+            require_non_negative(&format!("springs[{i}].rotational"), k.rotational)?;
+        }
+        Ok(())
+    }
+}
+
 /// The beam as modelled: theory, length and mesh.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Beam {
@@ -118,6 +187,8 @@ pub struct Model {
     pub rigidity_ratio: f64,
     /// The tip mass, if any.
     pub tip_mass: Option<TipMass>,
+    /// Point masses and grounded springs along the beam.
+    pub attachments: Attachments,
     /// Global mass matrix `M` (2n × 2n), including the tip mass.
     pub mass: Mat<f64>,
     /// Global stiffness matrix `K` (2n × 2n).
@@ -157,6 +228,16 @@ pub struct PointState {
 impl Model {
     /// Assembles the cantilever model of `beam` with `section` and an optional tip mass.
     pub fn new(section: &Section, beam: &Beam, tip_mass: Option<TipMass>) -> Result<Model> {
+        Model::with_attachments(section, beam, tip_mass, &Attachments::default())
+    }
+
+    /// [`Model::new`] with point masses and grounded springs along the beam.
+    pub fn with_attachments(
+        section: &Section,
+        beam: &Beam,
+        tip_mass: Option<TipMass>,
+        attachments: &Attachments,
+    ) -> Result<Model> {
         require_positive("beam.length", beam.length)?;
         if beam.elements == 0 {
             return Err(Error::invalid("beam.elements", "must be at least 1"));
@@ -167,6 +248,7 @@ impl Model {
         if let Some(tip) = &tip_mass {
             tip.validate()?;
         }
+        attachments.validate(beam.length)?;
         let n = beam.elements;
         let element_length = beam.length / n as f64;
         let nu = element::rigidity_ratio(beam.theory, section, element_length);
@@ -197,6 +279,29 @@ impl Model {
                     mass[(ga, gb)] += block[a][b];
                 }
             }
+        }
+        // Attachments through the shape functions of the element that holds them (a node:
+        // the nodal DOFs themselves); the contributions stay inside the element's block.
+        let at = |x: f64| {
+            let e = ((x / element_length) as usize).min(n - 1);
+            let xi = ((x - e as f64 * element_length) / element_length).clamp(0.0, 1.0);
+            (
+                element_dofs(e),
+                element::deflection_shape(xi, nu, element_length),
+                element::rotation_shape(xi, nu, element_length),
+            )
+        };
+        for m in &attachments.masses {
+            let (map, w, p) = at(m.x);
+            let c = m.body.offset;
+            let moved: ElementVector = std::array::from_fn(|a| w[a] - c * p[a]);
+            add_outer(&mut mass, &map, &moved, &moved, m.body.mass);
+            add_outer(&mut mass, &map, &p, &p, m.body.rotary_inertia);
+        }
+        for k in &attachments.springs {
+            let (map, w, p) = at(k.x);
+            add_outer(&mut stiffness, &map, &w, &w, k.translational);
+            add_outer(&mut stiffness, &map, &p, &p, k.rotational);
         }
         let unit = |index: usize| {
             let mut row = vec![0.0; dofs];
@@ -239,6 +344,7 @@ impl Model {
             element_length,
             rigidity_ratio: nu,
             tip_mass,
+            attachments: attachments.clone(),
             mass,
             stiffness,
             actuator,
@@ -316,6 +422,23 @@ impl Model {
             .into_iter()
             .map(|x| self.state_at(x, dofs))
             .collect()
+    }
+}
+
+/// Adds `factor · u vᵀ` (element-local vectors) into `matrix` at the DOFs `map`.
+fn add_outer(
+    matrix: &mut Mat<f64>,
+    map: &[Option<usize>; 4],
+    u: &ElementVector,
+    v: &ElementVector,
+    factor: f64,
+) {
+    for (a, ga) in map.iter().enumerate() {
+        let Some(ga) = *ga else { continue };
+        for (b, gb) in map.iter().enumerate() {
+            let Some(gb) = *gb else { continue };
+            matrix[(ga, gb)] += factor * u[a] * v[b];
+        }
     }
 }
 

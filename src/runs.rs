@@ -32,7 +32,7 @@ use crate::dynamics::LoopDynamics;
 use crate::element::Theory;
 use crate::error::{Error, Result};
 use crate::laminate::{Role, Section};
-use crate::model::{Model, TipMass};
+use crate::model::{Attachments, Model, TipMass};
 
 /// The paper's case file (`cases/paper.toml`), built into the library.
 pub const PAPER_CASE_TEXT: &str = include_str!("../cases/paper.toml");
@@ -120,6 +120,8 @@ pub struct CaseSummary {
     pub elements: usize,
     /// The tip mass, if any.
     pub tip_mass: Option<TipMass>,
+    /// Point masses and grounded springs along the beam.
+    pub attachments: Attachments,
     /// The initial tip deflection `W(L,0)/L`.
     pub initial_tip_deflection_ratio: f64,
     /// The loop's regularisations (none: the paper's ideal loop).
@@ -258,6 +260,7 @@ impl Case {
             aspect_ratio: self.aspect_ratio,
             elements: self.beam.elements,
             tip_mass: self.tip_mass,
+            attachments: self.attachments.clone(),
             initial_tip_deflection_ratio: self.response.tip_deflection_ratio,
             dynamics: self.response.dynamics,
             fingerprint: self.fingerprint(),

@@ -33,7 +33,7 @@ use crate::budget::{Limits, Work};
 use crate::control::Controller;
 use crate::error::{CaseError, Error, Result};
 use crate::laminate::{Laminate, Section};
-use crate::model::{Beam, Model, TipMass};
+use crate::model::{Attachments, Beam, Model, TipMass};
 
 use locate::{case_error, line_column, locate_error, locate_key, override_error};
 use overrides::apply_layers;
@@ -77,6 +77,8 @@ pub struct Case {
     pub aspect_ratio: f64,
     /// The tip mass, if any.
     pub tip_mass: Option<TipMass>,
+    /// Point masses and grounded springs along the beam (`[[masses]]`, `[[springs]]`).
+    pub attachments: Attachments,
     /// The controller (`[control]`; default: the law of the beam's theory, calibrated to
     /// 500 V).
     pub controller: Controller,
@@ -104,7 +106,8 @@ impl Case {
     /// of the assembly against [`Case::limits`].
     pub fn model(&self) -> Result<Model> {
         self.check(Work::Model)?;
-        Model::new(&self.section, &self.beam, self.tip_mass).map_err(|e| self.locate(e))
+        Model::with_attachments(&self.section, &self.beam, self.tip_mass, &self.attachments)
+            .map_err(|e| self.locate(e))
     }
 
     /// Refuses `work` on this case's mesh when its estimate exceeds [`Case::limits`].
@@ -158,7 +161,7 @@ impl Case {
     /// file name or how the values were written) and of the program version: equal
     /// fingerprints mean the same beam, controller and settings.
     pub fn fingerprint(&self) -> String {
-        let resolved = serde_json::json!({
+        let mut resolved = serde_json::json!({
             "version": env!("CARGO_PKG_VERSION"),
             "laminate": self.laminate,
             "section": self.section,
@@ -174,6 +177,9 @@ impl Case {
                 "dynamics": self.response.dynamics,
             },
         });
+        if !self.attachments.is_empty() {
+            resolved["attachments"] = serde_json::json!(self.attachments);
+        }
         // FNV-1a, 64 bits, of the canonical JSON (serde_json keeps key order stable).
         let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
         for byte in resolved.to_string().bytes() {

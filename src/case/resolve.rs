@@ -17,7 +17,7 @@ use crate::dynamics::{Amplifier, Damping, LoopDynamics, Truncation};
 use crate::error::{require_positive, Error, Result};
 use crate::laminate::{Laminate, Layer, DEFAULT_SHEAR_CORRECTION};
 use crate::material::{builtin_material, builtin_materials, Material};
-use crate::model::{Beam, TipMass};
+use crate::model::{Attachments, Beam, PointMass, Spring, TipMass};
 
 pub(super) fn resolve(
     input: CaseInput,
@@ -90,6 +90,7 @@ pub(super) fn resolve(
         .as_ref()
         .map(|t| resolve_tip_mass(t, thickness, &find))
         .transpose()?;
+    let attachments = resolve_attachments(&input, length)?;
     let control = &input.control;
     let law = control
         .law
@@ -177,9 +178,57 @@ pub(super) fn resolve(
         },
         aspect_ratio,
         tip_mass,
+        attachments,
         controller,
         response,
     })
+}
+
+/// `[[masses]]` and `[[springs]]`: positions as `position` (a fraction of `L`) or `x` (m).
+fn resolve_attachments(input: &CaseInput, length: f64) -> Result<Attachments> {
+    let place = |table: &str, i: usize, position: Option<f64>, x: Option<f64>| -> Result<f64> {
+        match (position, x) {
+            (Some(p), None) => {
+                if p.is_finite() && (0.0..=1.0).contains(&p) {
+                    Ok(p * length)
+                } else {
+                    Err(Error::invalid(
+                        format!("{table}[{i}].position"),
+                        format!("must be a fraction of the length, 0 ≤ position ≤ 1 (got {p})"),
+                    ))
+                }
+            }
+            (None, Some(x)) => Ok(x),
+            (Some(_), Some(_)) => Err(Error::invalid(
+                format!("{table}[{i}].position"),
+                "give `position` (a fraction of L) or `x` (m), not both",
+            )),
+            (None, None) => Err(Error::invalid(
+                format!("{table}[{i}]"),
+                "needs `position` (a fraction of L) or `x` (m)",
+            )),
+        }
+    };
+    let mut attachments = Attachments::default();
+    for (i, m) in input.masses.iter().enumerate() {
+        attachments.masses.push(PointMass {
+            x: place("masses", i, m.position, m.x)?,
+            body: TipMass {
+                mass: m.mass,
+                offset: m.offset.unwrap_or(0.0),
+                rotary_inertia: m.rotary_inertia.unwrap_or(0.0),
+            },
+        });
+    }
+    for (i, k) in input.springs.iter().enumerate() {
+        attachments.springs.push(Spring {
+            x: place("springs", i, k.position, k.x)?,
+            translational: k.translational.unwrap_or(0.0),
+            rotational: k.rotational.unwrap_or(0.0),
+        });
+    }
+    attachments.validate(length)?;
+    Ok(attachments)
 }
 
 /// The loop's regularisations: `[damping]`, `control.bandwidth`/`filter_order`,

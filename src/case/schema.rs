@@ -27,6 +27,29 @@ pub(super) struct CaseInput {
     pub(super) simulation: SimulationInput,
     #[serde(default)]
     pub(super) damping: DampingInput,
+    #[serde(default)]
+    pub(super) masses: Vec<MassInput>,
+    #[serde(default)]
+    pub(super) springs: Vec<SpringInput>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct MassInput {
+    pub(super) position: Option<f64>,
+    pub(super) x: Option<f64>,
+    pub(super) mass: f64,
+    pub(super) offset: Option<f64>,
+    pub(super) rotary_inertia: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SpringInput {
+    pub(super) position: Option<f64>,
+    pub(super) x: Option<f64>,
+    pub(super) translational: Option<f64>,
+    pub(super) rotational: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -124,7 +147,9 @@ pub(super) struct MaterialInput {
 /// serde's "expected struct BeamInput" in the words of the case file.
 pub(super) fn expected_in_words(message: &str) -> String {
     const TABLES: &[(&str, &str)] = &[
-        ("struct CaseInput", "tables [laminate], [beam], [tip_mass], [materials.NAME], [control], [damping], [initial], [simulation]"),
+        ("struct CaseInput", "tables [laminate], [beam], [tip_mass], [materials.NAME], [control], [damping], [initial], [simulation], [[masses]], [[springs]]"),
+        ("struct MassInput", "keys `position` (fraction of L) or `x` (m), `mass`, `offset`, `rotary_inertia`"),
+        ("struct SpringInput", "keys `position` (fraction of L) or `x` (m), `translational`, `rotational`"),
         ("struct DampingInput", "keys `modal_ratio` or `rayleigh`"),
         ("struct LaminateInput", "keys `width` or `width_ratio` and [[laminate.layers]]"),
         ("struct LayerInput", "keys `material`, `thickness`, `role`"),

@@ -8,7 +8,10 @@
 use std::path::PathBuf;
 
 /// Everything that can go wrong in smartbeam.
-#[derive(Debug, thiserror::Error)]
+///
+/// `Debug` prints the same text as `Display` (file, line, column, key, rule), so that
+/// `fn main() -> smartbeam::Result<()>` shows a readable message.
+#[derive(thiserror::Error)]
 pub enum Error {
     /// A value broke a rule of the model (non-positive thickness, asymmetric laminate, ...).
     /// `key` is the case-file path of the value.
@@ -72,6 +75,12 @@ pub enum Error {
     /// The run was stopped (Ctrl-C) before it finished; nothing was written.
     #[error("interrupted")]
     Interrupted,
+}
+
+impl std::fmt::Debug for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Display::fmt(self, f)
+    }
 }
 
 /// An error located in a case file. (`Debug` leaves out the file's text.)

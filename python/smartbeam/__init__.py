@@ -117,6 +117,12 @@ def _call(fn, *args, **kwargs):
 # --------------------------------------------------------------------------- results
 
 
+def _read_only(*arrays) -> None:
+    for array in arrays:
+        if array is not None:
+            array.setflags(write=False)
+
+
 def _arrays(raw: Mapping[str, Any]) -> Dict[str, np.ndarray]:
     out = {}
     for name, (data, shape) in raw.items():
@@ -200,6 +206,7 @@ class Modes(Result):
             self.rotation = np.array([s["rotation"] for s in shapes], dtype=float)
         else:
             self.x = self.deflection = self.rotation = None
+        _read_only(self.frequencies_hz, self.angular_frequencies, self.x, self.deflection, self.rotation)
 
 
 class Statics(Result):
@@ -258,6 +265,7 @@ class Stability(Result):
         pairs = np.asarray(data["eigenvalues"], dtype=float).reshape(-1, 2)
         self.eigenvalues = pairs[:, 0] + 1j * pairs[:, 1]
         self.error_bounds = np.asarray(data["error_bounds"], dtype=float)
+        _read_only(self.eigenvalues, self.error_bounds)
 
 
 class StateSpace(Result):
@@ -271,6 +279,7 @@ class StateSpace(Result):
     """
 
     def __init__(self, data: Dict[str, Any], arrays: Dict[str, np.ndarray]):
+        data = {k: v for k, v in data.items() if k not in ("A", "B", "C", "D", "x0")}
         super().__init__(data)
         self.A = arrays["A"]
         self.B = arrays["B"]
@@ -356,6 +365,21 @@ class Case:
     def with_set(self, set: Mapping[str, Any]) -> "Case":
         """The same case with more overrides (``{"beam.elements": 20}``)."""
         return Case(_call(self._native.with_set, _overrides(set)))
+
+    def with_limits(
+        self,
+        memory: Optional[Union[str, int]] = None,
+        time: Optional[float] = None,
+        output: Optional[Union[str, int]] = None,
+    ) -> "Case":
+        """The same case with other resource limits: ``memory`` and ``output`` in bytes or
+        as ``"512M"``, ``"64G"``; ``time`` in seconds (the command line's
+        ``--memory-limit``, ``--time-limit``, ``--output-limit``; defaults: half the
+        physical memory, 3600 s, 100 MB). A run estimated beyond them is refused."""
+        def size(v):
+            return None if v is None else str(v)
+
+        return Case(_call(self._native.with_limits, size(memory), time, size(output)))
 
     def section(self) -> Section:
         """Section properties I1, I3, EI, kGA, J1 and the sensor constants."""
@@ -460,7 +484,13 @@ def from_dict(
             return value.item()
         return value
 
-    return Case(_call(_native.from_json, json.dumps(plain(tables)), name, _overrides(set)))
+    try:
+        return Case(_call(_native.from_json, json.dumps(plain(tables)), name, _overrides(set)))
+    except InputError as error:
+        # the line and column are those of the dict's TOML rendering, not of a file
+        error.details.pop("line", None)
+        error.details.pop("column", None)
+        raise
 
 
 # --------------------------------------------------------------------------- sweeps

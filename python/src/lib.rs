@@ -202,6 +202,38 @@ impl NativeCase {
             .map_err(to_py)
     }
 
+    /// The same case with other resource limits (sizes as the CLI reads them: `512M`).
+    #[pyo3(signature = (memory=None, time=None, output=None))]
+    fn with_limits(
+        &self,
+        memory: Option<&str>,
+        time: Option<f64>,
+        output: Option<&str>,
+    ) -> PyResult<NativeCase> {
+        let mut limits = self.inner.limits;
+        let size = |key: &str, text: &str| {
+            smartbeam::budget::parse_size(text).map_err(|rule| to_py(Error::invalid(key, rule)))
+        };
+        if let Some(m) = memory {
+            limits.memory_bytes = size("memory", m)?;
+        }
+        if let Some(o) = output {
+            limits.output_bytes = size("output", o)?;
+        }
+        if let Some(t) = time {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(to_py(Error::invalid(
+                    "time",
+                    "must be a number of seconds > 0",
+                )));
+            }
+            limits.time_seconds = t;
+        }
+        let mut inner = self.inner.clone();
+        inner.set_limits(limits);
+        Ok(NativeCase { inner })
+    }
+
     fn section(&self) -> String {
         json(&self.inner.section_properties())
     }

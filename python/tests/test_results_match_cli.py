@@ -61,7 +61,7 @@ def test_statics(cli, case):
 def test_simulate(cli, case):
     ours = case.simulate(history=False).as_dict()
     theirs = cli_json(cli, "simulate", "cases/paper.toml", *SET)
-    assert theirs.pop("history")["time"] == []
+    assert "history" not in theirs  # none recorded without --out
     assert_same(ours, theirs)
     assert ours["status"] == "settled"
 
@@ -80,11 +80,12 @@ def test_export_files(cli, case, tmp_path):
     assert list(data["outputs"]) == ours.outputs
     assert list(data["states"]) == ours.states
     assert math.isnan(float(data["gain"]))
+    assert json.loads(str(data["case"]))["elements"] == 10
     out = tmp_path / "loop.json"
     cli("export", "cases/paper.toml", *SET, "--format", "json", "--out", str(out))
     loaded = json.loads(out.read_text())
     closed = case.state_space(loop="closed")
-    assert np.array_equal(np.array(loaded["a"]), closed.A)
+    assert np.array_equal(np.array(loaded["A"]), closed.A)
     assert loaded["gain"] == closed.gain
     refused = cli("export", "cases/paper.toml", "--format", "mat", "--out", str(tmp_path / "x.mat"), check=False)
     assert refused.returncode == 2 and "jsondecode" in refused.stderr
@@ -202,3 +203,28 @@ def test_numpy_values_and_none_in_dicts():
     tables = tomllib.loads(_paper_path().read_text())
     tables["tip_mass"] = None
     assert sb.from_dict(tables).summary()["tip_mass"] is None
+
+
+def test_from_dict_errors_carry_no_line_of_a_file_the_user_never_saw():
+    tomllib = pytest.importorskip("tomllib")
+    tables = tomllib.loads(_paper_path().read_text())
+    tables["laminate"]["layers"][2]["thickness"] = -1e-3
+    with pytest.raises(sb.InputError) as error:
+        sb.from_dict(tables)
+    assert error.value.key == "laminate.layers[2].thickness"
+    assert error.value.line is None and error.value.column is None
+
+
+def test_limits_can_be_set_from_python():
+    case = sb.paper_case(set={"beam.elements": 400})
+    with pytest.raises(sb.InputError, match="memory"):
+        case.with_limits(memory="1M").modal()
+    assert len(case.with_limits(memory="8G").modal(2, shapes=False).frequencies_hz) == 2
+
+
+def test_result_arrays_are_read_only():
+    case = sb.paper_case()
+    for array in [case.modal(2).deflection, case.stability().eigenvalues, case.simulate().history.t]:
+        with pytest.raises(ValueError):
+            array[0] = 1
+    assert "A" not in case.state_space().as_dict()

@@ -101,12 +101,16 @@ pub struct StateSpace {
     /// The gain `G` of the closed loop (`None` for the open loop).
     pub gain: Option<f64>,
     /// `A` (states × states, 1/s).
+    #[serde(rename = "A")]
     pub a: Vec<Vec<f64>>,
     /// `B` (states × inputs).
+    #[serde(rename = "B")]
     pub b: Vec<Vec<f64>>,
     /// `C` (outputs × states).
+    #[serde(rename = "C")]
     pub c: Vec<Vec<f64>>,
     /// `D` (outputs × inputs).
+    #[serde(rename = "D")]
     pub d: Vec<Vec<f64>>,
     /// The paper's initial state in these coordinates.
     pub x0: Vec<f64>,

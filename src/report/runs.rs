@@ -309,8 +309,8 @@ pub fn state_space_text(run: &Described<StateSpace>) -> String {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ExportFormat {
     /// NumPy `.npz`: float64 arrays `A, B, C, D, x0` and unicode arrays `states, inputs,
-    /// outputs`, plus `gain` (NaN for the open loop) and `case` (the case summary as
-    /// JSON text).
+    /// outputs`, plus 0-d arrays `gain` (NaN for the open loop) and `case` (the case
+    /// summary as JSON text).
     Npz,
     /// One JSON object: the serialised [`Described<StateSpace>`].
     Json,
@@ -400,6 +400,25 @@ fn npy_strings(names: &[String]) -> std::io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// The `.npy` bytes of a 0-d unicode array (`str(z["case"])` is the text).
+fn npy_string(text: &str) -> std::io::Result<Vec<u8>> {
+    use npyz::WriterBuilder;
+    let dtype = npyz::DType::Plain(
+        format!("<U{}", text.chars().count().max(1))
+            .parse::<npyz::TypeStr>()
+            .map_err(|e| std::io::Error::other(e.to_string()))?,
+    );
+    let mut bytes = Vec::new();
+    let mut writer = npyz::WriteOptions::<str>::new()
+        .dtype(dtype)
+        .shape(&[])
+        .writer(&mut bytes)
+        .begin_nd()?;
+    writer.push(text)?;
+    writer.finish()?;
+    Ok(bytes)
+}
+
 fn npz_bytes(run: &Described<StateSpace>) -> std::io::Result<Vec<u8>> {
     let ss = &run.result;
     let matrix = |m: &Vec<Vec<f64>>, cols: usize| -> std::io::Result<Vec<u8>> {
@@ -419,7 +438,7 @@ fn npz_bytes(run: &Described<StateSpace>) -> std::io::Result<Vec<u8>> {
     arrays.push(("inputs", npy_strings(&ss.inputs)?));
     arrays.push(("outputs", npy_strings(&ss.outputs)?));
     let case = serde_json::to_string(&run.case).map_err(std::io::Error::other)?;
-    arrays.push(("case", npy_strings(&[case])?));
+    arrays.push(("case", npy_string(&case)?));
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Stored)

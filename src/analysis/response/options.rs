@@ -186,6 +186,13 @@ pub trait HistorySink {
     }
 }
 
+impl TimeHistory {
+    /// Whether no sample was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+}
+
 impl HistorySink for TimeHistory {
     fn record(&mut self, sample: &HistorySample) -> Result<()> {
         self.time.push(sample.time);
@@ -307,6 +314,7 @@ pub struct Simulation {
     /// Closed-loop eigenvalues of the linear loop (the unsaturated loop for `Newmark`).
     pub stability: Stability,
     /// Sampled histories (empty when none was recorded or they were streamed to a
-    /// [`HistorySink`]).
+    /// [`HistorySink`]; then left out of the JSON).
+    #[serde(skip_serializing_if = "TimeHistory::is_empty")]
     pub history: TimeHistory,
 }

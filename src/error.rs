@@ -160,15 +160,14 @@ impl Error {
 
     /// `stage: what happened` of a numerical failure (`None` for other errors).
     pub fn numerical_reason(&self) -> Option<String> {
-        if !self.is_numerical() {
-            return None;
-        }
-        let text = self.to_string();
-        Some(
-            text.strip_prefix("numerical failure in ")
-                .unwrap_or(&text)
-                .to_string(),
-        )
+        let stage = match self {
+            Error::Numerical { stage, .. }
+            | Error::NotPositiveDefinite { stage, .. }
+            | Error::EigenResidual { stage, .. }
+            | Error::Defective { stage, .. } => stage,
+            _ => return None,
+        };
+        Some(format!("{stage}: {}", self.numerical_detail()?))
     }
 
     /// What happened in a numerical failure, without the stage (`None` for other errors).

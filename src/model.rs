@@ -283,8 +283,8 @@ impl Model {
         // Attachments through the shape functions of the element that holds them (a node:
         // the nodal DOFs themselves); the contributions stay inside the element's block.
         let at = |x: f64| {
-            let e = ((x / element_length) as usize).min(n - 1);
-            let xi = ((x - e as f64 * element_length) / element_length).clamp(0.0, 1.0);
+            let (e, xi) = element_at(x, element_length, n);
+            let xi = xi.clamp(0.0, 1.0);
             (
                 element_dofs(e),
                 element::deflection_shape(xi, nu, element_length),
@@ -295,13 +295,13 @@ impl Model {
             let (map, w, p) = at(m.x);
             let c = m.body.offset;
             let moved: ElementVector = std::array::from_fn(|a| w[a] - c * p[a]);
-            add_outer(&mut mass, &map, &moved, &moved, m.body.mass);
-            add_outer(&mut mass, &map, &p, &p, m.body.rotary_inertia);
+            add_outer(&mut mass, &map, &moved, m.body.mass);
+            add_outer(&mut mass, &map, &p, m.body.rotary_inertia);
         }
         for k in &attachments.springs {
             let (map, w, p) = at(k.x);
-            add_outer(&mut stiffness, &map, &w, &w, k.translational);
-            add_outer(&mut stiffness, &map, &p, &p, k.rotational);
+            add_outer(&mut stiffness, &map, &w, k.translational);
+            add_outer(&mut stiffness, &map, &p, k.rotational);
         }
         let unit = |index: usize| {
             let mut row = vec![0.0; dofs];
@@ -398,12 +398,19 @@ impl Model {
             .collect()
     }
 
+    /// The nodal values `(W_i, φ_i)` of the DOF vector `dofs` at every node, the clamp's
+    /// zeros included (the DOFs themselves, no interpolation).
+    pub fn nodal_values(&self, dofs: &[f64]) -> Vec<(f64, f64)> {
+        (0..=self.elements)
+            .map(|i| node_dof(i).map_or((0.0, 0.0), |g| (dofs[g], dofs[g + 1])))
+            .collect()
+    }
+
     /// Interpolates the displacement field at `x ∈ [0, L]` from the DOF vector `dofs`
     /// (eq. 22).
     pub fn state_at(&self, x: f64, dofs: &[f64]) -> PointState {
         let x = x.clamp(0.0, self.length);
-        let e = ((x / self.element_length) as usize).min(self.elements - 1);
-        let xi = (x - e as f64 * self.element_length) / self.element_length;
+        let (e, xi) = element_at(x, self.element_length, self.elements);
         let (nu, h) = (self.rigidity_ratio, self.element_length);
         let local: [f64; 4] = std::array::from_fn(|a| element_dofs(e)[a].map_or(0.0, |g| dofs[g]));
         let dot = |n: ElementVector| n.iter().zip(local).map(|(a, b)| a * b).sum::<f64>();
@@ -425,28 +432,33 @@ impl Model {
     }
 }
 
-/// Adds `factor · u vᵀ` (element-local vectors) into `matrix` at the DOFs `map`.
-fn add_outer(
-    matrix: &mut Mat<f64>,
-    map: &[Option<usize>; 4],
-    u: &ElementVector,
-    v: &ElementVector,
-    factor: f64,
-) {
+/// Adds `factor · u uᵀ` (an element-local vector) into `matrix` at the DOFs `map`.
+fn add_outer(matrix: &mut Mat<f64>, map: &[Option<usize>; 4], u: &ElementVector, factor: f64) {
     for (a, ga) in map.iter().enumerate() {
         let Some(ga) = *ga else { continue };
         for (b, gb) in map.iter().enumerate() {
             let Some(gb) = *gb else { continue };
-            matrix[(ga, gb)] += factor * u[a] * v[b];
+            matrix[(ga, gb)] += factor * u[a] * u[b];
         }
     }
+}
+
+/// The element holding `x` of a mesh of `elements` elements of length `element_length`,
+/// and the local coordinate `ξ = (x − x_e)/h_e` there (the last element holds `x = L`).
+fn element_at(x: f64, element_length: f64, elements: usize) -> (usize, f64) {
+    let e = ((x / element_length) as usize).min(elements - 1);
+    (e, (x - e as f64 * element_length) / element_length)
+}
+
+/// The global index of node `i`'s `W` (its `φ` follows); `None` for the clamped node 0.
+fn node_dof(i: usize) -> Option<usize> {
+    (i > 0).then(|| 2 * (i - 1))
 }
 
 /// Global indices of element `e`'s local DOFs `(W₁, φ₁, W₂, φ₂)`; `None` for the clamped
 /// node 0.
 fn element_dofs(e: usize) -> [Option<usize>; 4] {
-    let node = |i: usize| (i > 0).then(|| 2 * (i - 1));
-    let (a, b) = (node(e), node(e + 1));
+    let (a, b) = (node_dof(e), node_dof(e + 1));
     [a, a.map(|g| g + 1), b, b.map(|g| g + 1)]
 }
 

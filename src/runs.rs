@@ -323,18 +323,12 @@ impl Case {
             .iter()
             .enumerate()
             .map(|(k, shape)| {
-                let at = |i: usize, dof: usize| {
-                    if i == 0 {
-                        0.0
-                    } else {
-                        shape[2 * (i - 1) + dof]
-                    }
-                };
+                let (deflection, rotation) = model.nodal_values(shape).into_iter().unzip();
                 ModeShape {
                     frequency_hz: found.frequencies_hz[k],
                     x: x.clone(),
-                    deflection: (0..x.len()).map(|i| at(i, 0)).collect(),
-                    rotation: (0..x.len()).map(|i| at(i, 1)).collect(),
+                    deflection,
+                    rotation,
                 }
             })
             .collect();
@@ -474,17 +468,6 @@ impl Case {
         } else {
             plant
         };
-        if physical && plant.len() < model.dofs() {
-            return Err(Error::invalid(
-                "coordinates",
-                format!(
-                    "physical coordinates need every plant mode, and the case keeps {} of {} \
-                     (beam.max_frequency or beam.modes): export in modal coordinates",
-                    plant.len(),
-                    model.dofs()
-                ),
-            ));
-        }
         let system = state_space::build(
             &model,
             &plant,

@@ -506,17 +506,15 @@ def _axis_text(key: str, values: Any) -> str:
     for v in items:
         if isinstance(v, np.generic):
             v = v.item()
-        if isinstance(v, bool):
-            words.append("true" if v else "false")
-        elif isinstance(v, (int, float)):
-            if isinstance(v, float) and not math.isfinite(v):
-                raise InputError(
-                    f"over: {key} = {v}: values must be finite",
-                    {"key": key, "rule": "must be finite"},
-                )
-            words.append(repr(int(v)) if isinstance(v, int) else repr(float(v)))
-        else:
-            words.append(str(v))
+        if not isinstance(v, (bool, int, float)):
+            words.append(str(v))  # a word of the axis list, unquoted (off,on)
+            continue
+        if isinstance(v, float) and not math.isfinite(v):
+            raise InputError(
+                f"over: {key} = {v}: values must be finite",
+                {"key": key, "rule": "must be finite"},
+            )
+        words.append(_value_text(v))
     return f"{key}={','.join(words)}"
 
 

@@ -9,7 +9,7 @@ use std::path::Path;
 use crate::analysis::closed_loop::Verdict;
 use crate::error::Result;
 use crate::report::convergence::TABLE_ASPECT_RATIOS;
-use crate::report::paper::{figure4_point, tip_setting};
+use crate::report::paper::{figure4_point, tip_setting, verdict};
 use crate::report::plot::{range_with_room, write_figure, Chart, Series};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::report::{csv_string, write_atomic};
@@ -303,7 +303,7 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
             let cells = match (c.gain, c.verdict, c.max_real_part) {
                 (Some(g), Some(v), Some((re, err))) => format!(
                     "{g:.1} | {} | {re:.4e} ± {err:.1e} | {:.1} | {}",
-                    verdict_word(v),
+                    verdict(v),
                     c.least_stable_frequency_hz.unwrap_or(f64::NAN) / 1e3,
                     c.settling_time
                         .map_or("not settled".into(), |t| format!("{:.3}", t * 1e3))
@@ -352,13 +352,4 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
     }
     let _ = writeln!(w);
     md
-}
-
-fn verdict_word(v: Verdict) -> &'static str {
-    match v {
-        Verdict::AsymptoticallyStable => "stable",
-        Verdict::Marginal => "marginal",
-        Verdict::Unstable => "UNSTABLE",
-        Verdict::Undecided => "undecided",
-    }
 }

@@ -373,12 +373,13 @@ fn npy_f64(shape: &[u64], data: &[f64]) -> std::io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// The `.npy` bytes of a 1-D unicode array (`<U{longest}`).
-fn npy_strings(names: &[String]) -> std::io::Result<Vec<u8>> {
+/// The `.npy` bytes of a unicode array (`<U{longest}`) of `shape` holding `texts` (a 1-D
+/// array of names, or a 0-d one for a single text: `str(z["case"])`).
+fn npy_unicode(shape: &[u64], texts: &[&str]) -> std::io::Result<Vec<u8>> {
     use npyz::WriterBuilder;
-    let longest = names
+    let longest = texts
         .iter()
-        .map(|n| n.chars().count())
+        .map(|t| t.chars().count())
         .max()
         .unwrap_or(1)
         .max(1);
@@ -390,31 +391,12 @@ fn npy_strings(names: &[String]) -> std::io::Result<Vec<u8>> {
     let mut bytes = Vec::new();
     let mut writer = npyz::WriteOptions::<str>::new()
         .dtype(dtype)
-        .shape(&[names.len() as u64])
+        .shape(shape)
         .writer(&mut bytes)
         .begin_nd()?;
-    for name in names {
-        writer.push(name.as_str())?;
+    for text in texts {
+        writer.push(text)?;
     }
-    writer.finish()?;
-    Ok(bytes)
-}
-
-/// The `.npy` bytes of a 0-d unicode array (`str(z["case"])` is the text).
-fn npy_string(text: &str) -> std::io::Result<Vec<u8>> {
-    use npyz::WriterBuilder;
-    let dtype = npyz::DType::Plain(
-        format!("<U{}", text.chars().count().max(1))
-            .parse::<npyz::TypeStr>()
-            .map_err(|e| std::io::Error::other(e.to_string()))?,
-    );
-    let mut bytes = Vec::new();
-    let mut writer = npyz::WriteOptions::<str>::new()
-        .dtype(dtype)
-        .shape(&[])
-        .writer(&mut bytes)
-        .begin_nd()?;
-    writer.push(text)?;
     writer.finish()?;
     Ok(bytes)
 }
@@ -434,11 +416,15 @@ fn npz_bytes(run: &Described<StateSpace>) -> std::io::Result<Vec<u8>> {
         ("x0", npy_f64(&[n as u64], &ss.x0)?),
         ("gain", npy_f64(&[], &[ss.gain.unwrap_or(f64::NAN)])?),
     ];
-    arrays.push(("states", npy_strings(&ss.states)?));
-    arrays.push(("inputs", npy_strings(&ss.inputs)?));
-    arrays.push(("outputs", npy_strings(&ss.outputs)?));
+    let names = |names: &[String]| {
+        let texts: Vec<&str> = names.iter().map(String::as_str).collect();
+        npy_unicode(&[names.len() as u64], &texts)
+    };
+    arrays.push(("states", names(&ss.states)?));
+    arrays.push(("inputs", names(&ss.inputs)?));
+    arrays.push(("outputs", names(&ss.outputs)?));
     let case = serde_json::to_string(&run.case).map_err(std::io::Error::other)?;
-    arrays.push(("case", npy_string(&case)?));
+    arrays.push(("case", npy_unicode(&[], &[&case])?));
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Stored)

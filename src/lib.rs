@@ -70,6 +70,7 @@ pub mod model;
 pub mod report;
 pub mod runs;
 pub mod study;
+pub mod support;
 pub(crate) mod text;
 
 pub use analysis::state_space::{Coordinates, LoopKind, StateSpace};

@@ -70,7 +70,8 @@ struct CaseArgs {
 enum Command {
     /// Section properties of the laminate: I1, I3, EI, kGA, J1, sensor constants.
     Section(CaseArgs),
-    /// Static tip load or actuator voltage: tip deflection and rotation.
+    /// Static response to a tip load, a force anywhere or actuator voltages: deflections,
+    /// rotations, sensor charges.
     Static {
         #[command(flatten)]
         case: CaseArgs,
@@ -78,14 +79,19 @@ enum Command {
         #[arg(
             long,
             value_name = "P",
-            conflicts_with = "voltage",
-            required_unless_present = "voltage",
+            conflicts_with_all = ["voltage", "load"],
+            required_unless_present_any = ["voltage", "load"],
             allow_hyphen_values = true
         )]
         tip_load: Option<f64>,
-        /// Actuator voltage V (V).
-        #[arg(long, value_name = "V", allow_hyphen_values = true)]
-        voltage: Option<f64>,
+        /// Actuator voltage (V): one number for every channel, or per channel by number
+        /// (from 1 along the beam) or name, e.g. 1=100,2=-50 (channels not named get 0 V).
+        #[arg(long, value_name = "V", allow_hyphen_values = true, conflicts_with = "load")]
+        voltage: Option<String>,
+        /// A transverse force at a point: x=X (m) or position=S (fraction of L), and P=F
+        /// (N), e.g. position=0.5,P=1.
+        #[arg(long, value_name = "x=X,P=F", allow_hyphen_values = true)]
+        load: Option<String>,
     },
     /// Natural frequencies and mass-normalised mode shapes.
     Modal {
@@ -456,13 +462,17 @@ fn run(io: &mut Io, cli: &Cli) -> Result<u8> {
             case,
             tip_load,
             voltage,
+            load: point,
         } => {
-            let load_case = match (tip_load, voltage) {
-                (Some(p), _) => StaticLoad::TipLoad(*p),
-                (None, Some(v)) => StaticLoad::Voltage(*v),
-                (None, None) => unreachable!("clap requires one of --tip-load and --voltage"),
-            };
             let case = load(io, case)?;
+            let load_case = match (tip_load, voltage, point) {
+                (Some(p), _, _) => StaticLoad::TipLoad(*p),
+                (None, Some(v), _) => voltage_load(&case, v)?,
+                (None, None, Some(spec)) => point_load(&case, spec)?,
+                (None, None, None) => {
+                    unreachable!("clap requires one of --tip-load, --voltage and --load")
+                }
+            };
             statics(io, &case, load_case)
         }
         Command::Modal { case, modes, out } => {
@@ -550,7 +560,12 @@ fn section(io: &mut Io, case: &Case) -> Result<u8> {
 
 fn statics(io: &mut Io, case: &Case, load: StaticLoad) -> Result<u8> {
     let run = case.statics(load).map_err(|e| match e {
-        Error::Invalid { key, rule } if key == "voltage" => Error::invalid("--voltage", rule),
+        Error::Invalid { key, rule } if key.starts_with("voltage") => {
+            Error::invalid(key.replacen("voltage", "--voltage", 1), rule)
+        }
+        Error::Invalid { key, rule } if key.starts_with("load.") => {
+            Error::invalid(format!("--load {}", &key[5..]), rule)
+        }
         other => other,
     })?;
     if io.json {
@@ -559,6 +574,85 @@ fn statics(io: &mut Io, case: &Case, load: StaticLoad) -> Result<u8> {
         out!(io, "{}", runs_report::static_text(&run));
     }
     Ok(0)
+}
+
+/// `--voltage V` (every channel) or `--voltage 1=100,patch=-50` (by number or name).
+fn voltage_load(case: &Case, spec: &str) -> Result<StaticLoad> {
+    let number = |text: &str, key: &str| -> Result<f64> {
+        text.trim().parse::<f64>().map_err(|_| {
+            Error::invalid(key, format!("`{text}` is not a number of volts"))
+        })
+    };
+    if !spec.contains('=') {
+        return Ok(StaticLoad::Voltage(number(spec, "--voltage")?));
+    }
+    let model = case.model()?;
+    let mut voltages = vec![0.0; model.channels.len()];
+    for item in spec.split(',') {
+        let Some((channel, value)) = item.split_once('=') else {
+            return Err(Error::invalid(
+                "--voltage",
+                format!("`{item}` is not CHANNEL=VOLTS (e.g. 1=100,2=-50)"),
+            ));
+        };
+        let channel = channel.trim();
+        let index = match channel.parse::<usize>() {
+            Ok(j) if (1..=voltages.len()).contains(&j) => j - 1,
+            _ => model
+                .channels
+                .iter()
+                .position(|c| c.name == channel)
+                .ok_or_else(|| {
+                    let names: Vec<String> = model
+                        .channels
+                        .iter()
+                        .enumerate()
+                        .map(|(j, c)| format!("{} ({})", j + 1, c.name))
+                        .collect();
+                    Error::invalid(
+                        "--voltage",
+                        format!(
+                            "no channel `{channel}`; the beam's channels are {}",
+                            if names.is_empty() { "none".into() } else { names.join(", ") }
+                        ),
+                    )
+                })?,
+        };
+        voltages[index] = number(value, &format!("--voltage {channel}"))?;
+    }
+    Ok(StaticLoad::ChannelVoltages(voltages))
+}
+
+/// `--load x=X,P=F` or `--load position=S,P=F`.
+fn point_load(case: &Case, spec: &str) -> Result<StaticLoad> {
+    let (mut x, mut force) = (None, None);
+    for item in spec.split(',') {
+        let (key, value) = item.split_once('=').unwrap_or((item, ""));
+        let value: f64 = value.trim().parse().map_err(|_| {
+            Error::invalid(
+                "--load",
+                format!("`{item}` is not KEY=NUMBER (keys x, position, P)"),
+            )
+        })?;
+        match key.trim() {
+            "x" => x = Some(value),
+            "position" => x = Some(value * case.beam.length),
+            "P" => force = Some(value),
+            other => {
+                return Err(Error::invalid(
+                    "--load",
+                    format!("unknown key `{other}`: give x=X (m) or position=S (of L), and P=F (N)"),
+                ))
+            }
+        }
+    }
+    match (x, force) {
+        (Some(x), Some(force)) => Ok(StaticLoad::PointLoad { x, force }),
+        _ => Err(Error::invalid(
+            "--load",
+            "needs a position (x=X in m or position=S as a fraction of L) and a force P=F (N)",
+        )),
+    }
 }
 
 fn modal_command(io: &mut Io, case: &Case, modes: usize, out: Option<&Path>) -> Result<u8> {

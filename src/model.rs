@@ -1,12 +1,14 @@
-//! The finite-element model of the cantilever: uniform mesh, assembly, clamp, tip mass,
-//! actuator vector `D` (eq. 28) and output rows.
+//! The finite-element model of the beam: segments and their mesh, assembly, supports, tip
+//! mass, point masses and springs, the actuator channels (`D_j`, eq. 28 and the remark on
+//! partial patches after eq. 25) and the output rows.
 //!
-//! DOF numbering after the clamp at node 0 is removed: node `i = 1..=n` carries
-//! `W_i` at index `2(i−1)` and `φ_i` at index `2(i−1)+1`; the free end is node `n`.
+//! DOF numbering: node by node along `x`, `W_i` before `φ_i`, skipping what the supports
+//! hold ([`crate::support`]). For the paper's cantilever (clamped at node 0, free at node
+//! `n`) node `i = 1..=n` carries `W_i` at index `2(i−1)` and `φ_i` at `2(i−1)+1`.
 //! The equations of motion are (eq. 25 with the misprint fixed, physics notes):
 //!
 //! ```text
-//! M Δ″ + K Δ = D M^a(t),   M^a = J1 V(t)
+//! M Δ″ + K Δ = Σ_j D_j M^a_j(t),   M^a_j = J1_j V_j(t)
 //! ```
 
 use faer::Mat;
@@ -15,6 +17,7 @@ use serde::Serialize;
 use crate::element::{self, ElementVector, Theory};
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::laminate::Section;
+use crate::support::Support;
 
 /// Half-bandwidth of `M` and `K` in the DOF numbering above: a DOF couples with at most
 /// the 3 following ones (its own node's other DOF and the next node's two).
@@ -135,7 +138,7 @@ impl Attachments {
     }
 }
 
-/// The beam as modelled: theory, length and mesh.
+/// The beam as modelled: theory, length and mesh of a uniform beam (one segment).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Beam {
     /// Which theory the elements follow.
@@ -170,30 +173,181 @@ impl Beam {
     }
 }
 
-/// The assembled cantilever model.
+/// One uniform stretch of the beam (`[[beam.segments]]`): its laminate's section and its
+/// share of the mesh.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Segment {
+    /// Name of its laminate in the case file (`laminate` for `[laminate]`).
+    pub laminate: String,
+    /// The laminate's section properties.
+    #[serde(skip)]
+    pub section: Section,
+    /// Length (m).
+    pub length: f64,
+    /// Number of equal elements.
+    pub elements: usize,
+    /// The patch it belongs to: contiguous segments of the same laminate with the same
+    /// patch name are one actuator channel (`None`: an actuated segment is a channel of
+    /// its own).
+    pub patch: Option<String>,
+}
+
+/// The beam's segments, bottom (`x = 0`) to tip (`x = L`), and its end supports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Layout {
+    /// Which theory the elements follow.
+    pub theory: Theory,
+    /// The segments, in order along `x`; their lengths add up to `L`.
+    pub segments: Vec<Segment>,
+    /// Support at `x = 0`.
+    pub left: Support,
+    /// Support at `x = L`.
+    pub right: Support,
+}
+
+impl Layout {
+    /// The paper's layout: one segment of `section` over the whole `beam`, clamped at
+    /// `x = 0` and free at `x = L`.
+    pub fn cantilever(section: &Section, beam: &Beam) -> Layout {
+        Layout {
+            theory: beam.theory,
+            segments: vec![Segment {
+                laminate: "laminate".into(),
+                section: section.clone(),
+                length: beam.length,
+                elements: beam.elements,
+                patch: None,
+            }],
+            left: Support::Clamped,
+            right: Support::Free,
+        }
+    }
+
+    /// Total length `L = Σ` segment lengths (m).
+    pub fn length(&self) -> f64 {
+        self.segments.iter().map(|s| s.length).sum()
+    }
+
+    /// Total number of elements.
+    pub fn elements(&self) -> usize {
+        self.segments.iter().map(|s| s.elements).sum()
+    }
+
+    /// Checks the segments (key paths of the case file: `beam.segments[i]....`, or
+    /// `beam....` for a single segment).
+    pub fn validate(&self) -> Result<()> {
+        if self.segments.is_empty() {
+            return Err(Error::invalid("beam.segments", "needs at least one segment"));
+        }
+        let single = self.segments.len() == 1;
+        for (i, s) in self.segments.iter().enumerate() {
+            let key = |k: &str| {
+                if single {
+                    format!("beam.{k}")
+                } else {
+                    format!("beam.segments[{i}].{k}")
+                }
+            };
+            require_positive(&key("length"), s.length)?;
+            if s.elements == 0 {
+                return Err(Error::invalid(key("elements"), "must be at least 1"));
+            }
+            let lam = |k: &str| {
+                if single {
+                    format!("laminate.{k}")
+                } else {
+                    format!("beam.segments[{i}].laminate ({}): {k}", s.laminate)
+                }
+            };
+            require_positive(&lam("bending_stiffness"), s.section.bending_stiffness)?;
+            require_positive(&lam("shear_stiffness"), s.section.shear_stiffness)?;
+            require_positive(&lam("mass_per_length"), s.section.mass_per_length)?;
+        }
+        Ok(())
+    }
+}
+
+/// One finite element of the mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MeshElement {
+    /// Position of its first node `x_e` (m).
+    pub start: f64,
+    /// Position of its second node (m).
+    pub end: f64,
+    /// Its length `h_e` (m).
+    pub length: f64,
+    /// Its rigidity ratio `ν` (0 for Euler–Bernoulli).
+    pub rigidity_ratio: f64,
+    /// Index of the segment it belongs to.
+    pub segment: usize,
+}
+
+/// An actuator channel: a patch (one or more contiguous segments of a laminate with an
+/// actuator pair) driven by one voltage `V_j`, with its sensor layers.
+///
+/// Eq. 25 with the remark on partial patches: the patch over `[x_s, x_e]` applies the
+/// moment `M^a_j = J1_j V_j` at its ends, generalised force `D_j M^a_j` with
+/// `D_j · Δ = φ(x_e) − φ(x_s)`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Channel {
+    /// Its name: the patch name, the segment (`segments[i]`), or `beam` for a beam of one
+    /// segment.
+    pub name: String,
+    /// Start `x_s` of the patch (m).
+    pub start: f64,
+    /// End `x_e` of the patch (m).
+    pub end: f64,
+    /// Indices of its segments.
+    pub segments: Vec<usize>,
+    /// `J1_j` of its laminate (N·m/V), eq. 20.
+    pub actuation_coefficient: f64,
+    /// Actuator influence vector `D_j` (free DOFs): `D_j · Δ = φ(x_e) − φ(x_s)`.
+    pub actuator: Vec<f64>,
+    /// Row of the rotation difference `φ(x_e) − φ(x_s)` (exactly ±1 on the nodal DOFs):
+    /// the feedback of eq. 21b is `V_j = −G J1_j d/dt` of it, and for a full-length patch
+    /// on a cantilever it is the tip rotation.
+    pub rotation_row: Vec<f64>,
+    /// Row of the slope difference `W′(x_e) − W′(x_s)` from the patch's own elements, with
+    /// `W′ = 0` at an end that sits on a support holding the rotation (the Euler–Bernoulli
+    /// design model's clamp): the feedback of eq. 21a is `V_j = +G J1_j d/dt` of it.
+    pub slope_row: Vec<f64>,
+    /// One row per sensor layer of its laminate: the charge `q = c·Δ` (C), eq. 14b
+    /// (Timoshenko, `φ(x_e) − φ(x_s)`) or 14a (Euler–Bernoulli, via the slope row).
+    pub sensor_charge_rows: Vec<Vec<f64>>,
+    /// Capacitance of each sensor layer `ε33 b (x_e − x_s) / t_s` (F).
+    pub sensor_capacitances: Vec<f64>,
+}
+
+/// The assembled model of the beam.
 #[derive(Debug, Clone)]
 pub struct Model {
     /// Theory of the elements.
     pub theory: Theory,
-    /// Section properties used.
+    /// The reference section: that of the first channel's laminate, or of the first
+    /// segment when no segment is actuated (the only one for a uniform beam).
     pub section: Section,
     /// Length `L` (m).
     pub length: f64,
     /// Number of elements `n`.
     pub elements: usize,
-    /// Element length `h_e = L/n` (m).
-    pub element_length: f64,
-    /// Rigidity ratio `ν` of the elements (0 for Euler–Bernoulli).
-    pub rigidity_ratio: f64,
+    /// The segments, supports and theory the model was built from.
+    pub layout: Layout,
+    /// The mesh, element by element along `x`.
+    pub mesh: Vec<MeshElement>,
+    /// The global indices of each node's `(W, φ)`; `None` where a support holds it.
+    pub node_dofs: Vec<[Option<usize>; 2]>,
     /// The tip mass, if any.
     pub tip_mass: Option<TipMass>,
     /// Point masses and grounded springs along the beam.
     pub attachments: Attachments,
-    /// Global mass matrix `M` (2n × 2n), including the tip mass.
+    /// Global mass matrix `M` (free DOFs), including the tip mass.
     pub mass: Mat<f64>,
-    /// Global stiffness matrix `K` (2n × 2n).
+    /// Global stiffness matrix `K` (free DOFs).
     pub stiffness: Mat<f64>,
-    /// Actuator influence vector `D` (2n), eq. 28: generalised force per unit moment `M^a`.
+    /// The actuator channels, along `x`.
+    pub channels: Vec<Channel>,
+    /// Actuator influence vector `D` of the first channel (eq. 28): generalised force per
+    /// unit moment `M^a` (zeros without a channel).
     pub actuator: Vec<f64>,
     /// Output row of the tip deflection: `W(L) = c·Δ` (m).
     pub tip_deflection_row: Vec<f64>,
@@ -203,10 +357,9 @@ pub struct Model {
     /// Euler–Bernoulli it equals `−φ(L)`; for Timoshenko it differs by the last element's
     /// shear strain.
     pub tip_slope_row: Vec<f64>,
-    /// One row per sensor layer: its charge `q_k = c·Δ` (C), eq. 14b (Timoshenko) or 14a
-    /// (Euler–Bernoulli, via `W′(L)`).
+    /// The first channel's sensor charge rows (C), eq. 14 ([`Channel::sensor_charge_rows`]).
     pub sensor_charge_rows: Vec<Vec<f64>>,
-    /// Capacitance `C_s` of each sensor layer (F): `ε33 b L / t_s`.
+    /// The first channel's sensor capacitances (F).
     pub sensor_capacitances: Vec<f64>,
 }
 
@@ -242,40 +395,75 @@ impl Model {
         if beam.elements == 0 {
             return Err(Error::invalid("beam.elements", "must be at least 1"));
         }
-        require_positive("laminate.bending_stiffness", section.bending_stiffness)?;
-        require_positive("laminate.shear_stiffness", section.shear_stiffness)?;
-        require_positive("laminate.mass_per_length", section.mass_per_length)?;
+        Model::assemble(&Layout::cantilever(section, beam), tip_mass, attachments)
+    }
+
+    /// Assembles the model of a segmented beam with its supports, an optional tip mass at
+    /// `x = L` and attachments.
+    pub fn assemble(
+        layout: &Layout,
+        tip_mass: Option<TipMass>,
+        attachments: &Attachments,
+    ) -> Result<Model> {
+        layout.validate()?;
         if let Some(tip) = &tip_mass {
             tip.validate()?;
         }
-        attachments.validate(beam.length)?;
-        let n = beam.elements;
-        let element_length = beam.length / n as f64;
-        let nu = element::rigidity_ratio(beam.theory, section, element_length);
-        let me = element::mass_matrix(beam.theory, section, element_length);
-        let ke = element::stiffness_matrix(beam.theory, section, element_length);
-        let de = element::actuator_vector(nu, element_length);
-        let dofs = 2 * n;
+        let length = layout.length();
+        attachments.validate(length)?;
+        let n = layout.elements();
+        let theory = layout.theory;
+        // The mesh: equal elements within each segment, nodes on every segment boundary.
+        let mut mesh = Vec::with_capacity(n);
+        let mut segment_start = 0.0;
+        for (index, segment) in layout.segments.iter().enumerate() {
+            let h = segment.length / segment.elements as f64;
+            let nu = element::rigidity_ratio(theory, &segment.section, h);
+            for k in 0..segment.elements {
+                mesh.push(MeshElement {
+                    start: segment_start + k as f64 * h,
+                    end: segment_start + (k + 1) as f64 * h,
+                    length: h,
+                    rigidity_ratio: nu,
+                    segment: index,
+                });
+            }
+            segment_start += segment.length;
+        }
+        let node_dofs = number_dofs(n, layout.left, layout.right);
+        let dofs = node_dofs.iter().flatten().flatten().count();
+        if dofs == 0 {
+            return Err(Error::invalid(
+                "beam",
+                "a single element held at both ends has no free DOF; use more elements",
+            ));
+        }
         let mut mass = Mat::<f64>::zeros(dofs, dofs);
         let mut stiffness = Mat::<f64>::zeros(dofs, dofs);
-        let mut actuator = vec![0.0; dofs];
-        for e in 0..n {
-            let map = element_dofs(e);
-            for (a, ga) in map.iter().enumerate() {
-                let Some(ga) = *ga else { continue };
-                actuator[ga] += de[a];
-                for (b, gb) in map.iter().enumerate() {
-                    let Some(gb) = *gb else { continue };
-                    mass[(ga, gb)] += me[a][b];
-                    stiffness[(ga, gb)] += ke[a][b];
+        // Element matrices once per segment (they are equal within a segment).
+        for (index, segment) in layout.segments.iter().enumerate() {
+            let h = segment.length / segment.elements as f64;
+            let me = element::mass_matrix(theory, &segment.section, h);
+            let ke = element::stiffness_matrix(theory, &segment.section, h);
+            for e in (0..n).filter(|&e| mesh[e].segment == index) {
+                let map = element_dofs(&node_dofs, e);
+                for (a, ga) in map.iter().enumerate() {
+                    let Some(ga) = *ga else { continue };
+                    for (b, gb) in map.iter().enumerate() {
+                        let Some(gb) = *gb else { continue };
+                        mass[(ga, gb)] += me[a][b];
+                        stiffness[(ga, gb)] += ke[a][b];
+                    }
                 }
             }
         }
-        let (tip_w, tip_phi) = (dofs - 2, dofs - 1);
-        if let Some(tip) = &tip_mass {
-            let block = tip.mass_block();
-            for (a, ga) in [tip_w, tip_phi].into_iter().enumerate() {
-                for (b, gb) in [tip_w, tip_phi].into_iter().enumerate() {
+        let tip = node_dofs[n];
+        if let Some(body) = &tip_mass {
+            let block = body.mass_block();
+            for (a, ga) in tip.iter().enumerate() {
+                let Some(ga) = *ga else { continue };
+                for (b, gb) in tip.iter().enumerate() {
+                    let Some(gb) = *gb else { continue };
                     mass[(ga, gb)] += block[a][b];
                 }
             }
@@ -283,12 +471,13 @@ impl Model {
         // Attachments through the shape functions of the element that holds them (a node:
         // the nodal DOFs themselves); the contributions stay inside the element's block.
         let at = |x: f64| {
-            let (e, xi) = element_at(x, element_length, n);
+            let (e, xi) = element_at(&mesh, layout, x);
             let xi = xi.clamp(0.0, 1.0);
+            let (nu, h) = (mesh[e].rigidity_ratio, mesh[e].length);
             (
-                element_dofs(e),
-                element::deflection_shape(xi, nu, element_length),
-                element::rotation_shape(xi, nu, element_length),
+                element_dofs(&node_dofs, e),
+                element::deflection_shape(xi, nu, h),
+                element::rotation_shape(xi, nu, h),
             )
         };
         for m in &attachments.masses {
@@ -303,57 +492,84 @@ impl Model {
             add_outer(&mut stiffness, &map, &w, k.translational);
             add_outer(&mut stiffness, &map, &p, k.rotational);
         }
-        let unit = |index: usize| {
+        let unit = |index: Option<usize>| {
             let mut row = vec![0.0; dofs];
-            row[index] = 1.0;
+            if let Some(index) = index {
+                row[index] = 1.0;
+            }
             row
         };
-        let tip_deflection_row = unit(tip_w);
-        let tip_rotation_row = unit(tip_phi);
+        let last = &mesh[n - 1];
+        let tip_deflection_row = unit(tip[0]);
+        let tip_rotation_row = unit(tip[1]);
         let tip_slope_row = scatter_element_row(
+            &node_dofs,
             n - 1,
-            &element::deflection_shape_slope(1.0, nu, element_length),
+            &element::deflection_shape_slope(1.0, last.rigidity_ratio, last.length),
             dofs,
         );
-        // Eq. 14b: q = b d31 Y z̄ [φ(L) − φ(0)], φ(0) = 0 at the clamp. Eq. 14a: the same
-        // with φ = −W′, W′(L) from the element interpolation (= −φ(L) exactly for ν = 0).
-        let sensing_row = match beam.theory {
-            Theory::Timoshenko => tip_rotation_row.clone(),
-            Theory::EulerBernoulli => tip_slope_row.iter().map(|c| -c).collect(),
-        };
-        let sensor_charge_rows = section
-            .sensors
-            .iter()
-            .map(|s| {
-                sensing_row
-                    .iter()
-                    .map(|c| s.charge_coefficient * c)
-                    .collect()
-            })
-            .collect();
-        let sensor_capacitances = section
-            .sensors
-            .iter()
-            .map(|s| s.capacitance_per_length * beam.length)
-            .collect();
+        let channels = channels(layout, &mesh, &node_dofs, dofs)?;
+        let section = channels
+            .first()
+            .map_or(&layout.segments[0], |c| &layout.segments[c.segments[0]])
+            .section
+            .clone();
+        let first = channels.first();
         Ok(Model {
-            theory: beam.theory,
-            section: section.clone(),
-            length: beam.length,
+            theory,
+            section,
+            length,
             elements: n,
-            element_length,
-            rigidity_ratio: nu,
+            layout: layout.clone(),
+            actuator: first.map_or_else(|| vec![0.0; dofs], |c| c.actuator.clone()),
+            sensor_charge_rows: first.map_or_else(Vec::new, |c| c.sensor_charge_rows.clone()),
+            sensor_capacitances: first.map_or_else(Vec::new, |c| c.sensor_capacitances.clone()),
+            channels,
+            mesh,
+            node_dofs,
             tip_mass,
             attachments: attachments.clone(),
             mass,
             stiffness,
-            actuator,
             tip_deflection_row,
             tip_rotation_row,
             tip_slope_row,
-            sensor_charge_rows,
-            sensor_capacitances,
         })
+    }
+
+    /// Number of rigid-body modes the supports and grounded springs leave free (0, 1 or
+    /// 2): the rank deficiency of the rigid motions `W = a + b x`, `φ = −b` on everything
+    /// that holds the beam. A model with one is a mechanism: no static solution under a
+    /// general load, zero natural frequencies.
+    pub fn rigid_body_modes(&self) -> usize {
+        // Rows (coefficient of a, coefficient of b) of each constraint on (a, b).
+        let mut rows: Vec<[f64; 2]> = Vec::new();
+        let ends = [(0.0, self.layout.left), (self.length, self.layout.right)];
+        for (x, support) in ends {
+            if support.holds_deflection() {
+                rows.push([1.0, x]);
+            }
+            if support.holds_rotation() {
+                rows.push([0.0, -1.0]);
+            }
+        }
+        for k in &self.attachments.springs {
+            if k.translational > 0.0 {
+                rows.push([1.0, k.x]);
+            }
+            if k.rotational > 0.0 {
+                rows.push([0.0, -1.0]);
+            }
+        }
+        // Rank of the r × 2 matrix with columns scaled by (1, L).
+        let scaled: Vec<[f64; 2]> = rows.iter().map(|r| [r[0], r[1] / self.length]).collect();
+        let any = scaled.iter().any(|r| r[0] != 0.0 || r[1] != 0.0);
+        let two = scaled.iter().enumerate().any(|(i, p)| {
+            scaled[i + 1..]
+                .iter()
+                .any(|q| (p[0] * q[1] - p[1] * q[0]).abs() > 1e-12)
+        });
+        2 - usize::from(any) - usize::from(two)
     }
 
     /// This model with every entry of `K` and `M` in the band multiplied by
@@ -386,23 +602,26 @@ impl Model {
         model
     }
 
-    /// Number of free DOFs, `2n`.
+    /// Number of free DOFs (`2n` for the paper's cantilever).
     pub fn dofs(&self) -> usize {
-        2 * self.elements
+        self.mass.nrows()
     }
 
-    /// Node positions `x_i = i h_e`, `i = 0..=n` (m).
+    /// Node positions `x_i`, `i = 0..=n` (m).
     pub fn node_positions(&self) -> Vec<f64> {
-        (0..=self.elements)
-            .map(|i| i as f64 * self.element_length)
+        self.mesh
+            .iter()
+            .map(|e| e.start)
+            .chain(self.mesh.last().map(|e| e.end))
             .collect()
     }
 
-    /// The nodal values `(W_i, φ_i)` of the DOF vector `dofs` at every node, the clamp's
+    /// The nodal values `(W_i, φ_i)` of the DOF vector `dofs` at every node, the supports'
     /// zeros included (the DOFs themselves, no interpolation).
     pub fn nodal_values(&self, dofs: &[f64]) -> Vec<(f64, f64)> {
-        (0..=self.elements)
-            .map(|i| node_dof(i).map_or((0.0, 0.0), |g| (dofs[g], dofs[g + 1])))
+        self.node_dofs
+            .iter()
+            .map(|[w, p]| (w.map_or(0.0, |g| dofs[g]), p.map_or(0.0, |g| dofs[g])))
             .collect()
     }
 
@@ -410,9 +629,10 @@ impl Model {
     /// (eq. 22).
     pub fn state_at(&self, x: f64, dofs: &[f64]) -> PointState {
         let x = x.clamp(0.0, self.length);
-        let (e, xi) = element_at(x, self.element_length, self.elements);
-        let (nu, h) = (self.rigidity_ratio, self.element_length);
-        let local: [f64; 4] = std::array::from_fn(|a| element_dofs(e)[a].map_or(0.0, |g| dofs[g]));
+        let (e, xi) = element_at(&self.mesh, &self.layout, x);
+        let (nu, h) = (self.mesh[e].rigidity_ratio, self.mesh[e].length);
+        let map = element_dofs(&self.node_dofs, e);
+        let local: [f64; 4] = std::array::from_fn(|a| map[a].map_or(0.0, |g| dofs[g]));
         let dot = |n: ElementVector| n.iter().zip(local).map(|(a, b)| a * b).sum::<f64>();
         PointState {
             x,
@@ -423,12 +643,24 @@ impl Model {
         }
     }
 
-    /// Nodal states `(x_i, W_i, φ_i, ...)` at all nodes including the clamp.
+    /// Nodal states `(x_i, W_i, φ_i, ...)` at all nodes including the supports.
     pub fn nodal_states(&self, dofs: &[f64]) -> Vec<PointState> {
         self.node_positions()
             .into_iter()
             .map(|x| self.state_at(x, dofs))
             .collect()
+    }
+
+    /// The load row of a transverse force at `x` (N → generalised forces): the deflection
+    /// shape functions of the element holding `x`.
+    pub fn deflection_row_at(&self, x: f64) -> Vec<f64> {
+        let x = x.clamp(0.0, self.length);
+        let (e, xi) = element_at(&self.mesh, &self.layout, x);
+        let xi = xi.clamp(0.0, 1.0);
+        let local = element::deflection_shape(xi, self.mesh[e].rigidity_ratio, self.mesh[e].length);
+        let mut row = vec![0.0; self.dofs()];
+        add_element_row(&mut row, &self.node_dofs, e, &local, 1.0);
+        row
     }
 }
 
@@ -443,34 +675,236 @@ fn add_outer(matrix: &mut Mat<f64>, map: &[Option<usize>; 4], u: &ElementVector,
     }
 }
 
-/// The element holding `x` of a mesh of `elements` elements of length `element_length`,
-/// and the local coordinate `ξ = (x − x_e)/h_e` there (the last element holds `x = L`).
-fn element_at(x: f64, element_length: f64, elements: usize) -> (usize, f64) {
-    let e = ((x / element_length) as usize).min(elements - 1);
-    (e, (x - e as f64 * element_length) / element_length)
+/// The element of `mesh` (from `layout`) holding `x`, and the local coordinate
+/// `ξ = (x − x_e)/h_e` there: within the segment holding `x`, element
+/// `⌊(x − x_s)/h_e⌋` (the last one holds the segment's end; `ξ` may exceed 1 by rounding).
+fn element_at(mesh: &[MeshElement], layout: &Layout, x: f64) -> (usize, f64) {
+    let candidate = mesh.partition_point(|m| m.start <= x).saturating_sub(1);
+    let segment = mesh[candidate].segment;
+    let first: usize = layout.segments[..segment].iter().map(|s| s.elements).sum();
+    let count = layout.segments[segment].elements;
+    let (start, h) = (mesh[first].start, mesh[first].length);
+    let e = first + (((x - start) / h) as usize).min(count - 1);
+    (e, (x - mesh[e].start) / h)
 }
 
-/// The global index of node `i`'s `W` (its `φ` follows); `None` for the clamped node 0.
-fn node_dof(i: usize) -> Option<usize> {
-    (i > 0).then(|| 2 * (i - 1))
-}
-
-/// Global indices of element `e`'s local DOFs `(W₁, φ₁, W₂, φ₂)`; `None` for the clamped
-/// node 0.
-fn element_dofs(e: usize) -> [Option<usize>; 4] {
-    let (a, b) = (node_dof(e), node_dof(e + 1));
-    [a, a.map(|g| g + 1), b, b.map(|g| g + 1)]
+/// Global indices of element `e`'s local DOFs `(W₁, φ₁, W₂, φ₂)`; `None` where a support
+/// holds them.
+fn element_dofs(node_dofs: &[[Option<usize>; 2]], e: usize) -> [Option<usize>; 4] {
+    let ([w1, p1], [w2, p2]) = (node_dofs[e], node_dofs[e + 1]);
+    [w1, p1, w2, p2]
 }
 
 /// A global row from the local row `local` of element `e`.
-fn scatter_element_row(e: usize, local: &ElementVector, dofs: usize) -> Vec<f64> {
+fn scatter_element_row(
+    node_dofs: &[[Option<usize>; 2]],
+    e: usize,
+    local: &ElementVector,
+    dofs: usize,
+) -> Vec<f64> {
     let mut row = vec![0.0; dofs];
-    for (a, g) in element_dofs(e).iter().enumerate() {
+    add_element_row(&mut row, node_dofs, e, local, 1.0);
+    row
+}
+
+/// Adds `factor · local` (element `e`'s local row) into the global `row`.
+fn add_element_row(
+    row: &mut [f64],
+    node_dofs: &[[Option<usize>; 2]],
+    e: usize,
+    local: &ElementVector,
+    factor: f64,
+) {
+    for (a, g) in element_dofs(node_dofs, e).iter().enumerate() {
         if let Some(g) = g {
-            row[*g] += local[a];
+            row[*g] += factor * local[a];
         }
     }
-    row
+}
+
+/// The global indices of each node's `(W, φ)` for a mesh of `elements` elements: numbered
+/// node by node, `W` before `φ`, skipping what the supports hold. For the paper's
+/// cantilever node `i ≥ 1` has `W` at `2(i−1)` and `φ` at `2(i−1)+1`.
+fn number_dofs(elements: usize, left: Support, right: Support) -> Vec<[Option<usize>; 2]> {
+    let mut next = 0;
+    (0..=elements)
+        .map(|i| {
+            let support = if i == 0 {
+                Some(left)
+            } else if i == elements {
+                Some(right)
+            } else {
+                None
+            };
+            let held = [
+                support.is_some_and(Support::holds_deflection),
+                support.is_some_and(Support::holds_rotation),
+            ];
+            held.map(|held| {
+                (!held).then(|| {
+                    next += 1;
+                    next - 1
+                })
+            })
+        })
+        .collect()
+}
+
+/// The actuator channels of `layout`: every actuated segment, contiguous segments of the
+/// same laminate and patch name merged.
+fn channels(
+    layout: &Layout,
+    mesh: &[MeshElement],
+    node_dofs: &[[Option<usize>; 2]],
+    dofs: usize,
+) -> Result<Vec<Channel>> {
+    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+    for (i, segment) in layout.segments.iter().enumerate() {
+        // A beam of one segment is always one channel (its sensors are outputs even
+        // without an actuator pair, J1 = 0); otherwise unactuated segments are bare.
+        if segment.section.actuation_coefficient == 0.0 && layout.segments.len() > 1 {
+            if segment.patch.is_some() {
+                return Err(Error::invalid(
+                    format!("beam.segments[{i}].patch"),
+                    format!(
+                        "laminate `{}` has no actuator pair, so the segment cannot be part of \
+                         a patch (channel)",
+                        segment.laminate
+                    ),
+                ));
+            }
+            continue;
+        }
+        let joins = match (&segment.patch, groups.last()) {
+            (Some(name), Some((last, members))) => {
+                let previous = &layout.segments[*members.last().unwrap_or(&i)];
+                if last == name && members.last() == Some(&(i - 1)) {
+                    if previous.laminate != segment.laminate {
+                        return Err(Error::invalid(
+                            format!("beam.segments[{i}].patch"),
+                            format!(
+                                "patch `{name}` spans laminates `{}` and `{}`; one patch is \
+                                 one laminate",
+                                previous.laminate, segment.laminate
+                            ),
+                        ));
+                    }
+                    true
+                } else {
+                    false
+                }
+            }
+            _ => false,
+        };
+        if joins {
+            if let Some((_, members)) = groups.last_mut() {
+                members.push(i);
+            }
+            continue;
+        }
+        let name = match &segment.patch {
+            Some(name) => {
+                if groups.iter().any(|(n, _)| n == name) {
+                    return Err(Error::invalid(
+                        format!("beam.segments[{i}].patch"),
+                        format!(
+                            "patch `{name}` is used by segments that are not contiguous; \
+                             give each patch its own name"
+                        ),
+                    ));
+                }
+                name.clone()
+            }
+            None if layout.segments.len() == 1 => "beam".into(),
+            None => format!("segments[{i}]"),
+        };
+        groups.push((name, vec![i]));
+    }
+    let nodes_before: Vec<usize> = layout
+        .segments
+        .iter()
+        .scan(0, |count, s| {
+            let first = *count;
+            *count += s.elements;
+            Some(first)
+        })
+        .collect();
+    let held_rotation = |node: usize| {
+        (node == 0 && layout.left.holds_rotation())
+            || (node == mesh.len() && layout.right.holds_rotation())
+    };
+    Ok(groups
+        .into_iter()
+        .map(|(name, members)| {
+            let first = members[0];
+            let last = members[members.len() - 1];
+            let first_element = nodes_before[first];
+            let end_element = nodes_before[last] + layout.segments[last].elements;
+            let section = &layout.segments[first].section;
+            // D_j: the element actuator vectors (eq. 28) summed over the patch.
+            let mut actuator = vec![0.0; dofs];
+            for e in first_element..end_element {
+                let de = element::actuator_vector(mesh[e].rigidity_ratio, mesh[e].length);
+                for (a, g) in element_dofs(node_dofs, e).iter().enumerate() {
+                    if let Some(g) = g {
+                        actuator[*g] += de[a];
+                    }
+                }
+            }
+            // φ(x_e) − φ(x_s), exactly ±1 on the nodal DOFs.
+            let mut rotation_row = vec![0.0; dofs];
+            if let Some(g) = node_dofs[end_element][1] {
+                rotation_row[g] += 1.0;
+            }
+            if let Some(g) = node_dofs[first_element][1] {
+                rotation_row[g] -= 1.0;
+            }
+            // W′(x_e) − W′(x_s) from the patch's own end elements.
+            let mut slope_row = vec![0.0; dofs];
+            if !held_rotation(end_element) {
+                let e = &mesh[end_element - 1];
+                let local = element::deflection_shape_slope(1.0, e.rigidity_ratio, e.length);
+                add_element_row(&mut slope_row, node_dofs, end_element - 1, &local, 1.0);
+            }
+            if !held_rotation(first_element) {
+                let e = &mesh[first_element];
+                let local = element::deflection_shape_slope(0.0, e.rigidity_ratio, e.length);
+                add_element_row(&mut slope_row, node_dofs, first_element, &local, -1.0);
+            }
+            // Eq. 14b: q = b d31 Y z̄ [φ(x_e) − φ(x_s)]. Eq. 14a: the same with φ = −W′.
+            let sensing_row: Vec<f64> = match layout.theory {
+                Theory::Timoshenko => rotation_row.clone(),
+                Theory::EulerBernoulli => slope_row.iter().map(|c| -c).collect(),
+            };
+            let start = mesh[first_element].start;
+            let end = if end_element == mesh.len() {
+                layout.length()
+            } else {
+                mesh[end_element].start
+            };
+            let patch_length: f64 = members.iter().map(|&i| layout.segments[i].length).sum();
+            Channel {
+                name,
+                start,
+                end,
+                segments: members,
+                actuation_coefficient: section.actuation_coefficient,
+                sensor_charge_rows: section
+                    .sensors
+                    .iter()
+                    .map(|s| sensing_row.iter().map(|c| s.charge_coefficient * c).collect())
+                    .collect(),
+                sensor_capacitances: section
+                    .sensors
+                    .iter()
+                    .map(|s| s.capacitance_per_length * patch_length)
+                    .collect(),
+                actuator,
+                rotation_row,
+                slope_row,
+            }
+        })
+        .collect())
 }
 
 /// `row · x`.

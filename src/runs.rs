@@ -343,7 +343,9 @@ impl Case {
 
     /// The static response to a tip load or an actuator voltage.
     pub fn statics(&self, load: StaticLoad) -> Result<Described<StaticResult>> {
-        if matches!(load, StaticLoad::Voltage(_)) && self.section.actuation_coefficient == 0.0 {
+        let model = self.model()?;
+        let voltage = matches!(load, StaticLoad::Voltage(_) | StaticLoad::ChannelVoltages(_));
+        if voltage && model.channels.iter().all(|c| c.actuation_coefficient == 0.0) {
             return Err(Error::invalid(
                 "voltage",
                 "the laminate has no actuator layers (J1 = 0): a voltage does nothing; give a \
@@ -351,8 +353,7 @@ impl Case {
                  material, or apply a tip load",
             ));
         }
-        let model = self.model()?;
-        Ok(self.described("ok", solve_static(&model, load)?))
+        Ok(self.described("ok", solve_static(&model, load).map_err(|e| self.locate(e))?))
     }
 
     /// The closed-loop response from the paper's initial condition, its histories kept

@@ -41,12 +41,54 @@ pub struct ModalResult {
 /// Without mode shapes (`shapes == 0`) the banded route (`src/banded.rs`, crate-private) is used
 /// (O(n² b), the same K-Cholesky reduction done in band storage); with shapes, the dense
 /// route below.
+///
+/// A mechanism (a beam whose supports and springs leave `r` rigid-body motions free,
+/// [`Model::rigid_body_modes`]) has `K` singular: the pencil is shifted, `K + σM` with
+/// `σ = 100 EI/(I1 L⁴)` of the reference section (the scale of the lowest elastic `ω²`), and
+/// the `r` lowest frequencies, which the shift leaves at round-off level, are reported as
+/// exactly 0.
 pub fn modal(model: &Model, shapes: usize) -> Result<ModalResult> {
+    let rigid = model.rigid_body_modes();
+    if rigid == 0 {
+        return modal_of(model, shapes, model.stiffness.as_ref(), 0.0);
+    }
+    let s = &model.section;
+    let shift = 100.0 * s.bending_stiffness / (s.mass_per_length * model.length.powi(4));
+    let shifted = &model.stiffness + &model.mass * faer::Scale(shift);
+    let mut result = modal_of(model, shapes, shifted.as_ref(), shift)?;
+    for k in 0..rigid.min(result.angular_frequencies.len()) {
+        let omega = result.angular_frequencies[k];
+        if !(omega * omega <= 1e-6 * shift) {
+            return Err(Error::Numerical {
+                stage: "modal analysis (shifted, rigid-body modes)",
+                detail: format!(
+                    "the supports leave {rigid} rigid-body modes, but mode {} has ω² = {:e} \
+                     (1/s²), not round-off against the shift {shift:e}",
+                    k + 1,
+                    omega * omega
+                ),
+            });
+        }
+        result.angular_frequencies[k] = 0.0;
+        result.frequencies_hz[k] = 0.0;
+    }
+    Ok(result)
+}
+
+/// [`modal`] of the pencil `(stiffness, M)` with `stiffness = K + shift M`: the reported
+/// `ω² = λ − shift` (`|ω|` of a round-off negative value).
+fn modal_of(
+    model: &Model,
+    shapes: usize,
+    stiffness: faer::MatRef<'_, f64>,
+    shift: f64,
+) -> Result<ModalResult> {
     let n = model.dofs();
     let shapes = shapes.min(n);
+    let omega = |lambda: f64| (lambda - shift).abs().sqrt();
     if shapes == 0 {
         let lambdas = crate::banded::banded_generalized_eigenvalues(
-            model.stiffness.as_ref(),
+            stiffness,
             model.mass.as_ref(),
             crate::model::HALF_BANDWIDTH,
         )
@@ -60,7 +102,7 @@ pub fn modal(model: &Model, shapes: usize) -> Result<ModalResult> {
                 detail: format!("non-positive eigenvalue {}", lambdas[0]),
             });
         }
-        let angular_frequencies: Vec<f64> = lambdas.iter().map(|l| l.sqrt()).collect();
+        let angular_frequencies: Vec<f64> = lambdas.iter().map(|l| omega(*l)).collect();
         return Ok(ModalResult {
             frequencies_hz: angular_frequencies
                 .iter()
@@ -71,7 +113,7 @@ pub fn modal(model: &Model, shapes: usize) -> Result<ModalResult> {
             max_residual: 0.0,
         });
     }
-    let l = linalg::cholesky_lower(model.stiffness.as_ref(), "modal analysis (K)")?;
+    let l = linalg::cholesky_lower(stiffness, "modal analysis (K)")?;
     let c = linalg::congruence_inverse(l.as_ref(), model.mass.as_ref());
     let (mu, vectors) = linalg::symmetric_eigen(c.as_ref(), shapes > 0)?;
     // μ ascending ⇒ ω descending: walk from the end.
@@ -81,7 +123,17 @@ pub fn modal(model: &Model, shapes: usize) -> Result<ModalResult> {
             detail: format!("non-positive eigenvalue μ = {} of L⁻¹ M L⁻ᵀ", mu[0]),
         });
     }
-    let angular_frequencies: Vec<f64> = mu.iter().rev().map(|m| 1.0 / m.sqrt()).collect();
+    let angular_frequencies: Vec<f64> = mu
+        .iter()
+        .rev()
+        .map(|m| {
+            if shift == 0.0 {
+                1.0 / m.sqrt()
+            } else {
+                omega(1.0 / m)
+            }
+        })
+        .collect();
     let frequencies_hz = angular_frequencies
         .iter()
         .map(|w| w / (2.0 * std::f64::consts::PI))
@@ -100,7 +152,7 @@ pub fn modal(model: &Model, shapes: usize) -> Result<ModalResult> {
         for (k, &col) in cols.iter().enumerate() {
             let scale = 1.0 / mu[col].sqrt();
             let mut shape: Vec<f64> = (0..n).map(|i| x[(i, k)] * scale).collect();
-            let tip = shape[n - 2];
+            let tip = crate::model::dot(&model.tip_deflection_row, &shape);
             let reference = if tip.abs() > 1e-12 * norm(&shape) {
                 tip
             } else {

@@ -45,6 +45,12 @@ pub struct PlantModes {
     pub tip_rotation: Vec<f64>,
     /// `Φᵀ c_W′`, the tip-slope row (N).
     pub tip_slope: Vec<f64>,
+    /// `Φᵀ r` of the first channel's rotation-difference row `φ(x_e) − φ(x_s)` (the
+    /// feedback of eq. 21b; the tip rotation for the paper's beam) (N).
+    pub channel_rotation: Vec<f64>,
+    /// `Φᵀ r` of the first channel's slope-difference row `W′(x_e) − W′(x_s)` (eq. 21a's
+    /// feedback, sign flipped; the tip slope for the paper's beam) (N).
+    pub channel_slope: Vec<f64>,
     /// `Φᵀ c_q` of every sensor's charge row (one `Vec` of N per sensor).
     pub sensor_charges: Vec<Vec<f64>>,
     /// All mode shapes `Φ` (n_dofs × N), dense route only.
@@ -61,6 +67,8 @@ impl PlantModes {
     /// The structured route: frequencies and projections only, by banded inverse
     /// iteration ([`crate::analysis::modal_projections`], O(n² b), O(n) memory per row).
     pub fn new(model: &Model) -> Result<Self> {
+        closed_loop_model(model)?;
+        let (rotation, slope) = feedback_rows(model);
         let mut rows: Vec<&[f64]> = vec![
             &model.actuator,
             &model.tip_deflection_row,
@@ -68,18 +76,23 @@ impl PlantModes {
             &model.tip_slope_row,
         ];
         rows.extend(model.sensor_charge_rows.iter().map(|r| r.as_slice()));
+        rows.extend(rotation.iter().chain(&slope).map(|r| r.as_slice()));
         let found = modal_projections(model, &rows)?;
         let mut projections = found.projections.into_iter();
         let mut next = || projections.next().expect("one projection per row");
+        let (actuator, tip_deflection, tip_rotation, tip_slope) = (next(), next(), next(), next());
+        let sensor_charges = (0..model.sensor_charge_rows.len()).map(|_| next()).collect();
+        let channel_rotation = rotation.map_or_else(|| tip_rotation.clone(), |_| next());
+        let channel_slope = slope.map_or_else(|| tip_slope.clone(), |_| next());
         Ok(PlantModes {
             omegas: found.angular_frequencies,
-            actuator: next(),
-            tip_deflection: next(),
-            tip_rotation: next(),
-            tip_slope: next(),
-            sensor_charges: (0..model.sensor_charge_rows.len())
-                .map(|_| next())
-                .collect(),
+            actuator,
+            tip_deflection,
+            tip_rotation,
+            tip_slope,
+            channel_rotation,
+            channel_slope,
+            sensor_charges,
             shapes: None,
             damping_ratios: vec![0.0; model.dofs()],
             amplifier: None,
@@ -88,16 +101,22 @@ impl PlantModes {
 
     /// The dense route: all mode shapes kept (O(N³) time, O(N²) memory).
     pub fn with_shapes(model: &Model) -> Result<Self> {
+        closed_loop_model(model)?;
         let dofs = model.dofs();
         let plant = modal(model, dofs)?;
         let shapes = Mat::<f64>::from_fn(dofs, dofs, |i, k| plant.mode_shapes[k][i]);
         let project = |row: &[f64]| project(&shapes, row);
+        let (rotation, slope) = feedback_rows(model);
+        let tip_rotation = project(&model.tip_rotation_row);
+        let tip_slope = project(&model.tip_slope_row);
         Ok(PlantModes {
             omegas: plant.angular_frequencies,
             actuator: project(&model.actuator),
             tip_deflection: project(&model.tip_deflection_row),
-            tip_rotation: project(&model.tip_rotation_row),
-            tip_slope: project(&model.tip_slope_row),
+            channel_rotation: rotation.map_or_else(|| tip_rotation.clone(), |r| project(&r)),
+            channel_slope: slope.map_or_else(|| tip_slope.clone(), |r| project(&r)),
+            tip_rotation,
+            tip_slope,
             sensor_charges: model
                 .sensor_charge_rows
                 .iter()
@@ -144,6 +163,8 @@ impl PlantModes {
                 &mut self.tip_deflection,
                 &mut self.tip_rotation,
                 &mut self.tip_slope,
+                &mut self.channel_rotation,
+                &mut self.channel_slope,
             ] {
                 v.truncate(kept);
             }
@@ -184,8 +205,8 @@ impl PlantModes {
     pub fn feedback(&self, law: ControlLaw) -> Vec<f64> {
         match law {
             ControlLaw::None => vec![0.0; self.len()],
-            ControlLaw::Timoshenko => self.tip_rotation.clone(),
-            ControlLaw::EulerBernoulli => self.tip_slope.iter().map(|c| -c).collect(),
+            ControlLaw::Timoshenko => self.channel_rotation.clone(),
+            ControlLaw::EulerBernoulli => self.channel_slope.iter().map(|c| -c).collect(),
         }
     }
 
@@ -258,6 +279,62 @@ impl PlantModes {
         }
         Some((displacement, velocity))
     }
+}
+
+/// The first channel's rotation- and slope-difference rows where they differ from the tip
+/// rows (`None`: the tip row is the channel's, as for the paper's beam).
+fn feedback_rows(model: &Model) -> (Option<Vec<f64>>, Option<Vec<f64>>) {
+    let Some(channel) = model.channels.first() else {
+        return (None, None);
+    };
+    let differs = |row: &Vec<f64>, tip: &Vec<f64>| (row != tip).then(|| row.clone());
+    (
+        differs(&channel.rotation_row, &model.tip_rotation_row),
+        differs(&channel.slope_row, &model.tip_slope_row),
+    )
+}
+
+/// Refuses a model the closed loop of this crate cannot take yet: a mechanism (its
+/// rigid-body modes have no stiffness, the scaled state `Ω q` loses them), several
+/// channels (decentralised feedback is rank m: not yet implemented), a beam whose tip
+/// deflection a support holds (the paper's initial condition is a tip deflection).
+pub fn closed_loop_model(model: &Model) -> Result<()> {
+    let rigid = model.rigid_body_modes();
+    if rigid > 0 {
+        return Err(Error::invalid(
+            "beam",
+            format!(
+                "the closed loop needs a beam held against rigid-body motion: supports left = \
+                 {}, right = {} leave {rigid} rigid-body mode{} free (statics refuse it too; \
+                 `modal` reports them as zero frequencies)",
+                model.layout.left,
+                model.layout.right,
+                if rigid == 1 { "" } else { "s" }
+            ),
+        ));
+    }
+    if model.channels.len() > 1 {
+        return Err(Error::invalid(
+            "beam.segments",
+            format!(
+                "the beam has {} actuator channels; the closed loop (simulate, stability, \
+                 export, sweeps of them) handles one channel so far. Statics (`--voltage \
+                 1=…,2=…`) and modes work with several",
+                model.channels.len()
+            ),
+        ));
+    }
+    if model.tip_deflection_row.iter().all(|c| *c == 0.0) {
+        return Err(Error::invalid(
+            "beam.right",
+            format!(
+                "the closed loop starts from the paper's initial condition, a tip deflection \
+                 W(L, 0) = ratio · L, which right = {} holds at zero",
+                model.layout.right
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// `Φᵀ row` for mode shapes `Φ` (n_dofs × N), one entry per mode.

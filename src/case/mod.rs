@@ -33,7 +33,7 @@ use crate::budget::{Limits, Work};
 use crate::control::Controller;
 use crate::error::{CaseError, Error, Result};
 use crate::laminate::{Laminate, Section};
-use crate::model::{Attachments, Beam, Model, TipMass};
+use crate::model::{Attachments, Beam, Layout, Model, TipMass};
 
 use locate::{case_error, line_column, locate_error, locate_key, override_error};
 use overrides::apply_layers;
@@ -79,6 +79,9 @@ pub struct Case {
     pub tip_mass: Option<TipMass>,
     /// Point masses and grounded springs along the beam (`[[masses]]`, `[[springs]]`).
     pub attachments: Attachments,
+    /// The segments, their laminates and mesh, and the end supports (one segment of
+    /// `[laminate]`, clamped–free, without `[[beam.segments]]`).
+    pub layout: Layout,
     /// The controller (`[control]`; default: the law of the beam's theory, calibrated to
     /// 500 V).
     pub controller: Controller,
@@ -106,7 +109,7 @@ impl Case {
     /// of the assembly against [`Case::limits`].
     pub fn model(&self) -> Result<Model> {
         self.check(Work::Model)?;
-        Model::with_attachments(&self.section, &self.beam, self.tip_mass, &self.attachments)
+        Model::assemble(&self.layout, self.tip_mass, &self.attachments)
             .map_err(|e| self.locate(e))
     }
 

@@ -5,9 +5,9 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::locate::blame_changed_mirror;
-use super::schema::{CaseInput, MaterialInput, TipMassInput};
+use super::schema::{CaseInput, LaminateInput, MaterialInput, SegmentInput, TipMassInput};
 use super::{
-    Case, OverrideLayer, DEFAULT_VOLTAGE_LIMIT, MAX_CALIBRATED_ASPECT_RATIO,
+    Case, OverrideLayer, DEFAULT_ELEMENTS, DEFAULT_VOLTAGE_LIMIT, MAX_CALIBRATED_ASPECT_RATIO,
     MAX_LINEAR_TIP_DEFLECTION_RATIO, MIN_BEAM_ASPECT_RATIO,
 };
 use crate::analysis::response::{ResponseOptions, DEFAULT_TIP_DEFLECTION_RATIO};
@@ -17,7 +17,9 @@ use crate::dynamics::{Amplifier, Damping, LoopDynamics, Truncation};
 use crate::error::{require_positive, Error, Result};
 use crate::laminate::{Laminate, Layer, DEFAULT_SHEAR_CORRECTION};
 use crate::material::{builtin_material, builtin_materials, Material};
-use crate::model::{Attachments, Beam, PointMass, Spring, TipMass};
+use crate::model::{Attachments, Beam, Layout, PointMass, Segment, Spring, TipMass};
+use crate::support::Support;
+use crate::laminate::Section;
 
 pub(super) fn resolve(
     input: CaseInput,
@@ -44,47 +46,89 @@ pub(super) fn resolve(
                 )
             })
     };
-    let lam = &input.laminate;
-    let mut layers = Vec::with_capacity(lam.layers.len());
-    for (i, layer) in lam.layers.iter().enumerate() {
-        layers.push(Layer {
-            material: find(format!("laminate.layers[{i}].material"), &layer.material)?,
-            thickness: layer.thickness,
-            role: layer.role,
-        });
-    }
-    if layers.is_empty() {
-        return Err(Error::invalid(
-            "laminate.layers",
-            "the laminate needs at least one layer: add [[laminate.layers]] tables with \
-             `material`, `thickness` and `role`, bottom to top",
-        ));
-    }
-    for (i, layer) in layers.iter().enumerate() {
-        require_positive(&format!("laminate.layers[{i}].thickness"), layer.thickness)?;
-    }
-    let layer_count = layers.len();
-    let thickness: f64 = layers.iter().map(|l| l.thickness).sum();
-    let width = absolute_or_ratio(
-        ("laminate", "width", "m", lam.width),
-        ("width_ratio", "b/h", lam.width_ratio),
-        thickness,
-    )?;
-    let laminate = Laminate::new(layers, width)
-        .map_err(|e| blame_changed_mirror(e, layer_count, override_layers))?;
     let shear_correction = input
         .beam
         .shear_correction
         .unwrap_or(DEFAULT_SHEAR_CORRECTION);
-    let section = laminate.section(shear_correction)?;
+    let mut named = BTreeMap::new();
+    for (name, lam) in &input.laminates {
+        if name == "laminate" {
+            return Err(Error::invalid(
+                "laminates.laminate",
+                "the name `laminate` means [laminate]; give the stack another name",
+            ));
+        }
+        let laminate = resolve_laminate(&format!("laminates.{name}"), lam, &find, &[])?;
+        let section = laminate
+            .section(shear_correction)
+            .map_err(|e| rekey(e, "laminate.", &format!("laminates.{name}.")))?;
+        named.insert(name.clone(), (laminate, section));
+    }
+    let main = match &input.laminate {
+        Some(lam) => {
+            let laminate = resolve_laminate("laminate", lam, &find, override_layers)?;
+            let section = laminate.section(shear_correction)?;
+            Some((laminate, section))
+        }
+        None => None,
+    };
+    let segments = &input.beam.segments;
+    // The reference laminate: [laminate], else the first segment's.
+    let (laminate, section) = match (&main, segments.first()) {
+        (Some(main), _) => main.clone(),
+        (None, Some(first)) => match first.laminate.as_deref() {
+            Some(name) => named.get(name).cloned().ok_or_else(|| unknown_laminate(0, name, &named))?,
+            None => {
+                return Err(Error::invalid(
+                    "beam.segments[0].laminate",
+                    "names no laminate and there is no [laminate] table: give `laminate = \"NAME\"` \
+                     of a [laminates.NAME] table",
+                ))
+            }
+        },
+        (None, None) => {
+            return Err(Error::invalid(
+                "laminate",
+                "missing table [laminate] (the beam's stack; or [laminates.NAME] stacks used by \
+                 [[beam.segments]])",
+            ))
+        }
+    };
+    let thickness = laminate.thickness();
     let length = absolute_or_ratio(
         ("beam", "length", "m", input.beam.length),
         ("aspect_ratio", "L/h", input.beam.aspect_ratio),
         thickness,
     )?;
-    if input.beam.elements == 0 {
-        return Err(Error::invalid("beam.elements", "must be at least 1"));
-    }
+    let left = input.beam.left.unwrap_or(Support::Clamped);
+    let right = input.beam.right.unwrap_or(Support::Free);
+    let layout = if segments.is_empty() {
+        let elements = input.beam.elements.unwrap_or(DEFAULT_ELEMENTS);
+        if elements == 0 {
+            return Err(Error::invalid("beam.elements", "must be at least 1"));
+        }
+        Layout {
+            theory: input.beam.theory,
+            segments: vec![Segment {
+                laminate: "laminate".into(),
+                section: section.clone(),
+                length,
+                elements,
+                patch: None,
+            }],
+            left,
+            right,
+        }
+    } else {
+        if input.beam.elements.is_some() {
+            return Err(Error::invalid(
+                "beam.elements",
+                "with [[beam.segments]] give `elements` in each segment instead",
+            ));
+        }
+        resolve_segments(input.beam.theory, segments, length, &main, &named, left, right)?
+    };
+    let elements = layout.elements();
     let tip_mass = input
         .tip_mass
         .as_ref()
@@ -107,6 +151,17 @@ pub(super) fn resolve(
         voltage_limit,
         control.saturate.unwrap_or(false),
     )?;
+    let actuated = layout
+        .segments
+        .iter()
+        .any(|s| s.section.actuation_coefficient != 0.0);
+    if layout.segments.len() > 1 && !actuated && law != ControlLaw::None {
+        return Err(Error::invalid(
+            "control.law",
+            "no segment's laminate has an actuator pair, so there is nothing to control: \
+             give a segment a laminate with role = \"actuator\" layers, or law = \"none\"",
+        ));
+    }
     let response = ResponseOptions {
         tip_deflection_ratio: input
             .initial
@@ -174,14 +229,199 @@ pub(super) fn resolve(
         beam: Beam {
             theory: input.beam.theory,
             length,
-            elements: input.beam.elements,
+            elements,
         },
+        layout,
         aspect_ratio,
         tip_mass,
         attachments,
         controller,
         response,
     })
+}
+
+/// One stack (`[laminate]` or `[laminates.NAME]`, key prefix `prefix`) → a [`Laminate`].
+fn resolve_laminate(
+    prefix: &str,
+    lam: &LaminateInput,
+    find: &dyn Fn(String, &str) -> Result<Material>,
+    override_layers: &[OverrideLayer],
+) -> Result<Laminate> {
+    let mut layers = Vec::with_capacity(lam.layers.len());
+    for (i, layer) in lam.layers.iter().enumerate() {
+        layers.push(Layer {
+            material: find(format!("{prefix}.layers[{i}].material"), &layer.material)?,
+            thickness: layer.thickness,
+            role: layer.role,
+        });
+    }
+    if layers.is_empty() {
+        return Err(Error::invalid(
+            format!("{prefix}.layers"),
+            format!(
+                "the laminate needs at least one layer: add [[{prefix}.layers]] tables with \
+                 `material`, `thickness` and `role`, bottom to top"
+            ),
+        ));
+    }
+    for (i, layer) in layers.iter().enumerate() {
+        require_positive(&format!("{prefix}.layers[{i}].thickness"), layer.thickness)?;
+    }
+    let layer_count = layers.len();
+    let thickness: f64 = layers.iter().map(|l| l.thickness).sum();
+    let width = absolute_or_ratio(
+        (prefix, "width", "m", lam.width),
+        ("width_ratio", "b/h", lam.width_ratio),
+        thickness,
+    )?;
+    Laminate::new(layers, width)
+        .map_err(|e| blame_changed_mirror(e, layer_count, override_layers))
+        .map_err(|e| rekey(e, "laminate.", &format!("{prefix}.")))
+}
+
+/// An error's key with `from` at its start replaced by `to`.
+fn rekey(error: Error, from: &str, to: &str) -> Error {
+    match error {
+        Error::Invalid { key, rule } if key.starts_with(from) && from != to => {
+            Error::invalid(key.replacen(from, to, 1), rule)
+        }
+        other => other,
+    }
+}
+
+fn unknown_laminate(
+    i: usize,
+    name: &str,
+    named: &BTreeMap<String, (Laminate, Section)>,
+) -> Error {
+    let known: Vec<&str> = named.keys().map(String::as_str).collect();
+    Error::invalid(
+        format!("beam.segments[{i}].laminate"),
+        format!(
+            "no laminate `{name}`; defined: {} (a [laminates.NAME] table; omit `laminate` for \
+             [laminate])",
+            if known.is_empty() { "none".to_string() } else { known.join(", ") }
+        ),
+    )
+}
+
+/// `[[beam.segments]]` → the layout: each segment's laminate, its length (`fraction` of
+/// `L` or `length` in m; at most one segment without either takes the rest of `L`), its
+/// elements and patch.
+fn resolve_segments(
+    theory: crate::element::Theory,
+    inputs: &[SegmentInput],
+    length: f64,
+    main: &Option<(Laminate, Section)>,
+    named: &BTreeMap<String, (Laminate, Section)>,
+    left: Support,
+    right: Support,
+) -> Result<Layout> {
+    let mut segments = Vec::with_capacity(inputs.len());
+    let mut rest = None;
+    for (i, s) in inputs.iter().enumerate() {
+        let key = |k: &str| format!("beam.segments[{i}].{k}");
+        let (name, section) = match s.laminate.as_deref() {
+            Some(name) => (
+                name.to_string(),
+                named
+                    .get(name)
+                    .map(|(_, section)| section.clone())
+                    .ok_or_else(|| unknown_laminate(i, name, named))?,
+            ),
+            None => match main {
+                Some((_, section)) => ("laminate".to_string(), section.clone()),
+                None => {
+                    return Err(Error::invalid(
+                        key("laminate"),
+                        "names no laminate and there is no [laminate] table",
+                    ))
+                }
+            },
+        };
+        let segment_length = match (s.fraction, s.length) {
+            (Some(f), None) => {
+                if !(f.is_finite() && f > 0.0 && f <= 1.0) {
+                    return Err(Error::invalid(
+                        key("fraction"),
+                        format!("must be a fraction of L, 0 < fraction ≤ 1 (got {f})"),
+                    ));
+                }
+                f * length
+            }
+            (None, Some(l)) => {
+                require_positive(&key("length"), l)?;
+                l
+            }
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    key("fraction"),
+                    "give `fraction` (of L) or `length` (m), not both",
+                ))
+            }
+            (None, None) => {
+                if let Some(j) = rest {
+                    return Err(Error::invalid(
+                        key("fraction"),
+                        format!(
+                            "segments {j} and {i} both leave out `fraction` and `length`; only \
+                             one segment may take the rest of L"
+                        ),
+                    ));
+                }
+                rest = Some(i);
+                0.0
+            }
+        };
+        if s.elements == 0 {
+            return Err(Error::invalid(key("elements"), "must be at least 1"));
+        }
+        segments.push(Segment {
+            laminate: name,
+            section,
+            length: segment_length,
+            elements: s.elements,
+            patch: s.patch.clone(),
+        });
+    }
+    let given: f64 = segments.iter().map(|s| s.length).sum();
+    let tolerance = 1e-9 * length;
+    match rest {
+        Some(j) => {
+            let remainder = length - given;
+            if remainder <= tolerance {
+                return Err(Error::invalid(
+                    format!("beam.segments[{j}]"),
+                    format!(
+                        "takes the rest of L, but the other segments already cover {} of L",
+                        given / length
+                    ),
+                ));
+            }
+            segments[j].length = remainder;
+        }
+        None => {
+            if (given - length).abs() > tolerance {
+                return Err(Error::invalid(
+                    "beam.segments",
+                    format!(
+                        "the segments cover {} of L = {length:e} m, not all of it: make the \
+                         fractions add up to 1, or leave `fraction` out of one segment to give \
+                         it the rest",
+                        given / length
+                    ),
+                ));
+            }
+        }
+    }
+    let layout = Layout {
+        theory,
+        segments,
+        left,
+        right,
+    };
+    layout.validate()?;
+    Ok(layout)
 }
 
 /// `[[masses]]` and `[[springs]]`: positions as `position` (a fraction of `L`) or `x` (m).

@@ -5,16 +5,18 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use super::DEFAULT_ELEMENTS;
 use crate::analysis::closed_loop::Route;
 use crate::control::ControlLaw;
 use crate::element::Theory;
 use crate::laminate::Role;
+use crate::support::Support;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct CaseInput {
-    pub(super) laminate: LaminateInput,
+    pub(super) laminate: Option<LaminateInput>,
+    #[serde(default)]
+    pub(super) laminates: BTreeMap<String, LaminateInput>,
     pub(super) beam: BeamInput,
     pub(super) tip_mass: Option<TipMassInput>,
     #[serde(default)]
@@ -108,19 +110,28 @@ pub(super) struct BeamInput {
     pub(super) theory: Theory,
     pub(super) aspect_ratio: Option<f64>,
     pub(super) length: Option<f64>,
-    #[serde(default = "default_elements")]
-    pub(super) elements: usize,
+    pub(super) elements: Option<usize>,
     pub(super) shear_correction: Option<f64>,
     pub(super) max_frequency: Option<f64>,
     pub(super) modes: Option<usize>,
+    pub(super) left: Option<Support>,
+    pub(super) right: Option<Support>,
+    #[serde(default)]
+    pub(super) segments: Vec<SegmentInput>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SegmentInput {
+    pub(super) laminate: Option<String>,
+    pub(super) fraction: Option<f64>,
+    pub(super) length: Option<f64>,
+    pub(super) elements: usize,
+    pub(super) patch: Option<String>,
 }
 
 fn default_theory() -> Theory {
     Theory::Timoshenko
-}
-
-fn default_elements() -> usize {
-    DEFAULT_ELEMENTS
 }
 
 #[derive(Debug, Deserialize)]
@@ -147,13 +158,14 @@ pub(super) struct MaterialInput {
 /// serde's "expected struct BeamInput" in the words of the case file.
 pub(super) fn expected_in_words(message: &str) -> String {
     const TABLES: &[(&str, &str)] = &[
-        ("struct CaseInput", "tables [laminate], [beam], [tip_mass], [materials.NAME], [control], [damping], [initial], [simulation], [[masses]], [[springs]]"),
+        ("struct CaseInput", "tables [laminate], [laminates.NAME], [beam], [[beam.segments]], [tip_mass], [materials.NAME], [control], [damping], [initial], [simulation], [[masses]], [[springs]]"),
         ("struct MassInput", "keys `position` (fraction of L) or `x` (m), `mass`, `offset`, `rotary_inertia`"),
         ("struct SpringInput", "keys `position` (fraction of L) or `x` (m), `translational`, `rotational`"),
         ("struct DampingInput", "keys `modal_ratio` or `rayleigh`"),
         ("struct LaminateInput", "keys `width` or `width_ratio` and [[laminate.layers]]"),
         ("struct LayerInput", "keys `material`, `thickness`, `role`"),
-        ("struct BeamInput", "keys `theory`, `aspect_ratio` or `length`, `elements`, `shear_correction`, `max_frequency` or `modes`"),
+        ("struct BeamInput", "keys `theory`, `aspect_ratio` or `length`, `elements`, `left`, `right`, `shear_correction`, `max_frequency` or `modes`, and [[beam.segments]]"),
+        ("struct SegmentInput", "keys `laminate`, `fraction` (of L) or `length` (m), `elements`, `patch`"),
         ("struct TipMassInput", "keys `material` with `radius` or `radius_ratio`, or `mass`, `offset`, `rotary_inertia`"),
         ("struct MaterialInput", "keys `youngs_modulus`, `shear_modulus`, `density`, `d31`, `permittivity`"),
         ("struct ControlInput", "keys `law`, `gain`, `voltage_limit`, `saturate`, `bandwidth`, `filter_order`"),

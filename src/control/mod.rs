@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::element::Theory;
 use crate::error::{require_positive, Error, Result};
-use crate::model::Model;
+use crate::model::{Channel, Model};
 
 /// Which feedback law drives the actuators.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -60,12 +60,23 @@ impl ControlLaw {
         }
     }
 
-    /// The feedback row `r` of `V = −G J1 (r · Δ′)` on `model`; `None` for no control.
+    /// The feedback row `r` of `V = −G J1 (r · Δ′)` of the model's first channel; `None`
+    /// for no control (zeros on a model without a channel).
     pub fn feedback_row(self, model: &Model) -> Option<Vec<f64>> {
+        match model.channels.first() {
+            Some(channel) => self.channel_feedback_row(channel),
+            None => (self != ControlLaw::None).then(|| vec![0.0; model.dofs()]),
+        }
+    }
+
+    /// The feedback row `r_j` of `V_j = −G_j J1_j (r_j · Δ′)` of one channel: the rotation
+    /// difference `φ(x_e) − φ(x_s)` over the patch for eq. 21b, minus the slope difference
+    /// `W′(x_e) − W′(x_s)` for eq. 21a (for the paper's beam: `φ(L)` and `−W′(L)`).
+    pub fn channel_feedback_row(self, channel: &Channel) -> Option<Vec<f64>> {
         match self {
             ControlLaw::None => None,
-            ControlLaw::Timoshenko => Some(model.tip_rotation_row.clone()),
-            ControlLaw::EulerBernoulli => Some(model.tip_slope_row.iter().map(|c| -c).collect()),
+            ControlLaw::Timoshenko => Some(channel.rotation_row.clone()),
+            ControlLaw::EulerBernoulli => Some(channel.slope_row.iter().map(|c| -c).collect()),
         }
     }
 }

@@ -90,9 +90,24 @@ pub fn section_text(run: &Described<SectionProperties>) -> String {
 
 /// `smartbeam static`.
 pub fn static_text(run: &Described<StaticResult>) -> String {
-    let what = match run.load {
-        StaticLoad::TipLoad(p) => format!("tip load P = {} N", num(p)),
-        StaticLoad::Voltage(v) => format!("actuator voltage V = {} V", num(v)),
+    let what = match &run.load {
+        StaticLoad::TipLoad(p) => format!("tip load P = {} N", num(*p)),
+        StaticLoad::Voltage(v) if run.channels.len() > 1 => {
+            format!("actuator voltage V = {} V on every channel", num(*v))
+        }
+        StaticLoad::Voltage(v) => format!("actuator voltage V = {} V", num(*v)),
+        StaticLoad::ChannelVoltages(v) => format!(
+            "actuator voltages {}",
+            run.channels
+                .iter()
+                .zip(v)
+                .map(|(c, v)| format!("{} = {} V", c.name, num(*v)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        StaticLoad::PointLoad { x, force } => {
+            format!("transverse force P = {} N at x = {} m", num(*force), num(*x))
+        }
     };
     let mut t = Table::new(
         format!("{}\n{what}", describe_case(&run.case)),
@@ -110,8 +125,23 @@ pub fn static_text(run: &Described<StaticResult>) -> String {
         .zip(&run.sensor_voltages)
         .enumerate()
     {
-        add(format!("sensor {} charge", k + 1), *q, "C");
-        add(format!("sensor {} voltage", k + 1), *v, "V");
+        if run.channels.len() <= 1 {
+            add(format!("sensor {} charge", k + 1), *q, "C");
+            add(format!("sensor {} voltage", k + 1), *v, "V");
+        }
+    }
+    if run.channels.len() > 1 {
+        for c in &run.channels {
+            add(
+                format!("{}: phi(x_e) - phi(x_s)", c.name),
+                c.rotation_difference,
+                "rad",
+            );
+            for (k, (q, v)) in c.sensor_charges.iter().zip(&c.sensor_voltages).enumerate() {
+                add(format!("{}: sensor {} charge", c.name, k + 1), *q, "C");
+                add(format!("{}: sensor {} voltage", c.name, k + 1), *v, "V");
+            }
+        }
     }
     let mut text = t.render();
     let mut shape = Table::new("\ndeflected shape", &["x (m)", "W (m)", "phi (rad)"]);

@@ -32,7 +32,8 @@ use crate::dynamics::LoopDynamics;
 use crate::element::Theory;
 use crate::error::{Error, Result};
 use crate::laminate::{Role, Section};
-use crate::model::{Attachments, Model, TipMass};
+use crate::model::{Attachments, Model, Segment, TipMass};
+use crate::support::Support;
 
 /// The paper's case file (`cases/paper.toml`), built into the library.
 pub const PAPER_CASE_TEXT: &str = include_str!("../cases/paper.toml");
@@ -118,6 +119,13 @@ pub struct CaseSummary {
     pub aspect_ratio: f64,
     /// Number of elements.
     pub elements: usize,
+    /// Support at `x = 0`.
+    pub left: Support,
+    /// Support at `x = L`.
+    pub right: Support,
+    /// The segments along the beam: laminate name, length (m), elements, patch (one
+    /// segment of `[laminate]` for a uniform beam).
+    pub segments: Vec<Segment>,
     /// The tip mass, if any.
     pub tip_mass: Option<TipMass>,
     /// Point masses and grounded springs along the beam.
@@ -259,6 +267,9 @@ impl Case {
             length: self.beam.length,
             aspect_ratio: self.aspect_ratio,
             elements: self.beam.elements,
+            left: self.layout.left,
+            right: self.layout.right,
+            segments: self.layout.segments.clone(),
             tip_mass: self.tip_mass,
             attachments: self.attachments.clone(),
             initial_tip_deflection_ratio: self.response.tip_deflection_ratio,

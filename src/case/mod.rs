@@ -183,6 +183,13 @@ impl Case {
         if !self.attachments.is_empty() {
             resolved["attachments"] = serde_json::json!(self.attachments);
         }
+        // The layout, unless it is the paper's (one segment of [laminate], clamped–free),
+        // whose fingerprint stays what it was before segments existed.
+        let cantilever = crate::model::Layout::cantilever(&self.section, &self.beam);
+        if self.layout != cantilever {
+            let sections: Vec<_> = self.layout.segments.iter().map(|s| &s.section).collect();
+            resolved["layout"] = serde_json::json!({"layout": self.layout, "sections": sections});
+        }
         // FNV-1a, 64 bits, of the canonical JSON (serde_json keeps key order stable).
         let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
         for byte in resolved.to_string().bytes() {

@@ -11,6 +11,7 @@ use crate::error::Result;
 use crate::report::table::{num, Table};
 use crate::report::{csv_number, csv_string, write_atomic};
 use crate::runs::{CaseSummary, Described, Modes, SectionProperties, StabilityRun};
+use crate::support::Support;
 
 /// The case line above a table: file, theory, length, mesh, tip mass.
 pub fn describe_case(case: &CaseSummary) -> String {
@@ -18,8 +19,17 @@ pub fn describe_case(case: &CaseSummary) -> String {
         Some(t) => format!("tip mass {} kg", num(t.mass)),
         None => "no tip mass".into(),
     };
+    let segments = match case.segments.len() {
+        1 => String::new(),
+        k => format!(" in {k} segments"),
+    };
+    let supports = if (case.left, case.right) == (Support::Clamped, Support::Free) {
+        String::new()
+    } else {
+        format!(", {}–{}", case.left, case.right)
+    };
     format!(
-        "{}: {} beam, L = {} m (L/h = {}), {} elements, {}",
+        "{}: {} beam, L = {} m (L/h = {}), {} elements{segments}{supports}, {}",
         case.file,
         case.theory,
         num(case.length),

@@ -30,8 +30,9 @@
 //!    sensor constants (eqs. 8–9, 14, 20).
 //! 3. [`element`]: Friedman–Kosmatka Timoshenko and Euler–Bernoulli element matrices
 //!    (eqs. 24, 26–28).
-//! 4. [`model::Model`]: the cantilever `M Δ″ + K Δ = D J1 V` with an optional
-//!    [`model::TipMass`], actuator vector `D`, output rows.
+//! 4. [`model::Model`]: the beam `M Δ″ + K Δ = Σ_j D_j J1_j V_j` (segments of named
+//!    laminates, [`support::Support`]s at both ends, an optional [`model::TipMass`], point
+//!    masses and springs), the actuator channels `D_j`, output rows.
 //! 5. [`analysis`]: statics, modes, the plant modes of the closed loop, the closed loop's
 //!    certified eigenvalues ([`analysis::closed_loop`]), its exact response
 //!    ([`analysis::response`]), the state-space model ([`analysis::state_space`]).
@@ -44,7 +45,9 @@
 //! plotters, indicatif, miette, csv): case files, models, analyses, studies, serde results.
 //!
 //! DOFs: per node `(W, φ)`, deflection (m) and rotation about +y (rad) with `u = zφ`;
-//! node 0 is clamped and removed, node `i` has `W` at `2(i−1)` and `φ` at `2(i−1)+1`.
+//! the DOFs the end supports hold ([`support`]) are removed and the rest numbered node by
+//! node: for the paper's cantilever node 0 is clamped, node `i` has `W` at `2(i−1)` and `φ`
+//! at `2(i−1)+1`.
 //! Euler–Bernoulli uses the same DOFs with `φ = −W′`. SI units throughout.
 
 // Index loops mirror the matrix formulas they implement (Σ over i, j): keep them.

@@ -389,9 +389,30 @@ class Case:
         """The lowest ``modes`` natural frequencies, with mode shapes unless ``shapes=False``."""
         return Modes(json.loads(_call(self._native.modal, int(modes), bool(shapes))))
 
-    def statics(self, tip_load: Optional[float] = None, voltage: Optional[float] = None) -> Statics:
-        """The static response to a tip load ``P`` (N) or an actuator voltage ``V`` (V)."""
-        return Statics(json.loads(_call(self._native.statics, tip_load, voltage)))
+    def statics(
+        self,
+        tip_load: Optional[float] = None,
+        voltage: Union[None, float, Sequence[float]] = None,
+        force: Optional[float] = None,
+        x: Optional[float] = None,
+        position: Optional[float] = None,
+    ) -> Statics:
+        """The static response to one load: a tip load ``P`` (N); an actuator voltage
+        ``V`` (V), one number for every channel or a sequence with one per channel (in the
+        channel order, numbered from x = 0 as the CLI's ``--voltage 1=…,2=…``); or a transverse
+        ``force`` (N) at ``x`` (m) or at ``position`` (a fraction of L)."""
+        if position is not None:
+            if x is not None:
+                raise InputError("statics: give x (m) or position (of L), not both")
+            x = float(position) * self.summary()["length"]
+        voltages = None
+        if voltage is not None and not isinstance(voltage, (int, float)):
+            voltages, voltage = [float(v) for v in voltage], None
+        if (force is None) != (x is None):
+            raise InputError("statics: a force needs its place, x (m) or position (of L)")
+        return Statics(
+            json.loads(_call(self._native.statics, tip_load, voltage, voltages, force, x))
+        )
 
     def simulate(self, history: bool = True) -> Simulation:
         """The closed-loop response from the paper's initial condition (gain calibrated as

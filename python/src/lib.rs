@@ -253,15 +253,27 @@ impl NativeCase {
         Ok(json(&run))
     }
 
-    /// Statics under `tip_load` (N) or `voltage` (V).
-    fn statics(&self, tip_load: Option<f64>, voltage: Option<f64>) -> PyResult<String> {
-        let load = match (tip_load, voltage) {
-            (Some(p), None) => StaticLoad::TipLoad(p),
-            (None, Some(v)) => StaticLoad::Voltage(v),
+    /// Statics under `tip_load` (N), `voltage` (V, every channel), `voltages` (V, one per
+    /// channel) or a `force` (N) at `x` (m).
+    #[pyo3(signature = (tip_load, voltage, voltages, force, x))]
+    fn statics(
+        &self,
+        tip_load: Option<f64>,
+        voltage: Option<f64>,
+        voltages: Option<Vec<f64>>,
+        force: Option<f64>,
+        x: Option<f64>,
+    ) -> PyResult<String> {
+        let load = match (tip_load, voltage, voltages, force, x) {
+            (Some(p), None, None, None, None) => StaticLoad::TipLoad(p),
+            (None, Some(v), None, None, None) => StaticLoad::Voltage(v),
+            (None, None, Some(v), None, None) => StaticLoad::ChannelVoltages(v),
+            (None, None, None, Some(force), Some(x)) => StaticLoad::PointLoad { x, force },
             _ => {
                 return Err(to_py(Error::invalid(
                     "statics",
-                    "give exactly one of tip_load (N) and voltage (V)",
+                    "give exactly one of tip_load (N), voltage (V: a number for every channel \
+                     or one per channel), and force (N) with x (m) or position (of L)",
                 )))
             }
         };

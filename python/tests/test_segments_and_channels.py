@@ -1,0 +1,72 @@
+"""Segmented beams from Python: per-channel voltages and point loads give the command
+line's numbers, and superpose as linear statics must."""
+
+import json
+
+import pytest
+
+import smartbeam as sb
+
+
+@pytest.fixture(scope="module")
+def two_channel(root, request):
+    import os
+
+    old = os.getcwd()
+    os.chdir(root)
+    request.addfinalizer(lambda: os.chdir(old))
+    return sb.load("cases/two-channel.toml")
+
+
+def cli_result(cli, *args):
+    data = json.loads(cli(*args, "--json").stdout)
+    data.pop("case")
+    return data
+
+
+def ours(result):
+    data = dict(result.as_dict())
+    data.pop("case")
+    return data
+
+
+def test_channel_voltages_match_the_cli(cli, two_channel):
+    assert ours(two_channel.statics(voltage=[100.0, -50.0])) == cli_result(
+        cli, "static", "cases/two-channel.toml", "--voltage", "1=100,2=-50"
+    )
+    # By name, the unnamed channel at 0 V.
+    assert ours(two_channel.statics(voltage=[0.0, 100.0])) == cli_result(
+        cli, "static", "cases/two-channel.toml", "--voltage", "outer=100"
+    )
+
+
+def test_point_load_matches_the_cli(cli, two_channel):
+    assert ours(two_channel.statics(force=1.0, position=0.5)) == cli_result(
+        cli, "static", "cases/two-channel.toml", "--load", "position=0.5,P=1"
+    )
+
+
+def test_channels_superpose(two_channel):
+    both = two_channel.statics(voltage=100.0).as_dict()
+    one = two_channel.statics(voltage=[100.0, 0.0]).as_dict()
+    two = two_channel.statics(voltage=[0.0, 100.0]).as_dict()
+    for key in ("tip_deflection", "tip_rotation"):
+        assert both[key] == pytest.approx(one[key] + two[key], rel=1e-12)
+    # A patch's moment bends only the patch: its rotation difference does not depend on
+    # the other channel's voltage.
+    assert both["channels"][0]["rotation_difference"] == pytest.approx(
+        one["channels"][0]["rotation_difference"], rel=1e-12
+    )
+    assert two["channels"][0]["rotation_difference"] == pytest.approx(0.0, abs=1e-18)
+
+
+def test_bad_channel_voltages_are_input_errors(two_channel):
+    with pytest.raises(sb.InputError, match="2 channels"):
+        two_channel.statics(voltage=[1.0, 2.0, 3.0])
+    with pytest.raises(sb.InputError, match="position"):
+        two_channel.statics(force=1.0)
+
+
+def test_several_channels_refuse_the_closed_loop_with_a_reason(two_channel):
+    with pytest.raises(sb.InputError, match="actuator channels"):
+        two_channel.simulate(history=False)

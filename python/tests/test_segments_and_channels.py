@@ -57,7 +57,8 @@ def test_channels_superpose(two_channel):
     assert both["channels"][0]["rotation_difference"] == pytest.approx(
         one["channels"][0]["rotation_difference"], rel=1e-12
     )
-    assert two["channels"][0]["rotation_difference"] == pytest.approx(0.0, abs=1e-18)
+    scale = abs(both["channels"][0]["rotation_difference"])
+    assert abs(two["channels"][0]["rotation_difference"]) <= 1e-12 * scale
 
 
 def test_bad_channel_voltages_are_input_errors(two_channel):

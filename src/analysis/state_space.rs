@@ -276,11 +276,19 @@ pub fn build(
         Coordinates::Modal => (a, b, c, x0, states),
         Coordinates::Physical => {
             let (a, b, c, x0) = to_physical(model, plant, a, b, c, &x0, amp_states)?;
-            let nodes = model.elements;
-            let mut names: Vec<String> = (1..=nodes)
-                .flat_map(|i| [format!("W{i}"), format!("phi{i}")])
+            // The free DOFs in their order: node i's `W{i}`, `phi{i}` (nodes from 0 at x = 0;
+            // for the paper's cantilever node 0 is the clamp and the names start at 1).
+            let dofs: Vec<String> = model
+                .node_dofs
+                .iter()
+                .enumerate()
+                .flat_map(|(i, [w, p])| {
+                    [w.map(|_| format!("W{i}")), p.map(|_| format!("phi{i}"))]
+                })
+                .flatten()
                 .collect();
-            names.extend((1..=nodes).flat_map(|i| [format!("W{i}_rate"), format!("phi{i}_rate")]));
+            let mut names = dofs.clone();
+            names.extend(dofs.iter().map(|d| format!("{d}_rate")));
             names.extend(states[2 * n..].iter().cloned());
             (a, b, c, x0, names)
         }

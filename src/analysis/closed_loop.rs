@@ -72,6 +72,18 @@ pub enum Route {
     Dense,
 }
 
+impl Route {
+    /// The route a loop of `channels` channels takes: the dense one for several (the
+    /// structured route's secular equation is that of a rank-one feedback), else `route`.
+    pub fn for_channels(route: Route, channels: usize) -> Route {
+        if channels > 1 {
+            Route::Dense
+        } else {
+            route
+        }
+    }
+}
+
 /// The dense route's decomposition.
 #[derive(Debug, Clone)]
 pub struct DenseLoop {
@@ -84,6 +96,27 @@ pub struct DenseLoop {
     /// eigenvectors follow from the right ones (`Aᵀ = P A P`, `P = diag(I, −I)`) and `None`
     /// is stored.
     pub left_eigenvectors: Option<Mat<c64>>,
+}
+
+/// One actuator channel of a loop of several channels (decentralised collocated rate
+/// feedback, `V_j = −G_j J1_j (r_j · Δ′)`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopChannel {
+    /// Its gain `G_j` (the loop's gain times the channel's ratio).
+    pub gain: f64,
+    /// `J1_j` (N·m/V).
+    pub actuation_coefficient: f64,
+    /// `b_j = Φᵀ D_j` (N).
+    pub modal_actuator: Vec<f64>,
+    /// `s_j = Φᵀ r_j` (N).
+    pub modal_feedback: Vec<f64>,
+}
+
+impl LoopChannel {
+    /// `g_j = G_j J1_j²`.
+    pub fn damping(&self) -> f64 {
+        self.gain * self.actuation_coefficient * self.actuation_coefficient
+    }
 }
 
 /// The linear closed loop of one model, law and gain.
@@ -101,6 +134,10 @@ pub struct ClosedLoop {
     pub modal_actuator: Vec<f64>,
     /// Modal feedback row `s = Φᵀ r` (N); zeros without control.
     pub modal_feedback: Vec<f64>,
+    /// Every channel of a loop of several (empty for one channel, which `gain`,
+    /// `actuation_coefficient`, `modal_actuator` and `modal_feedback` describe): the
+    /// damping block is `Σ_j g_j b_j s_jᵀ` (dense route).
+    pub channels: Vec<LoopChannel>,
     /// How it was solved.
     pub route: Route,
     /// The eigenvalues `λ` (1/s), all 2N.
@@ -283,7 +320,7 @@ impl ClosedLoop {
         if !(gain.is_finite() && gain >= 0.0) {
             return Err(Error::invalid("control.gain", "must be finite and ≥ 0"));
         }
-        match route {
+        match Route::for_channels(route, 1 + plant.other_channels.len()) {
             Route::Structured if plant.regularised() => {
                 Self::regularised(plant, law, gain, j1, true, None)
             }
@@ -314,7 +351,7 @@ impl ClosedLoop {
         certified: bool,
         previous: Option<&ClosedLoop>,
     ) -> Result<Self> {
-        match route {
+        match Route::for_channels(route, 1 + plant.other_channels.len()) {
             Route::Structured if plant.regularised() => {
                 let j1 = model.section.actuation_coefficient;
                 let hint = previous.and_then(|p| {
@@ -421,6 +458,7 @@ impl ClosedLoop {
             omegas,
             modal_actuator,
             modal_feedback,
+            channels: Vec::new(),
             route: Route::Structured,
             eigenvalues,
             real_part_bounds: radii.clone(),
@@ -496,6 +534,7 @@ impl ClosedLoop {
             omegas,
             modal_actuator,
             modal_feedback,
+            channels: Vec::new(),
             route: Route::Structured,
             eigenvalues,
             error_bounds,
@@ -521,7 +560,8 @@ impl ClosedLoop {
         let modal_actuator = plant.actuator.clone();
         let modal_feedback = plant.feedback(law);
         let damping = gain * j1 * j1;
-        let regularised_data = if plant.regularised() {
+        let channels = loop_channels(plant, law, gain, j1)?;
+        let regularised_data = if plant.regularised() && channels.is_empty() {
             Some(loop_data(plant, &modal_feedback, damping)?)
         } else {
             None
@@ -531,6 +571,7 @@ impl ClosedLoop {
             .map_or(2 * n_modes, LoopData::state_size);
         let state_matrix = match &regularised_data {
             Some(data) => regularised_state_matrix(data),
+            None if !channels.is_empty() => channels_state_matrix(plant, &channels),
             None => Mat::<f64>::from_fn(size, size, |i, j| match (i < n_modes, j < n_modes) {
                 (true, false) if j - n_modes == i => omegas[i],
                 (false, true) if i - n_modes == j => -omegas[j],
@@ -554,7 +595,8 @@ impl ClosedLoop {
         // for a regularised loop, from the product A V (O(N³), as the decomposition).
         let mut eigen_residual: f64 = 0.0;
         let mut backward_errors = vec![0.0; size];
-        if regularised_data.is_some() {
+        let general = regularised_data.is_some() || !channels.is_empty();
+        if general {
             let complex =
                 Mat::<c64>::from_fn(size, size, |i, j| c64::new(state_matrix[(i, j)], 0.0));
             let product = &complex * &eigenvectors;
@@ -569,7 +611,7 @@ impl ClosedLoop {
                 eigen_residual = eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
             }
         }
-        for k in (0..size).filter(|_| regularised_data.is_none()) {
+        for k in (0..size).filter(|_| !general) {
             let v = |i: usize| eigenvectors[(i, k)];
             let sy: c64 = (0..n_modes)
                 .map(|j| v(n_modes + j) * modal_feedback[j])
@@ -595,7 +637,11 @@ impl ClosedLoop {
             });
         }
         // Left eigenvectors and first-order error bounds: |δλ| ≤ κ η.
-        let structure = LoopStructure::of(plant, &modal_feedback, damping);
+        let structure = if channels.is_empty() {
+            LoopStructure::of(plant, &modal_feedback, damping)
+        } else {
+            LoopStructure::of_channels(plant, &channels)
+        };
         let floor = size as f64 * f64::EPSILON * state_norm;
         let (left_eigenvectors, conditions) = if structure.symmetric_damping {
             // Aᵀ = P A P with P = diag(I, −I) when Ĉ is symmetric, so the left eigenvector
@@ -652,6 +698,7 @@ impl ClosedLoop {
             omegas,
             modal_actuator,
             modal_feedback,
+            channels,
             route: Route::Dense,
             certified: true,
             eigenvalues,
@@ -682,9 +729,19 @@ impl ClosedLoop {
             // Positive definite structural damping: dF/dt < 0 for every motion.
             return true;
         }
-        let b = &self.modal_actuator;
-        let norm = b.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let observable = b.iter().all(|x| x.abs() > OBSERVABILITY_TOLERANCE * norm);
+        // Every mode seen by some channel (for distinct frequencies a mode stays undamped
+        // only if every channel's bₖ vanishes).
+        let actuators = self.channel_actuators();
+        let norms: Vec<f64> = actuators
+            .iter()
+            .map(|b| b.iter().map(|x| x * x).sum::<f64>().sqrt())
+            .collect();
+        let observable = (0..self.omegas.len()).all(|k| {
+            actuators
+                .iter()
+                .zip(&norms)
+                .any(|(b, norm)| b[k].abs() > OBSERVABILITY_TOLERANCE * norm)
+        });
         let distinct = self
             .omegas
             .windows(2)
@@ -733,9 +790,55 @@ impl ClosedLoop {
         h
     }
 
+    /// The modal actuator vectors `b_j` of every channel (one for a loop of one channel).
+    pub fn channel_actuators(&self) -> Vec<&[f64]> {
+        if self.channels.is_empty() {
+            vec![&self.modal_actuator]
+        } else {
+            self.channels.iter().map(|c| &c.modal_actuator[..]).collect()
+        }
+    }
+
+    /// Output vectors of every channel's applied voltage `V_j = −G_j J1_j (s_j · z₂)` (V),
+    /// in channel order ([`voltage_output`](Self::voltage_output) for one channel).
+    pub fn voltage_outputs(&self) -> Vec<Vec<f64>> {
+        if self.channels.is_empty() {
+            return vec![self.voltage_output()];
+        }
+        let n = self.modes_count();
+        self.channels
+            .iter()
+            .map(|c| {
+                let mut h = vec![0.0; self.state_size()];
+                for k in 0..n {
+                    h[n + k] = -c.gain * c.actuation_coefficient * c.modal_feedback[k];
+                }
+                h
+            })
+            .collect()
+    }
+
+    /// The power the actuators draw from the beam, `dF/dt = −Σ_j g_j (b_j·z₂)(s_j·z₂)`
+    /// (eq. 19 per channel; 1/s² × the energy unit of `z`), at the velocity block `z₂`.
+    pub fn energy_rate(&self, velocity: &[f64]) -> f64 {
+        let dot = |a: &[f64]| a.iter().zip(velocity).map(|(x, y)| x * y).sum::<f64>();
+        if self.channels.is_empty() {
+            let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
+            return -g * dot(&self.modal_actuator) * dot(&self.modal_feedback);
+        }
+        self.channels
+            .iter()
+            .map(|c| -c.damping() * dot(&c.modal_actuator) * dot(&c.modal_feedback))
+            .sum()
+    }
+
     /// Output vector of the applied actuator voltage (V): `V = −G J1 (s · z₂)`, or with an
-    /// amplifier filter its output `V = σ x₁ / J1` ([`crate::analysis::regularised`]).
+    /// amplifier filter its output `V = σ x₁ / J1` ([`crate::analysis::regularised`]); of the
+    /// first channel when there are several.
     pub fn voltage_output(&self) -> Vec<f64> {
+        if !self.channels.is_empty() {
+            return self.voltage_outputs().swap_remove(0);
+        }
         let n = self.modes_count();
         let mut h = vec![0.0; self.state_size()];
         if let Some(amplifier) = &self.amplifier {
@@ -1170,7 +1273,9 @@ impl ClosedLoop {
             VerdictBasis::Structure => {
                 if undecided_modes == 0 || self.every_mode_damped() {
                     Verdict::AsymptoticallyStable
-                } else if self.modal_actuator.iter().all(|x| x.abs() > 0.0) {
+                } else if (0..self.omegas.len())
+                    .all(|k| self.channel_actuators().iter().any(|b| b[k] != 0.0))
+                {
                     // Some |bₖ| or frequency gap at the round-off level: cannot decide.
                     Verdict::Undecided
                 } else {
@@ -1253,6 +1358,78 @@ impl LoopStructure {
             damped: plant.damping_ratios.iter().any(|z| *z > 0.0),
         }
     }
+}
+
+impl LoopStructure {
+    /// Of the loop of several channels: symmetric damping when every channel is
+    /// collocated (`s_j ∥ b_j`, positive) or silent.
+    fn of_channels(plant: &PlantModes, channels: &[LoopChannel]) -> Self {
+        let silent = |c: &LoopChannel| c.damping() == 0.0 || c.modal_feedback.iter().all(|x| *x == 0.0);
+        let no_feedback = channels.iter().all(silent);
+        LoopStructure {
+            no_feedback,
+            symmetric_damping: channels
+                .iter()
+                .all(|c| silent(c) || collocated(&c.modal_actuator, &c.modal_feedback)),
+            damped: plant.damping_ratios.iter().any(|z| *z > 0.0),
+        }
+    }
+}
+
+/// The channels of a loop of several (empty for one): `G_j = G · ratio_j`, `J1_j`, `b_j`,
+/// `s_j`. An amplifier filter with several channels is refused (one filter per channel is
+/// not built).
+fn loop_channels(
+    plant: &PlantModes,
+    law: ControlLaw,
+    gain: f64,
+    j1: f64,
+) -> Result<Vec<LoopChannel>> {
+    if plant.other_channels.is_empty() {
+        return Ok(Vec::new());
+    }
+    if plant.amplifier.is_some() {
+        return Err(Error::invalid(
+            "control.bandwidth",
+            "an amplifier filter on a beam of several channels is not built yet (one filter \
+             per channel); remove control.bandwidth",
+        ));
+    }
+    let first = LoopChannel {
+        gain: gain * plant.gain_ratio(0),
+        actuation_coefficient: j1,
+        modal_actuator: plant.actuator.clone(),
+        modal_feedback: plant.feedback(law),
+    };
+    Ok(std::iter::once(first)
+        .chain(plant.other_channels.iter().enumerate().map(|(j, c)| LoopChannel {
+            gain: gain * plant.gain_ratio(j + 1),
+            actuation_coefficient: c.actuation_coefficient,
+            modal_actuator: c.actuator.clone(),
+            modal_feedback: c.feedback(law),
+        }))
+        .collect())
+}
+
+/// `A = [[0, Ω], [−Ω, −2ζΩ − Σ_j g_j b_j s_jᵀ]]` of a loop of several channels.
+fn channels_state_matrix(plant: &PlantModes, channels: &[LoopChannel]) -> Mat<f64> {
+    let n = plant.omegas.len();
+    let mut a = Mat::<f64>::zeros(2 * n, 2 * n);
+    for k in 0..n {
+        let w = plant.omegas[k];
+        a[(k, n + k)] = w;
+        a[(n + k, k)] = -w;
+        a[(n + k, n + k)] = -2.0 * plant.damping_ratios[k] * w;
+    }
+    for c in channels {
+        let g = c.damping();
+        for i in 0..n {
+            for j in 0..n {
+                a[(n + i, n + j)] -= g * c.modal_actuator[i] * c.modal_feedback[j];
+            }
+        }
+    }
+    a
 }
 
 /// The sign of each `Re λ` and the basis of the verdict: exactly zero for a loop without

@@ -32,6 +32,36 @@ use crate::dynamics::{Amplifier, LoopDynamics, Truncation};
 use crate::error::{Error, Result};
 use crate::model::Model;
 
+/// The modal projections of one actuator channel's rows.
+#[derive(Debug, Clone)]
+pub struct ChannelModes {
+    /// `J1_j` of the channel (N·m/V).
+    pub actuation_coefficient: f64,
+    /// `b_j = Φᵀ D_j` (N).
+    pub actuator: Vec<f64>,
+    /// `Φᵀ` of its rotation-difference row (N).
+    pub rotation: Vec<f64>,
+    /// `Φᵀ` of its slope-difference row (N).
+    pub slope: Vec<f64>,
+}
+
+impl ChannelModes {
+    /// The modal feedback row `s_j` of `law` on this channel (zeros without control).
+    pub fn feedback(&self, law: ControlLaw) -> Vec<f64> {
+        match law {
+            ControlLaw::None => vec![0.0; self.actuator.len()],
+            ControlLaw::Timoshenko => self.rotation.clone(),
+            ControlLaw::EulerBernoulli => self.slope.iter().map(|c| -c).collect(),
+        }
+    }
+
+    fn truncate(&mut self, kept: usize) {
+        for v in [&mut self.actuator, &mut self.rotation, &mut self.slope] {
+            v.truncate(kept);
+        }
+    }
+}
+
 /// All plant modes of a model, mass-normalised (`ΦᵀMΦ = I`), as projections.
 #[derive(Debug, Clone)]
 pub struct PlantModes {
@@ -51,6 +81,12 @@ pub struct PlantModes {
     /// `Φᵀ r` of the first channel's slope-difference row `W′(x_e) − W′(x_s)` (eq. 21a's
     /// feedback, sign flipped; the tip slope for the paper's beam) (N).
     pub channel_slope: Vec<f64>,
+    /// The projections of the channels after the first (empty for one channel): the
+    /// loop of several channels is rank m ([`crate::analysis::closed_loop`], dense route).
+    pub other_channels: Vec<ChannelModes>,
+    /// `G_j / G` of every channel when there are several (`G` the loop's gain; empty: all
+    /// channels at `G`), set by [`PlantModes::with_gain_ratios`].
+    pub gain_ratios: Vec<f64>,
     /// `Φᵀ c_q` of every sensor's charge row (one `Vec` of N per sensor).
     pub sensor_charges: Vec<Vec<f64>>,
     /// All mode shapes `Φ` (n_dofs × N), dense route only.
@@ -77,6 +113,9 @@ impl PlantModes {
         ];
         rows.extend(model.sensor_charge_rows.iter().map(|r| r.as_slice()));
         rows.extend(rotation.iter().chain(&slope).map(|r| r.as_slice()));
+        for c in model.channels.iter().skip(1) {
+            rows.extend([&c.actuator[..], &c.rotation_row[..], &c.slope_row[..]]);
+        }
         let found = modal_projections(model, &rows)?;
         let mut projections = found.projections.into_iter();
         let mut next = || projections.next().expect("one projection per row");
@@ -84,7 +123,20 @@ impl PlantModes {
         let sensor_charges = (0..model.sensor_charge_rows.len()).map(|_| next()).collect();
         let channel_rotation = rotation.map_or_else(|| tip_rotation.clone(), |_| next());
         let channel_slope = slope.map_or_else(|| tip_slope.clone(), |_| next());
+        let other_channels = model
+            .channels
+            .iter()
+            .skip(1)
+            .map(|c| ChannelModes {
+                actuation_coefficient: c.actuation_coefficient,
+                actuator: next(),
+                rotation: next(),
+                slope: next(),
+            })
+            .collect();
         Ok(PlantModes {
+            other_channels,
+            gain_ratios: Vec::new(),
             omegas: found.angular_frequencies,
             actuator,
             tip_deflection,
@@ -117,6 +169,18 @@ impl PlantModes {
             channel_slope: slope.map_or_else(|| tip_slope.clone(), |r| project(&r)),
             tip_rotation,
             tip_slope,
+            other_channels: model
+                .channels
+                .iter()
+                .skip(1)
+                .map(|c| ChannelModes {
+                    actuation_coefficient: c.actuation_coefficient,
+                    actuator: project(&c.actuator),
+                    rotation: project(&c.rotation_row),
+                    slope: project(&c.slope_row),
+                })
+                .collect(),
+            gain_ratios: Vec::new(),
             sensor_charges: model
                 .sensor_charge_rows
                 .iter()
@@ -130,8 +194,10 @@ impl PlantModes {
 
     /// The plant modes a closed-loop route needs: projections only for
     /// [`Route::Structured`], all shapes for [`Route::Dense`].
+    /// A model of several channels always takes the dense route (the structured one is
+    /// rank one).
     pub fn for_route(model: &Model, route: Route) -> Result<Self> {
-        match route {
+        match Route::for_channels(route, model.channels.len()) {
             Route::Structured => Self::new(model),
             Route::Dense => Self::with_shapes(model),
         }
@@ -171,6 +237,9 @@ impl PlantModes {
             for v in &mut self.sensor_charges {
                 v.truncate(kept);
             }
+            for c in &mut self.other_channels {
+                c.truncate(kept);
+            }
             if let Some(shapes) = &self.shapes {
                 let dofs = shapes.nrows();
                 self.shapes = Some(Mat::<f64>::from_fn(dofs, kept, |i, k| shapes[(i, k)]));
@@ -183,6 +252,32 @@ impl PlantModes {
             .collect();
         self.amplifier = dynamics.amplifier;
         Ok(self)
+    }
+
+    /// These modes with channel `j` at `G_j = ratios[j] · G` (one ratio per channel, each
+    /// finite and ≥ 0). Key `control.gain`.
+    pub fn with_gain_ratios(mut self, ratios: &[f64]) -> Result<Self> {
+        let channels = 1 + self.other_channels.len();
+        if ratios.len() != channels {
+            return Err(Error::invalid(
+                "control.gain",
+                format!("gives {} gains for {channels} channels", ratios.len()),
+            ));
+        }
+        if ratios.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
+            return Err(Error::invalid("control.gain", "every gain must be finite and ≥ 0"));
+        }
+        self.gain_ratios = if ratios.iter().all(|r| *r == 1.0) {
+            Vec::new()
+        } else {
+            ratios.to_vec()
+        };
+        Ok(self)
+    }
+
+    /// `G_j / G` of channel `j` (0: the first).
+    pub fn gain_ratio(&self, j: usize) -> f64 {
+        self.gain_ratios.get(j).copied().unwrap_or(1.0)
     }
 
     /// Whether the loop on these modes has more than the paper's ideal dynamics: some
@@ -295,9 +390,7 @@ fn feedback_rows(model: &Model) -> (Option<Vec<f64>>, Option<Vec<f64>>) {
 }
 
 /// Refuses a model the closed loop of this crate cannot take yet: a mechanism (its
-/// rigid-body modes have no stiffness, the scaled state `Ω q` loses them), several
-/// channels (decentralised feedback is rank m: not yet implemented), a beam whose tip
-/// deflection a support holds (the paper's initial condition is a tip deflection).
+/// rigid-body modes have no stiffness, the scaled state `Ω q` loses them).
 pub fn closed_loop_model(model: &Model) -> Result<()> {
     let rigid = model.rigid_body_modes();
     if rigid > 0 {
@@ -310,27 +403,6 @@ pub fn closed_loop_model(model: &Model) -> Result<()> {
                 model.layout.left,
                 model.layout.right,
                 if rigid == 1 { "" } else { "s" }
-            ),
-        ));
-    }
-    if model.channels.len() > 1 {
-        return Err(Error::invalid(
-            "beam.segments",
-            format!(
-                "the beam has {} actuator channels; the closed loop (simulate, stability, \
-                 export, sweeps of them) handles one channel so far. Statics (`--voltage \
-                 1=…,2=…`) and modes work with several",
-                model.channels.len()
-            ),
-        ));
-    }
-    if model.tip_deflection_row.iter().all(|c| *c == 0.0) {
-        return Err(Error::invalid(
-            "beam.right",
-            format!(
-                "the closed loop starts from the paper's initial condition, a tip deflection \
-                 W(L, 0) = ratio · L, which right = {} holds at zero",
-                model.layout.right
             ),
         ));
     }

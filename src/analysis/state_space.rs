@@ -149,6 +149,16 @@ pub fn build(
     ratio: f64,
     coordinates: Coordinates,
 ) -> Result<StateSpace> {
+    if model.channels.len() > 1 {
+        return Err(Error::invalid(
+            "beam.segments",
+            format!(
+                "the state-space export of a beam of {} channels (one voltage input and \
+                 feedback per channel) is not built yet; simulate and stability handle them",
+                model.channels.len()
+            ),
+        ));
+    }
     if let Some(g) = gain {
         if !(g.is_finite() && g >= 0.0) {
             return Err(Error::invalid(

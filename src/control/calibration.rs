@@ -131,29 +131,39 @@ pub(crate) fn calibrate_on(
     // For a collocated (dissipative) loop F never increases, so at every gain
     // |φ̇| = |s·q′| ≤ ‖s‖ ‖q′‖ ≤ ‖s‖ √(2F(0)) and peak(G) ≤ G |J1| ‖s‖ √(2F(0)):
     // no gain below `lower` reaches the limit.
-    let lower = if crate::analysis::closed_loop::collocated(
-        &open.closed.modal_actuator,
-        &open.closed.modal_feedback,
-    ) {
-        let energy2 = plant.z0.iter().map(|x| x * x).sum::<f64>(); // 2 F(0)
-        let s_norm = open
-            .closed
-            .modal_feedback
-            .iter()
-            .map(|x| x * x)
-            .sum::<f64>()
-            .sqrt();
-        Some(voltage_limit / (j1 * s_norm * energy2.sqrt()))
+    // Several channels: peak(G) = max_j peak_j ≤ G max_j(ratio_j |J1_j| ‖s_j‖) √(2F(0)).
+    let collocated = |b: &[f64], s: &[f64]| crate::analysis::closed_loop::collocated(b, s);
+    let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let energy2 = plant.z0.iter().map(|x| x * x).sum::<f64>(); // 2 F(0)
+    let lower = if open.closed.channels.is_empty() {
+        collocated(&open.closed.modal_actuator, &open.closed.modal_feedback).then(|| {
+            voltage_limit / (j1 * norm(&open.closed.modal_feedback) * energy2.sqrt())
+        })
     } else {
-        None
+        let all = open
+            .closed
+            .channels
+            .iter()
+            .all(|c| collocated(&c.modal_actuator, &c.modal_feedback));
+        let slope = (0..open.closed.channels.len())
+            .map(|j| {
+                let c = &open.closed.channels[j];
+                plant.modes.gain_ratio(j) * c.actuation_coefficient.abs() * norm(&c.modal_feedback)
+            })
+            .fold(0.0, f64::max);
+        (all && slope > 0.0).then(|| voltage_limit / (slope * energy2.sqrt()))
     };
     let start = lower.map_or(estimate, |g| g.max(estimate));
     let previous: std::cell::RefCell<Option<ClosedLoop>> = std::cell::RefCell::new(None);
+    // The channel whose voltage the last peak was (several channels: the peak is the
+    // largest over them).
+    let last_channel = std::cell::Cell::new(0usize);
     let global = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
         let response =
             continued_response_of(model, plant, law, g, true, previous.borrow().as_ref())?;
         let peak = checked_peak(&response, windows(&response, options, false)?.peak)?;
+        last_channel.set(response.peak_channel());
         *last_global.borrow_mut() = Some(response);
         Ok((peak.value, peak.time))
     };
@@ -171,10 +181,12 @@ pub(crate) fn calibrate_on(
             continued_response_of(model, plant, law, g, false, previous.borrow().as_ref())?;
         let window = windows(&response, options, false)?.peak;
         let peak = if wide.get() {
-            response.voltage.peak_abs(window)?
+            let (peak, channel) = response.peak_over_channels(window)?;
+            last_channel.set(channel);
+            peak
         } else {
             response
-                .voltage
+                .voltage_of(last_channel.get())
                 .peak_near(last_time.get().min(window), follow_width)
         };
         last_time.set(peak.time);

@@ -249,6 +249,9 @@ pub fn simulation_text(run: &Described<Simulation>) -> String {
     };
     add("gain G", num(sim.gain), "V s/(N m rad)");
     add("peak |V(t)|", num(sim.peak_voltage), "V");
+    if let Some(channel) = sim.peak_voltage_channel {
+        add("  on channel", channel.to_string(), "");
+    }
     add("  at t", num(sim.peak_voltage_time), "s");
     add("  searched on [0, T], T", num(sim.peak_window), "s");
     add(
@@ -286,10 +289,13 @@ pub fn stability_text(run: &Described<StabilityRun>) -> String {
     let s = &run.stability;
     let mut t = Table::new(
         format!(
-            "{}\n{}, G = {}\nclosed loop: {}, largest Re(lambda) = {} ± {} 1/s at {} Hz",
+            "{}\n{}{}\nclosed loop: {}, largest Re(lambda) = {} ± {} 1/s at {} Hz",
             describe_case(&run.case),
             describe_controller(&run.case),
-            num(run.gain.gain),
+            match run.case.gain {
+                Gain::Fixed(_) => String::new(),
+                Gain::Calibrated { .. } => format!(", G = {}", num(run.gain.gain)),
+            },
             s.describe(),
             num(s.max_real_part),
             num(s.max_real_part_error),

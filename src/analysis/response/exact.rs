@@ -23,11 +23,15 @@ const RECONSTRUCTION_TOLERANCE: f64 = 1e-8;
 /// The exact linear response: outputs as exponential sums.
 pub(crate) struct ExactResponse {
     pub(crate) closed: ClosedLoop,
-    /// The certified peak `|V|` and the window it was searched on, once computed.
-    peak: std::cell::Cell<Option<(f64, Peak)>>,
+    /// The certified peak `|V|`, the window it was searched on and the channel (index)
+    /// whose voltage it is, once computed.
+    peak: std::cell::Cell<Option<(f64, Peak, usize)>>,
     pub(crate) coordinates: Coordinates,
     tip_deflection: ExponentialSum,
+    /// The (first channel's) applied voltage.
     pub(crate) voltage: ExponentialSum,
+    /// Every channel's voltage when there are several (empty for one channel).
+    channel_voltages: Vec<ExponentialSum>,
     initial_tip_deflection: f64,
 }
 
@@ -86,17 +90,65 @@ fn response_of(plant: &Plant, closed: ClosedLoop) -> Result<ExactResponse> {
     }
     let tip = closed.displacement_output(&plant.modes.tip_deflection);
     let initial_tip_deflection = tip.iter().zip(&plant.z0).map(|(h, z)| h * z).sum();
-    let mut outputs = closed.outputs(&[&tip, &closed.voltage_output()], &coordinates);
-    let voltage = outputs.pop().expect("two outputs");
-    let tip_deflection = outputs.pop().expect("two outputs");
+    let (tip_deflection, voltage, channel_voltages) = if closed.channels.is_empty() {
+        let mut outputs = closed.outputs(&[&tip, &closed.voltage_output()], &coordinates);
+        let voltage = outputs.pop().expect("two outputs");
+        (outputs.pop().expect("two outputs"), voltage, Vec::new())
+    } else {
+        let rows = closed.voltage_outputs();
+        let mut all: Vec<&[f64]> = vec![&tip];
+        all.extend(rows.iter().map(|r| r.as_slice()));
+        let mut outputs = closed.outputs(&all, &coordinates).into_iter();
+        let tip_deflection = outputs.next().expect("tip deflection");
+        let channel_voltages: Vec<ExponentialSum> = outputs.collect();
+        (tip_deflection, channel_voltages[0].clone(), channel_voltages)
+    };
     Ok(ExactResponse {
         closed,
         peak: std::cell::Cell::new(None),
         coordinates,
         tip_deflection,
         voltage,
+        channel_voltages,
         initial_tip_deflection,
     })
+}
+
+impl ExactResponse {
+    /// Every channel's applied voltage, in channel order.
+    pub(crate) fn voltages(&self) -> Vec<&ExponentialSum> {
+        if self.channel_voltages.is_empty() {
+            vec![&self.voltage]
+        } else {
+            self.channel_voltages.iter().collect()
+        }
+    }
+
+    /// The voltage of channel `j`.
+    pub(crate) fn voltage_of(&self, j: usize) -> &ExponentialSum {
+        self.channel_voltages.get(j).unwrap_or(&self.voltage)
+    }
+
+    /// The largest `|V_j(t)|` over the channels on `[0, window]` (uncertified roots
+    /// allowed: the search of [`ExponentialSum::peak_abs`] on each) and its channel.
+    pub(crate) fn peak_over_channels(&self, window: f64) -> Result<(Peak, usize)> {
+        let mut best: Option<(Peak, usize)> = None;
+        for (j, v) in self.voltages().into_iter().enumerate() {
+            let peak = v.peak_abs(window)?;
+            if best.as_ref().is_none_or(|(b, _)| peak.value > b.value) {
+                best = Some((peak, j));
+            }
+        }
+        best.ok_or_else(|| Error::Numerical {
+            stage: "closed-loop response",
+            detail: "no channel voltage to search".into(),
+        })
+    }
+
+    /// The channel whose voltage the certified peak is ([`checked_peak`]; 0 before).
+    pub(crate) fn peak_channel(&self) -> usize {
+        self.peak.get().map_or(0, |(_, _, j)| j)
+    }
 }
 
 /// Horizon, settling time, the window shown, and the window searched for the peak voltage:
@@ -151,7 +203,8 @@ pub(crate) struct Windows {
 /// How far the peak voltage may be off: the eigenvalue errors' effect
 /// ([`ClosedLoop::output_error`]) plus the search's own certificate gap.
 fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
-    response.closed.output_error(&response.voltage, window) + (peak.upper_bound - peak.value)
+    let voltage = response.voltage_of(response.peak_channel());
+    response.closed.output_error(voltage, window) + (peak.upper_bound - peak.value)
 }
 
 /// The frequency `|Im λₖ|/2π` (Hz) of the oscillation whose crest a peak of `|y|` at `t`
@@ -201,7 +254,8 @@ fn plant_data_error(
     let width = 4.0 * std::f64::consts::PI / closed.omegas.last().copied().unwrap_or(1.0);
     // The moved peaks are compared with this loop's peak found the same way (the follower's
     // maximum and the certified search's differ within their tolerances).
-    let base = response.voltage.peak_near(peak.time, width).value;
+    let channel = response.peak_channel();
+    let base = response.voltage_of(channel).peak_near(peak.time, width).value;
     let moved_model = model.perturbed(MODEL_PROBE_RELATIVE, 1.0);
     let modes = PlantModes::for_route(&moved_model, plant.route)?;
     let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options)?;
@@ -214,7 +268,7 @@ fn plant_data_error(
             certified,
             Some(closed),
         )?;
-        Ok((moved.voltage.peak_near(peak.time, width).value - base).abs())
+        Ok((moved.voltage_of(channel).peak_near(peak.time, width).value - base).abs())
     };
     // Uncertified roots continued from this loop's first; a change that is not negligible
     // (or a failure) is recomputed on certified roots, since a wrong root set shows up as a
@@ -233,17 +287,25 @@ fn plant_data_error(
 /// can move `V` by more than [`ACCURACY_LIMIT`] of its envelope `max(E(0), E(window))`
 /// (an upper bound of the peak), after it when they can move the peak by more than that fraction of it.
 pub(crate) fn checked_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
-    if let Some((searched, peak)) = response.peak.get() {
+    if let Some((searched, peak, _)) = response.peak.get() {
         if searched == window {
             return Ok(peak);
         }
     }
-    let peak = search_peak(response, window)?;
-    response.peak.set(Some((window, peak)));
+    // Several channels: the largest of their certified peaks.
+    let mut best: Option<(Peak, usize)> = None;
+    for (j, voltage) in response.voltages().into_iter().enumerate() {
+        let peak = search_peak(response, voltage, window)?;
+        if best.as_ref().is_none_or(|(b, _)| peak.value > b.value) {
+            best = Some((peak, j));
+        }
+    }
+    let (peak, channel) = best.expect("at least one channel");
+    response.peak.set(Some((window, peak, channel)));
     Ok(peak)
 }
 
-fn search_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
+fn search_peak(response: &ExactResponse, voltage: &ExponentialSum, window: f64) -> Result<Peak> {
     let gain = response.closed.gain;
     let inaccurate = |error: f64, of: f64| Error::Numerical {
         stage: "closed-loop response",
@@ -253,16 +315,13 @@ fn search_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
              this gain)"
         ),
     };
-    let envelope = response
-        .voltage
-        .envelope(0.0)
-        .max(response.voltage.envelope(window));
-    let a_priori = response.closed.output_error(&response.voltage, window);
+    let envelope = voltage.envelope(0.0).max(voltage.envelope(window));
+    let a_priori = response.closed.output_error(voltage, window);
     if a_priori.is_nan() || a_priori > ACCURACY_LIMIT * envelope {
         return Err(inaccurate(a_priori, envelope));
     }
-    let peak = response.voltage.peak_abs(window)?;
-    let error = peak_error(response, &peak, window);
+    let peak = voltage.peak_abs(window)?;
+    let error = response.closed.output_error(voltage, window) + (peak.upper_bound - peak.value);
     if error.is_nan() || error > ACCURACY_LIMIT * peak.value {
         return Err(inaccurate(error, peak.value));
     }
@@ -367,7 +426,11 @@ pub(super) fn simulate_exact(
         growing_tip_component,
         peak_voltage: peak.value,
         peak_voltage_time: peak.time,
-        peak_voltage_frequency: Some(carrying_frequency(&response.voltage, peak.time)),
+        peak_voltage_frequency: Some(carrying_frequency(
+            response.voltage_of(response.peak_channel()),
+            peak.time,
+        )),
+        peak_voltage_channel: (!closed.channels.is_empty()).then(|| response.peak_channel() + 1),
         peak_window,
         initial_tip_deflection: response.initial_tip_deflection,
         settling_time,
@@ -401,7 +464,8 @@ fn settling_status(
 /// Samples every history of the exact response on the output times: linear outputs from
 /// their exponential sums (all share the exponents, advanced by the recurrence
 /// `e^{λ(t+Δt)} = e^{λt} e^{λΔt}` and re-seeded every 256 steps), `F = ½‖z‖²` from the
-/// state, `dF/dt = −G J1² (D·Δ′)(r·Δ′)`.
+/// state, `dF/dt = −G J1² (D·Δ′)(r·Δ′)` (summed over the channels when there are
+/// several; the voltage is then the first channel's).
 fn exact_history(
     model: &Model,
     plant: &Plant,
@@ -422,6 +486,11 @@ fn exact_history(
     for charge in &modes.sensor_charges {
         rows.push(closed.displacement_output(charge));
         rows.push(closed.rate_output(charge));
+    }
+    // Several channels: every other channel's D_j·Δ′ and r_j·Δ′ for dF/dt, after the rest.
+    for c in closed.channels.iter().skip(1) {
+        rows.push(closed.rate_output(&c.modal_actuator));
+        rows.push(closed.rate_output(&c.modal_feedback));
     }
     let row_refs: Vec<&[f64]> = rows.iter().map(|r| r.as_slice()).collect();
     let mut computed = closed.outputs(&row_refs, c).into_iter();
@@ -454,8 +523,19 @@ fn exact_history(
     let residues_im = Mat::<f64>::from_fn(size, reps, |i, k| -state_modes[k][i].im);
     drop(state_modes);
     let j1 = closed.actuation_coefficient;
-    let damping = closed.gain * j1 * j1;
+    let damping = closed
+        .channels
+        .first()
+        .map_or(closed.gain * j1 * j1, |c| c.damping());
+    // (g_j, index of D_j·Δ′) of the other channels, whose r_j·Δ′ follows.
     let sensors = model.sensor_capacitances.len();
+    let others: Vec<(f64, usize)> = closed
+        .channels
+        .iter()
+        .skip(1)
+        .enumerate()
+        .map(|(i, c)| (c.damping(), 5 + 2 * sensors + 2 * i))
+        .collect();
     let mut sensor_voltages = vec![0.0; sensors];
     let mut sensor_currents = vec![0.0; sensors];
     let mut exps: Vec<c64> = Vec::new();
@@ -520,7 +600,11 @@ fn exact_history(
                     tip_rotation: values[1],
                     voltage: values[2],
                     energy,
-                    energy_rate: -damping * values[3] * values[4],
+                    energy_rate: -damping * values[3] * values[4]
+                        - others
+                            .iter()
+                            .map(|(g, i)| g * values[*i] * values[i + 1])
+                            .sum::<f64>(),
                     sensor_voltages: &sensor_voltages,
                     sensor_currents: &sensor_currents,
                 })?;

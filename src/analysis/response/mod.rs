@@ -37,7 +37,7 @@ use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::statics::{solve_static, StaticLoad};
 use crate::control::calibration::calibrate_on;
 use crate::control::{ControlLaw, Controller, Gain};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::linalg;
 use crate::model::Model;
 
@@ -84,11 +84,22 @@ impl<'a> Plant<'a> {
         } else {
             std::borrow::Cow::Owned(modes.into_owned().with_dynamics(&options.dynamics)?)
         };
+        if model.tip_deflection_row.iter().all(|c| *c == 0.0) {
+            return Err(Error::invalid(
+                "beam.right",
+                format!(
+                    "the response starts from the paper's initial condition, a tip deflection \
+                     W(L, 0) = ratio · L, which right = {} holds at zero (`stability` with a \
+                     fixed control.gain needs no initial condition)",
+                    model.layout.right
+                ),
+            ));
+        }
         let z0 = modes.initial_state(options.tip_deflection_ratio, model.length);
         Ok(Plant {
             modes,
             z0,
-            route: options.route,
+            route: Route::for_channels(options.route, model.channels.len()),
         })
     }
 }
@@ -96,7 +107,12 @@ impl<'a> Plant<'a> {
 /// The plant modes of `model` on `options.route` with the regularisations of
 /// `options.dynamics` ([`PlantModes::with_dynamics`]).
 pub fn plant_modes(model: &Model, options: &ResponseOptions) -> Result<PlantModes> {
-    Ok(Plant::new(model, options)?.modes.into_owned())
+    let modes = PlantModes::for_route(model, options.route)?;
+    if options.dynamics.is_ideal() {
+        Ok(modes)
+    } else {
+        modes.with_dynamics(&options.dynamics)
+    }
 }
 
 /// The linear closed loop of `model` under `law` at `gain`, on `options.route` with the

@@ -8,7 +8,7 @@ use super::options::{
 use super::{default_horizon, first_period, Plant};
 use crate::analysis::closed_loop::ClosedLoop;
 use crate::control::ControlLaw;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::Model;
 
 /// Newmark average-acceleration integration of the saturated loop in modal coordinates:
@@ -42,6 +42,13 @@ pub(super) fn simulate_saturated(
     options: &ResponseOptions,
     mut sink: Option<&mut dyn HistorySink>,
 ) -> Result<Simulation> {
+    if model.channels.len() > 1 {
+        return Err(Error::invalid(
+            "control.saturate",
+            "the saturated (Newmark) simulation drives one channel; a beam of several \
+             channels runs the linear loop only (remove saturate)",
+        ));
+    }
     let plant = Plant::new(model, options)?;
     let closed = ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)?;
     let stability = closed.stability();
@@ -206,6 +213,7 @@ pub(super) fn simulate_saturated(
         (last_outside < 0.8 * t).then_some(last_outside)
     };
     Ok(Simulation {
+        peak_voltage_channel: None,
         law,
         gain,
         saturation: Some(limit),

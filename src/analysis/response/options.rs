@@ -276,6 +276,10 @@ pub struct Simulation {
     /// where it sits). `None` for Newmark. The calibrated gain jumps between neighbouring
     /// cases when the peak moves to another crest or another mode.
     pub peak_voltage_frequency: Option<f64>,
+    /// With several channels, the channel (numbered from 1 at `x = 0`) whose voltage
+    /// carries the peak: the peak is the largest over all channels' `|V_j(t)|`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_voltage_channel: Option<usize>,
     /// The peak was searched on `[0, peak_window]` (s): the whole response when it settles,
     /// the initial transient when it does not, `end_time` when given.
     pub peak_window: f64,

@@ -1,0 +1,259 @@
+//! The closed loop of several channels (decentralised collocated rate feedback, the
+//! remark on partial patches after eq. 25 applied per patch): against references that do
+//! not use the code's modal loop.
+//!
+//! - Eigenvalues: the first-order form of `M Δ″ + C Δ′ + K Δ = 0` in physical
+//!   coordinates, `C = Σ_j G J1_j² D_j r_jᵀ` assembled in the test from the model's own
+//!   matrices and rows, solved by faer's dense eigen-decomposition.
+//! - The Lyapunov identity per channel (eq. 19 with 21b on each patch), integrated:
+//!   `F(t₀) − F(t₁) = ∫ Σ_j G J1_j² (d/dt[φ(x_e,j) − φ(x_s,j)])² dt`, the rotation
+//!   differences interpolated from the displacement field.
+//! - Mirror symmetry: a clamped–clamped beam and its mirror image (segments reversed) have
+//!   the same closed-loop spectrum.
+//! - The calibrated peak is the largest over the channels: a brute-force sampling of every
+//!   channel's voltage never exceeds it and reaches it on the channel reported.
+
+use faer::linalg::solvers::Solve;
+use faer::Mat;
+use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
+use smartbeam::analysis::plant_modes::PlantModes;
+use smartbeam::analysis::response::{initial_state, mechanical_energy};
+use smartbeam::control::ControlLaw;
+use smartbeam::Case;
+
+fn two_channel(sets: &[&str]) -> Case {
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/two-channel.toml"),
+    )
+    .unwrap();
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Case::from_toml(&text, "two-channel.toml")
+        .unwrap()
+        .with_set("test", &sets)
+        .unwrap()
+}
+
+#[test]
+fn eigenvalues_match_the_physical_first_order_form() {
+    for law in [ControlLaw::Timoshenko, ControlLaw::EulerBernoulli] {
+        let theory = match law {
+            ControlLaw::Timoshenko => "timoshenko",
+            _ => "euler-bernoulli",
+        };
+        let case = two_channel(&[&format!("beam.theory={theory}")]);
+        let model = case.model().unwrap();
+        assert_eq!(model.channels.len(), 2);
+        let gain = 2500.0;
+        let plant = PlantModes::with_shapes(&model).unwrap();
+        let closed = ClosedLoop::with_route(&model, &plant, law, gain, Route::Dense).unwrap();
+        assert_eq!(closed.channels.len(), 2);
+        // C = Σ_j G J1_j² D_j r_jᵀ from the model's rows.
+        let n = model.dofs();
+        let mut c = Mat::<f64>::zeros(n, n);
+        for ch in &model.channels {
+            let r = law.channel_feedback_row(ch).unwrap();
+            let g = gain * ch.actuation_coefficient * ch.actuation_coefficient;
+            for i in 0..n {
+                for j in 0..n {
+                    c[(i, j)] += g * ch.actuator[i] * r[j];
+                }
+            }
+        }
+        let lu = model.mass.partial_piv_lu();
+        let mk = lu.solve(&model.stiffness);
+        let mc = lu.solve(&c);
+        // State [Δ; Δ′/σ] with σ = √‖M⁻¹K‖ so that both off-diagonal blocks have norm σ
+        // (faer does not balance; unscaled, the identity block is lost against M⁻¹K).
+        let sigma = mk.norm_l2().sqrt();
+        let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+            (true, false) => sigma * f64::from(u8::from(j - n == i)),
+            (false, true) => -mk[(i - n, j)] / sigma,
+            (false, false) => -mc[(i - n, j - n)],
+            _ => 0.0,
+        });
+        let eigen = faer::linalg::solvers::Eigen::new_from_real(a.as_ref()).unwrap();
+        let reference: Vec<faer::c64> = (0..2 * n).map(|k| eigen.S()[k]).collect();
+        // The lowest modes (|Im λ| below 50× the first frequency): the physical form's
+        // M⁻¹K loses accuracy in the stiff high modes. Each matched to the nearest.
+        let first = closed.omegas[0];
+        let (mut worst, mut worst_damping): (f64, f64) = (0.0, 0.0);
+        let mut compared = 0;
+        for x in closed.eigenvalues.iter().filter(|x| x.im.abs() < 50.0 * first) {
+            let nearest = reference
+                .iter()
+                .min_by(|a, b| (x - *a).norm().total_cmp(&(x - *b).norm()))
+                .unwrap();
+            worst = worst.max((x - nearest).norm() / x.norm());
+            // The damping itself (Re λ, ~ζ|λ| with ζ ~ 1e-3), which a channel paired with
+            // the wrong J1 or gain would move by a large fraction.
+            worst_damping = worst_damping.max((x.re - nearest.re).abs() / x.re.abs());
+            compared += 1;
+        }
+        eprintln!(
+            "{law}: {compared} eigenvalues, worst relative difference {worst:e}, of Re λ \
+             {worst_damping:e}"
+        );
+        assert!(compared >= 6);
+        // The reference's own rounding grows with the spread of the stiff spectrum
+        // (≈ ε (σ/|λ|)², σ ≈ ω_max): 3e-9 Timoshenko, 8e-8 Euler–Bernoulli measured.
+        assert!(worst < 1e-6, "{law}: {worst:e}");
+        assert!(worst_damping < 1e-5, "{law}: {worst_damping:e}");
+        assert_eq!(closed.stability().verdict, Verdict::AsymptoticallyStable);
+    }
+}
+
+#[test]
+fn energy_lost_is_the_sum_over_channels_of_the_dissipation_integrals() {
+    const NODES: [(f64, f64); 5] = [
+        (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
+        (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+        (0.0, 0.568_888_888_888_888_9),
+        (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+        (0.906_179_845_938_664, 0.236_926_885_056_189_1),
+    ];
+    let model = two_channel(&[]).model().unwrap();
+    let gain = 2500.0;
+    let plant = PlantModes::with_shapes(&model).unwrap();
+    let closed =
+        ClosedLoop::with_route(&model, &plant, ControlLaw::Timoshenko, gain, Route::Dense).unwrap();
+    let (d0, v0) = initial_state(&model, 0.05).unwrap();
+    let z0 = plant.modal_state(&model, &d0, &v0).unwrap();
+    let (c, _) = closed.initial_coordinates(&z0);
+    let physical = |t: f64| plant.physical_state(&closed.state_at(&c, t)).unwrap();
+    let energy_at = |t: f64| {
+        let (d, v) = physical(t);
+        mechanical_energy(&model, &d, &v)
+    };
+    let per_channel = |t: f64| -> Vec<f64> {
+        let (_, v) = physical(t);
+        model
+            .channels
+            .iter()
+            .map(|ch| {
+                let rate = model.state_at(ch.end, &v).rotation - model.state_at(ch.start, &v).rotation;
+                gain * ch.actuation_coefficient.powi(2) * rate * rate
+            })
+            .collect()
+    };
+    let shortest = 2.0 * std::f64::consts::PI / closed.omegas.last().unwrap();
+    let period = 2.0 * std::f64::consts::PI / closed.omegas[0];
+    let (windows, mut worst) = (4, 0.0f64);
+    let mut shares = [0.0; 2];
+    for w in 0..windows {
+        let (t0, t1) = (
+            0.5 * period * w as f64 / windows as f64,
+            0.5 * period * (w + 1) as f64 / windows as f64,
+        );
+        let panels = ((t1 - t0) / (shortest / 3.0)).ceil() as usize;
+        let width = (t1 - t0) / panels as f64;
+        let mut integral = [0.0; 2];
+        for p in 0..panels {
+            let centre = t0 + (p as f64 + 0.5) * width;
+            for (x, weight) in NODES {
+                for (j, d) in per_channel(centre + 0.5 * width * x).into_iter().enumerate() {
+                    integral[j] += weight * d * 0.5 * width;
+                }
+            }
+        }
+        let lost = energy_at(t0) - energy_at(t1);
+        assert!(lost > 0.0);
+        shares[0] += integral[0];
+        shares[1] += integral[1];
+        worst = worst.max((lost - integral[0] - integral[1]).abs() / lost);
+    }
+    eprintln!(
+        "energy identity over the channels: worst relative misfit {worst:e}; dissipated by \
+         channel 1 {:e} J, by channel 2 {:e} J",
+        shares[0], shares[1]
+    );
+    // Both channels dissipate (each identity term is there, not only the sum).
+    assert!(shares[0] > 0.01 * shares[1] && shares[1] > 0.01 * shares[0]);
+    assert!(worst < 1e-8, "{worst:e}");
+}
+
+#[test]
+fn a_mirrored_clamped_clamped_beam_has_the_same_spectrum() {
+    // Segments of cases/two-channel.toml: patched 0.3 (root), bare 0.2, patched 0.3
+    // (outer), bare 0.2. Its mirror image: bare 0.2, patched 0.3, bare 0.2, patched 0.3.
+    let base = ["beam.right=clamped", "control.gain=2500"];
+    let original = two_channel(&base);
+    let mut sets: Vec<&str> = base.to_vec();
+    sets.extend([
+        "beam.segments[0].laminate=bare",
+        "beam.segments[0].patch=none",
+        "beam.segments[0].fraction=0.2",
+        "beam.segments[0].elements=4",
+        "beam.segments[1].laminate=patched",
+        "beam.segments[1].patch=outer",
+        "beam.segments[1].fraction=0.3",
+        "beam.segments[1].elements=6",
+        "beam.segments[2].laminate=bare",
+        "beam.segments[2].patch=none",
+        "beam.segments[2].fraction=0.2",
+        "beam.segments[2].elements=4",
+        "beam.segments[3].laminate=patched",
+        "beam.segments[3].patch=root",
+        "beam.segments[3].elements=6",
+    ]);
+    let mirrored = two_channel(&sets);
+    let spectrum = |case: &Case| {
+        let run = case.stability().unwrap();
+        let mut v = run.stability.eigenvalues.clone();
+        v.sort_by(|a, b| (a[1], a[0]).partial_cmp(&(b[1], b[0])).unwrap());
+        v
+    };
+    let (a, b) = (spectrum(&original), spectrum(&mirrored));
+    assert_eq!(a.len(), b.len());
+    let mut worst: f64 = 0.0;
+    for (x, y) in a.iter().zip(&b) {
+        let scale = x[0].hypot(x[1]);
+        worst = worst.max((x[0] - y[0]).hypot(x[1] - y[1]) / scale);
+    }
+    eprintln!("mirror: worst relative eigenvalue difference {worst:e}");
+    assert!(worst < 1e-9, "{worst:e}");
+    assert_eq!(
+        original.stability().unwrap().stability.verdict,
+        Verdict::AsymptoticallyStable
+    );
+}
+
+#[test]
+fn the_calibrated_peak_is_the_largest_over_the_channels() {
+    let case = two_channel(&[]);
+    let run = case.simulate_into(None).unwrap();
+    let limit = 500.0;
+    assert!((run.peak_voltage - limit).abs() < 1e-6 * limit, "{}", run.peak_voltage);
+    let channel = run.peak_voltage_channel.expect("several channels name the channel");
+    // Brute force: every channel's V_j(t) sampled densely over the initial transient
+    // (where the peak is: the loop settles, the envelope decays).
+    let model = case.model().unwrap();
+    let plant = PlantModes::with_shapes(&model).unwrap();
+    let closed = ClosedLoop::with_route(
+        &model,
+        &plant,
+        ControlLaw::Timoshenko,
+        run.gain,
+        Route::Dense,
+    )
+    .unwrap();
+    let (d0, v0) = initial_state(&model, 0.05).unwrap();
+    let z0 = plant.modal_state(&model, &d0, &v0).unwrap();
+    let (c, _) = closed.initial_coordinates(&z0);
+    let shortest = 2.0 * std::f64::consts::PI / closed.omegas.last().unwrap();
+    let end = 4.0 * run.peak_voltage_time.max(shortest);
+    let samples = ((end / (shortest / 40.0)).ceil() as usize).min(400_000);
+    let mut maxima = vec![0.0f64; closed.channels.len()];
+    for (j, h) in closed.voltage_outputs().iter().enumerate() {
+        for i in 0..=samples {
+            let t = end * i as f64 / samples as f64;
+            let z = closed.state_at(&c, t);
+            let v: f64 = h.iter().zip(&z).map(|(a, b)| a * b).sum();
+            maxima[j] = maxima[j].max(v.abs());
+        }
+    }
+    eprintln!("sampled channel peaks {maxima:?} V; reported {} V on channel {channel}", run.peak_voltage);
+    for m in &maxima {
+        assert!(*m <= run.peak_voltage * (1.0 + 1e-9), "{maxima:?}");
+    }
+    assert!(maxima[channel - 1] > 0.999 * run.peak_voltage, "{maxima:?}");
+}

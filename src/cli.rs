@@ -86,7 +86,12 @@ enum Command {
         tip_load: Option<f64>,
         /// Actuator voltage (V): one number for every channel, or per channel by number
         /// (from 1 along the beam) or name, e.g. 1=100,2=-50 (channels not named get 0 V).
-        #[arg(long, value_name = "V", allow_hyphen_values = true, conflicts_with = "load")]
+        #[arg(
+            long,
+            value_name = "V",
+            allow_hyphen_values = true,
+            conflicts_with = "load"
+        )]
         voltage: Option<String>,
         /// A transverse force at a point: x=X (m) or position=S (fraction of L), and P=F
         /// (N), e.g. position=0.5,P=1.
@@ -579,9 +584,9 @@ fn statics(io: &mut Io, case: &Case, load: StaticLoad) -> Result<u8> {
 /// `--voltage V` (every channel) or `--voltage 1=100,patch=-50` (by number or name).
 fn voltage_load(case: &Case, spec: &str) -> Result<StaticLoad> {
     let number = |text: &str, key: &str| -> Result<f64> {
-        text.trim().parse::<f64>().map_err(|_| {
-            Error::invalid(key, format!("`{text}` is not a number of volts"))
-        })
+        text.trim()
+            .parse::<f64>()
+            .map_err(|_| Error::invalid(key, format!("`{text}` is not a number of volts")))
     };
     if !spec.contains('=') {
         return Ok(StaticLoad::Voltage(number(spec, "--voltage")?));
@@ -613,7 +618,11 @@ fn voltage_load(case: &Case, spec: &str) -> Result<StaticLoad> {
                         "--voltage",
                         format!(
                             "no channel `{channel}`; the beam's channels are {}",
-                            if names.is_empty() { "none".into() } else { names.join(", ") }
+                            if names.is_empty() {
+                                "none".into()
+                            } else {
+                                names.join(", ")
+                            }
                         ),
                     )
                 })?,
@@ -641,7 +650,9 @@ fn point_load(case: &Case, spec: &str) -> Result<StaticLoad> {
             other => {
                 return Err(Error::invalid(
                     "--load",
-                    format!("unknown key `{other}`: give x=X (m) or position=S (of L), and P=F (N)"),
+                    format!(
+                        "unknown key `{other}`: give x=X (m) or position=S (of L), and P=F (N)"
+                    ),
                 ))
             }
         }

@@ -233,11 +233,86 @@ impl Layout {
         self.segments.iter().map(|s| s.elements).sum()
     }
 
+    /// The actuator channels' names and segments: every actuated segment, contiguous
+    /// segments of the same laminate with the same `patch` merged (a beam of one segment
+    /// is always one channel, its sensors outputs even without actuators). Errors: a patch
+    /// on a laminate without actuators, a patch name on segments that are not contiguous,
+    /// a patch over two laminates.
+    pub fn channel_groups(&self) -> Result<Vec<(String, Vec<usize>)>> {
+        let layout = self;
+        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+        for (i, segment) in layout.segments.iter().enumerate() {
+            // A beam of one segment is always one channel (its sensors are outputs even
+            // without an actuator pair, J1 = 0); otherwise unactuated segments are bare.
+            if segment.section.actuation_coefficient == 0.0 && layout.segments.len() > 1 {
+                if segment.patch.is_some() {
+                    return Err(Error::invalid(
+                        format!("beam.segments[{i}].patch"),
+                        format!(
+                            "laminate `{}` has no actuator pair, so the segment cannot be part of \
+                             a patch (channel)",
+                            segment.laminate
+                        ),
+                    ));
+                }
+                continue;
+            }
+            let joins = match (&segment.patch, groups.last()) {
+                (Some(name), Some((last, members))) => {
+                    let previous = &layout.segments[*members.last().unwrap_or(&i)];
+                    if last == name && members.last() == Some(&(i - 1)) {
+                        if previous.laminate != segment.laminate {
+                            return Err(Error::invalid(
+                                format!("beam.segments[{i}].patch"),
+                                format!(
+                                    "patch `{name}` spans laminates `{}` and `{}`; one patch is \
+                                     one laminate",
+                                    previous.laminate, segment.laminate
+                                ),
+                            ));
+                        }
+                        true
+                    } else {
+                        false
+                    }
+                }
+                _ => false,
+            };
+            if joins {
+                if let Some((_, members)) = groups.last_mut() {
+                    members.push(i);
+                }
+                continue;
+            }
+            let name = match &segment.patch {
+                Some(name) => {
+                    if groups.iter().any(|(n, _)| n == name) {
+                        return Err(Error::invalid(
+                            format!("beam.segments[{i}].patch"),
+                            format!(
+                                "patch `{name}` is used by segments that are not contiguous; \
+                                 give each patch its own name"
+                            ),
+                        ));
+                    }
+                    name.clone()
+                }
+                None if layout.segments.len() == 1 => "beam".into(),
+                None => format!("segments[{i}]"),
+            };
+            groups.push((name, vec![i]));
+        }
+        Ok(groups)
+    }
+
     /// Checks the segments (key paths of the case file: `beam.segments[i]....`, or
     /// `beam....` for a single segment).
     pub fn validate(&self) -> Result<()> {
         if self.segments.is_empty() {
-            return Err(Error::invalid("beam.segments", "needs at least one segment"));
+            return Err(Error::invalid(
+                "beam.segments",
+                "needs at least one segment",
+            ));
         }
         let single = self.segments.len() == 1;
         for (i, s) in self.segments.iter().enumerate() {
@@ -263,7 +338,7 @@ impl Layout {
             require_positive(&lam("shear_stiffness"), s.section.shear_stiffness)?;
             require_positive(&lam("mass_per_length"), s.section.mass_per_length)?;
         }
-        Ok(())
+        self.channel_groups().map(|_| ())
     }
 }
 
@@ -758,68 +833,7 @@ fn channels(
     node_dofs: &[[Option<usize>; 2]],
     dofs: usize,
 ) -> Result<Vec<Channel>> {
-    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
-    for (i, segment) in layout.segments.iter().enumerate() {
-        // A beam of one segment is always one channel (its sensors are outputs even
-        // without an actuator pair, J1 = 0); otherwise unactuated segments are bare.
-        if segment.section.actuation_coefficient == 0.0 && layout.segments.len() > 1 {
-            if segment.patch.is_some() {
-                return Err(Error::invalid(
-                    format!("beam.segments[{i}].patch"),
-                    format!(
-                        "laminate `{}` has no actuator pair, so the segment cannot be part of \
-                         a patch (channel)",
-                        segment.laminate
-                    ),
-                ));
-            }
-            continue;
-        }
-        let joins = match (&segment.patch, groups.last()) {
-            (Some(name), Some((last, members))) => {
-                let previous = &layout.segments[*members.last().unwrap_or(&i)];
-                if last == name && members.last() == Some(&(i - 1)) {
-                    if previous.laminate != segment.laminate {
-                        return Err(Error::invalid(
-                            format!("beam.segments[{i}].patch"),
-                            format!(
-                                "patch `{name}` spans laminates `{}` and `{}`; one patch is \
-                                 one laminate",
-                                previous.laminate, segment.laminate
-                            ),
-                        ));
-                    }
-                    true
-                } else {
-                    false
-                }
-            }
-            _ => false,
-        };
-        if joins {
-            if let Some((_, members)) = groups.last_mut() {
-                members.push(i);
-            }
-            continue;
-        }
-        let name = match &segment.patch {
-            Some(name) => {
-                if groups.iter().any(|(n, _)| n == name) {
-                    return Err(Error::invalid(
-                        format!("beam.segments[{i}].patch"),
-                        format!(
-                            "patch `{name}` is used by segments that are not contiguous; \
-                             give each patch its own name"
-                        ),
-                    ));
-                }
-                name.clone()
-            }
-            None if layout.segments.len() == 1 => "beam".into(),
-            None => format!("segments[{i}]"),
-        };
-        groups.push((name, vec![i]));
-    }
+    let groups = layout.channel_groups()?;
     let nodes_before: Vec<usize> = layout
         .segments
         .iter()
@@ -892,7 +906,12 @@ fn channels(
                 sensor_charge_rows: section
                     .sensors
                     .iter()
-                    .map(|s| sensing_row.iter().map(|c| s.charge_coefficient * c).collect())
+                    .map(|s| {
+                        sensing_row
+                            .iter()
+                            .map(|c| s.charge_coefficient * c)
+                            .collect()
+                    })
                     .collect(),
                 sensor_capacitances: section
                     .sensors

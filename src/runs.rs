@@ -355,8 +355,16 @@ impl Case {
     /// The static response to a tip load or an actuator voltage.
     pub fn statics(&self, load: StaticLoad) -> Result<Described<StaticResult>> {
         let model = self.model()?;
-        let voltage = matches!(load, StaticLoad::Voltage(_) | StaticLoad::ChannelVoltages(_));
-        if voltage && model.channels.iter().all(|c| c.actuation_coefficient == 0.0) {
+        let voltage = matches!(
+            load,
+            StaticLoad::Voltage(_) | StaticLoad::ChannelVoltages(_)
+        );
+        if voltage
+            && model
+                .channels
+                .iter()
+                .all(|c| c.actuation_coefficient == 0.0)
+        {
             return Err(Error::invalid(
                 "voltage",
                 "the laminate has no actuator layers (J1 = 0): a voltage does nothing; give a \
@@ -364,7 +372,10 @@ impl Case {
                  material, or apply a tip load",
             ));
         }
-        Ok(self.described("ok", solve_static(&model, load).map_err(|e| self.locate(e))?))
+        Ok(self.described(
+            "ok",
+            solve_static(&model, load).map_err(|e| self.locate(e))?,
+        ))
     }
 
     /// The closed-loop response from the paper's initial condition, its histories kept

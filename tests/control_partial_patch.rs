@@ -153,7 +153,11 @@ fn structured_and_dense_routes_agree_and_certify_stability() {
         assert!(outside <= 0.0, "{theory}: {outside:e}");
         assert!(worst <= 1.0, "{theory}: {worst}");
         for l in [&structured, &same_plant, &dense] {
-            assert_eq!(l.stability().verdict, Verdict::AsymptoticallyStable, "{theory}");
+            assert_eq!(
+                l.stability().verdict,
+                Verdict::AsymptoticallyStable,
+                "{theory}"
+            );
         }
     }
 }
@@ -177,7 +181,10 @@ fn the_patch_actuates_only_its_end_nodes() {
                 Some(_) => 1.0,
                 None => 0.0,
             };
-            assert!((channel.actuator[*g] - expected).abs() < 1e-12, "φ of node {i}");
+            assert!(
+                (channel.actuator[*g] - expected).abs() < 1e-12,
+                "φ of node {i}"
+            );
         }
     }
 }

@@ -78,7 +78,11 @@ fn eigenvalues_match_the_physical_first_order_form() {
         let first = closed.omegas[0];
         let (mut worst, mut worst_damping): (f64, f64) = (0.0, 0.0);
         let mut compared = 0;
-        for x in closed.eigenvalues.iter().filter(|x| x.im.abs() < 50.0 * first) {
+        for x in closed
+            .eigenvalues
+            .iter()
+            .filter(|x| x.im.abs() < 50.0 * first)
+        {
             let nearest = reference
                 .iter()
                 .min_by(|a, b| (x - *a).norm().total_cmp(&(x - *b).norm()))
@@ -130,7 +134,8 @@ fn energy_lost_is_the_sum_over_channels_of_the_dissipation_integrals() {
             .channels
             .iter()
             .map(|ch| {
-                let rate = model.state_at(ch.end, &v).rotation - model.state_at(ch.start, &v).rotation;
+                let rate =
+                    model.state_at(ch.end, &v).rotation - model.state_at(ch.start, &v).rotation;
                 gain * ch.actuation_coefficient.powi(2) * rate * rate
             })
             .collect()
@@ -150,7 +155,10 @@ fn energy_lost_is_the_sum_over_channels_of_the_dissipation_integrals() {
         for p in 0..panels {
             let centre = t0 + (p as f64 + 0.5) * width;
             for (x, weight) in NODES {
-                for (j, d) in per_channel(centre + 0.5 * width * x).into_iter().enumerate() {
+                for (j, d) in per_channel(centre + 0.5 * width * x)
+                    .into_iter()
+                    .enumerate()
+                {
                     integral[j] += weight * d * 0.5 * width;
                 }
             }
@@ -222,8 +230,14 @@ fn the_calibrated_peak_is_the_largest_over_the_channels() {
     let case = two_channel(&[]);
     let run = case.simulate_into(None).unwrap();
     let limit = 500.0;
-    assert!((run.peak_voltage - limit).abs() < 1e-6 * limit, "{}", run.peak_voltage);
-    let channel = run.peak_voltage_channel.expect("several channels name the channel");
+    assert!(
+        (run.peak_voltage - limit).abs() < 1e-6 * limit,
+        "{}",
+        run.peak_voltage
+    );
+    let channel = run
+        .peak_voltage_channel
+        .expect("several channels name the channel");
     // Brute force: every channel's V_j(t) sampled densely over the initial transient
     // (where the peak is: the loop settles, the envelope decays).
     let model = case.model().unwrap();
@@ -251,7 +265,10 @@ fn the_calibrated_peak_is_the_largest_over_the_channels() {
             maxima[j] = maxima[j].max(v.abs());
         }
     }
-    eprintln!("sampled channel peaks {maxima:?} V; reported {} V on channel {channel}", run.peak_voltage);
+    eprintln!(
+        "sampled channel peaks {maxima:?} V; reported {} V on channel {channel}",
+        run.peak_voltage
+    );
     for m in &maxima {
         assert!(*m <= run.peak_voltage * (1.0 + 1e-9), "{maxima:?}");
     }

@@ -795,7 +795,10 @@ impl ClosedLoop {
         if self.channels.is_empty() {
             vec![&self.modal_actuator]
         } else {
-            self.channels.iter().map(|c| &c.modal_actuator[..]).collect()
+            self.channels
+                .iter()
+                .map(|c| &c.modal_actuator[..])
+                .collect()
         }
     }
 
@@ -1364,7 +1367,8 @@ impl LoopStructure {
     /// Of the loop of several channels: symmetric damping when every channel is
     /// collocated (`s_j ∥ b_j`, positive) or silent.
     fn of_channels(plant: &PlantModes, channels: &[LoopChannel]) -> Self {
-        let silent = |c: &LoopChannel| c.damping() == 0.0 || c.modal_feedback.iter().all(|x| *x == 0.0);
+        let silent =
+            |c: &LoopChannel| c.damping() == 0.0 || c.modal_feedback.iter().all(|x| *x == 0.0);
         let no_feedback = channels.iter().all(silent);
         LoopStructure {
             no_feedback,
@@ -1402,12 +1406,18 @@ fn loop_channels(
         modal_feedback: plant.feedback(law),
     };
     Ok(std::iter::once(first)
-        .chain(plant.other_channels.iter().enumerate().map(|(j, c)| LoopChannel {
-            gain: gain * plant.gain_ratio(j + 1),
-            actuation_coefficient: c.actuation_coefficient,
-            modal_actuator: c.actuator.clone(),
-            modal_feedback: c.feedback(law),
-        }))
+        .chain(
+            plant
+                .other_channels
+                .iter()
+                .enumerate()
+                .map(|(j, c)| LoopChannel {
+                    gain: gain * plant.gain_ratio(j + 1),
+                    actuation_coefficient: c.actuation_coefficient,
+                    modal_actuator: c.actuator.clone(),
+                    modal_feedback: c.feedback(law),
+                }),
+        )
         .collect())
 }
 

@@ -120,7 +120,9 @@ impl PlantModes {
         let mut projections = found.projections.into_iter();
         let mut next = || projections.next().expect("one projection per row");
         let (actuator, tip_deflection, tip_rotation, tip_slope) = (next(), next(), next(), next());
-        let sensor_charges = (0..model.sensor_charge_rows.len()).map(|_| next()).collect();
+        let sensor_charges = (0..model.sensor_charge_rows.len())
+            .map(|_| next())
+            .collect();
         let channel_rotation = rotation.map_or_else(|| tip_rotation.clone(), |_| next());
         let channel_slope = slope.map_or_else(|| tip_slope.clone(), |_| next());
         let other_channels = model
@@ -265,7 +267,10 @@ impl PlantModes {
             ));
         }
         if ratios.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
-            return Err(Error::invalid("control.gain", "every gain must be finite and ≥ 0"));
+            return Err(Error::invalid(
+                "control.gain",
+                "every gain must be finite and ≥ 0",
+            ));
         }
         self.gain_ratios = if ratios.iter().all(|r| *r == 1.0) {
             Vec::new()

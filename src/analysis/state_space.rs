@@ -292,9 +292,7 @@ pub fn build(
                 .node_dofs
                 .iter()
                 .enumerate()
-                .flat_map(|(i, [w, p])| {
-                    [w.map(|_| format!("W{i}")), p.map(|_| format!("phi{i}"))]
-                })
+                .flat_map(|(i, [w, p])| [w.map(|_| format!("W{i}")), p.map(|_| format!("phi{i}"))])
                 .flatten()
                 .collect();
             let mut names = dofs.clone();

@@ -125,8 +125,7 @@ pub fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
         }
         StaticLoad::PointLoad { x, force } => {
             require_finite("load.P", *force)?;
-            if !(x.is_finite() && (0.0..=model.length * (1.0 + 4.0 * f64::EPSILON)).contains(x))
-            {
+            if !(x.is_finite() && (0.0..=model.length * (1.0 + 4.0 * f64::EPSILON)).contains(x)) {
                 return Err(Error::invalid(
                     "load.x",
                     format!(

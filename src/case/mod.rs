@@ -109,8 +109,7 @@ impl Case {
     /// of the assembly against [`Case::limits`].
     pub fn model(&self) -> Result<Model> {
         self.check(Work::Model)?;
-        Model::assemble(&self.layout, self.tip_mass, &self.attachments)
-            .map_err(|e| self.locate(e))
+        Model::assemble(&self.layout, self.tip_mass, &self.attachments).map_err(|e| self.locate(e))
     }
 
     /// Refuses `work` on this case's mesh when its estimate exceeds [`Case::limits`].

@@ -15,11 +15,11 @@ use crate::budget::Limits;
 use crate::control::{ControlLaw, Controller};
 use crate::dynamics::{Amplifier, Damping, LoopDynamics, Truncation};
 use crate::error::{require_positive, Error, Result};
+use crate::laminate::Section;
 use crate::laminate::{Laminate, Layer, DEFAULT_SHEAR_CORRECTION};
 use crate::material::{builtin_material, builtin_materials, Material};
 use crate::model::{Attachments, Beam, Layout, PointMass, Segment, Spring, TipMass};
 use crate::support::Support;
-use crate::laminate::Section;
 
 pub(super) fn resolve(
     input: CaseInput,
@@ -77,14 +77,15 @@ pub(super) fn resolve(
     let (laminate, section) = match (&main, segments.first()) {
         (Some(main), _) => main.clone(),
         (None, Some(first)) => match first.laminate.as_deref() {
-            Some(name) => named.get(name).cloned().ok_or_else(|| unknown_laminate(0, name, &named))?,
-            None => {
-                return Err(Error::invalid(
-                    "beam.segments[0].laminate",
-                    "names no laminate and there is no [laminate] table: give `laminate = \"NAME\"` \
+            Some(name) => named
+                .get(name)
+                .cloned()
+                .ok_or_else(|| unknown_laminate(0, name, &named))?,
+            None => return Err(Error::invalid(
+                "beam.segments[0].laminate",
+                "names no laminate and there is no [laminate] table: give `laminate = \"NAME\"` \
                      of a [laminates.NAME] table",
-                ))
-            }
+            )),
         },
         (None, None) => {
             return Err(Error::invalid(
@@ -126,7 +127,15 @@ pub(super) fn resolve(
                 "with [[beam.segments]] give `elements` in each segment instead",
             ));
         }
-        resolve_segments(input.beam.theory, segments, length, &main, &named, left, right)?
+        resolve_segments(
+            input.beam.theory,
+            segments,
+            length,
+            &main,
+            &named,
+            left,
+            right,
+        )?
     };
     let elements = layout.elements();
     let tip_mass = input
@@ -289,18 +298,18 @@ fn rekey(error: Error, from: &str, to: &str) -> Error {
     }
 }
 
-fn unknown_laminate(
-    i: usize,
-    name: &str,
-    named: &BTreeMap<String, (Laminate, Section)>,
-) -> Error {
+fn unknown_laminate(i: usize, name: &str, named: &BTreeMap<String, (Laminate, Section)>) -> Error {
     let known: Vec<&str> = named.keys().map(String::as_str).collect();
     Error::invalid(
         format!("beam.segments[{i}].laminate"),
         format!(
             "no laminate `{name}`; defined: {} (a [laminates.NAME] table; omit `laminate` for \
              [laminate])",
-            if known.is_empty() { "none".to_string() } else { known.join(", ") }
+            if known.is_empty() {
+                "none".to_string()
+            } else {
+                known.join(", ")
+            }
         ),
     )
 }

@@ -136,9 +136,8 @@ pub(crate) fn calibrate_on(
     let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
     let energy2 = plant.z0.iter().map(|x| x * x).sum::<f64>(); // 2 F(0)
     let lower = if open.closed.channels.is_empty() {
-        collocated(&open.closed.modal_actuator, &open.closed.modal_feedback).then(|| {
-            voltage_limit / (j1 * norm(&open.closed.modal_feedback) * energy2.sqrt())
-        })
+        collocated(&open.closed.modal_actuator, &open.closed.modal_feedback)
+            .then(|| voltage_limit / (j1 * norm(&open.closed.modal_feedback) * energy2.sqrt()))
     } else {
         let all = open
             .closed

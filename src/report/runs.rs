@@ -116,7 +116,11 @@ pub fn static_text(run: &Described<StaticResult>) -> String {
                 .join(", ")
         ),
         StaticLoad::PointLoad { x, force } => {
-            format!("transverse force P = {} N at x = {} m", num(*force), num(*x))
+            format!(
+                "transverse force P = {} N at x = {} m",
+                num(*force),
+                num(*x)
+            )
         }
     };
     let mut t = Table::new(

@@ -101,7 +101,11 @@ fn response_of(plant: &Plant, closed: ClosedLoop) -> Result<ExactResponse> {
         let mut outputs = closed.outputs(&all, &coordinates).into_iter();
         let tip_deflection = outputs.next().expect("tip deflection");
         let channel_voltages: Vec<ExponentialSum> = outputs.collect();
-        (tip_deflection, channel_voltages[0].clone(), channel_voltages)
+        (
+            tip_deflection,
+            channel_voltages[0].clone(),
+            channel_voltages,
+        )
     };
     Ok(ExactResponse {
         closed,
@@ -255,7 +259,10 @@ fn plant_data_error(
     // The moved peaks are compared with this loop's peak found the same way (the follower's
     // maximum and the certified search's differ within their tolerances).
     let channel = response.peak_channel();
-    let base = response.voltage_of(channel).peak_near(peak.time, width).value;
+    let base = response
+        .voltage_of(channel)
+        .peak_near(peak.time, width)
+        .value;
     let moved_model = model.perturbed(MODEL_PROBE_RELATIVE, 1.0);
     let modes = PlantModes::for_route(&moved_model, plant.route)?;
     let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options)?;

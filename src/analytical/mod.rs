@@ -1,5 +1,9 @@
 //! Closed-form reference solutions for a uniform cantilever: static tip deflection and
 //! natural frequencies, Timoshenko and Euler–Bernoulli, with an optional rigid tip body.
+//! Also: the natural frequencies of a stepped beam (a chain of uniform segments, any end
+//! supports, optional tip body; [`stepped_beam_frequencies`]) and closed forms for uniform
+//! beams with other supports (pinned and sliding ends, Euler–Bernoulli clamped–clamped and
+//! free–free).
 //!
 //! These are the analytical benchmarks against which the finite-element models are checked.
 //! Everything is plain `f64` in SI units.
@@ -181,8 +185,11 @@
 //! `statics.rs` (static tip deflections), `euler_bernoulli.rs` and `timoshenko.rs` (each
 //! theory's frequencies and scaled determinant; Timoshenko also the cut-off and wave
 //! numbers), `basis.rs` (the determinants' basis functions and the 4×4 determinant),
-//! `root_counting.rs` (the Wittrick–Williams count), `roots.rs` (root isolation and
-//! refinement); the dimensionless parameters shared by all of them are defined here.
+//! `root_counting.rs` (the Wittrick–Williams count, for the cantilever and for a general
+//! chain of sub-segments), `roots.rs` (root isolation and refinement), `stepped.rs` (the
+//! stepped beam, with its own documentation of the model and method), `other_supports.rs`
+//! (closed forms for pinned, sliding, clamped–clamped and free–free uniform beams); the
+//! dimensionless parameters shared by all of them are defined here.
 //!
 //! # References
 //!
@@ -199,9 +206,11 @@
 
 mod basis;
 mod euler_bernoulli;
+mod other_supports;
 mod root_counting;
 mod roots;
 mod statics;
+mod stepped;
 #[cfg(test)]
 mod test_beams;
 mod timoshenko;
@@ -209,8 +218,14 @@ mod timoshenko;
 pub use euler_bernoulli::{
     euler_bernoulli_cantilever_frequencies, euler_bernoulli_cantilever_roots,
 };
+pub use other_supports::{
+    euler_bernoulli_clamped_clamped_frequencies, euler_bernoulli_clamped_clamped_roots,
+    euler_bernoulli_free_free_frequencies, euler_bernoulli_pinned_pinned_frequencies,
+    sinusoidal_mode_frequencies, timoshenko_pinned_pinned_frequencies, timoshenko_wave_frequencies,
+};
 pub use root_counting::{euler_bernoulli_modes_below, timoshenko_modes_below};
 pub use statics::{euler_bernoulli_tip_deflection, timoshenko_tip_deflection};
+pub use stepped::{stepped_beam_frequencies, stepped_beam_modes_below};
 pub use timoshenko::{timoshenko_cantilever_frequencies, timoshenko_cutoff_frequency};
 
 use euler_bernoulli::euler_bernoulli_determinant;
@@ -247,11 +262,18 @@ pub struct TipBody {
 // Dimensionless problem
 // ---------------------------------------------------------------------------------------
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Theory {
+/// Beam theory of a uniform beam or of one segment of a stepped beam.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SegmentTheory {
+    /// Timoshenko: deflection `W` (m) and section rotation `φ` (rad) independent, shear
+    /// stiffness `kGA` (N) and rotary inertia `I₃` (kg·m) of [`UniformBeam`] included.
     Timoshenko,
+    /// Euler–Bernoulli: `φ = −W′`; uses `I₁` (kg/m), `EI` (N·m²) and `L` (m) only.
     EulerBernoulli,
 }
+
+// The name used inside the module.
+use SegmentTheory as Theory;
 
 /// Dimensionless parameters (module documentation): `s²`, `r²`, `μ`, `ĉ`, `ĵ`.
 #[derive(Debug, Clone, Copy)]

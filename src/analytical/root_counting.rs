@@ -35,10 +35,12 @@ pub fn euler_bernoulli_modes_below(beam: &UniformBeam, tip: Option<&TipBody>, om
 }
 
 type Mat4 = [[f64; 4]; 4];
-type Mat2 = [[f64; 2]; 2];
+pub(super) type Mat2 = [[f64; 2]; 2];
 
 /// Number of equal segments such that every segment's clamped–clamped fundamental
-/// frequency exceeds `√2 ω` (so that `J₀ = 0`).
+/// frequency exceeds `√2 ω` (so that `J₀ = 0`), for a uniform beam of (dimensionless) length
+/// 1 with the parameters `λ⁴ = lam4`, `s² = s2`, `r² = r2` of [`Params`] (normalised with
+/// that beam's own length).
 ///
 /// For a segment of dimensionless length `ℓ` with `w = ψ = 0` at both ends (`w` here is
 /// `w/L`), the Poincaré inequality `∫g² ≤ (ℓ/π)² ∫g′²` and `w′ = γ − ψ` give, for any
@@ -54,10 +56,10 @@ type Mat2 = [[f64; 2]; 2];
 /// `λ⁴ K ≤ ½` with `x = ℓ²` is the quadratic condition
 /// `(a₁c₁ − κb₁) x² − κ(a₁ + c₁) x + κ² ≥ 0`, `κ = 1/(2λ⁴)`, whose smallest positive root
 /// bounds `ℓ²`.
-fn segment_count(lam4: f64, p: &Params) -> usize {
+pub(super) fn segment_count(lam4: f64, s2: f64, r2: f64) -> usize {
     let kappa = 0.5 / lam4;
-    let a1 = p.s2 / (PI * PI);
-    let c1 = p.r2 / (PI * PI);
+    let a1 = s2 / (PI * PI);
+    let c1 = r2 / (PI * PI);
     let b1 = 1.0 / PI.powi(4);
     let disc = (a1 - c1).powi(2) + 4.0 * kappa * b1;
     let x = 2.0 * kappa / ((a1 + c1) + disc.sqrt());
@@ -269,7 +271,7 @@ pub(super) fn modes_below(p: &Params, lam: f64) -> usize {
     if lam <= 0.0 {
         return 0;
     }
-    modes_below_with(p, lam, segment_count(lam.powi(4), p))
+    modes_below_with(p, lam, segment_count(lam.powi(4), p.s2, p.r2))
 }
 
 /// `modes_below` with a given number of segments `n` (valid when `n ≥ segment_count`).
@@ -285,25 +287,403 @@ fn modes_below_with(p: &Params, lam: f64, n: usize) -> usize {
             tip_factor * (p.mu * p.c * p.c + p.j),
         ],
     ];
-    let interior = [
-        [k22[0][0] + k11[0][0], k22[0][1] + k11[0][1]],
-        [k22[1][0] + k11[1][0], k22[1][1] + k11[1][1]],
-    ];
-    let last = mat2_sub(&k22, &tip);
-    // Eliminate from the tip (node N) towards the clamp (node 1; node 0 is clamped):
-    // S_N = D_N, S_i = D_i − K₁₂ S_{i+1}⁻¹ K₂₁. The leading blocks are then tip-side
-    // cantilevers of length (N − i + 1)ℓ, whose spectra do not systematically coincide
-    // with that of the whole cantilever. (Eliminating from the clamp instead passes through
-    // the clamped–clamped beam, whose high frequencies agree with the cantilever's to
-    // O(e^{−λ}) and would make the count noisy right next to each root.)
-    let mut schur = last;
-    let mut count = negative_eigenvalues(&schur);
-    for _ in 1..n {
-        let coupling = mat2_mul(&mat2_mul(&k12, &mat2_inv(&schur)), &k21);
-        schur = mat2_sub(&interior, &coupling);
-        count += negative_eigenvalues(&schur);
+    let run = Run {
+        blocks: Blocks { k11, k12, k21, k22 },
+        count: n,
+    };
+    // Eliminating from the tip (node N) towards the clamp (node 0) makes the leading blocks
+    // tip-side cantilevers of length (N − i + 1)ℓ, whose spectra do not systematically
+    // coincide with that of the whole cantilever. (Eliminating from the clamp instead passes
+    // through the clamped–clamped beam, whose high frequencies agree with the cantilever's
+    // to O(e^{−λ}) and would make the count noisy right next to each root.)
+    chain_negative_eigenvalues(&[run], &tip, [true, true], [false, false], 0, false)
+}
+
+/// The 2×2 blocks of one sub-segment's dynamic stiffness `[[K₁₁, K₁₂], [K₂₁, K₂₂]]` (rows
+/// and columns: left node `(w, ψ)`, right node `(w, ψ)`), in the chain's node units.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Blocks {
+    pub(super) k11: Mat2,
+    pub(super) k12: Mat2,
+    pub(super) k21: Mat2,
+    pub(super) k22: Mat2,
+}
+
+/// `count` consecutive sub-segments with the same blocks.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Run {
+    pub(super) blocks: Blocks,
+    pub(super) count: usize,
+}
+
+fn mat2_add(a: &Mat2, b: &Mat2) -> Mat2 {
+    [
+        [a[0][0] + b[0][0], a[0][1] + b[0][1]],
+        [a[1][0] + b[1][0], a[1][1] + b[1][1]],
+    ]
+}
+
+/// Number of negative eigenvalues of the assembled block-tridiagonal dynamic stiffness of a
+/// chain of sub-segments (`runs`, left to right), with `end` subtracted from the last node's
+/// diagonal block (the tip body's `ω²` times mass matrix, in the node units) and the DOFs
+/// `left` / `right` (`[w, ψ]`) of the end nodes deleted (replaced by decoupled unit rows,
+/// which adds positive eigenvalues only).
+///
+/// Block `LDLᵀ` of the nodes reordered so that both ends are eliminated first and node `meet`
+/// (`0 ≤ meet ≤ N`, the number of sub-segments `N`) last (a "twisted" factorization, no
+/// fill-in): from the right `S_N = D_N − end`, `S_i = D_i − K₁₂ S_{i+1}⁻¹ K₂₁` down to
+/// `meet + 1`, from the left `S_0 = D_0`, `S_i = D_i − K₂₁ S_{i−1}⁻¹ K₁₂` up to `meet − 1`,
+/// and `S_meet` with both couplings removed. The count is the sum of the pivots' negative
+/// eigenvalues (Sylvester's law of inertia).
+///
+/// A pivot `S_i` belongs to the structure eliminated so far with the next node clamped. When
+/// that structure resonates very close to `ω`, `S_i` is nearly singular and the unpivoted
+/// elimination amplifies rounding, so the count can be off by one right next to a natural
+/// frequency of the whole beam that (nearly) coincides with it. With `merge`, such a pivot
+/// (`|det S| ≤ 10⁻³ max|S_ij|²`) is instead combined with the next node into one 4×4 pivot
+/// (whose inertia and inverse come from its Jacobi eigen-decomposition), as in symmetric
+/// indefinite factorizations with 2×2 pivots; that structure is one node longer and
+/// generically far from resonance. Without `merge` (and with `meet = 0`, the left end
+/// clamped) the operations are exactly those of the uniform cantilever's count.
+pub(super) fn chain_negative_eigenvalues(
+    runs: &[Run],
+    end: &Mat2,
+    left: [bool; 2],
+    right: [bool; 2],
+    meet: usize,
+    merge: bool,
+) -> usize {
+    let subs: Vec<&Blocks> = runs
+        .iter()
+        .flat_map(|r| std::iter::repeat_n(&r.blocks, r.count))
+        .collect();
+    let n = subs.len();
+    if n == 0 {
+        return 0;
     }
-    count
+    let meet = meet.min(n);
+    // Node diagonal blocks and sub-segment couplings, with the held DOFs replaced by
+    // decoupled unit rows and columns.
+    let hold = |mut d: Mat2, held: [bool; 2]| {
+        for k in 0..2 {
+            if held[k] {
+                d[k] = [0.0; 2];
+                d[0][k] = 0.0;
+                d[1][k] = 0.0;
+                d[k][k] = 1.0;
+            }
+        }
+        d
+    };
+    let node = |i: usize| -> Mat2 {
+        if i == 0 {
+            hold(subs[0].k11, left)
+        } else if i == n {
+            hold(mat2_sub(&subs[n - 1].k22, end), right)
+        } else {
+            mat2_add(&subs[i - 1].k22, &subs[i].k11)
+        }
+    };
+    // (K₁₂, K₂₁) of sub-segment i: rows / columns (left node, right node).
+    let coupling = |i: usize| -> (Mat2, Mat2) {
+        let (mut k12, mut k21) = (subs[i].k12, subs[i].k21);
+        for k in 0..2 {
+            if i == 0 && left[k] {
+                k12[k] = [0.0; 2];
+                k21[0][k] = 0.0;
+                k21[1][k] = 0.0;
+            }
+            if i == n - 1 && right[k] {
+                k12[0][k] = 0.0;
+                k12[1][k] = 0.0;
+                k21[k] = [0.0; 2];
+            }
+        }
+        (k12, k21)
+    };
+    let mut count = 0;
+    let mut diagonal = node(meet);
+    let mut pending: Vec<(Mat2, Mat2, Mat2)> = Vec::new();
+    // From the right: path N, N − 1, …, meet + 1; link j couples N − j to N − j − 1, and
+    // (block(next, current), block(current, next)) = (K₁₂, K₂₁) of sub-segment N − j − 1.
+    if meet < n {
+        let (c, tail) = sweep(n - meet, |j| node(n - j), |j| coupling(n - j - 1), merge);
+        count += c;
+        match tail {
+            SweepEnd::Committed(correction) => diagonal = mat2_sub(&diagonal, &correction),
+            SweepEnd::Pending(p) => pending.push(p),
+        }
+    }
+    // From the left: path 0, 1, …, meet − 1; (block(next, current), block(current, next)) =
+    // (K₂₁, K₁₂) of sub-segment j.
+    if meet > 0 {
+        let link = |j: usize| {
+            let (k12, k21) = coupling(j);
+            (k21, k12)
+        };
+        let (c, tail) = sweep(meet, node, link, merge);
+        count += c;
+        match tail {
+            SweepEnd::Committed(correction) => diagonal = mat2_sub(&diagonal, &correction),
+            SweepEnd::Pending(p) => pending.push(p),
+        }
+    }
+    if pending.is_empty() {
+        return count + negative_eigenvalues(&diagonal);
+    }
+    // The last pivot: node `meet` with the nearly singular last pivots of the sweeps.
+    let size = 2 * (1 + pending.len());
+    let mut f = vec![vec![0.0; size]; size];
+    let mut put = |r0: usize, c0: usize, m: &Mat2| {
+        for r in 0..2 {
+            for c in 0..2 {
+                f[r0 + r][c0 + c] = m[r][c];
+            }
+        }
+    };
+    put(0, 0, &diagonal);
+    for (k, (pivot, to_meet, from_meet)) in pending.iter().enumerate() {
+        let o = 2 * (k + 1);
+        put(o, o, pivot);
+        put(0, o, to_meet);
+        put(o, 0, from_meet);
+    }
+    let (values, _) = symmetric_eigen(f);
+    count + values.iter().filter(|&&v| v < 0.0).count()
+}
+
+/// Pivots with `|det S| ≤ MERGE_BELOW · max|S_ij|²` are merged with the next node.
+const MERGE_BELOW: f64 = 1e-3;
+
+fn ill_conditioned(s: &Mat2) -> bool {
+    let size = s.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let off = 0.5 * (s[0][1] + s[1][0]);
+    let det = s[0][0] * s[1][1] - off * off;
+    det.is_nan() || det.abs() <= MERGE_BELOW * size * size
+}
+
+/// How a sweep ends: the correction `K(meet, p) S_p⁻¹ K(p, meet)` to subtract from the
+/// meeting node's diagonal block, or (last pivot nearly singular, merging on) that pivot
+/// with `(K(meet, p), K(p, meet))`, to be factored together with the meeting node.
+enum SweepEnd {
+    Committed(Mat2),
+    Pending((Mat2, Mat2, Mat2)),
+}
+
+/// Block elimination along a path of `m ≥ 1` nodes `p_0, p_1, …` ending next to the meeting
+/// node `p_m`: `diag(j)` is the diagonal block of `p_j`, `link(j) = (K(p_{j+1}, p_j),
+/// K(p_j, p_{j+1}))`. Returns the negative eigenvalues of the pivots and how it ends.
+fn sweep(
+    m: usize,
+    diag: impl Fn(usize) -> Mat2,
+    link: impl Fn(usize) -> (Mat2, Mat2),
+    merge: bool,
+) -> (usize, SweepEnd) {
+    let mut count = 0;
+    let mut s = diag(0);
+    let mut j = 0;
+    loop {
+        let (down, up) = link(j);
+        if merge && ill_conditioned(&s) {
+            if j + 1 == m {
+                return (count, SweepEnd::Pending((s, down, up)));
+            }
+            // 4×4 pivot on p_j, p_{j+1}.
+            let d1 = diag(j + 1);
+            let mut b = vec![vec![0.0; 4]; 4];
+            for r in 0..2 {
+                for c in 0..2 {
+                    b[r][c] = s[r][c];
+                    b[r][2 + c] = up[r][c];
+                    b[2 + r][c] = down[r][c];
+                    b[2 + r][2 + c] = d1[r][c];
+                }
+            }
+            let (values, vectors) = symmetric_eigen(b);
+            count += values.iter().filter(|&&v| v < 0.0).count();
+            // Block of B⁻¹ = V Λ⁻¹ Vᵀ for p_{j+1}.
+            let mut x = [[0.0; 2]; 2];
+            for (k, &v) in values.iter().enumerate() {
+                let v = if v == 0.0 { f64::MIN_POSITIVE } else { v };
+                for r in 0..2 {
+                    for c in 0..2 {
+                        x[r][c] += vectors[2 + r][k] * vectors[2 + c][k] / v;
+                    }
+                }
+            }
+            let (down2, up2) = link(j + 1);
+            let correction = mat2_mul(&mat2_mul(&down2, &x), &up2);
+            if j + 2 == m {
+                return (count, SweepEnd::Committed(correction));
+            }
+            s = mat2_sub(&diag(j + 2), &correction);
+            j += 2;
+        } else {
+            count += negative_eigenvalues(&s);
+            let inv = mat2_inv(&s);
+            let correction = mat2_mul(&mat2_mul(&down, &inv), &up);
+            if j + 1 == m {
+                return (count, SweepEnd::Committed(correction));
+            }
+            s = mat2_sub(&diag(j + 1), &correction);
+            j += 1;
+        }
+    }
+}
+
+/// Eigenvalues and eigenvectors (columns) of a small symmetric matrix by cyclic Jacobi
+/// rotations (backward stable: the eigenvalues are accurate to rounding times its norm).
+fn symmetric_eigen(mut a: Vec<Vec<f64>>) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let n = a.len();
+    // Symmetrize (the blocks are symmetric up to rounding).
+    for r in 0..n {
+        for c in r + 1..n {
+            let m = 0.5 * (a[r][c] + a[c][r]);
+            a[r][c] = m;
+            a[c][r] = m;
+        }
+    }
+    let mut v = vec![vec![0.0; n]; n];
+    for (k, row) in v.iter_mut().enumerate() {
+        row[k] = 1.0;
+    }
+    let norm2: f64 = a.iter().flatten().map(|x| x * x).sum();
+    for _ in 0..60 {
+        let off: f64 = (0..n)
+            .flat_map(|r| (0..n).filter(move |&c| c != r).map(move |c| (r, c)))
+            .map(|(r, c)| a[r][c] * a[r][c])
+            .sum();
+        if off.is_nan() || off <= 1e-34 * norm2 {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                if a[p][q] == 0.0 {
+                    continue;
+                }
+                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..n {
+                    let (akp, akq) = (a[k][p], a[k][q]);
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for k in 0..n {
+                    let (apk, aqk) = (a[p][k], a[q][k]);
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+                for row in v.iter_mut() {
+                    let (vp, vq) = (row[p], row[q]);
+                    row[p] = c * vp - s * vq;
+                    row[q] = s * vp + c * vq;
+                }
+            }
+        }
+    }
+    ((0..n).map(|k| a[k][k]).collect(), v)
+}
+
+/// Sign (`−1`, `0` or `1`) of the determinant of the same matrix as
+/// [`chain_negative_eigenvalues`] (held DOFs deleted), by banded Gaussian elimination with
+/// partial pivoting.
+///
+/// Row interchanges make this backward stable, unlike the unpivoted block `LDLᵀ` of the
+/// count, whose rounding is amplified where a leading pivot is nearly singular (a partial
+/// structure resonating close to `ω`). With the number of sub-segments fixed so that no
+/// sub-segment resonates below the bracket's upper end, the determinant is continuous there
+/// and changes sign exactly at the natural frequencies, so bisecting on this sign locates an
+/// isolated root to the conditioning of the problem rather than to the count's noise.
+pub(super) fn chain_determinant_sign(
+    runs: &[Run],
+    end: &Mat2,
+    left: [bool; 2],
+    right: [bool; 2],
+) -> f64 {
+    // Band storage: DOF i = 2·node + (0: w, 1: ψ); row i keeps columns i − 3 ..= i + 6 (the
+    // three sub-diagonals of the block-tridiagonal matrix, its three super-diagonals and the
+    // three more the row interchanges can fill in) at index j + 3 − i.
+    const KL: usize = 3;
+    const WIDTH: usize = 10;
+    let subsegments: usize = runs.iter().map(|r| r.count).sum();
+    if subsegments == 0 {
+        return 1.0;
+    }
+    let n = 2 * (subsegments + 1);
+    let mut a = vec![[0.0_f64; WIDTH]; n];
+    let idx = |i: usize, j: usize| j + KL - i;
+    let mut first = 0;
+    for run in runs {
+        let b = &run.blocks;
+        for j in first..first + run.count {
+            let blocks = [[&b.k11, &b.k12], [&b.k21, &b.k22]];
+            for (bi, row) in blocks.iter().enumerate() {
+                for (bj, block) in row.iter().enumerate() {
+                    for (r, block_row) in block.iter().enumerate() {
+                        for (c, value) in block_row.iter().enumerate() {
+                            let (gi, gj) = (2 * (j + bi) + r, 2 * (j + bj) + c);
+                            a[gi][idx(gi, gj)] += value;
+                        }
+                    }
+                }
+            }
+        }
+        first += run.count;
+    }
+    let last = n - 2;
+    for r in 0..2 {
+        for c in 0..2 {
+            a[last + r][idx(last + r, last + c)] -= end[r][c];
+        }
+    }
+    let held = [(0, left), (last, right)];
+    for (node_dof, which) in held {
+        for (d, &is_held) in which.iter().enumerate() {
+            if is_held {
+                let i = node_dof + d;
+                for j in i.saturating_sub(KL)..(i + KL + 1).min(n) {
+                    a[i][idx(i, j)] = 0.0;
+                    a[j][idx(j, i)] = 0.0;
+                }
+                a[i][idx(i, i)] = 1.0;
+            }
+        }
+    }
+    let mut sign = 1.0;
+    for k in 0..n {
+        let rows = k..(k + KL + 1).min(n);
+        let pivot = rows
+            .max_by(|&i, &j| a[i][idx(i, k)].abs().total_cmp(&a[j][idx(j, k)].abs()))
+            .unwrap_or(k);
+        let cols = k..(k + 2 * KL + 1).min(n);
+        if pivot != k {
+            for j in cols.clone() {
+                let t = a[k][idx(k, j)];
+                a[k][idx(k, j)] = a[pivot][idx(pivot, j)];
+                a[pivot][idx(pivot, j)] = t;
+            }
+            sign = -sign;
+        }
+        let p = a[k][idx(k, k)];
+        if p == 0.0 || !p.is_finite() {
+            return 0.0;
+        }
+        if p < 0.0 {
+            sign = -sign;
+        }
+        for i in k + 1..(k + KL + 1).min(n) {
+            let factor = a[i][idx(i, k)] / p;
+            if factor != 0.0 {
+                for j in cols.clone().skip(1) {
+                    let u = a[k][idx(k, j)];
+                    a[i][idx(i, j)] -= factor * u;
+                }
+            }
+        }
+    }
+    sign
 }
 
 #[cfg(test)]

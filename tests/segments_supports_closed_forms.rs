@@ -42,8 +42,8 @@
 //! Besides: segments of one laminate are the uniform beam (frequencies, statics, the
 //! calibrated closed loop), several channels superpose, mechanisms are refused by statics,
 //! case-file errors about segments name their key and line, overrides reach segments and
-//! supports. Two ignored tests record bugs (the fingerprint misses the layout; the patch
-//! rules are checked only when the model is assembled).
+//! supports; the fingerprint tells layouts and supports apart; the patch rules are checked
+//! when the case is read.
 
 mod common;
 
@@ -987,10 +987,12 @@ fn three_channels_of_one_laminate_under_one_voltage_are_the_uniform_beam() {
     for (x, y) in omegas(&case).iter().zip(omegas(&uniform)) {
         assert!(rel(*x, y) < EXACT);
     }
-    // The closed loop takes one channel so far and says so.
-    let error = case.simulate().expect_err("three channels");
-    assert!(error.to_string().contains("beam.segments"), "{error}");
-    assert!(error.to_string().contains("3 actuator channels"), "{error}");
+    // Three channels, each feeding back its own rotation difference: a different loop
+    // from the uniform beam's (the loop of several channels is checked in
+    // control_several_channels.rs); it runs, settles and names the channel of the peak.
+    let run = case.simulate_into(None).unwrap();
+    assert_eq!(run.status, "settled");
+    assert!(run.peak_voltage_channel.is_some_and(|c| (1..=3).contains(&c)));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1468,11 +1470,6 @@ fn held_beams_under_point_loads() {
 // ---------------------------------------------------------------------------------------
 
 #[test]
-#[ignore = "BUG: Case::fingerprint (src/case/mod.rs) hashes laminate, section, beam, tip_mass, \
-            controller, response and attachments but not the layout: cases that differ only in \
-            beam.left/beam.right, a segment's fraction or laminate, or a [laminates.NAME] stack \
-            not used by the first segment get the same fingerprint, so `sweep` shards of \
-            different beams merge silently (study::sweep::merge compares base_case)"]
 fn the_fingerprint_tells_segment_layouts_and_supports_apart() {
     let base = Case::from_toml(PATCHED_BEAM, "patched-beam.toml").unwrap();
     // The same case read twice: the same fingerprint (the check can pass).
@@ -1508,11 +1505,6 @@ fn the_fingerprint_tells_segment_layouts_and_supports_apart() {
 }
 
 #[test]
-#[ignore = "BUG: the patch rules (a patch on a laminate without actuators, a patch name on \
-            non-contiguous segments, a patch over two laminates) are checked only in \
-            Model::assemble (src/model.rs, channels()), not when the case is read: \
-            Case::from_toml accepts such a file as a validated case and `smartbeam section` \
-            prints it with exit status 0; the error appears only at case.model()"]
 fn patch_rules_are_checked_when_the_case_is_read() {
     let bad = [
         patched_with_segments(
@@ -1536,10 +1528,10 @@ fn patch_rules_are_checked_when_the_case_is_read() {
     ];
     let mut accepted = Vec::new();
     for (i, text) in bad.iter().enumerate() {
-        // the model refuses each (the check can pass) ...
+        // refused, naming the segment's patch key ...
         let (error, _) = case_error(text);
         assert!(error.to_string().contains(".patch"), "{error}");
-        // ... and so should the reading of the case
+        // ... when the case is read
         if Case::from_toml(text, "bad.toml").is_ok() {
             accepted.push(i);
         }

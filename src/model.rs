@@ -391,6 +391,9 @@ pub struct Channel {
     pub sensor_charge_rows: Vec<Vec<f64>>,
     /// Capacitance of each sensor layer `ε33 b (x_e − x_s) / t_s` (F).
     pub sensor_capacitances: Vec<f64>,
+    /// Its gain relative to the loop's, `G_j / G` (1 unless `control.gain` lists one gain
+    /// per channel): the channel's amplifier setting.
+    pub gain_ratio: f64,
 }
 
 /// The assembled model of the beam.
@@ -921,6 +924,7 @@ fn channels(
                 actuator,
                 rotation_row,
                 slope_row,
+                gain_ratio: 1.0,
             }
         })
         .collect())

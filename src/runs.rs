@@ -107,6 +107,10 @@ pub struct CaseSummary {
     pub gain: Gain,
     /// The voltage clip (V) of a saturated controller.
     pub saturation: Option<f64>,
+    /// `G_j / G` of each channel from a `control.gain` list (omitted: every channel at
+    /// `G`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub channel_gain_ratios: Vec<f64>,
     /// The layers, bottom to top.
     pub stack: Vec<LayerSummary>,
     /// Width `b` (m).
@@ -252,6 +256,7 @@ impl Case {
             law: self.controller.law,
             gain: self.controller.gain,
             saturation: self.controller.saturation,
+            channel_gain_ratios: self.channel_gain_ratios.clone(),
             stack: self
                 .laminate
                 .layers

@@ -40,69 +40,73 @@ fn eigenvalues_match_the_physical_first_order_form() {
             ControlLaw::Timoshenko => "timoshenko",
             _ => "euler-bernoulli",
         };
-        let case = two_channel(&[&format!("beam.theory={theory}")]);
-        let model = case.model().unwrap();
-        assert_eq!(model.channels.len(), 2);
-        let gain = 2500.0;
-        let plant = PlantModes::with_shapes(&model).unwrap();
-        let closed = ClosedLoop::with_route(&model, &plant, law, gain, Route::Dense).unwrap();
-        assert_eq!(closed.channels.len(), 2);
-        // C = Σ_j G J1_j² D_j r_jᵀ from the model's rows.
-        let n = model.dofs();
-        let mut c = Mat::<f64>::zeros(n, n);
-        for ch in &model.channels {
-            let r = law.channel_feedback_row(ch).unwrap();
-            let g = gain * ch.actuation_coefficient * ch.actuation_coefficient;
-            for i in 0..n {
-                for j in 0..n {
-                    c[(i, j)] += g * ch.actuator[i] * r[j];
+        // Equal gains, and a list of one gain per channel (control.gain = [G1, G2]).
+        for gains in [[2500.0f64, 2500.0], [2500.0, 700.0], [0.0, 2500.0]] {
+            let list = format!("control.gain=[{},{}]", gains[0], gains[1]);
+            let case = two_channel(&[&format!("beam.theory={theory}"), &list]);
+            let model = case.model().unwrap();
+            assert_eq!(model.channels.len(), 2);
+            let gain = gains[0].max(gains[1]);
+            let plant = PlantModes::with_shapes(&model).unwrap();
+            let closed = ClosedLoop::with_route(&model, &plant, law, gain, Route::Dense).unwrap();
+            assert_eq!(closed.channels.len(), 2);
+            // C = Σ_j G_j J1_j² D_j r_jᵀ from the model's rows and the listed gains.
+            let n = model.dofs();
+            let mut c = Mat::<f64>::zeros(n, n);
+            for (ch, g_j) in model.channels.iter().zip(gains) {
+                let r = law.channel_feedback_row(ch).unwrap();
+                let g = g_j * ch.actuation_coefficient * ch.actuation_coefficient;
+                for i in 0..n {
+                    for j in 0..n {
+                        c[(i, j)] += g * ch.actuator[i] * r[j];
+                    }
                 }
             }
-        }
-        let lu = model.mass.partial_piv_lu();
-        let mk = lu.solve(&model.stiffness);
-        let mc = lu.solve(&c);
-        // State [Δ; Δ′/σ] with σ = √‖M⁻¹K‖ so that both off-diagonal blocks have norm σ
-        // (faer does not balance; unscaled, the identity block is lost against M⁻¹K).
-        let sigma = mk.norm_l2().sqrt();
-        let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-            (true, false) => sigma * f64::from(u8::from(j - n == i)),
-            (false, true) => -mk[(i - n, j)] / sigma,
-            (false, false) => -mc[(i - n, j - n)],
-            _ => 0.0,
-        });
-        let eigen = faer::linalg::solvers::Eigen::new_from_real(a.as_ref()).unwrap();
-        let reference: Vec<faer::c64> = (0..2 * n).map(|k| eigen.S()[k]).collect();
-        // The lowest modes (|Im λ| below 50× the first frequency): the physical form's
-        // M⁻¹K loses accuracy in the stiff high modes. Each matched to the nearest.
-        let first = closed.omegas[0];
-        let (mut worst, mut worst_damping): (f64, f64) = (0.0, 0.0);
-        let mut compared = 0;
-        for x in closed
-            .eigenvalues
-            .iter()
-            .filter(|x| x.im.abs() < 50.0 * first)
-        {
-            let nearest = reference
+            let lu = model.mass.partial_piv_lu();
+            let mk = lu.solve(&model.stiffness);
+            let mc = lu.solve(&c);
+            // State [Δ; Δ′/σ] with σ = √‖M⁻¹K‖ so that both off-diagonal blocks have norm σ
+            // (faer does not balance; unscaled, the identity block is lost against M⁻¹K).
+            let sigma = mk.norm_l2().sqrt();
+            let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+                (true, false) => sigma * f64::from(u8::from(j - n == i)),
+                (false, true) => -mk[(i - n, j)] / sigma,
+                (false, false) => -mc[(i - n, j - n)],
+                _ => 0.0,
+            });
+            let eigen = faer::linalg::solvers::Eigen::new_from_real(a.as_ref()).unwrap();
+            let reference: Vec<faer::c64> = (0..2 * n).map(|k| eigen.S()[k]).collect();
+            // The lowest modes (|Im λ| below 50× the first frequency): the physical form's
+            // M⁻¹K loses accuracy in the stiff high modes. Each matched to the nearest.
+            let first = closed.omegas[0];
+            let (mut worst, mut worst_damping): (f64, f64) = (0.0, 0.0);
+            let mut compared = 0;
+            for x in closed
+                .eigenvalues
                 .iter()
-                .min_by(|a, b| (x - *a).norm().total_cmp(&(x - *b).norm()))
-                .unwrap();
-            worst = worst.max((x - nearest).norm() / x.norm());
-            // The damping itself (Re λ, ~ζ|λ| with ζ ~ 1e-3), which a channel paired with
-            // the wrong J1 or gain would move by a large fraction.
-            worst_damping = worst_damping.max((x.re - nearest.re).abs() / x.re.abs());
-            compared += 1;
+                .filter(|x| x.im.abs() < 50.0 * first)
+            {
+                let nearest = reference
+                    .iter()
+                    .min_by(|a, b| (x - *a).norm().total_cmp(&(x - *b).norm()))
+                    .unwrap();
+                worst = worst.max((x - nearest).norm() / x.norm());
+                // The damping itself (Re λ, ~ζ|λ| with ζ ~ 1e-3), which a channel paired with
+                // the wrong J1 or gain would move by a large fraction.
+                worst_damping = worst_damping.max((x.re - nearest.re).abs() / x.re.abs());
+                compared += 1;
+            }
+            eprintln!(
+                "{law}, G = {gains:?}: {compared} eigenvalues, worst relative difference \
+             {worst:e}, of Re λ {worst_damping:e}"
+            );
+            assert!(compared >= 6);
+            // The reference's own rounding grows with the spread of the stiff spectrum
+            // (≈ ε (σ/|λ|)², σ ≈ ω_max): 3e-9 Timoshenko, 8e-8 Euler–Bernoulli measured.
+            assert!(worst < 1e-6, "{law}: {worst:e}");
+            assert!(worst_damping < 1e-5, "{law}: {worst_damping:e}");
+            assert_eq!(closed.stability().verdict, Verdict::AsymptoticallyStable);
         }
-        eprintln!(
-            "{law}: {compared} eigenvalues, worst relative difference {worst:e}, of Re λ \
-             {worst_damping:e}"
-        );
-        assert!(compared >= 6);
-        // The reference's own rounding grows with the spread of the stiff spectrum
-        // (≈ ε (σ/|λ|)², σ ≈ ω_max): 3e-9 Timoshenko, 8e-8 Euler–Bernoulli measured.
-        assert!(worst < 1e-6, "{law}: {worst:e}");
-        assert!(worst_damping < 1e-5, "{law}: {worst_damping:e}");
-        assert_eq!(closed.stability().verdict, Verdict::AsymptoticallyStable);
     }
 }
 

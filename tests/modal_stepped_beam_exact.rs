@@ -21,7 +21,10 @@ fn case(theory: Theory, refine: usize, sets: &[&str]) -> Case {
     let base = Case::from_toml(PATCHED, "patched-beam.toml").unwrap();
     let mut all: Vec<String> = vec![format!("beam.theory={}", theory.key())];
     for (i, s) in base.layout.segments.iter().enumerate() {
-        all.push(format!("beam.segments[{i}].elements={}", s.elements * refine));
+        all.push(format!(
+            "beam.segments[{i}].elements={}",
+            s.elements * refine
+        ));
     }
     all.extend(sets.iter().map(|s| s.to_string()));
     base.with_set("test", &all).unwrap()
@@ -73,7 +76,10 @@ fn stepped_beams_converge_to_the_exact_frequencies_at_the_element_rates() {
                 let found = modal(&c.model().unwrap(), 0).unwrap().angular_frequencies;
                 for k in 0..modes {
                     errors[k].push(rel(found[k], reference[k]));
-                    assert!(found[k] >= reference[k] * (1.0 - 1e-9), "above the exact value");
+                    assert!(
+                        found[k] >= reference[k] * (1.0 - 1e-9),
+                        "above the exact value"
+                    );
                 }
                 finest = found;
             }
@@ -100,8 +106,14 @@ fn stepped_beams_converge_to_the_exact_frequencies_at_the_element_rates() {
                     k + 1,
                     elements[2]
                 );
-                assert!((rate - expected).abs() < 0.15, "{theory} {sets:?} mode {k}: {rate}");
-                assert!(extrapolated.abs() < 0.05 * fine, "{theory} {sets:?} mode {k}");
+                assert!(
+                    (rate - expected).abs() < 0.15,
+                    "{theory} {sets:?} mode {k}: {rate}"
+                );
+                assert!(
+                    extrapolated.abs() < 0.05 * fine,
+                    "{theory} {sets:?} mode {k}"
+                );
             }
             assert!(rel(finest[0], reference[0]) < 1e-4);
         }

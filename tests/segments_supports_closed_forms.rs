@@ -992,7 +992,9 @@ fn three_channels_of_one_laminate_under_one_voltage_are_the_uniform_beam() {
     // control_several_channels.rs); it runs, settles and names the channel of the peak.
     let run = case.simulate_into(None).unwrap();
     assert_eq!(run.status, "settled");
-    assert!(run.peak_voltage_channel.is_some_and(|c| (1..=3).contains(&c)));
+    assert!(run
+        .peak_voltage_channel
+        .is_some_and(|c| (1..=3).contains(&c)));
 }
 
 // ---------------------------------------------------------------------------------------

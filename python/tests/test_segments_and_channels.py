@@ -68,6 +68,11 @@ def test_bad_channel_voltages_are_input_errors(two_channel):
         two_channel.statics(force=1.0)
 
 
-def test_several_channels_refuse_the_closed_loop_with_a_reason(two_channel):
-    with pytest.raises(sb.InputError, match="actuator channels"):
-        two_channel.simulate(history=False)
+def test_several_channels_run_the_closed_loop_as_the_cli(cli, two_channel):
+    ours = two_channel.simulate(history=False).as_dict()
+    theirs = json.loads(cli("simulate", "cases/two-channel.toml", "--json").stdout)
+    ours.pop("case"), theirs.pop("case")
+    ours.pop("history", None), theirs.pop("history", None)
+    assert ours == theirs
+    assert ours["peak_voltage_channel"] in (1, 2)
+    assert ours["peak_voltage"] == pytest.approx(500.0, rel=1e-6)

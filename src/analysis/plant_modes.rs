@@ -138,7 +138,7 @@ impl PlantModes {
             .collect();
         Ok(PlantModes {
             other_channels,
-            gain_ratios: Vec::new(),
+            gain_ratios: gain_ratios(model),
             omegas: found.angular_frequencies,
             actuator,
             tip_deflection,
@@ -182,7 +182,7 @@ impl PlantModes {
                     slope: project(&c.slope_row),
                 })
                 .collect(),
-            gain_ratios: Vec::new(),
+            gain_ratios: gain_ratios(model),
             sensor_charges: model
                 .sensor_charge_rows
                 .iter()
@@ -378,6 +378,15 @@ impl PlantModes {
             }
         }
         Some((displacement, velocity))
+    }
+}
+
+/// The channels' `G_j / G` when some differs from 1 (empty otherwise).
+fn gain_ratios(model: &Model) -> Vec<f64> {
+    if model.channels.iter().all(|c| c.gain_ratio == 1.0) {
+        Vec::new()
+    } else {
+        model.channels.iter().map(|c| c.gain_ratio).collect()
     }
 }
 

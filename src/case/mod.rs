@@ -82,6 +82,8 @@ pub struct Case {
     /// The segments, their laminates and mesh, and the end supports (one segment of
     /// `[laminate]`, clamped–free, without `[[beam.segments]]`).
     pub layout: Layout,
+    /// `G_j / G` of each channel from a `control.gain` list (empty: every channel at `G`).
+    pub channel_gain_ratios: Vec<f64>,
     /// The controller (`[control]`; default: the law of the beam's theory, calibrated to
     /// 500 V).
     pub controller: Controller,
@@ -109,7 +111,12 @@ impl Case {
     /// of the assembly against [`Case::limits`].
     pub fn model(&self) -> Result<Model> {
         self.check(Work::Model)?;
-        Model::assemble(&self.layout, self.tip_mass, &self.attachments).map_err(|e| self.locate(e))
+        let mut model = Model::assemble(&self.layout, self.tip_mass, &self.attachments)
+            .map_err(|e| self.locate(e))?;
+        for (channel, ratio) in model.channels.iter_mut().zip(&self.channel_gain_ratios) {
+            channel.gain_ratio = *ratio;
+        }
+        Ok(model)
     }
 
     /// Refuses `work` on this case's mesh when its estimate exceeds [`Case::limits`].
@@ -181,6 +188,9 @@ impl Case {
         });
         if !self.attachments.is_empty() {
             resolved["attachments"] = serde_json::json!(self.attachments);
+        }
+        if !self.channel_gain_ratios.is_empty() {
+            resolved["channel_gain_ratios"] = serde_json::json!(self.channel_gain_ratios);
         }
         // The layout, unless it is the paper's (one segment of [laminate], clamped–free),
         // whose fingerprint stays what it was before segments existed.

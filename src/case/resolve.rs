@@ -5,7 +5,9 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::locate::blame_changed_mirror;
-use super::schema::{CaseInput, LaminateInput, MaterialInput, SegmentInput, TipMassInput};
+use super::schema::{
+    CaseInput, GainInput, LaminateInput, MaterialInput, SegmentInput, TipMassInput,
+};
 use super::{
     Case, OverrideLayer, DEFAULT_ELEMENTS, DEFAULT_VOLTAGE_LIMIT, MAX_CALIBRATED_ASPECT_RATIO,
     MAX_LINEAR_TIP_DEFLECTION_RATIO, MIN_BEAM_ASPECT_RATIO,
@@ -148,18 +150,33 @@ pub(super) fn resolve(
     let law = control
         .law
         .unwrap_or(ControlLaw::designed_for(input.beam.theory));
-    let voltage_limit = match (control.gain, control.voltage_limit, law) {
-        (None, None, ControlLaw::Timoshenko | ControlLaw::EulerBernoulli) => {
+    let voltage_limit = match (control.gain.is_some(), control.voltage_limit, law) {
+        (false, None, ControlLaw::Timoshenko | ControlLaw::EulerBernoulli) => {
             Some(DEFAULT_VOLTAGE_LIMIT)
         }
         (_, limit, _) => limit,
     };
-    let controller = Controller::new(
-        law,
-        control.gain,
-        voltage_limit,
-        control.saturate.unwrap_or(false),
-    )?;
+    let channel_count = layout.channel_groups()?.len();
+    let (gain, channel_gain_ratios) = resolve_gains(control.gain.as_ref(), channel_count)?;
+    match control.calibrate.as_deref() {
+        None | Some("common") => {}
+        Some("per-channel") => {
+            return Err(Error::invalid(
+                "control.calibrate",
+                "\"per-channel\" (each channel's own gain to reach the limit on its own \
+                 voltage) is a coupled search over m gains and is not built yet; \"common\" \
+                 (the default) calibrates one gain G for every channel so that the largest \
+                 peak over the channels equals the limit",
+            ))
+        }
+        Some(other) => {
+            return Err(Error::invalid(
+                "control.calibrate",
+                format!("unknown value `{other}`: \"common\" (the default) or \"per-channel\""),
+            ))
+        }
+    }
+    let controller = Controller::new(law, gain, voltage_limit, control.saturate.unwrap_or(false))?;
     let actuated = layout
         .segments
         .iter()
@@ -241,6 +258,7 @@ pub(super) fn resolve(
             elements,
         },
         layout,
+        channel_gain_ratios,
         aspect_ratio,
         tip_mass,
         attachments,
@@ -431,6 +449,43 @@ fn resolve_segments(
     };
     layout.validate()?;
     Ok(layout)
+}
+
+/// `control.gain` → the loop's gain `G` and each channel's `G_j / G` (empty: all at `G`).
+/// A list gives one gain per channel (numbered from x = 0); `G` is the largest.
+fn resolve_gains(input: Option<&GainInput>, channels: usize) -> Result<(Option<f64>, Vec<f64>)> {
+    match input {
+        None => Ok((None, Vec::new())),
+        Some(GainInput::One(g)) => Ok((Some(*g), Vec::new())),
+        Some(GainInput::Each(gains)) => {
+            if gains.len() != channels {
+                return Err(Error::invalid(
+                    "control.gain",
+                    format!(
+                        "gives {} gains; the beam has {channels} actuator channel{} (one gain \
+                         per channel from x = 0, or one number for all)",
+                        gains.len(),
+                        if channels == 1 { "" } else { "s" }
+                    ),
+                ));
+            }
+            for (j, g) in gains.iter().enumerate() {
+                if !(g.is_finite() && *g >= 0.0) {
+                    return Err(Error::invalid(
+                        format!("control.gain[{j}]"),
+                        format!("must be a finite number ≥ 0 (got {g})"),
+                    ));
+                }
+            }
+            let largest = gains.iter().copied().fold(0.0, f64::max);
+            let ratios = if largest > 0.0 && gains.iter().any(|g| *g != largest) {
+                gains.iter().map(|g| g / largest).collect()
+            } else {
+                Vec::new()
+            };
+            Ok((Some(largest), ratios))
+        }
+    }
 }
 
 /// `[[masses]]` and `[[springs]]`: positions as `position` (a fraction of `L`) or `x` (m).

@@ -65,11 +65,20 @@ pub(super) struct DampingInput {
 #[serde(deny_unknown_fields)]
 pub(super) struct ControlInput {
     pub(super) law: Option<ControlLaw>,
-    pub(super) gain: Option<f64>,
+    pub(super) gain: Option<GainInput>,
+    pub(super) calibrate: Option<String>,
     pub(super) voltage_limit: Option<f64>,
     pub(super) saturate: Option<bool>,
     pub(super) bandwidth: Option<f64>,
     pub(super) filter_order: Option<u8>,
+}
+
+/// `control.gain`: one number for every channel, or one per channel.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum GainInput {
+    One(f64),
+    Each(Vec<f64>),
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -168,7 +177,8 @@ pub(super) fn expected_in_words(message: &str) -> String {
         ("struct SegmentInput", "keys `laminate`, `fraction` (of L) or `length` (m), `elements`, `patch`"),
         ("struct TipMassInput", "keys `material` with `radius` or `radius_ratio`, or `mass`, `offset`, `rotary_inertia`"),
         ("struct MaterialInput", "keys `youngs_modulus`, `shear_modulus`, `density`, `d31`, `permittivity`"),
-        ("struct ControlInput", "keys `law`, `gain`, `voltage_limit`, `saturate`, `bandwidth`, `filter_order`"),
+        ("struct ControlInput", "keys `law`, `gain` (a number, or one per channel), `voltage_limit`, `calibrate`, `saturate`, `bandwidth`, `filter_order`"),
+        ("enum GainInput", "a number or an array of numbers"),
         ("struct InitialInput", "key `tip_deflection_ratio`"),
         ("struct SimulationInput", "keys `end_time`, `output_step`, `time_step`, `closed_loop`"),
     ];

@@ -42,6 +42,14 @@ pub fn describe_case(case: &CaseSummary) -> String {
 /// The controller line: law, gain or its calibration, clip, loop dynamics.
 pub fn describe_controller(case: &CaseSummary) -> String {
     let gain = match case.gain {
+        Gain::Fixed(g) if !case.channel_gain_ratios.is_empty() => format!(
+            "G = {} (channels from x = 0)",
+            case.channel_gain_ratios
+                .iter()
+                .map(|r| num(g * r))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
         Gain::Fixed(g) => format!("G = {}", num(g)),
         Gain::Calibrated { voltage_limit } => {
             format!("G calibrated to {} V peak", num(voltage_limit))

@@ -145,12 +145,25 @@ pub struct CaseSummary {
 /// Section properties with the beam length that the sensor capacitances need.
 #[derive(Debug, Clone, Serialize)]
 pub struct SectionProperties {
-    /// The section (eqs. 8–9, 14, 20).
+    /// The section (eqs. 8–9, 14, 20): of `[laminate]`, or of the first segment's laminate.
     pub section: Section,
+    /// A segmented beam's laminates, each once in the order the segments first use them
+    /// (omitted for a uniform beam).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub laminates: Vec<NamedSection>,
     /// Length `L` (m).
     pub length: f64,
     /// Capacitance `C_s = ε33 b L / t_s` of each sensor layer (F).
     pub sensor_capacitances: Vec<f64>,
+}
+
+/// One named laminate's section.
+#[derive(Debug, Clone, Serialize)]
+pub struct NamedSection {
+    /// Its name (`laminate` for `[laminate]`, else the `[laminates.NAME]`).
+    pub name: String,
+    /// Its section.
+    pub section: Section,
 }
 
 /// A mode shape at the nodes, clamp included.
@@ -294,8 +307,20 @@ impl Case {
     /// Section properties (eqs. 8–9, 14, 20) and the sensors' capacitances.
     pub fn section_properties(&self) -> Described<SectionProperties> {
         let length = self.beam.length;
+        let mut laminates: Vec<NamedSection> = Vec::new();
+        if self.layout.segments.len() > 1 {
+            for segment in &self.layout.segments {
+                if !laminates.iter().any(|l| l.name == segment.laminate) {
+                    laminates.push(NamedSection {
+                        name: segment.laminate.clone(),
+                        section: segment.section.clone(),
+                    });
+                }
+            }
+        }
         let result = SectionProperties {
             section: self.section.clone(),
+            laminates,
             length,
             sensor_capacitances: self
                 .section

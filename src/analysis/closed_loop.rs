@@ -31,6 +31,12 @@
 //! - **dense** ([`Route::Dense`]): faer's real nonsymmetric eigen-decomposition of `A`,
 //!   O(N³) per gain, eigenvalue errors bounded to first order by `4 κ η` — the check of the
 //!   structured route.
+//!
+//! A beam of several actuator channels ([`crate::model::Channel`]) has decentralised
+//! feedback `V_j = −G_j J1_j (r_j · Δ′)`: the damping block is `Σ_j g_j b_j s_jᵀ` of rank m
+//! ([`ClosedLoop::channels`]), and the loop always takes the dense route
+//! ([`Route::for_channels`]): the secular equation above is that of a rank-one feedback.
+//! With every channel collocated the loop is dissipative, `dF/dt = −Σ_j g_j (b_j·z₂)²`.
 
 use faer::linalg::solvers::DenseSolveCore;
 use faer::{c64, Mat};

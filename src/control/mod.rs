@@ -20,6 +20,11 @@
 //! `W′(L) = −φ(L) + γ(L)` (γ the last element's shear strain): `C` is not symmetric and the
 //! loop may be unstable (the paper's Figure 5).
 //!
+//! On a beam of several patches ([`crate::model::Channel`]) each channel feeds back its own
+//! patch's difference, `V_j = −G_j J1_j d/dt[φ(x_e) − φ(x_s)]` (21b) or
+//! `V_j = +G_j J1_j d/dt[W′(x_e) − W′(x_s)]` (21a) ([`ControlLaw::channel_feedback_row`]);
+//! for the paper's beam, one patch over `[0, L]` on a cantilever, these are the tip laws.
+//!
 //! The calibration of the gain to a voltage limit is in [`calibration`].
 
 pub mod calibration;

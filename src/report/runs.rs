@@ -69,6 +69,9 @@ pub fn describe_controller(case: &CaseSummary) -> String {
 
 /// `smartbeam section`.
 pub fn section_text(run: &Described<SectionProperties>) -> String {
+    if !run.laminates.is_empty() {
+        return laminates_text(run);
+    }
     let s = &run.section;
     let mut t = Table::new(describe_case(&run.case), &["property", "value", "unit"]);
     let mut add = |name: &str, value: f64, unit: &str| {
@@ -104,6 +107,43 @@ pub fn section_text(run: &Described<SectionProperties>) -> String {
         text.push_str(&t.render());
     }
     text
+}
+
+/// `smartbeam section` of a segmented beam: one column per laminate.
+fn laminates_text(run: &Described<SectionProperties>) -> String {
+    let mut header = vec!["property".to_string()];
+    header.extend(run.laminates.iter().map(|l| l.name.clone()));
+    header.push("unit".into());
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut t = Table::new(describe_case(&run.case), &header);
+    let rows: [(&str, fn(&crate::laminate::Section) -> f64, &str); 7] = [
+        ("thickness h", |s| s.thickness, "m"),
+        ("width b", |s| s.width, "m"),
+        ("I1 (mass per length)", |s| s.mass_per_length, "kg/m"),
+        ("I3 (rotary inertia)", |s| s.rotary_inertia, "kg m"),
+        ("EI (bending stiffness)", |s| s.bending_stiffness, "N m^2"),
+        ("kGA (shear stiffness)", |s| s.shear_stiffness, "N"),
+        (
+            "J1 (actuation moment per volt)",
+            |s| s.actuation_coefficient,
+            "N m/V",
+        ),
+    ];
+    for (name, value, unit) in rows {
+        let mut row = vec![name.to_string()];
+        row.extend(run.laminates.iter().map(|l| num(value(&l.section))));
+        row.push(unit.into());
+        t.row(row);
+    }
+    let mut row = vec!["sensor layers".to_string()];
+    row.extend(
+        run.laminates
+            .iter()
+            .map(|l| l.section.sensors.len().to_string()),
+    );
+    row.push(String::new());
+    t.row(row);
+    t.render()
 }
 
 /// `smartbeam static`.

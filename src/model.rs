@@ -435,6 +435,13 @@ pub struct Model {
     /// Euler–Bernoulli it equals `−φ(L)`; for Timoshenko it differs by the last element's
     /// shear strain.
     pub tip_slope_row: Vec<f64>,
+    /// Where the closed-loop response starts and settles (m): the initial state is the
+    /// static shape under a force there, scaled to `W(x_r, 0) = ratio · L`, and the
+    /// settling time is that of `W(x_r, t)`. `L` (the tip, the paper's) unless
+    /// `initial.position` moves it ([`Model::with_reference`]).
+    pub reference_position: f64,
+    /// The row of `W(x_r)` (m): [`Model::tip_deflection_row`] for the tip.
+    pub reference_deflection_row: Vec<f64>,
     /// The first channel's sensor charge rows (C), eq. 14 ([`Channel::sensor_charge_rows`]).
     pub sensor_charge_rows: Vec<Vec<f64>>,
     /// The first channel's sensor capacitances (F).
@@ -609,10 +616,33 @@ impl Model {
             attachments: attachments.clone(),
             mass,
             stiffness,
+            reference_position: length,
+            reference_deflection_row: tip_deflection_row.clone(),
             tip_deflection_row,
             tip_rotation_row,
             tip_slope_row,
         })
+    }
+
+    /// This model with the response's reference point at `x` (m, `0 < x ≤ L`): its
+    /// initial deflection there and its settling measured there (a beam whose tip a
+    /// support holds). Key `initial.position`.
+    pub fn with_reference(mut self, x: f64) -> Result<Model> {
+        if !(x.is_finite() && x > 0.0 && x <= self.length * (1.0 + 4.0 * f64::EPSILON)) {
+            return Err(Error::invalid(
+                "initial.position",
+                format!("must lie on the beam, 0 < x ≤ L (got {x:e} m)"),
+            ));
+        }
+        self.reference_deflection_row = self.deflection_row_at(x);
+        self.reference_position = x.min(self.length);
+        if self.reference_deflection_row.iter().all(|c| *c == 0.0) {
+            return Err(Error::invalid(
+                "initial.position",
+                "is a point whose deflection a support holds at zero; choose another point",
+            ));
+        }
+        Ok(self)
     }
 
     /// Number of rigid-body modes the supports and grounded springs leave free (0, 1 or

@@ -134,8 +134,12 @@ pub struct CaseSummary {
     pub tip_mass: Option<TipMass>,
     /// Point masses and grounded springs along the beam.
     pub attachments: Attachments,
-    /// The initial tip deflection `W(L,0)/L`.
+    /// The initial tip deflection `W(L,0)/L` (at `initial_position` when given).
     pub initial_tip_deflection_ratio: f64,
+    /// `initial.position`: where the response starts and settles, as a fraction of `L`
+    /// (omitted: the tip).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_position: Option<f64>,
     /// The loop's regularisations (none: the paper's ideal loop).
     pub dynamics: LoopDynamics,
     /// The fingerprint of the resolved case ([`Case::fingerprint`]).
@@ -291,6 +295,7 @@ impl Case {
             tip_mass: self.tip_mass,
             attachments: self.attachments.clone(),
             initial_tip_deflection_ratio: self.response.tip_deflection_ratio,
+            initial_position: self.initial_position,
             dynamics: self.response.dynamics,
             fingerprint: self.fingerprint(),
         }

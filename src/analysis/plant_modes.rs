@@ -71,6 +71,9 @@ pub struct PlantModes {
     pub actuator: Vec<f64>,
     /// `Φᵀ c_W`, the tip-deflection row (N).
     pub tip_deflection: Vec<f64>,
+    /// `Φᵀ` of the reference point's deflection row ([`Model::reference_deflection_row`]):
+    /// the tip deflection's unless `initial.position` moves it (N).
+    pub reference_deflection: Vec<f64>,
     /// `Φᵀ c_φ`, the tip-rotation row (N).
     pub tip_rotation: Vec<f64>,
     /// `Φᵀ c_W′`, the tip-slope row (N).
@@ -116,6 +119,10 @@ impl PlantModes {
         for c in model.channels.iter().skip(1) {
             rows.extend([&c.actuator[..], &c.rotation_row[..], &c.slope_row[..]]);
         }
+        let moved = model.reference_deflection_row != model.tip_deflection_row;
+        if moved {
+            rows.push(&model.reference_deflection_row);
+        }
         let found = modal_projections(model, &rows)?;
         let mut projections = found.projections.into_iter();
         let mut next = || projections.next().expect("one projection per row");
@@ -136,7 +143,13 @@ impl PlantModes {
                 slope: next(),
             })
             .collect();
+        let reference_deflection = if moved {
+            next()
+        } else {
+            tip_deflection.clone()
+        };
         Ok(PlantModes {
+            reference_deflection,
             other_channels,
             gain_ratios: gain_ratios(model),
             omegas: found.angular_frequencies,
@@ -167,6 +180,7 @@ impl PlantModes {
             omegas: plant.angular_frequencies,
             actuator: project(&model.actuator),
             tip_deflection: project(&model.tip_deflection_row),
+            reference_deflection: project(&model.reference_deflection_row),
             channel_rotation: rotation.map_or_else(|| tip_rotation.clone(), |r| project(&r)),
             channel_slope: slope.map_or_else(|| tip_slope.clone(), |r| project(&r)),
             tip_rotation,
@@ -229,6 +243,7 @@ impl PlantModes {
                 &mut self.omegas,
                 &mut self.actuator,
                 &mut self.tip_deflection,
+                &mut self.reference_deflection,
                 &mut self.tip_rotation,
                 &mut self.tip_slope,
                 &mut self.channel_rotation,
@@ -311,17 +326,18 @@ impl PlantModes {
     }
 
     /// The paper's initial state in scaled modal coordinates, `z₀ = [Ω q₀; 0]`, with
-    /// `W(L, 0) = ratio · length` (see the module documentation).
+    /// `W(L, 0) = ratio · length` (see the module documentation); at the reference point
+    /// ([`Model::reference_position`]) instead of the tip when it was moved.
     pub fn initial_state(&self, ratio: f64, length: f64) -> Vec<f64> {
         let unit: Vec<f64> = self
-            .tip_deflection
+            .reference_deflection
             .iter()
             .zip(&self.omegas)
             .map(|(c, w)| c / (w * w))
             .collect();
         let tip: f64 = unit
             .iter()
-            .zip(&self.tip_deflection)
+            .zip(&self.reference_deflection)
             .map(|(q, c)| q * c)
             .sum();
         let scale = ratio * length / tip;

@@ -84,6 +84,9 @@ pub struct Case {
     pub layout: Layout,
     /// `G_j / G` of each channel from a `control.gain` list (empty: every channel at `G`).
     pub channel_gain_ratios: Vec<f64>,
+    /// `initial.position`: the response's reference point as a fraction of `L` (`None`:
+    /// the tip), [`Model::with_reference`].
+    pub initial_position: Option<f64>,
     /// The controller (`[control]`; default: the law of the beam's theory, calibrated to
     /// 500 V).
     pub controller: Controller,
@@ -116,7 +119,12 @@ impl Case {
         for (channel, ratio) in model.channels.iter_mut().zip(&self.channel_gain_ratios) {
             channel.gain_ratio = *ratio;
         }
-        Ok(model)
+        match self.initial_position {
+            Some(s) => model
+                .with_reference(s * self.beam.length)
+                .map_err(|e| self.locate(e)),
+            None => Ok(model),
+        }
     }
 
     /// Refuses `work` on this case's mesh when its estimate exceeds [`Case::limits`].
@@ -188,6 +196,9 @@ impl Case {
         });
         if !self.attachments.is_empty() {
             resolved["attachments"] = serde_json::json!(self.attachments);
+        }
+        if let Some(position) = self.initial_position {
+            resolved["initial_position"] = serde_json::json!(position);
         }
         if !self.channel_gain_ratios.is_empty() {
             resolved["channel_gain_ratios"] = serde_json::json!(self.channel_gain_ratios);

@@ -259,6 +259,15 @@ pub(super) fn resolve(
         },
         layout,
         channel_gain_ratios,
+        initial_position: match input.initial.position {
+            Some(p) if !(p.is_finite() && p > 0.0 && p <= 1.0) => {
+                return Err(Error::invalid(
+                    "initial.position",
+                    format!("must be a fraction of L, 0 < position ≤ 1 (got {p})"),
+                ))
+            }
+            other => other,
+        },
         aspect_ratio,
         tip_mass,
         attachments,

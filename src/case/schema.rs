@@ -85,6 +85,7 @@ pub(super) enum GainInput {
 #[serde(deny_unknown_fields)]
 pub(super) struct InitialInput {
     pub(super) tip_deflection_ratio: Option<f64>,
+    pub(super) position: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -179,7 +180,7 @@ pub(super) fn expected_in_words(message: &str) -> String {
         ("struct MaterialInput", "keys `youngs_modulus`, `shear_modulus`, `density`, `d31`, `permittivity`"),
         ("struct ControlInput", "keys `law`, `gain` (a number, or one per channel), `voltage_limit`, `calibrate`, `saturate`, `bandwidth`, `filter_order`"),
         ("enum GainInput", "a number or an array of numbers"),
-        ("struct InitialInput", "key `tip_deflection_ratio`"),
+        ("struct InitialInput", "keys `tip_deflection_ratio`, `position`"),
         ("struct SimulationInput", "keys `end_time`, `output_step`, `time_step`, `closed_loop`"),
     ];
     let mut out = message.to_string();

@@ -306,11 +306,11 @@ pub fn simulation_text(run: &Described<Simulation>) -> String {
     }
     add("  at t", num(sim.peak_voltage_time), "s");
     add("  searched on [0, T], T", num(sim.peak_window), "s");
-    add(
-        "initial tip deflection W(L,0)",
-        num(sim.initial_tip_deflection),
-        "m",
-    );
+    let initial = match run.case.initial_position {
+        Some(s) => format!("initial deflection W({} L, 0)", num(s)),
+        None => "initial tip deflection W(L,0)".into(),
+    };
+    add(&initial, num(sim.initial_tip_deflection), "m");
     add(
         "2 % settling time",
         settling_words(sim),

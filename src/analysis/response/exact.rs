@@ -88,7 +88,8 @@ fn response_of(plant: &Plant, closed: ClosedLoop) -> Result<ExactResponse> {
             ),
         });
     }
-    let tip = closed.displacement_output(&plant.modes.tip_deflection);
+    // The settling signal: W at the reference point (the tip, unless initial.position).
+    let tip = closed.displacement_output(&plant.modes.reference_deflection);
     let initial_tip_deflection = tip.iter().zip(&plant.z0).map(|(h, z)| h * z).sum();
     let (tip_deflection, voltage, channel_voltages) = if closed.channels.is_empty() {
         let mut outputs = closed.outputs(&[&tip, &closed.voltage_output()], &coordinates);

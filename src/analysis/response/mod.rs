@@ -84,13 +84,14 @@ impl<'a> Plant<'a> {
         } else {
             std::borrow::Cow::Owned(modes.into_owned().with_dynamics(&options.dynamics)?)
         };
-        if model.tip_deflection_row.iter().all(|c| *c == 0.0) {
+        if model.reference_deflection_row.iter().all(|c| *c == 0.0) {
             return Err(Error::invalid(
                 "beam.right",
                 format!(
                     "the response starts from the paper's initial condition, a tip deflection \
-                     W(L, 0) = ratio · L, which right = {} holds at zero (`stability` with a \
-                     fixed control.gain needs no initial condition)",
+                     W(L, 0) = ratio · L, which right = {} holds at zero: give \
+                     initial.position (a fraction of L) to start from the static shape under a \
+                     force there and to measure the settling there",
                     model.layout.right
                 ),
             ));

@@ -42,6 +42,13 @@ pub(super) fn simulate_saturated(
     options: &ResponseOptions,
     mut sink: Option<&mut dyn HistorySink>,
 ) -> Result<Simulation> {
+    if model.reference_deflection_row != model.tip_deflection_row {
+        return Err(Error::invalid(
+            "initial.position",
+            "the saturated (Newmark) simulation starts from the tip deflection; remove \
+             initial.position or the saturation",
+        ));
+    }
     if model.channels.len() > 1 {
         return Err(Error::invalid(
             "control.saturate",

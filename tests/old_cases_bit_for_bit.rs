@@ -29,6 +29,7 @@ fn same(what: &str, ours: f64, before: f64) {
         (ours - before).abs() <= 1e-12 * before.abs(),
         "{what}: {ours:e} vs {before:e}"
     );
+    #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx512f") {
         assert!(exact, "{what}: {ours:e} vs {before:e} (bits)");
     }

@@ -6,6 +6,9 @@
 //! (the Friedman–Kosmatka element's shear strain is constant per element), with the
 //! Richardson extrapolation of the leading term landing on the exact value.
 
+// Index loops over the modes mirror the tables they check.
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::{log_log_slope, rel};

@@ -58,7 +58,7 @@ pub fn modal(model: &Model, shapes: usize) -> Result<ModalResult> {
     let mut result = modal_of(model, shapes, shifted.as_ref(), shift)?;
     for k in 0..rigid.min(result.angular_frequencies.len()) {
         let omega = result.angular_frequencies[k];
-        if !(omega * omega <= 1e-6 * shift) {
+        if omega.is_nan() || omega * omega > 1e-6 * shift {
             return Err(Error::Numerical {
                 stage: "modal analysis (shifted, rigid-body modes)",
                 detail: format!(

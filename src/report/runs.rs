@@ -116,7 +116,8 @@ fn laminates_text(run: &Described<SectionProperties>) -> String {
     header.push("unit".into());
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let mut t = Table::new(describe_case(&run.case), &header);
-    let rows: [(&str, fn(&crate::laminate::Section) -> f64, &str); 7] = [
+    type Property = fn(&crate::laminate::Section) -> f64;
+    let rows: [(&str, Property, &str); 7] = [
         ("thickness h", |s| s.thickness, "m"),
         ("width b", |s| s.width, "m"),
         ("I1 (mass per length)", |s| s.mass_per_length, "kg/m"),

@@ -568,6 +568,7 @@ fn statics(io: &mut Io, case: &Case, load: StaticLoad) -> Result<u8> {
         Error::Invalid { key, rule } if key.starts_with("voltage") => {
             Error::invalid(key.replacen("voltage", "--voltage", 1), rule)
         }
+        Error::Invalid { key, rule } if key == "tip_load" => Error::invalid("--tip-load", rule),
         Error::Invalid { key, rule } if key.starts_with("load.") => {
             Error::invalid(format!("--load {}", &key[5..]), rule)
         }
@@ -593,6 +594,7 @@ fn voltage_load(case: &Case, spec: &str) -> Result<StaticLoad> {
     }
     let model = case.model()?;
     let mut voltages = vec![0.0; model.channels.len()];
+    let mut given = std::collections::BTreeSet::new();
     for item in spec.split(',') {
         let Some((channel, value)) = item.split_once('=') else {
             return Err(Error::invalid(
@@ -627,6 +629,16 @@ fn voltage_load(case: &Case, spec: &str) -> Result<StaticLoad> {
                     )
                 })?,
         };
+        if !given.insert(index) {
+            return Err(Error::invalid(
+                "--voltage",
+                format!(
+                    "channel {} ({}) is given twice",
+                    index + 1,
+                    model.channels[index].name
+                ),
+            ));
+        }
         voltages[index] = number(value, &format!("--voltage {channel}"))?;
     }
     Ok(StaticLoad::ChannelVoltages(voltages))
@@ -643,7 +655,15 @@ fn point_load(case: &Case, spec: &str) -> Result<StaticLoad> {
                 format!("`{item}` is not KEY=NUMBER (keys x, position, P)"),
             )
         })?;
+        let twice = |what: &str| {
+            Error::invalid(
+                "--load",
+                format!("{what} is given twice (x=X or position=S, once, and P=F once)"),
+            )
+        };
         match key.trim() {
+            "x" | "position" if x.is_some() => return Err(twice("the position")),
+            "P" if force.is_some() => return Err(twice("the force")),
             "x" => x = Some(value),
             "position" => x = Some(value * case.beam.length),
             "P" => force = Some(value),
@@ -716,10 +736,11 @@ fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> 
         Some(dir) => {
             // Refuse a bad model or a run over budget before the directory is made.
             case.check(case.closed_loop_work())?;
-            case.model()?;
+            // The history's sensors are the first channel's (the model's sensor rows).
+            let sensors = case.model()?.sensor_charge_rows.len();
             Some(ResponseWriter::create(
                 dir,
-                case.section.sensors.len(),
+                sensors,
                 io.limits.output_bytes,
             )?)
         }

@@ -138,6 +138,10 @@ impl Attachments {
     }
 }
 
+/// Largest accepted ratio of the longest to the shortest element of a segmented mesh
+/// ([`Layout::validate`]).
+pub const MAX_ELEMENT_LENGTH_RATIO: f64 = 100.0;
+
 /// The beam as modelled: theory, length and mesh of a uniform beam (one segment).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Beam {
@@ -337,6 +341,24 @@ impl Layout {
             require_positive(&lam("bending_stiffness"), s.section.bending_stiffness)?;
             require_positive(&lam("shear_stiffness"), s.section.shear_stiffness)?;
             require_positive(&lam("mass_per_length"), s.section.mass_per_length)?;
+        }
+        // Element lengths that differ too much make K ill-conditioned (element stiffness
+        // ∝ EI/h³): a ratio of 5e3 moved the first frequency by 4e-3 and flipped a static
+        // slope at 2e4, with no solver failing. Refuse it.
+        let lengths = self.segments.iter().map(|s| s.length / s.elements as f64);
+        let (shortest, longest) =
+            lengths.fold((f64::INFINITY, 0.0f64), |(a, b), h| (a.min(h), b.max(h)));
+        if longest > MAX_ELEMENT_LENGTH_RATIO * shortest {
+            return Err(Error::invalid(
+                "beam.segments",
+                format!(
+                    "the elements' lengths differ by a factor {:.3e} (from {shortest:.3e} m to \
+                     {longest:.3e} m), above {MAX_ELEMENT_LENGTH_RATIO}: the stiffness matrix \
+                     would be too ill-conditioned to trust; give the short segments fewer \
+                     elements or the long ones more",
+                    longest / shortest
+                ),
+            ));
         }
         self.channel_groups().map(|_| ())
     }

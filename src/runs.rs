@@ -407,10 +407,16 @@ impl Case {
                  material, or apply a tip load",
             ));
         }
-        Ok(self.described(
-            "ok",
-            solve_static(&model, load).map_err(|e| self.locate(e))?,
-        ))
+        // Errors about the load itself name the load (the CLI's flags), not the case file.
+        let result = solve_static(&model, load).map_err(|e| match &e {
+            Error::Invalid { key, .. }
+                if key.starts_with("voltage") || key.starts_with("load.") || key == "tip_load" =>
+            {
+                e
+            }
+            _ => self.locate(e),
+        })?;
+        Ok(self.described("ok", result))
     }
 
     /// The closed-loop response from the paper's initial condition, its histories kept

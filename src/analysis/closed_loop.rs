@@ -289,7 +289,8 @@ impl Stability {
             Verdict::Marginal => "marginally stable (some mode never decays)".into(),
             Verdict::Unstable => format!("UNSTABLE ({} growing modes)", self.growing_modes.len()),
             Verdict::Undecided => format!(
-                "undecided: {} eigenvalues have |Re lambda| within their error bound",
+                "undecided: {} eigenvalues have |Re lambda| within their error bound (or, \
+                 under collocated feedback, at the round-off level of a mode's coupling)",
                 self.undecided_modes
             ),
         }
@@ -796,6 +797,19 @@ impl ClosedLoop {
         h
     }
 
+    /// The largest rate the feedback can impose, `max_j g_j ‖b_j‖ ‖s_j‖` (1/s).
+    fn feedback_rate(&self) -> f64 {
+        let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if self.channels.is_empty() {
+            let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
+            return g * norm(&self.modal_actuator) * norm(&self.modal_feedback);
+        }
+        self.channels
+            .iter()
+            .map(|c| c.damping() * norm(&c.modal_actuator) * norm(&c.modal_feedback))
+            .fold(0.0, f64::max)
+    }
+
     /// The modal actuator vectors `b_j` of every channel (one for a loop of one channel).
     pub fn channel_actuators(&self) -> Vec<&[f64]> {
         if self.channels.is_empty() {
@@ -1249,7 +1263,20 @@ impl ClosedLoop {
         });
         let eigenvalues: Vec<[f64; 2]> = order.iter().map(|&k| [key(k).re, key(k).im]).collect();
         let error_bounds: Vec<f64> = order.iter().map(|&k| self.error_bounds[k]).collect();
-        let signs: Vec<Sign> = order.iter().map(|&k| self.signs[k]).collect();
+        let mut signs: Vec<Sign> = order.iter().map(|&k| self.signs[k]).collect();
+        // A dissipative loop with a mode coupled to the feedback only at the round-off
+        // level (|bₖ| ≤ OBSERVABILITY_TOLERANCE ‖b‖, e.g. a mode a symmetric layout cannot
+        // see): its certified Re λ < 0 holds for the computed data only; the exact beam's may
+        // be 0. Such an eigenvalue, |Re λ| ≤ OBSERVABILITY_TOLERANCE² × the largest feedback
+        // rate, cannot tell decay from none: undecided.
+        if self.basis == VerdictBasis::Structure && !self.every_mode_damped() {
+            let floor = OBSERVABILITY_TOLERANCE * OBSERVABILITY_TOLERANCE * self.feedback_rate();
+            for (sign, l) in signs.iter_mut().zip(&eigenvalues) {
+                if *sign == Sign::Negative && l[0].abs() <= floor {
+                    *sign = Sign::Undecided;
+                }
+            }
+        }
         let describe = |l: &c64| LeastDamped {
             frequency_hz: l.im.abs() / (2.0 * std::f64::consts::PI),
             damping_ratio: -l.re / l.norm(),

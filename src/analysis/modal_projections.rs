@@ -359,8 +359,9 @@ fn sparse_rows(rows: &[&[f64]]) -> Vec<Vec<(usize, f64)>> {
         .collect()
 }
 
-/// The projections `rows[r] · x` with the sign convention of `modal()` applied to `x`: tip
-/// deflection (DOF `n − 2`) ≥ 0, or, when it is negligible, the largest-magnitude entry
+/// The projections `rows[r] · x` with a fixed sign convention for `x`: DOF `n − 2` (the
+/// tip deflection of a cantilever; another DOF for other supports, where the convention
+/// is only a convention) ≥ 0, or, when it is negligible, the largest-magnitude entry
 /// positive. Flipping the sign of a dot is exact, so this equals flipping `x` first.
 fn signed_projections(rows: &[Vec<(usize, f64)>], x: &[f64]) -> Vec<f64> {
     let n = x.len();

@@ -149,6 +149,7 @@ pub fn build(
     ratio: f64,
     coordinates: Coordinates,
 ) -> Result<StateSpace> {
+    crate::analysis::response::require_free_reference(model)?;
     if model.channels.len() > 1 {
         return Err(Error::invalid(
             "beam.segments",

@@ -137,6 +137,31 @@ pub fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
             }
         }
     }
+    if matches!(load, StaticLoad::TipLoad(_) | StaticLoad::PointLoad { .. })
+        && load_vector(
+            model,
+            &StaticLoad::PointLoad {
+                x: point(model, load),
+                force: 1.0,
+            },
+        )
+        .iter()
+        .all(|f| *f == 0.0)
+    {
+        let key = if matches!(load, StaticLoad::TipLoad(_)) {
+            "tip_load"
+        } else {
+            "load.x"
+        };
+        return Err(Error::invalid(
+            key,
+            format!(
+                "the load acts at x = {:e} m, which a support holds: it goes into the support \
+                 and moves nothing",
+                point(model, load)
+            ),
+        ));
+    }
     let rigid = model.rigid_body_modes();
     if rigid > 0 {
         return Err(Error::invalid(
@@ -152,6 +177,14 @@ pub fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// Where a mechanical load acts (m): the tip for a tip load.
+fn point(model: &Model, load: &StaticLoad) -> f64 {
+    match load {
+        StaticLoad::PointLoad { x, .. } => *x,
+        _ => model.length,
+    }
 }
 
 /// The channels' names, for messages.

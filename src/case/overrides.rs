@@ -3,6 +3,17 @@
 
 use super::OverrideLayer;
 
+/// Alternatives in the tables of an array (`beam.segments[i].`, ...): setting one key of
+/// a pair removes the other from the same table.
+const INDEXED_ALTERNATIVES: &[(&str, &[(&str, &str)])] = &[
+    (
+        "beam.segments[",
+        &[("fraction", "length"), ("length", "fraction")],
+    ),
+    ("masses[", &[("position", "x"), ("x", "position")]),
+    ("springs[", &[("position", "x"), ("x", "position")]),
+];
+
 /// Alternatives: setting the key on the left removes the keys on the right.
 const ALTERNATIVES: &[(&str, &[&str])] = &[
     ("beam.length", &["beam.aspect_ratio"]),
@@ -214,26 +225,43 @@ fn apply_layer(
         Some(p) => p.value.as_ref().and_then(|v| v.as_bool()).unwrap_or(false),
         None => saturates(doc),
     };
-    let mut removals: Vec<&str> = Vec::new();
+    let mut removals: Vec<String> = Vec::new();
     for p in parsed.iter().filter(|p| p.value.is_some()) {
         let is_none_law =
             p.path == "control.law" && p.value.as_ref().and_then(|v| v.as_str()) == Some("none");
         if is_none_law {
             // `control.law=none` takes no gain: drop the gain settings below it.
-            removals.extend(["control.gain", "control.voltage_limit", "control.saturate"]);
+            removals.extend(
+                ["control.gain", "control.voltage_limit", "control.saturate"].map(String::from),
+            );
         }
         match p.path.as_str() {
-            "control.gain" if !saturated => removals.push("control.voltage_limit"),
-            "control.voltage_limit" if !saturated => removals.push("control.gain"),
+            "control.gain" if !saturated => removals.push("control.voltage_limit".into()),
+            "control.voltage_limit" if !saturated => removals.push("control.gain".into()),
             _ => {}
         }
         if let Some((_, others)) = ALTERNATIVES.iter().find(|(k, _)| *k == p.path) {
-            removals.extend(others.iter().copied());
+            removals.extend(others.iter().map(|o| o.to_string()));
+        }
+        // Alternatives inside array tables: a segment's `fraction` ↔ `length`, a mass's or
+        // spring's `position` ↔ `x`.
+        for (table, pairs) in INDEXED_ALTERNATIVES {
+            let Some(rest) = p.path.strip_prefix(table) else {
+                continue;
+            };
+            let Some((index, key)) = rest.split_once("].") else {
+                continue;
+            };
+            for (a, b) in pairs.iter() {
+                if key == *a {
+                    removals.push(format!("{table}{index}].{b}"));
+                }
+            }
         }
     }
-    for key in removals {
+    for key in &removals {
         if !in_layer(key) {
-            let segs = parse_path(key).expect("valid built-in path");
+            let Ok(segs) = parse_path(key) else { continue };
             // The alternative may be absent: nothing to remove then.
             let _ = set_path(doc.as_table_mut(), &segs, None);
         }

@@ -341,6 +341,10 @@ fn unknown_laminate(i: usize, name: &str, named: &BTreeMap<String, (Laminate, Se
     )
 }
 
+/// The most elements one segment may ask for (their sum then cannot overflow; the
+/// resource budget refuses far fewer).
+const MAX_SEGMENT_ELEMENTS: usize = 1 << 32;
+
 /// `[[beam.segments]]` → the layout: each segment's laminate, its length (`fraction` of
 /// `L` or `length` in m; at most one segment without either takes the rest of `L`), its
 /// elements and patch.
@@ -411,6 +415,16 @@ fn resolve_segments(
         };
         if s.elements == 0 {
             return Err(Error::invalid(key("elements"), "must be at least 1"));
+        }
+        if s.elements > MAX_SEGMENT_ELEMENTS {
+            return Err(Error::invalid(
+                key("elements"),
+                format!(
+                    "{} elements is beyond any mesh this program can hold (at most \
+                     {MAX_SEGMENT_ELEMENTS})",
+                    s.elements
+                ),
+            ));
         }
         segments.push(Segment {
             laminate: name,

@@ -41,13 +41,43 @@ use crate::error::{Error, Result};
 use crate::linalg;
 use crate::model::Model;
 
-/// The paper's initial state `(Δ₀, Δ′₀ = 0)`: the tip-load static shape with
-/// `W(L,0) = ratio · L`.
+/// The paper's initial state `(Δ₀, Δ′₀ = 0)`: the static shape under a force at the
+/// reference point ([`Model::reference_position`], the tip unless moved) with
+/// `W(x_r, 0) = ratio · L`.
 pub fn initial_state(model: &Model, ratio: f64) -> Result<(Vec<f64>, Vec<f64>)> {
-    let unit = solve_static(model, StaticLoad::TipLoad(1.0))?;
-    let scale = ratio * model.length / unit.tip_deflection;
+    require_free_reference(model)?;
+    let at_tip = model.reference_deflection_row == model.tip_deflection_row;
+    let load = if at_tip {
+        StaticLoad::TipLoad(1.0)
+    } else {
+        StaticLoad::PointLoad {
+            x: model.reference_position,
+            force: 1.0,
+        }
+    };
+    let unit = solve_static(model, load)?;
+    let at = crate::model::dot(&model.reference_deflection_row, &unit.displacements);
+    let scale = ratio * model.length / if at_tip { unit.tip_deflection } else { at };
     let displacement: Vec<f64> = unit.displacements.iter().map(|d| d * scale).collect();
     Ok((displacement, vec![0.0; model.dofs()]))
+}
+
+/// Refuses a response from a reference point a support holds (the paper's tip deflection
+/// on a beam whose right end is pinned or clamped, without `initial.position`).
+pub(crate) fn require_free_reference(model: &Model) -> Result<()> {
+    if model.reference_deflection_row.iter().all(|c| *c == 0.0) {
+        return Err(Error::invalid(
+            "beam.right",
+            format!(
+                "the response starts from the paper's initial condition, a tip deflection \
+                 W(L, 0) = ratio · L, which right = {} holds at zero: give \
+                 initial.position (a fraction of L) to start from the static shape under a \
+                 force there and to measure the settling there",
+                model.layout.right
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Period of the first plant mode (s).
@@ -84,18 +114,7 @@ impl<'a> Plant<'a> {
         } else {
             std::borrow::Cow::Owned(modes.into_owned().with_dynamics(&options.dynamics)?)
         };
-        if model.reference_deflection_row.iter().all(|c| *c == 0.0) {
-            return Err(Error::invalid(
-                "beam.right",
-                format!(
-                    "the response starts from the paper's initial condition, a tip deflection \
-                     W(L, 0) = ratio · L, which right = {} holds at zero: give \
-                     initial.position (a fraction of L) to start from the static shape under a \
-                     force there and to measure the settling there",
-                    model.layout.right
-                ),
-            ));
-        }
+        require_free_reference(model)?;
         let z0 = modes.initial_state(options.tip_deflection_ratio, model.length);
         Ok(Plant {
             modes,

@@ -137,6 +137,20 @@ pub fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
             }
         }
     }
+    let rigid = model.rigid_body_modes();
+    if rigid > 0 {
+        return Err(Error::invalid(
+            "beam",
+            format!(
+                "the beam is a mechanism: supports left = {}, right = {} and the grounded \
+                 springs leave {rigid} rigid-body motion{} free, so a static load has no \
+                 unique solution; hold the beam with a support or a grounded spring",
+                model.layout.left,
+                model.layout.right,
+                if rigid == 1 { "" } else { "s" }
+            ),
+        ));
+    }
     if matches!(load, StaticLoad::TipLoad(_) | StaticLoad::PointLoad { .. })
         && load_vector(
             model,
@@ -159,20 +173,6 @@ pub fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
                 "the load acts at x = {:e} m, which a support holds: it goes into the support \
                  and moves nothing",
                 point(model, load)
-            ),
-        ));
-    }
-    let rigid = model.rigid_body_modes();
-    if rigid > 0 {
-        return Err(Error::invalid(
-            "beam",
-            format!(
-                "the beam is a mechanism: supports left = {}, right = {} and the grounded \
-                 springs leave {rigid} rigid-body motion{} free, so a static load has no \
-                 unique solution; hold the beam with a support or a grounded spring",
-                model.layout.left,
-                model.layout.right,
-                if rigid == 1 { "" } else { "s" }
             ),
         ));
     }

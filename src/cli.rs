@@ -610,21 +610,11 @@ fn voltage_load(case: &Case, spec: &str) -> Result<StaticLoad> {
                 .iter()
                 .position(|c| c.name == channel)
                 .ok_or_else(|| {
-                    let names: Vec<String> = model
-                        .channels
-                        .iter()
-                        .enumerate()
-                        .map(|(j, c)| format!("{} ({})", j + 1, c.name))
-                        .collect();
                     Error::invalid(
                         "--voltage",
                         format!(
                             "no channel `{channel}`; the beam's channels are {}",
-                            if names.is_empty() {
-                                "none".into()
-                            } else {
-                                names.join(", ")
-                            }
+                            model.channel_names()
                         ),
                     )
                 })?,

@@ -667,6 +667,22 @@ impl Model {
         Ok(self)
     }
 
+    /// The channels, numbered from 1 along the beam, for messages: `1 (root), 2 (outer)`
+    /// (`none` without a channel).
+    pub fn channel_names(&self) -> String {
+        let names: Vec<String> = self
+            .channels
+            .iter()
+            .enumerate()
+            .map(|(j, c)| format!("{} ({})", j + 1, c.name))
+            .collect();
+        if names.is_empty() {
+            "none".into()
+        } else {
+            names.join(", ")
+        }
+    }
+
     /// Number of rigid-body modes the supports and grounded springs leave free (0, 1 or
     /// 2): the rank deficiency of the rigid motions `W = a + b x`, `φ = −b` on everything
     /// that holds the beam. A model with one is a mechanism: no static solution under a

@@ -18,6 +18,9 @@
 //! - the patch's actuation is a pure moment: with 0 V everywhere but the patch, the
 //!   channel's `D` vanishes outside the patch's end nodes.
 
+mod common;
+
+use common::integrate_panels;
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{initial_state, mechanical_energy};
@@ -46,13 +49,6 @@ fn energy_lost_is_the_integral_of_g_j1_squared_patch_rotation_rate_squared() {
     // shortest plant period (the integrand is smooth and band-limited at 2 ω_max). The
     // integrated form does not amplify the round-off of F (relative 1e-12 here, from the
     // reconstruction of Δ from the modes) as a numerical derivative would.
-    const NODES: [(f64, f64); 5] = [
-        (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
-        (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
-        (0.0, 0.568_888_888_888_888_9),
-        (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
-        (0.906_179_845_938_664, 0.236_926_885_056_189_1),
-    ];
     for theory in Theory::ALL {
         let law = ControlLaw::designed_for(theory);
         let model = patched_case(theory).model().unwrap();
@@ -88,18 +84,7 @@ fn energy_lost_is_the_integral_of_g_j1_squared_patch_rotation_rate_squared() {
                 0.5 * period * w as f64 / windows as f64,
                 0.5 * period * (w + 1) as f64 / windows as f64,
             );
-            let width = (t1 - t0) / panels as f64;
-            let integral: f64 = (0..panels)
-                .map(|p| {
-                    let centre = t0 + (p as f64 + 0.5) * width;
-                    NODES
-                        .iter()
-                        .map(|(x, weight)| weight * dissipation(centre + 0.5 * width * x))
-                        .sum::<f64>()
-                        * 0.5
-                        * width
-                })
-                .sum();
+            let integral = integrate_panels(t0, t1, panels, 1, |t| vec![dissipation(t)])[0];
             let lost = energy_at(t0) - energy_at(t1);
             assert!(lost > 0.0, "{theory}: energy must decrease");
             lost_total += lost;

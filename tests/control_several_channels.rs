@@ -13,6 +13,9 @@
 //! - The calibrated peak is the largest over the channels: a brute-force sampling of every
 //!   channel's voltage never exceeds it and reaches it on the channel reported.
 
+mod common;
+
+use common::integrate_panels;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
@@ -112,13 +115,6 @@ fn eigenvalues_match_the_physical_first_order_form() {
 
 #[test]
 fn energy_lost_is_the_sum_over_channels_of_the_dissipation_integrals() {
-    const NODES: [(f64, f64); 5] = [
-        (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
-        (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
-        (0.0, 0.568_888_888_888_888_9),
-        (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
-        (0.906_179_845_938_664, 0.236_926_885_056_189_1),
-    ];
     let model = two_channel(&[]).model().unwrap();
     let gain = 2500.0;
     let plant = PlantModes::with_shapes(&model).unwrap();
@@ -154,19 +150,7 @@ fn energy_lost_is_the_sum_over_channels_of_the_dissipation_integrals() {
             0.5 * period * (w + 1) as f64 / windows as f64,
         );
         let panels = ((t1 - t0) / (shortest / 3.0)).ceil() as usize;
-        let width = (t1 - t0) / panels as f64;
-        let mut integral = [0.0; 2];
-        for p in 0..panels {
-            let centre = t0 + (p as f64 + 0.5) * width;
-            for (x, weight) in NODES {
-                for (j, d) in per_channel(centre + 0.5 * width * x)
-                    .into_iter()
-                    .enumerate()
-                {
-                    integral[j] += weight * d * 0.5 * width;
-                }
-            }
-        }
+        let integral = integrate_panels(t0, t1, panels, 2, per_channel);
         let lost = energy_at(t0) - energy_at(t1);
         assert!(lost > 0.0);
         shares[0] += integral[0];

@@ -115,7 +115,7 @@ pub fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
                         "gives {} voltages; the beam has {} channels ({})",
                         v.len(),
                         model.channels.len(),
-                        channel_names(model)
+                        model.channel_names()
                     ),
                 ));
             }
@@ -184,21 +184,6 @@ fn point(model: &Model, load: &StaticLoad) -> f64 {
     match load {
         StaticLoad::PointLoad { x, .. } => *x,
         _ => model.length,
-    }
-}
-
-/// The channels' names, for messages.
-fn channel_names(model: &Model) -> String {
-    let names: Vec<String> = model
-        .channels
-        .iter()
-        .enumerate()
-        .map(|(j, c)| format!("{} = {}", j + 1, c.name))
-        .collect();
-    if names.is_empty() {
-        "none".into()
-    } else {
-        names.join(", ")
     }
 }
 

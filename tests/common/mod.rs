@@ -112,3 +112,34 @@ impl Rng {
         lo + (hi - lo) * self.next()
     }
 }
+
+/// 5-point Gauss–Legendre nodes and weights on [−1, 1].
+pub const GAUSS_LEGENDRE_5: [(f64, f64); 5] = [
+    (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
+    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (0.0, 0.568_888_888_888_888_9),
+    (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (0.906_179_845_938_664, 0.236_926_885_056_189_1),
+];
+
+/// `∫ f` over `[t0, t1]` by 5-point Gauss–Legendre on `panels` equal panels, for each of
+/// the `m` components `f` returns.
+pub fn integrate_panels(
+    t0: f64,
+    t1: f64,
+    panels: usize,
+    m: usize,
+    f: impl Fn(f64) -> Vec<f64>,
+) -> Vec<f64> {
+    let width = (t1 - t0) / panels as f64;
+    let mut sum = vec![0.0; m];
+    for p in 0..panels {
+        let centre = t0 + (p as f64 + 0.5) * width;
+        for (x, weight) in GAUSS_LEGENDRE_5 {
+            for (s, v) in sum.iter_mut().zip(f(centre + 0.5 * width * x)) {
+                *s += weight * v * 0.5 * width;
+            }
+        }
+    }
+    sum
+}

@@ -1,9 +1,10 @@
 //! The plant modes a closed loop needs: every natural frequency and the projections of
 //! every mass-normalised mode onto the model's few fixed rows.
 //!
-//! The closed loop (rank-one feedback, [`crate::analysis::closed_loop`]) and its outputs
-//! only ever use `Φᵀ r` for the actuator vector `D`, the feedback rows and the output rows,
-//! and the initial state's modal coordinates. These are computed once per model and shared
+//! The closed loop ([`crate::analysis::closed_loop`]: rank one for one channel, rank m for
+//! several) and its outputs only ever use `Φᵀ r` for the actuator vectors `D_j`, the
+//! feedback rows and the output rows, and the initial state's modal coordinates (N = the
+//! number of free DOFs, `2n` for the paper's cantilever). These are computed once per model and shared
 //! by every gain tried:
 //!
 //! - the structured route ([`PlantModes::new`]) keeps only those projections, O(N) numbers

@@ -15,10 +15,21 @@ use crate::support::Support;
 
 /// The case line above a table: file, theory, length, mesh, tip mass.
 pub fn describe_case(case: &CaseSummary) -> String {
-    let tip = match &case.tip_mass {
+    let mut tip = match &case.tip_mass {
         Some(t) => format!("tip mass {} kg", num(t.mass)),
         None => "no tip mass".into(),
     };
+    let count = |n: usize, one: &str, many: &str| match n {
+        0 => String::new(),
+        1 => format!(", 1 {one}"),
+        n => format!(", {n} {many}"),
+    };
+    tip.push_str(&count(
+        case.attachments.masses.len(),
+        "point mass",
+        "point masses",
+    ));
+    tip.push_str(&count(case.attachments.springs.len(), "spring", "springs"));
     let segments = match case.segments.len() {
         1 => String::new(),
         k => format!(" in {k} segments"),

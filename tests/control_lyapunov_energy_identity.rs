@@ -10,7 +10,7 @@
 
 mod common;
 
-use common::{paper_model, paper_tip_mass};
+use common::{paper_model, paper_tip_mass, PhysicalResponse};
 use smartbeam::analysis::closed_loop::ClosedLoop;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{initial_state, mechanical_energy};
@@ -31,13 +31,8 @@ fn energy_rate_equals_minus_g_j1_squared_rotation_rate_squared_along_the_exact_r
         let gain = 1600.0;
         let plant = PlantModes::with_shapes(&model).unwrap();
         let closed = ClosedLoop::with_plant(&model, &plant, law, gain).unwrap();
-        let (d0, v0) = initial_state(&model, 0.05).unwrap();
-        let z0 = plant.modal_state(&model, &d0, &v0).unwrap();
-        let (c, _) = closed.initial_coordinates(&z0);
-        let energy_at = |t: f64| {
-            let (d, v) = plant.physical_state(&closed.state_at(&c, t)).unwrap();
-            mechanical_energy(&model, &d, &v)
-        };
+        let response = PhysicalResponse::new(&model, &plant, &closed, 0.05);
+        let energy_at = |t: f64| response.energy(t);
         let j1 = model.section.actuation_coefficient;
         let shortest = 2.0 * std::f64::consts::PI / closed.omegas.last().unwrap();
         let period = 2.0 * std::f64::consts::PI / closed.omegas[0];
@@ -48,7 +43,7 @@ fn energy_rate_equals_minus_g_j1_squared_rotation_rate_squared_along_the_exact_r
             // Irregular times over two first-mode periods, including the early transient.
             let t = period * 2.0 * (i as f64 / 400.0).powf(1.5);
             let numerical = (energy_at(t + h) - energy_at(t - h)) / (2.0 * h);
-            let (_, v) = plant.physical_state(&closed.state_at(&c, t)).unwrap();
+            let (_, v) = response.state(t);
             let rotation_rate = dot(&model.tip_rotation_row, &v);
             let identity = -gain * j1 * j1 * rotation_rate * rotation_rate;
             scale = scale.max(identity.abs());

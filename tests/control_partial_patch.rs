@@ -20,10 +20,9 @@
 
 mod common;
 
-use common::integrate_panels;
+use common::{integrate_panels, PhysicalResponse};
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
 use smartbeam::analysis::plant_modes::PlantModes;
-use smartbeam::analysis::response::{initial_state, mechanical_energy};
 use smartbeam::control::ControlLaw;
 use smartbeam::element::Theory;
 use smartbeam::Case;
@@ -61,16 +60,10 @@ fn energy_lost_is_the_integral_of_g_j1_squared_patch_rotation_rate_squared() {
         let gain = 2000.0;
         let plant = PlantModes::with_shapes(&model).unwrap();
         let closed = ClosedLoop::with_plant(&model, &plant, law, gain).unwrap();
-        let (d0, v0) = initial_state(&model, 0.05).unwrap();
-        let z0 = plant.modal_state(&model, &d0, &v0).unwrap();
-        let (c, _) = closed.initial_coordinates(&z0);
-        let physical = |t: f64| plant.physical_state(&closed.state_at(&c, t)).unwrap();
-        let energy_at = |t: f64| {
-            let (d, v) = physical(t);
-            mechanical_energy(&model, &d, &v)
-        };
+        let response = PhysicalResponse::new(&model, &plant, &closed, 0.05);
+        let energy_at = |t: f64| response.energy(t);
         let dissipation = |t: f64| {
-            let (_, v) = physical(t);
+            let (_, v) = response.state(t);
             let rate = model.state_at(xe, &v).rotation - model.state_at(xs, &v).rotation;
             gain * j1 * j1 * rate * rate
         };

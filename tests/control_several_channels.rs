@@ -15,12 +15,11 @@
 
 mod common;
 
-use common::integrate_panels;
+use common::{integrate_panels, PhysicalResponse};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
 use smartbeam::analysis::plant_modes::PlantModes;
-use smartbeam::analysis::response::{initial_state, mechanical_energy};
 use smartbeam::control::ControlLaw;
 use smartbeam::Case;
 
@@ -120,16 +119,10 @@ fn energy_lost_is_the_sum_over_channels_of_the_dissipation_integrals() {
     let plant = PlantModes::with_shapes(&model).unwrap();
     let closed =
         ClosedLoop::with_route(&model, &plant, ControlLaw::Timoshenko, gain, Route::Dense).unwrap();
-    let (d0, v0) = initial_state(&model, 0.05).unwrap();
-    let z0 = plant.modal_state(&model, &d0, &v0).unwrap();
-    let (c, _) = closed.initial_coordinates(&z0);
-    let physical = |t: f64| plant.physical_state(&closed.state_at(&c, t)).unwrap();
-    let energy_at = |t: f64| {
-        let (d, v) = physical(t);
-        mechanical_energy(&model, &d, &v)
-    };
+    let response = PhysicalResponse::new(&model, &plant, &closed, 0.05);
+    let energy_at = |t: f64| response.energy(t);
     let per_channel = |t: f64| -> Vec<f64> {
-        let (_, v) = physical(t);
+        let (_, v) = response.state(t);
         model
             .channels
             .iter()
@@ -238,9 +231,7 @@ fn the_calibrated_peak_is_the_largest_over_the_channels() {
         Route::Dense,
     )
     .unwrap();
-    let (d0, v0) = initial_state(&model, 0.05).unwrap();
-    let z0 = plant.modal_state(&model, &d0, &v0).unwrap();
-    let (c, _) = closed.initial_coordinates(&z0);
+    let c = PhysicalResponse::new(&model, &plant, &closed, 0.05).coordinates;
     let shortest = 2.0 * std::f64::consts::PI / closed.omegas.last().unwrap();
     let end = 4.0 * run.peak_voltage_time.max(shortest);
     let samples = ((end / (shortest / 40.0)).ceil() as usize).min(400_000);

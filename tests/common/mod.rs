@@ -143,3 +143,43 @@ pub fn integrate_panels(
     }
     sum
 }
+
+/// The exact closed-loop response of `closed` on `plant` (dense, with shapes) from the
+/// paper's initial state `W(x_r, 0) = ratio · L`, evaluated in physical coordinates.
+pub struct PhysicalResponse<'a> {
+    pub model: &'a smartbeam::model::Model,
+    pub plant: &'a smartbeam::analysis::plant_modes::PlantModes,
+    pub closed: &'a smartbeam::analysis::closed_loop::ClosedLoop,
+    pub coordinates: smartbeam::analysis::closed_loop::Coordinates,
+}
+
+impl<'a> PhysicalResponse<'a> {
+    pub fn new(
+        model: &'a smartbeam::model::Model,
+        plant: &'a smartbeam::analysis::plant_modes::PlantModes,
+        closed: &'a smartbeam::analysis::closed_loop::ClosedLoop,
+        ratio: f64,
+    ) -> Self {
+        let (d0, v0) = smartbeam::analysis::response::initial_state(model, ratio).unwrap();
+        let z0 = plant.modal_state(model, &d0, &v0).unwrap();
+        let (coordinates, _) = closed.initial_coordinates(&z0);
+        PhysicalResponse {
+            model,
+            plant,
+            closed,
+            coordinates,
+        }
+    }
+
+    /// `(Δ, Δ′)` at `t`.
+    pub fn state(&self, t: f64) -> (Vec<f64>, Vec<f64>) {
+        let z = self.closed.state_at(&self.coordinates, t);
+        self.plant.physical_state(&z).unwrap()
+    }
+
+    /// The mechanical energy `F = ½ Δ′ᵀMΔ′ + ½ ΔᵀKΔ` at `t` from the assembled matrices.
+    pub fn energy(&self, t: f64) -> f64 {
+        let (d, v) = self.state(t);
+        smartbeam::analysis::response::mechanical_energy(self.model, &d, &v)
+    }
+}

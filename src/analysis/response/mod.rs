@@ -127,12 +127,8 @@ impl<'a> Plant<'a> {
 /// The plant modes of `model` on `options.route` with the regularisations of
 /// `options.dynamics` ([`PlantModes::with_dynamics`]).
 pub fn plant_modes(model: &Model, options: &ResponseOptions) -> Result<PlantModes> {
-    let modes = PlantModes::for_route(model, options.route)?;
-    if options.dynamics.is_ideal() {
-        Ok(modes)
-    } else {
-        modes.with_dynamics(&options.dynamics)
-    }
+    // (`with_dynamics` of the ideal loop changes nothing: zero ratios, all modes kept.)
+    PlantModes::for_route(model, options.route)?.with_dynamics(&options.dynamics)
 }
 
 /// The linear closed loop of `model` under `law` at `gain`, on `options.route` with the

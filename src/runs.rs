@@ -21,8 +21,8 @@ use crate::analysis::closed_loop::{ClosedLoop, Stability, Verdict};
 use crate::analysis::modal::modal;
 use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::response::{
-    calibrate_gain_with_modes, plant_modes, simulate, simulate_into, with_calibration_hint,
-    Calibration, HistorySink, Settling, Simulation,
+    calibrate_each_channel_with_modes, calibrate_gain_with_modes, plant_modes, simulate,
+    simulate_into, with_calibration_hint, Calibration, HistorySink, Settling, Simulation,
 };
 use crate::analysis::state_space::{self, Coordinates, LoopKind, StateSpace};
 use crate::analysis::statics::{solve_static, StaticLoad, StaticResult};
@@ -197,12 +197,25 @@ pub struct Modes {
 }
 
 /// The gain a case's controller uses.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GainChoice {
     /// `G` (V s/(N m rad) per unit `J1`: `V = −G J1 φ̇`).
     pub gain: f64,
     /// The calibration that found it (`None` for a fixed gain).
     pub calibration: Option<Calibration>,
+}
+
+impl GainChoice {
+    /// `plant` with the channel gain ratios of a per-channel calibration (as it is
+    /// otherwise): the plant the gain `G` applies to.
+    pub fn on(&self, plant: PlantModes) -> Result<PlantModes> {
+        match &self.calibration {
+            Some(c) if !c.channel_gain_ratios.is_empty() => {
+                plant.with_gain_ratios(&c.channel_gain_ratios)
+            }
+            _ => Ok(plant),
+        }
+    }
 }
 
 /// A stability analysis at the case's gain.
@@ -446,28 +459,32 @@ impl Case {
     }
 
     /// The gain of the case's controller on `plant` (of `model`): the given one, or the
-    /// calibration to the voltage limit.
+    /// calibration to the voltage limit (common, or per channel: then the channel ratios
+    /// found are [`GainChoice::on`]'s to apply).
     pub fn gain_on(&self, model: &Model, plant: &PlantModes) -> Result<GainChoice> {
-        match self.controller.gain {
-            Gain::Fixed(gain) => Ok(GainChoice {
-                gain,
-                calibration: None,
-            }),
-            Gain::Calibrated { voltage_limit } => {
-                let calibration = calibrate_gain_with_modes(
-                    model,
-                    plant,
-                    self.controller.law,
-                    voltage_limit,
-                    &self.response,
-                )
-                .map_err(|e| self.locate(with_calibration_hint(e, model, voltage_limit)))?;
-                Ok(GainChoice {
-                    gain: calibration.gain,
-                    calibration: Some(calibration),
+        let calibrate = match self.controller.gain {
+            Gain::Fixed(gain) => {
+                return Ok(GainChoice {
+                    gain,
+                    calibration: None,
                 })
             }
-        }
+            Gain::Calibrated { .. } => calibrate_gain_with_modes,
+            Gain::CalibratedPerChannel { .. } => calibrate_each_channel_with_modes,
+        };
+        let voltage_limit = self.controller.gain.voltage_limit().unwrap_or(f64::NAN);
+        let calibration = calibrate(
+            model,
+            plant,
+            self.controller.law,
+            voltage_limit,
+            &self.response,
+        )
+        .map_err(|e| self.locate(with_calibration_hint(e, model, voltage_limit)))?;
+        Ok(GainChoice {
+            gain: calibration.gain,
+            calibration: Some(calibration),
+        })
     }
 
     /// The closed-loop eigenvalues at the case's gain (calibrated as the case says) and the
@@ -477,6 +494,7 @@ impl Case {
         let model = self.model()?;
         let plant = plant_modes(&model, &self.response).map_err(|e| self.locate(e))?;
         let gain = self.gain_on(&model, &plant)?;
+        let plant = gain.on(plant).map_err(|e| self.locate(e))?;
         let stability = ClosedLoop::with_route(
             &model,
             &plant,
@@ -506,8 +524,7 @@ impl Case {
                  model; export the open loop, or remove saturate for the linear loop",
             )));
         }
-        let calibrate =
-            kind == LoopKind::Closed && matches!(self.controller.gain, Gain::Calibrated { .. });
+        let calibrate = kind == LoopKind::Closed && self.controller.gain.is_calibrated();
         let physical = coordinates == Coordinates::Physical;
         self.check(crate::budget::Work::ClosedLoop {
             calibrate,
@@ -523,7 +540,7 @@ impl Case {
         let plant = plant_modes(&model, &self.response).map_err(|e| self.locate(e))?;
         let gain = match kind {
             LoopKind::Open => None,
-            LoopKind::Closed => Some(self.gain_on(&model, &plant)?.gain),
+            LoopKind::Closed => Some(self.gain_on(&model, &plant)?),
         };
         let plant = if physical && plant.shapes.is_none() {
             let mut options = self.response;
@@ -532,6 +549,12 @@ impl Case {
         } else {
             plant
         };
+        // A per-channel calibration's ratios go with its gain.
+        let plant = match &gain {
+            Some(choice) => choice.on(plant).map_err(|e| self.locate(e))?,
+            None => plant,
+        };
+        let gain = gain.map(|choice| choice.gain);
         let system = state_space::build(
             &model,
             &plant,

@@ -137,10 +137,7 @@ impl Case {
     /// The closed-loop work of the case's controller (calibrated or not).
     pub fn closed_loop_work(&self) -> Work {
         Work::ClosedLoop {
-            calibrate: matches!(
-                self.controller.gain,
-                crate::control::Gain::Calibrated { .. }
-            ),
+            calibrate: self.controller.gain.is_calibrated(),
             dense: self.response.route == Route::Dense,
         }
     }

@@ -158,25 +158,17 @@ pub(super) fn resolve(
     };
     let channel_count = layout.channel_groups()?.len();
     let (gain, channel_gain_ratios) = resolve_gains(control.gain.as_ref(), channel_count)?;
-    match control.calibrate.as_deref() {
-        None | Some("common") => {}
-        Some("per-channel") => {
-            return Err(Error::invalid(
-                "control.calibrate",
-                "\"per-channel\" (each channel's own gain to reach the limit on its own \
-                 voltage) is a coupled search over m gains and is not built yet; \"common\" \
-                 (the default) calibrates one gain G for every channel so that the largest \
-                 peak over the channels equals the limit",
-            ))
-        }
+    let controller = Controller::new(law, gain, voltage_limit, control.saturate.unwrap_or(false))?;
+    let controller = match control.calibrate.as_deref() {
+        None | Some("common") => controller,
+        Some("per-channel") => controller.calibrated_per_channel()?,
         Some(other) => {
             return Err(Error::invalid(
                 "control.calibrate",
                 format!("unknown value `{other}`: \"common\" (the default) or \"per-channel\""),
             ))
         }
-    }
-    let controller = Controller::new(law, gain, voltage_limit, control.saturate.unwrap_or(false))?;
+    };
     let actuated = layout
         .segments
         .iter()

@@ -3,13 +3,15 @@
 //! and the hint a failed calibration is given. Re-exported by
 //! [`crate::analysis::response`].
 
+use faer::linalg::solvers::Solve;
+use faer::Mat;
 use serde::Serialize;
 
 use crate::analysis::closed_loop::ClosedLoop;
 use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::response::{
-    checked_peak, continued_response_of, exact_response_of, windows, ExactResponse, Plant,
-    ResponseOptions,
+    checked_channel_peaks, checked_peak, continued_response_of, exact_response_of, windows,
+    ExactResponse, Plant, ResponseOptions,
 };
 use crate::control::ControlLaw;
 use crate::error::{require_positive, Error, Result};
@@ -19,12 +21,18 @@ use crate::model::Model;
 pub const CALIBRATION_TOLERANCE: f64 = 1e-7;
 
 /// Result of a gain calibration.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Calibration {
-    /// The gain `G`.
+    /// The gain `G` (of a per-channel calibration: the largest channel gain).
     pub gain: f64,
-    /// The peak voltage it gives (V).
+    /// The peak voltage it gives (V): the largest over the channels.
     pub peak_voltage: f64,
+    /// `G_j / G` of each channel after a per-channel calibration
+    /// ([`calibrate_each_channel`]); empty when every channel has the gain `G`.
+    pub channel_gain_ratios: Vec<f64>,
+    /// Each channel's certified peak `|V_j|` (V), in channel order, on a beam of several
+    /// channels (empty for one).
+    pub channel_peak_voltages: Vec<f64>,
     /// Peak evaluations used.
     pub evaluations: usize,
     /// A certified lower bound of every gain whose peak reaches the limit (collocated loops:
@@ -231,13 +239,16 @@ pub(crate) fn calibrate_on(
             break;
         };
         if (confirmed - peak).abs() <= CALIBRATION_TOLERANCE * voltage_limit {
+            let last = last_global.into_inner();
             let calibration = Calibration {
                 gain,
                 peak_voltage: confirmed,
+                channel_gain_ratios: Vec::new(),
+                channel_peak_voltages: channel_peaks(model, last.as_ref(), options)?,
                 evaluations: evaluations.get(),
                 lower_bound: lower,
             };
-            return Ok((calibration, last_global.into_inner()));
+            return Ok((calibration, last));
         }
         (from, from_peak) = (gain, confirmed);
         last_time.set(time);
@@ -246,13 +257,330 @@ pub(crate) fn calibrate_on(
     // roots throughout, from the certified peak at the first trial gain.
     let (p0, _) = global(start)?;
     let (gain, peak) = solve_for_limit(start, p0, voltage_limit, &global, MAX_CALIBRATION_STEPS)?;
+    let last = last_global.into_inner().filter(|r| r.closed.gain == gain);
     let calibration = Calibration {
         gain,
         peak_voltage: peak,
+        channel_gain_ratios: Vec::new(),
+        channel_peak_voltages: channel_peaks(model, last.as_ref(), options)?,
         evaluations: evaluations.get(),
         lower_bound: lower,
     };
-    Ok((calibration, last_global.into_inner()))
+    Ok((calibration, last))
+}
+
+/// Every channel's certified peak in `response` (its window's, memoised by the peak search
+/// that confirmed the calibration); empty for one channel or without a response.
+fn channel_peaks(
+    model: &Model,
+    response: Option<&ExactResponse>,
+    options: &ResponseOptions,
+) -> Result<Vec<f64>> {
+    match response {
+        Some(response) if model.channels.len() > 1 => {
+            let window = windows(response, options, false)?.peak;
+            Ok(checked_channel_peaks(response, window)?
+                .iter()
+                .map(|p| p.value)
+                .collect())
+        }
+        _ => Ok(Vec::new()),
+    }
+}
+
+/// A gain per channel, `G_j`, such that each channel's certified peak `|V_j(t)|` equals
+/// `voltage_limit` (to [`CALIBRATION_TOLERANCE`]) (`control.calibrate = "per-channel"`); on
+/// a beam of one channel the same as [`calibrate_gain`]. The result has
+/// `G = max_j G_j` as [`Calibration::gain`] and `G_j / G` as
+/// [`Calibration::channel_gain_ratios`].
+///
+/// The channels are coupled (every patch feels every other patch's moments), so the gains
+/// solve a system of m equations `ln peak_j(G_1 … G_m) = ln limit`:
+///
+/// 1. the common calibration ([`calibrate_gain`]) gives `G₀`, at which the loudest channel
+///    is at the limit and the others below;
+/// 2. a fixed-point step `G_j ← G_j · limit / peak_j` (each peak is nearly proportional to
+///    its own gain);
+/// 3. Newton's method on `ln G`, its Jacobian by forward differences and Broyden updates,
+///    each step at most ×3 per gain and backtracked (halved) until the largest residual
+///    `max_j |ln(peak_j/limit)|` decreases; a step that cannot be backtracked recomputes the
+///    Jacobian, and a fresh Jacobian that fails ends the search with an error. A channel
+///    whose gain leaves `[10⁻⁶, 10⁶] × G₀` cannot reach the limit (its peak levels off), an
+///    error naming it;
+/// 4. the answer is checked along its own ray: the common calibration with the ratios
+///    found ([`calibrate_gain`], the smallest multiple of the gains whose peak reaches the
+///    limit) must give `G` again (to 10⁻³), so that no smaller multiple of these gains
+///    reaches the limit first.
+///
+/// Every peak is certified ([`ExponentialSum::peak_abs`] with its accuracy checks); what is
+/// not guaranteed is uniqueness: other gain vectors may put every channel at the limit too
+/// (this one is continued from the common calibration). Checked against brute-force
+/// sampling of every channel and a scan along the ray in
+/// `tests/control_per_channel_calibration.rs`.
+///
+/// [`ExponentialSum::peak_abs`]: crate::analysis::exponential::ExponentialSum::peak_abs
+pub fn calibrate_each_channel(
+    model: &Model,
+    law: ControlLaw,
+    voltage_limit: f64,
+    options: &ResponseOptions,
+) -> Result<Calibration> {
+    let plant = Plant::new(model, options)?;
+    Ok(calibrate_each_on(model, &plant, law, voltage_limit, options)?.0)
+}
+
+/// [`calibrate_each_channel`] on plant modes the caller already has (of `model`, on
+/// `options.route`).
+pub fn calibrate_each_channel_with_modes(
+    model: &Model,
+    modes: &PlantModes,
+    law: ControlLaw,
+    voltage_limit: f64,
+    options: &ResponseOptions,
+) -> Result<Calibration> {
+    let plant = Plant::with_modes(model, std::borrow::Cow::Borrowed(modes), options)?;
+    Ok(calibrate_each_on(model, &plant, law, voltage_limit, options)?.0)
+}
+
+/// Most Newton (or backtracking) evaluations of a per-channel calibration.
+const MAX_PER_CHANNEL_EVALUATIONS: usize = 120;
+
+/// Relative forward-difference step of the per-channel Jacobian (in `ln G_j`).
+const JACOBIAN_STEP: f64 = 1e-4;
+
+/// How far (relative) a per-channel gain may move from the common gain before its channel
+/// is declared unable to reach the limit.
+const PER_CHANNEL_RANGE: f64 = 1e6;
+
+/// [`calibrate_each_channel`] on precomputed plant modes; also returns the exact response
+/// at the final gains (on the plant with the ratios found).
+pub(crate) fn calibrate_each_on(
+    model: &Model,
+    plant: &Plant,
+    law: ControlLaw,
+    voltage_limit: f64,
+    options: &ResponseOptions,
+) -> Result<(Calibration, Option<ExactResponse>)> {
+    let (common, last) = calibrate_on(model, plant, law, voltage_limit, options)?;
+    let m = model.channels.len();
+    if m < 2 {
+        return Ok((common, last));
+    }
+    let name = |j: usize| format!("channel {} ({})", j + 1, model.channels[j].name);
+    let evaluations = std::cell::Cell::new(common.evaluations);
+    let target = voltage_limit.ln();
+    // Residuals ln(peak_j / limit) at absolute channel gains, with the response.
+    let residuals = |gains: &[f64]| -> Result<(Vec<f64>, ExactResponse)> {
+        if evaluations.get() >= common.evaluations + MAX_PER_CHANNEL_EVALUATIONS {
+            return Err(Error::Numerical {
+                stage: "gain calibration",
+                detail: format!(
+                    "no per-channel gains with every peak at {voltage_limit} V found in \
+                     {MAX_PER_CHANNEL_EVALUATIONS} evaluations"
+                ),
+            });
+        }
+        evaluations.set(evaluations.get() + 1);
+        let top = gains.iter().copied().fold(0.0, f64::max);
+        let ratios: Vec<f64> = gains.iter().map(|g| g / top).collect();
+        let on = plant.with_gain_ratios(&ratios)?;
+        let response = exact_response_of(model, &on, law, top)?;
+        let window = windows(&response, options, false)?.peak;
+        let peaks = checked_channel_peaks(&response, window)?;
+        if let Some(j) = peaks.iter().position(|p| p.value.is_nan() || p.value <= 0.0) {
+            return Err(Error::invalid(
+                "control.calibrate",
+                format!(
+                    "{} has no voltage at G = {:e}: the initial state does not move its \
+                     patch, so no gain of its own reaches the limit; calibrate \"common\" or \
+                     give control.gain",
+                    name(j),
+                    gains[j]
+                ),
+            ));
+        }
+        Ok((
+            peaks.iter().map(|p| p.value.ln() - target).collect(),
+            response,
+        ))
+    };
+    let worst = |f: &[f64]| f.iter().fold(0.0, |a: f64, x| a.max(x.abs()));
+    // ln(1 ± CALIBRATION_TOLERANCE): every channel within the calibration's tolerance.
+    let done = |f: &[f64]| {
+        f.iter()
+            .all(|x| (x.exp() - 1.0).abs() <= CALIBRATION_TOLERANCE)
+    };
+    let ratios0: Vec<f64> = (0..m).map(|j| plant.modes.gain_ratio(j)).collect();
+    let mut x: Vec<f64> = ratios0.iter().map(|r| (common.gain * r).ln()).collect();
+    let x_common = x.clone();
+    let gains_of = |x: &[f64]| x.iter().map(|v| v.exp()).collect::<Vec<f64>>();
+    let (mut f, mut response) = residuals(&gains_of(&x))?;
+    let step_limit = 3f64.ln();
+    let clamp = |d: f64| d.clamp(-step_limit, step_limit);
+    // The fixed-point step first (a Jacobian of the identity).
+    let mut jacobian: Option<(Mat<f64>, bool)> = None; // (J, fresh)
+    while !done(&f) {
+        let direction: Vec<f64> = match &jacobian {
+            None => f.iter().map(|v| clamp(-v)).collect(),
+            Some((j, _)) => {
+                let rhs = Mat::<f64>::from_fn(m, 1, |i, _| -f[i]);
+                let d = j.partial_piv_lu().solve(&rhs);
+                let d: Vec<f64> = (0..m).map(|i| d[(i, 0)]).collect();
+                if d.iter().all(|v| v.is_finite()) {
+                    let scale = d.iter().fold(1.0, |s: f64, v| s.max(v.abs() / step_limit));
+                    d.iter().map(|v| v / scale).collect()
+                } else {
+                    f.iter().map(|v| clamp(-v)).collect()
+                }
+            }
+        };
+        let mut accepted = None;
+        let mut alpha = 1.0;
+        let mut failure = None;
+        for _ in 0..6 {
+            let trial: Vec<f64> = x
+                .iter()
+                .zip(&direction)
+                .map(|(x, d)| x + alpha * d)
+                .collect();
+            if let Some(j) =
+                (0..m).find(|&j| (trial[j] - x_common[j]).abs() > PER_CHANNEL_RANGE.ln())
+            {
+                return Err(Error::Numerical {
+                    stage: "gain calibration",
+                    detail: format!(
+                        "{} cannot reach {voltage_limit} V on its own gain: its peak is {:e} \
+                         V at G_{} = {:e} and levels off (the common calibration, \
+                         \"common\", puts the loudest channel at the limit)",
+                        name(j),
+                        voltage_limit * f[j].exp(),
+                        j + 1,
+                        x[j].exp()
+                    ),
+                });
+            }
+            match residuals(&gains_of(&trial)) {
+                Ok((ft, rt)) if worst(&ft) < worst(&f) => {
+                    accepted = Some((trial, ft, rt));
+                    break;
+                }
+                Ok(_) => {}
+                Err(e) if e.is_numerical() => failure = Some(e),
+                Err(e) => return Err(e),
+            }
+            alpha *= 0.5;
+        }
+        match accepted {
+            Some((trial, ft, rt)) => {
+                let dx: Vec<f64> = trial.iter().zip(&x).map(|(a, b)| a - b).collect();
+                let df: Vec<f64> = ft.iter().zip(&f).map(|(a, b)| a - b).collect();
+                if let Some((j, fresh)) = &mut jacobian {
+                    // Broyden's update: J += (Δf − J Δx) Δxᵀ / (Δxᵀ Δx).
+                    let dd: f64 = dx.iter().map(|v| v * v).sum();
+                    for r in 0..m {
+                        let jdx: f64 = (0..m).map(|c| j[(r, c)] * dx[c]).sum();
+                        for c in 0..m {
+                            j[(r, c)] += (df[r] - jdx) * dx[c] / dd;
+                        }
+                    }
+                    *fresh = false;
+                }
+                (x, f, response) = (trial, ft, rt);
+                if jacobian.is_none() {
+                    jacobian = Some((forward_jacobian(&x, &f, &residuals, &gains_of)?, true));
+                }
+            }
+            None => match &jacobian {
+                Some((_, true)) => {
+                    let detail = match failure {
+                        Some(e) => e.numerical_detail().unwrap_or_default(),
+                        None => "Newton's steps on the channel gains stall".into(),
+                    };
+                    return Err(Error::Numerical {
+                        stage: "gain calibration",
+                        detail: format!(
+                            "no per-channel gains with every peak at {voltage_limit} V found \
+                             (largest |ln(peak/limit)| = {:.3e} at G_j = {}): {detail}; \
+                             calibrate \"common\" or give control.gain",
+                            worst(&f),
+                            gains_of(&x)
+                                .iter()
+                                .map(|g| format!("{g:e}"))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    });
+                }
+                _ => jacobian = Some((forward_jacobian(&x, &f, &residuals, &gains_of)?, true)),
+            },
+        }
+    }
+    let gains = gains_of(&x);
+    let top = gains.iter().copied().fold(0.0, f64::max);
+    let ratios: Vec<f64> = gains.iter().map(|g| g / top).collect();
+    // Along its own ray no smaller multiple of the gains may reach the limit.
+    let ray = calibrate_on(
+        model,
+        &plant.with_gain_ratios(&ratios)?,
+        law,
+        voltage_limit,
+        options,
+    )?
+    .0;
+    evaluations.set(evaluations.get() + ray.evaluations);
+    if (ray.gain / top - 1.0).abs() > RAY_TOLERANCE {
+        return Err(Error::Numerical {
+            stage: "gain calibration",
+            detail: format!(
+                "the per-channel gains found (largest G = {top:e}) are not the first to reach \
+                 {voltage_limit} V along their own ratios: the common calibration with the \
+                 same ratios stops at G = {:e}; calibrate \"common\" or give control.gain",
+                ray.gain
+            ),
+        });
+    }
+    let window = windows(&response, options, false)?.peak;
+    let peaks: Vec<f64> = checked_channel_peaks(&response, window)?
+        .iter()
+        .map(|p| p.value)
+        .collect();
+    let calibration = Calibration {
+        gain: top,
+        peak_voltage: peaks.iter().copied().fold(0.0, f64::max),
+        channel_gain_ratios: ratios,
+        channel_peak_voltages: peaks,
+        evaluations: evaluations.get(),
+        lower_bound: ray.lower_bound,
+    };
+    Ok((calibration, Some(response)))
+}
+
+/// How far (relative) the common calibration along the per-channel gains' ratios may land
+/// from their largest gain.
+const RAY_TOLERANCE: f64 = 1e-3;
+
+/// The per-channel residuals `ln(peak_j / limit)` at absolute channel gains, and the
+/// response they were found on.
+type Residuals<'a> = dyn Fn(&[f64]) -> Result<(Vec<f64>, ExactResponse)> + 'a;
+
+/// The Jacobian `∂ ln peak_i / ∂ ln G_j` by forward differences at `x` (residuals `f`).
+fn forward_jacobian(
+    x: &[f64],
+    f: &[f64],
+    residuals: &Residuals,
+    gains_of: &dyn Fn(&[f64]) -> Vec<f64>,
+) -> Result<Mat<f64>> {
+    let m = x.len();
+    let mut j = Mat::<f64>::zeros(m, m);
+    for c in 0..m {
+        let mut moved = x.to_vec();
+        moved[c] += JACOBIAN_STEP;
+        let (fc, _) = residuals(&gains_of(&moved))?;
+        for r in 0..m {
+            j[(r, c)] = (fc[r] - f[r]) / JACOBIAN_STEP;
+        }
+    }
+    Ok(j)
 }
 
 /// Rounds of following and global confirmation before the calibration iterates globally.

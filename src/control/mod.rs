@@ -108,6 +108,31 @@ pub enum Gain {
         /// The voltage limit (V).
         voltage_limit: f64,
     },
+    /// On a beam of several channels, a gain `G_j` per channel such that each channel's
+    /// own peak `|V_j(t)|` equals `voltage_limit` (V) (`control.calibrate = "per-channel"`,
+    /// [`calibration::calibrate_each_channel`]); on a beam of one channel the same as
+    /// [`Gain::Calibrated`].
+    CalibratedPerChannel {
+        /// The voltage limit (V) of every channel.
+        voltage_limit: f64,
+    },
+}
+
+impl Gain {
+    /// The voltage limit a calibrated gain reaches (`None` for a fixed gain).
+    pub fn voltage_limit(self) -> Option<f64> {
+        match self {
+            Gain::Fixed(_) => None,
+            Gain::Calibrated { voltage_limit } | Gain::CalibratedPerChannel { voltage_limit } => {
+                Some(voltage_limit)
+            }
+        }
+    }
+
+    /// Whether the gain is found by a calibration to a voltage limit.
+    pub fn is_calibrated(self) -> bool {
+        self.voltage_limit().is_some()
+    }
 }
 
 /// A complete controller: law, gain and optional hard voltage clip.
@@ -122,6 +147,25 @@ pub struct Controller {
 }
 
 impl Controller {
+    /// This controller with its calibration done per channel (`control.calibrate =
+    /// "per-channel"`): refused unless the gain is calibrated to a voltage limit.
+    pub fn calibrated_per_channel(self) -> Result<Self> {
+        match self.gain {
+            Gain::Calibrated { voltage_limit } | Gain::CalibratedPerChannel { voltage_limit } => {
+                Ok(Controller {
+                    gain: Gain::CalibratedPerChannel { voltage_limit },
+                    ..self
+                })
+            }
+            Gain::Fixed(_) => Err(Error::invalid(
+                "control.calibrate",
+                "\"per-channel\" calibrates every channel's gain to control.voltage_limit: \
+                 give voltage_limit instead of gain (with a clip, saturate = true, the gain \
+                 is given and nothing is calibrated)",
+            )),
+        }
+    }
+
     /// Validates the combination; key paths are those of the `[control]` table.
     pub fn new(
         law: ControlLaw,

@@ -50,6 +50,21 @@ pub fn describe_case(case: &CaseSummary) -> String {
     )
 }
 
+/// `G = …`, or every channel's `G_j` after a per-channel calibration.
+fn gains_words(gain: f64, calibration: Option<&crate::analysis::response::Calibration>) -> String {
+    match calibration {
+        Some(c) if !c.channel_gain_ratios.is_empty() => format!(
+            "G_j = {}",
+            c.channel_gain_ratios
+                .iter()
+                .map(|r| num(gain * r))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        _ => format!("G = {}", num(gain)),
+    }
+}
+
 /// The controller line: law, gain or its calibration, clip, loop dynamics.
 pub fn describe_controller(case: &CaseSummary) -> String {
     let gain = match case.gain {
@@ -64,6 +79,12 @@ pub fn describe_controller(case: &CaseSummary) -> String {
         Gain::Fixed(g) => format!("G = {}", num(g)),
         Gain::Calibrated { voltage_limit } => {
             format!("G calibrated to {} V peak", num(voltage_limit))
+        }
+        Gain::CalibratedPerChannel { voltage_limit } => {
+            format!(
+                "G_j calibrated to {} V peak on every channel",
+                num(voltage_limit)
+            )
         }
     };
     let clip = match case.saturation {
@@ -318,6 +339,18 @@ pub fn simulation_text(run: &Described<Simulation>) -> String {
     }
     add("  at t", num(sim.peak_voltage_time), "s");
     add("  searched on [0, T], T", num(sim.peak_window), "s");
+    for (j, (g, peak)) in sim
+        .channel_gains
+        .iter()
+        .zip(&sim.channel_peak_voltages)
+        .enumerate()
+    {
+        add(
+            &format!("channel {}: G_j, peak |V_j|", j + 1),
+            format!("{}, {}", num(*g), num(*peak)),
+            "V s/(N m rad), V",
+        );
+    }
     let initial = match run.case.initial_position {
         Some(s) => format!("initial deflection W({} L, 0)", num(s)),
         None => "initial tip deflection W(L,0)".into(),
@@ -358,7 +391,12 @@ pub fn stability_text(run: &Described<StabilityRun>) -> String {
             describe_controller(&run.case),
             match run.case.gain {
                 Gain::Fixed(_) => String::new(),
-                Gain::Calibrated { .. } => format!(", G = {}", num(run.gain.gain)),
+                Gain::Calibrated { .. } | Gain::CalibratedPerChannel { .. } => {
+                    format!(
+                        ", {}",
+                        gains_words(run.gain.gain, run.gain.calibration.as_ref())
+                    )
+                }
             },
             s.describe(),
             num(s.max_real_part),

@@ -237,7 +237,7 @@ fn require_tip_mass(base: &Case) -> Result<()> {
     if base.tip_mass.is_none() {
         return Err(Error::invalid("tip_mass", "the paper's study compares the beam with and without its tip mass: the case needs a [tip_mass]"));
     }
-    if !matches!(base.controller.gain, Gain::Calibrated { .. }) {
+    if !base.controller.gain.is_calibrated() {
         return Err(Error::invalid(
             "control",
             "the paper's study calibrates every gain: give voltage_limit, not gain",
@@ -449,10 +449,7 @@ pub fn run_paper(
         thickness: section.thickness,
         tip_mass: base.tip_mass.map(|t| (t.mass, t.offset)),
         tip_deflection_ratio: base.response.tip_deflection_ratio,
-        voltage_limit: match base.controller.gain {
-            Gain::Calibrated { voltage_limit } => voltage_limit,
-            Gain::Fixed(_) => f64::NAN,
-        },
+        voltage_limit: base.controller.gain.voltage_limit().unwrap_or(f64::NAN),
     };
     Ok(PaperStudy {
         options: options.clone(),

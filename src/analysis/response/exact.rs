@@ -23,9 +23,9 @@ const RECONSTRUCTION_TOLERANCE: f64 = 1e-8;
 /// The exact linear response: outputs as exponential sums.
 pub(crate) struct ExactResponse {
     pub(crate) closed: ClosedLoop,
-    /// The certified peak `|V|`, the window it was searched on and the channel (index)
-    /// whose voltage it is, once computed.
-    peak: std::cell::Cell<Option<(f64, Peak, usize)>>,
+    /// Every channel's certified peak `|V_j|` (in channel order) and the window they were
+    /// searched on, once computed.
+    peaks: std::cell::RefCell<Option<(f64, Vec<Peak>)>>,
     pub(crate) coordinates: Coordinates,
     tip_deflection: ExponentialSum,
     /// The (first channel's) applied voltage.
@@ -110,7 +110,7 @@ fn response_of(plant: &Plant, closed: ClosedLoop) -> Result<ExactResponse> {
     };
     Ok(ExactResponse {
         closed,
-        peak: std::cell::Cell::new(None),
+        peaks: std::cell::RefCell::new(None),
         coordinates,
         tip_deflection,
         voltage,
@@ -152,7 +152,10 @@ impl ExactResponse {
 
     /// The channel whose voltage the certified peak is ([`checked_peak`]; 0 before).
     pub(crate) fn peak_channel(&self) -> usize {
-        self.peak.get().map_or(0, |(_, _, j)| j)
+        self.peaks
+            .borrow()
+            .as_ref()
+            .map_or(0, |(_, peaks)| largest(peaks).0)
     }
 }
 
@@ -265,8 +268,10 @@ fn plant_data_error(
         .peak_near(peak.time, width)
         .value;
     let moved_model = model.perturbed(MODEL_PROBE_RELATIVE, 1.0);
+    // (at the same channel gains: a per-channel calibration's ratios are the plant's)
     let modes = PlantModes::for_route(&moved_model, plant.route)?;
-    let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options)?;
+    let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options)?
+        .with_gain_ratios(&plant.modes.gain_ratios)?;
     let change = |certified: bool| -> Result<f64> {
         let moved = continued_response_of(
             &moved_model,
@@ -295,22 +300,36 @@ fn plant_data_error(
 /// can move `V` by more than [`ACCURACY_LIMIT`] of its envelope `max(E(0), E(window))`
 /// (an upper bound of the peak), after it when they can move the peak by more than that fraction of it.
 pub(crate) fn checked_peak(response: &ExactResponse, window: f64) -> Result<Peak> {
-    if let Some((searched, peak, _)) = response.peak.get() {
-        if searched == window {
-            return Ok(peak);
+    let peaks = checked_channel_peaks(response, window)?;
+    Ok(largest(&peaks).1)
+}
+
+/// Every channel's certified peak `|V_j(t)|` on `[0, window]` ([`checked_peak`]'s checks
+/// on each), in channel order; one entry for a beam of one channel.
+pub(crate) fn checked_channel_peaks(response: &ExactResponse, window: f64) -> Result<Vec<Peak>> {
+    if let Some((searched, peaks)) = response.peaks.borrow().as_ref() {
+        if *searched == window {
+            return Ok(peaks.clone());
         }
     }
-    // Several channels: the largest of their certified peaks.
-    let mut best: Option<(Peak, usize)> = None;
-    for (j, voltage) in response.voltages().into_iter().enumerate() {
-        let peak = search_peak(response, voltage, window)?;
-        if best.as_ref().is_none_or(|(b, _)| peak.value > b.value) {
-            best = Some((peak, j));
+    let peaks = response
+        .voltages()
+        .into_iter()
+        .map(|voltage| search_peak(response, voltage, window))
+        .collect::<Result<Vec<Peak>>>()?;
+    *response.peaks.borrow_mut() = Some((window, peaks.clone()));
+    Ok(peaks)
+}
+
+/// The channel (index) of the largest of `peaks` and its peak (the first of equal ones).
+fn largest(peaks: &[Peak]) -> (usize, Peak) {
+    let mut best = 0;
+    for (j, p) in peaks.iter().enumerate() {
+        if p.value > peaks[best].value {
+            best = j;
         }
     }
-    let (peak, channel) = best.expect("at least one channel");
-    response.peak.set(Some((window, peak, channel)));
-    Ok(peak)
+    (best, peaks[best])
 }
 
 fn search_peak(response: &ExactResponse, voltage: &ExponentialSum, window: f64) -> Result<Peak> {
@@ -439,6 +458,15 @@ pub(super) fn simulate_exact(
             peak.time,
         )),
         peak_voltage_channel: (!closed.channels.is_empty()).then(|| response.peak_channel() + 1),
+        channel_gains: closed.channels.iter().map(|c| c.gain).collect(),
+        channel_peak_voltages: if closed.channels.is_empty() {
+            Vec::new()
+        } else {
+            checked_channel_peaks(&response, peak_window)?
+                .iter()
+                .map(|p| p.value)
+                .collect()
+        },
         peak_window,
         initial_tip_deflection: response.initial_tip_deflection,
         settling_time,

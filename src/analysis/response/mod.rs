@@ -13,11 +13,12 @@ mod newmark;
 mod options;
 
 pub use crate::control::calibration::{
-    calibrate_gain, calibrate_gain_with_modes, with_calibration_hint, Calibration,
-    CALIBRATION_TOLERANCE,
+    calibrate_each_channel, calibrate_each_channel_with_modes, calibrate_gain,
+    calibrate_gain_with_modes, with_calibration_hint, Calibration, CALIBRATION_TOLERANCE,
 };
 pub(crate) use exact::{
-    checked_peak, continued_response_of, exact_response_of, windows, ExactResponse,
+    checked_channel_peaks, checked_peak, continued_response_of, exact_response_of, windows,
+    ExactResponse,
 };
 pub use exact::{peak_voltage, MODEL_PROBE_RELATIVE, MODEL_PROBE_SAFETY};
 pub use newmark::PERIOD_ERROR_TOLERANCE;
@@ -35,7 +36,7 @@ use options::empty_history;
 use crate::analysis::closed_loop::{ClosedLoop, Route};
 use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::statics::{solve_static, StaticLoad};
-use crate::control::calibration::calibrate_on;
+use crate::control::calibration::{calibrate_each_on, calibrate_on};
 use crate::control::{ControlLaw, Controller, Gain};
 use crate::error::{Error, Result};
 use crate::linalg;
@@ -122,6 +123,21 @@ impl<'a> Plant<'a> {
             route: Route::for_channels(options.route, model.channels.len()),
         })
     }
+
+    /// This plant with channel `j` at `G_j = ratios[j] · G` ([`PlantModes::with_gain_ratios`];
+    /// `ratios` empty: as it is).
+    pub(crate) fn with_gain_ratios(&self, ratios: &[f64]) -> Result<Plant<'static>> {
+        let modes = if ratios.is_empty() {
+            self.modes.as_ref().clone()
+        } else {
+            self.modes.as_ref().clone().with_gain_ratios(ratios)?
+        };
+        Ok(Plant {
+            modes: std::borrow::Cow::Owned(modes),
+            z0: self.z0.clone(),
+            route: self.route,
+        })
+    }
 }
 
 /// The plant modes of `model` on `options.route` with the regularisations of
@@ -180,13 +196,22 @@ pub fn simulate_into(
     match controller.saturation {
         None => {
             // One set of plant modes; a calibration usually leaves its final response.
-            let plant = Plant::new(model, options)?;
+            let mut plant = Plant::new(model, options)?;
             let (gain, last) = match controller.gain {
                 Gain::Fixed(g) => (g, None),
                 Gain::Calibrated { voltage_limit } => {
                     let (calibration, last) =
                         calibrate_on(model, &plant, law, voltage_limit, options)
                             .map_err(hint(voltage_limit))?;
+                    (calibration.gain, last)
+                }
+                Gain::CalibratedPerChannel { voltage_limit } => {
+                    let (calibration, last) =
+                        calibrate_each_on(model, &plant, law, voltage_limit, options)
+                            .map_err(hint(voltage_limit))?;
+                    if !calibration.channel_gain_ratios.is_empty() {
+                        plant = plant.with_gain_ratios(&calibration.channel_gain_ratios)?;
+                    }
                     (calibration.gain, last)
                 }
             };
@@ -199,7 +224,9 @@ pub fn simulate_into(
         Some(limit) => {
             let gain = match controller.gain {
                 Gain::Fixed(g) => g,
-                Gain::Calibrated { voltage_limit } => {
+                Gain::Calibrated { voltage_limit }
+                | Gain::CalibratedPerChannel { voltage_limit } => {
+                    // (Controller::new refuses a calibrated gain with a clip.)
                     calibrate_gain(model, law, voltage_limit, options)
                         .map_err(hint(voltage_limit))?
                         .gain

@@ -221,6 +221,8 @@ pub(super) fn simulate_saturated(
     };
     Ok(Simulation {
         peak_voltage_channel: None,
+        channel_gains: Vec::new(),
+        channel_peak_voltages: Vec::new(),
         law,
         gain,
         saturation: Some(limit),

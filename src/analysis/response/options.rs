@@ -280,6 +280,13 @@ pub struct Simulation {
     /// carries the peak: the peak is the largest over all channels' `|V_j(t)|`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_voltage_channel: Option<usize>,
+    /// With several channels, every channel's gain `G_j` (in channel order, from `x = 0`):
+    /// `G` times the channel's ratio (`control.gain` a list, or a per-channel calibration);
+    /// empty for one channel.
+    pub channel_gains: Vec<f64>,
+    /// With several channels, every channel's peak `|V_j(t)|` (V) on the same window
+    /// (certified for the exact method); empty for one channel.
+    pub channel_peak_voltages: Vec<f64>,
     /// The peak was searched on `[0, peak_window]` (s): the whole response when it settles,
     /// the initial transient when it does not, `end_time` when given.
     pub peak_window: f64,

@@ -270,8 +270,12 @@ fn plant_data_error(
     let moved_model = model.perturbed(MODEL_PROBE_RELATIVE, 1.0);
     // (at the same channel gains: a per-channel calibration's ratios are the plant's)
     let modes = PlantModes::for_route(&moved_model, plant.route)?;
-    let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options)?
-        .with_gain_ratios(&plant.modes.gain_ratios)?;
+    let modes = if plant.modes.gain_ratios.is_empty() {
+        modes
+    } else {
+        modes.with_gain_ratios(&plant.modes.gain_ratios)?
+    };
+    let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options)?;
     let change = |certified: bool| -> Result<f64> {
         let moved = continued_response_of(
             &moved_model,

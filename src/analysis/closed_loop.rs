@@ -123,6 +123,12 @@ impl LoopChannel {
     pub fn damping(&self) -> f64 {
         self.gain * self.actuation_coefficient * self.actuation_coefficient
     }
+
+    /// The scale `σ_j = √(ω_c g_j)` of this channel's filter states behind `amplifier`
+    /// (the applied moment is `J1_j V_j = σ_j x_{j,1}`, [`crate::analysis::regularised`]).
+    pub fn filter_scale(&self, amplifier: &Amplifier) -> f64 {
+        (amplifier.angular_cutoff() * self.damping()).sqrt()
+    }
 }
 
 /// The linear closed loop of one model, law and gain.
@@ -573,9 +579,13 @@ impl ClosedLoop {
         } else {
             None
         };
-        let size = regularised_data
-            .as_ref()
-            .map_or(2 * n_modes, LoopData::state_size);
+        let size = match &regularised_data {
+            Some(data) => data.state_size(),
+            None if !channels.is_empty() => {
+                2 * n_modes + channels.len() * plant.amplifier.map_or(0, |a| a.order as usize)
+            }
+            None => 2 * n_modes,
+        };
         let state_matrix = match &regularised_data {
             Some(data) => regularised_state_matrix(data),
             None if !channels.is_empty() => channels_state_matrix(plant, &channels),
@@ -775,9 +785,11 @@ impl ClosedLoop {
         self.omegas.len()
     }
 
-    /// Size of the state `z`: `2N`, plus the amplifier filter's states.
+    /// Size of the state `z`: `2N`, plus the amplifier filter's states (one filter per
+    /// channel).
     pub fn state_size(&self) -> usize {
-        2 * self.modes_count() + self.amplifier.map_or(0, |a| a.order as usize)
+        let filters = self.channels.len().max(1);
+        2 * self.modes_count() + filters * self.amplifier.map_or(0, |a| a.order as usize)
     }
 
     /// Output vector `h` with `row · Δ = h · z`, from the row's projection `Φᵀ row`.
@@ -831,8 +843,15 @@ impl ClosedLoop {
         let n = self.modes_count();
         self.channels
             .iter()
-            .map(|c| {
+            .enumerate()
+            .map(|(j, c)| {
                 let mut h = vec![0.0; self.state_size()];
+                if let Some(amplifier) = &self.amplifier {
+                    // V_j = σ_j x_{j,1} / J1_j, the first state of channel j's filter.
+                    let first = 2 * n + j * amplifier.order as usize;
+                    h[first] = c.filter_scale(amplifier) / c.actuation_coefficient;
+                    return h;
+                }
                 for k in 0..n {
                     h[n + k] = -c.gain * c.actuation_coefficient * c.modal_feedback[k];
                 }
@@ -841,17 +860,28 @@ impl ClosedLoop {
             .collect()
     }
 
-    /// The power the actuators draw from the beam, `dF/dt = −Σ_j g_j (b_j·z₂)(s_j·z₂)`
-    /// (eq. 19 per channel; 1/s² × the energy unit of `z`), at the velocity block `z₂`.
-    pub fn energy_rate(&self, velocity: &[f64]) -> f64 {
-        let dot = |a: &[f64]| a.iter().zip(velocity).map(|(x, y)| x * y).sum::<f64>();
-        if self.channels.is_empty() {
-            let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
-            return -g * dot(&self.modal_actuator) * dot(&self.modal_feedback);
-        }
-        self.channels
+    /// The power the actuators put into the beam at the state `z`,
+    /// `dF/dt = Σ_j J1_j V_j (b_j·z₂)` (eq. 19 per channel, `V_j` the applied voltage:
+    /// `−G_j J1_j (s_j·z₂)` without a filter, so `−Σ_j g_j (b_j·z₂)(s_j·z₂) ≤ 0` for
+    /// collocated channels; the filter's output with one). Structural damping's own loss is
+    /// not included.
+    pub fn energy_rate(&self, z: &[f64]) -> f64 {
+        let n = self.modes_count();
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let actuators = self.channel_actuators();
+        let coefficients: Vec<f64> = if self.channels.is_empty() {
+            vec![self.actuation_coefficient]
+        } else {
+            self.channels
+                .iter()
+                .map(|c| c.actuation_coefficient)
+                .collect()
+        };
+        self.voltage_outputs()
             .iter()
-            .map(|c| -c.damping() * dot(&c.modal_actuator) * dot(&c.modal_feedback))
+            .zip(actuators)
+            .zip(coefficients)
+            .map(|((h, b), j1)| j1 * dot(h, z) * dot(b, &z[n..2 * n]))
             .sum()
     }
 
@@ -1403,19 +1433,21 @@ impl LoopStructure {
         let silent =
             |c: &LoopChannel| c.damping() == 0.0 || c.modal_feedback.iter().all(|x| *x == 0.0);
         let no_feedback = channels.iter().all(silent);
+        // (A filter's states break the symmetry, as for one channel.)
+        let unfiltered = plant.amplifier.is_none();
         LoopStructure {
-            no_feedback,
-            symmetric_damping: channels
-                .iter()
-                .all(|c| silent(c) || collocated(&c.modal_actuator, &c.modal_feedback)),
+            no_feedback: no_feedback && unfiltered,
+            symmetric_damping: unfiltered
+                && channels
+                    .iter()
+                    .all(|c| silent(c) || collocated(&c.modal_actuator, &c.modal_feedback)),
             damped: plant.damping_ratios.iter().any(|z| *z > 0.0),
         }
     }
 }
 
 /// The channels of a loop of several (empty for one): `G_j = G · ratio_j`, `J1_j`, `b_j`,
-/// `s_j`. An amplifier filter with several channels is refused (one filter per channel is
-/// not built).
+/// `s_j`. With an amplifier filter every channel has its own (the same low-pass).
 fn loop_channels(
     plant: &PlantModes,
     law: ControlLaw,
@@ -1424,13 +1456,6 @@ fn loop_channels(
 ) -> Result<Vec<LoopChannel>> {
     if plant.other_channels.is_empty() {
         return Ok(Vec::new());
-    }
-    if plant.amplifier.is_some() {
-        return Err(Error::invalid(
-            "control.bandwidth",
-            "an amplifier filter on a beam of several channels is not built yet (one filter \
-             per channel); remove control.bandwidth",
-        ));
     }
     let first = LoopChannel {
         gain: gain * plant.gain_ratio(0),
@@ -1454,15 +1479,40 @@ fn loop_channels(
         .collect())
 }
 
-/// `A = [[0, Ω], [−Ω, −2ζΩ − Σ_j g_j b_j s_jᵀ]]` of a loop of several channels.
+/// `A = [[0, Ω], [−Ω, −2ζΩ − Σ_j g_j b_j s_jᵀ]]` of a loop of several channels; with an
+/// amplifier filter, channel `j`'s filter states `x_j` follow the plant's (as for one
+/// channel, [`regularised_state_matrix`]): `q″ ∋ σ_j b_j x_{j,1}`, the filter driven by
+/// `−σ_j s_jᵀq′`, `σ_j = √(ω_c g_j)`.
 fn channels_state_matrix(plant: &PlantModes, channels: &[LoopChannel]) -> Mat<f64> {
     let n = plant.omegas.len();
-    let mut a = Mat::<f64>::zeros(2 * n, 2 * n);
+    let order = plant.amplifier.map_or(0, |a| a.order as usize);
+    let size = 2 * n + channels.len() * order;
+    let mut a = Mat::<f64>::zeros(size, size);
     for k in 0..n {
         let w = plant.omegas[k];
         a[(k, n + k)] = w;
         a[(n + k, k)] = -w;
         a[(n + k, n + k)] = -2.0 * plant.damping_ratios[k] * w;
+    }
+    if let Some(amplifier) = &plant.amplifier {
+        let w = amplifier.angular_cutoff();
+        for (j, c) in channels.iter().enumerate() {
+            let sigma = c.filter_scale(amplifier);
+            let first = 2 * n + j * order;
+            let last = first + order - 1;
+            for k in 0..n {
+                a[(n + k, first)] = sigma * c.modal_actuator[k];
+                a[(last, n + k)] = -sigma * c.modal_feedback[k];
+            }
+            if order == 1 {
+                a[(first, first)] = -w;
+            } else {
+                a[(first, first + 1)] = w;
+                a[(first + 1, first)] = -w;
+                a[(first + 1, first + 1)] = -std::f64::consts::SQRT_2 * w;
+            }
+        }
+        return a;
     }
     for c in channels {
         let g = c.damping();

@@ -36,7 +36,8 @@ pub struct Calibration {
     /// Peak evaluations used.
     pub evaluations: usize,
     /// A certified lower bound of every gain whose peak reaches the limit (collocated loops:
-    /// `limit / (|J1| ‖s‖ √(2F(0)))`, from `dF/dt ≤ 0`); `None` for non-collocated loops.
+    /// `limit / (|J1| ‖s‖ √(2F(0)))`, from `dF/dt ≤ 0`; with a first-order amplifier filter
+    /// too); `None` for non-collocated loops and behind a Butterworth filter.
     pub lower_bound: Option<f64>,
 }
 
@@ -143,7 +144,14 @@ pub(crate) fn calibrate_on(
     let collocated = |b: &[f64], s: &[f64]| crate::analysis::closed_loop::collocated(b, s);
     let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
     let energy2 = plant.z0.iter().map(|x| x * x).sum::<f64>(); // 2 F(0)
-    let lower = if open.closed.channels.is_empty() {
+                                                               // A first-order filter keeps the bound: with `s = α b`, `F + x₁²/(2α)` never increases,
+                                                               // and its output never exceeds its input's largest value (a positive impulse response
+                                                               // of unit area). A Butterworth filter is not passive (F may grow) and overshoots: no
+                                                               // bound.
+    let passive = plant.modes.amplifier.is_none_or(|a| a.order == 1);
+    let lower = if !passive {
+        None
+    } else if open.closed.channels.is_empty() {
         collocated(&open.closed.modal_actuator, &open.closed.modal_feedback)
             .then(|| voltage_limit / (j1 * norm(&open.closed.modal_feedback) * energy2.sqrt()))
     } else {
@@ -387,7 +395,10 @@ pub(crate) fn calibrate_each_on(
         let response = exact_response_of(model, &on, law, top)?;
         let window = windows(&response, options, false)?.peak;
         let peaks = checked_channel_peaks(&response, window)?;
-        if let Some(j) = peaks.iter().position(|p| p.value.is_nan() || p.value <= 0.0) {
+        if let Some(j) = peaks
+            .iter()
+            .position(|p| p.value.is_nan() || p.value <= 0.0)
+        {
             return Err(Error::invalid(
                 "control.calibrate",
                 format!(

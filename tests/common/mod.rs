@@ -183,3 +183,133 @@ impl<'a> PhysicalResponse<'a> {
         smartbeam::analysis::response::mechanical_energy(self.model, &d, &v)
     }
 }
+
+/// The closed loop of several channels in physical coordinates, assembled from the model's
+/// own matrices and rows (independent of the code's modal loop): `M Δ″ + K Δ = Σ_j D_j
+/// J1_j V_j`, the commanded `V_j = −G_j J1_j (r_j·Δ′)` applied directly or through a
+/// low-pass of `order` at `cutoff` (rad/s) per channel (`τV′ + V = V_cmd`, or
+/// `V″ + √2 ω_c V′ + ω_c² V = ω_c² V_cmd`).
+///
+/// The state is `[Δ; Δ′/σ; κ_j V_j (, κ_j V_j′/ω_c)]` with `σ = √‖M⁻¹K‖` and `κ_j` balancing
+/// each channel's coupling (faer does not balance; a diagonal similarity keeps the
+/// eigenvalues). [`PhysicalLoop::state`] maps `(Δ, Δ′, V, V′)` to it.
+pub struct PhysicalLoop {
+    pub a: faer::Mat<f64>,
+    pub dofs: usize,
+    pub sigma: f64,
+    pub order: usize,
+    pub kappa: Vec<f64>,
+    pub cutoff: f64,
+}
+
+impl PhysicalLoop {
+    pub fn new(
+        model: &Model,
+        law: smartbeam::control::ControlLaw,
+        gains: &[f64],
+        filter: Option<(usize, f64)>,
+    ) -> Self {
+        use faer::linalg::solvers::Solve;
+        use faer::Mat;
+        let n = model.dofs();
+        let m = model.channels.len();
+        assert_eq!(gains.len(), m);
+        let lu = model.mass.partial_piv_lu();
+        let mk = lu.solve(&model.stiffness);
+        let sigma = mk.norm_l2().sqrt();
+        let rows: Vec<Vec<f64>> = model
+            .channels
+            .iter()
+            .map(|c| law.channel_feedback_row(c).unwrap())
+            .collect();
+        // M⁻¹ D_j J1_j: the acceleration per volt of channel j.
+        let per_volt: Vec<Vec<f64>> = model
+            .channels
+            .iter()
+            .map(|c| {
+                let rhs = Mat::<f64>::from_fn(n, 1, |i, _| c.actuator[i] * c.actuation_coefficient);
+                let x = lu.solve(&rhs);
+                (0..n).map(|i| x[(i, 0)]).collect()
+            })
+            .collect();
+        let (order, cutoff) = filter.unwrap_or((0, 0.0));
+        let size = 2 * n + m * order;
+        let mut a = Mat::<f64>::zeros(size, size);
+        for i in 0..n {
+            a[(i, n + i)] = sigma;
+            for j in 0..n {
+                a[(n + i, j)] = -mk[(i, j)] / sigma;
+            }
+        }
+        let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut kappa = vec![1.0; m];
+        for c in 0..m {
+            let command: Vec<f64> = rows[c]
+                .iter()
+                .map(|r| -gains[c] * model.channels[c].actuation_coefficient * r)
+                .collect();
+            if order == 0 {
+                // v′ ∋ M⁻¹D_c J1_c V_cmd,c with V_cmd from v = σ · state.
+                for i in 0..n {
+                    for j in 0..n {
+                        a[(n + i, n + j)] += per_volt[c][i] * command[j];
+                    }
+                }
+                continue;
+            }
+            let first = 2 * n + c * order;
+            let into = norm(&per_volt[c]) / sigma;
+            let from = cutoff * norm(&command) * sigma;
+            kappa[c] = if into > 0.0 && from > 0.0 {
+                (into / from).sqrt()
+            } else {
+                1.0
+            };
+            let k = kappa[c];
+            for i in 0..n {
+                a[(n + i, first)] = per_volt[c][i] / (sigma * k);
+            }
+            let last = first + order - 1;
+            for j in 0..n {
+                a[(last, n + j)] = k * cutoff * command[j] * sigma;
+            }
+            if order == 1 {
+                a[(first, first)] = -cutoff;
+            } else {
+                // x₁ = κV, x₂ = κV′/ω_c: x₁′ = ω_c x₂, x₂′ = ω_c(κV_cmd − x₁) − √2 ω_c x₂.
+                a[(first, first + 1)] = cutoff;
+                a[(first + 1, first)] = -cutoff;
+                a[(first + 1, first + 1)] = -std::f64::consts::SQRT_2 * cutoff;
+            }
+        }
+        PhysicalLoop {
+            a,
+            dofs: n,
+            sigma,
+            order,
+            kappa,
+            cutoff,
+        }
+    }
+
+    /// The eigenvalues (faer's dense decomposition).
+    pub fn eigenvalues(&self) -> Vec<faer::c64> {
+        let eigen = faer::linalg::solvers::Eigen::new_from_real(self.a.as_ref()).unwrap();
+        (0..self.a.nrows()).map(|k| eigen.S()[k]).collect()
+    }
+
+    /// The state of `(Δ, Δ′)` with every filter at rest.
+    pub fn state(&self, displacement: &[f64], velocity: &[f64]) -> Vec<f64> {
+        let mut x = vec![0.0; self.a.nrows()];
+        x[..self.dofs].copy_from_slice(displacement);
+        for (x, v) in x[self.dofs..2 * self.dofs].iter_mut().zip(velocity) {
+            *x = v / self.sigma;
+        }
+        x
+    }
+
+    /// The applied voltage of channel `j` in the state `x`.
+    pub fn voltage(&self, x: &[f64], j: usize) -> f64 {
+        x[2 * self.dofs + j * self.order] / self.kappa[j]
+    }
+}

@@ -5,7 +5,7 @@ use std::path::Path;
 use crate::error::Result;
 use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::{csv_number, csv_string, write_atomic};
-use crate::study::sweep::{Compare, Outcome, PointResult, SweepResult};
+use crate::study::sweep::{Compare, Outcome, SweepResult};
 use crate::study::sweep_columns::Cell;
 
 pub use crate::study::sweep_columns::sweep_header;
@@ -22,16 +22,12 @@ fn csv_cell(cell: &Cell) -> String {
     }
 }
 
-fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<String> {
-    crate::study::sweep_columns::row_cells(result, row)
-        .iter()
-        .map(csv_cell)
-        .collect()
-}
-
 /// The cells of `sweep.csv`, one row per point (the columns of [`sweep_header`]).
 pub fn sweep_rows(result: &SweepResult) -> Vec<Vec<String>> {
-    result.rows.iter().map(|r| row_cells(result, r)).collect()
+    crate::study::sweep_columns::rows_cells(result)
+        .iter()
+        .map(|row| row.iter().map(csv_cell).collect())
+        .collect()
 }
 
 /// `sweep.csv`: one row per point; empty cells where a value does not exist.

@@ -318,6 +318,7 @@ mod tests {
             peak_voltage: 500.0,
             peak_time: 1e-4,
             peak_frequency: None,
+            peak_channel: None,
             settling_time: Some(settling_time),
             stable: true,
             verdict: Verdict::AsymptoticallyStable,

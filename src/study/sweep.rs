@@ -100,8 +100,8 @@ impl Axis {
                 .map(|i| AxisValue::Number(round_to(start + i as f64 * step, magnitude, 12)))
                 .collect()
         } else {
-            values
-                .split(',')
+            split_outside_brackets(values)
+                .into_iter()
                 .map(|v| {
                     let v = v.trim();
                     match v.parse::<f64>() {
@@ -141,6 +141,8 @@ impl Axis {
         }
         let text = match value {
             AxisValue::Word(w) if w == "true" || w == "false" => w.clone(),
+            // A TOML array (`[2500, 1000]`, one gain per channel) as it is.
+            AxisValue::Word(w) if w.starts_with('[') && w.ends_with(']') => w.clone(),
             // Quote other words so that `none` stays a value and not a removal.
             AxisValue::Word(w) => format!("\"{w}\""),
             // Large magnitudes in exponent form (plain digits would overflow TOML integers).
@@ -149,6 +151,25 @@ impl Axis {
         };
         Some(format!("{}={text}", self.key))
     }
+}
+
+/// `a,b,[c,d]` split at the commas outside brackets: `["a", "b", "[c,d]"]`.
+fn split_outside_brackets(text: &str) -> Vec<&str> {
+    let mut parts = Vec::new();
+    let (mut depth, mut start) = (0i32, 0usize);
+    for (i, c) in text.char_indices() {
+        match c {
+            '[' => depth += 1,
+            ']' => depth -= 1,
+            ',' if depth == 0 => {
+                parts.push(&text[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    parts.push(&text[start..]);
+    parts
 }
 
 /// `value` rounded to `digits` significant digits of `magnitude`.
@@ -233,6 +254,10 @@ pub struct Summary {
     /// ([`Simulation::peak_voltage_frequency`](crate::analysis::response::Simulation)).
     #[serde(default)]
     pub peak_frequency: Option<f64>,
+    /// On a beam of several channels, the channel (from 1 at `x = 0`) whose voltage carries
+    /// the peak.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_channel: Option<usize>,
     /// 2 % settling time (s), if settled.
     pub settling_time: Option<f64>,
     /// Asymptotically stable.
@@ -430,6 +455,7 @@ pub fn summarise(case: &Case) -> Result<Summary> {
         peak_voltage: sim.peak_voltage,
         peak_time: sim.peak_voltage_time,
         peak_frequency: sim.peak_voltage_frequency,
+        peak_channel: sim.peak_voltage_channel,
         settling_time: sim.settling_time,
         stable: sim.stability.stable,
         verdict: sim.stability.verdict,
@@ -673,6 +699,23 @@ mod tests {
         ] {
             assert!(Axis::parse(bad).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn list_values_keep_their_commas() {
+        let a = Axis::parse("control.gain=[2500,1000], [1000,2500],3000").unwrap();
+        assert_eq!(
+            a.values,
+            vec![
+                AxisValue::Word("[2500,1000]".into()),
+                AxisValue::Word("[1000,2500]".into()),
+                AxisValue::Number(3000.0)
+            ]
+        );
+        assert_eq!(
+            a.override_for(&a.values[1]).as_deref(),
+            Some("control.gain=[1000,2500]")
+        );
     }
 
     #[test]

@@ -57,8 +57,20 @@ pub fn sweep_header(result: &SweepResult) -> Vec<String> {
         ],
     };
     header.extend(rest.iter().map(|s| s.to_string()));
+    if several_channels(result) {
+        header.push("peak_channel".into());
+    }
     header.push("status".into());
     header
+}
+
+/// Whether some point's beam has several channels (then the rows name the channel that
+/// carries the peak).
+fn several_channels(result: &SweepResult) -> bool {
+    result
+        .rows
+        .iter()
+        .any(|r| matches!(&r.outcome, Outcome::Single(s) if s.peak_channel.is_some()))
 }
 
 /// The verdict as a word: `stable`, `marginal`, `unstable`, `undecided`.
@@ -71,8 +83,33 @@ pub fn verdict_word(verdict: Verdict) -> &'static str {
     }
 }
 
-/// The cells of one row (the columns of [`sweep_header`]).
+/// The cells of one row (the columns of [`sweep_header`]); O(rows) (whether a
+/// `peak_channel` column exists), so tables use [`rows_cells`].
 pub fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<Cell> {
+    row_cells_of(
+        result,
+        row,
+        several_channels(result),
+        sweep_header(result).len(),
+    )
+}
+
+/// Every row's cells, in row order.
+pub fn rows_cells(result: &SweepResult) -> Vec<Vec<Cell>> {
+    let (several, width) = (several_channels(result), sweep_header(result).len());
+    result
+        .rows
+        .iter()
+        .map(|r| row_cells_of(result, r, several, width))
+        .collect()
+}
+
+fn row_cells_of(
+    result: &SweepResult,
+    row: &PointResult,
+    several: bool,
+    header_width: usize,
+) -> Vec<Cell> {
     let mut cells: Vec<Cell> = result
         .spec
         .axes
@@ -103,19 +140,27 @@ pub fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<Cell> {
             Cell::Number(t.peak_frequency),
             Cell::Word("ok".into()),
         ]),
-        Outcome::Single(s) => cells.extend([
-            Cell::Number(Some(s.gain)),
-            Cell::Number(Some(s.peak_voltage)),
-            Cell::Number(s.settling_time),
-            Cell::Flag(s.stable),
-            verdict(s.verdict),
-            Cell::Number(Some(s.peak_time)),
-            Cell::Number(s.peak_frequency),
-            Cell::Word("ok".into()),
-        ]),
+        Outcome::Single(s) => {
+            cells.extend([
+                Cell::Number(Some(s.gain)),
+                Cell::Number(Some(s.peak_voltage)),
+                Cell::Number(s.settling_time),
+                Cell::Flag(s.stable),
+                verdict(s.verdict),
+                Cell::Number(Some(s.peak_time)),
+                Cell::Number(s.peak_frequency),
+            ]);
+            if several {
+                cells.push(
+                    s.peak_channel
+                        .map_or(Cell::Empty, |j| Cell::Word(j.to_string())),
+                );
+            }
+            cells.push(Cell::Word("ok".into()));
+        }
         Outcome::Failed(_) | Outcome::Refused(_) => {
             // every result column empty: all but the axes, tip_mass and status
-            let empty = sweep_header(result).len() - cells.len() - 1;
+            let empty = header_width - cells.len() - 1;
             cells.extend(std::iter::repeat_n(Cell::Empty, empty));
             cells.push(Cell::Word(row.outcome.status()));
         }
@@ -125,7 +170,7 @@ pub fn row_cells(result: &SweepResult, row: &PointResult) -> Vec<Cell> {
 
 /// The table by columns: `(name, cells)` in header order, cells in row order.
 pub fn columns(result: &SweepResult) -> Vec<(String, Vec<Cell>)> {
-    let rows: Vec<Vec<Cell>> = result.rows.iter().map(|r| row_cells(result, r)).collect();
+    let rows = rows_cells(result);
     sweep_header(result)
         .into_iter()
         .enumerate()

@@ -276,6 +276,13 @@ class StateSpace(Result):
     (``tip_deflection``, ``tip_rotation``, ``sensorK_charge``, ``sensorK_voltage``,
     ``feedback_rate``, ``voltage``) are lists of names. The closed loop is
     ``V = -G * feedback_rate + voltage`` (the input).
+
+    A beam of several channels (patches) is a MIMO model: the inputs are
+    ``voltage_1 ... voltage_m`` (numbered from x = 0; ``channels`` holds the patch
+    names) and ``tip_load``, and every per-channel output carries the channel's number
+    (``sensorK_charge_j``, ``sensorK_voltage_j``, ``feedback_rate_j``, ``voltage_j``).
+    Its closed loop is decentralised, ``V_j = -G_j * feedback_rate_j + voltage_j`` with
+    ``channel_gains`` the ``G_j`` (empty for the open loop and for one channel).
     """
 
     def __init__(self, data: Dict[str, Any], arrays: Dict[str, np.ndarray]):
@@ -289,6 +296,8 @@ class StateSpace(Result):
         self.states = list(data["states"])
         self.inputs = list(data["inputs"])
         self.outputs = list(data["outputs"])
+        self.channels = list(data.get("channels", []))
+        self.channel_gains = [float(g) for g in data.get("channel_gains", [])]
 
     def to_control(self, name: Optional[str] = None):
         """The model as a python-control ``StateSpace`` with these signal names."""

@@ -119,6 +119,8 @@ class StateSpace(Result):
     states: List[str]
     inputs: List[str]
     outputs: List[str]
+    channels: List[str]
+    channel_gains: List[float]
     kind: str
     coordinates: str
     law: str

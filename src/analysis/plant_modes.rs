@@ -44,6 +44,9 @@ pub struct ChannelModes {
     pub rotation: Vec<f64>,
     /// `Φᵀ` of its slope-difference row (N).
     pub slope: Vec<f64>,
+    /// `Φᵀ c_q` of each of its sensors' charge rows (one `Vec` of N per sensor): the
+    /// state-space export's sensor outputs of this channel.
+    pub sensor_charges: Vec<Vec<f64>>,
 }
 
 impl ChannelModes {
@@ -58,6 +61,9 @@ impl ChannelModes {
 
     fn truncate(&mut self, kept: usize) {
         for v in [&mut self.actuator, &mut self.rotation, &mut self.slope] {
+            v.truncate(kept);
+        }
+        for v in &mut self.sensor_charges {
             v.truncate(kept);
         }
     }
@@ -119,6 +125,7 @@ impl PlantModes {
         rows.extend(rotation.iter().chain(&slope).map(|r| r.as_slice()));
         for c in model.channels.iter().skip(1) {
             rows.extend([&c.actuator[..], &c.rotation_row[..], &c.slope_row[..]]);
+            rows.extend(c.sensor_charge_rows.iter().map(|r| r.as_slice()));
         }
         let moved = model.reference_deflection_row != model.tip_deflection_row;
         if moved {
@@ -142,6 +149,7 @@ impl PlantModes {
                 actuator: next(),
                 rotation: next(),
                 slope: next(),
+                sensor_charges: c.sensor_charge_rows.iter().map(|_| next()).collect(),
             })
             .collect();
         let reference_deflection = if moved {
@@ -195,6 +203,7 @@ impl PlantModes {
                     actuator: project(&c.actuator),
                     rotation: project(&c.rotation_row),
                     slope: project(&c.slope_row),
+                    sensor_charges: c.sensor_charge_rows.iter().map(|r| project(r)).collect(),
                 })
                 .collect(),
             gain_ratios: gain_ratios(model),

@@ -26,9 +26,25 @@
 //!
 //! **Closed loop**: `V = −G y + v`, `v` the `voltage` input: `A_cl = A − G B_V C_y`.
 //!
+//! **Several channels** (patches, [`crate::model::Channel`], along `x`): one commanded
+//! voltage per channel, `voltage_1 … voltage_m` (numbered from `x = 0`, as
+//! `static --voltage 1=…`; [`StateSpace::channels`] names them), then `tip_load`;
+//! `q″ + 2ζΩ q′ + Ω² q = Σ_j J1_j b_j V_j + c P` with `b_j = Φᵀ D_j`. Every per-channel
+//! output carries its channel's number: `sensorK_charge_j`, `sensorK_voltage_j` (the
+//! sensors of channel j's laminate, over its patch), `feedback_rate_j`
+//! `y_j = J1_j (r_j·Δ′)` (`r_j` the patch's rotation difference for eq. 21b, minus its
+//! slope difference for 21a, [`ControlLaw::channel_feedback_row`]) and `voltage_j`; the
+//! closed loop is decentralised, `V_j = −G_j y_j + v_j` with `G_j = G ·`
+//! [`PlantModes::gain_ratio`]`(j)` ([`StateSpace::channel_gains`]):
+//! `A_cl = A − Σ_j G_j B_{V_j} C_{y_j}`, the loop `simulate` and `stability` solve. An
+//! amplifier filter is one filter per channel (states `amplifier_voltage_j`, …); the
+//! closed loop's calibration refuses it (key `control.bandwidth`), a fixed gain does not.
+//! A beam of one channel keeps the names above (`voltage`, `feedback_rate`, …).
+//!
 //! **Physical coordinates**: `x = [Δ; Δ′; a]` (the nodal `W, φ` of nodes 1…n, then their
 //! rates), by the exact change of variables `Δ = Φ Ω⁻¹ z₁`, `Δ′ = Φ z₂`; it needs every mode
-//! (no truncation). Its `A` has the blocks `[0, I; −M⁻¹K, −M⁻¹(C + G J1² D rᵀ)]`.
+//! (no truncation). Its `A` has the blocks
+//! `[0, I; −M⁻¹K, −M⁻¹(C + Σ_j G_j J1_j² D_j r_jᵀ)]`.
 //!
 //! `x0` is the paper's initial state (the static tip-load shape with `W(L,0)` the case's
 //! ratio of `L`, at rest) in the same coordinates.
@@ -116,10 +132,21 @@ pub struct StateSpace {
     pub x0: Vec<f64>,
     /// State names.
     pub states: Vec<String>,
-    /// Input names: `voltage`, `tip_load`.
+    /// Input names: `voltage`, `tip_load` (several channels: `voltage_1 … voltage_m`,
+    /// `tip_load`).
     pub inputs: Vec<String>,
     /// Output names (see the module documentation).
     pub outputs: Vec<String>,
+    /// The channels' names along `x` (patch names, [`crate::model::Channel::name`]) when
+    /// there are several: `voltage_j` is the voltage of `channels[j − 1]` (empty, and
+    /// absent from the JSON, for one channel).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub channels: Vec<String>,
+    /// The closed loop's gain `G_j` of every channel when there are several (`G` times
+    /// the channel's ratio of `control.gain = [G1, G2, …]`; empty, and absent from the
+    /// JSON, for the open loop and for one channel, whose gain is `gain`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub channel_gains: Vec<f64>,
 }
 
 impl StateSpace {
@@ -134,13 +161,58 @@ impl StateSpace {
     }
 }
 
-/// Index of the `voltage` input.
-const VOLTAGE_INPUT: usize = 0;
-/// Index of the `tip_load` input.
-const TIP_LOAD_INPUT: usize = 1;
+/// One actuator channel as the export sees it: `J1_j`, `b_j = Φᵀ D_j`, `s_j = Φᵀ r_j`
+/// (`None` without a law), its sensors' `Φᵀ c_q` and capacitances, `G_j / G`.
+struct ExportChannel<'a> {
+    j1: f64,
+    actuator: &'a [f64],
+    feedback: Option<Vec<f64>>,
+    sensor_charges: &'a [Vec<f64>],
+    capacitances: &'a [f64],
+    gain_ratio: f64,
+}
+
+/// The channels of `plant` (of `model`) under `law`, along `x`: the first from the
+/// plant's single-channel fields (what the paper's beam and a beam of one channel use, and
+/// what a model without a channel carries: zeros), the others from `other_channels`.
+fn export_channels<'a>(
+    model: &'a Model,
+    plant: &'a PlantModes,
+    law: ControlLaw,
+) -> Vec<ExportChannel<'a>> {
+    let first = ExportChannel {
+        j1: model.section.actuation_coefficient,
+        actuator: &plant.actuator,
+        feedback: (law != ControlLaw::None).then(|| plant.feedback(law)),
+        sensor_charges: &plant.sensor_charges,
+        capacitances: &model.sensor_capacitances,
+        gain_ratio: plant.gain_ratio(0),
+    };
+    let others = plant
+        .other_channels
+        .iter()
+        .zip(model.channels.iter().skip(1))
+        .enumerate()
+        .map(move |(j, (modes, channel))| ExportChannel {
+            j1: modes.actuation_coefficient,
+            actuator: &modes.actuator,
+            feedback: (law != ControlLaw::None).then(|| modes.feedback(law)),
+            sensor_charges: &modes.sensor_charges,
+            capacitances: &channel.sensor_capacitances,
+            gain_ratio: plant.gain_ratio(j + 1),
+        });
+    std::iter::once(first).chain(others).collect()
+}
 
 /// Builds the state-space model of `plant` (of `model`) under `law`: the open loop for
-/// `gain = None`, else the closed loop at `gain`; `ratio` is `W(L,0)/L` of `x0`.
+/// `gain = None`, else the closed loop at `gain` (channel `j` at `G_j = G ·`
+/// [`PlantModes::gain_ratio`]`(j)`); `ratio` is `W(L,0)/L` of `x0`.
+///
+/// A beam of `m > 1` channels has the inputs `voltage_1 … voltage_m` (numbered from
+/// `x = 0`, as `static --voltage 1=…`), then `tip_load`, and every per-channel output
+/// carries its channel's number: `sensorK_charge_j`, `sensorK_voltage_j`,
+/// `feedback_rate_j`, `voltage_j`. A beam of one channel keeps the names `voltage`,
+/// `sensorK_charge`, `feedback_rate`, ….
 pub fn build(
     model: &Model,
     plant: &PlantModes,
@@ -150,16 +222,6 @@ pub fn build(
     coordinates: Coordinates,
 ) -> Result<StateSpace> {
     crate::analysis::response::require_free_reference(model)?;
-    if model.channels.len() > 1 {
-        return Err(Error::invalid(
-            "beam.segments",
-            format!(
-                "the state-space export of a beam of {} channels (one voltage input and \
-                 feedback per channel) is not built yet; simulate and stability handle them",
-                model.channels.len()
-            ),
-        ));
-    }
     if let Some(g) = gain {
         if !(g.is_finite() && g >= 0.0) {
             return Err(Error::invalid(
@@ -168,13 +230,26 @@ pub fn build(
             ));
         }
     }
-    let n = plant.len();
-    let j1 = model.section.actuation_coefficient;
-    let (amp_states, cutoff, order) = match &plant.amplifier {
-        None => (0, 0.0, 0),
-        Some(a) => (a.order as usize, a.angular_cutoff(), a.order),
+    let channels = export_channels(model, plant, law);
+    let m = channels.len();
+    let several = m > 1;
+    // The suffix of channel j's signals: none for one channel (the names before channels).
+    let suffix = |j: usize| {
+        if several {
+            format!("_{}", j + 1)
+        } else {
+            String::new()
+        }
     };
+    let n = plant.len();
+    // One amplifier per channel (the same filter on every channel's voltage).
+    let (order, cutoff) = match &plant.amplifier {
+        None => (0, 0.0),
+        Some(a) => (a.order as usize, a.angular_cutoff()),
+    };
+    let amp_states = m * order;
     let size = 2 * n + amp_states;
+    let tip_load_input = m;
     let mut a = Mat::<f64>::zeros(size, size);
     for k in 0..n {
         let w = plant.omegas[k];
@@ -182,30 +257,33 @@ pub fn build(
         a[(n + k, k)] = -w;
         a[(n + k, n + k)] = -2.0 * plant.damping_ratios[k] * w;
     }
-    let mut b = Mat::<f64>::zeros(size, 2);
+    let mut b = Mat::<f64>::zeros(size, m + 1);
     for k in 0..n {
-        b[(n + k, TIP_LOAD_INPUT)] = plant.tip_deflection[k];
+        b[(n + k, tip_load_input)] = plant.tip_deflection[k];
     }
-    // The row of the voltage at the actuator, and where the commanded voltage enters.
-    let mut applied = vec![0.0; size];
-    if amp_states == 0 {
-        for k in 0..n {
-            b[(n + k, VOLTAGE_INPUT)] = j1 * plant.actuator[k];
-        }
-    } else {
-        let first = 2 * n;
-        for k in 0..n {
-            a[(n + k, first)] = j1 * plant.actuator[k];
-        }
-        applied[first] = 1.0;
-        if order == 1 {
-            a[(first, first)] = -cutoff;
-            b[(first, VOLTAGE_INPUT)] = cutoff;
+    // Each channel's row of the voltage at its actuator, and where its commanded voltage
+    // enters.
+    let mut applied = vec![vec![0.0; size]; m];
+    for (j, channel) in channels.iter().enumerate() {
+        if order == 0 {
+            for k in 0..n {
+                b[(n + k, j)] = channel.j1 * channel.actuator[k];
+            }
         } else {
-            a[(first, first + 1)] = cutoff;
-            a[(first + 1, first)] = -cutoff;
-            a[(first + 1, first + 1)] = -std::f64::consts::SQRT_2 * cutoff;
-            b[(first + 1, VOLTAGE_INPUT)] = cutoff;
+            let first = 2 * n + j * order;
+            for k in 0..n {
+                a[(n + k, first)] = channel.j1 * channel.actuator[k];
+            }
+            applied[j][first] = 1.0;
+            if order == 1 {
+                a[(first, first)] = -cutoff;
+                b[(first, j)] = cutoff;
+            } else {
+                a[(first, first + 1)] = cutoff;
+                a[(first + 1, first)] = -cutoff;
+                a[(first + 1, first + 1)] = -std::f64::consts::SQRT_2 * cutoff;
+                b[(first + 1, j)] = cutoff;
+            }
         }
     }
 
@@ -222,48 +300,67 @@ pub fn build(
         displacement_row(&plant.tip_deflection),
         displacement_row(&plant.tip_rotation),
     ];
-    for (j, charge) in plant.sensor_charges.iter().enumerate() {
-        let row = displacement_row(charge);
-        let capacitance = model.sensor_capacitances[j];
-        outputs.push(format!("sensor{}_charge", j + 1));
-        outputs.push(format!("sensor{}_voltage", j + 1));
-        let voltage: Vec<f64> = row.iter().map(|c| c / capacitance).collect();
-        c_rows.push(row);
-        c_rows.push(voltage);
-    }
-    let feedback = if law == ControlLaw::None {
-        None
-    } else {
-        let s = plant.feedback(law);
-        let mut row = vec![0.0; size];
-        for k in 0..n {
-            row[n + k] = j1 * s[k];
+    for (j, channel) in channels.iter().enumerate() {
+        for (k, charge) in channel.sensor_charges.iter().enumerate() {
+            let row = displacement_row(charge);
+            let capacitance = channel.capacitances[k];
+            outputs.push(format!("sensor{}_charge{}", k + 1, suffix(j)));
+            outputs.push(format!("sensor{}_voltage{}", k + 1, suffix(j)));
+            let voltage: Vec<f64> = row.iter().map(|c| c / capacitance).collect();
+            c_rows.push(row);
+            c_rows.push(voltage);
         }
-        outputs.push("feedback_rate".into());
-        c_rows.push(row.clone());
-        Some(row)
-    };
-    outputs.push("voltage".into());
-    let voltage_output = c_rows.len();
-    c_rows.push(applied);
-    let mut d = vec![vec![0.0; 2]; c_rows.len()];
-    if amp_states == 0 {
-        d[voltage_output][VOLTAGE_INPUT] = 1.0;
+    }
+    let feedback: Vec<Option<Vec<f64>>> = channels
+        .iter()
+        .enumerate()
+        .map(|(j, channel)| {
+            channel.feedback.as_ref().map(|s| {
+                let mut row = vec![0.0; size];
+                for k in 0..n {
+                    row[n + k] = channel.j1 * s[k];
+                }
+                outputs.push(format!("feedback_rate{}", suffix(j)));
+                c_rows.push(row.clone());
+                row
+            })
+        })
+        .collect();
+    let voltage_outputs: Vec<usize> = (0..m)
+        .map(|j| {
+            outputs.push(format!("voltage{}", suffix(j)));
+            c_rows.push(std::mem::take(&mut applied[j]));
+            c_rows.len() - 1
+        })
+        .collect();
+    let mut d = vec![vec![0.0; m + 1]; c_rows.len()];
+    if order == 0 {
+        for (j, row) in voltage_outputs.iter().enumerate() {
+            d[*row][j] = 1.0;
+        }
     }
 
-    // Close the loop: V = −G y + v.
-    if let (Some(g), Some(y)) = (gain, &feedback) {
-        for i in 0..size {
-            let bi = b[(i, VOLTAGE_INPUT)];
-            if bi != 0.0 {
-                for j in 0..size {
-                    a[(i, j)] -= g * bi * y[j];
+    // Close the loop: V_j = −G_j y_j + v_j on every channel.
+    let mut channel_gains = Vec::new();
+    if let Some(g) = gain {
+        for (j, channel) in channels.iter().enumerate() {
+            let g_j = g * channel.gain_ratio;
+            if several {
+                channel_gains.push(g_j);
+            }
+            let Some(y) = &feedback[j] else { continue };
+            for i in 0..size {
+                let bi = b[(i, j)];
+                if bi != 0.0 {
+                    for l in 0..size {
+                        a[(i, l)] -= g_j * bi * y[l];
+                    }
                 }
             }
-        }
-        if amp_states == 0 {
-            for j in 0..size {
-                c_rows[voltage_output][j] -= g * y[j];
+            if order == 0 {
+                for l in 0..size {
+                    c_rows[voltage_outputs[j]][l] -= g_j * y[l];
+                }
             }
         }
     }
@@ -274,12 +371,12 @@ pub fn build(
         .map(|k| format!("mode{k}_displacement"))
         .chain((1..=n).map(|k| format!("mode{k}_velocity")))
         .collect();
-    match amp_states {
-        0 => {}
-        1 => states.push("amplifier_voltage".into()),
-        _ => {
-            states.push("amplifier_voltage".into());
-            states.push("amplifier_rate".into());
+    for j in 0..m {
+        if order >= 1 {
+            states.push(format!("amplifier_voltage{}", suffix(j)));
+        }
+        if order >= 2 {
+            states.push(format!("amplifier_rate{}", suffix(j)));
         }
     }
     let c = Mat::<f64>::from_fn(c_rows.len(), size, |i, j| c_rows[i][j]);
@@ -322,8 +419,17 @@ pub fn build(
         d,
         x0,
         states,
-        inputs: vec!["voltage".into(), "tip_load".into()],
+        inputs: (0..m)
+            .map(|j| format!("voltage{}", suffix(j)))
+            .chain(["tip_load".to_string()])
+            .collect(),
         outputs,
+        channels: if several {
+            model.channels.iter().map(|c| c.name.clone()).collect()
+        } else {
+            Vec::new()
+        },
+        channel_gains,
     };
     let finite = |m: &Vec<Vec<f64>>| m.iter().flatten().all(|v| v.is_finite());
     if !(finite(&system.a)

@@ -403,9 +403,24 @@ pub fn state_space_text(run: &Described<StateSpace>) -> String {
             ss.states[ss.states.len() - 2..].join(", ")
         )
     };
+    // Several channels: which patch each number is, and the closed loop's gain of each.
+    let channels = if ss.channels.is_empty() {
+        String::new()
+    } else {
+        let names: Vec<String> = ss
+            .channels
+            .iter()
+            .enumerate()
+            .map(|(j, name)| match ss.channel_gains.get(j) {
+                Some(g) => format!("{} = {name} (G = {})", j + 1, num(*g)),
+                None => format!("{} = {name}", j + 1),
+            })
+            .collect();
+        format!("  channels: {}\n", names.join(", "))
+    };
     format!(
         "{}\n{kind} loop in {coordinates} coordinates{gain}: {} states, {} inputs, {} \
-         outputs\n  inputs:  {}\n  outputs: {}\n  states:  {states}\n",
+         outputs\n{channels}  inputs:  {}\n  outputs: {}\n  states:  {states}\n",
         describe_case(&run.case),
         ss.states.len(),
         ss.inputs.len(),
@@ -420,7 +435,8 @@ pub fn state_space_text(run: &Described<StateSpace>) -> String {
 pub enum ExportFormat {
     /// NumPy `.npz`: float64 arrays `A, B, C, D, x0` and unicode arrays `states, inputs,
     /// outputs`, plus 0-d arrays `gain` (NaN for the open loop) and `case` (the case
-    /// summary as JSON text).
+    /// summary as JSON text); with several channels also `channels` (their names) and,
+    /// for the closed loop, `channel_gains` (`G_j`).
     Npz,
     /// One JSON object: the serialised [`Described<StateSpace>`].
     Json,
@@ -533,6 +549,13 @@ fn npz_bytes(run: &Described<StateSpace>) -> std::io::Result<Vec<u8>> {
     arrays.push(("states", names(&ss.states)?));
     arrays.push(("inputs", names(&ss.inputs)?));
     arrays.push(("outputs", names(&ss.outputs)?));
+    if !ss.channels.is_empty() {
+        arrays.push(("channels", names(&ss.channels)?));
+    }
+    if !ss.channel_gains.is_empty() {
+        let gains = &ss.channel_gains;
+        arrays.push(("channel_gains", npy_f64(&[gains.len() as u64], gains)?));
+    }
     let case = serde_json::to_string(&run.case).map_err(std::io::Error::other)?;
     arrays.push(("case", npy_unicode(&[], &[&case])?));
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));

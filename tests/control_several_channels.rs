@@ -15,9 +15,7 @@
 
 mod common;
 
-use common::{integrate_panels, PhysicalResponse};
-use faer::linalg::solvers::Solve;
-use faer::Mat;
+use common::{channels_damping, integrate_panels, physical_loop_eigenvalues, PhysicalResponse};
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::control::ControlLaw;
@@ -53,31 +51,8 @@ fn eigenvalues_match_the_physical_first_order_form() {
             let closed = ClosedLoop::with_route(&model, &plant, law, gain, Route::Dense).unwrap();
             assert_eq!(closed.channels.len(), 2);
             // C = Σ_j G_j J1_j² D_j r_jᵀ from the model's rows and the listed gains.
-            let n = model.dofs();
-            let mut c = Mat::<f64>::zeros(n, n);
-            for (ch, g_j) in model.channels.iter().zip(gains) {
-                let r = law.channel_feedback_row(ch).unwrap();
-                let g = g_j * ch.actuation_coefficient * ch.actuation_coefficient;
-                for i in 0..n {
-                    for j in 0..n {
-                        c[(i, j)] += g * ch.actuator[i] * r[j];
-                    }
-                }
-            }
-            let lu = model.mass.partial_piv_lu();
-            let mk = lu.solve(&model.stiffness);
-            let mc = lu.solve(&c);
-            // State [Δ; Δ′/σ] with σ = √‖M⁻¹K‖ so that both off-diagonal blocks have norm σ
-            // (faer does not balance; unscaled, the identity block is lost against M⁻¹K).
-            let sigma = mk.norm_l2().sqrt();
-            let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-                (true, false) => sigma * f64::from(u8::from(j - n == i)),
-                (false, true) => -mk[(i - n, j)] / sigma,
-                (false, false) => -mc[(i - n, j - n)],
-                _ => 0.0,
-            });
-            let eigen = faer::linalg::solvers::Eigen::new_from_real(a.as_ref()).unwrap();
-            let reference: Vec<faer::c64> = (0..2 * n).map(|k| eigen.S()[k]).collect();
+            let c = channels_damping(&model, law, &gains);
+            let reference = physical_loop_eigenvalues(&model, &c);
             // The lowest modes (|Im λ| below 50× the first frequency): the physical form's
             // M⁻¹K loses accuracy in the stiff high modes. Each matched to the nearest.
             let first = closed.omegas[0];

@@ -183,3 +183,47 @@ impl<'a> PhysicalResponse<'a> {
         smartbeam::analysis::response::mechanical_energy(self.model, &d, &v)
     }
 }
+
+/// The damping matrix `C = Σ_j G_j J1_j² D_j r_jᵀ` of decentralised rate feedback on
+/// `model`'s channels under `law`, channel `j` at `gains[j]`, assembled from the model's
+/// own rows (`D_j`, [`smartbeam::control::ControlLaw::channel_feedback_row`]).
+pub fn channels_damping(
+    model: &Model,
+    law: smartbeam::control::ControlLaw,
+    gains: &[f64],
+) -> faer::Mat<f64> {
+    let n = model.dofs();
+    let mut c = faer::Mat::<f64>::zeros(n, n);
+    for (ch, g_j) in model.channels.iter().zip(gains) {
+        let r = law.channel_feedback_row(ch).unwrap();
+        let g = g_j * ch.actuation_coefficient * ch.actuation_coefficient;
+        for i in 0..n {
+            for j in 0..n {
+                c[(i, j)] += g * ch.actuator[i] * r[j];
+            }
+        }
+    }
+    c
+}
+
+/// The eigenvalues of the physical first-order form of `M Δ″ + C Δ′ + K Δ = 0` from the
+/// assembled `M`, `K` and `damping` `C`, by faer's dense eigen-decomposition of the state
+/// matrix in `[Δ; Δ′/σ]`, `σ = √‖M⁻¹K‖`, so that both off-diagonal blocks have norm σ (faer
+/// does not balance; unscaled, the identity block is lost against `M⁻¹K`). The stiff high
+/// modes lose accuracy (≈ ε (σ/|λ|)²): compare the lowest.
+pub fn physical_loop_eigenvalues(model: &Model, damping: &faer::Mat<f64>) -> Vec<faer::c64> {
+    use faer::linalg::solvers::Solve;
+    let n = model.dofs();
+    let lu = model.mass.partial_piv_lu();
+    let mk = lu.solve(&model.stiffness);
+    let mc = lu.solve(damping);
+    let sigma = mk.norm_l2().sqrt();
+    let a = faer::Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, false) => sigma * f64::from(u8::from(j - n == i)),
+        (false, true) => -mk[(i - n, j)] / sigma,
+        (false, false) => -mc[(i - n, j - n)],
+        _ => 0.0,
+    });
+    let eigen = faer::linalg::solvers::Eigen::new_from_real(a.as_ref()).unwrap();
+    (0..2 * n).map(|k| eigen.S()[k]).collect()
+}

@@ -73,71 +73,58 @@ fn with_sets(text: &str, file: &str, sets: &[String]) -> Case {
         .unwrap()
 }
 
+/// The beam of `text` (file name `file`) at the listed `gains`, under `law` on the beam of
+/// that law's theory (the paper's pairing).
+fn config(label: &'static str, text: &str, file: &str, gains: [f64; 2], law: ControlLaw) -> Config {
+    // The law's key is also its theory's (`timoshenko`, `euler-bernoulli`).
+    let key = law.key();
+    let sets = [
+        format!("control.gain=[{:?},{:?}]", gains[0], gains[1]),
+        format!("control.law={key}"),
+        format!("beam.theory={key}"),
+    ];
+    Config {
+        label,
+        case: with_sets(text, file, &sets),
+        law,
+        gains: gains.to_vec(),
+    }
+}
+
 fn configs() -> Vec<Config> {
-    let mut out = Vec::new();
     let two = case_file("cases/two-channel.toml");
     let three = three_segment_toml();
-    let set = |gains: &[f64], law: &str, theory: &str| -> Vec<String> {
-        vec![
-            format!(
-                "control.gain=[{}]",
-                gains
-                    .iter()
-                    .map(|g| format!("{g:?}"))
-                    .collect::<Vec<_>>()
-                    .join(",")
-            ),
-            format!("control.law={law}"),
-            format!("beam.theory={theory}"),
-        ]
-    };
-    let cases: [(&'static str, &str, &str, [f64; 2], ControlLaw, &str); 4] = [
-        (
+    let (t, eb) = (ControlLaw::Timoshenko, ControlLaw::EulerBernoulli);
+    vec![
+        config(
             "two-channel 21b",
             &two,
             "two-channel.toml",
             [2500.0, 700.0],
-            ControlLaw::Timoshenko,
-            "timoshenko",
+            t,
         ),
-        (
+        config(
             "two-channel EB 21a",
             &two,
             "two-channel.toml",
             [1800.0, 2500.0],
-            ControlLaw::EulerBernoulli,
-            "euler-bernoulli",
+            eb,
         ),
-        (
+        config(
             "three-segment 21b",
             &three,
             "three-segment.toml",
             [3000.0, 800.0],
-            ControlLaw::Timoshenko,
-            "timoshenko",
+            t,
         ),
-        (
+        config(
             "three-segment EB 21a",
             &three,
             "three-segment.toml",
             [800.0, 3000.0],
-            ControlLaw::EulerBernoulli,
-            "euler-bernoulli",
+            eb,
         ),
-    ];
-    for (label, text, file, gains, law, theory) in cases {
-        let law_key = match law {
-            ControlLaw::Timoshenko => "timoshenko",
-            _ => "euler-bernoulli",
-        };
-        out.push(Config {
-            label,
-            case: with_sets(text, file, &set(&gains, law_key, theory)),
-            law,
-            gains: gains.to_vec(),
-        });
-    }
-    out
+    ]
 }
 
 fn matrix(rows: &[Vec<f64>]) -> Mat<f64> {
@@ -396,7 +383,9 @@ fn closed_loop_eigenvalues_equal_the_physical_second_order_system() {
 
 #[test]
 fn open_loop_frequency_response_equals_the_dynamic_stiffness_solve() {
-    let mut runs: Vec<(String, Case, ControlLaw, Option<(f64, u8)>)> = configs()
+    // (label, case, law, the amplifier's angular cut-off and order)
+    type Run = (String, Case, ControlLaw, Option<(f64, u8)>);
+    let mut runs: Vec<Run> = configs()
         .into_iter()
         .map(|c| (c.label.to_string(), c.case, c.law, None))
         .collect();

@@ -313,3 +313,25 @@ impl PhysicalLoop {
         x[2 * self.dofs + j * self.order] / self.kappa[j]
     }
 }
+
+/// The damping matrix `C = Σ_j G_j J1_j² D_j r_jᵀ` of decentralised rate feedback on
+/// `model`'s channels under `law`, channel `j` at `gains[j]`, assembled from the model's
+/// own rows (`D_j`, [`smartbeam::control::ControlLaw::channel_feedback_row`]).
+pub fn channels_damping(
+    model: &Model,
+    law: smartbeam::control::ControlLaw,
+    gains: &[f64],
+) -> faer::Mat<f64> {
+    let n = model.dofs();
+    let mut c = faer::Mat::<f64>::zeros(n, n);
+    for (ch, g_j) in model.channels.iter().zip(gains) {
+        let r = law.channel_feedback_row(ch).unwrap();
+        let g = g_j * ch.actuation_coefficient * ch.actuation_coefficient;
+        for i in 0..n {
+            for j in 0..n {
+                c[(i, j)] += g * ch.actuator[i] * r[j];
+            }
+        }
+    }
+    c
+}

@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde_json::json;
 
-use crate::analysis::response::HistorySink;
+use crate::analysis::response::{HistoryChannels, HistorySink};
 use crate::analysis::state_space::{Coordinates, LoopKind};
 use crate::analysis::statics::StaticLoad;
 use crate::budget::Limits;
@@ -726,11 +726,11 @@ fn simulate_command(io: &mut Io, case: &Case, out: Option<&Path>) -> Result<u8> 
         Some(dir) => {
             // Refuse a bad model or a run over budget before the directory is made.
             case.check(case.closed_loop_work())?;
-            // The history's sensors are the first channel's (the model's sensor rows).
-            let sensors = case.model()?.sensor_charge_rows.len();
-            Some(ResponseWriter::create(
+            // One channel: its sensors; several: every channel's voltage and sensors.
+            let channels = HistoryChannels::of(&case.model()?);
+            Some(ResponseWriter::create_channels(
                 dir,
-                sensors,
+                &channels,
                 io.limits.output_bytes,
             )?)
         }

@@ -216,8 +216,12 @@ class Statics(Result):
 
 class History:
     """Sampled time histories (NumPy arrays of one length): ``t`` (s), ``tip_deflection``
-    (m), ``tip_rotation`` (rad), ``voltage`` (V), ``energy`` (J), ``energy_rate`` (W), and
-    ``sensor_voltages`` / ``sensor_currents`` (one row per sensor)."""
+    (m), ``tip_rotation`` (rad), ``voltage`` (V, the first channel's), ``energy`` (J),
+    ``energy_rate`` (W), ``sensor_voltages`` / ``sensor_currents`` (one row per sensor),
+    ``channel_voltages`` (one row per channel: every channel's applied voltage; one row,
+    ``voltage``, for a beam of one channel) and ``sensor_channels`` (the channel, numbered
+    from 1 at x = 0, of each sensor row: with several channels the rows are every channel's
+    sensors in channel order)."""
 
     def __init__(self, arrays: Dict[str, np.ndarray]):
         self.t = arrays["t"]
@@ -228,6 +232,13 @@ class History:
         self.energy_rate = arrays["energy_rate"]
         self.sensor_voltages = arrays["sensor_voltages"]
         self.sensor_currents = arrays["sensor_currents"]
+        if "channel_voltages" in arrays:
+            self.channel_voltages = arrays["channel_voltages"]
+            self.sensor_channels = arrays["sensor_channels"].astype(int)
+        else:
+            self.channel_voltages = self.voltage.reshape(1, -1)
+            self.sensor_channels = np.ones(len(self.sensor_voltages), dtype=int)
+        _read_only(self.sensor_channels)
 
     def __len__(self) -> int:
         return len(self.t)

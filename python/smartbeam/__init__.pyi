@@ -69,6 +69,8 @@ class History:
     energy_rate: _Array
     sensor_voltages: _Array
     sensor_currents: _Array
+    channel_voltages: _Array
+    sensor_channels: _Array
     def __len__(self) -> int: ...
 
 class Simulation(Result):

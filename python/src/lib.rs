@@ -173,6 +173,22 @@ fn history_arrays<'py>(py: Python<'py>, history: &TimeHistory) -> Arrays<'py> {
             vec![history.sensor_currents.len(), n],
         ),
     );
+    // Several channels: every channel's voltage (one row per channel) and the channel of
+    // each sensor row (as float64, like every array here).
+    if !history.channel_voltages.is_empty() {
+        arrays.insert(
+            "channel_voltages".into(),
+            (
+                bytes(py, &flat(&history.channel_voltages)),
+                vec![history.channel_voltages.len(), n],
+            ),
+        );
+        let channels: Vec<f64> = history.sensor_channels.iter().map(|c| *c as f64).collect();
+        arrays.insert(
+            "sensor_channels".into(),
+            (bytes(py, &channels), vec![channels.len()]),
+        );
+    }
     arrays
 }
 

@@ -3,6 +3,7 @@ line's numbers, and superpose as linear statics must."""
 
 import json
 
+import numpy as np
 import pytest
 
 import smartbeam as sb
@@ -76,3 +77,18 @@ def test_several_channels_run_the_closed_loop_as_the_cli(cli, two_channel):
     assert ours == theirs
     assert ours["peak_voltage_channel"] in (1, 2)
     assert ours["peak_voltage"] == pytest.approx(500.0, rel=1e-6)
+
+
+def test_the_history_of_several_channels_has_every_channel(two_channel):
+    run = two_channel.simulate()
+    h = run.history
+    assert h.channel_voltages.shape == (2, len(h))
+    np.testing.assert_array_equal(h.channel_voltages[0], h.voltage)
+    assert list(h.sensor_channels) == [1, 1, 2, 2]
+    assert h.sensor_voltages.shape == (4, len(h))
+    peaks = np.max(np.abs(h.channel_voltages), axis=1)
+    assert np.max(peaks) <= run.peak_voltage * (1 + 1e-9)
+    assert peaks[1] > 0.01 * peaks[0]
+    one = sb.paper_case().simulate().history
+    assert one.channel_voltages.shape == (1, len(one))
+    assert list(one.sensor_channels) == [1] * one.sensor_voltages.shape[0]

@@ -44,6 +44,9 @@ pub struct ChannelModes {
     pub rotation: Vec<f64>,
     /// `Φᵀ` of its slope-difference row (N).
     pub slope: Vec<f64>,
+    /// `Φᵀ c_q` of each of its sensors' charge rows ([`crate::model::Channel::sensor_charge_rows`]),
+    /// for the histories of every channel's sensors.
+    pub sensor_charges: Vec<Vec<f64>>,
 }
 
 impl ChannelModes {
@@ -58,6 +61,9 @@ impl ChannelModes {
 
     fn truncate(&mut self, kept: usize) {
         for v in [&mut self.actuator, &mut self.rotation, &mut self.slope] {
+            v.truncate(kept);
+        }
+        for v in &mut self.sensor_charges {
             v.truncate(kept);
         }
     }
@@ -120,6 +126,11 @@ impl PlantModes {
         for c in model.channels.iter().skip(1) {
             rows.extend([&c.actuator[..], &c.rotation_row[..], &c.slope_row[..]]);
         }
+        // Every other channel's sensors after all of that (a beam of one channel projects
+        // exactly the rows it did before).
+        for c in model.channels.iter().skip(1) {
+            rows.extend(c.sensor_charge_rows.iter().map(|r| r.as_slice()));
+        }
         let moved = model.reference_deflection_row != model.tip_deflection_row;
         if moved {
             rows.push(&model.reference_deflection_row);
@@ -133,7 +144,7 @@ impl PlantModes {
             .collect();
         let channel_rotation = rotation.map_or_else(|| tip_rotation.clone(), |_| next());
         let channel_slope = slope.map_or_else(|| tip_slope.clone(), |_| next());
-        let other_channels = model
+        let mut other_channels: Vec<ChannelModes> = model
             .channels
             .iter()
             .skip(1)
@@ -142,8 +153,12 @@ impl PlantModes {
                 actuator: next(),
                 rotation: next(),
                 slope: next(),
+                sensor_charges: Vec::new(),
             })
             .collect();
+        for (modes, c) in other_channels.iter_mut().zip(model.channels.iter().skip(1)) {
+            modes.sensor_charges = c.sensor_charge_rows.iter().map(|_| next()).collect();
+        }
         let reference_deflection = if moved {
             next()
         } else {
@@ -195,6 +210,7 @@ impl PlantModes {
                     actuator: project(&c.actuator),
                     rotation: project(&c.rotation_row),
                     slope: project(&c.slope_row),
+                    sensor_charges: c.sensor_charge_rows.iter().map(|r| project(r)).collect(),
                 })
                 .collect(),
             gain_ratios: gain_ratios(model),

@@ -10,7 +10,9 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::analysis::response::{HistorySample, HistorySink, Simulation, TimeHistory};
+use crate::analysis::response::{
+    HistoryChannels, HistorySample, HistorySink, Simulation, TimeHistory,
+};
 use crate::error::{Error, Result};
 use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::{csv_number, csv_string, write_atomic};
@@ -35,9 +37,38 @@ pub fn response_header(sensors: usize) -> Vec<String> {
     header
 }
 
-/// `response.csv`: one row per output time, SI units.
+/// The CSV header of `response.csv` for a history of the layout `channels`: one channel,
+/// [`response_header`]; several, `time, tip_deflection, tip_rotation`, one
+/// `channelJ_voltage` per channel, `energy`, `channelJ_sensorK_voltage` and
+/// `channelJ_sensorK_current` per sensor of each channel (K numbered within the channel's
+/// laminate, bottom to top), `energy_rate`.
+pub fn history_header(channels: &HistoryChannels) -> Vec<String> {
+    if !channels.several() {
+        return response_header(channels.sensor_count());
+    }
+    let mut header: Vec<String> = vec![
+        "time".into(),
+        "tip_deflection".into(),
+        "tip_rotation".into(),
+    ];
+    for j in 1..=channels.sensors.len() {
+        header.push(format!("channel{j}_voltage"));
+    }
+    header.push("energy".into());
+    for (j, sensors) in channels.sensors.iter().enumerate() {
+        for k in 1..=*sensors {
+            header.push(format!("channel{}_sensor{k}_voltage", j + 1));
+            header.push(format!("channel{}_sensor{k}_current", j + 1));
+        }
+    }
+    header.push("energy_rate".into());
+    header
+}
+
+/// `response.csv`: one row per output time, SI units (columns: [`history_header`]).
 pub fn response_csv(simulation: &Simulation) -> Result<String> {
     let h = &simulation.history;
+    let layout = HistoryChannels::of_history(h);
     let sensors = h.sensor_voltages.len();
     let rows: Vec<Vec<String>> = (0..h.time.len())
         .map(|i| {
@@ -45,9 +76,15 @@ pub fn response_csv(simulation: &Simulation) -> Result<String> {
                 csv_number(Some(h.time[i])),
                 csv_number(Some(h.tip_deflection[i])),
                 csv_number(Some(h.tip_rotation[i])),
-                csv_number(Some(h.voltage[i])),
-                csv_number(Some(h.energy[i])),
             ];
+            if layout.several() {
+                for series in &h.channel_voltages {
+                    row.push(csv_number(Some(series[i])));
+                }
+            } else {
+                row.push(csv_number(Some(h.voltage[i])));
+            }
+            row.push(csv_number(Some(h.energy[i])));
             for k in 0..sensors {
                 row.push(csv_number(Some(h.sensor_voltages[k][i])));
                 row.push(csv_number(Some(h.sensor_currents[k][i])));
@@ -56,7 +93,7 @@ pub fn response_csv(simulation: &Simulation) -> Result<String> {
             row
         })
         .collect();
-    csv_string(&response_header(sensors), &rows)
+    csv_string(&history_header(&layout), &rows)
 }
 
 /// The two panels of the response figure: tip deflection (mm) with the ±2 % band, and the
@@ -103,12 +140,25 @@ pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
             ),
             x_label: "time t (ms)".into(),
             y_label: "voltage V(t) (V)".into(),
-            series: vec![Series {
-                label: "V(t), sampled".into(),
-                points: ms.iter().zip(&h.voltage).map(|(t, v)| (*t, *v)).collect(),
-                dashed: false,
-                markers: false,
-            }],
+            series: if h.channel_voltages.len() > 1 {
+                h.channel_voltages
+                    .iter()
+                    .enumerate()
+                    .map(|(j, series)| Series {
+                        label: format!("V{}(t), channel {}, sampled", j + 1, j + 1),
+                        points: ms.iter().zip(series).map(|(t, v)| (*t, *v)).collect(),
+                        dashed: j > 0,
+                        markers: false,
+                    })
+                    .collect()
+            } else {
+                vec![Series {
+                    label: "V(t), sampled".into(),
+                    points: ms.iter().zip(&h.voltage).map(|(t, v)| (*t, *v)).collect(),
+                    dashed: false,
+                    markers: false,
+                }]
+            },
             // The sampled curve misses the crest of the fast mode the peak sits on (40
             // samples per first-mode period): the certified continuous peak as a level.
             references: vec![
@@ -132,7 +182,8 @@ pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
 /// of the PNG, twice over).
 pub const PLOT_BUCKETS: usize = 4096;
 
-/// One kept sample: time, W, φ, V, F, dF/dt, then (sensor voltage, current) per sensor.
+/// One kept sample: time, W, φ, V, F, dF/dt, then (sensor voltage, current) per sensor,
+/// then, with several channels, every channel's voltage.
 type Row = Vec<f64>;
 
 fn row_of(sample: &HistorySample) -> Row {
@@ -148,18 +199,21 @@ fn row_of(sample: &HistorySample) -> Row {
         row.push(*v);
         row.push(*i);
     }
+    row.extend_from_slice(sample.channel_voltages);
     row
 }
 
 /// Streaming min/max decimation: each bucket keeps the samples of the extremes of `W`
-/// (column 1) and `V` (column 3); when there are `2 × PLOT_BUCKETS` buckets, neighbours are
-/// merged (the extremes of a union are among the extremes of its parts), doubling the
-/// samples per bucket.
+/// (column 1) and `V` (column 3; with several channels, of every channel's voltage); when
+/// there are `2 × PLOT_BUCKETS` buckets, neighbours are merged (the extremes of a union are
+/// among the extremes of its parts), doubling the samples per bucket.
 #[derive(Debug, Default)]
 pub struct Decimator {
     buckets: Vec<Vec<Row>>,
     per_bucket: usize,
     in_last: usize,
+    /// The columns whose extremes are kept.
+    columns: Vec<usize>,
 }
 
 impl Decimator {
@@ -169,7 +223,19 @@ impl Decimator {
             buckets: Vec::new(),
             per_bucket: 1,
             in_last: 0,
+            columns: vec![1, 3],
         }
+    }
+
+    /// An empty decimator of a history of the layout `channels` (with several channels it
+    /// keeps the extremes of every channel's voltage too).
+    pub fn for_channels(channels: &HistoryChannels) -> Self {
+        let first = 6 + 2 * channels.sensor_count();
+        let mut decimator = Decimator::new();
+        decimator
+            .columns
+            .extend((0..channels.voltage_count()).map(|j| first + j));
+        decimator
     }
 
     /// Takes the next sample.
@@ -179,7 +245,7 @@ impl Decimator {
                 let merged: Vec<Vec<Row>> = self
                     .buckets
                     .chunks(2)
-                    .map(|pair| extremes(pair.concat()))
+                    .map(|pair| extremes(pair.concat(), &self.columns))
                     .collect();
                 self.buckets = merged;
                 self.per_bucket *= 2;
@@ -194,18 +260,23 @@ impl Decimator {
         }
         let last = self.buckets.last_mut().expect("a bucket");
         last.push(row);
-        *last = extremes(std::mem::take(last));
+        *last = extremes(std::mem::take(last), &self.columns);
         self.in_last += 1;
     }
 
-    /// The kept samples in time order, as a history.
+    /// The kept samples in time order, as a history of one channel with `sensors` sensors.
     pub fn finish(self, sensors: usize) -> TimeHistory {
-        let mut history = TimeHistory {
-            sensor_voltages: vec![Vec::new(); sensors],
-            sensor_currents: vec![Vec::new(); sensors],
-            ..TimeHistory::default()
-        };
+        self.finish_channels(&HistoryChannels::single(sensors))
+    }
+
+    /// The kept samples in time order, as a history of the layout `channels`.
+    pub fn finish_channels(self, channels: &HistoryChannels) -> TimeHistory {
+        let sensors = channels.sensor_count();
+        let mut history = channels.empty_history();
         for row in self.buckets.into_iter().flatten() {
+            for (j, series) in history.channel_voltages.iter_mut().enumerate() {
+                series.push(row[6 + 2 * sensors + j]);
+            }
             history.time.push(row[0]);
             history.tip_deflection.push(row[1]);
             history.tip_rotation.push(row[2]);
@@ -221,8 +292,9 @@ impl Decimator {
     }
 }
 
-/// The samples among `rows` where W and V are smallest and largest, in time order.
-fn extremes(mut rows: Vec<Row>) -> Vec<Row> {
+/// The samples among `rows` where W and V (the values of `columns`) are smallest and
+/// largest, in time order.
+fn extremes(mut rows: Vec<Row>, columns: &[usize]) -> Vec<Row> {
     if rows.len() <= 1 {
         return rows;
     }
@@ -240,7 +312,10 @@ fn extremes(mut rows: Vec<Row>) -> Vec<Row> {
         }
         best
     };
-    let mut keep = vec![pick(1, false), pick(1, true), pick(3, false), pick(3, true)];
+    let mut keep: Vec<usize> = columns
+        .iter()
+        .flat_map(|c| [pick(*c, false), pick(*c, true)])
+        .collect();
     keep.sort_unstable();
     keep.dedup();
     let mut i = 0;
@@ -259,15 +334,21 @@ pub struct ResponseWriter {
     writer: Option<csv::Writer<std::io::BufWriter<std::fs::File>>>,
     temporary: PathBuf,
     path: PathBuf,
-    sensors: usize,
+    channels: HistoryChannels,
     limit: u64,
     written: u64,
     decimator: Decimator,
 }
 
 impl ResponseWriter {
-    /// Starts `dir/response.csv` for a model with `sensors` sensor layers.
+    /// Starts `dir/response.csv` for a model of one channel with `sensors` sensor layers.
     pub fn create(dir: &Path, sensors: usize, limit: u64) -> Result<Self> {
+        Self::create_channels(dir, &HistoryChannels::single(sensors), limit)
+    }
+
+    /// Starts `dir/response.csv` for a history of the layout `channels`
+    /// ([`HistoryChannels::of`] the model).
+    pub fn create_channels(dir: &Path, channels: &HistoryChannels, limit: u64) -> Result<Self> {
         let path = dir.join("response.csv");
         crate::report::create_output_dir(dir)?;
         let temporary = dir.join(format!(".response.csv.{}.tmp", std::process::id()));
@@ -277,16 +358,16 @@ impl ResponseWriter {
         })?;
         let mut writer = csv::Writer::from_writer(std::io::BufWriter::new(file));
         writer
-            .write_record(response_header(sensors))
+            .write_record(history_header(channels))
             .map_err(|e| csv_error(&path, e))?;
         Ok(ResponseWriter {
             writer: Some(writer),
             temporary,
             path,
-            sensors,
+            channels: channels.clone(),
             limit,
             written: 0,
-            decimator: Decimator::new(),
+            decimator: Decimator::for_channels(channels),
         })
     }
 
@@ -307,7 +388,7 @@ impl ResponseWriter {
         file.sync_all().map_err(io)?;
         std::fs::rename(&self.temporary, &self.path).map_err(io)?;
         let decimator = std::mem::take(&mut self.decimator);
-        Ok(decimator.finish(self.sensors))
+        Ok(decimator.finish_channels(&self.channels))
     }
 }
 
@@ -332,9 +413,20 @@ impl HistorySink for ResponseWriter {
     fn record(&mut self, sample: &HistorySample) -> Result<()> {
         let row = row_of(sample);
         let cells: Vec<String> = row.iter().map(|v| csv_number(Some(*v))).collect();
-        // Column order of the header: time, W, φ, V, F, sensors..., dF/dt.
-        let mut ordered: Vec<&str> = cells[..5].iter().map(String::as_str).collect();
-        ordered.extend(cells[6..].iter().map(String::as_str));
+        // Column order of the header: time, W, φ, V (one channel) or every channel's V,
+        // F, sensors..., dF/dt.
+        let sensors_end = 6 + 2 * sample.sensor_voltages.len();
+        let mut ordered: Vec<&str> = if sample.channel_voltages.is_empty() {
+            cells[..4].iter().map(String::as_str).collect()
+        } else {
+            cells[..3]
+                .iter()
+                .chain(&cells[sensors_end..])
+                .map(String::as_str)
+                .collect()
+        };
+        ordered.push(&cells[4]);
+        ordered.extend(cells[6..sensors_end].iter().map(String::as_str));
         ordered.push(&cells[5]);
         self.written += ordered.iter().map(|c| c.len() as u64 + 1).sum::<u64>();
         if self.written > self.limit {

@@ -495,10 +495,25 @@ fn exact_history(
         rows.push(closed.displacement_output(charge));
         rows.push(closed.rate_output(charge));
     }
-    // Several channels: every other channel's D_j·Δ′ and r_j·Δ′ for dF/dt, after the rest.
+    // Several channels: every other channel's D_j·Δ′ and r_j·Δ′ for dF/dt, after the rest,
+    // then the other channels' (charge, current) per sensor.
     for c in closed.channels.iter().skip(1) {
         rows.push(closed.rate_output(&c.modal_actuator));
         rows.push(closed.rate_output(&c.modal_feedback));
+    }
+    let other_sensors: Vec<(&Vec<f64>, f64)> = if closed.channels.is_empty() {
+        Vec::new()
+    } else {
+        modes
+            .other_channels
+            .iter()
+            .zip(model.channels.iter().skip(1))
+            .flat_map(|(m, c)| m.sensor_charges.iter().zip(c.sensor_capacitances.clone()))
+            .collect()
+    };
+    for (charge, _) in &other_sensors {
+        rows.push(closed.displacement_output(charge));
+        rows.push(closed.rate_output(charge));
     }
     let row_refs: Vec<&[f64]> = rows.iter().map(|r| r.as_slice()).collect();
     let mut computed = closed.outputs(&row_refs, c).into_iter();
@@ -506,6 +521,11 @@ fn exact_history(
     outputs.push(computed.next().expect("tip rotation"));
     outputs.push(response.voltage.clone());
     outputs.extend(computed);
+    // Several channels: every channel's voltage, last.
+    let channel_voltages_at = outputs.len();
+    if !closed.channels.is_empty() {
+        outputs.extend(response.voltages().into_iter().cloned());
+    }
     let rates = outputs[0].rates.clone();
     // The state's residue vectors rₖ (×2 for a conjugate pair) as the columns of R, so that
     // z(t) = Re R e(t), e(t) = (e^{λₖt})ₖ: a chunk of samples at once is one product R E.
@@ -544,8 +564,11 @@ fn exact_history(
         .enumerate()
         .map(|(i, c)| (c.damping(), 5 + 2 * sensors + 2 * i))
         .collect();
-    let mut sensor_voltages = vec![0.0; sensors];
-    let mut sensor_currents = vec![0.0; sensors];
+    let other_sensors_at = 5 + 2 * sensors + 2 * others.len();
+    let all_sensors = sensors + other_sensors.len();
+    let mut sensor_voltages = vec![0.0; all_sensors];
+    let mut sensor_currents = vec![0.0; all_sensors];
+    let mut channel_voltages = vec![0.0; outputs.len() - channel_voltages_at];
     let mut exps: Vec<c64> = Vec::new();
     // Times i·step, the last clipped to `end`, without repeats; the first gap is the
     // uniform step of the recurrence.
@@ -602,6 +625,12 @@ fn exact_history(
                     sensor_voltages[k] = values[5 + 2 * k] / capacitance;
                     sensor_currents[k] = values[6 + 2 * k];
                 }
+                for (k, (_, capacitance)) in other_sensors.iter().enumerate() {
+                    let at = other_sensors_at + 2 * k;
+                    sensor_voltages[sensors + k] = values[at] / capacitance;
+                    sensor_currents[sensors + k] = values[at + 1];
+                }
+                channel_voltages.copy_from_slice(&values[channel_voltages_at..]);
                 sink.record(&HistorySample {
                     time: *t,
                     tip_deflection: values[0],
@@ -615,6 +644,7 @@ fn exact_history(
                             .sum::<f64>(),
                     sensor_voltages: &sensor_voltages,
                     sensor_currents: &sensor_currents,
+                    channel_voltages: &channel_voltages,
                 })?;
             }
             times.clear();

@@ -22,8 +22,8 @@ pub(crate) use exact::{
 pub use exact::{peak_voltage, MODEL_PROBE_RELATIVE, MODEL_PROBE_SAFETY};
 pub use newmark::PERIOD_ERROR_TOLERANCE;
 pub use options::{
-    HistorySample, HistorySink, Method, ResponseOptions, Settling, Simulation, TimeHistory,
-    ACCURACY_LIMIT, DEFAULT_HORIZON_PERIODS, DEFAULT_POINTS_PER_PERIOD,
+    HistoryChannels, HistorySample, HistorySink, Method, ResponseOptions, Settling, Simulation,
+    TimeHistory, ACCURACY_LIMIT, DEFAULT_HORIZON_PERIODS, DEFAULT_POINTS_PER_PERIOD,
     DEFAULT_TIP_DEFLECTION_RATIO, SETTLING_ACCURACY_LIMIT, SETTLING_BAND, TRANSIENT_PERIODS,
     UNSETTLED_WINDOW_PERIODS,
 };

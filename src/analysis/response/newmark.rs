@@ -144,6 +144,7 @@ pub(super) fn simulate_saturated(
             energy_rate: voltage * project(&b, qd),
             sensor_voltages: &sensor_voltages,
             sensor_currents: &sensor_currents,
+            channel_voltages: &[],
         })
     };
     if let Some(sink) = sink.as_deref_mut() {

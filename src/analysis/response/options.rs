@@ -150,6 +150,15 @@ pub struct TimeHistory {
     pub sensor_voltages: Vec<Vec<f64>>,
     /// Sensor currents `i_k = dq_k/dt` (A), one series per sensor (eq. 16).
     pub sensor_currents: Vec<Vec<f64>>,
+    /// With several channels, every channel's applied voltage `V_j(t)` (V), one series per
+    /// channel in channel order (the first is `voltage`); empty for one channel.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub channel_voltages: Vec<Vec<f64>>,
+    /// With several channels, the channel (numbered from 1 at `x = 0`) of each series of
+    /// `sensor_voltages` and `sensor_currents`, which then hold every channel's sensors in
+    /// channel order; empty for one channel (whose sensors they are).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sensor_channels: Vec<usize>,
 }
 
 /// One sample of the time histories, as it is computed.
@@ -161,16 +170,113 @@ pub struct HistorySample<'a> {
     pub tip_deflection: f64,
     /// `φ(L,t)` (rad).
     pub tip_rotation: f64,
-    /// Actuator voltage `V(t)` (V).
+    /// Actuator voltage `V(t)` (V) (the first channel's when there are several).
     pub voltage: f64,
     /// Lyapunov functional `F(t)` (J).
     pub energy: f64,
     /// `dF/dt` (W).
     pub energy_rate: f64,
-    /// Sensor voltages (V), one per sensor.
+    /// Sensor voltages (V), one per sensor: with several channels every channel's sensors,
+    /// in channel order ([`HistoryChannels`]).
     pub sensor_voltages: &'a [f64],
-    /// Sensor currents (A), one per sensor.
+    /// Sensor currents (A), one per sensor, in the order of `sensor_voltages`.
     pub sensor_currents: &'a [f64],
+    /// With several channels every channel's applied voltage (V), in channel order (the
+    /// first is `voltage`); empty for one channel.
+    pub channel_voltages: &'a [f64],
+}
+
+/// The per-channel layout of a history: the number of sensors of each channel. A beam of
+/// one channel (or none) has the single-channel history (`voltage`, `sensorK_…`); a beam
+/// of several has every channel's voltage and every channel's sensors, in channel order.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize)]
+pub struct HistoryChannels {
+    /// Sensors of each channel (one entry for one channel, or for none: the model's
+    /// sensor rows).
+    pub sensors: Vec<usize>,
+}
+
+impl HistoryChannels {
+    /// The layout of `model`'s history.
+    pub fn of(model: &Model) -> Self {
+        if model.channels.len() > 1 {
+            HistoryChannels {
+                sensors: model
+                    .channels
+                    .iter()
+                    .map(|c| c.sensor_charge_rows.len())
+                    .collect(),
+            }
+        } else {
+            HistoryChannels {
+                sensors: vec![model.sensor_charge_rows.len()],
+            }
+        }
+    }
+
+    /// The layout of a history of one channel with `sensors` sensors.
+    pub fn single(sensors: usize) -> Self {
+        HistoryChannels {
+            sensors: vec![sensors],
+        }
+    }
+
+    /// The layout of a recorded history ([`TimeHistory::channel_voltages`],
+    /// [`TimeHistory::sensor_channels`]).
+    pub fn of_history(history: &TimeHistory) -> Self {
+        if history.channel_voltages.len() <= 1 {
+            return HistoryChannels::single(history.sensor_voltages.len());
+        }
+        HistoryChannels {
+            sensors: (1..=history.channel_voltages.len())
+                .map(|j| history.sensor_channels.iter().filter(|c| **c == j).count())
+                .collect(),
+        }
+    }
+
+    /// Whether there are several channels (and so per-channel columns).
+    pub fn several(&self) -> bool {
+        self.sensors.len() > 1
+    }
+
+    /// Number of channels whose voltages the samples carry in `channel_voltages` (0 for
+    /// one channel).
+    pub fn voltage_count(&self) -> usize {
+        if self.several() {
+            self.sensors.len()
+        } else {
+            0
+        }
+    }
+
+    /// Total number of sensors (series of `sensor_voltages`).
+    pub fn sensor_count(&self) -> usize {
+        self.sensors.iter().sum()
+    }
+
+    /// The channel (from 1) of each sensor series with several channels; empty for one.
+    pub fn sensor_channels(&self) -> Vec<usize> {
+        if !self.several() {
+            return Vec::new();
+        }
+        self.sensors
+            .iter()
+            .enumerate()
+            .flat_map(|(j, n)| std::iter::repeat_n(j + 1, *n))
+            .collect()
+    }
+
+    /// An empty history of this layout.
+    pub fn empty_history(&self) -> TimeHistory {
+        let sensors = self.sensor_count();
+        TimeHistory {
+            sensor_voltages: vec![Vec::new(); sensors],
+            sensor_currents: vec![Vec::new(); sensors],
+            channel_voltages: vec![Vec::new(); self.voltage_count()],
+            sensor_channels: self.sensor_channels(),
+            ..TimeHistory::default()
+        }
+    }
 }
 
 /// Receives the samples of a history as they are computed, so that a long history can be
@@ -211,13 +317,24 @@ impl HistorySink for TimeHistory {
         for (series, i) in self.sensor_currents.iter_mut().zip(sample.sensor_currents) {
             series.push(*i);
         }
+        self.channel_voltages
+            .resize(sample.channel_voltages.len(), Vec::new());
+        for (series, v) in self
+            .channel_voltages
+            .iter_mut()
+            .zip(sample.channel_voltages)
+        {
+            series.push(*v);
+        }
         Ok(())
     }
 }
 
-/// Values per history row: time, W, φ, V, F, dF/dt and two per sensor.
+/// Values per history row: time, W, φ, V, F, dF/dt, two per sensor (of every channel)
+/// and, with several channels, one voltage per channel.
 fn history_values(model: &Model) -> usize {
-    6 + 2 * model.sensor_charge_rows.len()
+    let layout = HistoryChannels::of(model);
+    6 + 2 * layout.sensor_count() + layout.voltage_count()
 }
 
 /// The case keys that set the length of a history, for messages.
@@ -245,12 +362,7 @@ pub(super) fn check_history(
 }
 
 pub(super) fn empty_history(model: &Model) -> TimeHistory {
-    let sensors = model.sensor_charge_rows.len();
-    TimeHistory {
-        sensor_voltages: vec![Vec::new(); sensors],
-        sensor_currents: vec![Vec::new(); sensors],
-        ..TimeHistory::default()
-    }
+    HistoryChannels::of(model).empty_history()
 }
 
 /// The result of a closed-loop simulation.

@@ -20,7 +20,7 @@ pub(crate) use exact::{
     checked_peak, continued_response_of, exact_response_of, windows, ExactResponse,
 };
 pub use exact::{peak_voltage, MODEL_PROBE_RELATIVE, MODEL_PROBE_SAFETY};
-pub use newmark::PERIOD_ERROR_TOLERANCE;
+pub use newmark::{clipped_voltages, ClippedVoltages, PERIOD_ERROR_TOLERANCE};
 pub use options::{
     HistoryChannels, HistorySample, HistorySink, Method, ResponseOptions, Settling, Simulation,
     TimeHistory, ACCURACY_LIMIT, DEFAULT_HORIZON_PERIODS, DEFAULT_POINTS_PER_PERIOD,

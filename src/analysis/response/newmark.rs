@@ -23,6 +23,10 @@ use crate::model::Model;
 /// saturated, `V_{n+1} = ±L` is known. The unsaturated solution is tried first and the clip
 /// applied if it commands more than the limit.
 ///
+/// A beam of several channels clips every channel's own command
+/// (`simulate_saturated_channels`, an m × m active-set solve per step); one channel runs
+/// the rank-one step above.
+///
 /// The scheme is invariant under the change of variables `Δ = Φ q`: this is Newmark on
 /// `M Δ″ + K Δ = D J1 V` itself, with the effective matrix `M + Δt²/4 K` diagonalised once
 /// by the plant modes instead of factored, every step O(N), and every output a projection
@@ -50,11 +54,7 @@ pub(super) fn simulate_saturated(
         ));
     }
     if model.channels.len() > 1 {
-        return Err(Error::invalid(
-            "control.saturate",
-            "the saturated (Newmark) simulation drives one channel; a beam of several \
-             channels runs the linear loop only (remove saturate)",
-        ));
+        return simulate_saturated_channels(model, law, gain, limit, options, sink);
     }
     let plant = Plant::new(model, options)?;
     let closed = ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)?;
@@ -297,4 +297,430 @@ fn carrying_step(omegas: &[f64], z0: &[f64], b: &[f64], limit: f64, largest: f64
         }
     }
     lo
+}
+
+/// [`simulate_saturated`] for a beam of several channels: every channel `j` clips its own
+/// command,
+///
+/// ```text
+/// q″ + Ω² q = Σ_j β_j V_j,   V_j = sat_L(−c_j·q′),   β_j = J1_j b_j,   c_j = G_j J1_j s_j
+/// ```
+///
+/// (`G_j = G · gain_ratio_j`, `b_j = Φᵀ D_j`, `s_j` the channel's feedback row). The
+/// implicit step: with the predictors `q̃ = q + Δt q′ + Δt²/4 a`, `ṽ = q′ + Δt/2 a` and the
+/// diagonal `D = I + Δt²/4 Ω²`, the new acceleration is `a = y₀ + Σ_j u_j V_j` with
+/// `y₀ = −D⁻¹Ω² q̃`, `u_j = D⁻¹ β_j`, so every channel's command is affine in the new
+/// voltages, `V_cmd = w − H V` with `w_j = −c_j·(ṽ + Δt/2 y₀)` and the fixed m × m
+/// `H_jk = Δt/2 c_j·u_k`. The step solves `V = sat_L(w − H V)` by [`clipped_voltages`]:
+/// unsaturated it is `(I + H) V = w`, the Woodbury capacitance system of the rank-m
+/// update of `D` (an m × m solve instead of an N × N one); channels beyond ±L are fixed
+/// there and the others re-solved (an active-set loop).
+///
+/// Time step: [`carrying_step`] with the quasi-static energy of every mode under the full
+/// voltage on every channel at once (`Σ_j |β_jk|` per mode).
+fn simulate_saturated_channels(
+    model: &Model,
+    law: ControlLaw,
+    gain: f64,
+    limit: f64,
+    options: &ResponseOptions,
+    mut sink: Option<&mut dyn HistorySink>,
+) -> Result<Simulation> {
+    let plant = Plant::new(model, options)?;
+    let closed = ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)?;
+    let stability = closed.stability();
+    let modes = &plant.modes;
+    let n = closed.modes_count();
+    let omegas = &closed.omegas;
+    let z0 = &plant.z0;
+    let mut q: Vec<f64> = (0..n).map(|k| z0[k] / omegas[k]).collect();
+    let mut qd: Vec<f64> = z0[n..].to_vec();
+    let channels = &closed.channels;
+    let m = channels.len();
+    // β_j (modal force per volt) and c_j (V_j = −c_j·q′) of every channel.
+    let forces: Vec<Vec<f64>> = channels
+        .iter()
+        .map(|c| {
+            c.modal_actuator
+                .iter()
+                .map(|x| x * c.actuation_coefficient)
+                .collect()
+        })
+        .collect();
+    let rates: Vec<Vec<f64>> = channels
+        .iter()
+        .map(|c| {
+            c.modal_feedback
+                .iter()
+                .map(|x| x * c.gain * c.actuation_coefficient)
+                .collect()
+        })
+        .collect();
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let commands = |qd: &[f64]| -> Vec<f64> { rates.iter().map(|c| -dot(c, qd)).collect() };
+    let clip = |v: f64| v.clamp(-limit, limit);
+    let period = first_period(&closed);
+    let output_step = options
+        .output_step
+        .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
+    let combined: Vec<f64> = (0..n)
+        .map(|k| forces.iter().map(|f| f[k].abs()).sum())
+        .collect();
+    let dt_target = options
+        .time_step
+        .unwrap_or_else(|| carrying_step(omegas, z0, &combined, limit, output_step))
+        .min(output_step);
+    let substeps = (output_step / dt_target).ceil().max(1.0) as usize;
+    let dt = output_step / substeps as f64;
+    let horizon = default_horizon(&closed, options);
+    let tip = &modes.tip_deflection;
+    let initial: f64 = dot(tip, &q);
+    let level = SETTLING_BAND * initial.abs();
+    // Energy bound: |W(L)| ≤ sqrt(2 F c_Wᵀ K⁻¹ c_W), c_Wᵀ K⁻¹ c_W = Σ (Φᵀc_W)² / ω².
+    let compliance: f64 = (0..n).map(|k| (tip[k] / omegas[k]).powi(2)).sum();
+    let collocated = closed.dissipative();
+    let mut voltages: Vec<f64> = commands(&qd).into_iter().map(clip).collect();
+    let mut a: Vec<f64> = (0..n)
+        .map(|k| {
+            -omegas[k] * omegas[k] * q[k] + (0..m).map(|j| forces[j][k] * voltages[j]).sum::<f64>()
+        })
+        .collect();
+    let diag: Vec<f64> = (0..n)
+        .map(|k| 1.0 + 0.25 * dt * dt * omegas[k] * omegas[k])
+        .collect();
+    let energy_of = |q: &[f64], qd: &[f64]| {
+        0.5 * (0..n)
+            .map(|k| (omegas[k] * q[k]).powi(2) + qd[k] * qd[k])
+            .sum::<f64>()
+    };
+    let power = |voltages: &[f64], qd: &[f64]| -> f64 {
+        (0..m).map(|j| voltages[j] * dot(&forces[j], qd)).sum()
+    };
+    let largest = |voltages: &[f64]| -> (f64, usize) {
+        voltages.iter().enumerate().fold((0.0, 0), |best, (j, v)| {
+            if v.abs() > best.0 {
+                (v.abs(), j)
+            } else {
+                best
+            }
+        })
+    };
+    let mut t = 0.0;
+    let (first_peak, first_channel) = largest(&voltages);
+    let mut peak = (first_peak, 0.0, first_channel);
+    let mut last_outside = 0.0;
+    let mut previous_w = initial;
+    let mut settled_at = None;
+    let end = options.end_time.unwrap_or(horizon);
+    if options.end_time.is_some() {
+        let keys = if options.time_step.is_some() {
+            "simulation.time_step"
+        } else {
+            "simulation.end_time"
+        };
+        options.limits.check_steps(end / dt, n, keys)?;
+    }
+    if let Some(sink) = sink.as_deref() {
+        check_history(model, options, sink, (end / output_step).ceil() + 1.0)?;
+    }
+    // Every channel's sensors, in channel order: (Φᵀ c_q, C_s).
+    let sensors: Vec<(&[f64], f64)> = modes
+        .sensor_charges
+        .iter()
+        .zip(model.sensor_capacitances.iter().copied())
+        .map(|(p, c)| (p.as_slice(), c))
+        .chain(
+            modes
+                .other_channels
+                .iter()
+                .zip(model.channels.iter().skip(1))
+                .flat_map(|(p, c)| {
+                    p.sensor_charges
+                        .iter()
+                        .map(|p| p.as_slice())
+                        .zip(c.sensor_capacitances.iter().copied())
+                }),
+        )
+        .collect();
+    let record = |sink: &mut dyn HistorySink, t: f64, q: &[f64], qd: &[f64], voltages: &[f64]| {
+        let sensor_voltages: Vec<f64> = sensors.iter().map(|(p, c)| dot(p, q) / c).collect();
+        let sensor_currents: Vec<f64> = sensors.iter().map(|(p, _)| dot(p, qd)).collect();
+        sink.record(&HistorySample {
+            time: t,
+            tip_deflection: dot(tip, q),
+            tip_rotation: dot(&modes.tip_rotation, q),
+            voltage: voltages[0],
+            energy: energy_of(q, qd),
+            energy_rate: power(voltages, qd),
+            sensor_voltages: &sensor_voltages,
+            sensor_currents: &sensor_currents,
+            channel_voltages: voltages,
+        })
+    };
+    if let Some(sink) = sink.as_deref_mut() {
+        record(sink, t, &q, &qd, &voltages)?;
+    }
+    // u_j = D⁻¹ β_j and H_jk = Δt/2 c_j·u_k (row-major), fixed for the run.
+    let u: Vec<Vec<f64>> = forces
+        .iter()
+        .map(|f| (0..n).map(|k| f[k] / diag[k]).collect())
+        .collect();
+    let h: Vec<f64> = (0..m * m)
+        .map(|i| 0.5 * dt * dot(&rates[i / m], &u[i % m]))
+        .collect();
+    let mut step_index = 0usize;
+    let mut qp = vec![0.0; n];
+    let mut vp = vec![0.0; n];
+    let mut y0 = vec![0.0; n];
+    let mut w = vec![0.0; m];
+    while t < end - 0.5 * dt {
+        for k in 0..n {
+            qp[k] = q[k] + dt * qd[k] + 0.25 * dt * dt * a[k];
+            vp[k] = qd[k] + 0.5 * dt * a[k];
+            y0[k] = -omegas[k] * omegas[k] * qp[k] / diag[k];
+        }
+        for (j, c) in rates.iter().enumerate() {
+            w[j] = -(0..n)
+                .map(|k| c[k] * (vp[k] + 0.5 * dt * y0[k]))
+                .sum::<f64>();
+        }
+        voltages = clipped_voltages(&w, &h, limit)?.voltages;
+        for k in 0..n {
+            a[k] = y0[k] + (0..m).map(|j| u[j][k] * voltages[j]).sum::<f64>();
+            qd[k] = vp[k] + 0.5 * dt * a[k];
+            q[k] = qp[k] + 0.25 * dt * dt * a[k];
+        }
+        t += dt;
+        step_index += 1;
+        let (largest_now, channel) = largest(&voltages);
+        if largest_now > peak.0 {
+            peak = (largest_now, t, channel);
+        }
+        let w_tip = dot(tip, &q);
+        if w_tip.abs() >= level {
+            last_outside = t;
+        } else if previous_w.abs() >= level {
+            let f0 = previous_w.abs() - level;
+            let f1 = w_tip.abs() - level;
+            last_outside = t - dt + dt * f0 / (f0 - f1);
+        }
+        previous_w = w_tip;
+        if step_index % substeps == 0 {
+            if let Some(sink) = sink.as_deref_mut() {
+                record(sink, t, &q, &qd, &voltages)?;
+            }
+            if collocated
+                && options.end_time.is_none()
+                && (2.0 * energy_of(&q, &qd) * compliance).sqrt() < level
+            {
+                settled_at = Some(last_outside);
+                break;
+            }
+        }
+    }
+    let settling_time = if collocated && options.end_time.is_none() {
+        settled_at
+    } else {
+        (last_outside < 0.8 * t).then_some(last_outside)
+    };
+    Ok(Simulation {
+        peak_voltage_channel: Some(peak.2 + 1),
+        law,
+        gain,
+        saturation: Some(limit),
+        method: Method::Newmark,
+        growing_tip_component: None,
+        peak_voltage: peak.0,
+        peak_voltage_time: peak.1,
+        peak_voltage_frequency: None,
+        peak_window: t,
+        initial_tip_deflection: initial,
+        settling_time,
+        settling: if settling_time.is_some() {
+            Settling::Settled
+        } else {
+            Settling::NotWithinHorizon
+        },
+        peak_voltage_error: None,
+        peak_voltage_data_error: None,
+        tip_deflection_error: None,
+        horizon: t,
+        stability,
+        history: TimeHistory::default(),
+    })
+}
+
+/// The voltages of one implicit step of the clipped loop of several channels
+/// ([`clipped_voltages`]) and how they were found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClippedVoltages {
+    /// `V` with `V = sat_L(w − H V)` (V).
+    pub voltages: Vec<f64>,
+    /// Solves of the active-set loop (1: the unsaturated solve was the answer).
+    pub passes: usize,
+    /// How many times the loop freed a channel it had fixed at a bound.
+    pub releases: usize,
+    /// Whether the loop did not settle within `m + 1` passes (it cycled) and the answer
+    /// came from the search over every pattern of clipped channels.
+    pub exhaustive: bool,
+}
+
+/// A channel fixed at a bound stays there while its command is beyond the bound up to this
+/// relative margin (so that a command at the bound to rounding cannot flip the channel
+/// between clipped and free from one pass to the next).
+const RELEASE_MARGIN: f64 = 1e-12;
+
+/// Solves `V = sat_L(w − H V)` for the m voltages of one implicit Newmark step (`H`
+/// row-major m × m; see `simulate_saturated_channels`).
+///
+/// Active set: all channels free first, `(I + H) V = w` (the unsaturated step); then
+/// every free channel whose voltage exceeds ±L is fixed at that bound, every fixed channel
+/// whose command `(w − H V)_j` has come back inside the bound (by more than
+/// [`RELEASE_MARGIN`]) is freed, and the free ones are re-solved with the fixed ones as
+/// data, `(I + H)_FF V_F = w_F − H_FS V_S`, until nothing changes: then every free
+/// channel is within ±L and every fixed one is commanded beyond its bound, which is the
+/// definition of the solution. At most `m + 1` passes; should the loop still change (it
+/// cycles), every one of the `3^m` patterns (free, +L, −L per channel) is tried and the
+/// consistent one taken (the smallest inconsistency; above `1e-9 L` it is an error).
+///
+/// For collocated channels (`s_j = b_j`, `G_j ≥ 0`) `H = Γ P` with `Γ = diag(G_j) ≥ 0`
+/// and `P = Δt/2 Bᵀ D⁻¹ B` (B = [β_j]) symmetric positive semi-definite. For `G_j > 0`
+/// the solution is then the minimiser of the strictly convex
+/// `½ VᵀPV + ½ (V − w)ᵀΓ⁻¹(V − w)` over the box `[−L, L]^m` (its KKT conditions are
+/// `V = sat(w − ΓPV)`; a channel with `G_j = 0` has `V_j = 0`): it exists and is unique.
+/// For one fixed channel the loop's choice is always consistent (its command beyond the
+/// bound is the Schur complement of `I + H`, positive, times its excess); with two or more
+/// fixed at once a release can be needed, which the loop does.
+pub fn clipped_voltages(w: &[f64], h: &[f64], limit: f64) -> Result<ClippedVoltages> {
+    let m = w.len();
+    // fixed[j]: None (free) or Some(±L).
+    let mut fixed: Vec<Option<f64>> = vec![None; m];
+    let mut releases = 0;
+    for pass in 1..=m + 1 {
+        let voltages = solve_pattern(w, h, &fixed)?;
+        let mut changed = false;
+        for j in 0..m {
+            match fixed[j] {
+                None if voltages[j].abs() > limit => {
+                    fixed[j] = Some(limit.copysign(voltages[j]));
+                    changed = true;
+                }
+                Some(bound) => {
+                    let command = w[j] - (0..m).map(|k| h[j * m + k] * voltages[k]).sum::<f64>();
+                    if command * bound.signum() < limit * (1.0 - RELEASE_MARGIN) {
+                        fixed[j] = None;
+                        changed = true;
+                        releases += 1;
+                    }
+                }
+                None => {}
+            }
+        }
+        if !changed {
+            return Ok(ClippedVoltages {
+                voltages,
+                passes: pass,
+                releases,
+                exhaustive: false,
+            });
+        }
+    }
+    // The loop cycled: every pattern, the least inconsistent.
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for code in 0..3usize.pow(m as u32) {
+        let pattern: Vec<Option<f64>> = (0..m)
+            .map(|j| match (code / 3usize.pow(j as u32)) % 3 {
+                0 => None,
+                1 => Some(limit),
+                _ => Some(-limit),
+            })
+            .collect();
+        let Ok(voltages) = solve_pattern(w, h, &pattern) else {
+            continue;
+        };
+        let violation = (0..m)
+            .map(|j| match pattern[j] {
+                None => (voltages[j].abs() - limit).max(0.0),
+                Some(bound) => {
+                    let command = w[j] - (0..m).map(|k| h[j * m + k] * voltages[k]).sum::<f64>();
+                    (limit - command * bound.signum()).max(0.0)
+                }
+            })
+            .fold(0.0, f64::max);
+        if best.as_ref().is_none_or(|(v, _)| violation < *v) {
+            best = Some((violation, voltages));
+        }
+    }
+    match best {
+        Some((violation, voltages)) if violation <= 1e-9 * limit => Ok(ClippedVoltages {
+            voltages,
+            passes: m + 1,
+            releases,
+            exhaustive: true,
+        }),
+        _ => Err(Error::Numerical {
+            stage: "saturated Newmark step",
+            detail: format!(
+                "no set of clipped channels is consistent with V = sat(w − H V) for the {m} \
+                 channels (a non-collocated loop whose implicit step has no solution at \
+                 this time step; try a smaller simulation.time_step)"
+            ),
+        }),
+    }
+}
+
+/// The voltages with the channels of `fixed` at their bounds and the others solved from
+/// `(I + H)_FF V_F = w_F − H_FS V_S` (Gaussian elimination with partial pivoting).
+fn solve_pattern(w: &[f64], h: &[f64], fixed: &[Option<f64>]) -> Result<Vec<f64>> {
+    let m = w.len();
+    let free: Vec<usize> = (0..m).filter(|j| fixed[*j].is_none()).collect();
+    let mut voltages: Vec<f64> = fixed.iter().map(|f| f.unwrap_or(0.0)).collect();
+    let f = free.len();
+    if f == 0 {
+        return Ok(voltages);
+    }
+    let mut a = vec![0.0; f * f];
+    let mut rhs = vec![0.0; f];
+    for (r, &j) in free.iter().enumerate() {
+        for (c, &k) in free.iter().enumerate() {
+            a[r * f + c] = h[j * m + k] + if j == k { 1.0 } else { 0.0 };
+        }
+        rhs[r] = w[j]
+            - (0..m)
+                .filter_map(|k| fixed[k].map(|v| h[j * m + k] * v))
+                .sum::<f64>();
+    }
+    for col in 0..f {
+        let pivot = (col..f)
+            .max_by(|x, y| a[x * f + col].abs().total_cmp(&a[y * f + col].abs()))
+            .expect("a row");
+        if a[pivot * f + col] == 0.0 || !a[pivot * f + col].is_finite() {
+            return Err(Error::Numerical {
+                stage: "saturated Newmark step",
+                detail: "the implicit step's channel system I + H is singular".into(),
+            });
+        }
+        if pivot != col {
+            for c in 0..f {
+                a.swap(col * f + c, pivot * f + c);
+            }
+            rhs.swap(col, pivot);
+        }
+        for r in col + 1..f {
+            let factor = a[r * f + col] / a[col * f + col];
+            for c in col..f {
+                a[r * f + c] -= factor * a[col * f + c];
+            }
+            rhs[r] -= factor * rhs[col];
+        }
+    }
+    let mut x = vec![0.0; f];
+    for r in (0..f).rev() {
+        let s: f64 = (r + 1..f).map(|c| a[r * f + c] * x[c]).sum();
+        x[r] = (rhs[r] - s) / a[r * f + r];
+    }
+    for (r, &j) in free.iter().enumerate() {
+        voltages[j] = x[r];
+    }
+    Ok(voltages)
 }

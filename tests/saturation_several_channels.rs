@@ -362,8 +362,8 @@ fn newmark_agrees_with_a_brute_force_rk4_of_the_physical_clipped_loop() {
         let w_scale = reference.iter().fold(0.0f64, |m, r| m.max(r.0.abs()));
         let mut peaks = [0.0f64; 2];
         for r in &reference {
-            for j in 0..2 {
-                peaks[j] = peaks[j].max(r.1[j].abs());
+            for (peak, v) in peaks.iter_mut().zip(r.1) {
+                *peak = peak.max(v.abs());
             }
         }
         let mut differences = Vec::new();
@@ -386,8 +386,8 @@ fn newmark_agrees_with_a_brute_force_rk4_of_the_physical_clipped_loop() {
                 / w_scale;
             let mut v_error = [0.0f64; 2];
             for (i, r) in reference.iter().enumerate() {
-                for j in 0..2 {
-                    v_error[j] = v_error[j].max((h.channel_voltages[j][i] - r.1[j]).abs());
+                for (j, error) in v_error.iter_mut().enumerate() {
+                    *error = error.max((h.channel_voltages[j][i] - r.1[j]).abs());
                 }
             }
             eprintln!(

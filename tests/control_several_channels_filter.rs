@@ -221,3 +221,50 @@ fn lower_bound_only_for_a_passive_filter() {
         }
     }
 }
+
+#[test]
+fn history_energy_rate_is_the_rate_of_the_energy_behind_filters() {
+    // dF/dt in the history (the applied voltages' power) against the central difference of
+    // its own F(t), which comes from the state, not from the voltages: before this was
+    // checked, a filtered loop's history reported the commanded power instead.
+    for (case, label) in [
+        (
+            two_channel(&["control.bandwidth=2e4", "control.gain=[3000,800]"]),
+            "two channels",
+        ),
+        (
+            Case::from_toml(
+                &std::fs::read_to_string(
+                    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper.toml"),
+                )
+                .unwrap(),
+                "paper.toml",
+            )
+            .unwrap()
+            .with_set("test", &["control.bandwidth=2e4".into()])
+            .unwrap(),
+            "one channel",
+        ),
+    ] {
+        let step = 2e-8;
+        let case = case
+            .with_set(
+                "test",
+                &[
+                    format!("simulation.output_step={step}"),
+                    "simulation.end_time=2e-4".into(),
+                ],
+            )
+            .unwrap();
+        let run = case.simulate().unwrap();
+        let h = &run.history;
+        let (mut worst, mut scale) = (0.0f64, 0.0f64);
+        for i in 1..h.time.len() - 1 {
+            let difference = (h.energy[i + 1] - h.energy[i - 1]) / (h.time[i + 1] - h.time[i - 1]);
+            worst = worst.max((difference - h.energy_rate[i]).abs());
+            scale = scale.max(h.energy_rate[i].abs());
+        }
+        eprintln!("{label}: dF/dt against the difference of F: {worst:e} W of {scale:e} W");
+        assert!(worst < 1e-3 * scale, "{label}: {worst:e} of {scale:e}");
+    }
+}

@@ -44,8 +44,8 @@ pub struct ChannelModes {
     pub rotation: Vec<f64>,
     /// `Φᵀ` of its slope-difference row (N).
     pub slope: Vec<f64>,
-    /// `Φᵀ c_q` of each of its sensors' charge rows (one `Vec` of N per sensor): the
-    /// state-space export's sensor outputs of this channel.
+    /// `Φᵀ c_q` of each of its sensors' charge rows ([`crate::model::Channel::sensor_charge_rows`]),
+    /// for the histories of every channel's sensors and the state-space export's outputs.
     pub sensor_charges: Vec<Vec<f64>>,
 }
 
@@ -125,6 +125,10 @@ impl PlantModes {
         rows.extend(rotation.iter().chain(&slope).map(|r| r.as_slice()));
         for c in model.channels.iter().skip(1) {
             rows.extend([&c.actuator[..], &c.rotation_row[..], &c.slope_row[..]]);
+        }
+        // Every other channel's sensors after all of that (a beam of one channel projects
+        // exactly the rows it did before).
+        for c in model.channels.iter().skip(1) {
             rows.extend(c.sensor_charge_rows.iter().map(|r| r.as_slice()));
         }
         let moved = model.reference_deflection_row != model.tip_deflection_row;
@@ -140,7 +144,7 @@ impl PlantModes {
             .collect();
         let channel_rotation = rotation.map_or_else(|| tip_rotation.clone(), |_| next());
         let channel_slope = slope.map_or_else(|| tip_slope.clone(), |_| next());
-        let other_channels = model
+        let mut other_channels: Vec<ChannelModes> = model
             .channels
             .iter()
             .skip(1)
@@ -149,9 +153,12 @@ impl PlantModes {
                 actuator: next(),
                 rotation: next(),
                 slope: next(),
-                sensor_charges: c.sensor_charge_rows.iter().map(|_| next()).collect(),
+                sensor_charges: Vec::new(),
             })
             .collect();
+        for (modes, c) in other_channels.iter_mut().zip(model.channels.iter().skip(1)) {
+            modes.sensor_charges = c.sensor_charge_rows.iter().map(|_| next()).collect();
+        }
         let reference_deflection = if moved {
             next()
         } else {

@@ -81,6 +81,9 @@ class Simulation(Result):
     peak_voltage: float
     peak_voltage_time: float
     peak_voltage_frequency: Optional[float]
+    peak_voltage_channel: Optional[int]
+    channel_gains: List[float]
+    channel_peak_voltages: List[float]
     peak_window: float
     initial_tip_deflection: float
     settling_time: Optional[float]

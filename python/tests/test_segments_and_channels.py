@@ -92,3 +92,25 @@ def test_the_history_of_several_channels_has_every_channel(two_channel):
     one = sb.paper_case().simulate().history
     assert one.channel_voltages.shape == (1, len(one))
     assert list(one.sensor_channels) == [1] * one.sensor_voltages.shape[0]
+
+
+def test_per_channel_calibration_puts_every_channel_at_the_limit(cli):
+    case = sb.load("cases/two-channel.toml", set={"control.calibrate": "per-channel"})
+    run = case.simulate(history=False)
+    assert len(run.channel_gains) == 2
+    assert run.channel_gains[0] != run.channel_gains[1]
+    for peak in run.channel_peak_voltages:
+        assert peak == pytest.approx(500.0, rel=1e-7)
+    theirs = json.loads(
+        cli(
+            "simulate",
+            "cases/two-channel.toml",
+            "--set",
+            "control.calibrate=per-channel",
+            "--json",
+        ).stdout
+    )
+    assert theirs["channel_gains"] == run.channel_gains
+    # The export and stability use the same channel gains.
+    assert case.state_space(loop="closed").channel_gains == run.channel_gains
+    assert case.stability().gain == pytest.approx(max(run.channel_gains), rel=0)

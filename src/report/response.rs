@@ -127,8 +127,25 @@ pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
         },
         Chart {
             title: format!(
-                "actuator voltage (gain G = {:.4e}, peak {:.1} V{})",
-                simulation.gain,
+                "actuator voltage ({}, peak {:.1} V{})",
+                // Channels of different gains show each (G_j from x = 0).
+                if simulation
+                    .channel_gains
+                    .iter()
+                    .any(|g| *g != simulation.gain)
+                {
+                    format!(
+                        "gains G_j = {}",
+                        simulation
+                            .channel_gains
+                            .iter()
+                            .map(|g| format!("{g:.4e}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                } else {
+                    format!("gain G = {:.4e}", simulation.gain)
+                },
                 simulation.peak_voltage,
                 // A loop that does not settle is calibrated on its initial transient.
                 match h.time.last() {

@@ -72,6 +72,11 @@ enum Command {
     Section(CaseArgs),
     /// Static response to a tip load, a force anywhere or actuator voltages: deflections,
     /// rotations, sensor charges.
+    #[command(group(
+        clap::ArgGroup::new("static_load")
+            .required(true)
+            .args(["tip_load", "voltage", "load"])
+    ))]
     Static {
         #[command(flatten)]
         case: CaseArgs,
@@ -80,7 +85,6 @@ enum Command {
             long,
             value_name = "P",
             conflicts_with_all = ["voltage", "load"],
-            required_unless_present_any = ["voltage", "load"],
             allow_hyphen_values = true
         )]
         tip_load: Option<f64>,
@@ -683,6 +687,14 @@ fn modal_command(io: &mut Io, case: &Case, modes: usize, out: Option<&Path>) -> 
     };
     if let Some(dir) = out {
         runs_report::write_modes(&run, dir)?;
+    }
+    let found = run.result.frequencies_hz.len();
+    if found < modes {
+        errln!(
+            io,
+            "warning: --modes {modes}: the model has {found} degrees of freedom, so {found} \
+             modes are reported (refine the mesh, beam.elements, for more)"
+        );
     }
     if io.json {
         print_json(io, &run);

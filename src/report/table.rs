@@ -74,6 +74,8 @@ pub fn num(value: f64) -> String {
     if !value.is_finite() {
         return format!("{value}");
     }
+    // (−0, e.g. a damping ratio of a mode the loop leaves undamped, prints as 0.)
+    let value = if value == 0.0 { 0.0 } else { value };
     let a = value.abs();
     if a == 0.0 || (1e-3..1e6).contains(&a) {
         let digits = if a == 0.0 {

@@ -436,7 +436,7 @@ fn resolve_segments(
                     format!("beam.segments[{j}]"),
                     format!(
                         "takes the rest of L, but the other segments already cover {} of L",
-                        given / length
+                        crate::text::short_number(given / length)
                     ),
                 ));
             }
@@ -450,7 +450,7 @@ fn resolve_segments(
                         "the segments cover {} of L = {length:e} m, not all of it: make the \
                          fractions add up to 1, or leave `fraction` out of one segment to give \
                          it the rest",
-                        given / length
+                        crate::text::short_number(given / length)
                     ),
                 ));
             }

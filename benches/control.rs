@@ -45,3 +45,21 @@ fn calibration(bencher: Bencher, theory: &str) {
     let model = case.model().unwrap();
     bencher.bench(|| calibrate_gain(&model, case.controller.law, 500.0, &case.response).unwrap());
 }
+
+fn two_channel_case(sets: &[&str]) -> case::Case {
+    let text = include_str!("../cases/two-channel.toml");
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    case::parse(text, std::path::Path::new("cases/two-channel.toml"), &sets).unwrap()
+}
+
+/// A beam of two channels (`cases/two-channel.toml`, 20 elements, dense route): the common
+/// calibration (one G, the louder channel at 500 V) side by side with the per-channel one
+/// (every channel at 500 V), each with the response summary.
+#[divan::bench(args = ["common", "per-channel"], sample_count = 10)]
+fn two_channel_calibration(bencher: Bencher, calibrate: &str) {
+    let case = two_channel_case(&[&format!("control.calibrate={calibrate}")]);
+    let model = case.model().unwrap();
+    let mut options = case.response;
+    options.record_history = false;
+    bencher.bench(|| simulate(&model, &case.controller, &options).unwrap());
+}

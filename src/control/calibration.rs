@@ -28,10 +28,13 @@ pub struct Calibration {
     /// The peak voltage it gives (V): the largest over the channels.
     pub peak_voltage: f64,
     /// `G_j / G` of each channel after a per-channel calibration
-    /// ([`calibrate_each_channel`]); empty when every channel has the gain `G`.
+    /// ([`calibrate_each_channel`]); empty when every channel has the gain `G` (and then
+    /// not written).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub channel_gain_ratios: Vec<f64>,
     /// Each channel's certified peak `|V_j|` (V), in channel order, on a beam of several
-    /// channels (empty for one).
+    /// channels (empty for one, and then not written).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub channel_peak_voltages: Vec<f64>,
     /// Peak evaluations used.
     pub evaluations: usize,

@@ -396,10 +396,12 @@ pub struct Simulation {
     pub peak_voltage_channel: Option<usize>,
     /// With several channels, every channel's gain `G_j` (in channel order, from `x = 0`):
     /// `G` times the channel's ratio (`control.gain` a list, or a per-channel calibration);
-    /// empty for one channel.
+    /// empty for one channel (and then not written).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub channel_gains: Vec<f64>,
     /// With several channels, every channel's peak `|V_j(t)|` (V) on the same window
-    /// (certified for the exact method); empty for one channel.
+    /// (certified for the exact method); empty for one channel (and then not written).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub channel_peak_voltages: Vec<f64>,
     /// The peak was searched on `[0, peak_window]` (s): the whole response when it settles,
     /// the initial transient when it does not, `end_time` when given.

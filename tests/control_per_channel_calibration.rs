@@ -14,6 +14,8 @@
 
 mod common;
 
+use common::two_channel;
+
 use common::{run_smartbeam, PhysicalResponse};
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
 use smartbeam::analysis::plant_modes::PlantModes;
@@ -25,15 +27,6 @@ fn case_file(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("cases")
         .join(name)
-}
-
-fn two_channel(sets: &[&str]) -> Case {
-    let text = std::fs::read_to_string(case_file("two-channel.toml")).unwrap();
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    Case::from_toml(&text, "two-channel.toml")
-        .unwrap()
-        .with_set("test", &sets)
-        .unwrap()
 }
 
 const LIMIT: f64 = 500.0;

@@ -15,23 +15,13 @@
 
 mod common;
 
+use common::two_channel;
+
 use common::{integrate_panels, PhysicalLoop, PhysicalResponse};
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::control::ControlLaw;
 use smartbeam::Case;
-
-fn two_channel(sets: &[&str]) -> Case {
-    let text = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/two-channel.toml"),
-    )
-    .unwrap();
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    Case::from_toml(&text, "two-channel.toml")
-        .unwrap()
-        .with_set("test", &sets)
-        .unwrap()
-}
 
 #[test]
 fn eigenvalues_match_the_physical_first_order_form() {

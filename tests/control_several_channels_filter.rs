@@ -14,6 +14,8 @@
 
 mod common;
 
+use common::two_channel;
+
 use common::{integrate_panels, PhysicalLoop, PhysicalResponse};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
@@ -22,18 +24,6 @@ use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{calibrate_gain, peak_voltage};
 use smartbeam::control::ControlLaw;
 use smartbeam::Case;
-
-fn two_channel(sets: &[&str]) -> Case {
-    let text = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/two-channel.toml"),
-    )
-    .unwrap();
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    Case::from_toml(&text, "two-channel.toml")
-        .unwrap()
-        .with_set("test", &sets)
-        .unwrap()
-}
 
 const BANDWIDTH: f64 = 2e4; // Hz
 

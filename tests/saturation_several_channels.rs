@@ -31,6 +31,8 @@
 
 mod common;
 
+use common::two_channel;
+
 use common::{log_log_slope, run_smartbeam, scratch_dir, PhysicalResponse, Rng};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
@@ -41,19 +43,6 @@ use smartbeam::analysis::response::{
 };
 use smartbeam::control::{ControlLaw, Controller, Gain};
 use smartbeam::model::Model;
-use smartbeam::Case;
-
-fn two_channel(sets: &[&str]) -> Case {
-    let text = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/two-channel.toml"),
-    )
-    .unwrap();
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    Case::from_toml(&text, "two-channel.toml")
-        .unwrap()
-        .with_set("test", &sets)
-        .unwrap()
-}
 
 /// The two-channel model with the channel gains `gains` (G = the largest).
 fn model_with_gains(gains: [f64; 2]) -> (Model, f64) {

@@ -320,7 +320,7 @@ fn channel_peaks(
 ///    error naming it;
 /// 4. the answer is checked along its own ray: the common calibration with the ratios
 ///    found ([`calibrate_gain`], the smallest multiple of the gains whose peak reaches the
-///    limit) must give `G` again (to 10⁻³), so that no smaller multiple of these gains
+///    limit) must give `G` again (to 10⁻³), so that no multiple of these gains below 0.999
 ///    reaches the limit first.
 ///
 /// Every peak is certified ([`ExponentialSum::peak_abs`] with its accuracy checks); what is
@@ -387,7 +387,8 @@ pub(crate) fn calibrate_each_on(
                 stage: "gain calibration",
                 detail: format!(
                     "no per-channel gains with every peak at {voltage_limit} V found in \
-                     {MAX_PER_CHANNEL_EVALUATIONS} evaluations"
+                     {MAX_PER_CHANNEL_EVALUATIONS} evaluations; calibrate \"common\", lower \
+                     control.voltage_limit or give control.gain"
                 ),
             });
         }
@@ -464,8 +465,8 @@ pub(crate) fn calibrate_each_on(
                     stage: "gain calibration",
                     detail: format!(
                         "{} cannot reach {voltage_limit} V on its own gain: its peak is {:e} \
-                         V at G_{} = {:e} and levels off (the common calibration, \
-                         \"common\", puts the loudest channel at the limit)",
+                         V at G_{} = {:e} and levels off: lower control.voltage_limit, or \
+                         calibrate \"common\" (the loudest channel at the limit)",
                         name(j),
                         voltage_limit * f[j].exp(),
                         j + 1,
@@ -510,13 +511,18 @@ pub(crate) fn calibrate_each_on(
                         Some(e) => e.numerical_detail().unwrap_or_default(),
                         None => "Newton's steps on the channel gains stall".into(),
                     };
+                    // The channel furthest from the limit is the one that cannot get there.
+                    let far = (0..m)
+                        .max_by(|&a, &b| f[a].abs().total_cmp(&f[b].abs()))
+                        .unwrap_or(0);
                     return Err(Error::Numerical {
                         stage: "gain calibration",
                         detail: format!(
-                            "no per-channel gains with every peak at {voltage_limit} V found \
-                             (largest |ln(peak/limit)| = {:.3e} at G_j = {}): {detail}; \
-                             calibrate \"common\" or give control.gain",
-                            worst(&f),
+                            "no per-channel gains with every peak at {voltage_limit} V found: \
+                             {} stays at {:e} V (G_j = {}): {detail}; calibrate \"common\", \
+                             lower control.voltage_limit or give control.gain",
+                            name(far),
+                            voltage_limit * f[far].exp(),
                             gains_of(&x)
                                 .iter()
                                 .map(|g| format!("{g:e}"))
@@ -548,7 +554,8 @@ pub(crate) fn calibrate_each_on(
             detail: format!(
                 "the per-channel gains found (largest G = {top:e}) are not the first to reach \
                  {voltage_limit} V along their own ratios: the common calibration with the \
-                 same ratios stops at G = {:e}; calibrate \"common\" or give control.gain",
+                 same ratios stops at G = {:e}; calibrate \"common\", lower \
+                 control.voltage_limit or give control.gain",
                 ray.gain
             ),
         });

@@ -150,6 +150,12 @@ impl Controller {
     /// This controller with its calibration done per channel (`control.calibrate =
     /// "per-channel"`): refused unless the gain is calibrated to a voltage limit.
     pub fn calibrated_per_channel(self) -> Result<Self> {
+        if self.law == ControlLaw::None {
+            return Err(Error::invalid(
+                "control.calibrate",
+                "law = \"none\" has no gain to calibrate: remove calibrate, or choose a law",
+            ));
+        }
         match self.gain {
             Gain::Calibrated { voltage_limit } | Gain::CalibratedPerChannel { voltage_limit } => {
                 Ok(Controller {

@@ -361,6 +361,7 @@ mod tests {
             shard: None,
             rows,
             base_case: String::new(),
+            several_channels: false,
         }
     }
 

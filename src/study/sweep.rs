@@ -101,6 +101,7 @@ impl Axis {
                 .collect()
         } else {
             split_outside_brackets(values)
+                .ok_or_else(|| bad("unbalanced brackets: a list value is [a, b]".into()))?
                 .into_iter()
                 .map(|v| {
                     let v = v.trim();
@@ -153,13 +154,15 @@ impl Axis {
     }
 }
 
-/// `a,b,[c,d]` split at the commas outside brackets: `["a", "b", "[c,d]"]`.
-fn split_outside_brackets(text: &str) -> Vec<&str> {
+/// `a,b,[c,d]` split at the commas outside brackets: `["a", "b", "[c,d]"]`; `None` when
+/// the brackets do not balance.
+fn split_outside_brackets(text: &str) -> Option<Vec<&str>> {
     let mut parts = Vec::new();
     let (mut depth, mut start) = (0i32, 0usize);
     for (i, c) in text.char_indices() {
         match c {
             '[' => depth += 1,
+            ']' if depth == 0 => return None,
             ']' => depth -= 1,
             ',' if depth == 0 => {
                 parts.push(&text[start..i]);
@@ -169,7 +172,7 @@ fn split_outside_brackets(text: &str) -> Vec<&str> {
         }
     }
     parts.push(&text[start..]);
-    parts
+    (depth == 0).then_some(parts)
 }
 
 /// `value` rounded to `digits` significant digits of `magnitude`.
@@ -344,6 +347,10 @@ pub struct SweepResult {
     /// sweep must agree on it to be merged. Empty in files written before it existed.
     #[serde(default)]
     pub base_case: String,
+    /// Whether the base case's beam has several channels (then `sweep.csv` has a
+    /// `peak_channel` column in every shard, whatever its points gave).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub several_channels: bool,
 }
 
 impl SweepResult {
@@ -588,12 +595,17 @@ pub fn run_sweep(
         shard,
         rows: rows.into_iter().collect::<Result<_>>()?,
         base_case: base.fingerprint(),
+        several_channels: base
+            .layout
+            .channel_groups()
+            .is_ok_and(|groups| groups.len() > 1),
     })
 }
 
 /// Joins shard results into the whole sweep, checking that they belong together and cover
 /// every point exactly once.
 pub fn merge(parts: Vec<SweepResult>) -> Result<SweepResult> {
+    let several_channels = parts.iter().any(|p| p.several_channels);
     let first = parts
         .first()
         .ok_or_else(|| Error::invalid("merge", "give at least one shard directory"))?;
@@ -659,6 +671,7 @@ pub fn merge(parts: Vec<SweepResult>) -> Result<SweepResult> {
         shard: None,
         rows: rows.into_iter().map(|r| r.expect("checked")).collect(),
         base_case,
+        several_channels,
     })
 }
 
@@ -716,6 +729,9 @@ mod tests {
             a.override_for(&a.values[1]).as_deref(),
             Some("control.gain=[1000,2500]")
         );
+        for bad in ["x=2500,1000]", "x=[2500,1000", "x=[1,[2]],3]"] {
+            assert!(Axis::parse(bad).is_err(), "{bad}");
+        }
     }
 
     #[test]

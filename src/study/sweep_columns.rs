@@ -64,13 +64,14 @@ pub fn sweep_header(result: &SweepResult) -> Vec<String> {
     header
 }
 
-/// Whether some point's beam has several channels (then the rows name the channel that
-/// carries the peak).
+/// Whether the base case's or some point's beam has several channels (then the rows name
+/// the channel that carries the peak).
 fn several_channels(result: &SweepResult) -> bool {
-    result
-        .rows
-        .iter()
-        .any(|r| matches!(&r.outcome, Outcome::Single(s) if s.peak_channel.is_some()))
+    result.several_channels
+        || result
+            .rows
+            .iter()
+            .any(|r| matches!(&r.outcome, Outcome::Single(s) if s.peak_channel.is_some()))
 }
 
 /// The verdict as a word: `stable`, `marginal`, `unstable`, `undecided`.

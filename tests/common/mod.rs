@@ -335,3 +335,23 @@ pub fn channels_damping(
     }
     c
 }
+
+/// The case file `cases/NAME` of the repository with `--set`-style overrides `sets`.
+pub fn case_file_with(name: &str, sets: &[&str]) -> smartbeam::Case {
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("cases")
+            .join(name),
+    )
+    .unwrap();
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    smartbeam::Case::from_toml(&text, name)
+        .unwrap()
+        .with_set("test", &sets)
+        .unwrap()
+}
+
+/// `cases/two-channel.toml` with overrides `sets`.
+pub fn two_channel(sets: &[&str]) -> smartbeam::Case {
+    case_file_with("two-channel.toml", sets)
+}

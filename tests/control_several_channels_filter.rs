@@ -258,3 +258,36 @@ fn history_energy_rate_is_the_rate_of_the_energy_behind_filters() {
         assert!(worst < 1e-3 * scale, "{label}: {worst:e} of {scale:e}");
     }
 }
+
+#[test]
+fn the_history_of_an_explosive_loop_stays_finite() {
+    // A Butterworth amplifier at 1 MHz drives the patched beam unstable at its calibrated
+    // gain (Re λ ≈ 1.7e4 1/s): over the 200 first-mode periods an unsettled loop is shown for,
+    // its response would overflow (e^1000); the window stops where it has grown 1e100-fold.
+    let case = common::case_file_with(
+        "patched-beam.toml",
+        &["control.bandwidth=1e6", "control.filter_order=2"],
+    );
+    let run = case.simulate().unwrap();
+    assert_eq!(
+        run.stability.verdict,
+        smartbeam::analysis::closed_loop::Verdict::Unstable
+    );
+    let h = &run.history;
+    let growth = run.stability.max_real_part * h.time.last().unwrap();
+    eprintln!(
+        "shown until {:e} s: growth e^{growth:.1}, largest |W| {:e} m",
+        h.time.last().unwrap(),
+        h.tip_deflection.iter().fold(0.0f64, |a, w| a.max(w.abs()))
+    );
+    assert!(growth <= 1e100f64.ln() * (1.0 + 1e-9));
+    for series in [
+        &h.tip_deflection,
+        &h.tip_rotation,
+        &h.voltage,
+        &h.energy,
+        &h.energy_rate,
+    ] {
+        assert!(series.iter().all(|v| v.is_finite()));
+    }
+}

@@ -187,10 +187,26 @@ pub(crate) fn windows(
             (1.25 * settling.unwrap_or(horizon)).max(4.0 * period),
             horizon,
         ),
-        (None, false) => (
-            horizon.min(UNSETTLED_WINDOW_PERIODS * period),
-            horizon.min(TRANSIENT_PERIODS * period),
-        ),
+        (None, false) => {
+            let peak = horizon.min(TRANSIENT_PERIODS * period);
+            // A loop that grows fast is shown only while its growth stays below
+            // MAX_SHOWN_GROWTH, so that every sample of the history is a finite number.
+            let growth = response
+                .closed
+                .eigenvalues
+                .iter()
+                .map(|l| l.re)
+                .fold(0.0, f64::max);
+            let finite = if growth > 0.0 {
+                (MAX_SHOWN_GROWTH.ln() / growth).max(peak)
+            } else {
+                f64::INFINITY
+            };
+            (
+                horizon.min(UNSETTLED_WINDOW_PERIODS * period).min(finite),
+                peak,
+            )
+        }
     };
     Ok(Windows {
         horizon,
@@ -199,6 +215,10 @@ pub(crate) fn windows(
         peak,
     })
 }
+
+/// The largest growth `e^{Re λ t}` the history of an unstable loop is shown over (its
+/// squares, the energy, stay far below the largest `f64`).
+const MAX_SHOWN_GROWTH: f64 = 1e100;
 
 /// See [`windows`].
 pub(crate) struct Windows {

@@ -22,7 +22,8 @@ pub const SETTLING_BAND: f64 = 0.02;
 pub const DEFAULT_HORIZON_PERIODS: f64 = 5000.0;
 
 /// Window shown when the response does not settle (unstable or marginal loop): this many
-/// periods of the first plant mode.
+/// periods of the first plant mode, or less for a loop so unstable that its response would
+/// grow more than 1e100-fold (the history stays finite).
 pub const UNSETTLED_WINDOW_PERIODS: f64 = 200.0;
 
 /// Window searched for the peak voltage when the response does not settle: the initial

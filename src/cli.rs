@@ -596,9 +596,7 @@ fn voltage_load(case: &Case, spec: &str) -> Result<StaticLoad> {
     if !spec.contains('=') {
         return Ok(StaticLoad::Voltage(number(spec, "--voltage")?));
     }
-    let model = case.model()?;
-    let mut voltages = vec![0.0; model.channels.len()];
-    let mut given = std::collections::BTreeSet::new();
+    let mut pairs = Vec::new();
     for item in spec.split(',') {
         let Some((channel, value)) = item.split_once('=') else {
             return Err(Error::invalid(
@@ -606,35 +604,10 @@ fn voltage_load(case: &Case, spec: &str) -> Result<StaticLoad> {
                 format!("`{item}` is not CHANNEL=VOLTS (e.g. 1=100,2=-50)"),
             ));
         };
-        let channel = channel.trim();
-        let index = match channel.parse::<usize>() {
-            Ok(j) if (1..=voltages.len()).contains(&j) => j - 1,
-            _ => model
-                .channels
-                .iter()
-                .position(|c| c.name == channel)
-                .ok_or_else(|| {
-                    Error::invalid(
-                        "--voltage",
-                        format!(
-                            "no channel `{channel}`; the beam's channels are {}",
-                            model.channel_names()
-                        ),
-                    )
-                })?,
-        };
-        if !given.insert(index) {
-            return Err(Error::invalid(
-                "--voltage",
-                format!(
-                    "channel {} ({}) is given twice",
-                    index + 1,
-                    model.channels[index].name
-                ),
-            ));
-        }
-        voltages[index] = number(value, &format!("--voltage {channel}"))?;
+        let volts = number(value, &format!("--voltage {}", channel.trim()))?;
+        pairs.push((channel.to_string(), volts));
     }
+    let voltages = case.channel_voltages(&pairs, "--voltage")?;
     Ok(StaticLoad::ChannelVoltages(voltages))
 }
 

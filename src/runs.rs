@@ -400,6 +400,46 @@ impl Case {
         Ok(self.described("ok", result))
     }
 
+    /// Every channel's voltage from `(channel, volts)` pairs, the channel by its number
+    /// (from 1 at `x = 0`) or its name (the patch, or `segments[i]`); channels not named get
+    /// 0 V. Errors (an unknown or repeated channel) name `key` (the CLI's `--voltage`).
+    pub fn channel_voltages(&self, pairs: &[(String, f64)], key: &str) -> Result<Vec<f64>> {
+        let model = self.model()?;
+        let mut voltages = vec![0.0; model.channels.len()];
+        let mut given = std::collections::BTreeSet::new();
+        for (channel, value) in pairs {
+            let channel = channel.trim();
+            let index = match channel.parse::<usize>() {
+                Ok(j) if (1..=voltages.len()).contains(&j) => j - 1,
+                _ => model
+                    .channels
+                    .iter()
+                    .position(|c| c.name == channel)
+                    .ok_or_else(|| {
+                        Error::invalid(
+                            key,
+                            format!(
+                                "no channel `{channel}`; the beam's channels are {}",
+                                model.channel_names()
+                            ),
+                        )
+                    })?,
+            };
+            if !given.insert(index) {
+                return Err(Error::invalid(
+                    key,
+                    format!(
+                        "channel {} ({}) is given twice",
+                        index + 1,
+                        model.channels[index].name
+                    ),
+                ));
+            }
+            voltages[index] = *value;
+        }
+        Ok(voltages)
+    }
+
     /// The static response to a tip load or an actuator voltage.
     pub fn statics(&self, load: StaticLoad) -> Result<Described<StaticResult>> {
         let model = self.model()?;

@@ -412,26 +412,32 @@ class Case:
     def statics(
         self,
         tip_load: Optional[float] = None,
-        voltage: Union[None, float, Sequence[float]] = None,
+        voltage: Union[None, float, Sequence[float], Mapping[Union[int, str], float]] = None,
         force: Optional[float] = None,
         x: Optional[float] = None,
         position: Optional[float] = None,
     ) -> Statics:
         """The static response to one load: a tip load ``P`` (N); an actuator voltage
-        ``V`` (V), one number for every channel or a sequence with one per channel (in the
-        channel order, numbered from x = 0 as the CLI's ``--voltage 1=…,2=…``); or a transverse
+        ``V`` (V), one number for every channel, a sequence with one per channel (in the
+        channel order, numbered from x = 0), or a mapping from channel number (from 1) or
+        patch name to volts, ``{"root": 100, 2: -50}`` (others get 0 V), as the CLI's
+        ``--voltage root=100,2=-50``; or a transverse
         ``force`` (N) at ``x`` (m) or at ``position`` (a fraction of L)."""
         if position is not None:
             if x is not None:
                 raise InputError("statics: give x (m) or position (of L), not both")
             x = float(position) * self.summary()["length"]
-        voltages = None
-        if voltage is not None and not isinstance(voltage, (int, float)):
+        voltages = named = None
+        if isinstance(voltage, Mapping):
+            named, voltage = [(str(k), float(v)) for k, v in voltage.items()], None
+        elif voltage is not None and not isinstance(voltage, (int, float)):
             voltages, voltage = [float(v) for v in voltage], None
         if (force is None) != (x is None):
             raise InputError("statics: a force needs its place, x (m) or position (of L)")
         return Statics(
-            json.loads(_call(self._native.statics, tip_load, voltage, voltages, force, x))
+            json.loads(
+                _call(self._native.statics, tip_load, voltage, voltages, named, force, x)
+            )
         )
 
     def simulate(self, history: bool = True) -> Simulation:

@@ -146,7 +146,7 @@ class Case:
     def statics(
         self,
         tip_load: Optional[float] = None,
-        voltage: Union[None, float, Sequence[float]] = None,
+        voltage: Union[None, float, Sequence[float], Mapping[Union[int, str], float]] = None,
         force: Optional[float] = None,
         x: Optional[float] = None,
         position: Optional[float] = None,

@@ -19,6 +19,7 @@ class NativeCase:
         tip_load: Optional[float],
         voltage: Optional[float],
         voltages: Optional[List[float]],
+        named: Optional[List[Tuple[str, float]]],
         force: Optional[float],
         x: Optional[float],
     ) -> str: ...

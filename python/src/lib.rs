@@ -271,15 +271,26 @@ impl NativeCase {
 
     /// Statics under `tip_load` (N), `voltage` (V, every channel), `voltages` (V, one per
     /// channel) or a `force` (N) at `x` (m).
-    #[pyo3(signature = (tip_load, voltage, voltages, force, x))]
+    #[pyo3(signature = (tip_load, voltage, voltages, named, force, x))]
     fn statics(
         &self,
         tip_load: Option<f64>,
         voltage: Option<f64>,
         voltages: Option<Vec<f64>>,
+        named: Option<Vec<(String, f64)>>,
         force: Option<f64>,
         x: Option<f64>,
     ) -> PyResult<String> {
+        // Voltages by channel number or name: the CLI's `--voltage 1=100,root=-50`.
+        let voltages = match (voltages, named) {
+            (None, Some(pairs)) => Some(
+                self.inner
+                    .channel_voltages(&pairs, "voltage")
+                    .map_err(to_py)?,
+            ),
+            (voltages, None) => voltages,
+            (Some(_), Some(_)) => unreachable!("the Python layer passes one of them"),
+        };
         let load = match (tip_load, voltage, voltages, force, x) {
             (Some(p), None, None, None, None) => StaticLoad::TipLoad(p),
             (None, Some(v), None, None, None) => StaticLoad::Voltage(v),

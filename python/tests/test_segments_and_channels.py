@@ -114,3 +114,15 @@ def test_per_channel_calibration_puts_every_channel_at_the_limit(cli):
     # The export and stability use the same channel gains.
     assert case.state_space(loop="closed").channel_gains == run.channel_gains
     assert case.stability().gain == pytest.approx(max(run.channel_gains), rel=0)
+
+
+def test_statics_voltages_by_channel_name_or_number(cli, two_channel):
+    by_name = two_channel.statics(voltage={"outer": 100.0, 1: -50.0}).as_dict()
+    by_list = two_channel.statics(voltage=[-50.0, 100.0]).as_dict()
+    theirs = json.loads(
+        cli("static", "cases/two-channel.toml", "--voltage", "outer=100,1=-50", "--json").stdout
+    )
+    by_name.pop("case"), by_list.pop("case"), theirs.pop("case")
+    assert by_name == by_list == theirs
+    with pytest.raises(sb.InputError, match="no channel `middle`"):
+        two_channel.statics(voltage={"middle": 1.0})

@@ -106,13 +106,21 @@ pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
         Some(t) => format!("2 % settling time {:.4} ms", t * 1e3),
         None => "not settled".to_string(),
     };
+    // The point the response is measured at: the tip, or initial.position.
+    let (what, w) = match simulation.reference_position {
+        Some(s) => (
+            "deflection",
+            format!("W({} L, t)", crate::text::text_number(s)),
+        ),
+        None => ("tip deflection", "W(L, t)".to_string()),
+    };
     vec![
         Chart {
-            title: format!("{title}: tip deflection ({settled})"),
+            title: format!("{title}: {what} ({settled})"),
             x_label: "time t (ms)".into(),
-            y_label: "tip deflection W(L, t) (mm)".into(),
+            y_label: format!("{what} {w} (mm)"),
             series: vec![Series {
-                label: "W(L, t)".into(),
+                label: w,
                 points: ms
                     .iter()
                     .zip(&h.tip_deflection)

@@ -493,6 +493,8 @@ pub(super) fn simulate_exact(
         },
         peak_window,
         initial_tip_deflection: response.initial_tip_deflection,
+        reference_position: (model.reference_deflection_row != model.tip_deflection_row)
+            .then(|| model.reference_position / model.length),
         settling_time,
         settling,
         peak_voltage_error: Some(peak_voltage_error),

@@ -234,6 +234,7 @@ pub(super) fn simulate_saturated(
         peak_voltage_frequency: None,
         peak_window: t,
         initial_tip_deflection: initial,
+        reference_position: None, // (Newmark starts from the tip)
         settling_time,
         settling: if settling_time.is_some() {
             Settling::Settled
@@ -543,6 +544,7 @@ fn simulate_saturated_channels(
         peak_voltage_frequency: None,
         peak_window: t,
         initial_tip_deflection: initial,
+        reference_position: None, // (Newmark starts from the tip)
         settling_time,
         settling: if settling_time.is_some() {
             Settling::Settled

@@ -407,8 +407,14 @@ pub struct Simulation {
     /// The peak was searched on `[0, peak_window]` (s): the whole response when it settles,
     /// the initial transient when it does not, `end_time` when given.
     pub peak_window: f64,
-    /// Initial tip deflection `W(L,0)` (m).
+    /// Initial tip deflection `W(L,0)` (m); with `initial.position`, the deflection at that
+    /// point.
     pub initial_tip_deflection: f64,
+    /// With `initial.position`, the point (a fraction of `L`) the response starts from and
+    /// whose deflection the settling, `initial_tip_deflection` and the history's
+    /// `tip_deflection` refer to (`None`: the tip).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference_position: Option<f64>,
     /// 2 % settling time (s): the last time `|W(L,t)| = 0.02 |W(L,0)|`; `None` when the loop
     /// does not settle within `horizon` (unstable, marginal or slow).
     pub settling_time: Option<f64>,

@@ -586,7 +586,7 @@ const RELEASE_MARGIN: f64 = 1e-12;
 /// Active set: all channels free first, `(I + H) V = w` (the unsaturated step); then
 /// every free channel whose voltage exceeds ±L is fixed at that bound, every fixed channel
 /// whose command `(w − H V)_j` has come back inside the bound (by more than
-/// [`RELEASE_MARGIN`]) is freed, and the free ones are re-solved with the fixed ones as
+/// `RELEASE_MARGIN`, 1e-12 relative) is freed, and the free ones are re-solved with the fixed ones as
 /// data, `(I + H)_FF V_F = w_F − H_FS V_S`, until nothing changes: then every free
 /// channel is within ±L and every fixed one is commanded beyond its bound, which is the
 /// definition of the solution. At most `m + 1` passes; should the loop still change (it
@@ -594,7 +594,7 @@ const RELEASE_MARGIN: f64 = 1e-12;
 /// consistent one taken (the smallest inconsistency; above `1e-9 L` it is an error).
 ///
 /// For collocated channels (`s_j = b_j`, `G_j ≥ 0`) `H = Γ P` with `Γ = diag(G_j) ≥ 0`
-/// and `P = Δt/2 Bᵀ D⁻¹ B` (B = [β_j]) symmetric positive semi-definite. For `G_j > 0`
+/// and `P = Δt/2 Bᵀ D⁻¹ B` (`B` the columns `β_j`) symmetric positive semi-definite. For `G_j > 0`
 /// the solution is then the minimiser of the strictly convex
 /// `½ VᵀPV + ½ (V − w)ᵀΓ⁻¹(V − w)` over the box `[−L, L]^m` (its KKT conditions are
 /// `V = sat(w − ΓPV)`; a channel with `G_j = 0` has `V_j = 0`): it exists and is unique.

@@ -1487,13 +1487,7 @@ fn channels_state_matrix(plant: &PlantModes, channels: &[LoopChannel]) -> Mat<f6
     let n = plant.omegas.len();
     let order = plant.amplifier.map_or(0, |a| a.order as usize);
     let size = 2 * n + channels.len() * order;
-    let mut a = Mat::<f64>::zeros(size, size);
-    for k in 0..n {
-        let w = plant.omegas[k];
-        a[(k, n + k)] = w;
-        a[(n + k, k)] = -w;
-        a[(n + k, n + k)] = -2.0 * plant.damping_ratios[k] * w;
-    }
+    let mut a = plant_state_block(size, &plant.omegas, &plant.damping_ratios);
     if let Some(amplifier) = &plant.amplifier {
         let w = amplifier.angular_cutoff();
         for (j, c) in channels.iter().enumerate() {
@@ -1611,18 +1605,25 @@ fn regularised_state_norm(data: &LoopData) -> f64 {
     sum.sqrt()
 }
 
+/// A `size × size` state matrix holding the plant's block of `z = [Ω q; q′; …]`:
+/// `[[0, Ω], [−Ω, −2ζΩ]]` in its first `2N` rows and columns, zeros elsewhere.
+pub(crate) fn plant_state_block(size: usize, omegas: &[f64], zetas: &[f64]) -> Mat<f64> {
+    let n = omegas.len();
+    let mut a = Mat::<f64>::zeros(size, size);
+    for k in 0..n {
+        let w = omegas[k];
+        a[(k, n + k)] = w;
+        a[(n + k, k)] = -w;
+        a[(n + k, n + k)] = -2.0 * zetas[k] * w;
+    }
+    a
+}
+
 /// The regularised loop's state matrix `A` (M × M, [`crate::analysis::regularised`]):
 /// the dense route's check of the structured one.
 pub fn regularised_state_matrix(data: &LoopData) -> Mat<f64> {
     let n = data.modes();
-    let size = data.state_size();
-    let mut a = Mat::<f64>::zeros(size, size);
-    for k in 0..n {
-        let w = data.omegas[k];
-        a[(k, n + k)] = w;
-        a[(n + k, k)] = -w;
-        a[(n + k, n + k)] = -2.0 * data.zetas[k] * w;
-    }
+    let mut a = plant_state_block(data.state_size(), &data.omegas, &data.zetas);
     match &data.filter {
         None => {
             for i in 0..n {

@@ -250,13 +250,8 @@ pub fn build(
     let amp_states = m * order;
     let size = 2 * n + amp_states;
     let tip_load_input = m;
-    let mut a = Mat::<f64>::zeros(size, size);
-    for k in 0..n {
-        let w = plant.omegas[k];
-        a[(k, n + k)] = w;
-        a[(n + k, k)] = -w;
-        a[(n + k, n + k)] = -2.0 * plant.damping_ratios[k] * w;
-    }
+    let mut a =
+        crate::analysis::closed_loop::plant_state_block(size, &plant.omegas, &plant.damping_ratios);
     let mut b = Mat::<f64>::zeros(size, m + 1);
     for k in 0..n {
         b[(n + k, tip_load_input)] = plant.tip_deflection[k];

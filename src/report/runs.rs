@@ -53,16 +53,20 @@ pub fn describe_case(case: &CaseSummary) -> String {
 /// `G = …`, or every channel's `G_j` after a per-channel calibration.
 fn gains_words(gain: f64, calibration: Option<&crate::analysis::response::Calibration>) -> String {
     match calibration {
-        Some(c) if !c.channel_gain_ratios.is_empty() => format!(
-            "G_j = {}",
-            c.channel_gain_ratios
-                .iter()
-                .map(|r| num(gain * r))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
+        Some(c) if !c.channel_gain_ratios.is_empty() => {
+            format!("G_j = {}", channel_gains(gain, &c.channel_gain_ratios))
+        }
         _ => format!("G = {}", num(gain)),
     }
+}
+
+/// Every channel's gain `G · ratio_j`, from `x = 0`: `a, b, …`.
+fn channel_gains(gain: f64, ratios: &[f64]) -> String {
+    ratios
+        .iter()
+        .map(|r| num(gain * r))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The controller line: law, gain or its calibration, clip, loop dynamics.
@@ -70,11 +74,7 @@ pub fn describe_controller(case: &CaseSummary) -> String {
     let gain = match case.gain {
         Gain::Fixed(g) if !case.channel_gain_ratios.is_empty() => format!(
             "G = {} (channels from x = 0)",
-            case.channel_gain_ratios
-                .iter()
-                .map(|r| num(g * r))
-                .collect::<Vec<_>>()
-                .join(", ")
+            channel_gains(g, &case.channel_gain_ratios)
         ),
         Gain::Fixed(g) => format!("G = {}", num(g)),
         Gain::Calibrated { voltage_limit } => {

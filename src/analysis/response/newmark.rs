@@ -105,23 +105,10 @@ pub(super) fn simulate_saturated(
     };
     let mut t = 0.0;
     let mut peak = (voltage.abs(), 0.0);
-    let mut last_outside = 0.0;
-    let mut previous_w = initial;
+    let mut band = BandWatch::new(level, initial);
     let mut settled_at = None;
     let end = options.end_time.unwrap_or(horizon);
-    // An explicit horizon is checked against the time limit (the default one is bounded
-    // and a collocated loop stops at settling); the history against the output limits.
-    if options.end_time.is_some() {
-        let keys = if options.time_step.is_some() {
-            "simulation.time_step"
-        } else {
-            "simulation.end_time"
-        };
-        options.limits.check_steps(end / dt, n, keys)?;
-    }
-    if let Some(sink) = sink.as_deref() {
-        check_history(model, options, sink, (end / output_step).ceil() + 1.0)?;
-    }
+    check_run(model, options, sink.as_deref(), end, dt, output_step, n)?;
     let record = |sink: &mut dyn HistorySink, t: f64, q: &[f64], qd: &[f64], voltage: f64| {
         let project = |p: &[f64], x: &[f64]| (0..n).map(|k| p[k] * x[k]).sum::<f64>();
         let sensor_voltages: Vec<f64> = modes
@@ -190,16 +177,7 @@ pub(super) fn simulate_saturated(
         if voltage.abs() > peak.0 {
             peak = (voltage.abs(), t);
         }
-        let w: f64 = (0..n).map(|k| tip[k] * q[k]).sum();
-        if w.abs() >= level {
-            last_outside = t;
-        } else if previous_w.abs() >= level {
-            // Crossing inside this step: linear interpolation of |W|.
-            let f0 = previous_w.abs() - level;
-            let f1 = w.abs() - level;
-            last_outside = t - dt + dt * f0 / (f0 - f1);
-        }
-        previous_w = w;
+        band.step(t, dt, (0..n).map(|k| tip[k] * q[k]).sum());
         if step_index % substeps == 0 {
             if let Some(sink) = sink.as_deref_mut() {
                 record(sink, t, &q, &qd, voltage)?;
@@ -208,46 +186,139 @@ pub(super) fn simulate_saturated(
                 && options.end_time.is_none()
                 && (2.0 * energy_of(&q, &qd) * compliance).sqrt() < level
             {
-                settled_at = Some(last_outside);
+                settled_at = Some(band.last_outside);
                 break;
             }
         }
     }
-    let settling_time = if collocated && options.end_time.is_none() {
-        settled_at
-    } else {
-        // Without the energy bound, accept the last crossing only if the response then
-        // stayed in the band for the last fifth of the horizon.
-        (last_outside < 0.8 * t).then_some(last_outside)
-    };
-    Ok(Simulation {
-        peak_voltage_channel: None,
-        channel_gains: Vec::new(),
-        channel_peak_voltages: Vec::new(),
+    let bounded = collocated && options.end_time.is_none();
+    Ok(NewmarkRun {
         law,
         gain,
-        saturation: Some(limit),
-        method: Method::Newmark,
-        growing_tip_component: None,
-        peak_voltage: peak.0,
-        peak_voltage_time: peak.1,
-        peak_voltage_frequency: None,
-        peak_window: t,
-        initial_tip_deflection: initial,
-        reference_position: None, // (Newmark starts from the tip)
-        settling_time,
-        settling: if settling_time.is_some() {
-            Settling::Settled
-        } else {
-            Settling::NotWithinHorizon
-        },
-        peak_voltage_error: None,
-        peak_voltage_data_error: None,
-        tip_deflection_error: None,
-        horizon: t,
+        limit,
+        peak,
+        end: t,
+        initial,
+        settling_time: band.settling_time(bounded, settled_at, t),
         stability,
-        history: TimeHistory::default(),
-    })
+    }
+    .simulation())
+}
+
+/// The last time `|W(L, t)|` was outside the 2 % band, followed step by step (a crossing
+/// inside a step by linear interpolation of `|W|`).
+struct BandWatch {
+    level: f64,
+    previous: f64,
+    last_outside: f64,
+}
+
+impl BandWatch {
+    fn new(level: f64, initial: f64) -> Self {
+        BandWatch {
+            level,
+            previous: initial,
+            last_outside: 0.0,
+        }
+    }
+
+    /// `W(L)` is `w` at the end of the step `[t − dt, t]`.
+    fn step(&mut self, t: f64, dt: f64, w: f64) {
+        if w.abs() >= self.level {
+            self.last_outside = t;
+        } else if self.previous.abs() >= self.level {
+            let f0 = self.previous.abs() - self.level;
+            let f1 = w.abs() - self.level;
+            self.last_outside = t - dt + dt * f0 / (f0 - f1);
+        }
+        self.previous = w;
+    }
+
+    /// The settling time of a run that ended at `end`: with the energy bound (`bounded`:
+    /// a collocated loop on the default horizon) the time the bound proved, else the last
+    /// crossing if the response then stayed in the band for the last fifth of the run.
+    fn settling_time(&self, bounded: bool, settled_at: Option<f64>, end: f64) -> Option<f64> {
+        if bounded {
+            settled_at
+        } else {
+            (self.last_outside < 0.8 * end).then_some(self.last_outside)
+        }
+    }
+}
+
+/// The refusals before a Newmark run: an explicit horizon against the time limit (the
+/// default one is bounded and a collocated loop stops at settling), the history against
+/// the output limits.
+fn check_run(
+    model: &Model,
+    options: &ResponseOptions,
+    sink: Option<&dyn HistorySink>,
+    end: f64,
+    dt: f64,
+    output_step: f64,
+    modes: usize,
+) -> Result<()> {
+    if options.end_time.is_some() {
+        let keys = if options.time_step.is_some() {
+            "simulation.time_step"
+        } else {
+            "simulation.end_time"
+        };
+        options.limits.check_steps(end / dt, modes, keys)?;
+    }
+    if let Some(sink) = sink {
+        check_history(model, options, sink, (end / output_step).ceil() + 1.0)?;
+    }
+    Ok(())
+}
+
+/// What a Newmark run found, for its [`Simulation`].
+struct NewmarkRun {
+    law: ControlLaw,
+    gain: f64,
+    limit: f64,
+    /// Largest `|V|` and its time.
+    peak: (f64, f64),
+    /// The time the run stopped (s).
+    end: f64,
+    initial: f64,
+    settling_time: Option<f64>,
+    stability: crate::analysis::closed_loop::Stability,
+}
+
+impl NewmarkRun {
+    /// The result of one channel (the channel fields empty).
+    fn simulation(self) -> Simulation {
+        let settling_time = self.settling_time;
+        Simulation {
+            peak_voltage_channel: None,
+            channel_gains: Vec::new(),
+            channel_peak_voltages: Vec::new(),
+            law: self.law,
+            gain: self.gain,
+            saturation: Some(self.limit),
+            method: Method::Newmark,
+            growing_tip_component: None,
+            peak_voltage: self.peak.0,
+            peak_voltage_time: self.peak.1,
+            peak_voltage_frequency: None,
+            peak_window: self.end,
+            initial_tip_deflection: self.initial,
+            reference_position: None, // (Newmark starts from the tip)
+            settling_time,
+            settling: if settling_time.is_some() {
+                Settling::Settled
+            } else {
+                Settling::NotWithinHorizon
+            },
+            peak_voltage_error: None,
+            peak_voltage_data_error: None,
+            tip_deflection_error: None,
+            horizon: self.end,
+            stability: self.stability,
+            history: TimeHistory::default(),
+        }
+    }
 }
 
 /// The default Newmark step keeps the energy-weighted period error of the trapezoidal rule
@@ -412,21 +483,10 @@ fn simulate_saturated_channels(
     let (first_peak, first_channel) = largest(&voltages);
     let mut peak = (first_peak, 0.0, first_channel);
     let mut channel_peaks: Vec<f64> = voltages.iter().map(|v| v.abs()).collect();
-    let mut last_outside = 0.0;
-    let mut previous_w = initial;
+    let mut band = BandWatch::new(level, initial);
     let mut settled_at = None;
     let end = options.end_time.unwrap_or(horizon);
-    if options.end_time.is_some() {
-        let keys = if options.time_step.is_some() {
-            "simulation.time_step"
-        } else {
-            "simulation.end_time"
-        };
-        options.limits.check_steps(end / dt, n, keys)?;
-    }
-    if let Some(sink) = sink.as_deref() {
-        check_history(model, options, sink, (end / output_step).ceil() + 1.0)?;
-    }
+    check_run(model, options, sink.as_deref(), end, dt, output_step, n)?;
     // Every channel's sensors, in channel order: (Φᵀ c_q, C_s).
     let sensors: Vec<(&[f64], f64)> = modes
         .sensor_charges
@@ -503,15 +563,7 @@ fn simulate_saturated_channels(
         for (p, v) in channel_peaks.iter_mut().zip(&voltages) {
             *p = p.max(v.abs());
         }
-        let w_tip = dot(tip, &q);
-        if w_tip.abs() >= level {
-            last_outside = t;
-        } else if previous_w.abs() >= level {
-            let f0 = previous_w.abs() - level;
-            let f1 = w_tip.abs() - level;
-            last_outside = t - dt + dt * f0 / (f0 - f1);
-        }
-        previous_w = w_tip;
+        band.step(t, dt, dot(tip, &q));
         if step_index % substeps == 0 {
             if let Some(sink) = sink.as_deref_mut() {
                 record(sink, t, &q, &qd, &voltages)?;
@@ -520,43 +572,27 @@ fn simulate_saturated_channels(
                 && options.end_time.is_none()
                 && (2.0 * energy_of(&q, &qd) * compliance).sqrt() < level
             {
-                settled_at = Some(last_outside);
+                settled_at = Some(band.last_outside);
                 break;
             }
         }
     }
-    let settling_time = if collocated && options.end_time.is_none() {
-        settled_at
-    } else {
-        (last_outside < 0.8 * t).then_some(last_outside)
+    let bounded = collocated && options.end_time.is_none();
+    let run = NewmarkRun {
+        law,
+        gain,
+        limit,
+        peak: (peak.0, peak.1),
+        end: t,
+        initial,
+        settling_time: band.settling_time(bounded, settled_at, t),
+        stability,
     };
     Ok(Simulation {
         peak_voltage_channel: Some(peak.2 + 1),
         channel_gains: channels.iter().map(|c| c.gain).collect(),
         channel_peak_voltages: channel_peaks,
-        law,
-        gain,
-        saturation: Some(limit),
-        method: Method::Newmark,
-        growing_tip_component: None,
-        peak_voltage: peak.0,
-        peak_voltage_time: peak.1,
-        peak_voltage_frequency: None,
-        peak_window: t,
-        initial_tip_deflection: initial,
-        reference_position: None, // (Newmark starts from the tip)
-        settling_time,
-        settling: if settling_time.is_some() {
-            Settling::Settled
-        } else {
-            Settling::NotWithinHorizon
-        },
-        peak_voltage_error: None,
-        peak_voltage_data_error: None,
-        tip_deflection_error: None,
-        horizon: t,
-        stability,
-        history: TimeHistory::default(),
+        ..run.simulation()
     })
 }
 

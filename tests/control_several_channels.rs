@@ -17,7 +17,7 @@ mod common;
 
 use common::two_channel;
 
-use common::{integrate_panels, PhysicalLoop, PhysicalResponse};
+use common::{eigenvalue_match, integrate_panels, PhysicalLoop, PhysicalResponse};
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::control::ControlLaw;
@@ -46,23 +46,16 @@ fn eigenvalues_match_the_physical_first_order_form() {
             // The lowest modes (|Im λ| below 50× the first frequency): the physical form's
             // M⁻¹K loses accuracy in the stiff high modes. Each matched to the nearest.
             let first = closed.omegas[0];
-            let (mut worst, mut worst_damping): (f64, f64) = (0.0, 0.0);
-            let mut compared = 0;
-            for x in closed
-                .eigenvalues
-                .iter()
-                .filter(|x| x.im.abs() < 50.0 * first)
-            {
-                let nearest = reference
+            // Also the damping itself (Re λ, ~ζ|λ| with ζ ~ 1e-3), which a channel paired
+            // with the wrong J1 or gain would move by a large fraction.
+            let (worst, worst_damping, compared) = eigenvalue_match(
+                closed
+                    .eigenvalues
                     .iter()
-                    .min_by(|a, b| (x - *a).norm().total_cmp(&(x - *b).norm()))
-                    .unwrap();
-                worst = worst.max((x - nearest).norm() / x.norm());
-                // The damping itself (Re λ, ~ζ|λ| with ζ ~ 1e-3), which a channel paired with
-                // the wrong J1 or gain would move by a large fraction.
-                worst_damping = worst_damping.max((x.re - nearest.re).abs() / x.re.abs());
-                compared += 1;
-            }
+                    .filter(|x| x.im.abs() < 50.0 * first),
+                &reference,
+                0.0,
+            );
             eprintln!(
                 "{law}, G = {gains:?}: {compared} eigenvalues, worst relative difference \
              {worst:e}, of Re λ {worst_damping:e}"

@@ -16,7 +16,7 @@ mod common;
 
 use common::two_channel;
 
-use common::{integrate_panels, PhysicalLoop, PhysicalResponse};
+use common::{eigenvalue_match, integrate_panels, PhysicalLoop, PhysicalResponse};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 use smartbeam::analysis::closed_loop::{ClosedLoop, Route};
@@ -66,17 +66,11 @@ fn eigenvalues_match_the_physical_loop_with_filters() {
             // Modes below 50× the first frequency and the filters' (|λ| ~ ω_c): the
             // physical form's M⁻¹K loses accuracy in the stiff high modes.
             let limit = (50.0 * closed.omegas[0]).max(3.0 * cutoff);
-            let (mut worst, mut worst_re, mut compared) = (0.0f64, 0.0f64, 0);
-            for x in closed.eigenvalues.iter().filter(|x| x.norm() < limit) {
-                let nearest = reference
-                    .iter()
-                    .min_by(|a, b| (x - *a).norm().total_cmp(&(x - *b).norm()))
-                    .unwrap();
-                worst = worst.max((x - nearest).norm() / x.norm());
-                worst_re =
-                    worst_re.max((x.re - nearest.re).abs() / x.re.abs().max(1e-3 * x.norm()));
-                compared += 1;
-            }
+            let (worst, worst_re, compared) = eigenvalue_match(
+                closed.eigenvalues.iter().filter(|x| x.norm() < limit),
+                &reference,
+                1e-3,
+            );
             eprintln!(
                 "order {order}, G = {gains:?}: {compared} eigenvalues, worst relative \
                  difference {worst:e}, of Re λ {worst_re:e}; verdict {:?}",

@@ -17,7 +17,7 @@
 
 mod common;
 
-use common::{channels_damping, PhysicalLoop};
+use common::{channels_damping, eigenvalue_match, PhysicalLoop};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 use smartbeam::control::ControlLaw;
@@ -344,28 +344,19 @@ fn closed_loop_eigenvalues_equal_the_physical_second_order_system() {
                 .iter()
                 .map(|l| l.norm())
                 .fold(f64::INFINITY, f64::min);
-            let (mut worst, mut worst_damping, mut compared) = (0.0f64, 0.0f64, 0);
-            for x in ours.iter().filter(|x| x.im.abs() < 50.0 * first) {
-                let nearest = reference
-                    .iter()
-                    .min_by(|a, b| (x - *a).norm().total_cmp(&(x - *b).norm()))
-                    .unwrap();
-                worst = worst.max((x - nearest).norm() / x.norm());
-                worst_damping = worst_damping.max((x.re - nearest.re).abs() / x.re.abs());
-                compared += 1;
-            }
+            let (worst, worst_damping, compared) = eigenvalue_match(
+                ours.iter().filter(|x| x.im.abs() < 50.0 * first),
+                &reference,
+                0.0,
+            );
             // Against the code's own closed loop (stability): the export is that loop.
-            let mut own = 0.0f64;
-            for x in &ours {
-                let nearest = stability
-                    .stability
-                    .eigenvalues
-                    .iter()
-                    .map(|e| c64::new(e[0], e[1]))
-                    .min_by(|a, b| (x - *a).norm().total_cmp(&(x - *b).norm()))
-                    .unwrap();
-                own = own.max((x - nearest).norm() / x.norm());
-            }
+            let own_eigenvalues: Vec<c64> = stability
+                .stability
+                .eigenvalues
+                .iter()
+                .map(|e| c64::new(e[0], e[1]))
+                .collect();
+            let (own, _, _) = eigenvalue_match(&ours, &own_eigenvalues, 0.0);
             eprintln!(
                 "{} ({coordinates:?}, G = {:?}): {compared} eigenvalues against the physical \
                  second-order system, worst relative difference {worst:.2e}, of Re λ \
@@ -590,19 +581,13 @@ fn a_calibrated_closed_loop_with_amplifiers_on_several_channels() {
             .iter()
             .map(|l| l.norm())
             .fold(f64::INFINITY, f64::min);
-        let (mut worst, mut compared) = (0.0f64, 0);
-        for k in 0..a.nrows() {
-            let x = eigen.S()[k];
-            if x.norm() > (50.0 * first).max(3.0 * cutoff) {
-                continue;
-            }
-            let nearest = reference
-                .iter()
-                .min_by(|p, q| (x - **p).norm().total_cmp(&(x - **q).norm()))
-                .unwrap();
-            worst = worst.max((x - nearest).norm() / x.norm());
-            compared += 1;
-        }
+        let ours: Vec<c64> = (0..a.nrows()).map(|k| eigen.S()[k]).collect();
+        let (worst, _, compared) = eigenvalue_match(
+            ours.iter()
+                .filter(|x| x.norm() <= (50.0 * first).max(3.0 * cutoff)),
+            &reference,
+            0.0,
+        );
         eprintln!(
             "filter order {order}, calibrated G_j = {:?}: {compared} eigenvalues of the \
              export against the physical loop with filters, worst relative {worst:.2e}",

@@ -355,3 +355,24 @@ pub fn case_file_with(name: &str, sets: &[&str]) -> smartbeam::Case {
 pub fn two_channel(sets: &[&str]) -> smartbeam::Case {
     case_file_with("two-channel.toml", sets)
 }
+
+/// How far eigenvalues are from a reference set: each of `ours` matched to the nearest of
+/// `reference`; returns `(worst |λ − λ_ref|/|λ|, worst |Re λ − Re λ_ref| / max(|Re λ|,
+/// re_floor·|λ|), how many were compared)`.
+pub fn eigenvalue_match<'a>(
+    ours: impl IntoIterator<Item = &'a faer::c64>,
+    reference: &[faer::c64],
+    re_floor: f64,
+) -> (f64, f64, usize) {
+    let (mut worst, mut worst_re, mut compared) = (0.0f64, 0.0f64, 0);
+    for x in ours {
+        let nearest = reference
+            .iter()
+            .min_by(|a, b| (x - *a).norm().total_cmp(&(x - *b).norm()))
+            .expect("a reference eigenvalue");
+        worst = worst.max((x - nearest).norm() / x.norm());
+        worst_re = worst_re.max((x.re - nearest.re).abs() / x.re.abs().max(re_floor * x.norm()));
+        compared += 1;
+    }
+    (worst, worst_re, compared)
+}

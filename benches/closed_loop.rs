@@ -10,7 +10,9 @@
 
 use std::time::{Duration, Instant};
 
-use smartbeam::analysis::closed_loop::{ClosedLoop, Route};
+use smartbeam::analysis::options::Route;
+
+use smartbeam::analysis::closed_loop::ClosedLoop;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{simulate, ResponseOptions};
 use smartbeam::case;

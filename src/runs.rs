@@ -568,7 +568,7 @@ impl Case {
         let physical = coordinates == Coordinates::Physical;
         self.check(crate::budget::Work::ClosedLoop {
             calibrate,
-            dense: physical || self.response.route == crate::analysis::closed_loop::Route::Dense,
+            dense: physical || self.response.route == crate::analysis::options::Route::Dense,
         })?;
         if physical {
             // the dense modes and the products T A T⁻¹
@@ -584,7 +584,7 @@ impl Case {
         };
         let plant = if physical && plant.shapes.is_none() {
             let mut options = self.response;
-            options.route = crate::analysis::closed_loop::Route::Dense;
+            options.route = crate::analysis::options::Route::Dense;
             plant_modes(&model, &options).map_err(|e| self.locate(e))?
         } else {
             plant

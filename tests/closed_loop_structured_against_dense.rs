@@ -10,7 +10,8 @@ mod common;
 
 use common::{paper_model, paper_tip_mass, Rng};
 use faer::{c64, Mat};
-use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Sign, Verdict};
+use smartbeam::analysis::closed_loop::{ClosedLoop, Sign, Verdict};
+use smartbeam::analysis::options::Route;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{simulate, ResponseOptions};
 use smartbeam::analysis::secular::secular_roots;

@@ -21,7 +21,8 @@
 mod common;
 
 use common::{integrate_panels, PhysicalResponse};
-use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
+use smartbeam::analysis::closed_loop::{ClosedLoop, Verdict};
+use smartbeam::analysis::options::Route;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::control::ControlLaw;
 use smartbeam::element::Theory;

@@ -17,7 +17,8 @@ mod common;
 use common::two_channel;
 
 use common::{run_smartbeam, PhysicalResponse};
-use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
+use smartbeam::analysis::closed_loop::{ClosedLoop, Verdict};
+use smartbeam::analysis::options::Route;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{peak_voltage, CALIBRATION_TOLERANCE};
 use smartbeam::control::ControlLaw;

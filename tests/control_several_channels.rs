@@ -18,7 +18,8 @@ mod common;
 use common::two_channel;
 
 use common::{eigenvalue_match, integrate_panels, PhysicalLoop, PhysicalResponse};
-use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict};
+use smartbeam::analysis::closed_loop::{ClosedLoop, Verdict};
+use smartbeam::analysis::options::Route;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::control::ControlLaw;
 use smartbeam::Case;

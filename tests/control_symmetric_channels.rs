@@ -7,7 +7,9 @@
 //! breaks (the check can fail). Also: the initial state is the static shape (a static
 //! solve under the point load, scaled), and the energy identity holds per channel.
 
-use smartbeam::analysis::closed_loop::{ClosedLoop, Route};
+use smartbeam::analysis::options::Route;
+
+use smartbeam::analysis::closed_loop::ClosedLoop;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::mechanical_energy;
 use smartbeam::analysis::statics::{solve_static, StaticLoad};

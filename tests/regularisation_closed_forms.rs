@@ -12,8 +12,9 @@ mod common;
 
 use common::{paper_model, paper_tip_mass, rel};
 use faer::{c64, Mat};
-use smartbeam::analysis::closed_loop::{ClosedLoop, Route, Verdict, VerdictBasis};
+use smartbeam::analysis::closed_loop::{ClosedLoop, Verdict, VerdictBasis};
 use smartbeam::analysis::modal::modal;
+use smartbeam::analysis::options::Route;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{simulate, ResponseOptions};
 use smartbeam::control::{ControlLaw, Controller};

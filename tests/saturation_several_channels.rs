@@ -36,7 +36,8 @@ use common::two_channel;
 use common::{log_log_slope, run_smartbeam, scratch_dir, PhysicalResponse, Rng};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
-use smartbeam::analysis::closed_loop::{ClosedLoop, Route};
+use smartbeam::analysis::closed_loop::ClosedLoop;
+use smartbeam::analysis::options::Route;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{
     clipped_voltages, initial_state, simulate, Method, ResponseOptions, Simulation,

@@ -51,6 +51,11 @@ use crate::dynamics::Amplifier;
 use crate::error::{Error, Result};
 use crate::model::Model;
 
+// (Transitional: `Route` lives in `analysis::options`; this path is kept until the
+// study's files are moved, then removed.)
+#[doc(hidden)]
+pub use crate::analysis::options::Route;
+
 /// Largest accepted eigenpair residual `‖A v − λ v‖ / (‖A‖ ‖v‖)`.
 const EIGEN_RESIDUAL_TOLERANCE: f64 = 1e-10;
 
@@ -65,30 +70,6 @@ const OBSERVABILITY_TOLERANCE: f64 = 1e-10;
 
 /// Relative gap `(Ωₖ₊₁ − Ωₖ)/Ωₖ₊₁` below which two plant frequencies count as repeated.
 const REPEATED_FREQUENCY_TOLERANCE: f64 = 1e-10;
-
-/// How the closed loop is solved.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Route {
-    /// Secular equation and residues: O(N²) per gain, certified eigenvalue disks.
-    #[default]
-    Structured,
-    /// Dense eigen-decomposition of the state matrix: O(N³) per gain, needs all mode
-    /// shapes ([`PlantModes::with_shapes`]).
-    Dense,
-}
-
-impl Route {
-    /// The route a loop of `channels` channels takes: the dense one for several (the
-    /// structured route's secular equation is that of a rank-one feedback), else `route`.
-    pub fn for_channels(route: Route, channels: usize) -> Route {
-        if channels > 1 {
-            Route::Dense
-        } else {
-            route
-        }
-    }
-}
 
 /// The dense route's decomposition.
 #[derive(Debug, Clone)]

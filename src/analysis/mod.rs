@@ -4,6 +4,7 @@ pub mod closed_loop;
 pub mod exponential;
 pub mod modal;
 pub mod modal_projections;
+pub mod options;
 pub mod plant_modes;
 pub mod regularised;
 pub mod response;

@@ -25,9 +25,9 @@
 
 use faer::Mat;
 
-use crate::analysis::closed_loop::Route;
 use crate::analysis::modal::modal;
 use crate::analysis::modal_projections::modal_projections;
+use crate::analysis::options::Route;
 use crate::control::ControlLaw;
 use crate::dynamics::{Amplifier, LoopDynamics, Truncation};
 use crate::error::{Error, Result};

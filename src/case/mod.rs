@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 
 use toml::de::DeTable;
 
-use crate::analysis::closed_loop::Route;
+use crate::analysis::options::Route;
 use crate::analysis::response::ResponseOptions;
 use crate::budget::{Limits, Work};
 use crate::control::Controller;

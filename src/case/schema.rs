@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use crate::analysis::closed_loop::Route;
+use crate::analysis::options::Route;
 use crate::control::ControlLaw;
 use crate::element::Theory;
 use crate::laminate::Role;

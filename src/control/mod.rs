@@ -25,9 +25,8 @@
 //! `V_j = +G_j J1_j d/dt[W′(x_e) − W′(x_s)]` (21a) ([`ControlLaw::channel_feedback_row`]);
 //! for the paper's beam, one patch over `[0, L]` on a cantilever, these are the tip laws.
 //!
-//! The calibration of the gain to a voltage limit is in [`calibration`].
-
-pub mod calibration;
+//! The calibration of the gain to a voltage limit, a search over exact responses, is in
+//! [`crate::analysis::response::calibration`].
 
 use serde::{Deserialize, Serialize};
 
@@ -110,7 +109,7 @@ pub enum Gain {
     },
     /// On a beam of several channels, a gain `G_j` per channel such that each channel's
     /// own peak `|V_j(t)|` equals `voltage_limit` (V) (`control.calibrate = "per-channel"`,
-    /// [`calibration::calibrate_each_channel`]); on a beam of one channel the same as
+    /// [`crate::analysis::response::calibrate_each_channel`]); on a beam of one channel the same as
     /// [`Gain::Calibrated`].
     CalibratedPerChannel {
         /// The voltage limit (V) of every channel.

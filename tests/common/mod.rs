@@ -90,7 +90,8 @@ pub fn dense_loop(
     law: smartbeam::control::ControlLaw,
     gain: f64,
 ) -> smartbeam::analysis::closed_loop::ClosedLoop {
-    use smartbeam::analysis::closed_loop::{ClosedLoop, Route};
+    use smartbeam::analysis::closed_loop::ClosedLoop;
+    use smartbeam::analysis::options::Route;
     let plant = smartbeam::analysis::plant_modes::PlantModes::with_shapes(model).unwrap();
     ClosedLoop::with_route(model, &plant, law, gain, Route::Dense).unwrap()
 }

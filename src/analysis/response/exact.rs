@@ -4,14 +4,15 @@
 
 use faer::{c64, Mat};
 
-use super::options::{
-    check_history, HistorySample, HistorySink, Method, ResponseOptions, Settling, Simulation,
-    TimeHistory, ACCURACY_LIMIT, DEFAULT_POINTS_PER_PERIOD, SETTLING_ACCURACY_LIMIT, SETTLING_BAND,
-    TRANSIENT_PERIODS, UNSETTLED_WINDOW_PERIODS,
+use super::history::{check_history, HistorySample, HistorySink, TimeHistory};
+use super::plant::{default_horizon, first_period, Plant};
+use super::simulation::{
+    Method, Settling, Simulation, ACCURACY_LIMIT, DEFAULT_POINTS_PER_PERIOD,
+    SETTLING_ACCURACY_LIMIT, SETTLING_BAND, TRANSIENT_PERIODS, UNSETTLED_WINDOW_PERIODS,
 };
-use super::{default_horizon, first_period, Plant};
 use crate::analysis::closed_loop::{ClosedLoop, Coordinates, Stability, Verdict};
 use crate::analysis::exponential::{ExponentialSum, Peak};
+use crate::analysis::options::ResponseOptions;
 use crate::analysis::plant_modes::PlantModes;
 use crate::control::ControlLaw;
 use crate::error::{Error, Result};

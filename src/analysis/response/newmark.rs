@@ -1,12 +1,11 @@
 //! The saturated loop: Newmark average-acceleration integration in modal coordinates,
 //! with its default time step.
 
-use super::options::{
-    check_history, HistorySample, HistorySink, Method, ResponseOptions, Settling, Simulation,
-    TimeHistory, DEFAULT_POINTS_PER_PERIOD, SETTLING_BAND,
-};
-use super::{default_horizon, first_period, Plant};
+use super::history::{check_history, HistorySample, HistorySink, TimeHistory};
+use super::plant::{default_horizon, first_period, Plant};
+use super::simulation::{Method, Settling, Simulation, DEFAULT_POINTS_PER_PERIOD, SETTLING_BAND};
 use crate::analysis::closed_loop::ClosedLoop;
+use crate::analysis::options::ResponseOptions;
 use crate::control::ControlLaw;
 use crate::error::{Error, Result};
 use crate::model::Model;

@@ -1,18 +1,21 @@
 //! Gain calibration: the smallest gain whose certified peak voltage equals a limit (the
-//! paper's 500 V), found on the exact linear response ([`crate::analysis::response`]),
-//! and the hint a failed calibration is given. Re-exported by
-//! [`crate::analysis::response`].
+//! paper's 500 V), a search over the exact linear responses of this module's `exact.rs`,
+//! and the hint a failed calibration is given. (It was in `control/`, which imported the
+//! response from below: the laws and gains stay there, the search lives beside what it
+//! searches.)
 
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use serde::Serialize;
 
-use crate::analysis::closed_loop::ClosedLoop;
-use crate::analysis::plant_modes::PlantModes;
-use crate::analysis::response::{
+use super::exact::{
     checked_channel_peaks, checked_peak, continued_response_of, exact_response_of, windows,
-    ExactResponse, Plant, ResponseOptions,
+    ExactResponse,
 };
+use super::Plant;
+use crate::analysis::closed_loop::ClosedLoop;
+use crate::analysis::options::ResponseOptions;
+use crate::analysis::plant_modes::PlantModes;
 use crate::control::ControlLaw;
 use crate::error::{require_positive, Error, Result};
 use crate::model::Model;

@@ -55,8 +55,6 @@
 
 pub mod analysis;
 pub mod analytical;
-pub(crate) mod band_lu;
-pub(crate) mod banded;
 pub mod budget;
 pub mod case;
 #[cfg(feature = "cli")]
@@ -66,9 +64,9 @@ pub mod dynamics;
 pub mod element;
 pub mod error;
 pub mod laminate;
-pub(crate) mod linalg;
 pub mod material;
 pub mod model;
+pub mod numeric;
 #[cfg(feature = "cli")]
 pub mod report;
 pub mod runs;

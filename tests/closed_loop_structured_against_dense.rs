@@ -14,9 +14,9 @@ use smartbeam::analysis::closed_loop::{ClosedLoop, Sign, Verdict};
 use smartbeam::analysis::options::Route;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{simulate, ResponseOptions};
-use smartbeam::analysis::secular::secular_roots;
 use smartbeam::control::{ControlLaw, Controller};
 use smartbeam::element::Theory;
+use smartbeam::numeric::secular::secular_roots;
 
 /// Eigenvalues of `A = [[0, Ω], [−Ω, −g b cᵀ]]` by faer's dense solver.
 fn dense_eigenvalues(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Vec<c64> {
@@ -32,7 +32,7 @@ fn dense_eigenvalues(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> Vec<c64> {
 }
 
 /// The eigenvalues with their certified radii.
-fn with_radii(roots: &smartbeam::analysis::secular::SecularRoots) -> Vec<(c64, f64)> {
+fn with_radii(roots: &smartbeam::numeric::secular::SecularRoots) -> Vec<(c64, f64)> {
     roots
         .roots
         .iter()
@@ -391,7 +391,7 @@ fn fine_mesh_verdicts_and_the_mismatched_laws_growing_modes() {
 /// dense eigenvalues, collocated and mismatched.
 #[test]
 fn strongly_coupled_top_modes_are_recomputed_with_the_others_held_fixed() {
-    use smartbeam::analysis::secular::{secular_roots_with, RootMethod};
+    use smartbeam::numeric::secular::{secular_roots_with, RootMethod};
     let mut rng = Rng(0x0bad_cafe_f00d_1234);
     for (n, strong, mismatch) in [(60usize, 1usize, 0.0), (60, 3, 0.0), (90, 2, 0.6)] {
         let omegas: Vec<f64> = (0..n).map(|k| 10.0 * (1.0 + k as f64).powi(2)).collect();

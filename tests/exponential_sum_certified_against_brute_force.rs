@@ -13,7 +13,7 @@ mod common;
 
 use common::Rng;
 use faer::c64;
-use smartbeam::analysis::exponential::ExponentialSum;
+use smartbeam::numeric::exponential_sum::ExponentialSum;
 
 fn golden_max(y: &ExponentialSum, mut a: f64, mut b: f64) -> (f64, f64) {
     let ratio = 0.5 * (5f64.sqrt() - 1.0);

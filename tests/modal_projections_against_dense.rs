@@ -22,7 +22,7 @@ struct Measured {
     /// max_k |ω_k − ω_k^dense| / ω_k^dense.
     frequency_raw: f64,
     /// The same divided by `1 + λ_k / λ_1`: the dense route's own eigenvalues carry a
-    /// relative error `≈ ε λ_k / λ_1` (K-Cholesky reduction, `crate::banded` docs).
+    /// relative error `≈ ε λ_k / λ_1` (K-Cholesky reduction, `crate::numeric::band_eigen` docs).
     frequency: f64,
     /// max_k |ω_k − ω_k^RQ| / (ω_k^RQ (1 + |y|ᵀ|K||y| / yᵀKy)), ω^RQ the Rayleigh quotient
     /// of the refined dense vector `y` (accurate where `xᵀKx` has no cancellation).

@@ -16,7 +16,7 @@
 //! frequency or a modal damping term (no balancing is needed). Two routes solve it:
 //!
 //! - **structured** (the default, [`Route::Structured`]): the eigenvalues are the roots of
-//!   the secular equation `1 + λ g Σ bₖ sₖ/(λ² + ωₖ²) = 0` ([`crate::analysis::secular`]),
+//!   the secular equation `1 + λ g Σ bₖ sₖ/(λ² + ωₖ²) = 0` ([`crate::numeric::secular`]),
 //!   O(N²) per gain, each enclosed in a certified disk. No eigenvector is formed: by the
 //!   Sherman–Morrison formula the Laplace transform of an output `y = h·z` is
 //!   ```text
@@ -42,14 +42,14 @@ use faer::linalg::solvers::DenseSolveCore;
 use faer::{c64, Mat};
 use serde::Serialize;
 
-use crate::analysis::exponential::ExponentialSum;
 use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::regularised::{self, Filter, LoopData, RegularisedLoop};
-use crate::analysis::secular::{self, secular_roots_with, Root, SecularRoots};
 use crate::control::ControlLaw;
 use crate::dynamics::Amplifier;
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::numeric::exponential_sum::ExponentialSum;
+use crate::numeric::secular::{self, secular_roots_with, Root, SecularRoots};
 
 // (Transitional: `Route` lives in `analysis::options`; this path is kept until the
 // study's files are moved, then removed.)
@@ -1374,10 +1374,10 @@ pub fn collocated(b: &[f64], s: &[f64]) -> bool {
     bb > 0.0 && ss > 0.0 && bs > 0.0 && (bs * bs - bb * ss).abs() <= 1e-12 * bb * ss
 }
 
-/// `1/z` ([`crate::analysis::secular`]'s reciprocal, as a complex number).
+/// `1/z` ([`crate::numeric::secular`]'s reciprocal, as a complex number).
 #[inline]
 fn fast_inverse(z: c64) -> c64 {
-    let (re, im) = crate::analysis::secular::reciprocal(z);
+    let (re, im) = crate::numeric::secular::reciprocal(z);
     c64::new(re, im)
 }
 

@@ -13,8 +13,8 @@ use faer::Mat;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::linalg;
 use crate::model::Model;
+use crate::numeric::dense;
 
 /// Backward error `‖C y − μ y‖ / ‖C‖₂` above which an eigenpair is rejected: a few hundred
 /// units of round-off for the sizes used here. (faer's divide-and-conquer failure mode gave
@@ -87,7 +87,7 @@ fn modal_of(
     let shapes = shapes.min(n);
     let omega = |lambda: f64| (lambda - shift).abs().sqrt();
     if shapes == 0 {
-        let lambdas = crate::banded::banded_generalized_eigenvalues(
+        let lambdas = crate::numeric::band_eigen::banded_generalized_eigenvalues(
             stiffness,
             model.mass.as_ref(),
             crate::model::HALF_BANDWIDTH,
@@ -113,9 +113,9 @@ fn modal_of(
             max_residual: 0.0,
         });
     }
-    let l = linalg::cholesky_lower(stiffness, "modal analysis (K)")?;
-    let c = linalg::congruence_inverse(l.as_ref(), model.mass.as_ref());
-    let (mu, vectors) = linalg::symmetric_eigen(c.as_ref(), shapes > 0)?;
+    let l = dense::cholesky_lower(stiffness, "modal analysis (K)")?;
+    let c = dense::congruence_inverse(l.as_ref(), model.mass.as_ref());
+    let (mu, vectors) = dense::symmetric_eigen(c.as_ref(), shapes > 0)?;
     // μ ascending ⇒ ω descending: walk from the end.
     if mu[0] <= 0.0 {
         return Err(Error::Numerical {
@@ -165,7 +165,7 @@ fn modal_of(
                 shape.iter_mut().for_each(|v| *v = -*v);
             }
             let yk: Vec<f64> = (0..n).map(|i| y[(i, col)]).collect();
-            let cy = linalg::matvec(c.as_ref(), &yk);
+            let cy = dense::matvec(c.as_ref(), &yk);
             let residual: Vec<f64> = cy.iter().zip(&yk).map(|(a, b)| a - mu[col] * b).collect();
             max_residual = max_residual.max(norm(&residual) / mu[n - 1]);
             mode_shapes.push(shape);

@@ -381,11 +381,11 @@ impl PlantModes {
         let shapes = self.shapes.as_ref()?;
         let q = project(
             shapes,
-            &crate::linalg::matvec(model.mass.as_ref(), displacement),
+            &crate::numeric::dense::matvec(model.mass.as_ref(), displacement),
         );
         let qd = project(
             shapes,
-            &crate::linalg::matvec(model.mass.as_ref(), velocity),
+            &crate::numeric::dense::matvec(model.mass.as_ref(), velocity),
         );
         Some(
             q.iter()

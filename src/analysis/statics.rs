@@ -5,8 +5,8 @@ use faer::Mat;
 use serde::Serialize;
 
 use crate::error::{require_finite, Error, Result};
-use crate::linalg;
 use crate::model::{dot, Model, PointState};
+use crate::numeric::dense;
 
 /// A static load case.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -192,7 +192,7 @@ pub fn solve_static(model: &Model, load: StaticLoad) -> Result<StaticResult> {
     validate_load(model, &load)?;
     let f = load_vector(model, &load);
     let mut rhs = Mat::<f64>::from_fn(f.len(), 1, |i, _| f[i]);
-    linalg::solve_spd_in_place(model.stiffness.as_ref(), &mut rhs, "static solve")?;
+    dense::solve_spd_in_place(model.stiffness.as_ref(), &mut rhs, "static solve")?;
     let displacements: Vec<f64> = (0..f.len()).map(|i| rhs[(i, 0)]).collect();
     let charges = |rows: &[Vec<f64>]| -> Vec<f64> {
         rows.iter().map(|row| dot(row, &displacements)).collect()

@@ -82,8 +82,8 @@ pub struct Calibration {
 /// search the whole window on the estimate. After `FOLLOWING_ROUNDS` (3) unconfirmed
 /// rounds the whole iteration is redone with certified roots and global searches.
 ///
-/// [`ExponentialSum::peak_abs`]: crate::analysis::exponential::ExponentialSum::peak_abs
-/// [`ExponentialSum::peak_near`]: crate::analysis::exponential::ExponentialSum::peak_near
+/// [`ExponentialSum::peak_abs`]: crate::numeric::exponential_sum::ExponentialSum::peak_abs
+/// [`ExponentialSum::peak_near`]: crate::numeric::exponential_sum::ExponentialSum::peak_near
 pub fn calibrate_gain(
     model: &Model,
     law: ControlLaw,
@@ -332,7 +332,7 @@ fn channel_peaks(
 /// sampling of every channel and a scan along the ray in
 /// `tests/control_per_channel_calibration.rs`.
 ///
-/// [`ExponentialSum::peak_abs`]: crate::analysis::exponential::ExponentialSum::peak_abs
+/// [`ExponentialSum::peak_abs`]: crate::numeric::exponential_sum::ExponentialSum::peak_abs
 pub fn calibrate_each_channel(
     model: &Model,
     law: ControlLaw,

@@ -11,12 +11,12 @@ use super::simulation::{
     SETTLING_ACCURACY_LIMIT, SETTLING_BAND, TRANSIENT_PERIODS, UNSETTLED_WINDOW_PERIODS,
 };
 use crate::analysis::closed_loop::{ClosedLoop, Coordinates, Stability, Verdict};
-use crate::analysis::exponential::{ExponentialSum, Peak};
 use crate::analysis::options::ResponseOptions;
 use crate::analysis::plant_modes::PlantModes;
 use crate::control::ControlLaw;
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::numeric::exponential_sum::{ExponentialSum, Peak};
 
 /// Accepted `‖V c − z₀‖/‖z₀‖` of the modal initial coordinates.
 const RECONSTRUCTION_TOLERANCE: f64 = 1e-8;

@@ -40,8 +40,8 @@ use newmark::simulate_saturated;
 
 use crate::control::{Controller, Gain};
 use crate::error::Result;
-use crate::linalg;
 use crate::model::Model;
+use crate::numeric::dense;
 use calibration::{calibrate_each_on, calibrate_on};
 
 /// Simulates `model` under `controller` from the paper's initial condition; the histories
@@ -118,6 +118,6 @@ pub fn simulate_into(
 
 /// `‖x‖²` helper used by tests of the energy identity.
 pub fn mechanical_energy(model: &Model, displacement: &[f64], velocity: &[f64]) -> f64 {
-    0.5 * linalg::quadratic_form(model.mass.as_ref(), velocity, velocity)
-        + 0.5 * linalg::quadratic_form(model.stiffness.as_ref(), displacement, displacement)
+    0.5 * dense::quadratic_form(model.mass.as_ref(), velocity, velocity)
+        + 0.5 * dense::quadratic_form(model.stiffness.as_ref(), displacement, displacement)
 }

@@ -13,7 +13,7 @@
 mod common;
 
 use common::{dense_loop, paper_model, paper_tip_mass};
-use smartbeam::analysis::closed_loop::{ClosedLoop, Sign, Verdict, VerdictBasis};
+use smartbeam::analysis::closed_loop::{ClosedLoop, Sign, Solution, Verdict, VerdictBasis};
 use smartbeam::analysis::response::{
     calibrate_gain, peak_voltage, simulate, ResponseOptions, Settling,
 };
@@ -80,7 +80,9 @@ fn eigenvalue_signs_come_with_error_bounds() {
         assert_eq!(s.growing_modes.len(), 3);
     }
     // The left eigenvectors are V⁻¹: V⁻¹ V = I.
-    let dense = closed.dense.as_ref().expect("dense route");
+    let Solution::Dense(dense) = &closed.solution else {
+        panic!("dense route")
+    };
     let size = closed.eigenvalues.len();
     let inverse = dense
         .left_eigenvectors
@@ -106,7 +108,9 @@ fn structural_condition_numbers_equal_those_from_the_inverse() {
     let model = paper_model(Theory::Timoshenko, 10.0, 10, Some(paper_tip_mass()));
     for gain in [1.0, 1633.0, 1e5] {
         let closed = dense_loop(&model, ControlLaw::Timoshenko, gain);
-        let dense = closed.dense.as_ref().expect("dense route");
+        let Solution::Dense(dense) = &closed.solution else {
+            panic!("dense route")
+        };
         assert!(dense.left_eigenvectors.is_none());
         let inverse = dense.eigenvectors.partial_piv_lu().inverse();
         // The structured route's κ from its explicit eigenvectors, matched by eigenvalue.

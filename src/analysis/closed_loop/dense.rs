@@ -1,0 +1,238 @@
+//! The dense route: faer's eigen-decomposition of the state matrix, first-order error
+//! bounds `4 κ η`, and the coordinates of an initial state.
+
+use faer::{c64, Mat};
+
+use crate::analysis::plant_modes::PlantModes;
+use crate::control::ControlLaw;
+use crate::error::{Error, Result};
+
+// (Transitional: `Route` lives in `analysis::options`; this path is kept until the
+// study's files are moved, then removed.)
+
+use super::*;
+
+/// Safety factor on the first-order eigenvalue error bound `κₖ ηₖ` of the dense route (it
+/// covers the second-order term and the rounding in the residual and in `V⁻¹`).
+pub(super) const ERROR_BOUND_SAFETY: f64 = 4.0;
+
+/// The dense route's decomposition.
+#[derive(Debug, Clone)]
+pub struct DenseLoop {
+    /// The state matrix `A` (2N × 2N).
+    pub state_matrix: Mat<f64>,
+    /// Its eigenvectors `V` (columns).
+    pub eigenvectors: Mat<c64>,
+    /// `V⁻¹` (its rows are the left eigenvectors `yₖᴴ` with `yₖᴴ vₖ = 1`), when it was
+    /// needed: for a symmetric damping block (collocated law or no feedback) the left
+    /// eigenvectors follow from the right ones (`Aᵀ = P A P`, `P = diag(I, −I)`) and `None`
+    /// is stored.
+    pub left_eigenvectors: Option<Mat<c64>>,
+}
+
+impl ClosedLoop {
+    /// The dense route: eigen-decomposition of the 2N × 2N state matrix.
+    pub(super) fn solve_dense(
+        plant: &PlantModes,
+        law: ControlLaw,
+        gain: f64,
+        j1: f64,
+    ) -> Result<Self> {
+        let n_modes = plant.omegas.len();
+        let omegas = plant.omegas.clone();
+        let modal_actuator = plant.actuator.clone();
+        let modal_feedback = plant.feedback(law);
+        let damping = gain * j1 * j1;
+        let channels = loop_channels(plant, law, gain, j1)?;
+        let regularised_data = if plant.regularised() && channels.is_empty() {
+            Some(loop_data(plant, &modal_feedback, damping)?)
+        } else {
+            None
+        };
+        let size = match &regularised_data {
+            Some(data) => data.state_size(),
+            None if !channels.is_empty() => {
+                2 * n_modes + channels.len() * plant.amplifier.map_or(0, |a| a.order as usize)
+            }
+            None => 2 * n_modes,
+        };
+        let state_matrix = match &regularised_data {
+            Some(data) => regularised_state_matrix(data),
+            None if !channels.is_empty() => channels_state_matrix(plant, &channels),
+            None => Mat::<f64>::from_fn(size, size, |i, j| match (i < n_modes, j < n_modes) {
+                (true, false) if j - n_modes == i => omegas[i],
+                (false, true) if i - n_modes == j => -omegas[j],
+                (false, false) => {
+                    -damping * modal_actuator[i - n_modes] * modal_feedback[j - n_modes]
+                }
+                _ => 0.0,
+            }),
+        };
+        let eigen =
+            faer::linalg::solvers::Eigen::new_from_real(state_matrix.as_ref()).map_err(|e| {
+                Error::Numerical {
+                    stage: "closed-loop eigen-decomposition",
+                    detail: format!("{e:?}"),
+                }
+            })?;
+        let eigenvectors = eigen.U().to_owned();
+        let eigenvalues: Vec<c64> = (0..size).map(|k| eigen.S()[k]).collect();
+        let state_norm = state_matrix.norm_l2();
+        // Residuals with the structure of A (diagonal blocks Ω and rank-one Ĉ): O(N²);
+        // for a regularised loop, from the product A V (O(N³), as the decomposition).
+        let mut eigen_residual: f64 = 0.0;
+        let mut backward_errors = vec![0.0; size];
+        let general = regularised_data.is_some() || !channels.is_empty();
+        if general {
+            let complex =
+                Mat::<c64>::from_fn(size, size, |i, j| c64::new(state_matrix[(i, j)], 0.0));
+            let product = &complex * &eigenvectors;
+            for k in 0..size {
+                let (mut residual, mut norm_v) = (0.0, 0.0);
+                for i in 0..size {
+                    residual +=
+                        (product[(i, k)] - eigenvectors[(i, k)] * eigenvalues[k]).norm_sqr();
+                    norm_v += eigenvectors[(i, k)].norm_sqr();
+                }
+                backward_errors[k] = residual.sqrt() / norm_v.sqrt();
+                eigen_residual = eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
+            }
+        }
+        for k in (0..size).filter(|_| !general) {
+            let v = |i: usize| eigenvectors[(i, k)];
+            let sy: c64 = (0..n_modes)
+                .map(|j| v(n_modes + j) * modal_feedback[j])
+                .sum();
+            let mut residual = 0.0;
+            let mut norm_v = 0.0;
+            for i in 0..n_modes {
+                let top = v(n_modes + i) * omegas[i] - eigenvalues[k] * v(i);
+                let bottom = -v(i) * omegas[i]
+                    - sy * (damping * modal_actuator[i])
+                    - eigenvalues[k] * v(n_modes + i);
+                residual += top.norm_sqr() + bottom.norm_sqr();
+                norm_v += v(i).norm_sqr() + v(n_modes + i).norm_sqr();
+            }
+            backward_errors[k] = residual.sqrt() / norm_v.sqrt();
+            eigen_residual = eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
+        }
+        if eigen_residual.is_nan() || eigen_residual > EIGEN_RESIDUAL_TOLERANCE {
+            return Err(Error::EigenResidual {
+                stage: "closed-loop eigen-decomposition",
+                residual: eigen_residual,
+                tolerance: EIGEN_RESIDUAL_TOLERANCE,
+            });
+        }
+        // Left eigenvectors and first-order error bounds: |δλ| ≤ κ η.
+        let structure = if channels.is_empty() {
+            LoopStructure::of(plant, &modal_feedback, damping)
+        } else {
+            LoopStructure::of_channels(plant, &channels)
+        };
+        let floor = size as f64 * f64::EPSILON * state_norm;
+        let (left_eigenvectors, conditions) = if structure.symmetric_damping {
+            // Aᵀ = P A P with P = diag(I, −I) when Ĉ is symmetric, so the left eigenvector
+            // of λ is y = P v̄ and κ = ‖v‖² / |vᵀ P v|: O(N) per eigenvalue, no inverse.
+            let conditions = (0..size)
+                .map(|k| {
+                    let (mut xx, mut xpx) = (0.0, c64::new(0.0, 0.0));
+                    for i in 0..size {
+                        let x = eigenvectors[(i, k)];
+                        xx += x.norm_sqr();
+                        xpx += if i < n_modes { x * x } else { -(x * x) };
+                    }
+                    xx / xpx.norm()
+                })
+                .collect::<Vec<f64>>();
+            (None, conditions)
+        } else {
+            let inverse = eigenvectors.partial_piv_lu().inverse();
+            let conditions = (0..size)
+                .map(|k| {
+                    let (mut xx, mut yy, mut yx) = (0.0, 0.0, c64::new(0.0, 0.0));
+                    for i in 0..size {
+                        xx += eigenvectors[(i, k)].norm_sqr();
+                        yy += inverse[(k, i)].norm_sqr();
+                        yx += inverse[(k, i)] * eigenvectors[(i, k)];
+                    }
+                    (xx * yy).sqrt() / yx.norm()
+                })
+                .collect::<Vec<f64>>();
+            (Some(inverse), conditions)
+        };
+        let error_bounds: Vec<f64> = conditions
+            .iter()
+            .zip(&backward_errors)
+            .map(|(condition, eta)| ERROR_BOUND_SAFETY * condition * eta.max(floor))
+            .collect();
+        if error_bounds.iter().any(|b| !b.is_finite()) {
+            return Err(Error::Defective {
+                stage: "closed-loop eigen-decomposition",
+                detail: format!("eigenvalue condition numbers are not finite at G = {gain:e}"),
+            });
+        }
+        let (signs, basis) = decide_signs(
+            &eigenvalues,
+            &error_bounds,
+            &vec![false; size],
+            structure,
+            gain,
+        )?;
+        Ok(ClosedLoop {
+            law,
+            gain,
+            actuation_coefficient: j1,
+            omegas,
+            modal_actuator,
+            modal_feedback,
+            channels,
+            certified: true,
+            eigenvalues,
+            solution: Solution::Dense(DenseLoop {
+                state_matrix,
+                eigenvectors,
+                left_eigenvectors,
+            }),
+            damping_ratios: plant.damping_ratios.clone(),
+            amplifier: plant.amplifier,
+            real_part_bounds: error_bounds.clone(),
+            error_bounds,
+            condition_numbers: conditions,
+            signs,
+            basis,
+            eigen_residual,
+            state_norm,
+        })
+    }
+
+    pub(super) fn dense_coordinates(&self, dense: &DenseLoop, z0: &[f64]) -> (Coordinates, f64) {
+        use faer::linalg::solvers::Solve;
+        let size = z0.len();
+        let vectors = &dense.eigenvectors;
+        let c: Vec<c64> = match &dense.left_eigenvectors {
+            Some(inverse) => (0..size)
+                .map(|k| (0..size).map(|i| inverse[(k, i)] * z0[i]).sum())
+                .collect(),
+            None => {
+                let mut rhs = Mat::<c64>::from_fn(size, 1, |i, _| c64::new(z0[i], 0.0));
+                vectors.partial_piv_lu().solve_in_place(rhs.as_mut());
+                (0..size).map(|i| rhs[(i, 0)]).collect()
+            }
+        };
+        let mut error = 0.0;
+        for i in 0..size {
+            let mut v = c64::new(0.0, 0.0);
+            for k in 0..size {
+                v += vectors[(i, k)] * c[k];
+            }
+            error += (v - c64::new(z0[i], 0.0)).norm_sqr();
+        }
+        let norm = z0.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let coordinates = Coordinates {
+            weights: c,
+            extra: Vec::new(),
+            z0: z0.to_vec(),
+        };
+        (coordinates, error.sqrt() / norm.max(f64::MIN_POSITIVE))
+    }
+}

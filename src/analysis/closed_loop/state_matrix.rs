@@ -1,0 +1,134 @@
+//! The state matrices `A` the dense route decomposes and the channels of a loop: the
+//! plant block, the damping block of several channels, the filter states.
+
+use faer::Mat;
+
+use crate::analysis::plant_modes::PlantModes;
+use crate::analysis::regularised::LoopData;
+use crate::control::ControlLaw;
+use crate::error::Result;
+
+// (Transitional: `Route` lives in `analysis::options`; this path is kept until the
+// study's files are moved, then removed.)
+
+use super::*;
+
+/// The channels of a loop of several (empty for one): `G_j = G · ratio_j`, `J1_j`, `b_j`,
+/// `s_j`. With an amplifier filter every channel has its own (the same low-pass).
+pub(super) fn loop_channels(
+    plant: &PlantModes,
+    law: ControlLaw,
+    gain: f64,
+    j1: f64,
+) -> Result<Vec<LoopChannel>> {
+    if plant.other_channels.is_empty() {
+        return Ok(Vec::new());
+    }
+    let first = LoopChannel {
+        gain: gain * plant.gain_ratio(0),
+        actuation_coefficient: j1,
+        modal_actuator: plant.actuator.clone(),
+        modal_feedback: plant.feedback(law),
+    };
+    Ok(std::iter::once(first)
+        .chain(
+            plant
+                .other_channels
+                .iter()
+                .enumerate()
+                .map(|(j, c)| LoopChannel {
+                    gain: gain * plant.gain_ratio(j + 1),
+                    actuation_coefficient: c.actuation_coefficient,
+                    modal_actuator: c.actuator.clone(),
+                    modal_feedback: c.feedback(law),
+                }),
+        )
+        .collect())
+}
+
+/// `A = [[0, Ω], [−Ω, −2ζΩ − Σ_j g_j b_j s_jᵀ]]` of a loop of several channels; with an
+/// amplifier filter, channel `j`'s filter states `x_j` follow the plant's (as for one
+/// channel, [`regularised_state_matrix`]): `q″ ∋ σ_j b_j x_{j,1}`, the filter driven by
+/// `−σ_j s_jᵀq′`, `σ_j = √(ω_c g_j)`.
+pub(super) fn channels_state_matrix(plant: &PlantModes, channels: &[LoopChannel]) -> Mat<f64> {
+    let n = plant.omegas.len();
+    let order = plant.amplifier.map_or(0, |a| a.order as usize);
+    let size = 2 * n + channels.len() * order;
+    let mut a = plant_state_block(size, &plant.omegas, &plant.damping_ratios);
+    if let Some(amplifier) = &plant.amplifier {
+        let w = amplifier.angular_cutoff();
+        for (j, c) in channels.iter().enumerate() {
+            let sigma = c.filter_scale(amplifier);
+            let first = 2 * n + j * order;
+            let last = first + order - 1;
+            for k in 0..n {
+                a[(n + k, first)] = sigma * c.modal_actuator[k];
+                a[(last, n + k)] = -sigma * c.modal_feedback[k];
+            }
+            if order == 1 {
+                a[(first, first)] = -w;
+            } else {
+                a[(first, first + 1)] = w;
+                a[(first + 1, first)] = -w;
+                a[(first + 1, first + 1)] = -std::f64::consts::SQRT_2 * w;
+            }
+        }
+        return a;
+    }
+    for c in channels {
+        let g = c.damping();
+        for i in 0..n {
+            for j in 0..n {
+                a[(n + i, n + j)] -= g * c.modal_actuator[i] * c.modal_feedback[j];
+            }
+        }
+    }
+    a
+}
+
+/// A `size × size` state matrix holding the plant's block of `z = [Ω q; q′; …]`:
+/// `[[0, Ω], [−Ω, −2ζΩ]]` in its first `2N` rows and columns, zeros elsewhere.
+pub(crate) fn plant_state_block(size: usize, omegas: &[f64], zetas: &[f64]) -> Mat<f64> {
+    let n = omegas.len();
+    let mut a = Mat::<f64>::zeros(size, size);
+    for k in 0..n {
+        let w = omegas[k];
+        a[(k, n + k)] = w;
+        a[(n + k, k)] = -w;
+        a[(n + k, n + k)] = -2.0 * zetas[k] * w;
+    }
+    a
+}
+
+/// The regularised loop's state matrix `A` (M × M, [`crate::analysis::regularised`]):
+/// the dense route's check of the structured one.
+pub fn regularised_state_matrix(data: &LoopData) -> Mat<f64> {
+    let n = data.modes();
+    let mut a = plant_state_block(data.state_size(), &data.omegas, &data.zetas);
+    match &data.filter {
+        None => {
+            for i in 0..n {
+                for j in 0..n {
+                    a[(n + i, n + j)] -= data.g * data.actuator[i] * data.feedback[j];
+                }
+            }
+        }
+        Some(f) => {
+            let sigma = data.filter_scale();
+            let last = 2 * n + f.count() - 1;
+            for k in 0..n {
+                a[(n + k, 2 * n)] = sigma * data.actuator[k];
+                a[(last, n + k)] = -sigma * data.feedback[k];
+            }
+            let w = f.cutoff;
+            if f.order == 1 {
+                a[(2 * n, 2 * n)] = -w;
+            } else {
+                a[(2 * n, 2 * n + 1)] = w;
+                a[(2 * n + 1, 2 * n)] = -w;
+                a[(2 * n + 1, 2 * n + 1)] = -std::f64::consts::SQRT_2 * w;
+            }
+        }
+    }
+    a
+}

@@ -11,17 +11,24 @@ smartbeam Rust library (the same numbers as the ``smartbeam`` command line).
 
 Every result carries the inputs that produced it (``.case``, a dict: stack, voltage limit,
 tip mass, initial ratio, mesh, fingerprint) and its ``.status``.
+
+Every argument is checked before the work starts: one of the wrong type raises
+``TypeError``, one out of range :class:`InputError` (``key`` the argument's name, ``rule``
+the rule), both with a message that starts with the argument's name
+(``threads: must be at least 1 (got 0)``). Numbers may be ``int``, ``float`` or NumPy
+scalars; ``bool`` is not a number, and a float is not an integer.
 """
 
 from __future__ import annotations
 
 import json
-import math
+import numbers
 from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
-from . import _native
+from . import _check, _native
+from ._errors import InputError, NumericalError, SmartbeamError
 
 __version__ = _native.__version__
 
@@ -49,48 +56,6 @@ __all__ = [
 # --------------------------------------------------------------------------- errors
 
 
-class SmartbeamError(Exception):
-    """Any error raised by smartbeam. ``details`` holds what the library said."""
-
-    def __init__(self, message: str, details: Optional[Dict[str, Any]] = None):
-        super().__init__(message)
-        self.details: Dict[str, Any] = details or {}
-        self.message = message
-
-    @property
-    def key(self) -> Optional[str]:
-        """The case key of the offending value (``beam.elements``), when known."""
-        return self.details.get("key")
-
-    @property
-    def rule(self) -> Optional[str]:
-        """The rule that was broken, in words."""
-        return self.details.get("rule")
-
-    @property
-    def file(self) -> Optional[str]:
-        """The case file (or the name of an in-memory case)."""
-        return self.details.get("file")
-
-    @property
-    def line(self) -> Optional[int]:
-        """1-based line of the offending text in the case file, when known."""
-        return self.details.get("line")
-
-    @property
-    def column(self) -> Optional[int]:
-        """1-based column of the offending text, when known."""
-        return self.details.get("column")
-
-
-class InputError(SmartbeamError, ValueError):
-    """Bad input: a case file, key or value that breaks a rule (the CLI's exit code 2)."""
-
-
-class NumericalError(SmartbeamError, RuntimeError):
-    """A computation that failed or could not be certified accurate (the CLI's exit 1)."""
-
-
 def _raise(error: Exception) -> None:
     args = error.args
     details: Dict[str, Any] = {}
@@ -111,6 +76,15 @@ def _call(fn, *args, **kwargs):
     except (ValueError, RuntimeError) as error:
         if type(error) in (ValueError, RuntimeError):
             _raise(error)
+        raise
+    except BaseException as error:
+        # A panic of the compiled core (pyo3's PanicException, a BaseException) is a bug of
+        # smartbeam, never the caller's: it is said as such, not let through.
+        if type(error).__name__ == "PanicException":
+            raise NumericalError(
+                f"internal error in smartbeam (please report it): {error}",
+                {"kind": "internal", "rule": "the library panicked"},
+            ) from None
         raise
 
 
@@ -311,7 +285,9 @@ class StateSpace(Result):
         self.channel_gains = [float(g) for g in data.get("channel_gains", [])]
 
     def to_control(self, name: Optional[str] = None):
-        """The model as a python-control ``StateSpace`` with these signal names."""
+        """The model as a python-control ``StateSpace`` with these signal names, called
+        ``name`` (a str; None: ``smartbeam_open_loop`` or ``smartbeam_closed_loop``)."""
+        name = _check.check_str("name", name, optional=True, nonempty=True)
         try:
             import control  # type: ignore
         except ImportError:
@@ -335,40 +311,19 @@ class StateSpace(Result):
 # --------------------------------------------------------------------------- cases
 
 
-def _value_text(value: Any) -> str:
-    if value is None:
-        return "none"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, np.integer)):
-        return str(int(value))
-    if isinstance(value, (float, np.floating)):
-        return repr(float(value))
-    if isinstance(value, np.bool_):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(_value_text(v) for v in value) + "]"
-    raise InputError(
-        f"{value!r}: an override value must be a number, a string, a bool, a list or None",
-        {"rule": "unsupported value type"},
-    )
-
-
-def _overrides(set: Optional[Mapping[str, Any]]) -> list:
-    if not set:
-        return []
-    return [f"{key}={_value_text(value)}" for key, value in set.items()]
-
-
 class Case:
     """A validated case: one beam, its controller and its settings.
 
-    Make one with :func:`load`, :func:`paper_case`, :func:`from_dict` or :func:`from_toml`.
+    Make one with :func:`load`, :func:`paper_case`, :func:`from_dict` or :func:`from_toml`
+    (not by calling ``Case(...)``).
     """
 
     def __init__(self, native: "_native.NativeCase"):
+        if not isinstance(native, _native.NativeCase):
+            raise TypeError(
+                "Case: make a case with smartbeam.load(path), paper_case(), from_dict(tables) "
+                f"or from_toml(text), not Case(...) (got {_check._show(native)})"
+            )
         self._native = native
 
     def __repr__(self) -> str:
@@ -383,8 +338,10 @@ class Case:
         return json.loads(self._native.summary())
 
     def with_set(self, set: Mapping[str, Any]) -> "Case":
-        """The same case with more overrides (``{"beam.elements": 20}``)."""
-        return Case(_call(self._native.with_set, _overrides(set)))
+        """The same case with more overrides: ``set`` is a dict from case keys (str) to
+        values (a number, a string, a bool, None for absent, or a list of them), as
+        ``{"beam.elements": 20}``."""
+        return Case(_call(self._native.with_set, _check.overrides("set", _check.check_mapping("set", set))))
 
     def with_limits(
         self,
@@ -392,22 +349,26 @@ class Case:
         time: Optional[float] = None,
         output: Optional[Union[str, int]] = None,
     ) -> "Case":
-        """The same case with other resource limits: ``memory`` and ``output`` in bytes or
-        as ``"512M"``, ``"64G"``; ``time`` in seconds (the command line's
-        ``--memory-limit``, ``--time-limit``, ``--output-limit``; defaults: half the
-        physical memory, 3600 s, 100 MB). A run estimated beyond them is refused."""
-        def size(v):
-            return None if v is None else str(v)
-
-        return Case(_call(self._native.with_limits, size(memory), time, size(output)))
+        """The same case with other resource limits: ``memory`` and ``output`` an int of
+        bytes (>= 1) or a text such as ``"512M"``, ``"64G"``; ``time`` a number of seconds
+        (> 0) (the command line's ``--memory-limit``, ``--time-limit``,
+        ``--output-limit``; None keeps the limit; defaults: half the physical memory,
+        3600 s, 100 MB). A run estimated beyond them is refused."""
+        memory = _check.check_size("memory", memory)
+        time = _check.check_number("time", time, optional=True, positive=True, unit="s")
+        output = _check.check_size("output", output)
+        return Case(_call(self._native.with_limits, memory, time, output))
 
     def section(self) -> Section:
         """Section properties I1, I3, EI, kGA, J1 and the sensor constants."""
         return Section(json.loads(_call(self._native.section)))
 
     def modal(self, modes: int = 6, shapes: bool = True) -> Modes:
-        """The lowest ``modes`` natural frequencies, with mode shapes unless ``shapes=False``."""
-        return Modes(json.loads(_call(self._native.modal, int(modes), bool(shapes))))
+        """The lowest ``modes`` natural frequencies (an int >= 1; a model with fewer gives
+        all it has), with mode shapes unless ``shapes=False`` (a bool)."""
+        modes = _check.check_int("modes", modes, minimum=1, maximum=_MAX_COUNT)
+        shapes = _check.check_bool("shapes", shapes)
+        return Modes(json.loads(_call(self._native.modal, modes, shapes)))
 
     def statics(
         self,
@@ -417,23 +378,27 @@ class Case:
         x: Optional[float] = None,
         position: Optional[float] = None,
     ) -> Statics:
-        """The static response to one load: a tip load ``P`` (N); an actuator voltage
-        ``V`` (V), one number for every channel, a sequence with one per channel (in the
-        channel order, numbered from x = 0), or a mapping from channel number (from 1) or
-        patch name to volts, ``{"root": 100, 2: -50}`` (others get 0 V), as the CLI's
-        ``--voltage root=100,2=-50``; or a transverse
-        ``force`` (N) at ``x`` (m) or at ``position`` (a fraction of L)."""
+        """The static response to one load (every number finite): a tip load ``P`` (N); an
+        actuator voltage ``V`` (V), one number for every channel, a sequence with one per
+        channel (in the channel order, numbered from x = 0), or a mapping from channel
+        number (an int from 1) or patch name (a str) to volts, ``{"root": 100, 2: -50}``
+        (others get 0 V), as the CLI's ``--voltage root=100,2=-50``; or a transverse
+        ``force`` (N) at ``x`` (m, 0 <= x <= L) or at ``position`` (a fraction of L,
+        0 <= position <= 1)."""
+        tip_load = _check.check_number("tip_load", tip_load, optional=True, unit="N")
+        force = _check.check_number("force", force, optional=True, unit="N")
+        x = _check.check_number("x", x, optional=True, minimum=0.0, unit="m")
+        position = _check.check_number("position", position, optional=True, minimum=0.0, maximum=1.0)
+        voltage, voltages, named = _voltages(voltage)
         if position is not None:
             if x is not None:
-                raise InputError("statics: give x (m) or position (of L), not both")
-            x = float(position) * self.summary()["length"]
-        voltages = named = None
-        if isinstance(voltage, Mapping):
-            named, voltage = [(str(k), float(v)) for k, v in voltage.items()], None
-        elif voltage is not None and not isinstance(voltage, (int, float)):
-            voltages, voltage = [float(v) for v in voltage], None
+                raise _check.input_error("position", "give x (m) or position (of L), not both")
+            x = position * self.summary()["length"]
         if (force is None) != (x is None):
-            raise InputError("statics: a force needs its place, x (m) or position (of L)")
+            raise _check.input_error(
+                "force" if force is None else "x",
+                "a force needs its place, x (m) or position (of L), and a place its force",
+            )
         return Statics(
             json.loads(
                 _call(self._native.statics, tip_load, voltage, voltages, named, force, x)
@@ -442,8 +407,9 @@ class Case:
 
     def simulate(self, history: bool = True) -> Simulation:
         """The closed-loop response from the paper's initial condition (gain calibrated as
-        the case says), with its time histories unless ``history=False``."""
-        data, arrays = _call(self._native.simulate, bool(history))
+        the case says), with its time histories unless ``history=False`` (a bool)."""
+        history = _check.check_bool("history", history)
+        data, arrays = _call(self._native.simulate, history)
         return Simulation(data, _arrays(arrays))
 
     def stability(self) -> Stability:
@@ -453,27 +419,80 @@ class Case:
     def state_space(
         self,
         loop: str = "closed",
-        inputs: Optional[Sequence[str]] = None,
-        outputs: Optional[Sequence[str]] = None,
+        inputs: Optional[Union[str, Sequence[str]]] = None,
+        outputs: Optional[Union[str, Sequence[str]]] = None,
         coordinates: str = "modal",
     ) -> StateSpace:
-        """The linear state-space model of the open or closed loop.
+        """The linear state-space model of the ``loop`` ``"open"`` or ``"closed"``.
 
-        ``inputs`` / ``outputs`` select signals by name (default: all). ``coordinates`` is
-        ``"modal"`` (the solvers' mass-normalised modal coordinates) or ``"physical"``
-        (nodal W, phi and their rates).
+        ``inputs`` / ``outputs`` select signals by name: None (all), one name, or a
+        non-empty list of names. ``coordinates`` is ``"modal"`` (the solvers'
+        mass-normalised modal coordinates) or ``"physical"`` (nodal W, phi and their
+        rates).
         """
+        loop = _check.check_choice("loop", loop, ("open", "closed"))
+        inputs = _check.check_names("inputs", inputs)
+        outputs = _check.check_names("outputs", outputs)
+        coordinates = _check.check_choice("coordinates", coordinates, ("modal", "physical"))
         data, arrays = _call(self._native.state_space, loop, coordinates)
         system = StateSpace(json.loads(data), _arrays(arrays))
         return _select(system, inputs, outputs)
+
+
+# The largest count (modes, threads) passed on: beyond it the core's own rules (at most
+# the model's degrees of freedom) would be reached by a number that cannot be meant.
+_MAX_COUNT = 1 << 32
+_MAX_THREADS = 1024
+
+
+def _voltages(voltage: Any):
+    """``statics(voltage=...)`` as the core's (voltage, voltages, named)."""
+    if voltage is None:
+        return None, None, None
+    if _check.is_number(voltage):
+        return _check.check_number("voltage", voltage, unit="V"), None, None
+    if isinstance(voltage, Mapping):
+        named = []
+        for key, value in voltage.items():
+            where = f"voltage[{key!r}]"
+            if isinstance(key, str):
+                _check.check_str("voltage: a channel name", key, nonempty=True)
+                channel = key
+            elif _check.is_bool(key) or not isinstance(key, numbers.Integral):
+                raise _check.type_error(
+                    "voltage: a key", "a channel number (an int from 1) or a patch name (a str)", key
+                )
+            else:
+                channel = str(_check.check_int("voltage: a channel number", key, minimum=1))
+            named.append((channel, _check.check_number(where, value, unit="V")))
+        if not named:
+            raise _check.input_error("voltage", "give at least one channel's voltage")
+        return None, None, named
+    if isinstance(voltage, np.ndarray):
+        if voltage.ndim == 0:
+            return _check.check_number("voltage", voltage.item(), unit="V"), None, None
+        if voltage.ndim != 1:
+            raise _check.input_error("voltage", f"must be one-dimensional (got shape {voltage.shape})")
+        voltage = voltage.tolist()
+    if not isinstance(voltage, Sequence) or isinstance(voltage, (str, bytes, bytearray)):
+        raise _check.type_error(
+            "voltage",
+            "a number, a list of numbers (one per channel) or a dict from channel to volts",
+            voltage,
+        )
+    if not voltage:
+        raise _check.input_error("voltage", "give one voltage per channel (the list is empty)")
+    values = [
+        _check.check_number(f"voltage[{i}] (channel {i + 1})", v, unit="V")
+        for i, v in enumerate(voltage)
+    ]
+    return None, values, None
 
 
 def _select(system: StateSpace, inputs, outputs) -> StateSpace:
     def indices(wanted, names, what):
         if wanted is None:
             return list(range(len(names)))
-        if isinstance(wanted, str):
-            wanted = [wanted]
         unknown = [w for w in wanted if w not in names]
         if unknown:
             raise InputError(
@@ -498,41 +517,42 @@ def _select(system: StateSpace, inputs, outputs) -> StateSpace:
 
 
 def load(path: Union[str, "os.PathLike[str]"], set: Optional[Mapping[str, Any]] = None) -> Case:
-    """Reads and validates a case file, with optional overrides
-    (``set={"beam.aspect_ratio": 12, "tip_mass": None}``)."""
-    import os
-
-    return Case(_call(_native.load, os.fspath(path), _overrides(set)))
+    """Reads and validates a case file: ``path`` a str or ``pathlib.Path`` of an existing
+    file, ``set`` None or a dict of overrides from case keys (str) to values (a number, a
+    string, a bool, None for absent, or a list of them):
+    ``set={"beam.aspect_ratio": 12, "tip_mass": None}``."""
+    path = _check.check_path("path", path)
+    return Case(_call(_native.load, path, _check.overrides("set", set)))
 
 
 def paper_case(set: Optional[Mapping[str, Any]] = None) -> Case:
-    """The paper's beam (PVF2/PZT/Al/PZT/PVF2, L/h = 10, tip sphere, 500 V), built in."""
-    return Case(_call(_native.paper_case, _overrides(set)))
+    """The paper's beam (PVF2/PZT/Al/PZT/PVF2, L/h = 10, tip sphere, 500 V), built in,
+    with ``set`` (None or a dict of overrides, as for :func:`load`)."""
+    return Case(_call(_native.paper_case, _check.overrides("set", set)))
 
 
 def from_toml(text: str, name: str = "<string>", set: Optional[Mapping[str, Any]] = None) -> Case:
-    """A case from the text of a case file."""
-    return Case(_call(_native.from_toml, text, name, _overrides(set)))
+    """A case from ``text`` (a str, the text of a case file), called ``name`` (a str) in
+    messages, with ``set`` (None or a dict of overrides, as for :func:`load`)."""
+    text = _check.check_str("text", text)
+    name = _check.check_str("name", name, nonempty=True)
+    return Case(_call(_native.from_toml, text, name, _check.overrides("set", set)))
 
 
 def from_dict(
     tables: Mapping[str, Any], name: str = "<dict>", set: Optional[Mapping[str, Any]] = None
 ) -> Case:
-    """A case from a dict with the case file's tables and keys, e.g.
-    ``{"laminate": {"width_ratio": 2, "layers": [...]}, "beam": {"aspect_ratio": 10}}``."""
-
-    def plain(value):
-        # None means "absent", as in set=; NumPy scalars become Python numbers.
-        if isinstance(value, Mapping):
-            return {str(k): plain(v) for k, v in value.items() if v is not None}
-        if isinstance(value, (list, tuple, np.ndarray)):
-            return [plain(v) for v in value]
-        if isinstance(value, np.generic):
-            return value.item()
-        return value
-
+    """A case from ``tables``, a dict with the case file's tables and keys (string keys;
+    values dicts, lists, strings, bools, finite numbers, NumPy scalars or arrays; None for
+    absent), e.g.
+    ``{"laminate": {"width_ratio": 2, "layers": [...]}, "beam": {"aspect_ratio": 10}}``;
+    ``name`` (a str) names it in messages; ``set`` as for :func:`load`."""
+    tables = _check.check_mapping("tables", tables)
+    plain = _check.plain_tables("tables", tables)
+    name = _check.check_str("name", name, nonempty=True)
+    sets = _check.overrides("set", set)
     try:
-        return Case(_call(_native.from_json, json.dumps(plain(tables)), name, _overrides(set)))
+        return Case(_call(_native.from_json, json.dumps(plain, allow_nan=False), name, sets))
     except InputError as error:
         # the line and column are those of the dict's TOML rendering, not of a file
         error.details.pop("line", None)
@@ -543,39 +563,20 @@ def from_dict(
 # --------------------------------------------------------------------------- sweeps
 
 
-def _axis_text(key: str, values: Any) -> str:
-    if isinstance(values, str):
-        return f"{key}={values}"
-    items = list(np.asarray(values).tolist()) if isinstance(values, np.ndarray) else list(values)
-    if not items:
-        raise InputError(f"over: {key} has no values", {"key": key, "rule": "give at least one value"})
-    words = []
-    for v in items:
-        if isinstance(v, np.generic):
-            v = v.item()
-        if not isinstance(v, (bool, int, float)):
-            words.append(str(v))  # a word of the axis list, unquoted (off,on)
-            continue
-        if isinstance(v, float) and not math.isfinite(v):
-            raise InputError(
-                f"over: {key} = {v}: values must be finite",
-                {"key": key, "rule": "must be finite"},
-            )
-        words.append(_value_text(v))
-    return f"{key}={','.join(words)}"
-
-
 def sweep(
     case: Case,
     over: Mapping[str, Any],
     compare: Optional[str] = None,
     threads: Optional[int] = None,
 ) -> Dict[str, Any]:
-    """Runs ``case`` over a grid (first axis slowest), in parallel in Rust with the GIL
-    released; Ctrl-C stops it between points (``KeyboardInterrupt``).
+    """Runs ``case`` (a :class:`Case`) over a grid (first axis slowest), in parallel in
+    Rust with the GIL released; Ctrl-C stops it between points (``KeyboardInterrupt``).
 
-    ``over`` maps case keys to values (``{"beam.aspect_ratio": np.arange(5, 50.5, 0.5)}``;
-    ``"tip_mass": ["off", "on"]``); ``compare="theory"`` runs each point with both theories.
+    ``over`` is a non-empty dict from case keys (str) to values: a list or 1-D array of
+    numbers, bools or words, one number, or a text as the CLI's ``--over``
+    (``{"beam.aspect_ratio": np.arange(5, 50.5, 0.5)}``; ``"tip_mass": ["off", "on"]``);
+    ``compare`` is None or ``"theory"`` (each point with both theories); ``threads`` None
+    (all cores) or an int from 1 to 1024.
     Returns the columns of ``sweep.csv`` as a dict of arrays (float arrays with NaN where a
     value does not exist; bool arrays for flags; object arrays for words), so
     ``pandas.DataFrame(result)`` works.
@@ -583,7 +584,14 @@ def sweep(
     Ctrl-C is seen when the sweep runs on the main thread (where Python handles signals);
     the points already computed are then discarded.
     """
-    axes = [_axis_text(key, values) for key, values in over.items()]
+    if not isinstance(case, Case):
+        raise _check.type_error("case", "a smartbeam.Case (from load(), paper_case(), ...)", case)
+    over = _check.check_mapping("over", over)
+    if not over:
+        raise _check.input_error("over", "give at least one axis ({\"beam.aspect_ratio\": [8, 10]})")
+    axes = [_check.axis_words("over", key, values) for key, values in over.items()]
+    compare = _check.check_choice("compare", compare, ("theory",), optional=True)
+    threads = _check.check_int("threads", threads, optional=True, minimum=1, maximum=_MAX_THREADS)
     summary, columns = _call(case._native.sweep, axes, compare, threads)
     out: Dict[str, Any] = {}
     for name, value in columns:

@@ -1,8 +1,10 @@
 """Type stubs of the smartbeam Python package (fields of the results included, so that an
-editor completes them)."""
+editor completes them). ``float`` arguments take ints and NumPy scalars too (not bool);
+``int`` arguments take NumPy integers (not float, not bool); ``Case`` objects come from
+``load``, ``paper_case``, ``from_toml`` or ``from_dict``."""
 
 import os
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -133,6 +135,7 @@ class StateSpace(Result):
     def to_control(self, name: Optional[str] = None) -> Any: ...
 
 class Case:
+    def __init__(self, native: Any) -> None: ...
     def summary(self) -> Dict[str, Any]: ...
     def with_set(self, set: Mapping[str, Any]) -> Case: ...
     def with_limits(
@@ -146,7 +149,9 @@ class Case:
     def statics(
         self,
         tip_load: Optional[float] = None,
-        voltage: Union[None, float, Sequence[float], Mapping[Union[int, str], float]] = None,
+        voltage: Union[
+            None, float, Sequence[float], npt.NDArray[Any], Mapping[Union[int, str], float]
+        ] = None,
         force: Optional[float] = None,
         x: Optional[float] = None,
         position: Optional[float] = None,
@@ -155,10 +160,10 @@ class Case:
     def stability(self) -> Stability: ...
     def state_space(
         self,
-        loop: str = "closed",
+        loop: Literal["open", "closed"] = "closed",
         inputs: Optional[Union[str, Sequence[str]]] = None,
         outputs: Optional[Union[str, Sequence[str]]] = None,
-        coordinates: str = "modal",
+        coordinates: Literal["modal", "physical"] = "modal",
     ) -> StateSpace: ...
 
 def load(path: Union[str, os.PathLike[str]], set: Optional[Mapping[str, Any]] = None) -> Case: ...
@@ -169,7 +174,7 @@ def from_dict(
 ) -> Case: ...
 def sweep(
     case: Case,
-    over: Mapping[str, Any],
-    compare: Optional[str] = None,
+    over: Mapping[str, Union[str, float, Sequence[Union[float, bool, str]], npt.NDArray[Any]]],
+    compare: Optional[Literal["theory"]] = None,
     threads: Optional[int] = None,
 ) -> Dict[str, np.ndarray]: ...

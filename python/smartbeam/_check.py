@@ -124,17 +124,27 @@ def check_int(
     return v
 
 
+def check_text(name: str, value: str) -> str:
+    """A ``str`` the core can read: UTF-8 (no lone surrogate) and without NUL."""
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError:
+        raise input_error(name, "must be valid Unicode text (it holds a lone surrogate)", value) from None
+    if "\0" in value:
+        raise input_error(name, "must not contain a NUL character", value)
+    return value
+
+
 def check_str(name: str, value: Any, *, optional: bool = False, nonempty: bool = False) -> Optional[str]:
-    """A ``str`` (``None`` when ``optional``); ``nonempty``: not ``""`` nor blank."""
+    """A ``str`` (``None`` when ``optional``) of valid text; ``nonempty``: not ``""`` nor
+    blank."""
     if value is None and optional:
         return None
     if not isinstance(value, str):
         raise type_error(name, "a string" + (" or None" if optional else ""), value)
     if nonempty and not value.strip():
         raise input_error(name, "must not be empty", value)
-    if "\0" in value:
-        raise input_error(name, "must not contain a NUL character", value)
-    return value
+    return check_text(name, value)
 
 
 def check_choice(name: str, value: Any, choices: Sequence[str], *, optional: bool = False) -> Optional[str]:
@@ -158,8 +168,7 @@ def check_path(name: str, value: Any) -> str:
         raise type_error(name, "a path as text (str or pathlib.Path), not bytes", value)
     if not path.strip():
         raise input_error(name, "must not be empty", value)
-    if "\0" in path:
-        raise input_error(name, "must not contain a NUL character", value)
+    check_text(name, path)
     if os.path.isdir(path):
         raise input_error(name, "is a directory, not a case file", path)
     if not os.path.exists(path):
@@ -182,6 +191,7 @@ def check_mapping(name: str, value: Any, *, optional: bool = False) -> Dict[str,
             raise type_error(f"{name}: a key", "a string", key)
         if not key.strip():
             raise input_error(name, "keys must not be empty", key)
+        check_text(f"{name}: a key", key)
         out[key] = value[key]
     return out
 
@@ -227,7 +237,7 @@ def override_text(name: str, value: Any) -> str:
     if isinstance(value, str):
         import json
 
-        return json.dumps(value, ensure_ascii=False)
+        return json.dumps(check_text(name, value), ensure_ascii=False)
     if isinstance(value, (list, tuple, np.ndarray)):
         if isinstance(value, np.ndarray):
             value = value.tolist()
@@ -249,6 +259,7 @@ def plain_tables(name: str, value: Any) -> Any:
         for key, item in value.items():
             if not isinstance(key, str):
                 raise type_error(f"{name}: a key", "a string", key)
+            check_text(f"{name}: a key", key)
             if item is not None:
                 out[key] = plain_tables(f"{name}[{key!r}]", item)
         return out
@@ -263,7 +274,7 @@ def plain_tables(name: str, value: Any) -> Any:
     if isinstance(value, numbers.Real):
         return check_number(name, value)
     if isinstance(value, str):
-        return value
+        return check_text(name, value)
     raise type_error(name, "a dict, a list, a string, a bool or a number", value)
 
 

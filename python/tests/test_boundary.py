@@ -110,6 +110,16 @@ HOSTILE = [
     ("from_dict-bad-theory", lambda c, w, d: sb.from_dict(with_beam(theory="newtonian")), E, "theory"),
     ("from_dict-name-None", lambda c, w, d: sb.from_dict(small_tables(), name=None), T, "name"),
     ("from_dict-set-str", lambda c, w, d: sb.from_dict(small_tables(), set="beam.elements=4"), T, "set"),
+    # text the core cannot read (a lone surrogate, a NUL)
+    ("from_toml-surrogate", lambda c, w, d: sb.from_toml("\udcff"), E, "text"),
+    ("from_toml-name-NUL", lambda c, w, d: sb.from_toml(PAPER.read_text(), name="a\0b"), E, "name"),
+    ("load-surrogate", lambda c, w, d: sb.load(str(d) + "/\udcff.toml"), E, "path"),
+    ("load-NUL", lambda c, w, d: sb.load("cases/\0paper.toml"), E, "path"),
+    ("set-surrogate-key", lambda c, w, d: sb.paper_case(set={"beam.\udcff": 1}), E, "set"),
+    ("set-surrogate-value", lambda c, w, d: sb.paper_case(set={"beam.theory": "\udcff"}), E, "beam.theory"),
+    ("from_dict-surrogate", lambda c, w, d: sb.from_dict(with_beam(theory="\udcff")), E, "theory"),
+    ("statics-voltage-surrogate", lambda c, w, d: w.statics(voltage={"\udcff": 1}), E, "voltage"),
+    ("sweep-over-surrogate", lambda c, w, d: sb.sweep(c, over={"beam.theory": ["\udcff"]}), E, "theory"),
     # Case(...) is not how a case is made
     ("Case-str", lambda c, w, d: sb.Case("cases/paper.toml"), T, "load"),
     ("Case-None", lambda c, w, d: sb.Case(None), T, "Case"),

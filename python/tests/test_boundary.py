@@ -54,6 +54,48 @@ def with_beam(**beam):
     return tables
 
 
+# The public API and, for each argument, what it takes (the docstrings say the same):
+# 17 callables, 31 arguments. test_the_inventory_is_the_api keeps it true.
+INVENTORY = {
+    "load": {"path": "str | os.PathLike of an existing file", "set": "None | dict str -> override"},
+    "paper_case": {"set": "None | dict str -> override"},
+    "from_toml": {"text": "str", "name": "non-empty str", "set": "None | dict"},
+    "from_dict": {"tables": "dict of str keys, finite plain values", "name": "non-empty str", "set": "None | dict"},
+    "sweep": {
+        "case": "Case",
+        "over": "non-empty dict str -> text | number | 1-D values",
+        "compare": "None | 'theory'",
+        "threads": "None | int in [1, 1024]",
+    },
+    "Case": {"native": "refused: a Case comes from load/paper_case/from_*"},
+    "Case.summary": {},
+    "Case.with_set": {"set": "dict str -> override"},
+    "Case.with_limits": {
+        "memory": "None | int >= 1 | size text",
+        "time": "None | number > 0 (s)",
+        "output": "None | int >= 1 | size text",
+    },
+    "Case.section": {},
+    "Case.modal": {"modes": "int >= 1", "shapes": "bool"},
+    "Case.statics": {
+        "tip_load": "None | finite number (N)",
+        "voltage": "None | finite number | sequence of them | dict channel (int >= 1 or name) -> number",
+        "force": "None | finite number (N), with x or position",
+        "x": "None | number, 0 < x <= L (m)",
+        "position": "None | number, 0 < position <= 1",
+    },
+    "Case.simulate": {"history": "bool"},
+    "Case.stability": {},
+    "Case.state_space": {
+        "loop": "'open' | 'closed'",
+        "inputs": "None | name | non-empty sequence of names",
+        "outputs": "None | name | non-empty sequence of names",
+        "coordinates": "'modal' | 'physical'",
+    },
+    "StateSpace.to_control": {"name": "None | non-empty str"},
+    "Result.as_dict": {},
+}
+
 # (id, call(case, two, tmp_path), the exception, words its message must contain)
 HOSTILE = [
     # load(path, set)
@@ -263,6 +305,27 @@ def test_hostile_arguments_are_refused_with_a_typed_error(call, expected, words,
     assert words in str(error), str(error)
     if expected is E:
         assert isinstance(error, ValueError) and error.rule
+
+
+def test_the_inventory_is_the_api():
+    import inspect
+
+    found = {}
+    for name in sb.__all__:
+        obj = getattr(sb, name)
+        if inspect.isfunction(obj):
+            found[name] = obj
+        elif inspect.isclass(obj) and not issubclass(obj, BaseException):
+            for attr, member in vars(obj).items():
+                if inspect.isfunction(member) and not attr.startswith("_"):
+                    found[f"{name}.{attr}"] = member
+    found["Case"] = sb.Case.__init__
+    for name, fn in found.items():
+        params = [p for p in inspect.signature(fn).parameters if p != "self"]
+        assert name in INVENTORY, f"{name} is public but not in the inventory"
+        assert params == list(INVENTORY[name]), f"{name}{params}: update the inventory"
+    assert set(INVENTORY) == set(found)
+    assert sum(len(args) for args in INVENTORY.values()) == 31 and len(INVENTORY) == 17
 
 
 def test_there_are_many_hostile_calls():

@@ -341,7 +341,8 @@ class Case:
         """The same case with more overrides: ``set`` is a dict from case keys (str) to
         values (a number, a string, a bool, None for absent, or a list of them), as
         ``{"beam.elements": 20}``."""
-        return Case(_call(self._native.with_set, _check.overrides("set", _check.check_mapping("set", set))))
+        sets = _check.overrides("set", _check.check_mapping("set", set))
+        return Case(_call(self._native.with_set, sets))
 
     def with_limits(
         self,
@@ -388,7 +389,9 @@ class Case:
         tip_load = _check.check_number("tip_load", tip_load, optional=True, unit="N")
         force = _check.check_number("force", force, optional=True, unit="N")
         x = _check.check_number("x", x, optional=True, minimum=0.0, unit="m")
-        position = _check.check_number("position", position, optional=True, minimum=0.0, maximum=1.0)
+        position = _check.check_number(
+            "position", position, optional=True, minimum=0.0, maximum=1.0
+        )
         voltage, voltages, named = _voltages(voltage)
         if position is not None:
             if x is not None:
@@ -460,7 +463,9 @@ def _voltages(voltage: Any):
                 channel = key
             elif _check.is_bool(key) or not isinstance(key, numbers.Integral):
                 raise _check.type_error(
-                    "voltage: a key", "a channel number (an int from 1) or a patch name (a str)", key
+                    "voltage: a key",
+                    "a channel number (an int from 1) or a patch name (a str)",
+                    key,
                 )
             else:
                 channel = str(_check.check_int("voltage: a channel number", key, minimum=1))
@@ -472,7 +477,9 @@ def _voltages(voltage: Any):
         if voltage.ndim == 0:
             return _check.check_number("voltage", voltage.item(), unit="V"), None, None
         if voltage.ndim != 1:
-            raise _check.input_error("voltage", f"must be one-dimensional (got shape {voltage.shape})")
+            raise _check.input_error(
+                "voltage", f"must be one-dimensional (got shape {voltage.shape})"
+            )
         voltage = voltage.tolist()
     if not isinstance(voltage, Sequence) or isinstance(voltage, (str, bytes, bytearray)):
         raise _check.type_error(
@@ -588,7 +595,7 @@ def sweep(
         raise _check.type_error("case", "a smartbeam.Case (from load(), paper_case(), ...)", case)
     over = _check.check_mapping("over", over)
     if not over:
-        raise _check.input_error("over", "give at least one axis ({\"beam.aspect_ratio\": [8, 10]})")
+        raise _check.input_error("over", 'give at least one axis ({"beam.aspect_ratio": [8, 10]})')
     axes = [_check.axis_words("over", key, values) for key, values in over.items()]
     compare = _check.check_choice("compare", compare, ("theory",), optional=True)
     threads = _check.check_int("threads", threads, optional=True, minimum=1, maximum=_MAX_THREADS)

@@ -129,13 +129,16 @@ def check_text(name: str, value: str) -> str:
     try:
         value.encode("utf-8")
     except UnicodeEncodeError:
-        raise input_error(name, "must be valid Unicode text (it holds a lone surrogate)", value) from None
+        rule = "must be valid Unicode text (it holds a lone surrogate)"
+        raise input_error(name, rule, value) from None
     if "\0" in value:
         raise input_error(name, "must not contain a NUL character", value)
     return value
 
 
-def check_str(name: str, value: Any, *, optional: bool = False, nonempty: bool = False) -> Optional[str]:
+def check_str(
+    name: str, value: Any, *, optional: bool = False, nonempty: bool = False
+) -> Optional[str]:
     """A ``str`` (``None`` when ``optional``) of valid text; ``nonempty``: not ``""`` nor
     blank."""
     if value is None and optional:
@@ -147,7 +150,9 @@ def check_str(name: str, value: Any, *, optional: bool = False, nonempty: bool =
     return check_text(name, value)
 
 
-def check_choice(name: str, value: Any, choices: Sequence[str], *, optional: bool = False) -> Optional[str]:
+def check_choice(
+    name: str, value: Any, choices: Sequence[str], *, optional: bool = False
+) -> Optional[str]:
     """One of the strings ``choices`` (``None`` too when ``optional``)."""
     words = " or ".join(repr(c) for c in choices) + (" or None" if optional else "")
     if value is None and optional:
@@ -290,7 +295,8 @@ def axis_words(name: str, key: str, values: Any) -> str:
         values = [values]
     if isinstance(values, np.ndarray):
         if values.ndim != 1:
-            raise input_error(where, f"must be one-dimensional (got an array of shape {values.shape})")
+            shape = values.shape
+            raise input_error(where, f"must be one-dimensional (got an array of shape {shape})")
         values = values.tolist()
     if not isinstance(values, (list, tuple, range)):
         raise type_error(where, "a list or 1-D array of values, one number, or a text", values)

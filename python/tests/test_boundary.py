@@ -403,3 +403,15 @@ def test_a_panic_of_the_core_is_never_let_through(monkeypatch):
 
     with pytest.raises(sb.NumericalError, match="internal error"):
         _call(boom)
+    # A real panic of the core: both kinds of channel voltages at once, which the Python
+    # layer never passes (the core says `unreachable`).
+    native = sb.paper_case(set={"beam.elements": 4})._native
+    with pytest.raises(sb.NumericalError, match="internal error") as error:
+        _call(native.statics, None, None, [1.0], [("1", 1.0)], None, None)
+    assert error.value.details["kind"] == "internal"
+
+
+def test_the_exceptions_are_the_package_s():
+    assert sb.InputError.__module__ == sb.NumericalError.__module__ == "smartbeam"
+    assert issubclass(sb.InputError, ValueError) and issubclass(sb.InputError, sb.SmartbeamError)
+    assert issubclass(sb.NumericalError, RuntimeError)

@@ -40,12 +40,12 @@ def test_initial_response_equals_exact_response(overrides):
     case = sb.paper_case(set=overrides)
     run = case.simulate()
     system = case.state_space(loop="closed")
-    # The history is sampled at equal steps, plus its end time (a shorter last step);
-    # python-control wants equal steps.
+    # The history is on one time grid (i * output_step, up to its last grid point), so
+    # python-control takes it as it is.
     t = run.history.t
-    n = len(t) if np.allclose(np.diff(t), t[1] - t[0], rtol=1e-9, atol=0) else len(t) - 1
+    n = len(t)
     assert n > 1000
-    t = t[:n]
+    assert np.allclose(np.diff(t), t[1] - t[0], rtol=1e-12, atol=0)
     response = control.initial_response(system.to_control(), T=t, X0=system.x0)
     outputs = system.outputs
     w = response.outputs[outputs.index("tip_deflection")]

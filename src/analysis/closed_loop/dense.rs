@@ -4,11 +4,8 @@
 use faer::{c64, Mat};
 
 use crate::analysis::plant_modes::PlantModes;
-use crate::control::ControlLaw;
+use crate::analysis::regularised::LoopData;
 use crate::error::{Error, Result};
-
-// (Transitional: `Route` lives in `analysis::options`; this path is kept until the
-// study's files are moved, then removed.)
 
 use super::*;
 
@@ -32,12 +29,13 @@ pub struct DenseLoop {
 
 impl ClosedLoop {
     /// The dense route: eigen-decomposition of the 2N × 2N state matrix.
-    pub(super) fn solve_dense(
-        plant: &PlantModes,
-        law: ControlLaw,
-        gain: f64,
-        j1: f64,
-    ) -> Result<Self> {
+    pub(super) fn solve_dense(problem: &LoopProblem) -> Result<Self> {
+        let (plant, law, gain, j1) = (
+            problem.plant,
+            problem.law,
+            problem.gain,
+            problem.actuation_coefficient,
+        );
         let n_modes = plant.omegas.len();
         let omegas = plant.omegas.clone();
         let modal_actuator = plant.actuator.clone();
@@ -49,25 +47,13 @@ impl ClosedLoop {
         } else {
             None
         };
-        let size = match &regularised_data {
-            Some(data) => data.state_size(),
-            None if !channels.is_empty() => {
-                2 * n_modes + channels.len() * plant.amplifier.map_or(0, |a| a.order as usize)
-            }
-            None => 2 * n_modes,
-        };
-        let state_matrix = match &regularised_data {
-            Some(data) => regularised_state_matrix(data),
-            None if !channels.is_empty() => channels_state_matrix(plant, &channels),
-            None => Mat::<f64>::from_fn(size, size, |i, j| match (i < n_modes, j < n_modes) {
-                (true, false) if j - n_modes == i => omegas[i],
-                (false, true) if i - n_modes == j => -omegas[j],
-                (false, false) => {
-                    -damping * modal_actuator[i - n_modes] * modal_feedback[j - n_modes]
-                }
-                _ => 0.0,
-            }),
-        };
+        let state_matrix = dense_state_matrix(
+            plant,
+            regularised_data.as_ref(),
+            &channels,
+            (&modal_actuator, &modal_feedback, damping),
+        );
+        let size = state_matrix.nrows();
         let eigen =
             faer::linalg::solvers::Eigen::new_from_real(state_matrix.as_ref()).map_err(|e| {
                 Error::Numerical {
@@ -78,44 +64,15 @@ impl ClosedLoop {
         let eigenvectors = eigen.U().to_owned();
         let eigenvalues: Vec<c64> = (0..size).map(|k| eigen.S()[k]).collect();
         let state_norm = state_matrix.norm_l2();
-        // Residuals with the structure of A (diagonal blocks Ω and rank-one Ĉ): O(N²);
-        // for a regularised loop, from the product A V (O(N³), as the decomposition).
-        let mut eigen_residual: f64 = 0.0;
-        let mut backward_errors = vec![0.0; size];
         let general = regularised_data.is_some() || !channels.is_empty();
-        if general {
-            let complex =
-                Mat::<c64>::from_fn(size, size, |i, j| c64::new(state_matrix[(i, j)], 0.0));
-            let product = &complex * &eigenvectors;
-            for k in 0..size {
-                let (mut residual, mut norm_v) = (0.0, 0.0);
-                for i in 0..size {
-                    residual +=
-                        (product[(i, k)] - eigenvectors[(i, k)] * eigenvalues[k]).norm_sqr();
-                    norm_v += eigenvectors[(i, k)].norm_sqr();
-                }
-                backward_errors[k] = residual.sqrt() / norm_v.sqrt();
-                eigen_residual = eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
-            }
-        }
-        for k in (0..size).filter(|_| !general) {
-            let v = |i: usize| eigenvectors[(i, k)];
-            let sy: c64 = (0..n_modes)
-                .map(|j| v(n_modes + j) * modal_feedback[j])
-                .sum();
-            let mut residual = 0.0;
-            let mut norm_v = 0.0;
-            for i in 0..n_modes {
-                let top = v(n_modes + i) * omegas[i] - eigenvalues[k] * v(i);
-                let bottom = -v(i) * omegas[i]
-                    - sy * (damping * modal_actuator[i])
-                    - eigenvalues[k] * v(n_modes + i);
-                residual += top.norm_sqr() + bottom.norm_sqr();
-                norm_v += v(i).norm_sqr() + v(n_modes + i).norm_sqr();
-            }
-            backward_errors[k] = residual.sqrt() / norm_v.sqrt();
-            eigen_residual = eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
-        }
+        let rank_one = (!general).then_some((&modal_actuator[..], &modal_feedback[..], damping));
+        let (backward_errors, eigen_residual) = backward_errors(
+            &state_matrix,
+            &eigenvectors,
+            &eigenvalues,
+            &omegas,
+            rank_one,
+        );
         if eigen_residual.is_nan() || eigen_residual > EIGEN_RESIDUAL_TOLERANCE {
             return Err(Error::EigenResidual {
                 stage: "closed-loop eigen-decomposition",
@@ -130,36 +87,8 @@ impl ClosedLoop {
             LoopStructure::of_channels(plant, &channels)
         };
         let floor = size as f64 * f64::EPSILON * state_norm;
-        let (left_eigenvectors, conditions) = if structure.symmetric_damping {
-            // Aᵀ = P A P with P = diag(I, −I) when Ĉ is symmetric, so the left eigenvector
-            // of λ is y = P v̄ and κ = ‖v‖² / |vᵀ P v|: O(N) per eigenvalue, no inverse.
-            let conditions = (0..size)
-                .map(|k| {
-                    let (mut xx, mut xpx) = (0.0, c64::new(0.0, 0.0));
-                    for i in 0..size {
-                        let x = eigenvectors[(i, k)];
-                        xx += x.norm_sqr();
-                        xpx += if i < n_modes { x * x } else { -(x * x) };
-                    }
-                    xx / xpx.norm()
-                })
-                .collect::<Vec<f64>>();
-            (None, conditions)
-        } else {
-            let inverse = eigenvectors.partial_piv_lu().inverse();
-            let conditions = (0..size)
-                .map(|k| {
-                    let (mut xx, mut yy, mut yx) = (0.0, 0.0, c64::new(0.0, 0.0));
-                    for i in 0..size {
-                        xx += eigenvectors[(i, k)].norm_sqr();
-                        yy += inverse[(k, i)].norm_sqr();
-                        yx += inverse[(k, i)] * eigenvectors[(i, k)];
-                    }
-                    (xx * yy).sqrt() / yx.norm()
-                })
-                .collect::<Vec<f64>>();
-            (Some(inverse), conditions)
-        };
+        let (left_eigenvectors, conditions) =
+            condition_numbers(&eigenvectors, n_modes, structure.symmetric_damping);
         let error_bounds: Vec<f64> = conditions
             .iter()
             .zip(&backward_errors)
@@ -234,5 +163,131 @@ impl ClosedLoop {
             z0: z0.to_vec(),
         };
         (coordinates, error.sqrt() / norm.max(f64::MIN_POSITIVE))
+    }
+}
+
+/// The state matrix of the dense route: the regularised loop's (`regularised`), the loop of
+/// several channels', or the rank-one loop's `[[0, Ω], [−Ω, −g b sᵀ]]` (`rank_one` =
+/// `(b, s, g)`).
+fn dense_state_matrix(
+    plant: &PlantModes,
+    regularised: Option<&LoopData>,
+    channels: &[LoopChannel],
+    rank_one: (&[f64], &[f64], f64),
+) -> Mat<f64> {
+    let n_modes = plant.omegas.len();
+    let omegas = &plant.omegas;
+    let (modal_actuator, modal_feedback, damping) = rank_one;
+    let size = match regularised {
+        Some(data) => data.state_size(),
+        None if !channels.is_empty() => {
+            2 * n_modes + channels.len() * plant.amplifier.map_or(0, |a| a.order as usize)
+        }
+        None => 2 * n_modes,
+    };
+    match regularised {
+        Some(data) => regularised_state_matrix(data),
+        None if !channels.is_empty() => channels_state_matrix(plant, channels),
+        None => Mat::<f64>::from_fn(size, size, |i, j| match (i < n_modes, j < n_modes) {
+            (true, false) if j - n_modes == i => omegas[i],
+            (false, true) if i - n_modes == j => -omegas[j],
+            (false, false) => -damping * modal_actuator[i - n_modes] * modal_feedback[j - n_modes],
+            _ => 0.0,
+        }),
+    }
+}
+
+/// The backward error `ηₖ = ‖A vₖ − λₖ vₖ‖/‖vₖ‖` of every eigenpair and the largest
+/// relative residual `‖A v − λ v‖ / (‖A‖ ‖v‖)`: from the product `A V` (O(N³), as the
+/// decomposition), or with the structure of the rank-one loop (`rank_one` = `(b, s, g)`:
+/// diagonal blocks `Ω` and the rank-one `Ĉ`, O(N²)).
+fn backward_errors(
+    state_matrix: &Mat<f64>,
+    eigenvectors: &Mat<c64>,
+    eigenvalues: &[c64],
+    omegas: &[f64],
+    rank_one: Option<(&[f64], &[f64], f64)>,
+) -> (Vec<f64>, f64) {
+    let size = state_matrix.nrows();
+    let n_modes = omegas.len();
+    let state_norm = state_matrix.norm_l2();
+    // Residuals with the structure of A (diagonal blocks Ω and rank-one Ĉ): O(N²);
+    // for a regularised loop, from the product A V (O(N³), as the decomposition).
+    let mut eigen_residual: f64 = 0.0;
+    let mut backward_errors = vec![0.0; size];
+    if rank_one.is_none() {
+        let complex = Mat::<c64>::from_fn(size, size, |i, j| c64::new(state_matrix[(i, j)], 0.0));
+        let product = &complex * eigenvectors;
+        for k in 0..size {
+            let (mut residual, mut norm_v) = (0.0, 0.0);
+            for i in 0..size {
+                residual += (product[(i, k)] - eigenvectors[(i, k)] * eigenvalues[k]).norm_sqr();
+                norm_v += eigenvectors[(i, k)].norm_sqr();
+            }
+            backward_errors[k] = residual.sqrt() / norm_v.sqrt();
+            eigen_residual = eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
+        }
+    }
+    let Some((modal_actuator, modal_feedback, damping)) = rank_one else {
+        return (backward_errors, eigen_residual);
+    };
+    for k in 0..size {
+        let v = |i: usize| eigenvectors[(i, k)];
+        let sy: c64 = (0..n_modes)
+            .map(|j| v(n_modes + j) * modal_feedback[j])
+            .sum();
+        let mut residual = 0.0;
+        let mut norm_v = 0.0;
+        for i in 0..n_modes {
+            let top = v(n_modes + i) * omegas[i] - eigenvalues[k] * v(i);
+            let bottom = -v(i) * omegas[i]
+                - sy * (damping * modal_actuator[i])
+                - eigenvalues[k] * v(n_modes + i);
+            residual += top.norm_sqr() + bottom.norm_sqr();
+            norm_v += v(i).norm_sqr() + v(n_modes + i).norm_sqr();
+        }
+        backward_errors[k] = residual.sqrt() / norm_v.sqrt();
+        eigen_residual = eigen_residual.max(residual.sqrt() / (state_norm * norm_v.sqrt()));
+    }
+    (backward_errors, eigen_residual)
+}
+
+/// The left eigenvectors (`V⁻¹`, or `None` when they follow from the right ones) and the
+/// eigenvalue condition numbers `κₖ = ‖yₖ‖‖vₖ‖/|yₖᴴvₖ|`.
+fn condition_numbers(
+    eigenvectors: &Mat<c64>,
+    n_modes: usize,
+    symmetric_damping: bool,
+) -> (Option<Mat<c64>>, Vec<f64>) {
+    let size = eigenvectors.nrows();
+    if symmetric_damping {
+        // Aᵀ = P A P with P = diag(I, −I) when Ĉ is symmetric, so the left eigenvector
+        // of λ is y = P v̄ and κ = ‖v‖² / |vᵀ P v|: O(N) per eigenvalue, no inverse.
+        let conditions = (0..size)
+            .map(|k| {
+                let (mut xx, mut xpx) = (0.0, c64::new(0.0, 0.0));
+                for i in 0..size {
+                    let x = eigenvectors[(i, k)];
+                    xx += x.norm_sqr();
+                    xpx += if i < n_modes { x * x } else { -(x * x) };
+                }
+                xx / xpx.norm()
+            })
+            .collect::<Vec<f64>>();
+        (None, conditions)
+    } else {
+        let inverse = eigenvectors.partial_piv_lu().inverse();
+        let conditions = (0..size)
+            .map(|k| {
+                let (mut xx, mut yy, mut yx) = (0.0, 0.0, c64::new(0.0, 0.0));
+                for i in 0..size {
+                    xx += eigenvectors[(i, k)].norm_sqr();
+                    yy += inverse[(k, i)].norm_sqr();
+                    yx += inverse[(k, i)] * eigenvectors[(i, k)];
+                }
+                (xx * yy).sqrt() / yx.norm()
+            })
+            .collect::<Vec<f64>>();
+        (Some(inverse), conditions)
     }
 }

@@ -6,11 +6,7 @@ use faer::c64;
 
 use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::regularised::{self, Filter, LoopData, RegularisedLoop};
-use crate::control::ControlLaw;
 use crate::error::{Error, Result};
-
-// (Transitional: `Route` lives in `analysis::options`; this path is kept until the
-// study's files are moved, then removed.)
 
 use super::*;
 
@@ -19,13 +15,16 @@ impl ClosedLoop {
     /// roots of the general secular equation and explicit eigenvectors
     /// ([`crate::analysis::regularised`]), O(N²) per gain.
     pub(super) fn solve_regularised(
-        plant: &PlantModes,
-        law: ControlLaw,
-        gain: f64,
-        j1: f64,
+        problem: &LoopProblem,
         certified: bool,
         hint: Option<(&[regularised::PoleRoot], f64)>,
     ) -> Result<Self> {
+        let (plant, law, gain, j1) = (
+            problem.plant,
+            problem.law,
+            problem.gain,
+            problem.actuation_coefficient,
+        );
         use rayon::prelude::*;
         let omegas = plant.omegas.clone();
         let modal_actuator = plant.actuator.clone();

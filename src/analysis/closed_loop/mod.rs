@@ -101,6 +101,100 @@ impl LoopChannel {
     }
 }
 
+/// A closed loop before it is solved: the plant modes (with the loop's damping and
+/// amplifier, [`PlantModes::with_dynamics`]; one channel or several, each with its gain
+/// ratio), the law and the gain. A route solves it ([`solve`](Self::solve)) into the
+/// [`ClosedLoop`] whose [`Solution`] holds exactly what that route computed:
+///
+/// ```text
+/// LoopProblem { plant, law, G } ──solve(route)──▶ ClosedLoop { eigenvalues, bounds, signs,
+///                                                              solution: Structured | Regularised | Dense }
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct LoopProblem<'a> {
+    /// The plant modes.
+    pub plant: &'a PlantModes,
+    /// The law.
+    pub law: ControlLaw,
+    /// The gain `G ≥ 0` (channel `j` has `G_j = G ·` its ratio).
+    pub gain: f64,
+    /// `J1` of the first channel (N·m/V).
+    pub actuation_coefficient: f64,
+}
+
+impl<'a> LoopProblem<'a> {
+    /// The loop of `model`'s plant modes `plant` under `law` at `gain` (finite, ≥ 0).
+    pub fn new(model: &Model, plant: &'a PlantModes, law: ControlLaw, gain: f64) -> Result<Self> {
+        if !(gain.is_finite() && gain >= 0.0) {
+            return Err(Error::invalid("control.gain", "must be finite and ≥ 0"));
+        }
+        Ok(LoopProblem {
+            plant,
+            law,
+            gain,
+            actuation_coefficient: model.section.actuation_coefficient,
+        })
+    }
+
+    /// Number of actuator channels `m`.
+    pub fn channels(&self) -> usize {
+        1 + self.plant.other_channels.len()
+    }
+
+    /// Solves the loop on `route` (certified). Several channels always take the dense
+    /// route ([`Route::for_channels`]); the structured route of a plant with damping or a
+    /// filter is the general-pole solver.
+    pub fn solve(&self, route: Route) -> Result<ClosedLoop> {
+        match Route::for_channels(route, self.channels()) {
+            Route::Structured if self.plant.regularised() => {
+                ClosedLoop::solve_regularised(self, true, None)
+            }
+            Route::Structured => ClosedLoop::solve_structured(self, true, None),
+            Route::Dense if self.plant.shapes.is_none() => Err(Error::Numerical {
+                stage: "closed-loop eigen-decomposition",
+                detail: "the dense route needs the plant mode shapes (PlantModes::with_shapes)"
+                    .into(),
+            }),
+            Route::Dense => ClosedLoop::solve_dense(self),
+        }
+    }
+
+    /// [`solve`](Self::solve) for a search over gains:
+    ///
+    /// - `certified = false`: an uncertified estimate, for a search that certifies its
+    ///   answer afterwards (structured route: no enclosures, no residuals or condition
+    ///   numbers; the error bounds are 0 and the signs those of the computed real parts).
+    ///   The dense route is always the dense route.
+    /// - `previous`: the same loop at another gain, whose roots start the Newton iteration
+    ///   (the same result, found faster).
+    pub fn solve_continued(
+        &self,
+        route: Route,
+        certified: bool,
+        previous: Option<&ClosedLoop>,
+    ) -> Result<ClosedLoop> {
+        let previous_damping =
+            |p: &ClosedLoop| p.gain * p.actuation_coefficient * p.actuation_coefficient;
+        match Route::for_channels(route, self.channels()) {
+            Route::Structured if self.plant.regularised() => {
+                let hint = previous.and_then(|p| match &p.solution {
+                    Solution::Regularised(r) => Some((&r.roots[..], previous_damping(p))),
+                    _ => None,
+                });
+                ClosedLoop::solve_regularised(self, certified, hint)
+            }
+            Route::Structured => {
+                let hint = previous.and_then(|p| match &p.solution {
+                    Solution::Structured(roots) => Some((&roots[..], previous_damping(p))),
+                    _ => None,
+                });
+                ClosedLoop::solve_structured(self, certified, hint)
+            }
+            Route::Dense => self.solve(route),
+        }
+    }
+}
+
 /// The linear closed loop of one model, law and gain.
 #[derive(Debug, Clone)]
 pub struct ClosedLoop {
@@ -195,7 +289,7 @@ impl ClosedLoop {
     }
 
     /// As [`with_plant`](Self::with_plant) on the given route ([`Route::Dense`] needs
-    /// [`PlantModes::with_shapes`]).
+    /// [`PlantModes::with_shapes`]): [`LoopProblem::new`] then [`LoopProblem::solve`].
     pub fn with_route(
         model: &Model,
         plant: &PlantModes,
@@ -203,32 +297,11 @@ impl ClosedLoop {
         gain: f64,
         route: Route,
     ) -> Result<Self> {
-        let j1 = model.section.actuation_coefficient;
-        if !(gain.is_finite() && gain >= 0.0) {
-            return Err(Error::invalid("control.gain", "must be finite and ≥ 0"));
-        }
-        match Route::for_channels(route, 1 + plant.other_channels.len()) {
-            Route::Structured if plant.regularised() => {
-                Self::solve_regularised(plant, law, gain, j1, true, None)
-            }
-            Route::Structured => Self::solve_structured(plant, law, gain, j1, true, None),
-            Route::Dense if plant.shapes.is_none() => Err(Error::Numerical {
-                stage: "closed-loop eigen-decomposition",
-                detail: "the dense route needs the plant mode shapes (PlantModes::with_shapes)"
-                    .into(),
-            }),
-            Route::Dense => Self::solve_dense(plant, law, gain, j1),
-        }
+        LoopProblem::new(model, plant, law, gain)?.solve(route)
     }
 
-    /// [`with_route`](Self::with_route) for a search over gains:
-    ///
-    /// - `certified = false`: an uncertified estimate, for a search that certifies its
-    ///   answer afterwards (structured route: no enclosures, no residuals or condition
-    ///   numbers; the error bounds are 0 and the signs those of the computed real parts).
-    ///   The dense route is always the dense route.
-    /// - `previous`: the same loop at another gain, whose roots start the Newton iteration
-    ///   (the same result, found faster).
+    /// [`with_route`](Self::with_route) for a search over gains
+    /// ([`LoopProblem::solve_continued`]).
     pub fn continued(
         model: &Model,
         plant: &PlantModes,
@@ -238,31 +311,7 @@ impl ClosedLoop {
         certified: bool,
         previous: Option<&ClosedLoop>,
     ) -> Result<Self> {
-        match Route::for_channels(route, 1 + plant.other_channels.len()) {
-            Route::Structured if plant.regularised() => {
-                let j1 = model.section.actuation_coefficient;
-                let hint = previous.and_then(|p| {
-                    let g = p.gain * p.actuation_coefficient * p.actuation_coefficient;
-                    match &p.solution {
-                        Solution::Regularised(r) => Some((&r.roots[..], g)),
-                        _ => None,
-                    }
-                });
-                Self::solve_regularised(plant, law, gain, j1, certified, hint)
-            }
-            Route::Structured => {
-                let j1 = model.section.actuation_coefficient;
-                let hint = previous.and_then(|p| {
-                    let g = p.gain * p.actuation_coefficient * p.actuation_coefficient;
-                    match &p.solution {
-                        Solution::Structured(roots) => Some((&roots[..], g)),
-                        _ => None,
-                    }
-                });
-                Self::solve_structured(plant, law, gain, j1, certified, hint)
-            }
-            Route::Dense => Self::with_route(model, plant, law, gain, route),
-        }
+        LoopProblem::new(model, plant, law, gain)?.solve_continued(route, certified, previous)
     }
 
     /// Number of plant modes `N`.

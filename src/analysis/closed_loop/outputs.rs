@@ -6,9 +6,6 @@ use faer::c64;
 use crate::numeric::exponential_sum::ExponentialSum;
 use crate::numeric::secular::{self};
 
-// (Transitional: `Route` lives in `analysis::options`; this path is kept until the
-// study's files are moved, then removed.)
-
 use super::*;
 
 /// The modal coordinates of an initial state `z₀`, in the form the route needs:

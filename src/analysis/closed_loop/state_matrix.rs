@@ -8,9 +8,6 @@ use crate::analysis::regularised::LoopData;
 use crate::control::ControlLaw;
 use crate::error::Result;
 
-// (Transitional: `Route` lives in `analysis::options`; this path is kept until the
-// study's files are moved, then removed.)
-
 use super::*;
 
 /// The channels of a loop of several (empty for one): `G_j = G · ratio_j`, `J1_j`, `b_j`,

@@ -4,13 +4,8 @@
 
 use faer::c64;
 
-use crate::analysis::plant_modes::PlantModes;
-use crate::control::ControlLaw;
 use crate::error::{Error, Result};
 use crate::numeric::secular::{self, secular_roots_with, Root, SecularRoots};
-
-// (Transitional: `Route` lives in `analysis::options`; this path is kept until the
-// study's files are moved, then removed.)
 
 use super::*;
 
@@ -20,13 +15,16 @@ impl ClosedLoop {
     /// `v = [−Ω D⁻¹ b; −λ D⁻¹ b]`, `y = [Ω D⁻¹ s; −λ D⁻¹ s]` (`D = diag(λ² + ωₖ²)`):
     /// `A v − λ v = [0; b f(λ)]`, `yᵀ v = −f′(λ)/g`.
     pub(super) fn solve_structured(
-        plant: &PlantModes,
-        law: ControlLaw,
-        gain: f64,
-        j1: f64,
+        problem: &LoopProblem,
         certified: bool,
         hint: Option<(&[Root], f64)>,
     ) -> Result<Self> {
+        let (plant, law, gain, j1) = (
+            problem.plant,
+            problem.law,
+            problem.gain,
+            problem.actuation_coefficient,
+        );
         use rayon::prelude::*;
         let omegas = plant.omegas.clone();
         let modal_actuator = plant.actuator.clone();

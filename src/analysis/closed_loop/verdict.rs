@@ -7,9 +7,6 @@ use serde::Serialize;
 use crate::analysis::plant_modes::PlantModes;
 use crate::error::{Error, Result};
 
-// (Transitional: `Route` lives in `analysis::options`; this path is kept until the
-// study's files are moved, then removed.)
-
 use super::*;
 
 /// Modal actuator entries `|bₖ|` at or below this fraction of `‖b‖` count as zero when the

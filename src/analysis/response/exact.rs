@@ -393,10 +393,11 @@ pub fn peak_voltage(
     Ok((peak.value, peak.time))
 }
 
-/// Number of output intervals of `[0, end]` at `step` (the times are `i·step`, the last
-/// clipped to `end`).
+/// Number of output intervals of `[0, end]` at `step`: the history's times are `i·step`
+/// for `i = 0 ..= intervals`, the grid points up to `end` (one time grid, equally spaced;
+/// `end` itself is a sample only when it is a grid point, to a relative 1e-9 of a step).
 fn output_intervals(end: f64, step: f64) -> f64 {
-    (end / step).ceil()
+    (end / step + 1e-9).floor()
 }
 
 pub(super) fn simulate_exact(
@@ -634,10 +635,10 @@ fn exact_history(
     let mut sensor_currents = vec![0.0; all_sensors];
     let mut channel_voltages = vec![0.0; outputs.len() - channel_voltages_at];
     let mut exps: Vec<c64> = Vec::new();
-    // Times i·step, the last clipped to `end`, without repeats; the first gap is the
-    // uniform step of the recurrence.
+    // Times i·step on the output grid up to `end`; the gap is the uniform step of the
+    // recurrence.
     let intervals = output_intervals(end, step) as usize;
-    let uniform_step = if intervals >= 1 { step.min(end) } else { 0.0 };
+    let uniform_step = if intervals >= 1 { step } else { 0.0 };
     let factors: Vec<c64> = rates.iter().map(|l| (l * uniform_step).exp()).collect();
     let mut previous: Option<f64> = None;
     let mut n = 0usize;
@@ -727,10 +728,7 @@ fn exact_history(
             Ok(())
         };
     for i in 0..=intervals {
-        let t = (i as f64 * step).min(end);
-        if previous == Some(t) {
-            continue;
-        }
+        let t = i as f64 * step;
         let uniform =
             previous.is_some_and(|p| n % 256 != 0 && (t - p - uniform_step).abs() < 1e-9 * t);
         if uniform {

@@ -179,7 +179,9 @@ pub(super) fn simulate_saturated(
         band.step(t, dt, (0..n).map(|k| tip[k] * q[k]).sum());
         if step_index % substeps == 0 {
             if let Some(sink) = sink.as_deref_mut() {
-                record(sink, t, &q, &qd, voltage)?;
+                // On the output grid exactly (t, a running sum of dt, drifts by rounding).
+                let grid_time = (step_index / substeps) as f64 * output_step;
+                record(sink, grid_time, &q, &qd, voltage)?;
             }
             if collocated
                 && options.end_time.is_none()
@@ -565,7 +567,9 @@ fn simulate_saturated_channels(
         band.step(t, dt, dot(tip, &q));
         if step_index % substeps == 0 {
             if let Some(sink) = sink.as_deref_mut() {
-                record(sink, t, &q, &qd, &voltages)?;
+                // On the output grid exactly (t, a running sum of dt, drifts by rounding).
+                let grid_time = (step_index / substeps) as f64 * output_step;
+                record(sink, grid_time, &q, &qd, &voltages)?;
             }
             if collocated
                 && options.end_time.is_none()

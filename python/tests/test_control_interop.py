@@ -128,7 +128,7 @@ def test_physical_coordinates_are_the_same_system(case):
 
 
 def test_bode_in_five_lines():
-    """The README's five lines: a Bode plot of the sensor-to-actuator loop."""
+    """The Bode-plot lines of docs/how-to/python-api.md: the sensor-to-actuator loop."""
     import matplotlib
 
     matplotlib.use("Agg")

@@ -1,4 +1,4 @@
-//! Reference: the case-file rules (README "Case files", `src/case/`). Each bad input must
+//! Reference: the case-file rules (docs/reference/case-file.md, `src/case/`). Each bad input must
 //! give an error naming the file, the key, the line and column where the text has them, and
 //! the rule broken.
 

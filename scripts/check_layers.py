@@ -1,0 +1,98 @@
+"""The layering of src/: the module graph from every `crate::` and `super::` path of every
+file (tests aside), its cycles (strongly connected components) at file and folder level,
+and every import from a lower layer to a higher one (the layers below, bottom first, as in
+ARCHITECTURE.md). Exits 1 on a cycle, an upward import or a module in no layer.
+
+    python3 scripts/check_layers.py [src] [--edges]
+"""
+import os, re, sys, itertools
+root = sys.argv[1] if len(sys.argv) > 1 else 'src'
+mods = {}
+for d, _, fs in os.walk(root):
+    for f in fs:
+        if not f.endswith('.rs'): continue
+        p = os.path.join(d, f); rel = os.path.relpath(p, root)[:-3].split(os.sep)
+        if rel[-1] in ('mod', 'lib', 'main'): rel = rel[:-1]
+        if rel and rel[-1] == 'tests': continue
+        if '/tests/' in p or p.endswith('/tests.rs'): continue
+        mods['::'.join(rel)] = p
+def resolve(path):
+    parts = path.split('::')
+    while parts:
+        m = '::'.join(parts)
+        if m in mods: return m
+        parts = parts[:-1]
+    return ''
+edges = {}
+for m, p in mods.items():
+    s = open(p).read()
+    s = re.sub(r'//[^\n]*', '', s)
+    targets = set()
+    for mm in re.finditer(r'crate::([a-z_0-9]+(?:::[a-z_0-9]+)*)(::\{([^}]*)\})?', s):
+        base = mm.group(1)
+        if mm.group(3):
+            for item in mm.group(3).split(','):
+                item = item.strip().split(' ')[0]
+                t = resolve(base + '::' + item) if item and item != 'self' else resolve(base)
+                targets.add(t)
+        else:
+            targets.add(resolve(base))
+    # super:: paths
+    for mm in re.finditer(r'\bsuper::([a-z_0-9]+)', s):
+        parent = m.rsplit('::', 1)[0] if '::' in m else ''
+        if p.endswith('mod.rs'): parent = m.rsplit('::', 1)[0] if '::' in m else ''
+        targets.add(resolve((parent + '::' if parent else '') + mm.group(1)) if parent else resolve(mm.group(1)))
+    targets.discard(m); targets.discard('')
+    # a module using its own children is fine; drop child edges
+    edges[m] = {t for t in targets if not t.startswith(m + '::')}
+def sccs(nodes, adj):
+    index = {}; low = {}; st = []; on = set(); out = []; c = [0]
+    sys.setrecursionlimit(10000)
+    def visit(v):
+        index[v] = low[v] = c[0]; c[0] += 1; st.append(v); on.add(v)
+        for w in adj.get(v, ()):
+            if w not in index: visit(w); low[v] = min(low[v], low[w])
+            elif w in on: low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = st.pop(); on.discard(w); comp.append(w)
+                if w == v: break
+            if len(comp) > 1: out.append(sorted(comp))
+    for v in nodes:
+        if v not in index: visit(v)
+    return out
+top = lambda m: m.split('::')[0]
+tadj = {}
+for m, ts in edges.items():
+    for t in ts:
+        if top(t) != top(m): tadj.setdefault(top(m), set()).add(top(t))
+print("files:", len(mods))
+fc = sccs(list(mods), edges)
+print("file-level cycles:", len(fc))
+for c in fc: print("  ", " <-> ".join(c))
+tc = sccs(sorted({top(m) for m in mods}), tadj)
+print("folder-level cycles:", len(tc))
+for c in tc: print("  ", " <-> ".join(c))
+if '--edges' in sys.argv:
+    for a in sorted(tadj): print(a, '->', ', '.join(sorted(tadj[a])))
+LAYERS = [
+    ['error', 'text'],
+    ['numeric'],
+    ['material', 'support', 'laminate', 'element', 'budget', 'dynamics'],
+    ['model', 'analytical'],
+    ['control'],
+    ['analysis'],
+    ['case'],
+    ['runs'],
+    ['study'],
+    ['report'],
+    ['cli', 'main', ''],
+]
+level = {n: i for i, names in enumerate(LAYERS) for n in names}
+upward = [(a, b) for a in tadj for b in tadj[a] if level.get(b, -1) > level.get(a, 99)]
+print("upward imports (folder level):", len(upward))
+for a, b in sorted(upward): print("  ", a, "->", b)
+unknown = sorted({top(m) for m in mods} - set(level))
+if unknown: print("modules not in a layer:", unknown)
+sys.exit(1 if fc or tc or upward or unknown else 0)

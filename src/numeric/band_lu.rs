@@ -17,6 +17,52 @@
 //! Cost: `factor` `O(n kl (kl + ku))`, `solve_in_place` `O(n (2 kl + ku))`; storage
 //! `n (2 kl + ku + 1)` numbers.
 
+/// Why a band LU failed; its message is the one the errors of the analyses carry.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BandLuError {
+    /// A matrix entry is NaN or infinite (the dense and entry-wise constructors, which
+    /// only the tests use; the model's band is checked before it is factored).
+    #[cfg(test)]
+    #[error("non-finite matrix entry ({row}, {column}) = {value}")]
+    NonFiniteEntry {
+        /// Row index.
+        row: usize,
+        /// Column index.
+        column: usize,
+        /// The entry.
+        value: f64,
+    },
+    /// The matrix is not square (the dense constructor of the tests).
+    #[cfg(test)]
+    #[error("matrix is not square ({rows} × {columns})")]
+    NotSquare {
+        /// Rows.
+        rows: usize,
+        /// Columns.
+        columns: usize,
+    },
+    /// A pivot column is exactly zero: the matrix is singular.
+    #[error("exactly zero pivot in column {column}: matrix is singular")]
+    ZeroPivot {
+        /// The column.
+        column: usize,
+    },
+    /// The factors overflowed.
+    #[error("non-finite factor entry (column {column}): overflow")]
+    Overflow {
+        /// The first column with a non-finite entry.
+        column: usize,
+    },
+    /// A right-hand side of the wrong length.
+    #[error("right-hand side has {entries} entries, matrix order is {order}")]
+    RightHandSide {
+        /// Its length.
+        entries: usize,
+        /// The matrix order.
+        order: usize,
+    },
+}
+
 /// The LU factors of a band matrix, `P A = L U`.
 #[derive(Debug, Clone)]
 pub struct BandLu {
@@ -42,7 +88,7 @@ impl BandLu {
         kl: usize,
         ku: usize,
         mut entry: impl FnMut(usize, usize) -> f64,
-    ) -> Result<BandLu, String> {
+    ) -> Result<BandLu, BandLuError> {
         let kv = kl + ku;
         let ldab = 2 * kl + ku + 1;
         let mut ab = vec![0.0; n * ldab];
@@ -50,7 +96,11 @@ impl BandLu {
             for i in j.saturating_sub(ku)..=(j + kl).min(n.saturating_sub(1)) {
                 let v = entry(i, j);
                 if !v.is_finite() {
-                    return Err(format!("non-finite matrix entry ({i}, {j}) = {v}"));
+                    return Err(BandLuError::NonFiniteEntry {
+                        row: i,
+                        column: j,
+                        value: v,
+                    });
                 }
                 ab[j * ldab + kv + i - j] = v;
             }
@@ -71,7 +121,10 @@ impl BandLu {
     /// Factors another matrix of the same order and band widths into this factorisation's
     /// storage (no allocation); on error the factorisation is left unusable until the next
     /// successful `refactor`.
-    pub fn refactor(&mut self, mut entry: impl FnMut(usize, usize) -> f64) -> Result<(), String> {
+    pub fn refactor(
+        &mut self,
+        mut entry: impl FnMut(usize, usize) -> f64,
+    ) -> Result<(), BandLuError> {
         let (n, kl, ku, ldab) = (self.n, self.kl, self.ku, self.ldab);
         let kv = kl + ku;
         self.ab.iter_mut().for_each(|v| *v = 0.0);
@@ -79,7 +132,11 @@ impl BandLu {
             for i in j.saturating_sub(ku)..=(j + kl).min(n.saturating_sub(1)) {
                 let v = entry(i, j);
                 if !v.is_finite() {
-                    return Err(format!("non-finite matrix entry ({i}, {j}) = {v}"));
+                    return Err(BandLuError::NonFiniteEntry {
+                        row: i,
+                        column: j,
+                        value: v,
+                    });
                 }
                 self.ab[j * ldab + kv + i - j] = v;
             }
@@ -100,7 +157,7 @@ impl BandLu {
         kl: usize,
         ku: usize,
         fill: impl FnMut(usize, &mut [f64]),
-    ) -> Result<BandLu, String> {
+    ) -> Result<BandLu, BandLuError> {
         let ldab = 2 * kl + ku + 1;
         let mut lu = BandLu {
             n,
@@ -120,7 +177,7 @@ impl BandLu {
     pub fn refactor_columns(
         &mut self,
         mut fill: impl FnMut(usize, &mut [f64]),
-    ) -> Result<(), String> {
+    ) -> Result<(), BandLuError> {
         for (j, column) in self.ab.chunks_exact_mut(self.ldab).enumerate() {
             fill(j, column);
         }
@@ -129,13 +186,16 @@ impl BandLu {
 
     #[cfg(test)]
     /// Factors a dense matrix, reading only its band (`kl` sub-, `ku` super-diagonals).
-    pub fn from_dense(a: faer::MatRef<'_, f64>, kl: usize, ku: usize) -> Result<BandLu, String> {
+    pub fn from_dense(
+        a: faer::MatRef<'_, f64>,
+        kl: usize,
+        ku: usize,
+    ) -> Result<BandLu, BandLuError> {
         if a.nrows() != a.ncols() {
-            return Err(format!(
-                "matrix is not square ({} × {})",
-                a.nrows(),
-                a.ncols()
-            ));
+            return Err(BandLuError::NotSquare {
+                rows: a.nrows(),
+                columns: a.ncols(),
+            });
         }
         BandLu::factor(a.nrows(), kl, ku, |i, j| a[(i, j)])
     }
@@ -146,7 +206,7 @@ impl BandLu {
         self.n
     }
 
-    fn factor_in_place(&mut self) -> Result<(), String> {
+    fn factor_in_place(&mut self) -> Result<(), BandLuError> {
         let (n, kl, ku, ldab) = (self.n, self.kl, self.ku, self.ldab);
         // kl = ku = 3 (beams, two DOFs per node) with compile-time widths: the loops over
         // the band unroll. The arithmetic is the same in both branches.
@@ -163,22 +223,19 @@ impl BandLu {
         // Non-short-circuiting fold: vectorises, one pass.
         if self.ab.iter().fold(false, |bad, v| bad | !v.is_finite()) {
             let bad = self.ab.iter().position(|v| !v.is_finite()).unwrap_or(0);
-            return Err(format!(
-                "non-finite factor entry (column {}): overflow",
-                bad / ldab
-            ));
+            return Err(BandLuError::Overflow { column: bad / ldab });
         }
         Ok(())
     }
 
     /// Solves `A x = b` in place (`b` ← `x`). Errors if `b` has the wrong length.
-    pub fn solve_in_place(&self, b: &mut [f64]) -> Result<(), String> {
+    pub fn solve_in_place(&self, b: &mut [f64]) -> Result<(), BandLuError> {
         let n = self.n;
         if b.len() != n {
-            return Err(format!(
-                "right-hand side has {} entries, matrix order is {n}",
-                b.len()
-            ));
+            return Err(BandLuError::RightHandSide {
+                entries: b.len(),
+                order: n,
+            });
         }
         if n == 0 {
             return Ok(());
@@ -207,7 +264,7 @@ fn eliminate(
     j: usize,
     km: usize,
     ju: &mut usize,
-) -> Result<usize, String> {
+) -> Result<usize, BandLuError> {
     let base = j * ldab + kv;
     // Pivot: largest |A(j + p, j)|, p = 0..=km.
     let column = &ab[base..=base + km];
@@ -221,9 +278,7 @@ fn eliminate(
     }
     let pivot = column[jp];
     if pivot == 0.0 {
-        return Err(format!(
-            "exactly zero pivot in column {j}: matrix is singular"
-        ));
+        return Err(BandLuError::ZeroPivot { column: j });
     }
     *ju = (*ju).max((j + ku + jp).min(n - 1));
     let ju = *ju;
@@ -260,7 +315,7 @@ fn factor_fixed<const KL: usize, const KU: usize>(
     n: usize,
     ab: &mut [f64],
     ipiv: &mut [usize],
-) -> Result<(), String> {
+) -> Result<(), BandLuError> {
     let (kv, ldab) = (KL + KU, 2 * KL + KU + 1);
     let mut ju = 0usize;
     for (j, pivot_row) in ipiv.iter_mut().enumerate() {
@@ -608,7 +663,8 @@ mod tests {
         let mut a = Mat::<f64>::identity(6, 6);
         a[(3, 3)] = 0.0;
         let err = BandLu::from_dense(a.as_ref(), 1, 1).unwrap_err();
-        assert!(err.contains("zero pivot"), "{err}");
+        assert_eq!(err, BandLuError::ZeroPivot { column: 3 });
+        assert!(err.to_string().contains("zero pivot"), "{err}");
         // exactly singular after elimination: two equal rows
         let a = Mat::from_fn(4, 4, |i, j| match (i, j) {
             (0, 0) | (0, 1) | (1, 0) | (1, 1) => 1.0,
@@ -619,9 +675,14 @@ mod tests {
         // non-finite input
         let mut a = Mat::<f64>::identity(5, 5);
         a[(2, 1)] = f64::NAN;
-        assert!(BandLu::from_dense(a.as_ref(), 1, 1)
-            .unwrap_err()
-            .contains("non-finite"));
+        assert!(matches!(
+            BandLu::from_dense(a.as_ref(), 1, 1).unwrap_err(),
+            BandLuError::NonFiniteEntry {
+                row: 2,
+                column: 1,
+                ..
+            }
+        ));
         let mut a = Mat::<f64>::identity(5, 5);
         a[(1, 2)] = f64::INFINITY;
         assert!(BandLu::from_dense(a.as_ref(), 1, 1).is_err());
@@ -631,11 +692,26 @@ mod tests {
             (1, 0) => -1.0,
             _ => 1.5e308,
         });
-        assert!(BandLu::from_dense(a.as_ref(), 1, 1).is_err());
+        assert!(matches!(
+            BandLu::from_dense(a.as_ref(), 1, 1).unwrap_err(),
+            BandLuError::Overflow { .. }
+        ));
         // wrong right-hand side length, non-square input
         let lu = BandLu::from_dense(Mat::<f64>::identity(3, 3).as_ref(), 0, 0).unwrap();
-        assert!(lu.solve_in_place(&mut [1.0, 2.0]).is_err());
-        assert!(BandLu::from_dense(Mat::<f64>::zeros(3, 2).as_ref(), 1, 1).is_err());
+        assert_eq!(
+            lu.solve_in_place(&mut [1.0, 2.0]).unwrap_err(),
+            BandLuError::RightHandSide {
+                entries: 2,
+                order: 3
+            }
+        );
+        assert_eq!(
+            BandLu::from_dense(Mat::<f64>::zeros(3, 2).as_ref(), 1, 1).unwrap_err(),
+            BandLuError::NotSquare {
+                rows: 3,
+                columns: 2
+            }
+        );
         // empty matrix
         let lu = BandLu::factor(0, 2, 2, |_, _| 1.0).unwrap();
         lu.solve_in_place(&mut []).unwrap();

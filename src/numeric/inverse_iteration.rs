@@ -6,7 +6,7 @@
 use faer::MatRef;
 
 use crate::error::{Error, Result};
-use crate::numeric::band_lu::BandLu;
+use crate::numeric::band_lu::{BandLu, BandLuError};
 use crate::numeric::dense;
 use crate::numeric::sym_band::SymBand;
 
@@ -419,8 +419,8 @@ impl Solver<'_> {
             };
             match result {
                 Ok(()) => return Ok(()),
-                Err(e) if e.contains("zero pivot") => {
-                    last = e;
+                Err(e @ BandLuError::ZeroPivot { .. }) => {
+                    last = e.to_string();
                     // Move σ off the eigenvalue by 1e-12, 1.6e-11, 2.6e-10 relative: far below
                     // the gaps that inverse iteration needs, far above the few ulps at which
                     // an exactly singular pivot can recur.
@@ -455,9 +455,9 @@ impl Solver<'_> {
             stage: STAGE,
             detail: "no factorisation".into(),
         })?;
-        lu.solve_in_place(work).map_err(|detail| Error::Numerical {
+        lu.solve_in_place(work).map_err(|e| Error::Numerical {
             stage: STAGE,
-            detail,
+            detail: e.to_string(),
         })?;
         if work.iter().any(|v| !v.is_finite()) {
             return Err(Error::Numerical {
@@ -551,9 +551,9 @@ impl Solver<'_> {
         for iteration in 0..MAX_ITERATIONS {
             stats.solves += 1;
             y.copy_from_slice(mx);
-            lu.solve_in_place(y).map_err(|detail| Error::Numerical {
+            lu.solve_in_place(y).map_err(|e| Error::Numerical {
                 stage: STAGE,
-                detail,
+                detail: e.to_string(),
             })?;
             let big = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             if !(big > 0.0 && big.is_finite()) {
@@ -790,7 +790,7 @@ fn factor_shifted(
     k: &[f64],
     m: &[f64],
     s: f64,
-) -> std::result::Result<(), String> {
+) -> std::result::Result<(), BandLuError> {
     let w = b + 1;
     // Column j of the LU storage: rows 0..b fill-in space, kv − d ↦ A(j − d, j) = lower
     // entry (j, j − d), kv + d ↦ A(j + d, j). Entries past the matrix are stored zeros.

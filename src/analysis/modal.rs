@@ -92,9 +92,9 @@ fn modal_of(
             model.mass.as_ref(),
             crate::model::HALF_BANDWIDTH,
         )
-        .map_err(|detail| Error::Numerical {
+        .map_err(|e| Error::Numerical {
             stage: "modal analysis (banded)",
-            detail,
+            detail: e.to_string(),
         })?;
         if lambdas.first().is_some_and(|l| *l <= 0.0) {
             return Err(Error::Numerical {

@@ -96,10 +96,58 @@
 
 use faer::MatRef;
 
+/// Why the banded eigenvalues failed; its message is the one the errors of the analyses
+/// carry.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BandEigenError {
+    /// The matrices' shapes do not match (or the stiffness matrix is not square).
+    #[error("{}", shape_message(*stiffness, *mass))]
+    Shape {
+        /// Rows and columns of the stiffness matrix.
+        stiffness: (usize, usize),
+        /// Rows and columns of the mass matrix.
+        mass: (usize, usize),
+    },
+    /// A Cholesky pivot of the stiffness matrix is not positive.
+    #[error("stiffness matrix is not positive definite (Cholesky pivot {index} is {pivot:e})")]
+    NotPositiveDefinite {
+        /// The pivot's index.
+        index: usize,
+        /// Its value.
+        pivot: f64,
+    },
+    /// The band reduction produced a non-finite entry.
+    #[error("non-finite entries after the band reduction (is the mass matrix finite?)")]
+    NonFinite,
+    /// The tridiagonal QR ran out of iterations.
+    #[error(
+        "tridiagonal QR did not converge ({unconverged} off-diagonal entries left after \
+         {iterations} iterations)"
+    )]
+    NoConvergence {
+        /// Off-diagonal entries left.
+        unconverged: usize,
+        /// Iterations made.
+        iterations: usize,
+    },
+}
+
+fn shape_message(stiffness: (usize, usize), mass: (usize, usize)) -> String {
+    let (n, columns) = stiffness;
+    if columns != n {
+        format!("stiffness matrix is not square ({n} × {columns})")
+    } else {
+        format!(
+            "mass matrix is {} × {}, stiffness matrix is {n} × {n}",
+            mass.0, mass.1
+        )
+    }
+}
+
 /// Generalized eigenvalues λ (ascending) of K x = λ M x for symmetric positive-definite
 /// banded K and M of half-bandwidth `bandwidth` (entries outside the band are ignored).
-/// Errors (as `Err(String)` with a message) if K is not positive definite or the
-/// tridiagonal QR fails.
+/// Errors ([`BandEigenError`]) if K is not positive definite or the tridiagonal QR
+/// fails.
 ///
 /// Only the lower triangle of the band (`j ≤ i ≤ j + bandwidth`) of each matrix is read; a
 /// `bandwidth ≥ n − 1` treats the matrices as dense. Mismatched shapes and non-finite
@@ -111,7 +159,7 @@ pub fn banded_generalized_eigenvalues(
     stiffness: MatRef<'_, f64>,
     mass: MatRef<'_, f64>,
     bandwidth: usize,
-) -> Result<Vec<f64>, String> {
+) -> Result<Vec<f64>, BandEigenError> {
     let n = check_shapes(stiffness, mass)?;
     if n == 0 {
         return Ok(Vec::new());
@@ -126,20 +174,22 @@ pub fn banded_generalized_eigenvalues(
     Ok(lambda)
 }
 
-fn check_shapes(stiffness: MatRef<'_, f64>, mass: MatRef<'_, f64>) -> Result<usize, String> {
+fn check_shapes(
+    stiffness: MatRef<'_, f64>,
+    mass: MatRef<'_, f64>,
+) -> Result<usize, BandEigenError> {
     let n = stiffness.nrows();
     if stiffness.ncols() != n {
-        return Err(format!(
-            "stiffness matrix is not square ({n} × {})",
-            stiffness.ncols()
-        ));
+        return Err(BandEigenError::Shape {
+            stiffness: (n, stiffness.ncols()),
+            mass: (mass.nrows(), mass.ncols()),
+        });
     }
     if mass.nrows() != n || mass.ncols() != n {
-        return Err(format!(
-            "mass matrix is {} × {}, stiffness matrix is {n} × {n}",
-            mass.nrows(),
-            mass.ncols()
-        ));
+        return Err(BandEigenError::Shape {
+            stiffness: (n, n),
+            mass: (mass.nrows(), mass.ncols()),
+        });
     }
     Ok(n)
 }
@@ -223,7 +273,7 @@ impl Tracker for NoTracking {}
 /// of `K[m.., m..]`), rows `i < m` upper triangular (`S(i, i + d)`, top-down: a Cholesky of
 /// the Schur complement, never reaching a column `≥ m`). Returns `s[i (b + 1) + d]` =
 /// `S(i, i − d)` for `i ≥ m` and `S(i, i + d)` for `i < m`.
-fn split_cholesky(k: MatRef<'_, f64>, b: usize, m: usize) -> Result<Vec<f64>, String> {
+fn split_cholesky(k: MatRef<'_, f64>, b: usize, m: usize) -> Result<Vec<f64>, BandEigenError> {
     let n = k.nrows();
     let w = b + 1;
     let mut s = vec![0.0; n * w];
@@ -231,9 +281,7 @@ fn split_cholesky(k: MatRef<'_, f64>, b: usize, m: usize) -> Result<Vec<f64>, St
         if pivot.is_finite() && pivot > 0.0 {
             Ok(pivot.sqrt())
         } else {
-            Err(format!(
-                "stiffness matrix is not positive definite (Cholesky pivot {i} is {pivot:e})"
-            ))
+            Err(BandEigenError::NotPositiveDefinite { index: i, pivot })
         }
     };
     // lower rows, bottom-up; S(r, i) for r ≥ m sits at s[r w + (r − i)]
@@ -451,7 +499,7 @@ pub(crate) fn reduce_to_standard<T: Tracker>(
     mass: MatRef<'_, f64>,
     b: usize,
     tracker: &mut T,
-) -> Result<BulgeBand, String> {
+) -> Result<BulgeBand, BandEigenError> {
     let n = stiffness.nrows();
     let w = b + 1;
     let m = n / 2;
@@ -497,11 +545,9 @@ pub(crate) fn tridiagonalize<T: Tracker>(band: &mut BulgeBand, tracker: &mut T) 
 
 /// Step 3: eigenvalues of the symmetric tridiagonal matrix by the root-free QL/QR
 /// algorithm of Pal, Walker and Kahan (LAPACK DSTERF), ascending.
-fn tridiagonal_eigenvalues(diag: &[f64], sub: &[f64]) -> Result<Vec<f64>, String> {
+fn tridiagonal_eigenvalues(diag: &[f64], sub: &[f64]) -> Result<Vec<f64>, BandEigenError> {
     if diag.iter().chain(sub).any(|v| !v.is_finite()) {
-        return Err(
-            "non-finite entries after the band reduction (is the mass matrix finite?)".into(),
-        );
+        return Err(BandEigenError::NonFinite);
     }
     let mut d = diag.to_vec();
     let mut e = sub[..diag.len().saturating_sub(1)].to_vec();
@@ -539,7 +585,7 @@ fn eigenvalues_2x2(a: f64, b: f64, c: f64) -> (f64, f64) {
 /// Compared with faer's implicit QR (a `hypot` and two divisions per Givens rotation) it is
 /// about 4 times faster for eigenvalues only (n = 2000, see the tests); eigenvalues agree
 /// to a few `ε ‖T‖`.
-fn sterf(d: &mut [f64], e: &mut [f64]) -> Result<(), String> {
+fn sterf(d: &mut [f64], e: &mut [f64]) -> Result<(), BandEigenError> {
     let n = d.len();
     if n <= 1 {
         return Ok(());
@@ -742,10 +788,10 @@ fn sterf(d: &mut [f64], e: &mut [f64]) -> Result<(), String> {
         }
         if jtot >= nmaxit {
             let unconverged = e.iter().filter(|v| **v != 0.0).count();
-            return Err(format!(
-                "tridiagonal QR did not converge ({unconverged} off-diagonal entries left \
-                 after {nmaxit} iterations)"
-            ));
+            return Err(BandEigenError::NoConvergence {
+                unconverged,
+                iterations: nmaxit,
+            });
         }
     }
     d.sort_by(f64::total_cmp);

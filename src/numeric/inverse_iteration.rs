@@ -82,9 +82,9 @@ pub(crate) fn band_projections(
 ) -> Result<(ModalProjections, Stats)> {
     let n = stiffness.nrows();
     let lambdas = crate::numeric::band_eigen::banded_generalized_eigenvalues(stiffness, mass, b)
-        .map_err(|detail| Error::Numerical {
+        .map_err(|e| Error::Numerical {
             stage: STAGE,
-            detail,
+            detail: e.to_string(),
         })?;
     let sparse = sparse_rows(rows);
     let rows = sparse.as_slice();

@@ -476,7 +476,11 @@ fn errors() {
         let mut k = random_spd_band(10, 2, &mut rng);
         k[(bad, bad)] = -1.0;
         let err = banded_generalized_eigenvalues(k.as_ref(), m.as_ref(), 2).unwrap_err();
-        assert!(err.contains("not positive definite"), "{err}");
+        assert!(
+            matches!(err, BandEigenError::NotPositiveDefinite { .. }),
+            "{err}"
+        );
+        assert!(err.to_string().contains("not positive definite"), "{err}");
     }
     // singular K
     let k = Mat::<f64>::zeros(10, 10);
@@ -484,12 +488,20 @@ fn errors() {
     // shapes
     let k = random_spd_band(10, 2, &mut rng);
     let rect = Mat::<f64>::zeros(10, 9);
-    assert!(banded_generalized_eigenvalues(rect.as_ref(), m.as_ref(), 2).is_err());
-    assert!(banded_generalized_eigenvalues(k.as_ref(), rect.as_ref(), 2).is_err());
+    let err = banded_generalized_eigenvalues(rect.as_ref(), m.as_ref(), 2).unwrap_err();
+    assert_eq!(err.to_string(), "stiffness matrix is not square (10 × 9)");
+    let err = banded_generalized_eigenvalues(k.as_ref(), rect.as_ref(), 2).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "mass matrix is 10 × 9, stiffness matrix is 10 × 10"
+    );
     // non-finite mass
     let mut mn = m.clone();
     mn[(3, 3)] = f64::NAN;
-    assert!(banded_generalized_eigenvalues(k.as_ref(), mn.as_ref(), 2).is_err());
+    assert_eq!(
+        banded_generalized_eigenvalues(k.as_ref(), mn.as_ref(), 2).unwrap_err(),
+        BandEigenError::NonFinite
+    );
 }
 
 /// `cargo test --release -- --ignored --nocapture timing`

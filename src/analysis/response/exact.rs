@@ -2,9 +2,8 @@
 //! closed-loop eigen-decomposition, the certified peak voltage and settling time with
 //! their accuracy checks, and the sampled histories.
 
-use faer::{c64, Mat};
-
-use super::history::{check_history, HistorySample, HistorySink, TimeHistory};
+use super::exact_history::exact_history;
+use super::history::{check_history, HistorySink, TimeHistory};
 use super::plant::{default_horizon, first_period, Plant};
 use super::simulation::{
     Method, Settling, Simulation, ACCURACY_LIMIT, DEFAULT_POINTS_PER_PERIOD,
@@ -28,7 +27,7 @@ pub(crate) struct ExactResponse {
     /// searched on, once computed.
     peaks: std::cell::RefCell<Option<(f64, Vec<Peak>)>>,
     pub(crate) coordinates: Coordinates,
-    tip_deflection: ExponentialSum,
+    pub(super) tip_deflection: ExponentialSum,
     /// The (first channel's) applied voltage.
     pub(crate) voltage: ExponentialSum,
     /// Every channel's voltage when there are several (empty for one channel).
@@ -396,7 +395,7 @@ pub fn peak_voltage(
 /// Number of output intervals of `[0, end]` at `step`: the history's times are `i·step`
 /// for `i = 0 ..= intervals`, the grid points up to `end` (one time grid, equally spaced;
 /// `end` itself is a sample only when it is a grid point, to a relative 1e-9 of a step).
-fn output_intervals(end: f64, step: f64) -> f64 {
+pub(super) fn output_intervals(end: f64, step: f64) -> f64 {
     (end / step + 1e-9).floor()
 }
 
@@ -524,251 +523,3 @@ fn settling_status(
         Settling::NotWithinHorizon
     }
 }
-
-/// Samples every history of the exact response on the output times: linear outputs from
-/// their exponential sums (all share the exponents, advanced by the recurrence
-/// `e^{λ(t+Δt)} = e^{λt} e^{λΔt}` and re-seeded every 256 steps), `F = ½‖z‖²` from the
-/// state, `dF/dt = −G J1² (D·Δ′)(r·Δ′)` (summed over the channels when there are
-/// several; the voltage is then the first channel's).
-fn exact_history(
-    model: &Model,
-    plant: &Plant,
-    response: &ExactResponse,
-    end: f64,
-    step: f64,
-    sink: &mut dyn HistorySink,
-) -> Result<()> {
-    let closed = &response.closed;
-    let c = &response.coordinates;
-    let modes = &plant.modes;
-    // Outputs in a fixed order: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
-    let mut rows = vec![
-        closed.displacement_output(&modes.tip_rotation),
-        closed.rate_output(&modes.actuator),
-        closed.rate_output(&modes.feedback(closed.law)),
-    ];
-    for charge in &modes.sensor_charges {
-        rows.push(closed.displacement_output(charge));
-        rows.push(closed.rate_output(charge));
-    }
-    // Several channels: every other channel's D_j·Δ′ and r_j·Δ′ for dF/dt, after the rest,
-    // then the other channels' (charge, current) per sensor.
-    for c in closed.channels.iter().skip(1) {
-        rows.push(closed.rate_output(&c.modal_actuator));
-        rows.push(closed.rate_output(&c.modal_feedback));
-    }
-    let other_sensors: Vec<(&Vec<f64>, f64)> = if closed.channels.is_empty() {
-        Vec::new()
-    } else {
-        modes
-            .other_channels
-            .iter()
-            .zip(model.channels.iter().skip(1))
-            .flat_map(|(m, c)| m.sensor_charges.iter().zip(c.sensor_capacitances.clone()))
-            .collect()
-    };
-    for (charge, _) in &other_sensors {
-        rows.push(closed.displacement_output(charge));
-        rows.push(closed.rate_output(charge));
-    }
-    let row_refs: Vec<&[f64]> = rows.iter().map(|r| r.as_slice()).collect();
-    let mut computed = closed.outputs(&row_refs, c).into_iter();
-    let mut outputs = vec![response.tip_deflection.clone()];
-    outputs.push(computed.next().expect("tip rotation"));
-    outputs.push(response.voltage.clone());
-    outputs.extend(computed);
-    // Several channels: every channel's voltage, last.
-    let channel_voltages_at = outputs.len();
-    if !closed.channels.is_empty() {
-        outputs.extend(response.voltages().into_iter().cloned());
-    }
-    let rates = outputs[0].rates.clone();
-    // The state's residue vectors rₖ (×2 for a conjugate pair) as the columns of R, so that
-    // z(t) = Re R e(t), e(t) = (e^{λₖt})ₖ: a chunk of samples at once is one product R E.
-    let size = 2 * closed.modes_count();
-    let reps = rates.len();
-    let state_bytes = (size * reps * std::mem::size_of::<c64>()) as f64;
-    if state_bytes > MAX_STATE_BYTES {
-        return Err(Error::invalid(
-            "simulation",
-            format!(
-                "the energy history F(t) of {} modes needs the {size} × {reps} closed-loop \
-                 state modes ({}): above {}; refine less, or run without the history \
-                 (--json summary)",
-                closed.modes_count(),
-                crate::budget::bytes_text(state_bytes),
-                crate::budget::bytes_text(MAX_STATE_BYTES)
-            ),
-        ));
-    }
-    let state_modes = closed.state_modes(c);
-    // Re z = Re R Re e − Im R Im e: two real products instead of one complex one.
-    let residues_re = Mat::<f64>::from_fn(size, reps, |i, k| state_modes[k][i].re);
-    let residues_im = Mat::<f64>::from_fn(size, reps, |i, k| -state_modes[k][i].im);
-    drop(state_modes);
-    let j1 = closed.actuation_coefficient;
-    let damping = closed
-        .channels
-        .first()
-        .map_or(closed.gain * j1 * j1, |c| c.damping());
-    // (g_j, index of D_j·Δ′) of the other channels, whose r_j·Δ′ follows.
-    let sensors = model.sensor_capacitances.len();
-    let others: Vec<(f64, usize)> = closed
-        .channels
-        .iter()
-        .skip(1)
-        .enumerate()
-        .map(|(i, c)| (c.damping(), 5 + 2 * sensors + 2 * i))
-        .collect();
-    let other_sensors_at = 5 + 2 * sensors + 2 * others.len();
-    // Behind an amplifier filter the applied voltage is not −G J1 (r·Δ′): the power is
-    // Σ_j J1_j V_j (D_j·Δ′) with the filters' outputs V_j.
-    let filtered = closed.amplifier.is_some();
-    let other_coefficients: Vec<f64> = closed
-        .channels
-        .iter()
-        .skip(1)
-        .map(|c| c.actuation_coefficient)
-        .collect();
-    let all_sensors = sensors + other_sensors.len();
-    let mut sensor_voltages = vec![0.0; all_sensors];
-    let mut sensor_currents = vec![0.0; all_sensors];
-    let mut channel_voltages = vec![0.0; outputs.len() - channel_voltages_at];
-    let mut exps: Vec<c64> = Vec::new();
-    // Times i·step on the output grid up to `end`; the gap is the uniform step of the
-    // recurrence.
-    let intervals = output_intervals(end, step) as usize;
-    let uniform_step = if intervals >= 1 { step } else { 0.0 };
-    let factors: Vec<c64> = rates.iter().map(|l| (l * uniform_step).exp()).collect();
-    let mut previous: Option<f64> = None;
-    let mut n = 0usize;
-    let mut times: Vec<f64> = Vec::with_capacity(HISTORY_CHUNK);
-    let mut values: Vec<Vec<f64>> = Vec::with_capacity(HISTORY_CHUNK);
-    let mut chunk = Mat::<c64>::zeros(reps, HISTORY_CHUNK);
-    // F = ½ ‖Re R e‖² of every column of a chunk, the columns split over rayon's threads.
-    let energies = |chunk: &Mat<c64>, columns: usize| -> Vec<f64> {
-        use rayon::prelude::*;
-        let block = columns.div_ceil(2 * rayon::current_num_threads()).max(1);
-        (0..columns)
-            .step_by(block)
-            .collect::<Vec<usize>>()
-            .into_par_iter()
-            .flat_map_iter(|first| {
-                let width = block.min(columns - first);
-                let part = chunk.subcols(first, width);
-                let (re, im) = (
-                    Mat::<f64>::from_fn(reps, width, |k, s| part[(k, s)].re),
-                    Mat::<f64>::from_fn(reps, width, |k, s| part[(k, s)].im),
-                );
-                let mut z = Mat::<f64>::zeros(size, width);
-                let product = |z: &mut Mat<f64>, a: &Mat<f64>, b: &Mat<f64>, accum| {
-                    faer::linalg::matmul::matmul(
-                        z.as_mut(),
-                        accum,
-                        a.as_ref(),
-                        b.as_ref(),
-                        1.0,
-                        faer::Par::Seq,
-                    )
-                };
-                product(&mut z, &residues_re, &re, faer::Accum::Replace);
-                product(&mut z, &residues_im, &im, faer::Accum::Add);
-                (0..width)
-                    .map(|s| 0.5 * (0..size).map(|i| z[(i, s)].powi(2)).sum::<f64>())
-                    .collect::<Vec<f64>>()
-            })
-            .collect()
-    };
-    let mut flush =
-        |times: &mut Vec<f64>, values: &mut Vec<Vec<f64>>, chunk: &Mat<c64>| -> Result<()> {
-            let columns = times.len();
-            let energy_of = energies(chunk, columns);
-            for (s, (t, values)) in times.iter().zip(values.iter()).enumerate() {
-                let energy = energy_of[s];
-                // Outputs: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
-                for (k, capacitance) in model.sensor_capacitances.iter().enumerate() {
-                    sensor_voltages[k] = values[5 + 2 * k] / capacitance;
-                    sensor_currents[k] = values[6 + 2 * k];
-                }
-                for (k, (_, capacitance)) in other_sensors.iter().enumerate() {
-                    let at = other_sensors_at + 2 * k;
-                    sensor_voltages[sensors + k] = values[at] / capacitance;
-                    sensor_currents[sensors + k] = values[at + 1];
-                }
-                channel_voltages.copy_from_slice(&values[channel_voltages_at..]);
-                let energy_rate = if filtered {
-                    j1 * values[2] * values[3]
-                        + others
-                            .iter()
-                            .zip(&other_coefficients)
-                            .enumerate()
-                            .map(|(j, ((_, i), j1_j))| j1_j * channel_voltages[j + 1] * values[*i])
-                            .sum::<f64>()
-                } else {
-                    -damping * values[3] * values[4]
-                        - others
-                            .iter()
-                            .map(|(g, i)| g * values[*i] * values[i + 1])
-                            .sum::<f64>()
-                };
-                sink.record(&HistorySample {
-                    time: *t,
-                    tip_deflection: values[0],
-                    tip_rotation: values[1],
-                    voltage: values[2],
-                    energy,
-                    energy_rate,
-                    sensor_voltages: &sensor_voltages,
-                    sensor_currents: &sensor_currents,
-                    channel_voltages: &channel_voltages,
-                })?;
-            }
-            times.clear();
-            values.clear();
-            Ok(())
-        };
-    for i in 0..=intervals {
-        let t = i as f64 * step;
-        let uniform =
-            previous.is_some_and(|p| n % 256 != 0 && (t - p - uniform_step).abs() < 1e-9 * t);
-        if uniform {
-            for (e, f) in exps.iter_mut().zip(&factors) {
-                *e *= f;
-            }
-        } else {
-            exps = rates.iter().map(|l| (l * t).exp()).collect();
-        }
-        let column = times.len();
-        for (k, e) in exps.iter().enumerate() {
-            chunk[(k, column)] = *e;
-        }
-        values.push(
-            outputs
-                .iter()
-                .map(|y| {
-                    y.amplitudes
-                        .iter()
-                        .zip(&exps)
-                        .map(|(a, e)| (a * e).re)
-                        .sum()
-                })
-                .collect(),
-        );
-        times.push(t);
-        if times.len() == HISTORY_CHUNK {
-            flush(&mut times, &mut values, &chunk)?;
-        }
-        previous = Some(t);
-        n += 1;
-    }
-    if !times.is_empty() {
-        flush(&mut times, &mut values, &chunk)?;
-    }
-    Ok(())
-}
-
-/// Samples per product `R E` of [`exact_history`].
-const HISTORY_CHUNK: usize = 256;
-
-/// The largest matrix of closed-loop state modes [`exact_history`] holds for `F(t)` (B).
-const MAX_STATE_BYTES: f64 = 2.0 * 1024.0 * 1024.0 * 1024.0;

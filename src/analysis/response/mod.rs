@@ -11,6 +11,7 @@
 
 pub mod calibration;
 mod exact;
+mod exact_history;
 mod history;
 mod newmark;
 mod plant;

@@ -249,131 +249,25 @@ pub fn build(
     };
     let amp_states = m * order;
     let size = 2 * n + amp_states;
-    let tip_load_input = m;
-    let mut a =
-        crate::analysis::closed_loop::plant_state_block(size, &plant.omegas, &plant.damping_ratios);
-    let mut b = Mat::<f64>::zeros(size, m + 1);
-    for k in 0..n {
-        b[(n + k, tip_load_input)] = plant.tip_deflection[k];
-    }
-    // Each channel's row of the voltage at its actuator, and where its commanded voltage
-    // enters.
-    let mut applied = vec![vec![0.0; size]; m];
-    for (j, channel) in channels.iter().enumerate() {
-        if order == 0 {
-            for k in 0..n {
-                b[(n + k, j)] = channel.j1 * channel.actuator[k];
-            }
-        } else {
-            let first = 2 * n + j * order;
-            for k in 0..n {
-                a[(n + k, first)] = channel.j1 * channel.actuator[k];
-            }
-            applied[j][first] = 1.0;
-            if order == 1 {
-                a[(first, first)] = -cutoff;
-                b[(first, j)] = cutoff;
-            } else {
-                a[(first, first + 1)] = cutoff;
-                a[(first + 1, first)] = -cutoff;
-                a[(first + 1, first + 1)] = -std::f64::consts::SQRT_2 * cutoff;
-                b[(first + 1, j)] = cutoff;
-            }
-        }
-    }
-
-    // Outputs.
-    let displacement_row = |projection: &[f64]| {
-        let mut row = vec![0.0; size];
-        for k in 0..n {
-            row[k] = projection[k] / plant.omegas[k];
-        }
-        row
-    };
-    let mut outputs: Vec<String> = vec!["tip_deflection".into(), "tip_rotation".into()];
-    let mut c_rows = vec![
-        displacement_row(&plant.tip_deflection),
-        displacement_row(&plant.tip_rotation),
-    ];
-    for (j, channel) in channels.iter().enumerate() {
-        for (k, charge) in channel.sensor_charges.iter().enumerate() {
-            let row = displacement_row(charge);
-            let capacitance = channel.capacitances[k];
-            outputs.push(format!("sensor{}_charge{}", k + 1, suffix(j)));
-            outputs.push(format!("sensor{}_voltage{}", k + 1, suffix(j)));
-            let voltage: Vec<f64> = row.iter().map(|c| c / capacitance).collect();
-            c_rows.push(row);
-            c_rows.push(voltage);
-        }
-    }
-    let feedback: Vec<Option<Vec<f64>>> = channels
-        .iter()
-        .enumerate()
-        .map(|(j, channel)| {
-            channel.feedback.as_ref().map(|s| {
-                let mut row = vec![0.0; size];
-                for k in 0..n {
-                    row[n + k] = channel.j1 * s[k];
-                }
-                outputs.push(format!("feedback_rate{}", suffix(j)));
-                c_rows.push(row.clone());
-                row
-            })
-        })
-        .collect();
-    let voltage_outputs: Vec<usize> = (0..m)
-        .map(|j| {
-            outputs.push(format!("voltage{}", suffix(j)));
-            c_rows.push(std::mem::take(&mut applied[j]));
-            c_rows.len() - 1
-        })
-        .collect();
-    let mut d = vec![vec![0.0; m + 1]; c_rows.len()];
-    if order == 0 {
-        for (j, row) in voltage_outputs.iter().enumerate() {
-            d[*row][j] = 1.0;
-        }
-    }
-
-    // Close the loop: V_j = −G_j y_j + v_j on every channel.
-    let mut channel_gains = Vec::new();
-    if let Some(g) = gain {
-        for (j, channel) in channels.iter().enumerate() {
-            let g_j = g * channel.gain_ratio;
-            if several {
-                channel_gains.push(g_j);
-            }
-            let Some(y) = &feedback[j] else { continue };
-            for i in 0..size {
-                let bi = b[(i, j)];
-                if bi != 0.0 {
-                    for l in 0..size {
-                        a[(i, l)] -= g_j * bi * y[l];
-                    }
-                }
-            }
-            if order == 0 {
-                for l in 0..size {
-                    c_rows[voltage_outputs[j]][l] -= g_j * y[l];
-                }
-            }
-        }
-    }
-
+    let (mut a, b, applied) = input_matrices(plant, &channels, size, order, cutoff);
+    let OutputRows {
+        names: outputs,
+        rows: mut c_rows,
+        feedback,
+        voltage_outputs,
+        d,
+    } = output_rows(plant, &channels, size, applied, order, &suffix);
+    let channel_gains = close_loop(
+        &channels,
+        gain,
+        several,
+        (&mut a, &b, order),
+        &feedback,
+        (&mut c_rows, &voltage_outputs),
+    );
     let mut x0 = plant.initial_state(ratio, model.length);
     x0.resize(size, 0.0);
-    let mut states: Vec<String> = (1..=n)
-        .map(|k| format!("mode{k}_displacement"))
-        .chain((1..=n).map(|k| format!("mode{k}_velocity")))
-        .collect();
-    for j in 0..m {
-        if order >= 1 {
-            states.push(format!("amplifier_voltage{}", suffix(j)));
-        }
-        if order >= 2 {
-            states.push(format!("amplifier_rate{}", suffix(j)));
-        }
-    }
+    let states = state_names(n, m, order, &suffix);
     let c = Mat::<f64>::from_fn(c_rows.len(), size, |i, j| c_rows[i][j]);
     let (a, b, c, x0, states) = match coordinates {
         Coordinates::Modal => (a, b, c, x0, states),
@@ -438,6 +332,191 @@ pub fn build(
         });
     }
     Ok(system)
+}
+
+/// The plant's `A` (with every channel's filter states) and the inputs `B` (a voltage per
+/// channel, then the tip load), and each channel's row of its applied voltage behind a
+/// filter.
+fn input_matrices(
+    plant: &PlantModes,
+    channels: &[ExportChannel],
+    size: usize,
+    order: usize,
+    cutoff: f64,
+) -> (Mat<f64>, Mat<f64>, Vec<Vec<f64>>) {
+    let n = plant.len();
+    let m = channels.len();
+    let tip_load_input = m;
+    let mut a =
+        crate::analysis::closed_loop::plant_state_block(size, &plant.omegas, &plant.damping_ratios);
+    let mut b = Mat::<f64>::zeros(size, m + 1);
+    for k in 0..n {
+        b[(n + k, tip_load_input)] = plant.tip_deflection[k];
+    }
+    // Each channel's row of the voltage at its actuator, and where its commanded voltage
+    // enters.
+    let mut applied = vec![vec![0.0; size]; m];
+    for (j, channel) in channels.iter().enumerate() {
+        if order == 0 {
+            for k in 0..n {
+                b[(n + k, j)] = channel.j1 * channel.actuator[k];
+            }
+        } else {
+            let first = 2 * n + j * order;
+            for k in 0..n {
+                a[(n + k, first)] = channel.j1 * channel.actuator[k];
+            }
+            applied[j][first] = 1.0;
+            if order == 1 {
+                a[(first, first)] = -cutoff;
+                b[(first, j)] = cutoff;
+            } else {
+                a[(first, first + 1)] = cutoff;
+                a[(first + 1, first)] = -cutoff;
+                a[(first + 1, first + 1)] = -std::f64::consts::SQRT_2 * cutoff;
+                b[(first + 1, j)] = cutoff;
+            }
+        }
+    }
+
+    (a, b, applied)
+}
+
+/// The output rows `C` and `D`, their names, each channel's feedback row and the index of
+/// its voltage output.
+struct OutputRows {
+    names: Vec<String>,
+    rows: Vec<Vec<f64>>,
+    feedback: Vec<Option<Vec<f64>>>,
+    voltage_outputs: Vec<usize>,
+    d: Vec<Vec<f64>>,
+}
+
+fn output_rows(
+    plant: &PlantModes,
+    channels: &[ExportChannel],
+    size: usize,
+    mut applied: Vec<Vec<f64>>,
+    order: usize,
+    suffix: &dyn Fn(usize) -> String,
+) -> OutputRows {
+    let n = plant.len();
+    let m = channels.len();
+    let displacement_row = |projection: &[f64]| {
+        let mut row = vec![0.0; size];
+        for k in 0..n {
+            row[k] = projection[k] / plant.omegas[k];
+        }
+        row
+    };
+    let mut outputs: Vec<String> = vec!["tip_deflection".into(), "tip_rotation".into()];
+    let mut c_rows = vec![
+        displacement_row(&plant.tip_deflection),
+        displacement_row(&plant.tip_rotation),
+    ];
+    for (j, channel) in channels.iter().enumerate() {
+        for (k, charge) in channel.sensor_charges.iter().enumerate() {
+            let row = displacement_row(charge);
+            let capacitance = channel.capacitances[k];
+            outputs.push(format!("sensor{}_charge{}", k + 1, suffix(j)));
+            outputs.push(format!("sensor{}_voltage{}", k + 1, suffix(j)));
+            let voltage: Vec<f64> = row.iter().map(|c| c / capacitance).collect();
+            c_rows.push(row);
+            c_rows.push(voltage);
+        }
+    }
+    let feedback: Vec<Option<Vec<f64>>> = channels
+        .iter()
+        .enumerate()
+        .map(|(j, channel)| {
+            channel.feedback.as_ref().map(|s| {
+                let mut row = vec![0.0; size];
+                for k in 0..n {
+                    row[n + k] = channel.j1 * s[k];
+                }
+                outputs.push(format!("feedback_rate{}", suffix(j)));
+                c_rows.push(row.clone());
+                row
+            })
+        })
+        .collect();
+    let voltage_outputs: Vec<usize> = (0..m)
+        .map(|j| {
+            outputs.push(format!("voltage{}", suffix(j)));
+            c_rows.push(std::mem::take(&mut applied[j]));
+            c_rows.len() - 1
+        })
+        .collect();
+    let mut d = vec![vec![0.0; m + 1]; c_rows.len()];
+    if order == 0 {
+        for (j, row) in voltage_outputs.iter().enumerate() {
+            d[*row][j] = 1.0;
+        }
+    }
+
+    OutputRows {
+        names: outputs,
+        rows: c_rows,
+        feedback,
+        voltage_outputs,
+        d,
+    }
+}
+
+/// Closes the loop `V_j = −G_j y_j + v_j` on every channel (`gain = None`: the open loop):
+/// `A ← A − G_j B_j y_j`, and without a filter the voltage output `C_V ← C_V − G_j y_j`.
+/// Returns the channel gains of a loop of several channels (empty for one).
+fn close_loop(
+    channels: &[ExportChannel],
+    gain: Option<f64>,
+    several: bool,
+    (a, b, order): (&mut Mat<f64>, &Mat<f64>, usize),
+    feedback: &[Option<Vec<f64>>],
+    (c_rows, voltage_outputs): (&mut [Vec<f64>], &[usize]),
+) -> Vec<f64> {
+    let size = a.nrows();
+    let mut channel_gains = Vec::new();
+    if let Some(g) = gain {
+        for (j, channel) in channels.iter().enumerate() {
+            let g_j = g * channel.gain_ratio;
+            if several {
+                channel_gains.push(g_j);
+            }
+            let Some(y) = &feedback[j] else { continue };
+            for i in 0..size {
+                let bi = b[(i, j)];
+                if bi != 0.0 {
+                    for l in 0..size {
+                        a[(i, l)] -= g_j * bi * y[l];
+                    }
+                }
+            }
+            if order == 0 {
+                for l in 0..size {
+                    c_rows[voltage_outputs[j]][l] -= g_j * y[l];
+                }
+            }
+        }
+    }
+
+    channel_gains
+}
+
+/// The modal states' names, then the filters' (`amplifier_voltage_j`, `amplifier_rate_j`).
+fn state_names(n: usize, m: usize, order: usize, suffix: &dyn Fn(usize) -> String) -> Vec<String> {
+    let mut states: Vec<String> = (1..=n)
+        .map(|k| format!("mode{k}_displacement"))
+        .chain((1..=n).map(|k| format!("mode{k}_velocity")))
+        .collect();
+    for j in 0..m {
+        if order >= 1 {
+            states.push(format!("amplifier_voltage{}", suffix(j)));
+        }
+        if order >= 2 {
+            states.push(format!("amplifier_rate{}", suffix(j)));
+        }
+    }
+    states
 }
 
 /// The physical-coordinate model `T A T⁻¹, T B, C T⁻¹, T x0` with

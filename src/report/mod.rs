@@ -1,16 +1,17 @@
 //! Presentation of results: text tables, CSV files and atomic file output. No computation
 //! happens here.
 
-pub mod convergence;
 pub mod diagnostic;
 pub mod paper;
-mod paper_markdown;
 pub mod plot;
-pub mod regularised;
 pub mod response;
 pub mod runs;
 pub mod sweep;
 pub mod table;
+
+/// The paper study's Figure 4 against the mesh and its regularisation study, at their
+/// former paths.
+pub use paper::{convergence, regularised};
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -10,6 +10,7 @@ use plotters::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::report::write_atomic;
+use crate::text::three_decimals_tick;
 
 /// One line of a chart.
 #[derive(Debug, Clone, PartialEq)]
@@ -283,8 +284,8 @@ fn draw_chart<DB: DrawingBackend>(
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 15))
         .light_line_style(RGBColor(235, 235, 235))
-        .y_label_formatter(&|v| format_tick(sy.unmap(*v)))
-        .x_label_formatter(&|v| format_tick(sx.unmap(*v)))
+        .y_label_formatter(&|v| three_decimals_tick(sy.unmap(*v)))
+        .x_label_formatter(&|v| three_decimals_tick(sx.unmap(*v)))
         // a log₂ axis: ticks at the doublings only
         .x_labels(if matches!(sx, Scale::Log2 | Scale::Log10) {
             (x.1 - x.0).ceil() as usize + 1
@@ -364,17 +365,4 @@ fn draw_chart<DB: DrawingBackend>(
             .map_err(e)?;
     }
     Ok(())
-}
-
-/// Tick labels: plain for moderate magnitudes, scientific otherwise.
-fn format_tick(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if (1e-2..1e4).contains(&a) {
-        let s = format!("{v:.3}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        format!("{v:.1e}")
-    }
 }

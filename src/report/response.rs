@@ -110,7 +110,7 @@ pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
     let (what, w) = match simulation.reference_position {
         Some(s) => (
             "deflection",
-            format!("W({} L, t)", crate::text::text_number(s)),
+            format!("W({} L, t)", crate::text::four_significant(s)),
         ),
         None => ("tip deflection", "W(L, t)".to_string()),
     };

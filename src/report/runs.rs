@@ -8,15 +8,16 @@ use crate::analysis::state_space::{Coordinates, LoopKind, StateSpace};
 use crate::analysis::statics::{StaticLoad, StaticResult};
 use crate::control::Gain;
 use crate::error::Result;
-use crate::report::table::{num, Table};
+use crate::report::table::Table;
 use crate::report::{csv_number, csv_string, write_atomic};
 use crate::runs::{CaseSummary, Described, Modes, SectionProperties, StabilityRun};
 use crate::support::Support;
+use crate::text::six_significant_fixed;
 
 /// The case line above a table: file, theory, length, mesh, tip mass.
 pub fn describe_case(case: &CaseSummary) -> String {
     let mut tip = match &case.tip_mass {
-        Some(t) => format!("tip mass {} kg", num(t.mass)),
+        Some(t) => format!("tip mass {} kg", six_significant_fixed(t.mass)),
         None => "no tip mass".into(),
     };
     let count = |n: usize, one: &str, many: &str| match n {
@@ -43,8 +44,8 @@ pub fn describe_case(case: &CaseSummary) -> String {
         "{}: {} beam, L = {} m (L/h = {}), {} elements{segments}{supports}, {}",
         case.file,
         case.theory,
-        num(case.length),
-        num(case.aspect_ratio),
+        six_significant_fixed(case.length),
+        six_significant_fixed(case.aspect_ratio),
         case.elements,
         tip
     )
@@ -56,7 +57,7 @@ fn gains_words(gain: f64, calibration: Option<&crate::analysis::response::Calibr
         Some(c) if !c.channel_gain_ratios.is_empty() => {
             format!("G_j = {}", channel_gains(gain, &c.channel_gain_ratios))
         }
-        _ => format!("G = {}", num(gain)),
+        _ => format!("G = {}", six_significant_fixed(gain)),
     }
 }
 
@@ -64,7 +65,7 @@ fn gains_words(gain: f64, calibration: Option<&crate::analysis::response::Calibr
 fn channel_gains(gain: f64, ratios: &[f64]) -> String {
     ratios
         .iter()
-        .map(|r| num(gain * r))
+        .map(|r| six_significant_fixed(gain * r))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -76,19 +77,22 @@ pub fn describe_controller(case: &CaseSummary) -> String {
             "G = {} (channels from x = 0)",
             channel_gains(g, &case.channel_gain_ratios)
         ),
-        Gain::Fixed(g) => format!("G = {}", num(g)),
+        Gain::Fixed(g) => format!("G = {}", six_significant_fixed(g)),
         Gain::Calibrated { voltage_limit } => {
-            format!("G calibrated to {} V peak", num(voltage_limit))
+            format!(
+                "G calibrated to {} V peak",
+                six_significant_fixed(voltage_limit)
+            )
         }
         Gain::CalibratedPerChannel { voltage_limit } => {
             format!(
                 "G_j calibrated to {} V peak on every channel",
-                num(voltage_limit)
+                six_significant_fixed(voltage_limit)
             )
         }
     };
     let clip = match case.saturation {
-        Some(limit) => format!(", clipped at ±{} V", num(limit)),
+        Some(limit) => format!(", clipped at ±{} V", six_significant_fixed(limit)),
         None => String::new(),
     };
     let loop_line = if case.dynamics.is_ideal() {
@@ -107,7 +111,7 @@ pub fn section_text(run: &Described<SectionProperties>) -> String {
     let s = &run.section;
     let mut t = Table::new(describe_case(&run.case), &["property", "value", "unit"]);
     let mut add = |name: &str, value: f64, unit: &str| {
-        t.row(vec![name.into(), num(value), unit.into()]);
+        t.row(vec![name.into(), six_significant_fixed(value), unit.into()]);
     };
     add("thickness h", s.thickness, "m");
     add("width b", s.width, "m");
@@ -131,9 +135,9 @@ pub fn section_text(run: &Described<SectionProperties>) -> String {
             t.row(vec![
                 k.layer.to_string(),
                 k.material.clone(),
-                num(k.centroid),
-                num(k.charge_coefficient),
-                num(*c),
+                six_significant_fixed(k.centroid),
+                six_significant_fixed(k.charge_coefficient),
+                six_significant_fixed(*c),
             ]);
         }
         text.push_str(&t.render());
@@ -164,7 +168,11 @@ fn laminates_text(run: &Described<SectionProperties>) -> String {
     ];
     for (name, value, unit) in rows {
         let mut row = vec![name.to_string()];
-        row.extend(run.laminates.iter().map(|l| num(value(&l.section))));
+        row.extend(
+            run.laminates
+                .iter()
+                .map(|l| six_significant_fixed(value(&l.section))),
+        );
         row.push(unit.into());
         t.row(row);
     }
@@ -182,25 +190,28 @@ fn laminates_text(run: &Described<SectionProperties>) -> String {
 /// `smartbeam static`.
 pub fn static_text(run: &Described<StaticResult>) -> String {
     let what = match &run.load {
-        StaticLoad::TipLoad(p) => format!("tip load P = {} N", num(*p)),
+        StaticLoad::TipLoad(p) => format!("tip load P = {} N", six_significant_fixed(*p)),
         StaticLoad::Voltage(v) if run.channels.len() > 1 => {
-            format!("actuator voltage V = {} V on every channel", num(*v))
+            format!(
+                "actuator voltage V = {} V on every channel",
+                six_significant_fixed(*v)
+            )
         }
-        StaticLoad::Voltage(v) => format!("actuator voltage V = {} V", num(*v)),
+        StaticLoad::Voltage(v) => format!("actuator voltage V = {} V", six_significant_fixed(*v)),
         StaticLoad::ChannelVoltages(v) => format!(
             "actuator voltages {}",
             run.channels
                 .iter()
                 .zip(v)
-                .map(|(c, v)| format!("{} = {} V", c.name, num(*v)))
+                .map(|(c, v)| format!("{} = {} V", c.name, six_significant_fixed(*v)))
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
         StaticLoad::PointLoad { x, force } => {
             format!(
                 "transverse force P = {} N at x = {} m",
-                num(*force),
-                num(*x)
+                six_significant_fixed(*force),
+                six_significant_fixed(*x)
             )
         }
     };
@@ -209,7 +220,7 @@ pub fn static_text(run: &Described<StaticResult>) -> String {
         &["quantity", "value", "unit"],
     );
     let mut add = |name: String, value: f64, unit: &str| {
-        t.row(vec![name, num(value), unit.into()]);
+        t.row(vec![name, six_significant_fixed(value), unit.into()]);
     };
     add("tip deflection W(L)".into(), run.tip_deflection, "m");
     add("tip rotation phi(L)".into(), run.tip_rotation, "rad");
@@ -241,7 +252,11 @@ pub fn static_text(run: &Described<StaticResult>) -> String {
     let mut text = t.render();
     let mut shape = Table::new("\ndeflected shape", &["x (m)", "W (m)", "phi (rad)"]);
     for p in &run.shape {
-        shape.row(vec![num(p.x), num(p.deflection), num(p.rotation)]);
+        shape.row(vec![
+            six_significant_fixed(p.x),
+            six_significant_fixed(p.deflection),
+            six_significant_fixed(p.rotation),
+        ]);
     }
     text.push_str(&shape.render());
     text
@@ -259,7 +274,11 @@ pub fn modal_text(run: &Described<Modes>) -> String {
         .zip(&run.angular_frequencies)
         .enumerate()
     {
-        t.row(vec![(k + 1).to_string(), num(*f), num(*w)]);
+        t.row(vec![
+            (k + 1).to_string(),
+            six_significant_fixed(*f),
+            six_significant_fixed(*w),
+        ]);
     }
     t.render()
 }
@@ -310,10 +329,13 @@ pub fn write_modes(modes: &Modes, dir: &Path) -> Result<()> {
 /// The settling cell of a simulation table.
 fn settling_words(sim: &Simulation) -> String {
     match (sim.settling_time, sim.settling) {
-        (Some(ts), _) => num(ts),
+        (Some(ts), _) => six_significant_fixed(ts),
         (None, Settling::Never) => "never (a mode grows)".into(),
         (None, Settling::Undecided) => "undecided (decay rates below their error bounds)".into(),
-        (None, _) => format!("not settled within {} s", num(sim.horizon)),
+        (None, _) => format!(
+            "not settled within {} s",
+            six_significant_fixed(sim.horizon)
+        ),
     }
 }
 
@@ -332,13 +354,17 @@ pub fn simulation_text(run: &Described<Simulation>) -> String {
     let mut add = |name: &str, value: String, unit: &str| {
         t.row(vec![name.into(), value, unit.into()]);
     };
-    add("gain G", num(sim.gain), "V s/(N m rad)");
-    add("peak |V(t)|", num(sim.peak_voltage), "V");
+    add("gain G", six_significant_fixed(sim.gain), "V s/(N m rad)");
+    add("peak |V(t)|", six_significant_fixed(sim.peak_voltage), "V");
     if let Some(channel) = sim.peak_voltage_channel {
         add("  on channel", channel.to_string(), "");
     }
-    add("  at t", num(sim.peak_voltage_time), "s");
-    add("  searched on [0, T], T", num(sim.peak_window), "s");
+    add("  at t", six_significant_fixed(sim.peak_voltage_time), "s");
+    add(
+        "  searched on [0, T], T",
+        six_significant_fixed(sim.peak_window),
+        "s",
+    );
     for (j, (g, peak)) in sim
         .channel_gains
         .iter()
@@ -347,15 +373,23 @@ pub fn simulation_text(run: &Described<Simulation>) -> String {
     {
         add(
             &format!("channel {}: G_j, peak |V_j|", j + 1),
-            format!("{}, {}", num(*g), num(*peak)),
+            format!(
+                "{}, {}",
+                six_significant_fixed(*g),
+                six_significant_fixed(*peak)
+            ),
             "V s/(N m rad), V",
         );
     }
     let initial = match run.case.initial_position {
-        Some(s) => format!("initial deflection W({} L, 0)", num(s)),
+        Some(s) => format!("initial deflection W({} L, 0)", six_significant_fixed(s)),
         None => "initial tip deflection W(L,0)".into(),
     };
-    add(&initial, num(sim.initial_tip_deflection), "m");
+    add(
+        &initial,
+        six_significant_fixed(sim.initial_tip_deflection),
+        "m",
+    );
     add(
         "2 % settling time",
         settling_words(sim),
@@ -364,15 +398,19 @@ pub fn simulation_text(run: &Described<Simulation>) -> String {
     add("closed loop", s.describe(), "");
     add(
         "largest Re(lambda)",
-        format!("{} ± {}", num(s.max_real_part), num(s.max_real_part_error)),
+        format!(
+            "{} ± {}",
+            six_significant_fixed(s.max_real_part),
+            six_significant_fixed(s.max_real_part_error)
+        ),
         "1/s",
     );
     add(
         "least damped mode",
         format!(
             "{} Hz, zeta = {}",
-            num(s.least_damped.frequency_hz),
-            num(s.least_damped.damping_ratio)
+            six_significant_fixed(s.least_damped.frequency_hz),
+            six_significant_fixed(s.least_damped.damping_ratio)
         ),
         "",
     );
@@ -399,19 +437,19 @@ pub fn stability_text(run: &Described<StabilityRun>) -> String {
                 }
             },
             s.describe(),
-            num(s.max_real_part),
-            num(s.max_real_part_error),
-            num(s.least_stable.frequency_hz)
+            six_significant_fixed(s.max_real_part),
+            six_significant_fixed(s.max_real_part_error),
+            six_significant_fixed(s.least_stable.frequency_hz)
         ),
         &["Re(lambda) (1/s)", "Im(lambda) (rad/s)", "f (Hz)", "zeta"],
     );
     for [re, im] in s.eigenvalues.iter().filter(|l| l[1] >= 0.0) {
         let norm = re.hypot(*im);
         t.row(vec![
-            num(*re),
-            num(*im),
-            num(im / (2.0 * std::f64::consts::PI)),
-            num(-re / norm),
+            six_significant_fixed(*re),
+            six_significant_fixed(*im),
+            six_significant_fixed(im / (2.0 * std::f64::consts::PI)),
+            six_significant_fixed(-re / norm),
         ]);
     }
     t.render()
@@ -421,7 +459,7 @@ pub fn stability_text(run: &Described<StabilityRun>) -> String {
 pub fn state_space_text(run: &Described<StateSpace>) -> String {
     let ss = &run.result;
     let gain = match ss.gain {
-        Some(g) => format!(", G = {}", num(g)),
+        Some(g) => format!(", G = {}", six_significant_fixed(g)),
         None => String::new(),
     };
     let kind = match ss.kind {
@@ -450,7 +488,7 @@ pub fn state_space_text(run: &Described<StateSpace>) -> String {
             .iter()
             .enumerate()
             .map(|(j, name)| match ss.channel_gains.get(j) {
-                Some(g) => format!("{} = {name} (G = {})", j + 1, num(*g)),
+                Some(g) => format!("{} = {name} (G = {})", j + 1, six_significant_fixed(*g)),
                 None => format!("{} = {name}", j + 1),
             })
             .collect();

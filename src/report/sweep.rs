@@ -5,10 +5,10 @@ use std::path::Path;
 use crate::error::Result;
 use crate::report::plot::{write_figure, Chart, Series};
 use crate::report::{csv_number, csv_string, write_atomic};
+use crate::study::sweep::columns::{rows_cells, Cell};
 use crate::study::sweep::{Compare, Outcome, SweepResult};
-use crate::study::sweep_columns::Cell;
 
-pub use crate::study::sweep_columns::sweep_header;
+pub use crate::study::sweep::columns::sweep_header;
 
 /// A cell as written into `sweep.csv`: numbers in shortest round-trip form, nothing where a
 /// value does not exist.
@@ -24,7 +24,7 @@ fn csv_cell(cell: &Cell) -> String {
 
 /// The cells of `sweep.csv`, one row per point (the columns of [`sweep_header`]).
 pub fn sweep_rows(result: &SweepResult) -> Vec<Vec<String>> {
-    crate::study::sweep_columns::rows_cells(result)
+    rows_cells(result)
         .iter()
         .map(|row| row.iter().map(csv_cell).collect())
         .collect()

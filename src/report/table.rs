@@ -69,22 +69,5 @@ impl Table {
     }
 }
 
-/// A number in engineering-friendly notation with 6 significant digits.
-pub fn num(value: f64) -> String {
-    if !value.is_finite() {
-        return format!("{value}");
-    }
-    // (−0, e.g. a damping ratio of a mode the loop leaves undamped, prints as 0.)
-    let value = if value == 0.0 { 0.0 } else { value };
-    let a = value.abs();
-    if a == 0.0 || (1e-3..1e6).contains(&a) {
-        let digits = if a == 0.0 {
-            5
-        } else {
-            (5 - a.log10().floor() as i32).max(0) as usize
-        };
-        format!("{value:.digits$}")
-    } else {
-        format!("{value:.5e}")
-    }
-}
+/// A table cell: 6 significant digits, zeros kept ([`crate::text`]'s `six_significant_fixed`).
+pub use crate::text::six_significant_fixed as num;

@@ -2,6 +2,9 @@
 
 pub mod claims;
 pub mod paper;
+pub mod parallel;
 pub mod regularisations;
 pub mod sweep;
-pub mod sweep_columns;
+
+/// The columns of a sweep (its table), at their former path.
+pub use sweep::columns as sweep_columns;

@@ -23,7 +23,7 @@ use crate::study::claims::{
 use crate::study::regularisations::{
     default_regularisations, ratio_changes, run_regularisation, RegularisedStudy,
 };
-use crate::study::sweep::{run_sweep, Axis, Compare, SweepResult, SweepSpec};
+use crate::study::sweep::{run_sweep, status_of_error, Axis, Compare, SweepResult, SweepSpec};
 
 /// The default meshes of the convergence studies (elements).
 pub const DEFAULT_MESHES: [usize; 5] = [10, 20, 40, 80, 160];
@@ -255,23 +255,84 @@ pub fn run_paper(
     interrupted: &(dyn Fn() -> bool + Sync),
 ) -> Result<PaperStudy> {
     require_tip_mass(base)?;
-    let spec = SweepSpec {
+    let spec = figure4_spec(options.aspect_ratios.clone());
+    let figure4 = run_sweep(base, &spec, None, tick, interrupted)?;
+    let elements = base.beam.elements;
+    let figure4_meshes = figure4_on_meshes(base, options, &spec, &figure4, tick, interrupted)?;
+    let a = options.figure5_aspect_ratio;
+    let figure5 = figure5_runs(base, a, tick)?;
+    let (mesh_study, mesh_failures) = mesh_study(base, options, &figure5, tick, interrupted)?;
+    let frequencies = frequency_check(base, options)?;
+    tick();
+    let section = &base.section;
+    let beam_mass = section.mass_per_length * a * section.thickness;
+    let shear_cutoff_hz =
+        (section.shear_stiffness / section.rotary_inertia).sqrt() / (2.0 * std::f64::consts::PI);
+    let regularised = if options.regularisations {
+        let coarse = figure4_spec(options.regularisation_aspect_ratios.clone());
+        default_regularisations(shear_cutoff_hz)
+            .iter()
+            .map(|r| run_regularisation(base, r, &coarse, &options.meshes, a, tick, interrupted))
+            .collect::<Result<Vec<_>>>()?
+    } else {
+        Vec::new()
+    };
+    let claims = check_claims(&figure4);
+    Ok(PaperStudy {
+        options: options.clone(),
+        inputs: study_inputs(base),
+        elements,
+        shear_cutoff_hz,
+        tip_mass_ratio: base.tip_mass.map_or(0.0, |t| t.mass / beam_mass),
+        claims_under_refinement: refinement(
+            &claims,
+            &figure4_meshes
+                .iter()
+                .map(|m| m.claims.as_slice())
+                .collect::<Vec<_>>(),
+        ),
+        claims,
+        settling_jump: largest_settling_jump(&figure4),
+        shear_peaks: shear_peaks(&figure4, shear_cutoff_hz),
+        ratio_changes: ratio_changes(&figure4_meshes.iter().map(|m| &m.sweep).collect::<Vec<_>>()),
+        figure4,
+        figure4_meshes,
+        figure5,
+        mesh_study,
+        mesh_failures,
+        frequencies,
+        regularised,
+    })
+}
+
+/// Figure 4's sweep over `aspect_ratios`: both tip-mass settings, both theories.
+fn figure4_spec(aspect_ratios: Axis) -> SweepSpec {
+    SweepSpec {
         axes: vec![
-            options.aspect_ratios.clone(),
+            aspect_ratios,
             Axis::parse("tip_mass=off,on").expect("valid built-in axis"),
         ],
         compare: Compare::Theory,
-    };
-    let figure4 = run_sweep(base, &spec, None, tick, interrupted)?;
-    let elements = base.beam.elements;
-    // Figure 4 against the mesh: the same sweep on every mesh of the list.
+    }
+}
+
+/// Figure 4 against the mesh: the same sweep on every mesh of the list (the base mesh's is
+/// `figure4` again), and the claims on each.
+fn figure4_on_meshes(
+    base: &Case,
+    options: &PaperOptions,
+    spec: &SweepSpec,
+    figure4: &SweepResult,
+    tick: &(dyn Fn() + Sync),
+    interrupted: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<Figure4Mesh>> {
     let mut figure4_meshes = Vec::with_capacity(options.meshes.len());
     for &n in &options.meshes {
-        let sweep = if n == elements {
+        let sweep = if n == base.beam.elements {
             figure4.clone()
         } else {
             let case = base.with_overrides(&[format!("beam.elements={n}")])?;
-            run_sweep(&case, &spec, None, tick, interrupted)?
+            run_sweep(&case, spec, None, tick, interrupted)?
         };
         let claims = check_claims(&sweep);
         figure4_meshes.push(Figure4Mesh {
@@ -280,12 +341,14 @@ pub fn run_paper(
             claims,
         });
     }
-    let a = options.figure5_aspect_ratio;
-    // Figure 5: own law first, to fix the display window.
-    let runs: Vec<(bool, ControlLaw)> = [false, true]
-        .into_iter()
-        .flat_map(|tip| [ControlLaw::EulerBernoulli, ControlLaw::Timoshenko].map(|law| (tip, law)))
-        .collect();
+    Ok(figure4_meshes)
+}
+
+/// Figure 5: the Timoshenko beam at `a` under both laws, with and without the tip mass, in
+/// the order (tip mass off, Euler–Bernoulli), (off, Timoshenko), (on, …), (on, …). The
+/// Timoshenko law runs first: its settling fixes the common window of the figure.
+fn figure5_runs(base: &Case, a: f64, tick: &(dyn Fn() + Sync)) -> Result<Vec<ControllerRun>> {
+    let elements = base.beam.elements;
     let run_one =
         |tip_mass: bool, law: ControlLaw, history_end: Option<f64>| -> Result<ControllerRun> {
             let case = timoshenko_beam_under(base, a, tip_mass, law, elements)?;
@@ -300,7 +363,6 @@ pub fn run_paper(
                 simulation,
             })
         };
-    // The Timoshenko law first: its settling fixes the common window of the figure.
     let own: Vec<ControllerRun> = [false, true]
         .par_iter()
         .map(|&tip| run_one(tip, ControlLaw::Timoshenko, None))
@@ -324,13 +386,29 @@ pub fn run_paper(
         figure5.push(e);
         figure5.push(t);
     }
-    // Mesh study at the Figure 5 gains, held fixed: only the mesh changes.
+    Ok(figure5)
+}
+
+/// The mesh study at the Figure 5 gains, held fixed so that only the mesh changes: a row
+/// per mesh, tip-mass setting and law; a run that is refused or fails is reported apart,
+/// and the others are kept.
+fn mesh_study(
+    base: &Case,
+    options: &PaperOptions,
+    figure5: &[ControllerRun],
+    tick: &(dyn Fn() + Sync),
+    interrupted: &(dyn Fn() -> bool + Sync),
+) -> Result<(Vec<MeshRow>, Vec<MeshFailure>)> {
     let gain_of = |tip: bool, law: ControlLaw| {
         figure5
             .iter()
             .find(|r| r.tip_mass == tip && r.law == law)
             .map_or(0.0, |r| r.simulation.gain)
     };
+    let runs: Vec<(bool, ControlLaw)> = [false, true]
+        .into_iter()
+        .flat_map(|tip| [ControlLaw::EulerBernoulli, ControlLaw::Timoshenko].map(|law| (tip, law)))
+        .collect();
     let mesh_cases: Vec<(usize, bool, ControlLaw)> = options
         .meshes
         .iter()
@@ -342,66 +420,13 @@ pub fn run_paper(
             if interrupted() {
                 return Err(Error::Interrupted);
             }
-            let case = timoshenko_beam_under(base, a, tip_mass, law, elements)?;
-            case.check(crate::budget::Work::ClosedLoop {
-                calibrate: false,
-                dense: case.response.route == crate::analysis::closed_loop::Route::Dense,
-            })?;
-            let model = case.model()?;
-            let mut response = case.response;
-            response.record_history = false;
-            let controller = Controller {
-                law,
-                gain: Gain::Fixed(gain_of(tip_mass, law)),
-                saturation: None,
-            };
-            // A loop that grows by more than e^709 within the peak window (the
-            // Euler–Bernoulli law on a fine Timoshenko mesh) has no finite peak to report,
-            // but its verdict and growth rates are still results.
-            let (settling_time, stability) = match simulate(&model, &controller, &response) {
-                Ok(sim) => (sim.settling_time, sim.stability),
-                Err(e) => {
-                    let stability = crate::analysis::response::closed_loop(
-                        &model,
-                        law,
-                        gain_of(tip_mass, law),
-                        &response,
-                    )?
-                    .stability();
-                    if stability.verdict != Verdict::Unstable {
-                        return Err(e);
-                    }
-                    (None, stability)
-                }
-            };
-            let plant = modal(&model, 0)?;
-            // Growing modes: certified Re λ > 0 (the same definition as the verdict).
-            let unstable = &stability.growing_modes;
-            let lowest = unstable
-                .iter()
-                .min_by(|a, b| a[1].total_cmp(&b[1]))
-                .copied();
+            let case =
+                timoshenko_beam_under(base, options.figure5_aspect_ratio, tip_mass, law, elements)?;
+            let row = mesh_row(&case, (elements, tip_mass, law), gain_of(tip_mass, law))?;
             tick();
-            Ok(MeshRow {
-                elements,
-                tip_mass,
-                law,
-                gain: gain_of(tip_mass, law),
-                settling_time,
-                stable: stability.stable,
-                verdict: stability.verdict,
-                max_real_part: stability.max_real_part,
-                least_stable_frequency_hz: stability.least_stable.frequency_hz,
-                highest_frequency_hz: *plant.frequencies_hz.last().expect("at least one mode"),
-                unstable_modes: unstable.len(),
-                lowest_unstable_frequency_hz: lowest
-                    .map(|[_, im]| im / (2.0 * std::f64::consts::PI)),
-                lowest_unstable_real_part: lowest.map(|[re, _]| re),
-                first_frequency_hz: plant.frequencies_hz[0],
-            })
+            Ok(row)
         })
         .collect::<Vec<Result<MeshRow>>>();
-    // A mesh that is refused or fails is reported, and the others are kept.
     let mut mesh_study = Vec::new();
     let mut mesh_failures = Vec::new();
     for (&(elements, tip_mass, law), row) in mesh_cases.iter().zip(mesh_study_rows) {
@@ -412,33 +437,76 @@ pub fn run_paper(
                 elements,
                 tip_mass,
                 law,
-                status: crate::study::sweep::status_of_error(&e),
+                status: status_of_error(&e),
             }),
         }
     }
-    let frequencies = frequency_check(base, options)?;
-    tick();
-    let section = &base.section;
-    let beam_mass = section.mass_per_length * a * section.thickness;
-    let shear_cutoff_hz =
-        (section.shear_stiffness / section.rotary_inertia).sqrt() / (2.0 * std::f64::consts::PI);
-    let regularised = if options.regularisations {
-        let coarse = SweepSpec {
-            axes: vec![
-                options.regularisation_aspect_ratios.clone(),
-                Axis::parse("tip_mass=off,on").expect("valid built-in axis"),
-            ],
-            compare: Compare::Theory,
-        };
-        default_regularisations(shear_cutoff_hz)
-            .iter()
-            .map(|r| run_regularisation(base, r, &coarse, &options.meshes, a, tick, interrupted))
-            .collect::<Result<Vec<_>>>()?
-    } else {
-        Vec::new()
+    Ok((mesh_study, mesh_failures))
+}
+
+/// One mesh-study run: `case` (the Timoshenko beam on one mesh, with or without the tip
+/// mass) under `law` at the fixed `gain`.
+fn mesh_row(
+    case: &Case,
+    (elements, tip_mass, law): (usize, bool, ControlLaw),
+    gain: f64,
+) -> Result<MeshRow> {
+    case.check(crate::budget::Work::ClosedLoop {
+        calibrate: false,
+        dense: case.response.route == crate::analysis::closed_loop::Route::Dense,
+    })?;
+    let model = case.model()?;
+    let mut response = case.response;
+    response.record_history = false;
+    let controller = Controller {
+        law,
+        gain: Gain::Fixed(gain),
+        saturation: None,
     };
-    let claims = check_claims(&figure4);
-    let inputs = StudyInputs {
+    // A loop that grows by more than e^709 within the peak window (the
+    // Euler–Bernoulli law on a fine Timoshenko mesh) has no finite peak to report,
+    // but its verdict and growth rates are still results.
+    let (settling_time, stability) = match simulate(&model, &controller, &response) {
+        Ok(sim) => (sim.settling_time, sim.stability),
+        Err(e) => {
+            let stability =
+                crate::analysis::response::closed_loop(&model, law, gain, &response)?.stability();
+            if stability.verdict != Verdict::Unstable {
+                return Err(e);
+            }
+            (None, stability)
+        }
+    };
+    let plant = modal(&model, 0)?;
+    // Growing modes: certified Re λ > 0 (the same definition as the verdict).
+    let unstable = &stability.growing_modes;
+    let lowest = unstable
+        .iter()
+        .min_by(|a, b| a[1].total_cmp(&b[1]))
+        .copied();
+    Ok(MeshRow {
+        elements,
+        tip_mass,
+        law,
+        gain,
+        settling_time,
+        stable: stability.stable,
+        verdict: stability.verdict,
+        max_real_part: stability.max_real_part,
+        least_stable_frequency_hz: stability.least_stable.frequency_hz,
+        highest_frequency_hz: *plant.frequencies_hz.last().expect("at least one mode"),
+        unstable_modes: unstable.len(),
+        lowest_unstable_frequency_hz: lowest.map(|[_, im]| im / (2.0 * std::f64::consts::PI)),
+        lowest_unstable_real_part: lowest.map(|[re, _]| re),
+        first_frequency_hz: plant.frequencies_hz[0],
+    })
+}
+
+/// What the study runs on, from the base case: its layers, width, thickness, tip mass,
+/// initial deflection and voltage limit.
+fn study_inputs(base: &Case) -> StudyInputs {
+    let section = &base.section;
+    StudyInputs {
         layers: base
             .laminate
             .layers
@@ -450,32 +518,7 @@ pub fn run_paper(
         tip_mass: base.tip_mass.map(|t| (t.mass, t.offset)),
         tip_deflection_ratio: base.response.tip_deflection_ratio,
         voltage_limit: base.controller.gain.voltage_limit().unwrap_or(f64::NAN),
-    };
-    Ok(PaperStudy {
-        options: options.clone(),
-        inputs,
-        elements,
-        shear_cutoff_hz,
-        tip_mass_ratio: base.tip_mass.map_or(0.0, |t| t.mass / beam_mass),
-        claims_under_refinement: refinement(
-            &claims,
-            &figure4_meshes
-                .iter()
-                .map(|m| m.claims.as_slice())
-                .collect::<Vec<_>>(),
-        ),
-        claims,
-        settling_jump: largest_settling_jump(&figure4),
-        shear_peaks: shear_peaks(&figure4, shear_cutoff_hz),
-        ratio_changes: ratio_changes(&figure4_meshes.iter().map(|m| &m.sweep).collect::<Vec<_>>()),
-        figure4,
-        figure4_meshes,
-        figure5,
-        mesh_study,
-        mesh_failures,
-        frequencies,
-        regularised,
-    })
+    }
 }
 
 impl PaperStudy {

@@ -4,25 +4,27 @@
 
 use std::fmt::Write as _;
 
+use super::convergence::convergence_markdown;
+use super::regularised::regularised_markdown;
+use super::words::{claim_verdict, figure4_point, law_name, ms, tip_setting, verdict};
 use crate::analysis::closed_loop::Verdict;
 use crate::control::ControlLaw;
 use crate::element::Theory;
-use crate::report::paper::{figure4_point, law_name, ms, verdict};
-use crate::report::table::num;
 use crate::study::claims::{ClaimCheck, HOLDS_FRACTION};
 use crate::study::paper::{MeshRow, PaperStudy};
-use crate::study::sweep::PointResult;
-use crate::text::text_number;
+use crate::study::sweep::{Outcome, PointResult};
+use crate::text::four_significant;
+use crate::text::six_significant_fixed;
 
 /// The report.
 pub fn report_markdown(study: &PaperStudy) -> String {
     [
         intro_markdown(study),
         figure4_markdown(study),
-        crate::report::convergence::convergence_markdown(study),
+        convergence_markdown(study),
         figure5_markdown(study),
         mesh_study_markdown(study),
-        crate::report::regularised::regularised_markdown(study),
+        regularised_markdown(study),
         frequencies_markdown(study),
     ]
     .concat()
@@ -54,17 +56,17 @@ fn intro_markdown(study: &PaperStudy) -> String {
         inputs
             .layers
             .iter()
-            .map(|(_, t)| text_number(t * 1e3))
+            .map(|(_, t)| four_significant(t * 1e3))
             .collect::<Vec<_>>()
             .join("/"),
-        text_number(inputs.width / inputs.thickness),
+        four_significant(inputs.width / inputs.thickness),
         inputs.tip_mass.map_or("no tip mass".into(), |(mass, offset)| format!(
             "a tip mass of {} mg centred {}h beyond the tip",
-            text_number(mass * 1e6),
-            text_number(offset / inputs.thickness)
+            four_significant(mass * 1e6),
+            four_significant(offset / inputs.thickness)
         )),
-        text_number(100.0 * inputs.tip_deflection_ratio),
-        text_number(inputs.voltage_limit)
+        four_significant(100.0 * inputs.tip_deflection_ratio),
+        four_significant(inputs.voltage_limit)
     );
     md
 }
@@ -85,7 +87,7 @@ fn figure4_markdown(study: &PaperStudy) -> String {
     for a in &picks {
         let cell = |tip: bool| -> String {
             match ratio_at(study, *a, tip).map(|r| &r.outcome) {
-                Some(crate::study::sweep::Outcome::Compared {
+                Some(Outcome::Compared {
                     euler_bernoulli,
                     timoshenko,
                 }) => format!(
@@ -113,7 +115,7 @@ fn figure4_markdown(study: &PaperStudy) -> String {
          models coincide. The tip mass is light ({:.2} % of the beam's mass at L/h = {}), so it \
          moves the curves only slightly; the paper's figure is drawn from its own code, and its \
          precise numbers are not given, so only the trends can be compared.\n",
-        text_number(inputs.voltage_limit),
+        four_significant(inputs.voltage_limit),
         100.0 * study.tip_mass_ratio,
         study.options.figure5_aspect_ratio
     );
@@ -161,13 +163,13 @@ fn figure5_figure_markdown(study: &PaperStudy) -> String {
                 "only after about {} s, beyond the {} ms shown: in the figure the envelope \
                  decays into the band although the loop is unstable, and the settling time \
                  is reported as never",
-                text_number(reach),
-                text_number(shown * 1e3)
+                four_significant(reach),
+                four_significant(shown * 1e3)
             )
         } else {
             format!(
                 "after about {} ms, within the window shown",
-                text_number(reach * 1e3)
+                four_significant(reach * 1e3)
             )
         };
         let _ = writeln!(
@@ -182,7 +184,7 @@ fn figure5_figure_markdown(study: &PaperStudy) -> String {
                 "without the tip mass"
             },
             frequency / 1e3,
-            num(rate),
+            six_significant_fixed(rate),
             relative,
         );
     }
@@ -201,7 +203,7 @@ fn figure5_table_markdown(study: &PaperStudy) -> String {
          element interpolation at the tip; the Timoshenko law feeds back −G J1 dφ(L)/dt. Each gain is \
          calibrated to {} V on its own loop (for a loop that does not settle, on the initial \
          transient: one period of the fundamental).\n",
-        text_number(inputs.voltage_limit)
+        four_significant(inputs.voltage_limit)
     );
     let _ = writeln!(w, "| tip mass | law | gain G | peak V | 2 % settling | closed loop | largest Re λ (1/s) | at (kHz) |");
     let _ = writeln!(w, "|---|---|---|---|---|---|---|---|");
@@ -216,7 +218,7 @@ fn figure5_table_markdown(study: &PaperStudy) -> String {
             s.peak_voltage,
             ms(s.settling_time),
             verdict(s.stability.verdict),
-            num(s.stability.max_real_part),
+            six_significant_fixed(s.stability.max_real_part),
             s.stability.least_stable.frequency_hz / 1e3
         );
     }
@@ -292,12 +294,13 @@ fn mesh_study_markdown(study: &PaperStudy) -> String {
             m.gain,
             ms(m.settling_time),
             verdict(m.verdict),
-            num(m.max_real_part),
+            six_significant_fixed(m.max_real_part),
             m.least_stable_frequency_hz / 1e3,
             m.unstable_modes,
             m.lowest_unstable_frequency_hz
                 .map_or("–".into(), |f| format!("{:.1}", f / 1e3)),
-            m.lowest_unstable_real_part.map_or("–".into(), num),
+            m.lowest_unstable_real_part
+                .map_or("–".into(), six_significant_fixed),
             m.highest_frequency_hz / 1e3
         );
     }
@@ -404,26 +407,6 @@ fn claims_markdown(checks: &[ClaimCheck]) -> String {
     md
 }
 
-/// `without`, `with` or `with vs without`.
-pub(crate) fn tip_setting(tip: Option<bool>) -> &'static str {
-    match tip {
-        Some(false) => "without",
-        Some(true) => "with",
-        None => "with vs without",
-    }
-}
-
-/// `holds`, `mostly` (at least half of the points) or `does not hold`.
-pub(crate) fn claim_verdict(c: &ClaimCheck) -> &'static str {
-    if c.holds() {
-        "holds"
-    } else if c.points > 0 && c.fraction() >= 0.5 {
-        "mostly, not throughout"
-    } else {
-        "does not hold"
-    }
-}
-
 /// Why the curve is jagged, from the data: the largest jump of `t_T` between neighbouring
 /// aspect ratios and what the calibration did there.
 fn jaggedness_markdown(study: &PaperStudy) -> String {
@@ -447,7 +430,7 @@ fn jaggedness_markdown(study: &PaperStudy) -> String {
         t1 * 1e3,
         100.0 * (t1 - t0) / t0,
         100.0 * (g1 - g0) / g0,
-        text_number(study.inputs.voltage_limit),
+        four_significant(study.inputs.voltage_limit),
         study.shear_cutoff_hz / 1e3,
         study.shear_peaks.above,
         study.shear_peaks.points,
@@ -504,7 +487,8 @@ fn mesh_conclusion(study: &PaperStudy) -> String {
             .map(|m| {
                 format!(
                     "{} (n = {})",
-                    m.lowest_unstable_real_part.map_or("–".into(), num),
+                    m.lowest_unstable_real_part
+                        .map_or("–".into(), six_significant_fixed),
                     m.elements
                 )
             })

@@ -5,17 +5,16 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::words::{figure4_point, refinement_words, tip_setting};
 use crate::error::Result;
-use crate::report::paper::{figure4_point, tip_setting};
 use crate::report::plot::{range_with_room, write_figure, Chart, Series};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::report::{csv_string, write_atomic};
-use crate::study::claims::{ratios, Refinement, HOLDS_FRACTION};
+use crate::study::claims::{ratios, HOLDS_FRACTION};
 use crate::study::paper::PaperStudy;
 use crate::study::sweep::{Outcome, PointResult, Summary};
 
-/// The aspect ratios of the report's table (those on the study's grid).
-pub const TABLE_ASPECT_RATIOS: [f64; 7] = [5.0, 7.5, 10.0, 15.0, 20.0, 30.0, 50.0];
+pub use super::words::TABLE_ASPECT_RATIOS;
 
 /// Writes `figure4_meshes.csv` (an `elements` column, then the sweep columns) and
 /// `figure4_meshes.svg` / `.png`.
@@ -120,13 +119,7 @@ fn claims_against_mesh(study: &PaperStudy) -> String {
                 }
             }
         }
-        let words = match under {
-            Refinement::Survives => "survives",
-            Refinement::DoesNotSurvive => "does not survive",
-            Refinement::OnlyWhenRefined => "holds only on the fine meshes",
-            Refinement::Neither => "holds on neither",
-        };
-        let _ = writeln!(w, " {words} |");
+        let _ = writeln!(w, " {} |", refinement_words(*under));
     }
     let _ = writeln!(
         w,

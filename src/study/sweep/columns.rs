@@ -1,9 +1,11 @@
 //! The columns of a sweep, as data: what `sweep.csv` writes
-//! ([`crate::report::sweep`](../../report/sweep/index.html) with the `cli` feature) and what
+//! ([`crate::report::sweep`](../../../report/sweep/index.html) with the `cli` feature) and what
 //! the Python module's `sweep` returns as arrays. One definition, so the two never differ.
 
+use super::axis::{AxisValue, TIP_MASS_AXIS};
+use super::result::{Outcome, PointResult, SweepResult};
+use super::spec::Compare;
 use crate::analysis::closed_loop::Verdict;
-use crate::study::sweep::{AxisValue, Compare, Outcome, PointResult, SweepResult, TIP_MASS_AXIS};
 
 /// One cell of a sweep table.
 #[derive(Debug, Clone, PartialEq)]

@@ -6,16 +6,17 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::words::{figure4_point, refinement_words, tip_setting, verdict, TABLE_ASPECT_RATIOS};
 use crate::analysis::closed_loop::Verdict;
 use crate::error::Result;
-use crate::report::convergence::TABLE_ASPECT_RATIOS;
-use crate::report::paper::{figure4_point, tip_setting, verdict};
 use crate::report::plot::{range_with_room, write_figure, Chart, Series};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::report::{csv_string, write_atomic};
-use crate::study::claims::{ratios, Refinement, HOLDS_FRACTION};
+use crate::study::claims::{ratios, RatioChange, HOLDS_FRACTION};
 use crate::study::paper::PaperStudy;
 use crate::study::regularisations::{RegularisedStudy, CONVERGED_CHANGE};
+use crate::study::sweep::SweepResult;
+use crate::text::four_significant;
 
 /// Writes `figure4_regularised.csv` and `figure4_<name>.svg/.png` per regularisation.
 pub fn write_regularised(study: &PaperStudy, dir: &Path) -> Result<()> {
@@ -83,50 +84,76 @@ fn charts(r: &RegularisedStudy) -> Vec<Chart> {
         .collect()
 }
 
-fn change_cell(change: &Option<crate::study::claims::RatioChange>) -> String {
+fn change_cell(change: &Option<RatioChange>) -> String {
     change.as_ref().map_or("–".into(), |c| {
         format!("{:.4} (L/h = {})", c.largest, c.at)
     })
 }
 
-fn refinement_words(r: Refinement) -> &'static str {
-    match r {
-        Refinement::Survives => "survives",
-        Refinement::DoesNotSurvive => "does not survive",
-        Refinement::OnlyWhenRefined => "holds only on the fine meshes",
-        Refinement::Neither => "holds on neither",
+/// The meshes of the regularisation study: their element counts, the two finest, the
+/// aspect ratios swept (the first regularisation's; all share them).
+struct Meshes {
+    elements: Vec<String>,
+    coarse: usize,
+    fine: usize,
+    aspects: Vec<String>,
+}
+
+impl Meshes {
+    fn of(first: &RegularisedStudy) -> Option<Meshes> {
+        let elements: Vec<String> = first
+            .meshes
+            .iter()
+            .map(|m| m.elements.to_string())
+            .collect();
+        let (coarse, fine) = match first.meshes.as_slice() {
+            [.., c, f] => (c.elements, f.elements),
+            _ => return None,
+        };
+        let aspects: Vec<String> = first
+            .meshes
+            .first()
+            .and_then(|m| m.sweep.spec.axes.first())
+            .map(|a| {
+                a.values
+                    .iter()
+                    .filter_map(|v| v.number())
+                    .map(|x| x.to_string())
+                    .collect()
+            })
+            .unwrap_or_default();
+        Some(Meshes {
+            elements,
+            coarse,
+            fine,
+            aspects,
+        })
     }
 }
 
 /// The report's section on the regularisations.
 pub fn regularised_markdown(study: &PaperStudy) -> String {
+    let Some(first) = study.regularised.first() else {
+        return String::new();
+    };
+    let Some(meshes) = Meshes::of(first) else {
+        return String::new();
+    };
+    [
+        introduction(study, &meshes),
+        convergence_table(study, &meshes),
+        finest_mesh_table(study, &meshes),
+        claims_table(study, first, &meshes),
+        figure5_question(study),
+    ]
+    .concat()
+}
+
+/// The heading, what each regularisation is, the figures.
+fn introduction(study: &PaperStudy, meshes: &Meshes) -> String {
     let mut md = String::new();
     let w = &mut md;
     let regs = &study.regularised;
-    let Some(first) = regs.first() else {
-        return md;
-    };
-    let meshes: Vec<String> = first
-        .meshes
-        .iter()
-        .map(|m| m.elements.to_string())
-        .collect();
-    let (coarse, fine) = match first.meshes.as_slice() {
-        [.., c, f] => (c.elements, f.elements),
-        _ => return md,
-    };
-    let aspects: Vec<String> = first
-        .meshes
-        .first()
-        .and_then(|m| m.sweep.spec.axes.first())
-        .map(|a| {
-            a.values
-                .iter()
-                .filter_map(|v| v.number())
-                .map(|x| x.to_string())
-                .collect()
-        })
-        .unwrap_or_default();
     let _ = writeln!(
         w,
         "## Physical regularisations: what makes Figure 4 converge\n"
@@ -143,8 +170,8 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
             .map(|r| format!("**{}** ({})", r.regularisation.name, r.description()))
             .collect::<Vec<_>>()
             .join("; "),
-        meshes.join(", "),
-        aspects.join(", ")
+        meshes.elements.join(", "),
+        meshes.aspects.join(", ")
     );
     for r in regs {
         let _ = writeln!(
@@ -153,6 +180,16 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
             name = r.regularisation.name
         );
     }
+    md
+}
+
+/// How much the ratio changes between the meshes under each regularisation (the ideal
+/// loop for comparison), and which converge.
+fn convergence_table(study: &PaperStudy, meshes: &Meshes) -> String {
+    let mut md = String::new();
+    let w = &mut md;
+    let regs = &study.regularised;
+    let (coarse, fine) = (meshes.coarse, meshes.fine);
     let _ = writeln!(
         w,
         "Largest change of the ratio t_EB/t_T between the two finest meshes ({coarse} → {fine} \
@@ -211,6 +248,15 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
                 .join(", ")
         );
     }
+    md
+}
+
+/// The ratio on the finest mesh at the paper's aspect ratios, per regularisation.
+fn finest_mesh_table(study: &PaperStudy, meshes: &Meshes) -> String {
+    let mut md = String::new();
+    let w = &mut md;
+    let regs = &study.regularised;
+    let fine = meshes.fine;
     // Converged ratios at the paper's aspect ratios, on the finest mesh.
     let _ = writeln!(
         w,
@@ -224,7 +270,7 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
         let _ = write!(w, " {} |", r.regularisation.name);
     }
     let _ = writeln!(w, "\n|---|---|---|{}", "---|".repeat(regs.len()));
-    let ratio = |sweep: &crate::study::sweep::SweepResult, a: f64, tip: bool| {
+    let ratio = |sweep: &SweepResult, a: f64, tip: bool| {
         figure4_point(sweep, a, tip)
             .and_then(|p| p.settling_ratio())
             .map_or("–".into(), |r| format!("{r:.4}"))
@@ -247,6 +293,15 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
             let _ = writeln!(w);
         }
     }
+    md
+}
+
+/// The paper's claims on the finest mesh and under refinement, per regularisation.
+fn claims_table(study: &PaperStudy, first: &RegularisedStudy, meshes: &Meshes) -> String {
+    let mut md = String::new();
+    let w = &mut md;
+    let regs = &study.regularised;
+    let fine = meshes.fine;
     // Claims.
     let _ = writeln!(
         w,
@@ -284,6 +339,15 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
         }
         let _ = writeln!(w);
     }
+    md
+}
+
+/// The Figure 5 question (the Euler–Bernoulli law on the Timoshenko beam) under each
+/// regularisation on every mesh: the table and a line per regularisation.
+fn figure5_question(study: &PaperStudy) -> String {
+    let mut md = String::new();
+    let w = &mut md;
+    let regs = &study.regularised;
     // Figure 5 question.
     let a = study.options.figure5_aspect_ratio;
     let _ = writeln!(
@@ -291,7 +355,7 @@ pub fn regularised_markdown(study: &PaperStudy) -> String {
         "\n### The Figure 5 question with regularisations\n\nThe Euler–Bernoulli law on the \
          Timoshenko beam at L/h = {a}, gain calibrated to {} V under each regularisation, on \
          every mesh. Without them it is unstable on the fine meshes (the mesh study above).\n",
-        crate::report::paper::text_number(study.inputs.voltage_limit)
+        four_significant(study.inputs.voltage_limit)
     );
     let _ = writeln!(
         w,

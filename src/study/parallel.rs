@@ -1,0 +1,48 @@
+//! The one thread pool of the studies: sweeps and the paper's study run their points on
+//! rayon, in a pool of the size the caller asks for (the command line's `--threads`, the
+//! Python `sweep(threads=…)`), and faer sequential inside each point.
+
+use crate::error::{Error, Result};
+
+/// Runs `work` on `threads` workers: rayon's global pool (all cores) when `None`, else a
+/// pool of its own of that many. faer stays sequential (`Par::Seq`): the parallelism is
+/// over the points. `key` names the setting in the error of a zero count (`--threads` on
+/// the command line, `threads` in Python).
+///
+/// `work` runs on the calling thread (or the pool's); a caller that must stay responsive,
+/// as Python polling for Ctrl-C, calls this on a scoped thread of its own and stops the
+/// work through the study's `interrupted` callback.
+pub fn with_threads<T: Send>(
+    threads: Option<usize>,
+    key: &str,
+    work: impl FnOnce() -> Result<T> + Send,
+) -> Result<T> {
+    faer::set_global_parallelism(faer::Par::Seq);
+    match threads {
+        None => work(),
+        Some(0) => Err(Error::invalid(key, "must be at least 1")),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| Error::Numerical {
+                stage: "thread pool",
+                detail: e.to_string(),
+            })?
+            .install(work),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_pool_of_the_size_asked_for() {
+        assert_eq!(
+            with_threads(Some(3), "threads", || Ok(rayon::current_num_threads())).unwrap(),
+            3
+        );
+        let zero = with_threads(Some(0), "--threads", || Ok(())).unwrap_err();
+        assert_eq!(zero.to_string(), "--threads: must be at least 1");
+    }
+}

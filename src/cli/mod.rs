@@ -25,8 +25,11 @@ use crate::budget::Limits;
 use crate::{Error, Result};
 use args::{Cli, Command, CoordinatesArg, LoopArg};
 use io::{interrupted, load, Io, Sink};
-use run_commands::*;
-use study_commands::*;
+use run_commands::{
+    export_command, init, modal_command, point_load, section, simulate_command, stability_command,
+    statics, voltage_load,
+};
+use study_commands::{merge_command, paper_command, sweep_command};
 
 pub use io::INTERRUPTED;
 

@@ -5,9 +5,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::words::{figure4_point, refinement_words, tip_setting};
+use super::words::{figure4_point, ratio_series, refinement_words, tip_setting};
 use crate::error::Result;
-use crate::report::plot::{range_with_room, write_figure, Chart, Series};
+use crate::report::plot::{range_with_room, write_figure, Chart};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::report::{csv_string, write_atomic};
 use crate::study::claims::{ratios, HOLDS_FRACTION};
@@ -48,16 +48,11 @@ fn charts(study: &PaperStudy) -> Vec<Chart> {
             ),
             x_label: "aspect ratio L/h".into(),
             y_label: "t_EB / t_T (2 % settling)".into(),
-            series: study
-                .figure4_meshes
-                .iter()
-                .map(|mesh| Series {
-                    label: format!("{} elements", mesh.elements),
-                    points: ratios(&mesh.sweep, tip),
-                    dashed: false,
-                    markers: false,
-                })
-                .collect(),
+            series: ratio_series(
+                study.figure4_meshes.iter().map(|m| (m.elements, &m.sweep)),
+                tip,
+                false,
+            ),
             references: vec![(1.0, "ratio 1".into())],
             y_range: headroom(study, tip),
             ..Chart::default()

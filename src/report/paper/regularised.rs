@@ -6,13 +6,15 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::words::{figure4_point, refinement_words, tip_setting, verdict, TABLE_ASPECT_RATIOS};
+use super::words::{
+    figure4_point, ratio_series, refinement_words, tip_setting, verdict, TABLE_ASPECT_RATIOS,
+};
 use crate::analysis::closed_loop::Verdict;
 use crate::error::Result;
-use crate::report::plot::{range_with_room, write_figure, Chart, Series};
+use crate::report::plot::{range_with_room, write_figure, Chart};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::report::{csv_string, write_atomic};
-use crate::study::claims::{ratios, RatioChange, HOLDS_FRACTION};
+use crate::study::claims::{RatioChange, HOLDS_FRACTION};
 use crate::study::paper::PaperStudy;
 use crate::study::regularisations::{RegularisedStudy, CONVERGED_CHANGE};
 use crate::study::sweep::SweepResult;
@@ -52,16 +54,7 @@ fn charts(r: &RegularisedStudy) -> Vec<Chart> {
     [false, true]
         .into_iter()
         .map(|tip| {
-            let series: Vec<Series> = r
-                .meshes
-                .iter()
-                .map(|mesh| Series {
-                    label: format!("{} elements", mesh.elements),
-                    points: ratios(&mesh.sweep, tip),
-                    dashed: false,
-                    markers: true,
-                })
-                .collect();
+            let series = ratio_series(r.meshes.iter().map(|m| (m.elements, &m.sweep)), tip, true);
             let values: Vec<f64> = series
                 .iter()
                 .flat_map(|s| s.points.iter().map(|p| p.1))

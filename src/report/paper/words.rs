@@ -1,11 +1,12 @@
 //! The wording the paper study's outputs share: the names of the laws and verdicts, the
-//! tip-mass settings, settling times in milliseconds, the claims' verdicts, and the point
-//! of a Figure 4 sweep at an aspect ratio. Every other file of the report imports from here
+//! tip-mass settings, settling times in milliseconds, the claims' verdicts, the point of a
+//! Figure 4 sweep at an aspect ratio, and the ratio curves of Figure 4 on several meshes. Every other file of the report imports from here
 //! (and from below: plots, sweeps, the study), never from each other's siblings.
 
 use crate::analysis::closed_loop::Verdict;
 use crate::control::ControlLaw;
-use crate::study::claims::{ClaimCheck, Refinement};
+use crate::report::plot::Series;
+use crate::study::claims::{ratios, ClaimCheck, Refinement};
 use crate::study::sweep::{PointResult, SweepResult};
 
 /// The aspect ratios of the report's per-mesh tables (those on the study's grid).
@@ -82,4 +83,21 @@ pub(super) fn refinement_words(r: Refinement) -> &'static str {
         Refinement::OnlyWhenRefined => "holds only on the fine meshes",
         Refinement::Neither => "holds on neither",
     }
+}
+
+/// Figure 4's settling-time ratio against L/h on each of `meshes` (elements, sweep), with
+/// or without the tip mass: one line a mesh, labelled `N elements`.
+pub(super) fn ratio_series<'a>(
+    meshes: impl Iterator<Item = (usize, &'a SweepResult)>,
+    tip: bool,
+    markers: bool,
+) -> Vec<Series> {
+    meshes
+        .map(|(elements, sweep)| Series {
+            label: format!("{elements} elements"),
+            points: ratios(sweep, tip),
+            dashed: false,
+            markers,
+        })
+        .collect()
 }

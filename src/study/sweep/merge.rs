@@ -130,3 +130,61 @@ fn fingerprint_text(fingerprint: &str) -> &str {
         fingerprint
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::axis::Axis;
+    use super::super::result::Outcome;
+    use super::super::spec::{Compare, Shard, SweepSpec};
+    use super::*;
+
+    /// Shard `index` of 2 of a sweep of 4 points (rows failed, so that nothing runs).
+    fn shard(index: usize, base_case: &str) -> SweepResult {
+        let spec = SweepSpec {
+            axes: vec![Axis::parse("beam.aspect_ratio=5,6,7,8").unwrap()],
+            compare: Compare::Nothing,
+        };
+        let shard = Shard { index, count: 2 };
+        SweepResult {
+            rows: shard
+                .range(4)
+                .map(|i| PointResult {
+                    index: i,
+                    values: spec.point(i),
+                    tip_mass: true,
+                    outcome: Outcome::Failed("test".into()),
+                })
+                .collect(),
+            spec,
+            total_points: 4,
+            shard: Some(shard),
+            base_case: base_case.into(),
+            several_channels: false,
+        }
+    }
+
+    #[test]
+    fn shards_merge_only_when_they_belong_together() {
+        let whole = merge(vec![shard(1, "f"), shard(2, "f")]).unwrap();
+        assert_eq!(whole.rows.len(), 4);
+        assert_eq!(whole.shard, None);
+        assert_eq!(merge(Vec::new()).unwrap_err(), MergeError::NoShards);
+        assert_eq!(
+            merge(vec![shard(1, "f"), shard(2, "")]).unwrap_err(),
+            MergeError::DifferentBaseCase {
+                shard: 2,
+                fingerprint: String::new(),
+                first: "f".into()
+            }
+        );
+        assert_eq!(
+            merge(vec![shard(1, "f"), shard(1, "f")]).unwrap_err(),
+            MergeError::Twice { point: 0 }
+        );
+        let missing = merge(vec![shard(2, "f")]).unwrap_err();
+        assert_eq!(
+            Error::from(missing).to_string(),
+            "merge: 2 of 4 points are missing (first: 0); a shard is absent"
+        );
+    }
+}

@@ -69,5 +69,5 @@ impl Table {
     }
 }
 
-/// A table cell: 6 significant digits, zeros kept ([`crate::text`]'s `six_significant_fixed`).
+/// A table cell: 6 significant digits, zeros kept (`text::six_significant_fixed`).
 pub use crate::text::six_significant_fixed as num;

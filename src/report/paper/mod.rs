@@ -2,7 +2,7 @@
 //! claims next to what the model gives. All wording that depends on a result is decided from
 //! the result.
 //!
-//! [`words`] is the wording the files share; [`figures`], [`csv`] and [`markdown`] (the
+//! `words` is the wording the files share; `figures`, `csv` and `markdown` (the
 //! report, section by section) are the paper's own outputs; [`convergence`] (Figure 4
 //! against the mesh) and [`regularised`] (the regularisation study) their own figures, data
 //! and sections. Each imports from `words` and from below (plots, sweeps, the study), only

@@ -106,7 +106,7 @@ pub struct SweepResult {
     pub shard: Option<Shard>,
     /// Rows in grid order.
     pub rows: Vec<PointResult>,
-    /// [`Case::fingerprint`] of the base case (with the program version): shards of one
+    /// [`Case::fingerprint`](crate::case::Case::fingerprint) of the base case (with the program version): shards of one
     /// sweep must agree on it to be merged. Empty in files written before it existed.
     #[serde(default)]
     pub base_case: String,

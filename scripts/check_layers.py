@@ -37,14 +37,25 @@ for m, p in mods.items():
                 targets.add(t)
         else:
             targets.add(resolve(base))
-    # super:: paths
-    for mm in re.finditer(r'\bsuper::([a-z_0-9]+)', s):
-        parent = m.rsplit('::', 1)[0] if '::' in m else ''
-        if p.endswith('mod.rs'): parent = m.rsplit('::', 1)[0] if '::' in m else ''
-        targets.add(resolve((parent + '::' if parent else '') + mm.group(1)) if parent else resolve(mm.group(1)))
+    # super:: paths: to a sibling module (`super::plant::Plant`), or to the parent itself
+    # (`super::*`, `super::Plant` re-exported there): a child that takes items from the
+    # mod.rs that declares it and imports from it is a (hidden) circle too.
+    parent = m.rsplit('::', 1)[0] if '::' in m else ''
+    for mm in re.finditer(r'\bsuper::(\*|\{[^}]*\}|[A-Za-z_0-9]+)', s):
+        names = [x.strip().split(' ')[0] for x in mm.group(1).strip('{}').split(',')]
+        for name in names:
+            if not name:
+                continue
+            target = (parent + '::' if parent else '') + name
+            targets.add(target if target in mods else (parent if parent in mods else resolve(target)))
     targets.discard(m); targets.discard('')
-    # a module using its own children is fine; drop child edges
-    edges[m] = {t for t in targets if not t.startswith(m + '::')}
+    # a module's own `use child::…` lines count (re-exports too); the `mod child;`
+    # declarations are not imports
+    for mm in re.finditer(r'^\s*(?:pub(?:\([a-z]+\))? )?use ([a-z_0-9]+)::', s, flags=re.M):
+        child = m + '::' + mm.group(1) if m else mm.group(1)
+        if child in mods:
+            targets.add(child)
+    edges[m] = targets
 def sccs(nodes, adj):
     index = {}; low = {}; st = []; on = set(); out = []; c = [0]
     sys.setrecursionlimit(10000)

@@ -968,8 +968,7 @@ fn three_hundred_modes_in_a_tight_cluster_within_ten_seconds() {
 /// is an exact eigenvalue of the combination orthogonal to the loop) and the dense
 /// eigenvalues are fine. Expected: Ok, matching the dense eigenvalues.
 #[test]
-#[ignore]
-fn defect_exactly_repeated_coupled_poles_err() {
+fn exactly_repeated_coupled_poles_are_deflated() {
     let r = 2.0 + 3f64.sqrt();
     let cases = vec![
         Case::new(
@@ -1012,8 +1011,7 @@ fn defect_exactly_repeated_coupled_poles_err() {
 /// Also: N ≥ 200 modes spaced 1e-12·ω (300 spaced 1e-11·ω) → "the Aberth iteration did not
 /// converge in 600 sweeps", with or without a filter. Expected: Ok.
 #[test]
-#[ignore]
-fn defect_near_repeated_frequencies_err() {
+fn nearly_repeated_frequencies_are_solved() {
     let w = 1e6;
     let mut cases = vec![
         Case::new(
@@ -1086,8 +1084,7 @@ fn defect_near_repeated_frequencies_err() {
 /// cannot check it: ε‖A‖ ≈ 1e-6). Milder everywhere else: near-zero roots at high gain
 /// (|λ| ≲ 1e-8 × the pole scale) get radii 1e-6..1e-1 |λ|.
 #[test]
-#[ignore]
-fn defect_near_zero_root_quantised_on_a_far_pole() {
+fn near_zero_root_is_stored_from_zero() {
     let cases = [
         Case::new(
             &[1e-4, 200.0, 700.0, 2e7],
@@ -1118,6 +1115,16 @@ fn defect_near_zero_root_quantised_on_a_far_pole() {
             let (f, fp, rounding) = direct_f(&data, l);
             let truth = l - f / fp;
             let well_conditioned = rounding / fp.norm() < 1e-12 * l.norm();
+            if l.norm() < 1e-3 {
+                eprintln!(
+                    "N = {}: root {k} = {l:?} (pole {}, origin {}): radius {:.2e} |λ|, error {:.2e} |λ|",
+                    case.omegas.len(),
+                    solved.roots[k].pole,
+                    solved.roots[k].origin,
+                    solved.radii[k] / l.norm(),
+                    (truth - l).norm() / l.norm()
+                );
+            }
             if well_conditioned
                 && (solved.radii[k] > 1e-6 * l.norm() || (truth - l).norm() > 1e-9 * l.norm())
             {
@@ -1138,8 +1145,7 @@ fn defect_near_zero_root_quantised_on_a_far_pole() {
 /// mode ω = 1.7e-4, ζ = 5 (slow pole −1.717e-5), b = s = 1e-10. The two roots are 2e-7
 /// apart and well conditioned. Expected: Ok. (ω = 1e-4 or 3e-4 instead: Ok.)
 #[test]
-#[ignore]
-fn defect_near_zero_root_next_to_a_weak_overdamped_mode_err() {
+fn near_zero_root_next_to_a_weak_overdamped_mode() {
     let case = Case::new(
         &[1.7e-4, 200.0, 700.0, 2e7],
         &[5.0, 0.999, 0.3, 0.01],
@@ -1165,8 +1171,7 @@ fn defect_near_zero_root_next_to_a_weak_overdamped_mode_err() {
 /// 0.8, 2, 0.4, 0.76], s = [0.4, 2.96, 0.32, 0.08, −7], g = 1.5e7, Butterworth 2e8: roots 2,
 /// 3 = −5.917e7 ∓ 6.688e7i, root 2 on the upper pole 2). Expected: λ, then λ̄ exactly.
 #[test]
-#[ignore]
-fn defect_conjugate_pairs_not_exactly_symmetric() {
+fn conjugate_pairs_are_exactly_symmetric() {
     let cases = [
         Case::new(&[5e4], &[0.999], &[10.0], &[10.0], 6.8e10, Some((3.0, 2))),
         Case::new(
@@ -1227,8 +1232,7 @@ fn defect_conjugate_pairs_not_exactly_symmetric() {
 /// Im/|λ| ≥ 1.7e-9 it is solved. Seen in the random sweep with ζ ≈ 6.8 modes 1e-7 apart.
 /// Expected: Ok with the complex pair (or a clustered disk).
 #[test]
-#[ignore]
-fn defect_complex_pair_with_tiny_imaginary_part_err() {
+fn complex_pair_with_tiny_imaginary_part_is_kept_complex() {
     let cases = [
         Case::new(
             &[1e4, 1e4 * (1.0 + 1e-10)],
@@ -1255,8 +1259,7 @@ fn defect_complex_pair_with_tiny_imaginary_part_err() {
 /// Inputs: ω = [1e2, 1e3], ζ = 0.01, b = s = [1, 1e-170], g = 1. Expected: Ok (the mode is
 /// decoupled to rounding) or a message that says what is wrong.
 #[test]
-#[ignore]
-fn defect_underflowing_weight_refused_as_not_sensed() {
+fn underflowing_weight_is_decoupled_to_rounding() {
     let case = Case::new(
         &[1e2, 1e3],
         &[0.01, 0.01],
@@ -1274,8 +1277,8 @@ fn defect_underflowing_weight_refused_as_not_sensed() {
 /// Seeded random sweep over everything, including gaps down to exact repeats: prints the
 /// failures and the worst ratios of the passing cases. `SEED`, `COUNT`, `MAXN`.
 #[test]
-#[ignore]
-fn explore() {
+#[ignore = "manual random sweep: SEED, COUNT, MAXN"]
+fn explore_random_sweep_manually() {
     let env = |k: &str, d: u64| {
         std::env::var(k)
             .ok()

@@ -49,10 +49,14 @@ use faer::c64;
 use crate::dynamics::Amplifier;
 
 mod certificate;
+mod deflation;
 mod roots;
 
 use certificate::{all_isolated, certify};
-use roots::{aberth, attach, coincident_poles, conjugate_pole, newton_from_pole, upper_of};
+use roots::{
+    aberth, attach, coincident_poles, conjugate_pole, exactly_symmetric, newton_from_pole,
+    pair_conjugates, polish_near_zero, upper_of,
+};
 
 /// Most Newton steps per root.
 const MAX_NEWTON_STEPS: usize = 80;
@@ -111,6 +115,9 @@ pub struct LoopData {
     pub filter: Option<Filter>,
     /// The two poles of each mode: `[p, p̄]` (`Im p > 0`) or two real ones.
     mode_poles: Vec<[c64; 2]>,
+    /// `Some(i)`: this mode pole equals pole `i` of another coupled mode exactly and is
+    /// deflated onto it ([`deflation`]).
+    twins: Vec<Option<usize>>,
 }
 
 impl LoopData {
@@ -173,6 +180,8 @@ impl LoopData {
                 ]
             });
         }
+        let coupled: Vec<bool> = (0..n).map(|k| g * actuator[k] * feedback[k] != 0.0).collect();
+        let twins = deflation::twins(&mode_poles, &coupled)?;
         Ok(LoopData {
             omegas,
             zetas,
@@ -181,6 +190,7 @@ impl LoopData {
             g,
             filter,
             mode_poles,
+            twins,
         })
     }
 
@@ -218,11 +228,21 @@ impl LoopData {
         self.weight(k) == 0.0
     }
 
-    /// `(F, F′, bound of the rounding of F)` of `Fᵢ(λ) = (λ − πᵢ) f(λ)` at `λ = πᵢ + δ`.
-    fn pole_free(&self, i: usize, delta: c64) -> (c64, c64, f64) {
+    /// `(F, F′, bound of the rounding of F)` of `Fᵢ(λ) = (λ − πᵢ) f(λ)` at root `r`
+    /// (`i` its pole, `λ` its reference plus its offset).
+    fn pole_free(&self, r: &PoleRoot) -> (c64, c64, f64) {
+        self.pole_free_at(r.pole, self.reference(r), r.offset)
+    }
+
+    /// [`LoopData::pole_free`] at `λ = R + δ` for a reference `R`: `πᵢ` (then `λ − πᵢ = δ`
+    /// exactly) or 0 for a root near 0 (`λ = δ`, every `λ − πⱼ = δ − πⱼ`).
+    fn pole_free_at(&self, i: usize, reference: c64, delta: c64) -> (c64, c64, f64) {
         let n = self.modes();
-        let pi = self.pole(i);
+        let pi = reference;
+        let own_pole = self.pole(i);
         let lambda = pi + delta;
+        // `λ − πᵢ` (`δ` exactly when the reference is the pole).
+        let e = (pi - own_pole) + delta;
         let own_mode = (i < 2 * n).then_some(i / 2);
         let one = c64::new(1.0, 0.0);
         let (mut s, mut ds, mut size) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0), 0.0);
@@ -235,11 +255,21 @@ impl LoopData {
             let [p0, p1] = self.mode_poles[k];
             let a = (pi - p0) + delta;
             let c = (pi - p1) + delta;
-            if Some(k) == own_mode {
-                let other = if i % 2 == 0 { c } else { a };
+            // The own mode, and a mode with a pole equal to the own one (deflation): the
+            // factor `(λ − πᵢ)` cancels exactly.
+            let shared = if Some(k) == own_mode {
+                Some(if i % 2 == 0 { c } else { a })
+            } else if own_mode.is_some() && own_pole == p0 {
+                Some(c)
+            } else if own_mode.is_some() && own_pole == p1 {
+                Some(a)
+            } else {
+                None
+            };
+            if let Some(other) = shared {
                 let inv = other.inv();
-                own = inv * beta;
-                own_prime = -(inv * inv) * beta;
+                own += inv * beta;
+                own_prime -= (inv * inv) * beta;
                 continue;
             }
             // 1/(a c) once; (1/a + 1/c) = (a + c)/(a c).
@@ -257,29 +287,49 @@ impl LoopData {
                 if i == 2 * n + j {
                     continue;
                 }
-                let e = (pi - h) + delta;
-                phi /= e;
-                log += e.inv();
+                let eh = (pi - h) + delta;
+                phi /= eh;
+                log += eh.inv();
             }
         }
         let phi_lambda = phi * lambda;
         let phi_lambda_prime = phi * (one - lambda * log);
         let (f, f_prime, magnitude) = if own_mode.is_some() {
-            let inner = delta * s + own;
+            let inner = e * s + own;
             (
-                delta + phi_lambda * inner,
-                one + phi_lambda_prime * inner + phi_lambda * (s + delta * ds + own_prime),
-                delta.norm() + phi_lambda.norm() * (delta.norm() * size + own.norm()),
+                e + phi_lambda * inner,
+                one + phi_lambda_prime * inner + phi_lambda * (s + e * ds + own_prime),
+                e.norm() + phi_lambda.norm() * (e.norm() * size + own.norm()),
             )
         } else {
             (
-                delta + phi_lambda * s,
+                e + phi_lambda * s,
                 one + phi_lambda_prime * s + phi_lambda * ds,
-                delta.norm() + phi_lambda.norm() * size,
+                e.norm() + phi_lambda.norm() * size,
             )
         };
         let terms = n as f64 + 8.0;
-        (f, f_prime, 16.0 * terms * f64::EPSILON * magnitude)
+        // The rounding of `e` itself when the reference is not the pole.
+        let e_error = if reference == own_pole {
+            0.0
+        } else {
+            2.0 * f64::EPSILON * (own_pole.norm() + lambda.norm()) * (1.0 + phi_lambda.norm() * size)
+        };
+        (f, f_prime, 16.0 * terms * f64::EPSILON * magnitude + e_error)
+    }
+
+    /// The reference point of root `r`: its pole, or 0 ([`PoleRoot::origin`]).
+    fn reference(&self, r: &PoleRoot) -> c64 {
+        if r.origin {
+            c64::new(0.0, 0.0)
+        } else {
+            self.pole(r.pole)
+        }
+    }
+
+    /// `λ = R + δ` of root `r` (`R` its reference).
+    fn value(&self, r: &PoleRoot) -> c64 {
+        self.reference(r) + r.offset
     }
 
     /// `p(λ)/p′(λ)` of `p = d_H Π dₖ f` over the coupled modes, and whether `f(λ)` is at
@@ -315,6 +365,10 @@ impl LoopData {
             }
             log += phi_log;
         }
+        // The deflated poles are not roots of the deflated polynomial.
+        for (j, _) in self.twins.iter().enumerate().filter(|(_, t)| t.is_some()) {
+            log -= (lambda - self.pole(j)).inv();
+        }
         let f = one + phi * lambda * s;
         let f_prime = phi * (one - lambda * phi_log) * s + phi * lambda * ds;
         let at_rounding = f.norm()
@@ -331,6 +385,7 @@ impl LoopData {
         let mut poles: Vec<usize> = (0..n)
             .filter(|&k| !self.decoupled(k))
             .flat_map(|k| [2 * k, 2 * k + 1])
+            .filter(|&j| self.twins[j].is_none())
             .collect();
         if self.g > 0.0 {
             if let Some(f) = &self.filter {
@@ -341,15 +396,20 @@ impl LoopData {
     }
 }
 
-/// One eigenvalue `λ = π + δ` of the loop.
+/// One eigenvalue `λ = π + δ` of the loop (or `λ = δ`, [`PoleRoot::origin`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoleRoot {
-    /// Index of its reference pole ([`LoopData::pole`]).
+    /// Index of its pole ([`LoopData::pole`]): the factor `(λ − π)` taken out of `f` for
+    /// it, one root per pole.
     pub pole: usize,
-    /// `λ − π` (1/s).
+    /// `λ − π` (1/s), or `λ` itself when `origin`.
     pub offset: c64,
-    /// `true` when `λ` is the pole exactly (a decoupled mode, or `g = 0`).
+    /// `true` when `λ` is the pole exactly (a decoupled mode, a deflated twin, or `g = 0`).
     pub exact: bool,
+    /// `true` when the offset is measured from 0 (`λ = δ`): a root with `|λ| ≤ 1e-6 |π|`,
+    /// which `π + δ` would quantise to `ε |π|`, or the conjugate of a root on a pole that is
+    /// not the conjugate of its own (so that the pair is exactly conjugate).
+    pub origin: bool,
 }
 
 /// The solved regularised loop.
@@ -370,7 +430,7 @@ impl RegularisedLoop {
     /// `λ` of root `k`.
     pub fn eigenvalue(&self, k: usize) -> c64 {
         let r = &self.roots[k];
-        let v = self.data.pole(r.pole) + r.offset;
+        let v = self.data.value(r);
         if v.im.abs() <= 1e-300 {
             c64::new(v.re, 0.0)
         } else {
@@ -401,7 +461,7 @@ impl RegularisedLoop {
 
     /// `dₖ(λ)` factors of root `r` for every mode: `(λ − pₖ, λ − p̄ₖ)`.
     fn mode_factors(&self, r: &PoleRoot, k: usize) -> (c64, c64) {
-        let pi = self.data.pole(r.pole);
+        let pi = self.data.reference(r);
         let [p0, p1] = self.data.mode_poles[k];
         ((pi - p0) + r.offset, (pi - p1) + r.offset)
     }
@@ -445,7 +505,12 @@ impl RegularisedLoop {
         }
         let d = &self.data;
         let n = d.modes();
-        if r.pole < 2 * n {
+        if let Some(twin) = d.twins.get(r.pole).copied().flatten() {
+            let modes = (twin / 2, r.pole / 2);
+            let (vectors, _) =
+                deflation::deflated_vectors(n, modes, &d.omegas, &d.actuator, &d.feedback, lambda);
+            Some(vectors)
+        } else if r.pole < 2 * n {
             let m = r.pole / 2;
             let w = c64::new(d.omegas[m], 0.0);
             Some(vec![(m, w, -w), (n + m, lambda, lambda)])
@@ -533,13 +598,14 @@ impl RegularisedLoop {
             return 0.0;
         }
         let d = &self.data;
-        let (big_f, _, _) = d.pole_free(r.pole, r.offset);
+        let (big_f, _, _) = d.pole_free(r);
         let lambda = self.eigenvalue(k);
-        // f = F/δ; the row's factor: ‖b‖ (no filter), |λ + ω_c| or |d_H(λ)|/ω_c.
-        let f = if r.offset == c64::new(0.0, 0.0) {
+        // f = F/(λ − π); the row's factor: ‖b‖ (no filter), |λ + ω_c| or |d_H(λ)|/ω_c.
+        let e = (d.reference(r) - d.pole(r.pole)) + r.offset;
+        let f = if e == c64::new(0.0, 0.0) {
             f64::INFINITY
         } else {
-            (big_f / r.offset).norm()
+            (big_f / e).norm()
         };
         let factor = match &d.filter {
             None => d.actuator.iter().map(|b| b * b).sum::<f64>().sqrt(),
@@ -585,56 +651,43 @@ fn solve_checked(
     certified: bool,
     hint: Option<(&[PoleRoot], f64)>,
 ) -> Result<RegularisedLoop, String> {
-    let n = data.modes();
-    let mut roots: Vec<PoleRoot> = Vec::new();
-    // Exact roots: decoupled modes, and the filter when nothing reaches it.
-    for k in (0..n).filter(|&k| data.decoupled(k)) {
-        if (data.actuator[k] != 0.0 || data.feedback[k] != 0.0) && data.g > 0.0 {
-            return Err(format!(
-                "mode {k} has g bₖ sₖ = 0 with bₖ = {:e}, sₖ = {:e} (one of them zero, or \
-                 their product below the floating-point range): the regularised loop needs \
-                 both zero or the product representable; use simulation.closed_loop = \
-                 \"dense\"",
-                data.actuator[k], data.feedback[k]
-            ));
-        }
-        for side in 0..2 {
-            roots.push(PoleRoot {
-                pole: 2 * k + side,
-                offset: c64::new(0.0, 0.0),
-                exact: true,
-            });
-        }
-    }
-    if let Some(f) = &data.filter {
-        if data.g == 0.0 {
-            for j in 0..f.count() {
-                roots.push(PoleRoot {
-                    pole: 2 * n + j,
-                    offset: c64::new(0.0, 0.0),
-                    exact: true,
-                });
-            }
-        }
-    }
-    let exact_count = roots.len();
-    let coupled = data.coupled_poles();
+    let (mut roots, mut all_radii) = deflation::exact_roots(&data)?;
     let mut starts = vec![c64::new(0.0, 0.0); data.state_size()];
     if let Some((previous, previous_g)) = hint {
         if previous_g > 0.0 && data.g > 0.0 {
             let size = starts.len();
-            for r in previous.iter().filter(|r| !r.exact && r.pole < size) {
+            for r in previous
+                .iter()
+                .filter(|r| !r.exact && !r.origin && r.pole < size)
+            {
                 starts[r.pole] = r.offset * (data.g / previous_g);
             }
         }
     }
+    let (all, radii, clustered) = coupled_roots(&data, certified, &starts)?;
+    roots.extend(all);
+    all_radii.extend(radii);
+    Ok(RegularisedLoop {
+        data,
+        roots,
+        radii: all_radii,
+        clustered,
+    })
+}
+
+/// A root set with its radii and clustered count.
+type Certified = (Vec<PoleRoot>, Vec<f64>, usize);
+
+/// The coupled roots ([`solve`]) from the Newton starts `starts`.
+fn coupled_roots(data: &LoopData, certified: bool, starts: &[c64]) -> Result<Certified, String> {
+    let coupled = data.coupled_poles();
     // Newton from the poles with Im ≥ 0; the conjugates follow.
     let upper: Vec<usize> = coupled
         .iter()
         .copied()
         .filter(|&j| data.pole(j).im >= 0.0)
         .collect();
-    let newton = |&j: &usize| newton_from_pole(&data, j, starts[j]);
+    let newton = |&j: &usize| newton_from_pole(data, j, starts[j]);
     let found: Vec<Option<PoleRoot>> = {
         use rayon::prelude::*;
         if upper.len() >= 128 {
@@ -643,31 +696,7 @@ fn solve_checked(
             upper.iter().map(newton).collect()
         }
     };
-    let with_conjugates = |roots: &[PoleRoot]| -> Vec<PoleRoot> {
-        let mut all = Vec::with_capacity(2 * roots.len());
-        for r in roots {
-            all.push(*r);
-            if data.pole(r.pole).im > 0.0 {
-                all.push(PoleRoot {
-                    pole: conjugate_pole(&data, r.pole),
-                    offset: r.offset.conj(),
-                    exact: false,
-                });
-            }
-        }
-        all
-    };
-    let finish = |all: Vec<PoleRoot>| -> Result<(Vec<PoleRoot>, Vec<f64>, usize), String> {
-        if !certified {
-            let zeros = vec![0.0; all.len()];
-            return Ok((all, zeros, 0));
-        }
-        let (radii, clustered) = certify(&data, &all);
-        if radii.iter().any(|r| !r.is_finite()) {
-            return Err("an eigenvalue enclosure is not finite (coincident roots)".into());
-        }
-        Ok((all, radii, clustered))
-    };
+    let finish = |all: Vec<PoleRoot>| finish(data, certified, all);
     // The upper poles to recompute: Newton failed, or two poles sent their roots to the
     // same place.
     let good: Vec<PoleRoot> = found.iter().flatten().copied().collect();
@@ -677,93 +706,110 @@ fn solve_checked(
         .filter(|(_, r)| r.is_none())
         .map(|(&j, _)| j)
         .collect();
-    let coincident = coincident_poles(&data, &good);
-    bad.extend(coincident.iter().copied());
+    bad.extend(coincident_poles(data, &good));
     bad.sort_unstable();
     bad.dedup();
-    let mut result = None;
     if bad.is_empty() {
-        let (all, radii, clustered) = finish(with_conjugates(&good))?;
+        let (all, radii, clustered) = finish(with_conjugates(data, &good));
         if clustered == 0 {
-            result = Some((all, radii, clustered));
-        } else {
-            // Recompute the clustered roots' poles.
-            bad = all
-                .iter()
-                .zip(&radii)
-                .zip(&all_isolated(&data, &all, &radii))
-                .filter(|(_, isolated)| !**isolated)
-                .map(|((r, _), _)| upper_of(&data, r.pole))
-                .collect();
-            bad.sort_unstable();
-            bad.dedup();
+            return Ok((all, radii, clustered));
         }
+        // Recompute the clustered roots' poles.
+        bad = all
+            .iter()
+            .zip(&all_isolated(data, &all, &radii))
+            .filter(|(_, isolated)| !**isolated)
+            .map(|(r, _)| upper_of(data, r.pole))
+            .collect();
+        bad.sort_unstable();
+        bad.dedup();
     }
     // Step 2: Aberth on the bad poles' roots only, the others held fixed (O(M) per free
     // root and sweep), when they are few.
-    if result.is_none() && !bad.is_empty() && 4 * bad.len() <= upper.len() {
-        let fixed: Vec<PoleRoot> = with_conjugates(
-            &good
-                .iter()
-                .filter(|r| bad.binary_search(&r.pole).is_err())
-                .copied()
-                .collect::<Vec<_>>(),
-        );
+    if !bad.is_empty() && 4 * bad.len() <= upper.len() {
+        let kept: Vec<PoleRoot> = good
+            .iter()
+            .filter(|r| bad.binary_search(&r.pole).is_err())
+            .copied()
+            .collect();
+        let fixed = with_conjugates(data, &kept);
         let freed: Vec<usize> = bad
             .iter()
             .flat_map(|&j| {
                 if data.pole(j).im > 0.0 {
-                    vec![j, conjugate_pole(&data, j)]
+                    vec![j, conjugate_pole(data, j)]
                 } else {
                     vec![j]
                 }
             })
             .collect();
-        let mut z: Vec<c64> = fixed.iter().map(|r| data.pole(r.pole) + r.offset).collect();
+        let mut z: Vec<c64> = fixed.iter().map(|r| data.value(r)).collect();
         z.extend(freed.iter().map(|&j| data.pole(j) + starts[j]));
         let free: Vec<usize> = (fixed.len()..z.len()).collect();
-        let recomputed = aberth(&data, &mut z, &free)
-            .and_then(|()| crate::analysis::secular::symmetrise(&z[fixed.len()..]));
+        let recomputed =
+            aberth(data, &mut z, &free).and_then(|()| pair_conjugates(&z[fixed.len()..]));
         if let Ok(free_roots) = recomputed {
             let mut all = fixed;
-            all.extend(attach(&data, &free_roots, &freed));
-            let (all, radii, clustered) = finish(all)?;
+            all.extend(attach(data, &free_roots, &freed));
+            let (all, radii, clustered) = finish(all);
             if clustered == 0 {
-                result = Some((all, radii, clustered));
+                return Ok((all, radii, clustered));
             }
         }
     }
-    if result.is_none() {
-        // Step 3: Aberth on all coupled roots, from Newton's roots where there are some.
-        let mut z: Vec<c64> = coupled
-            .iter()
-            .map(|&j| {
-                let from_newton = good.iter().find(|r| r.pole == j).map(|r| r.offset);
-                data.pole(j) + from_newton.unwrap_or(starts[j])
-            })
-            .collect();
-        let free: Vec<usize> = (0..z.len()).collect();
-        let hint = |e: String| {
-            format!(
-                "{e} (nearly repeated open-loop poles, or a complex pair within 1e-9 of the \
-                 real axis); simulation.closed_loop = \"dense\" solves such loops"
-            )
-        };
-        aberth(&data, &mut z, &free).map_err(hint)?;
-        let z = crate::analysis::secular::symmetrise(&z).map_err(hint)?;
-        let all = attach(&data, &z, &coupled);
-        result = Some(finish(all)?);
+    // Step 3: Aberth on all coupled roots, from Newton's roots where there are some.
+    let mut z: Vec<c64> = coupled
+        .iter()
+        .map(|&j| match good.iter().find(|r| r.pole == j) {
+            Some(r) => data.value(r),
+            None => data.pole(j) + starts[j],
+        })
+        .collect();
+    let free: Vec<usize> = (0..z.len()).collect();
+    let hint = |e: String| {
+        format!(
+            "{e} (nearly repeated open-loop poles, or a complex pair within 1e-9 of the \
+             real axis); simulation.closed_loop = \"dense\" solves such loops"
+        )
+    };
+    aberth(data, &mut z, &free).map_err(hint)?;
+    let z = pair_conjugates(&z).map_err(hint)?;
+    let (all, radii, clustered) = finish(attach(data, &z, &coupled));
+    if radii.iter().any(|r| !r.is_finite()) {
+        return Err("an eigenvalue enclosure is not finite (coincident roots)".into());
     }
-    let (all, radii, clustered) = result.expect("a root set");
-    let mut all_radii = vec![0.0; exact_count];
-    roots.extend(all);
-    all_radii.extend(radii);
-    Ok(RegularisedLoop {
-        data,
-        roots,
-        radii: all_radii,
-        clustered,
-    })
+    Ok((all, radii, clustered))
+}
+
+/// Newton's roots from upper poles with their conjugates.
+fn with_conjugates(data: &LoopData, roots: &[PoleRoot]) -> Vec<PoleRoot> {
+    let mut all = Vec::with_capacity(2 * roots.len());
+    for r in roots {
+        all.push(*r);
+        if data.pole(r.pole).im > 0.0 {
+            all.push(PoleRoot {
+                pole: conjugate_pole(data, r.pole),
+                offset: r.offset.conj(),
+                ..*r
+            });
+        }
+    }
+    all
+}
+
+/// A candidate root set made exactly conjugate-symmetric, its near-zero roots polished,
+/// and certified (radii 0 when `certified` is false; a non-finite radius makes every root
+/// clustered).
+fn finish(data: &LoopData, certified: bool, all: Vec<PoleRoot>) -> Certified {
+    let mut all = all;
+    polish_near_zero(data, &mut all);
+    let all = exactly_symmetric(data, &all);
+    if !certified {
+        let zeros = vec![0.0; all.len()];
+        return (all, zeros, 0);
+    }
+    let (radii, clustered) = certify(data, &all);
+    (all, radii, clustered)
 }
 
 #[cfg(test)]

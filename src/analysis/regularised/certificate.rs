@@ -7,7 +7,7 @@ use crate::analysis::secular::rescale;
 
 /// Whether each root's disk meets no other (O(M log M) by a sweep over real parts).
 pub(super) fn all_isolated(data: &LoopData, all: &[PoleRoot], radii: &[f64]) -> Vec<bool> {
-    let values: Vec<c64> = all.iter().map(|r| data.pole(r.pole) + r.offset).collect();
+    let values: Vec<c64> = all.iter().map(|r| data.value(r)).collect();
     let mut order: Vec<usize> = (0..all.len()).collect();
     order.sort_by(|&a, &b| values[a].re.total_cmp(&values[b].re));
     let reach = radii.iter().copied().fold(0.0, f64::max);
@@ -31,12 +31,14 @@ pub(super) fn all_isolated(data: &LoopData, all: &[PoleRoot], radii: &[f64]) -> 
 pub(super) fn certify(data: &LoopData, all: &[PoleRoot]) -> (Vec<f64>, usize) {
     use rayon::prelude::*;
     let count = all.len();
-    let values: Vec<c64> = all.iter().map(|r| data.pole(r.pole) + r.offset).collect();
+    let values: Vec<c64> = all.iter().map(|r| data.value(r)).collect();
     let disk = |i: usize| -> f64 {
         let eps = f64::EPSILON;
         let ri = &all[i];
-        let pi = data.pole(ri.pole);
-        let (big_f, _, f_error) = data.pole_free(ri.pole, ri.offset);
+        // `R` the references (poles, or 0), `πⱼ` the poles:
+        // (λᵢ − πⱼ)/(λᵢ − λⱼ) = ((Rᵢ − πⱼ) + δᵢ)/((Rᵢ − Rⱼ) + (δᵢ − δⱼ)).
+        let pi = data.reference(ri);
+        let (big_f, _, f_error) = data.pole_free(ri);
         let delta = ri.offset;
         let delta_size = delta.re.abs() + delta.im.abs();
         let (mut pre, mut pim, mut exponent) = (1.0f64, 0.0f64, 0i64);
@@ -46,8 +48,9 @@ pub(super) fn certify(data: &LoopData, all: &[PoleRoot]) -> (Vec<f64>, usize) {
                 continue;
             }
             let dp = pi - data.pole(rj.pole);
+            let dr = if rj.origin { pi } else { dp };
             let num = dp + delta;
-            let den = dp + (delta - rj.offset);
+            let den = dr + (delta - rj.offset);
             let q = num / den;
             let (a, b) = (pre * q.re - pim * q.im, pre * q.im + pim * q.re);
             pre = a;
@@ -55,8 +58,9 @@ pub(super) fn certify(data: &LoopData, all: &[PoleRoot]) -> (Vec<f64>, usize) {
             let n_floor = num.re.abs().max(num.im.abs());
             let d_floor = den.re.abs().max(den.im.abs());
             let dp_size = dp.re.abs() + dp.im.abs();
+            let dr_size = dr.re.abs() + dr.im.abs();
             let offset_size = rj.offset.re.abs() + rj.offset.im.abs();
-            let (n_size, d_size) = (dp_size + delta_size, dp_size + delta_size + offset_size);
+            let (n_size, d_size) = (dp_size + delta_size, dr_size + delta_size + offset_size);
             product_error += 16.0 + 3.0 * (n_size / n_floor + d_size / d_floor);
             if j % 32 == 0 {
                 rescale(&mut pre, &mut pim, &mut exponent);

@@ -1,0 +1,194 @@
+//! Deflation of coupled modes that share a pole exactly, after LAPACK's `dlaed2` (the
+//! symmetric rank-one update `D + ρ z zᵀ`: two equal diagonal entries are rotated so that
+//! one component of `z` vanishes and its entry is an eigenvalue), for complex poles and the
+//! non-symmetric weights `βₖ = g bₖ sₖ`.
+//!
+//! Two coupled modes `k < l` with a bitwise-equal pole `p` (same `ω` and `ζ`: both poles;
+//! or the fast pole of one overdamped mode equal to the slow pole of another) have, in the
+//! span of their coordinates, the eigenvectors `[ωₘ; p]` of both plant blocks at `p`. The
+//! combination that the loop does not see, and its left partner that the actuator does not
+//! excite,
+//!
+//! ```text
+//! right  v = sₗ eₖ ⊗ [ωₖ; p] − sₖ eₗ ⊗ [ωₗ; p]        (sᵀq′ = 0: no feedback, x = 0)
+//! left   y = bₗ eₖ ⊗ [−ωₖ; p] − bₖ eₗ ⊗ [−ωₗ; p]      (yᵀ b = 0: no input)
+//! yᵀv   = bₗsₗ (p² − ωₖ²) + bₖsₖ (p² − ωₗ²)
+//! ```
+//!
+//! make `p` an exact eigenvalue (no perturbation: radius 0) unless `yᵀv = 0` (a defective
+//! loop, refused). In the determinant `det(λ − A) = d_H Πⱼ dⱼ f` the factor `(λ − p)`
+//! appears twice in `Πⱼ dⱼ` and once in the poles of `f` (residues add), so `p` is a simple
+//! root of the polynomial and the other roots are those of `P(λ)/(λ − p)`: the copy `l`'s
+//! pole leaves the list of poles, and `Fᵢ = (λ − p) f` of the kept copy takes mode `l`'s
+//! term `βₗ/((λ − p)(λ − qₗ))` as `βₗ/(λ − qₗ)` (like its own mode's), finite at `p`.
+//! Three or more coupled modes on one pole are refused (their deflated eigenvectors would
+//! need a biorthogonal basis).
+
+use faer::c64;
+
+use super::{LoopData, PoleRoot};
+
+/// `twins[j] = Some(i)`: pole `j` (of a coupled mode) equals pole `i < j` of another
+/// coupled mode bitwise, and is deflated onto it.
+pub(super) fn twins(mode_poles: &[[c64; 2]], coupled: &[bool]) -> Result<Vec<Option<usize>>, String> {
+    use std::collections::HashMap;
+    let mut seen: HashMap<(u64, u64), (usize, bool)> = HashMap::new();
+    let mut twins = vec![None; 2 * mode_poles.len()];
+    for (k, poles) in mode_poles.iter().enumerate() {
+        if !coupled[k] {
+            continue;
+        }
+        for (side, p) in poles.iter().enumerate() {
+            let j = 2 * k + side;
+            // `+ 0.0` makes −0 and +0 one key.
+            let key = ((p.re + 0.0).to_bits(), (p.im + 0.0).to_bits());
+            match seen.get_mut(&key) {
+                None => {
+                    seen.insert(key, (j, false));
+                }
+                Some((i, taken)) => {
+                    if *i / 2 == k {
+                        continue;
+                    }
+                    if *taken {
+                        return Err(format!(
+                            "three or more coupled modes share the pole {p:?} exactly (modes {}, \
+                             {k}, …); use simulation.closed_loop = \"dense\"",
+                            *i / 2
+                        ));
+                    }
+                    *taken = true;
+                    twins[j] = Some(*i);
+                }
+            }
+        }
+    }
+    Ok(twins)
+}
+
+/// `(index, v, y)` of the deflated eigenvalue `p` of pole `j` of mode `l`, twin of a pole of
+/// mode `k` (module docs), and `yᵀv`.
+pub(super) fn deflated_vectors(
+    n: usize,
+    (k, l): (usize, usize),
+    omegas: &[f64],
+    actuator: &[f64],
+    feedback: &[f64],
+    p: c64,
+) -> (Vec<(usize, c64, c64)>, c64) {
+    let (c_k, c_l) = (feedback[l], -feedback[k]);
+    let (d_k, d_l) = (actuator[l], -actuator[k]);
+    let (wk, wl) = (omegas[k], omegas[l]);
+    let vectors = vec![
+        (k, c64::new(c_k * wk, 0.0), c64::new(-d_k * wk, 0.0)),
+        (n + k, p * c_k, p * d_k),
+        (l, c64::new(c_l * wl, 0.0), c64::new(-d_l * wl, 0.0)),
+        (n + l, p * c_l, p * d_l),
+    ];
+    let p2 = p * p;
+    let yv = (p2 - wk * wk) * (c_k * d_k) + (p2 - wl * wl) * (c_l * d_l);
+    (vectors, yv)
+}
+
+/// The exact roots and their radii: the poles of the decoupled modes and of a filter that
+/// nothing reaches (`g = 0`), and the deflated twins (radius 0). A mode whose `g bₖ sₖ`
+/// underflows to 0 with `bₖ, sₖ ≠ 0` is decoupled to rounding; its radius is the
+/// first-order shift of its poles, in log₂ (it underflows to 0 unless `|p − p̄|` is tiny):
+///
+/// ```text
+/// |λ − p| ≈ |g bₖ sₖ| |H(p) p| / |p − p̄| · 1/|1 + H(p) p Σ_{m≠k} βₘ/dₘ(p)|,  radius 4×
+/// ```
+pub(super) fn exact_roots(data: &LoopData) -> Result<(Vec<PoleRoot>, Vec<f64>), String> {
+    let n = data.modes();
+    let mut roots: Vec<PoleRoot> = Vec::new();
+    let mut radii = Vec::new();
+    let exact = |pole| PoleRoot {
+        pole,
+        offset: c64::new(0.0, 0.0),
+        exact: true,
+        origin: false,
+    };
+    for k in (0..n).filter(|&k| data.decoupled(k)) {
+        let (b, s) = (data.actuator[k], data.feedback[k]);
+        if (b != 0.0 || s != 0.0) && data.g > 0.0 && (b == 0.0 || s == 0.0) {
+            return Err(format!(
+                "mode {k} has bₖ = {b:e}, sₖ = {s:e} (one of them zero: its poles are \
+                 eigenvalues but its eigenvectors reach the other modes): the regularised \
+                 loop needs both zero; use simulation.closed_loop = \"dense\""
+            ));
+        }
+        for side in 0..2 {
+            roots.push(exact(2 * k + side));
+            radii.push(if b != 0.0 && data.g > 0.0 {
+                underflow_radius(data, k, side)
+            } else {
+                0.0
+            });
+        }
+    }
+    if let Some(f) = &data.filter {
+        if data.g == 0.0 {
+            for j in 0..f.count() {
+                roots.push(exact(2 * n + j));
+                radii.push(0.0);
+            }
+        }
+    }
+    for (j, twin) in data.twins.iter().enumerate() {
+        let Some(i) = twin else { continue };
+        let p = data.pole(j);
+        let (_, yv) = deflated_vectors(
+            n,
+            (i / 2, j / 2),
+            &data.omegas,
+            &data.actuator,
+            &data.feedback,
+            p,
+        );
+        if yv == c64::new(0.0, 0.0) {
+            return Err(format!(
+                "modes {} and {} share the pole {p:?} with bₗsₗ(p² − ωₖ²) + bₖsₖ(p² − ωₗ²) = 0: \
+                 the loop is defective (coincident roots); use simulation.closed_loop = \
+                 \"dense\"",
+                i / 2,
+                j / 2
+            ));
+        }
+        roots.push(exact(j));
+        radii.push(0.0);
+    }
+    Ok((roots, radii))
+}
+
+/// The radius of [`exact_roots`] for pole `side` of mode `k` with an underflowing weight.
+fn underflow_radius(data: &LoopData, k: usize, side: usize) -> f64 {
+    let p = data.pole(2 * k + side);
+    let other = data.pole(2 * k + 1 - side);
+    let mut h = c64::new(1.0, 0.0);
+    if let Some(f) = &data.filter {
+        h = c64::new(f.numerator, 0.0);
+        for q in f.poles.iter().take(f.count()) {
+            h /= p - q;
+        }
+    }
+    let hp = h * p;
+    let mut rest = c64::new(0.0, 0.0);
+    for m in (0..data.modes()).filter(|&m| m != k && !data.decoupled(m)) {
+        let [p0, p1] = data.mode_poles[m];
+        rest += ((p - p0) * (p - p1)).inv() * data.weight(m);
+    }
+    let denominator = (c64::new(1.0, 0.0) + hp * rest).norm();
+    let log = data.g.log2()
+        + data.actuator[k].abs().log2()
+        + data.feedback[k].abs().log2()
+        + hp.norm().log2()
+        - (p - other).norm().log2()
+        - denominator.log2()
+        + 2.0;
+    let radius = log.clamp(-1100.0, 1100.0).exp2();
+    if radius.is_finite() {
+        radius
+    } else {
+        f64::INFINITY
+    }
+}

@@ -180,7 +180,9 @@ impl LoopData {
                 ]
             });
         }
-        let coupled: Vec<bool> = (0..n).map(|k| g * actuator[k] * feedback[k] != 0.0).collect();
+        let coupled: Vec<bool> = (0..n)
+            .map(|k| g * actuator[k] * feedback[k] != 0.0)
+            .collect();
         let twins = deflation::twins(&mode_poles, &coupled)?;
         Ok(LoopData {
             omegas,
@@ -309,13 +311,23 @@ impl LoopData {
             )
         };
         let terms = n as f64 + 8.0;
-        // The rounding of `e` itself when the reference is not the pole.
+        // The rounding of `e` itself when the reference is not the pole, times `∂F/∂e`
+        // (1, or `1 + Φλ s` with the own mode).
         let e_error = if reference == own_pole {
             0.0
         } else {
-            2.0 * f64::EPSILON * (own_pole.norm() + lambda.norm()) * (1.0 + phi_lambda.norm() * size)
+            let sensitivity = if own_mode.is_some() {
+                1.0 + (phi_lambda * s).norm()
+            } else {
+                1.0
+            };
+            2.0 * f64::EPSILON * (own_pole.norm() + lambda.norm()) * sensitivity
         };
-        (f, f_prime, 16.0 * terms * f64::EPSILON * magnitude + e_error)
+        (
+            f,
+            f_prime,
+            16.0 * terms * f64::EPSILON * magnitude + e_error,
+        )
     }
 
     /// The reference point of root `r`: its pole, or 0 ([`PoleRoot::origin`]).

@@ -30,7 +30,10 @@ use super::{LoopData, PoleRoot};
 
 /// `twins[j] = Some(i)`: pole `j` (of a coupled mode) equals pole `i < j` of another
 /// coupled mode bitwise, and is deflated onto it.
-pub(super) fn twins(mode_poles: &[[c64; 2]], coupled: &[bool]) -> Result<Vec<Option<usize>>, String> {
+pub(super) fn twins(
+    mode_poles: &[[c64; 2]],
+    coupled: &[bool],
+) -> Result<Vec<Option<usize>>, String> {
     use std::collections::HashMap;
     let mut seen: HashMap<(u64, u64), (usize, bool)> = HashMap::new();
     let mut twins = vec![None; 2 * mode_poles.len()];

@@ -95,7 +95,9 @@ pub(super) fn polish_near_zero(data: &LoopData, all: &mut [PoleRoot]) {
                 break;
             }
         }
-        if converged && (delta - lambda).norm() <= 1e-3 * lambda.norm() + 4.0 * f64::EPSILON * pole.norm() {
+        if converged
+            && (delta - lambda).norm() <= 1e-3 * lambda.norm() + 4.0 * f64::EPSILON * pole.norm()
+        {
             r.offset = delta;
             r.origin = true;
         }
@@ -196,8 +198,12 @@ pub(super) fn attach(data: &LoopData, z: &[c64], poles: &[usize]) -> Vec<PoleRoo
 /// real (the certificate then settles the rest).
 pub(super) fn pair_conjugates(z: &[c64]) -> Result<Vec<c64>, String> {
     let off_axis = |x: &c64| x.im.abs() > 64.0 * f64::EPSILON * x.norm();
-    let upper: Vec<usize> = (0..z.len()).filter(|&i| z[i].im > 0.0 && off_axis(&z[i])).collect();
-    let lower: Vec<usize> = (0..z.len()).filter(|&i| z[i].im < 0.0 && off_axis(&z[i])).collect();
+    let upper: Vec<usize> = (0..z.len())
+        .filter(|&i| z[i].im > 0.0 && off_axis(&z[i]))
+        .collect();
+    let lower: Vec<usize> = (0..z.len())
+        .filter(|&i| z[i].im < 0.0 && off_axis(&z[i]))
+        .collect();
     let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(upper.len() * lower.len());
     for &u in &upper {
         for &l in &lower {

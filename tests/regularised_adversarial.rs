@@ -18,8 +18,11 @@
 //! (floored at `1e-12 ×` the largest pole modulus: the near-zero roots are a separate
 //! defect below).
 //!
-//! The tests marked `#[ignore]` named `defect_*` reproduce defects found (they fail
-//! today); `explore` is a seeded random sweep for further search (`SEED`, `COUNT`, `MAXN`).
+//! The tests after "Defects found, now fixed" reproduce defects found by this file and
+//! check their fixes (their docs keep what was found); one case is still refused
+//! (`two_hundred_modes_spaced_1e_12_still_refused`, ignored with the reason);
+//! `explore_random_sweep_manually` is a seeded random sweep for further search (`SEED`,
+//! `COUNT`, `MAXN`).
 
 // `!(x <= y)` is meant: it is true for NaN as well (a non-finite result is a failure).
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::nonminimal_bool)]
@@ -279,7 +282,7 @@ fn check(case: &Case) -> Outcome {
     let pole_of = |k: usize| data.pole(solved.roots[k].pole);
     let scale = (0..m).map(|j| data.pole(j).norm()).fold(0.0, f64::max);
     // Conjugate symmetry (to the rounding of `π + δ`; exactness and the documented order
-    // "pairs adjacent, Im > 0 first": defect_conjugate_pairs_not_exactly_symmetric).
+    // "pairs adjacent, Im > 0 first": conjugate_pairs_are_exactly_symmetric).
     let mut paired = vec![false; m];
     for k in 0..m {
         let l = lambdas[k];
@@ -674,7 +677,7 @@ fn random_cases(
 const GAMMAS: [f64; 11] = [0.0, 1e-12, 1e-8, 1e-4, 1e-2, 0.3, 1.0, 3.0, 30.0, 1e3, 1e6];
 
 /// Relative gaps of nearly repeated pairs that the routine handles (smaller ones, where
-/// near-equal real poles also make complex pairs with |Im| < 1e-9|λ|: the `defect_*` tests).
+/// near-equal real poles also make complex pairs with |Im| < 1e-9|λ|: the tests below).
 const SAFE_GAPS: [f64; 3] = [1e-8, 1e-7, 1e-6];
 
 const SQRT_HALF: f64 = std::f64::consts::FRAC_1_SQRT_2;
@@ -749,7 +752,7 @@ fn random_sweep_large_n() {
 #[test]
 fn two_close_modes_without_filter() {
     // Relative gaps down to 1e-14 are solved without a filter for these dampings (with a
-    // filter, or ζ = 0.3/0.5 at γ = 1e-16: defect_near_repeated_frequencies_err).
+    // filter, or ζ = 0.3/0.5 at γ = 1e-16: nearly_repeated_frequencies_are_solved).
     let mut cases = Vec::new();
     for &zeta in &[0.0, 0.01, 0.1, 0.9, 0.999] {
         for &s2 in &[0.7, -0.7] {
@@ -958,7 +961,7 @@ fn three_hundred_modes_in_a_tight_cluster_within_ten_seconds() {
 }
 
 // ---------------------------------------------------------------------------------------
-// Defects (fail today).
+// Defects found, now fixed (the docs say what was found and what is checked now).
 
 /// Two coupled modes with bitwise-identical poles (same ω and ζ; or the fast pole of one
 /// overdamped mode equal to the slow pole of another) are always refused: Err "the Aberth
@@ -967,6 +970,10 @@ fn three_hundred_modes_in_a_tight_cluster_within_ten_seconds() {
 /// repeated pair fail. The loop is diagonalisable with well-separated eigenvalues (the pole
 /// is an exact eigenvalue of the combination orthogonal to the loop) and the dense
 /// eigenvalues are fine. Expected: Ok, matching the dense eigenvalues.
+///
+/// Fixed by deflation (`regularised/deflation.rs`, after dlaed2): the twin pole is an exact
+/// eigenvalue (radius 0, explicit eigenvectors), the kept copy's `Fᵢ` takes the twin's
+/// term. Now: Ok, worst dense ratio 2.3e-6, radius ≤ 1.5e-14 |λ|.
 #[test]
 fn exactly_repeated_coupled_poles_are_deflated() {
     let r = 2.0 + 3f64.sqrt();
@@ -1010,6 +1017,11 @@ fn exactly_repeated_coupled_poles_are_deflated() {
 /// region grows as the filter moves below the modes: ω_c = 1e-9 ω fails up to βₖ/ω = 1e-2.
 /// Also: N ≥ 200 modes spaced 1e-12·ω (300 spaced 1e-11·ω) → "the Aberth iteration did not
 /// converge in 600 sweeps", with or without a filter. Expected: Ok.
+///
+/// Fixed for the pairs: the coincidence of two Newton roots is now judged on their offsets
+/// (`1e-9 max|δ| + 64 ε |λ|`, not `1e-9 |λ|`), so roots near two poles 1e-10 apart stay
+/// Newton's. Now: Ok, worst dense ratio 1.9e-6. The N = 200 cluster is still refused
+/// (`two_hundred_modes_spaced_1e_12_still_refused`).
 #[test]
 fn nearly_repeated_frequencies_are_solved() {
     let w = 1e6;
@@ -1089,6 +1101,10 @@ fn two_hundred_modes_spaced_1e_12_still_refused() {
 /// Expected: radius ≲ 1e-12 |λ| (the root is perfectly conditioned; the dense solver
 /// cannot check it: ε‖A‖ ≈ 1e-6). Milder everywhere else: near-zero roots at high gain
 /// (|λ| ≲ 1e-8 × the pole scale) get radii 1e-6..1e-1 |λ|.
+///
+/// Fixed: a root with `|λ| ≤ 1e-6 |π|` is stored from 0 (`PoleRoot::origin`, Newton
+/// continued from 0). Now: −6.3635e-6 with radius 3.1e-12 |λ| (N = 4) and −1.7771e-5 with
+/// 2.2e-12 |λ| (N = 3), the direct Newton step 0 in both; checked to 1e-10 / 1e-12 below.
 #[test]
 fn near_zero_root_is_stored_from_zero() {
     let cases = [
@@ -1132,7 +1148,7 @@ fn near_zero_root_is_stored_from_zero() {
                 );
             }
             if well_conditioned
-                && (solved.radii[k] > 1e-6 * l.norm() || (truth - l).norm() > 1e-9 * l.norm())
+                && (solved.radii[k] > 1e-10 * l.norm() || (truth - l).norm() > 1e-12 * l.norm())
             {
                 msg.push_str(&format!(
                     "N = {}: root {k} = {l:?} on pole {} = {:?}: radius {:.2e} = {:.2}|λ|, the direct Newton step gives {truth:?} ({:.1e} relative error)\n",
@@ -1150,6 +1166,8 @@ fn near_zero_root_is_stored_from_zero() {
 /// enclosure is not finite (coincident roots)". Inputs: the 3-mode case above plus a first
 /// mode ω = 1.7e-4, ζ = 5 (slow pole −1.717e-5), b = s = 1e-10. The two roots are 2e-7
 /// apart and well conditioned. Expected: Ok. (ω = 1e-4 or 3e-4 instead: Ok.)
+///
+/// Fixed by the storage from 0. Now: Ok, worst radius 6.0e-12 |λ|, dense ratio 7.3e-4.
 #[test]
 fn near_zero_root_next_to_a_weak_overdamped_mode() {
     let case = Case::new(
@@ -1176,6 +1194,10 @@ fn near_zero_root_next_to_a_weak_overdamped_mode() {
 /// first (ω = [680, 2.6e4, 6.5e4, 6.1e5, 2.2e7], ζ = [18, 0.48, 0.21, 0.25, 8], b = [−1,
 /// 0.8, 2, 0.4, 0.76], s = [0.4, 2.96, 0.32, 0.08, −7], g = 1.5e7, Butterworth 2e8: roots 2,
 /// 3 = −5.917e7 ∓ 6.688e7i, root 2 on the upper pole 2). Expected: λ, then λ̄ exactly.
+///
+/// Fixed (`roots::exactly_symmetric`, before the certificate): each pair `Im > 0` first; on
+/// conjugate poles the offsets are conjugate; otherwise the second root is stored from 0
+/// as the exact conjugate (or, near its pole, its offset is corrected to hit it).
 #[test]
 fn conjugate_pairs_are_exactly_symmetric() {
     let cases = [
@@ -1237,6 +1259,11 @@ fn conjugate_pairs_are_exactly_symmetric() {
 /// −9562.674615957429 twice. Same at gap 1e-12 (g 9e-10..9e-9) and 1e-9 (g 3e-7); with
 /// Im/|λ| ≥ 1.7e-9 it is solved. Seen in the random sweep with ζ ≈ 6.8 modes 1e-7 apart.
 /// Expected: Ok with the complex pair (or a clustered disk).
+///
+/// Fixed (`roots::pair_conjugates` instead of `secular::symmetrise`): roots off the axis by
+/// more than 64 ε |λ| are paired with a conjugate partner within half their imaginary
+/// parts, the unpaired near-real ones are real. Now: Ok, isolated, radius ≤ 1.9e-15 |λ|,
+/// dense ratio 3.1e-3.
 #[test]
 fn complex_pair_with_tiny_imaginary_part_is_kept_complex() {
     let cases = [
@@ -1264,6 +1291,9 @@ fn complex_pair_with_tiny_imaginary_part_is_kept_complex() {
 /// data are refused with a wrong message ("mode 1 is actuated but not sensed ...").
 /// Inputs: ω = [1e2, 1e3], ζ = 0.01, b = s = [1, 1e-170], g = 1. Expected: Ok (the mode is
 /// decoupled to rounding) or a message that says what is wrong.
+///
+/// Fixed: both nonzero with an underflowing product is decoupled to rounding (radius the
+/// first-order shift, here 0); exactly one zero is refused with its own message. Now: Ok.
 #[test]
 fn underflowing_weight_is_decoupled_to_rounding() {
     let case = Case::new(

@@ -1312,6 +1312,14 @@ fn underflowing_weight_is_decoupled_to_rounding() {
 
 /// Seeded random sweep over everything, including gaps down to exact repeats: prints the
 /// failures and the worst ratios of the passing cases. `SEED`, `COUNT`, `MAXN`.
+///
+/// Run after the fixes (SEED = 1, 2, 3, COUNT = 300, MAXN = 40): 3, 3 and 4 failures of
+/// 300, all "the Aberth iteration produced a non-finite step" on well-conditioned loops
+/// (dense κ ≤ 2e2): pairs of modes a few ulps apart (relative gap ~1e-15, not bitwise
+/// equal, so not deflated) with weights far above the gap, e.g. ω = 5433.533824473343 and
+/// …349, ζ = 0.2, b = [−0.0438, −0.354], s = [0.0204, 0.615], g = 1.49e5, first order
+/// ω_c = 24302. Passing cases: worst dense ratio 0.017, direct 0.078, radius 9.2e-9 |λ|.
+/// The same family as `two_hundred_modes_spaced_1e_12_still_refused`.
 #[test]
 #[ignore = "manual random sweep: SEED, COUNT, MAXN"]
 fn explore_random_sweep_manually() {

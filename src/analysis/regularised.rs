@@ -33,8 +33,9 @@
 //! `δ = 0`, with the Aberth–Ehrlich iteration on all roots when Newton fails, and then
 //! certified by the Weierstrass–Gerschgorin disks of `det(λ − A)` (exactly one eigenvalue
 //! in each isolated disk, `k` in a component of `k`; rounding bounded, radius doubled).
-//! Coupled modes sharing a pole exactly are deflated first (`regularised/deflation.rs`, after LAPACK's
-//! `dlaed2`), and a root much nearer 0 than its pole is stored from 0 ([`PoleRoot::origin`]).
+//! Coupled modes sharing a pole exactly are deflated first (`regularised/deflation.rs`,
+//! after LAPACK's `dlaed2`), and a root much nearer 0 than its pole is stored from 0
+//! ([`PoleRoot::origin`]).
 //!
 //! The eigenvectors are explicit (columns of `λ − A` solved mode by mode):
 //!

@@ -33,6 +33,9 @@
 //! `δ = 0`, with the Aberth–Ehrlich iteration on all roots when Newton fails, and then
 //! certified by the Weierstrass–Gerschgorin disks of `det(λ − A)` (exactly one eigenvalue
 //! in each isolated disk, `k` in a component of `k`; rounding bounded, radius doubled).
+//! Coupled modes sharing a pole exactly are deflated first (`regularised/deflation.rs`,
+//! after LAPACK's `dlaed2`), and a root much nearer 0 than its pole is stored from 0
+//! ([`PoleRoot::origin`]).
 //!
 //! The eigenvectors are explicit (columns of `λ − A` solved mode by mode):
 //!
@@ -46,8 +49,14 @@
 
 use faer::c64;
 
-use crate::analysis::secular::{aberth_sweeps, rescale};
 use crate::dynamics::Amplifier;
+
+mod certificate;
+mod deflation;
+mod roots;
+mod search;
+
+use search::coupled_roots;
 
 /// Most Newton steps per root.
 const MAX_NEWTON_STEPS: usize = 80;
@@ -106,6 +115,9 @@ pub struct LoopData {
     pub filter: Option<Filter>,
     /// The two poles of each mode: `[p, p̄]` (`Im p > 0`) or two real ones.
     mode_poles: Vec<[c64; 2]>,
+    /// `Some(i)`: this mode pole equals pole `i` of another coupled mode exactly and is
+    /// deflated onto it ([`deflation`]).
+    twins: Vec<Option<usize>>,
 }
 
 impl LoopData {
@@ -168,6 +180,10 @@ impl LoopData {
                 ]
             });
         }
+        let coupled: Vec<bool> = (0..n)
+            .map(|k| g * actuator[k] * feedback[k] != 0.0)
+            .collect();
+        let twins = deflation::twins(&mode_poles, &coupled)?;
         Ok(LoopData {
             omegas,
             zetas,
@@ -176,6 +192,7 @@ impl LoopData {
             g,
             filter,
             mode_poles,
+            twins,
         })
     }
 
@@ -213,11 +230,21 @@ impl LoopData {
         self.weight(k) == 0.0
     }
 
-    /// `(F, F′, bound of the rounding of F)` of `Fᵢ(λ) = (λ − πᵢ) f(λ)` at `λ = πᵢ + δ`.
-    fn pole_free(&self, i: usize, delta: c64) -> (c64, c64, f64) {
+    /// `(F, F′, bound of the rounding of F)` of `Fᵢ(λ) = (λ − πᵢ) f(λ)` at root `r`
+    /// (`i` its pole, `λ` its reference plus its offset).
+    fn pole_free(&self, r: &PoleRoot) -> (c64, c64, f64) {
+        self.pole_free_at(r.pole, self.reference(r), r.offset)
+    }
+
+    /// [`LoopData::pole_free`] at `λ = R + δ` for a reference `R`: `πᵢ` (then `λ − πᵢ = δ`
+    /// exactly) or 0 for a root near 0 (`λ = δ`, every `λ − πⱼ = δ − πⱼ`).
+    fn pole_free_at(&self, i: usize, reference: c64, delta: c64) -> (c64, c64, f64) {
         let n = self.modes();
-        let pi = self.pole(i);
+        let pi = reference;
+        let own_pole = self.pole(i);
         let lambda = pi + delta;
+        // `λ − πᵢ` (`δ` exactly when the reference is the pole).
+        let e = (pi - own_pole) + delta;
         let own_mode = (i < 2 * n).then_some(i / 2);
         let one = c64::new(1.0, 0.0);
         let (mut s, mut ds, mut size) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0), 0.0);
@@ -230,11 +257,21 @@ impl LoopData {
             let [p0, p1] = self.mode_poles[k];
             let a = (pi - p0) + delta;
             let c = (pi - p1) + delta;
-            if Some(k) == own_mode {
-                let other = if i % 2 == 0 { c } else { a };
+            // The own mode, and a mode with a pole equal to the own one (deflation): the
+            // factor `(λ − πᵢ)` cancels exactly.
+            let shared = if Some(k) == own_mode {
+                Some(if i % 2 == 0 { c } else { a })
+            } else if own_mode.is_some() && own_pole == p0 {
+                Some(c)
+            } else if own_mode.is_some() && own_pole == p1 {
+                Some(a)
+            } else {
+                None
+            };
+            if let Some(other) = shared {
                 let inv = other.inv();
-                own = inv * beta;
-                own_prime = -(inv * inv) * beta;
+                own += inv * beta;
+                own_prime -= (inv * inv) * beta;
                 continue;
             }
             // 1/(a c) once; (1/a + 1/c) = (a + c)/(a c).
@@ -252,29 +289,59 @@ impl LoopData {
                 if i == 2 * n + j {
                     continue;
                 }
-                let e = (pi - h) + delta;
-                phi /= e;
-                log += e.inv();
+                let eh = (pi - h) + delta;
+                phi /= eh;
+                log += eh.inv();
             }
         }
         let phi_lambda = phi * lambda;
         let phi_lambda_prime = phi * (one - lambda * log);
         let (f, f_prime, magnitude) = if own_mode.is_some() {
-            let inner = delta * s + own;
+            let inner = e * s + own;
             (
-                delta + phi_lambda * inner,
-                one + phi_lambda_prime * inner + phi_lambda * (s + delta * ds + own_prime),
-                delta.norm() + phi_lambda.norm() * (delta.norm() * size + own.norm()),
+                e + phi_lambda * inner,
+                one + phi_lambda_prime * inner + phi_lambda * (s + e * ds + own_prime),
+                e.norm() + phi_lambda.norm() * (e.norm() * size + own.norm()),
             )
         } else {
             (
-                delta + phi_lambda * s,
+                e + phi_lambda * s,
                 one + phi_lambda_prime * s + phi_lambda * ds,
-                delta.norm() + phi_lambda.norm() * size,
+                e.norm() + phi_lambda.norm() * size,
             )
         };
         let terms = n as f64 + 8.0;
-        (f, f_prime, 16.0 * terms * f64::EPSILON * magnitude)
+        // The rounding of `e` itself when the reference is not the pole, times `∂F/∂e`
+        // (1, or `1 + Φλ s` with the own mode).
+        let e_error = if reference == own_pole {
+            0.0
+        } else {
+            let sensitivity = if own_mode.is_some() {
+                1.0 + (phi_lambda * s).norm()
+            } else {
+                1.0
+            };
+            2.0 * f64::EPSILON * (own_pole.norm() + lambda.norm()) * sensitivity
+        };
+        (
+            f,
+            f_prime,
+            16.0 * terms * f64::EPSILON * magnitude + e_error,
+        )
+    }
+
+    /// The reference point of root `r`: its pole, or 0 ([`PoleRoot::origin`]).
+    fn reference(&self, r: &PoleRoot) -> c64 {
+        if r.origin {
+            c64::new(0.0, 0.0)
+        } else {
+            self.pole(r.pole)
+        }
+    }
+
+    /// `λ = R + δ` of root `r` (`R` its reference).
+    fn value(&self, r: &PoleRoot) -> c64 {
+        self.reference(r) + r.offset
     }
 
     /// `p(λ)/p′(λ)` of `p = d_H Π dₖ f` over the coupled modes, and whether `f(λ)` is at
@@ -310,6 +377,10 @@ impl LoopData {
             }
             log += phi_log;
         }
+        // The deflated poles are not roots of the deflated polynomial.
+        for (j, _) in self.twins.iter().enumerate().filter(|(_, t)| t.is_some()) {
+            log -= (lambda - self.pole(j)).inv();
+        }
         let f = one + phi * lambda * s;
         let f_prime = phi * (one - lambda * phi_log) * s + phi * lambda * ds;
         let at_rounding = f.norm()
@@ -326,6 +397,7 @@ impl LoopData {
         let mut poles: Vec<usize> = (0..n)
             .filter(|&k| !self.decoupled(k))
             .flat_map(|k| [2 * k, 2 * k + 1])
+            .filter(|&j| self.twins[j].is_none())
             .collect();
         if self.g > 0.0 {
             if let Some(f) = &self.filter {
@@ -336,15 +408,20 @@ impl LoopData {
     }
 }
 
-/// One eigenvalue `λ = π + δ` of the loop.
+/// One eigenvalue `λ = π + δ` of the loop (or `λ = δ`, [`PoleRoot::origin`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoleRoot {
-    /// Index of its reference pole ([`LoopData::pole`]).
+    /// Index of its pole ([`LoopData::pole`]): the factor `(λ − π)` taken out of `f` for
+    /// it, one root per pole.
     pub pole: usize,
-    /// `λ − π` (1/s).
+    /// `λ − π` (1/s), or `λ` itself when `origin`.
     pub offset: c64,
-    /// `true` when `λ` is the pole exactly (a decoupled mode, or `g = 0`).
+    /// `true` when `λ` is the pole exactly (a decoupled mode, a deflated twin, or `g = 0`).
     pub exact: bool,
+    /// `true` when the offset is measured from 0 (`λ = δ`): a root with `|λ| ≤ 1e-6 |π|`,
+    /// which `π + δ` would quantise to `ε |π|`, or the conjugate of a root on a pole that is
+    /// not the conjugate of its own (so that the pair is exactly conjugate).
+    pub origin: bool,
 }
 
 /// The solved regularised loop.
@@ -365,7 +442,7 @@ impl RegularisedLoop {
     /// `λ` of root `k`.
     pub fn eigenvalue(&self, k: usize) -> c64 {
         let r = &self.roots[k];
-        let v = self.data.pole(r.pole) + r.offset;
+        let v = self.data.value(r);
         if v.im.abs() <= 1e-300 {
             c64::new(v.re, 0.0)
         } else {
@@ -396,7 +473,7 @@ impl RegularisedLoop {
 
     /// `dₖ(λ)` factors of root `r` for every mode: `(λ − pₖ, λ − p̄ₖ)`.
     fn mode_factors(&self, r: &PoleRoot, k: usize) -> (c64, c64) {
-        let pi = self.data.pole(r.pole);
+        let pi = self.data.reference(r);
         let [p0, p1] = self.data.mode_poles[k];
         ((pi - p0) + r.offset, (pi - p1) + r.offset)
     }
@@ -440,7 +517,12 @@ impl RegularisedLoop {
         }
         let d = &self.data;
         let n = d.modes();
-        if r.pole < 2 * n {
+        if let Some(twin) = d.twins.get(r.pole).copied().flatten() {
+            let modes = (twin / 2, r.pole / 2);
+            let (vectors, _) =
+                deflation::deflated_vectors(n, modes, &d.omegas, &d.actuator, &d.feedback, lambda);
+            Some(vectors)
+        } else if r.pole < 2 * n {
             let m = r.pole / 2;
             let w = c64::new(d.omegas[m], 0.0);
             Some(vec![(m, w, -w), (n + m, lambda, lambda)])
@@ -528,13 +610,14 @@ impl RegularisedLoop {
             return 0.0;
         }
         let d = &self.data;
-        let (big_f, _, _) = d.pole_free(r.pole, r.offset);
+        let (big_f, _, _) = d.pole_free(r);
         let lambda = self.eigenvalue(k);
-        // f = F/δ; the row's factor: ‖b‖ (no filter), |λ + ω_c| or |d_H(λ)|/ω_c.
-        let f = if r.offset == c64::new(0.0, 0.0) {
+        // f = F/(λ − π); the row's factor: ‖b‖ (no filter), |λ + ω_c| or |d_H(λ)|/ω_c.
+        let e = (d.reference(r) - d.pole(r.pole)) + r.offset;
+        let f = if e == c64::new(0.0, 0.0) {
             f64::INFINITY
         } else {
-            (big_f / r.offset).norm()
+            (big_f / e).norm()
         };
         let factor = match &d.filter {
             None => d.actuator.iter().map(|b| b * b).sum::<f64>().sqrt(),
@@ -580,177 +663,20 @@ fn solve_checked(
     certified: bool,
     hint: Option<(&[PoleRoot], f64)>,
 ) -> Result<RegularisedLoop, String> {
-    let n = data.modes();
-    let mut roots: Vec<PoleRoot> = Vec::new();
-    // Exact roots: decoupled modes, and the filter when nothing reaches it.
-    for k in (0..n).filter(|&k| data.decoupled(k)) {
-        if (data.actuator[k] != 0.0 || data.feedback[k] != 0.0) && data.g > 0.0 {
-            return Err(format!(
-                "mode {k} has g bₖ sₖ = 0 with bₖ = {:e}, sₖ = {:e} (one of them zero, or \
-                 their product below the floating-point range): the regularised loop needs \
-                 both zero or the product representable; use simulation.closed_loop = \
-                 \"dense\"",
-                data.actuator[k], data.feedback[k]
-            ));
-        }
-        for side in 0..2 {
-            roots.push(PoleRoot {
-                pole: 2 * k + side,
-                offset: c64::new(0.0, 0.0),
-                exact: true,
-            });
-        }
-    }
-    if let Some(f) = &data.filter {
-        if data.g == 0.0 {
-            for j in 0..f.count() {
-                roots.push(PoleRoot {
-                    pole: 2 * n + j,
-                    offset: c64::new(0.0, 0.0),
-                    exact: true,
-                });
-            }
-        }
-    }
-    let exact_count = roots.len();
-    let coupled = data.coupled_poles();
+    let (mut roots, mut all_radii) = deflation::exact_roots(&data)?;
     let mut starts = vec![c64::new(0.0, 0.0); data.state_size()];
     if let Some((previous, previous_g)) = hint {
         if previous_g > 0.0 && data.g > 0.0 {
             let size = starts.len();
-            for r in previous.iter().filter(|r| !r.exact && r.pole < size) {
+            for r in previous
+                .iter()
+                .filter(|r| !r.exact && !r.origin && r.pole < size)
+            {
                 starts[r.pole] = r.offset * (data.g / previous_g);
             }
         }
     }
-    // Newton from the poles with Im ≥ 0; the conjugates follow.
-    let upper: Vec<usize> = coupled
-        .iter()
-        .copied()
-        .filter(|&j| data.pole(j).im >= 0.0)
-        .collect();
-    let newton = |&j: &usize| newton_from_pole(&data, j, starts[j]);
-    let found: Vec<Option<PoleRoot>> = {
-        use rayon::prelude::*;
-        if upper.len() >= 128 {
-            upper.par_iter().map(newton).collect()
-        } else {
-            upper.iter().map(newton).collect()
-        }
-    };
-    let with_conjugates = |roots: &[PoleRoot]| -> Vec<PoleRoot> {
-        let mut all = Vec::with_capacity(2 * roots.len());
-        for r in roots {
-            all.push(*r);
-            if data.pole(r.pole).im > 0.0 {
-                all.push(PoleRoot {
-                    pole: conjugate_pole(&data, r.pole),
-                    offset: r.offset.conj(),
-                    exact: false,
-                });
-            }
-        }
-        all
-    };
-    let finish = |all: Vec<PoleRoot>| -> Result<(Vec<PoleRoot>, Vec<f64>, usize), String> {
-        if !certified {
-            let zeros = vec![0.0; all.len()];
-            return Ok((all, zeros, 0));
-        }
-        let (radii, clustered) = certify(&data, &all);
-        if radii.iter().any(|r| !r.is_finite()) {
-            return Err("an eigenvalue enclosure is not finite (coincident roots)".into());
-        }
-        Ok((all, radii, clustered))
-    };
-    // The upper poles to recompute: Newton failed, or two poles sent their roots to the
-    // same place.
-    let good: Vec<PoleRoot> = found.iter().flatten().copied().collect();
-    let mut bad: Vec<usize> = upper
-        .iter()
-        .zip(&found)
-        .filter(|(_, r)| r.is_none())
-        .map(|(&j, _)| j)
-        .collect();
-    let coincident = coincident_poles(&data, &good);
-    bad.extend(coincident.iter().copied());
-    bad.sort_unstable();
-    bad.dedup();
-    let mut result = None;
-    if bad.is_empty() {
-        let (all, radii, clustered) = finish(with_conjugates(&good))?;
-        if clustered == 0 {
-            result = Some((all, radii, clustered));
-        } else {
-            // Recompute the clustered roots' poles.
-            bad = all
-                .iter()
-                .zip(&radii)
-                .zip(&all_isolated(&data, &all, &radii))
-                .filter(|(_, isolated)| !**isolated)
-                .map(|((r, _), _)| upper_of(&data, r.pole))
-                .collect();
-            bad.sort_unstable();
-            bad.dedup();
-        }
-    }
-    // Step 2: Aberth on the bad poles' roots only, the others held fixed (O(M) per free
-    // root and sweep), when they are few.
-    if result.is_none() && !bad.is_empty() && 4 * bad.len() <= upper.len() {
-        let fixed: Vec<PoleRoot> = with_conjugates(
-            &good
-                .iter()
-                .filter(|r| bad.binary_search(&r.pole).is_err())
-                .copied()
-                .collect::<Vec<_>>(),
-        );
-        let freed: Vec<usize> = bad
-            .iter()
-            .flat_map(|&j| {
-                if data.pole(j).im > 0.0 {
-                    vec![j, conjugate_pole(&data, j)]
-                } else {
-                    vec![j]
-                }
-            })
-            .collect();
-        let mut z: Vec<c64> = fixed.iter().map(|r| data.pole(r.pole) + r.offset).collect();
-        z.extend(freed.iter().map(|&j| data.pole(j) + starts[j]));
-        let free: Vec<usize> = (fixed.len()..z.len()).collect();
-        let recomputed = aberth(&data, &mut z, &free)
-            .and_then(|()| crate::analysis::secular::symmetrise(&z[fixed.len()..]));
-        if let Ok(free_roots) = recomputed {
-            let mut all = fixed;
-            all.extend(attach(&data, &free_roots, &freed));
-            let (all, radii, clustered) = finish(all)?;
-            if clustered == 0 {
-                result = Some((all, radii, clustered));
-            }
-        }
-    }
-    if result.is_none() {
-        // Step 3: Aberth on all coupled roots, from Newton's roots where there are some.
-        let mut z: Vec<c64> = coupled
-            .iter()
-            .map(|&j| {
-                let from_newton = good.iter().find(|r| r.pole == j).map(|r| r.offset);
-                data.pole(j) + from_newton.unwrap_or(starts[j])
-            })
-            .collect();
-        let free: Vec<usize> = (0..z.len()).collect();
-        let hint = |e: String| {
-            format!(
-                "{e} (nearly repeated open-loop poles, or a complex pair within 1e-9 of the \
-                 real axis); simulation.closed_loop = \"dense\" solves such loops"
-            )
-        };
-        aberth(&data, &mut z, &free).map_err(hint)?;
-        let z = crate::analysis::secular::symmetrise(&z).map_err(hint)?;
-        let all = attach(&data, &z, &coupled);
-        result = Some(finish(all)?);
-    }
-    let (all, radii, clustered) = result.expect("a root set");
-    let mut all_radii = vec![0.0; exact_count];
+    let (all, radii, clustered) = coupled_roots(&data, certified, &starts)?;
     roots.extend(all);
     all_radii.extend(radii);
     Ok(RegularisedLoop {
@@ -759,255 +685,6 @@ fn solve_checked(
         radii: all_radii,
         clustered,
     })
-}
-
-fn conjugate_pole(data: &LoopData, j: usize) -> usize {
-    let n2 = 2 * data.modes();
-    if j < n2 {
-        j ^ 1
-    } else {
-        n2 + ((j - n2) ^ 1)
-    }
-}
-
-/// Newton on `Fⱼ` from `δ = start`; `None` when it does not converge near the pole.
-fn newton_from_pole(data: &LoopData, j: usize, start: c64) -> Option<PoleRoot> {
-    let pole = data.pole(j);
-    let real = pole.im == 0.0;
-    let reach = pole.norm().max(data.filter.map_or(0.0, |f| f.cutoff));
-    let mut delta = start;
-    let mut small_steps = 0;
-    for _ in 0..MAX_NEWTON_STEPS {
-        let (f, f_prime, _) = data.pole_free(j, delta);
-        let mut step = f / f_prime;
-        if real {
-            step.im = 0.0;
-        }
-        if !(step.re.is_finite() && step.im.is_finite()) {
-            return None;
-        }
-        delta -= step;
-        if delta.norm() > reach {
-            return None;
-        }
-        let lambda = pole + delta;
-        if step.norm() <= 4.0 * f64::EPSILON * delta.norm() {
-            return Some(PoleRoot {
-                pole: j,
-                offset: delta,
-                exact: false,
-            });
-        }
-        if step.norm() <= 4.0 * f64::EPSILON * lambda.norm() {
-            small_steps += 1;
-            if small_steps >= 3 {
-                return Some(PoleRoot {
-                    pole: j,
-                    offset: delta,
-                    exact: false,
-                });
-            }
-        }
-    }
-    None
-}
-
-/// The upper pole (`Im ≥ 0`) of pole `j`'s conjugate pair.
-fn upper_of(data: &LoopData, j: usize) -> usize {
-    if data.pole(j).im < 0.0 {
-        conjugate_pole(data, j)
-    } else {
-        j
-    }
-}
-
-/// The upper poles of the roots (and their conjugates) of `roots` that coincide with
-/// another to `1e-9` of their modulus: Newton from two poles met.
-fn coincident_poles(data: &LoopData, roots: &[PoleRoot]) -> Vec<usize> {
-    let mut values: Vec<(c64, usize)> = roots
-        .iter()
-        .flat_map(|r| {
-            let z = data.pole(r.pole) + r.offset;
-            [(z, r.pole), (z.conj(), r.pole)]
-        })
-        .collect();
-    values.sort_by(|a, b| a.0.im.total_cmp(&b.0.im).then(a.0.re.total_cmp(&b.0.re)));
-    let mut out = Vec::new();
-    for (a, (z, j)) in values.iter().enumerate() {
-        let tolerance = 1e-9 * z.norm();
-        for (w, k) in &values[a + 1..] {
-            if w.im - z.im > tolerance {
-                break;
-            }
-            // A real pole's real root meets its own conjugate: not a coincidence (a
-            // complex pole's root on the real axis is: its pair's other root is missing).
-            if (j != k || data.pole(*j).im != 0.0) && (w - z).norm() <= tolerance {
-                out.extend([upper_of(data, *j), upper_of(data, *k)]);
-            }
-        }
-    }
-    out.sort_unstable();
-    out.dedup();
-    out
-}
-
-/// Whether each root's disk meets no other (O(M log M) by a sweep over real parts).
-fn all_isolated(data: &LoopData, all: &[PoleRoot], radii: &[f64]) -> Vec<bool> {
-    let values: Vec<c64> = all.iter().map(|r| data.pole(r.pole) + r.offset).collect();
-    let mut order: Vec<usize> = (0..all.len()).collect();
-    order.sort_by(|&a, &b| values[a].re.total_cmp(&values[b].re));
-    let reach = radii.iter().copied().fold(0.0, f64::max);
-    let mut isolated = vec![true; all.len()];
-    for (a, &i) in order.iter().enumerate() {
-        for &j in &order[a + 1..] {
-            if values[j].re - values[i].re > radii[i] + reach {
-                break;
-            }
-            if (values[i] - values[j]).norm() <= radii[i] + radii[j] {
-                isolated[i] = false;
-                isolated[j] = false;
-            }
-        }
-    }
-    isolated
-}
-
-/// The Aberth–Ehrlich iteration on the roots `z[i]`, `i ∈ free`, the others held fixed
-/// (they repel the free ones: implicit deflation): [`aberth_sweeps`] with this loop's
-/// Newton correction.
-fn aberth(data: &LoopData, z: &mut [c64], free: &[usize]) -> Result<(), String> {
-    let scale = z.iter().map(|x| x.norm()).fold(0.0, f64::max);
-    aberth_sweeps(z, free, scale, MAX_ABERTH_SWEEPS, |x| {
-        data.newton_correction(x)
-    })
-}
-
-/// Pairs each root (conjugate-symmetric, as `symmetrise` orders them) with a pole,
-/// nearest first (greedy), conjugate roots with conjugate poles.
-fn attach(data: &LoopData, z: &[c64], poles: &[usize]) -> Vec<PoleRoot> {
-    let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(z.len() * poles.len());
-    for (a, zi) in z.iter().enumerate() {
-        for (b, &j) in poles.iter().enumerate() {
-            pairs.push(((zi - data.pole(j)).norm(), a, b));
-        }
-    }
-    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let mut root_pole = vec![usize::MAX; z.len()];
-    let mut used = vec![false; poles.len()];
-    for (_, a, b) in pairs {
-        if root_pole[a] == usize::MAX && !used[b] {
-            root_pole[a] = poles[b];
-            used[b] = true;
-        }
-    }
-    z.iter()
-        .zip(root_pole)
-        .map(|(zi, j)| PoleRoot {
-            pole: j,
-            offset: zi - data.pole(j),
-            exact: false,
-        })
-        .collect()
-}
-
-/// Certified radii (`2 · M · |Wᵢ|`, rounding bounded, doubled; merged over clusters of
-/// overlapping disks) of the coupled roots `all`, and how many are clustered.
-fn certify(data: &LoopData, all: &[PoleRoot]) -> (Vec<f64>, usize) {
-    use rayon::prelude::*;
-    let count = all.len();
-    let values: Vec<c64> = all.iter().map(|r| data.pole(r.pole) + r.offset).collect();
-    let disk = |i: usize| -> f64 {
-        let eps = f64::EPSILON;
-        let ri = &all[i];
-        let pi = data.pole(ri.pole);
-        let (big_f, _, f_error) = data.pole_free(ri.pole, ri.offset);
-        let delta = ri.offset;
-        let delta_size = delta.re.abs() + delta.im.abs();
-        let (mut pre, mut pim, mut exponent) = (1.0f64, 0.0f64, 0i64);
-        let mut product_error = 0.0;
-        for (j, rj) in all.iter().enumerate() {
-            if j == i {
-                continue;
-            }
-            let dp = pi - data.pole(rj.pole);
-            let num = dp + delta;
-            let den = dp + (delta - rj.offset);
-            let q = num / den;
-            let (a, b) = (pre * q.re - pim * q.im, pre * q.im + pim * q.re);
-            pre = a;
-            pim = b;
-            let n_floor = num.re.abs().max(num.im.abs());
-            let d_floor = den.re.abs().max(den.im.abs());
-            let dp_size = dp.re.abs() + dp.im.abs();
-            let offset_size = rj.offset.re.abs() + rj.offset.im.abs();
-            let (n_size, d_size) = (dp_size + delta_size, dp_size + delta_size + offset_size);
-            product_error += 16.0 + 3.0 * (n_size / n_floor + d_size / d_floor);
-            if j % 32 == 0 {
-                rescale(&mut pre, &mut pim, &mut exponent);
-            }
-        }
-        rescale(&mut pre, &mut pim, &mut exponent);
-        // |Wᵢ| in log₂ so that the kept power of two cannot overflow on its own.
-        let log_magnitude = (big_f.norm() + f_error).log2()
-            + (pre * pre + pim * pim).sqrt().log2()
-            + (1.0 + eps * product_error + 1e-12).log2()
-            + exponent as f64;
-        let radius = 2.0 * count as f64 * 2.0 * log_magnitude.clamp(-1100.0, 1100.0).exp2();
-        if radius.is_nan() {
-            f64::INFINITY
-        } else {
-            radius
-        }
-    };
-    let radii: Vec<f64> = if count >= 256 {
-        (0..count).into_par_iter().map(disk).collect()
-    } else {
-        (0..count).map(disk).collect()
-    };
-    // Union–find over overlapping disks (sweep in the order of the real parts).
-    let mut parent: Vec<usize> = (0..count).collect();
-    fn find(parent: &mut [usize], mut x: usize) -> usize {
-        while parent[x] != x {
-            parent[x] = parent[parent[x]];
-            x = parent[x];
-        }
-        x
-    }
-    let mut order: Vec<usize> = (0..count).collect();
-    order.sort_by(|&a, &b| values[a].re.total_cmp(&values[b].re));
-    let reach = radii.iter().copied().fold(0.0, f64::max);
-    for (a, &i) in order.iter().enumerate() {
-        for &j in &order[a + 1..] {
-            if values[j].re - values[i].re > radii[i] + reach {
-                break;
-            }
-            if (values[i] - values[j]).norm() <= radii[i] + radii[j] {
-                let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
-                parent[ri] = rj;
-            }
-        }
-    }
-    let roots: Vec<usize> = (0..count).map(|i| find(&mut parent, i)).collect();
-    let mut diameter = vec![0.0; count];
-    let mut members = vec![0usize; count];
-    for i in 0..count {
-        diameter[roots[i]] += 2.0 * radii[i];
-        members[roots[i]] += 1;
-    }
-    let mut clustered = 0;
-    let radii = (0..count)
-        .map(|i| {
-            if members[roots[i]] > 1 {
-                clustered += 1;
-                // Any point of a connected union of disks is within the sum of their
-                // diameters of every centre.
-                diameter[roots[i]]
-            } else {
-                radii[i]
-            }
-        })
-        .collect();
-    (radii, clustered)
 }
 
 #[cfg(test)]

@@ -2,14 +2,11 @@
 //! closed-loop eigen-decomposition, the certified peak voltage and settling time with
 //! their accuracy checks, and the sampled histories.
 
-use super::exact_history::exact_history;
-use super::history::{check_history, HistorySink, TimeHistory};
 use super::plant::{default_horizon, first_period, Plant};
 use super::simulation::{
-    Method, Settling, Simulation, ACCURACY_LIMIT, DEFAULT_POINTS_PER_PERIOD,
-    SETTLING_ACCURACY_LIMIT, SETTLING_BAND, TRANSIENT_PERIODS, UNSETTLED_WINDOW_PERIODS,
+    ACCURACY_LIMIT, SETTLING_BAND, TRANSIENT_PERIODS, UNSETTLED_WINDOW_PERIODS,
 };
-use crate::analysis::closed_loop::{ClosedLoop, Coordinates, Stability, Verdict};
+use crate::analysis::closed_loop::{ClosedLoop, Coordinates};
 use crate::analysis::options::ResponseOptions;
 use crate::analysis::plant_modes::PlantModes;
 use crate::control::ControlLaw;
@@ -32,7 +29,7 @@ pub(crate) struct ExactResponse {
     pub(crate) voltage: ExponentialSum,
     /// Every channel's voltage when there are several (empty for one channel).
     channel_voltages: Vec<ExponentialSum>,
-    initial_tip_deflection: f64,
+    pub(super) initial_tip_deflection: f64,
 }
 
 fn exact_response(
@@ -222,15 +219,15 @@ const MAX_SHOWN_GROWTH: f64 = 1e100;
 
 /// See [`windows`].
 pub(crate) struct Windows {
-    horizon: f64,
-    settling: Option<f64>,
-    shown: f64,
+    pub(super) horizon: f64,
+    pub(super) settling: Option<f64>,
+    pub(super) shown: f64,
     pub(crate) peak: f64,
 }
 
 /// How far the peak voltage may be off: the eigenvalue errors' effect
 /// ([`ClosedLoop::output_error`]) plus the search's own certificate gap.
-fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
+pub(super) fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
     let voltage = response.voltage_of(response.peak_channel());
     response.closed.output_error(voltage, window) + (peak.upper_bound - peak.value)
 }
@@ -240,7 +237,7 @@ fn peak_error(response: &ExactResponse, peak: &Peak, window: f64) -> f64 {
 /// direction that makes `t` a maximum of `|y|` (the term's own curvature of the sign
 /// opposite to `y(t)`). A slow mode usually carries most of the value; the curvature
 /// tells which fast mode's crest decides where the maximum sits.
-fn carrying_frequency(y: &ExponentialSum, t: f64) -> f64 {
+pub(super) fn carrying_frequency(y: &ExponentialSum, t: f64) -> f64 {
     let direction = -y.value(t).signum();
     let mut best = (f64::NEG_INFINITY, 0.0);
     for (a, l) in y.amplitudes.iter().zip(&y.rates) {
@@ -271,7 +268,7 @@ const PROBE_RECHECK: f64 = 1e-8;
 /// [`Simulation::peak_voltage_data_error`]: the loop at the same gain on the model
 /// [`Model::perturbed`]`(MODEL_PROBE_RELATIVE, 1)` (plant modes recomputed, roots continued
 /// from this loop's), its peak followed from this peak's time; an estimate.
-fn plant_data_error(
+pub(super) fn plant_data_error(
     model: &Model,
     plant: &Plant,
     response: &ExactResponse,
@@ -390,136 +387,4 @@ pub fn peak_voltage(
     let response = exact_response(model, law, gain, options)?;
     let peak = checked_peak(&response, windows(&response, options, false)?.peak)?;
     Ok((peak.value, peak.time))
-}
-
-/// Number of output intervals of `[0, end]` at `step`: the history's times are `i·step`
-/// for `i = 0 ..= intervals`, the grid points up to `end` (one time grid, equally spaced;
-/// `end` itself is a sample only when it is a grid point, to a relative 1e-9 of a step).
-pub(super) fn output_intervals(end: f64, step: f64) -> f64 {
-    (end / step + 1e-9).floor()
-}
-
-pub(super) fn simulate_exact(
-    model: &Model,
-    plant: &Plant,
-    response: ExactResponse,
-    options: &ResponseOptions,
-    sink: Option<&mut dyn HistorySink>,
-) -> Result<Simulation> {
-    let closed = &response.closed;
-    let (law, gain) = (closed.law, closed.gain);
-    let stability = closed.stability();
-    let Windows {
-        horizon,
-        settling: settling_time,
-        shown,
-        peak: peak_window,
-    } = windows(&response, options, true)?;
-    let end = options.history_end.unwrap_or(shown);
-    let peak = checked_peak(&response, peak_window)?;
-    let peak_voltage_error = peak_error(&response, &peak, peak_window);
-    let peak_voltage_data_error = plant_data_error(model, plant, &response, &peak, options)?;
-    if peak_voltage_data_error.is_nan()
-        || peak_voltage_error + peak_voltage_data_error > ACCURACY_LIMIT * peak.value
-    {
-        return Err(Error::Numerical {
-            stage: "closed-loop response",
-            detail: format!(
-                "the peak voltage is not accurate at G = {gain:e}: rounding-level errors of \
-                 K and M move it by about {peak_voltage_data_error:e} V of {:e} V (the closed \
-                 loop is too ill-conditioned at this gain)",
-                peak.value
-            ),
-        });
-    }
-    let level = SETTLING_BAND * response.initial_tip_deflection.abs();
-    let tip_deflection_error = match settling_time {
-        Some(t) => {
-            let error = closed.output_error(&response.tip_deflection, t.max(first_period(closed)));
-            if error.is_nan() || error > SETTLING_ACCURACY_LIMIT * level {
-                return Err(Error::Numerical {
-                    stage: "closed-loop response",
-                    detail: format!(
-                        "the settling time is not accurate at G = {gain:e}: the eigenvalue \
-                         errors can move W(L,t) by {error:e} m against a band of {level:e} m"
-                    ),
-                });
-            }
-            Some(error)
-        }
-        None => None,
-    };
-    let settling = settling_status(settling_time, &stability, &response.tip_deflection);
-    let period = first_period(closed);
-    let step = options
-        .output_step
-        .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
-    if let Some(sink) = sink {
-        check_history(model, options, sink, output_intervals(end, step) + 1.0)?;
-        exact_history(model, plant, &response, end, step, sink)?;
-    }
-    let history = TimeHistory::default();
-    let growing_tip_component = (stability.verdict == Verdict::Unstable)
-        .then(|| {
-            let y = &response.tip_deflection;
-            y.amplitudes
-                .iter()
-                .zip(&y.rates)
-                .filter(|(a, l)| l.re > 0.0 && a.norm() > 0.0)
-                .max_by(|x, y| x.1.re.total_cmp(&y.1.re))
-                .map(|(a, l)| [l.re, l.im.abs() / (2.0 * std::f64::consts::PI), a.norm()])
-        })
-        .flatten();
-    Ok(Simulation {
-        law,
-        gain,
-        saturation: None,
-        method: Method::Exact,
-        growing_tip_component,
-        peak_voltage: peak.value,
-        peak_voltage_time: peak.time,
-        peak_voltage_frequency: Some(carrying_frequency(
-            response.voltage_of(response.peak_channel()),
-            peak.time,
-        )),
-        peak_voltage_channel: (!closed.channels.is_empty()).then(|| response.peak_channel() + 1),
-        channel_gains: closed.channels.iter().map(|c| c.gain).collect(),
-        channel_peak_voltages: if closed.channels.is_empty() {
-            Vec::new()
-        } else {
-            checked_channel_peaks(&response, peak_window)?
-                .iter()
-                .map(|p| p.value)
-                .collect()
-        },
-        peak_window,
-        initial_tip_deflection: response.initial_tip_deflection,
-        reference_position: (model.reference_deflection_row != model.tip_deflection_row)
-            .then(|| model.reference_position / model.length),
-        settling_time,
-        settling,
-        peak_voltage_error: Some(peak_voltage_error),
-        peak_voltage_data_error: Some(peak_voltage_data_error),
-        tip_deflection_error,
-        horizon,
-        stability,
-        history,
-    })
-}
-
-/// What a missing settling time means.
-fn settling_status(
-    settling_time: Option<f64>,
-    stability: &Stability,
-    tip_deflection: &ExponentialSum,
-) -> Settling {
-    if settling_time.is_some() {
-        Settling::Settled
-    } else if tip_deflection.grows() && stability.verdict == Verdict::Unstable {
-        Settling::Never
-    } else if stability.undecided_modes > 0 {
-        Settling::Undecided
-    } else {
-        Settling::NotWithinHorizon
-    }
 }

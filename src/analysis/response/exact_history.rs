@@ -4,12 +4,19 @@
 
 use faer::{c64, Mat};
 
-use super::exact::{output_intervals, ExactResponse};
+use super::exact::ExactResponse;
 use super::history::{HistorySample, HistorySink};
 use super::plant::Plant;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::numeric::exponential_sum::ExponentialSum;
+
+/// Number of output intervals of `[0, end]` at `step`: the history's times are `i·step`
+/// for `i = 0 ..= intervals`, the grid points up to `end` (one time grid, equally spaced;
+/// `end` itself is a sample only when it is a grid point, to a relative 1e-9 of a step).
+pub(super) fn output_intervals(end: f64, step: f64) -> f64 {
+    (end / step + 1e-9).floor()
+}
 
 /// Samples per product `R E` of [`exact_history`].
 const HISTORY_CHUNK: usize = 256;

@@ -13,6 +13,7 @@ pub mod calibration;
 mod exact;
 mod exact_history;
 mod history;
+mod linear;
 mod newmark;
 mod plant;
 mod simulation;
@@ -35,8 +36,8 @@ pub use simulation::{
 pub use plant::{closed_loop, initial_state, plant_modes};
 pub(crate) use plant::{require_free_reference, Plant};
 
-use exact::simulate_exact;
 use history::empty_history;
+use linear::simulate_exact;
 use newmark::simulate_saturated;
 
 use crate::control::{Controller, Gain};

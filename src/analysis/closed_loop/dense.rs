@@ -1,31 +1,21 @@
 //! The dense route: faer's eigen-decomposition of the state matrix, first-order error
 //! bounds `4 κ η`, and the coordinates of an initial state.
 
+use faer::linalg::solvers::DenseSolveCore;
 use faer::{c64, Mat};
 
 use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::regularised::LoopData;
 use crate::error::{Error, Result};
 
-use super::*;
+use super::general_poles::loop_data;
+use super::problem::*;
+use super::state_matrix::{channels_state_matrix, loop_channels, regularised_state_matrix};
+use super::verdict::{decide_signs, LoopStructure};
 
 /// Safety factor on the first-order eigenvalue error bound `κₖ ηₖ` of the dense route (it
 /// covers the second-order term and the rounding in the residual and in `V⁻¹`).
 pub(super) const ERROR_BOUND_SAFETY: f64 = 4.0;
-
-/// The dense route's decomposition.
-#[derive(Debug, Clone)]
-pub struct DenseLoop {
-    /// The state matrix `A` (2N × 2N).
-    pub state_matrix: Mat<f64>,
-    /// Its eigenvectors `V` (columns).
-    pub eigenvectors: Mat<c64>,
-    /// `V⁻¹` (its rows are the left eigenvectors `yₖᴴ` with `yₖᴴ vₖ = 1`), when it was
-    /// needed: for a symmetric damping block (collocated law or no feedback) the left
-    /// eigenvectors follow from the right ones (`Aᵀ = P A P`, `P = diag(I, −I)`) and `None`
-    /// is stored.
-    pub left_eigenvectors: Option<Mat<c64>>,
-}
 
 impl ClosedLoop {
     /// The dense route: eigen-decomposition of the 2N × 2N state matrix.

@@ -8,7 +8,8 @@ use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::regularised::{self, Filter, LoopData, RegularisedLoop};
 use crate::error::{Error, Result};
 
-use super::*;
+use super::problem::*;
+use super::verdict::{decide_signs, LoopStructure};
 
 impl ClosedLoop {
     /// The structured route of a loop with damping or an amplifier filter: certified

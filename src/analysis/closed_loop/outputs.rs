@@ -6,21 +6,7 @@ use faer::c64;
 use crate::numeric::exponential_sum::ExponentialSum;
 use crate::numeric::secular::{self};
 
-use super::*;
-
-/// The modal coordinates of an initial state `z₀`, in the form the route needs:
-/// `weights[k] = cₖ` with `z₀ = Σ vₖ cₖ` (dense), or the residue factor
-/// `R(λₖ)/f′(λₖ)` of each eigenvalue (structured; for a deflated mode the factor of
-/// its kept pole).
-#[derive(Debug, Clone)]
-pub struct Coordinates {
-    /// One per eigenvalue.
-    pub weights: Vec<c64>,
-    /// Structured route, deflated modes with `sₖ = 0`: `R(iωₖ)/f(iωₖ)`.
-    pub(super) extra: Vec<c64>,
-    /// The initial state.
-    pub(super) z0: Vec<f64>,
-}
+use super::problem::*;
 
 impl ClosedLoop {
     /// The modal coordinates of an initial state `z₀` ([`Coordinates`]), and the relative

@@ -8,7 +8,7 @@ use crate::analysis::regularised::LoopData;
 use crate::control::ControlLaw;
 use crate::error::Result;
 
-use super::*;
+use super::problem::LoopChannel;
 
 /// The channels of a loop of several (empty for one): `G_j = G · ratio_j`, `J1_j`, `b_j`,
 /// `s_j`. With an amplifier filter every channel has its own (the same low-pass).

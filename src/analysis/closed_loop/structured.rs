@@ -7,7 +7,8 @@ use faer::c64;
 use crate::error::{Error, Result};
 use crate::numeric::secular::{self, secular_roots_with, Root, SecularRoots};
 
-use super::*;
+use super::problem::*;
+use super::verdict::{decide_signs, LoopStructure};
 
 impl ClosedLoop {
     /// The structured route: certified roots of the secular equation, and per root its

@@ -12,7 +12,7 @@ use super::exact::{
     checked_channel_peaks, checked_peak, continued_response_of, exact_response_of, windows,
     ExactResponse,
 };
-use super::Plant;
+use super::plant::Plant;
 use crate::analysis::closed_loop::ClosedLoop;
 use crate::analysis::options::ResponseOptions;
 use crate::analysis::plant_modes::PlantModes;

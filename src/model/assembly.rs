@@ -2,13 +2,16 @@
 //! what the supports hold, `M`, `K`, `D`, the tip body and the attachments, the output rows.
 
 use faer::Mat;
+use serde::Serialize;
 
-use crate::element::{self, ElementVector};
+use crate::element::{self, ElementVector, Theory};
 use crate::error::{require_positive, Error, Result};
 use crate::laminate::Section;
-use crate::support::Support;
 
-use super::*;
+use super::attachments::{Attachments, TipMass};
+use super::channel::{channels, Channel};
+use super::layout::{Beam, Layout, MeshElement};
+use super::mesh::{add_outer, element_at, element_dofs, number_dofs, scatter_element_row};
 
 impl Model {
     /// Assembles the cantilever model of `beam` with `section` and an optional tip mass.
@@ -172,97 +175,78 @@ impl Model {
     }
 }
 
-/// Adds `factor · u uᵀ` (an element-local vector) into `matrix` at the DOFs `map`.
-pub(super) fn add_outer(
-    matrix: &mut Mat<f64>,
-    map: &[Option<usize>; 4],
-    u: &ElementVector,
-    factor: f64,
-) {
-    for (a, ga) in map.iter().enumerate() {
-        let Some(ga) = *ga else { continue };
-        for (b, gb) in map.iter().enumerate() {
-            let Some(gb) = *gb else { continue };
-            matrix[(ga, gb)] += factor * u[a] * u[b];
-        }
-    }
+/// Half-bandwidth of `M` and `K` in the DOF numbering above: a DOF couples with at most
+/// the 3 following ones (its own node's other DOF and the next node's two).
+pub const HALF_BANDWIDTH: usize = 3;
+
+/// The assembled model of the beam.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// Theory of the elements.
+    pub theory: Theory,
+    /// The reference section: that of the first channel's laminate, or of the first
+    /// segment when no segment is actuated (the only one for a uniform beam).
+    pub section: Section,
+    /// Length `L` (m).
+    pub length: f64,
+    /// Number of elements `n`.
+    pub elements: usize,
+    /// The segments, supports and theory the model was built from.
+    pub layout: Layout,
+    /// The mesh, element by element along `x`.
+    pub mesh: Vec<MeshElement>,
+    /// The global indices of each node's `(W, φ)`; `None` where a support holds it.
+    pub node_dofs: Vec<[Option<usize>; 2]>,
+    /// The tip mass, if any.
+    pub tip_mass: Option<TipMass>,
+    /// Point masses and grounded springs along the beam.
+    pub attachments: Attachments,
+    /// Global mass matrix `M` (free DOFs), including the tip mass.
+    pub mass: Mat<f64>,
+    /// Global stiffness matrix `K` (free DOFs).
+    pub stiffness: Mat<f64>,
+    /// The actuator channels, along `x`.
+    pub channels: Vec<Channel>,
+    /// Actuator influence vector `D` of the first channel (eq. 28): generalised force per
+    /// unit moment `M^a` (zeros without a channel).
+    pub actuator: Vec<f64>,
+    /// Output row of the tip deflection: `W(L) = c·Δ` (m).
+    pub tip_deflection_row: Vec<f64>,
+    /// Output row of the tip rotation: `φ(L) = c·Δ` (rad).
+    pub tip_rotation_row: Vec<f64>,
+    /// Output row of the tip slope from the element interpolation: `W′(L) = c·Δ`. For
+    /// Euler–Bernoulli it equals `−φ(L)`; for Timoshenko it differs by the last element's
+    /// shear strain.
+    pub tip_slope_row: Vec<f64>,
+    /// Where the closed-loop response starts and settles (m): the initial state is the
+    /// static shape under a force there, scaled to `W(x_r, 0) = ratio · L`, and the
+    /// settling time is that of `W(x_r, t)`. `L` (the tip, the paper's) unless
+    /// `initial.position` moves it ([`Model::with_reference`]).
+    pub reference_position: f64,
+    /// The row of `W(x_r)` (m): [`Model::tip_deflection_row`] for the tip.
+    pub reference_deflection_row: Vec<f64>,
+    /// The first channel's sensor charge rows (C), eq. 14 ([`Channel::sensor_charge_rows`]).
+    pub sensor_charge_rows: Vec<Vec<f64>>,
+    /// The first channel's sensor capacitances (F).
+    pub sensor_capacitances: Vec<f64>,
 }
 
-/// The element of `mesh` (from `layout`) holding `x`, and the local coordinate
-/// `ξ = (x − x_e)/h_e` there: within the segment holding `x`, element
-/// `⌊(x − x_s)/h_e⌋` (the last one holds the segment's end; `ξ` may exceed 1 by rounding).
-pub(super) fn element_at(mesh: &[MeshElement], layout: &Layout, x: f64) -> (usize, f64) {
-    let candidate = mesh.partition_point(|m| m.start <= x).saturating_sub(1);
-    let segment = mesh[candidate].segment;
-    let first: usize = layout.segments[..segment].iter().map(|s| s.elements).sum();
-    let count = layout.segments[segment].elements;
-    let (start, h) = (mesh[first].start, mesh[first].length);
-    let e = first + (((x - start) / h) as usize).min(count - 1);
-    (e, (x - mesh[e].start) / h)
+/// Deflection, rotation and their derivatives at a point of the beam.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PointState {
+    /// Position `x` (m).
+    pub x: f64,
+    /// Deflection `W(x)` (m).
+    pub deflection: f64,
+    /// Rotation `φ(x)` (rad).
+    pub rotation: f64,
+    /// Slope `W′(x)` (rad).
+    pub slope: f64,
+    /// Curvature `φ′(x)` (1/m).
+    pub curvature: f64,
 }
 
-/// Global indices of element `e`'s local DOFs `(W₁, φ₁, W₂, φ₂)`; `None` where a support
-/// holds them.
-pub(super) fn element_dofs(node_dofs: &[[Option<usize>; 2]], e: usize) -> [Option<usize>; 4] {
-    let ([w1, p1], [w2, p2]) = (node_dofs[e], node_dofs[e + 1]);
-    [w1, p1, w2, p2]
-}
-
-/// A global row from the local row `local` of element `e`.
-pub(super) fn scatter_element_row(
-    node_dofs: &[[Option<usize>; 2]],
-    e: usize,
-    local: &ElementVector,
-    dofs: usize,
-) -> Vec<f64> {
-    let mut row = vec![0.0; dofs];
-    add_element_row(&mut row, node_dofs, e, local, 1.0);
-    row
-}
-
-/// Adds `factor · local` (element `e`'s local row) into the global `row`.
-pub(super) fn add_element_row(
-    row: &mut [f64],
-    node_dofs: &[[Option<usize>; 2]],
-    e: usize,
-    local: &ElementVector,
-    factor: f64,
-) {
-    for (a, g) in element_dofs(node_dofs, e).iter().enumerate() {
-        if let Some(g) = g {
-            row[*g] += factor * local[a];
-        }
-    }
-}
-
-/// The global indices of each node's `(W, φ)` for a mesh of `elements` elements: numbered
-/// node by node, `W` before `φ`, skipping what the supports hold. For the paper's
-/// cantilever node `i ≥ 1` has `W` at `2(i−1)` and `φ` at `2(i−1)+1`.
-pub(super) fn number_dofs(
-    elements: usize,
-    left: Support,
-    right: Support,
-) -> Vec<[Option<usize>; 2]> {
-    let mut next = 0;
-    (0..=elements)
-        .map(|i| {
-            let support = if i == 0 {
-                Some(left)
-            } else if i == elements {
-                Some(right)
-            } else {
-                None
-            };
-            let held = [
-                support.is_some_and(Support::holds_deflection),
-                support.is_some_and(Support::holds_rotation),
-            ];
-            held.map(|held| {
-                (!held).then(|| {
-                    next += 1;
-                    next - 1
-                })
-            })
-        })
-        .collect()
+/// `row · x`.
+pub fn dot(row: &[f64], x: &[f64]) -> f64 {
+    row.iter().zip(x).map(|(a, b)| a * b).sum()
 }

@@ -7,8 +7,8 @@ use serde::Serialize;
 use crate::element::{self, Theory};
 use crate::error::Result;
 
-use super::assembly::{add_element_row, element_dofs};
-use super::*;
+use super::layout::{Layout, MeshElement};
+use super::mesh::{add_element_row, element_dofs};
 
 /// An actuator channel: a patch (one or more contiguous segments of a laminate with an
 /// actuator pair) driven by one voltage `V_j`, with its sensor layers.

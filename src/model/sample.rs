@@ -4,8 +4,8 @@
 use crate::element::{self, ElementVector};
 use crate::error::{Error, Result};
 
-use super::assembly::{add_element_row, element_at, element_dofs};
-use super::*;
+use super::assembly::{Model, PointState, HALF_BANDWIDTH};
+use super::mesh::{add_element_row, element_at, element_dofs};
 
 impl Model {
     /// This model with the response's reference point at `x` (m, `0 < x ≤ L`): its

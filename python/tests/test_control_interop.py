@@ -45,7 +45,8 @@ def test_initial_response_equals_exact_response(overrides):
     t = run.history.t
     n = len(t)
     assert n > 1000
-    assert np.allclose(np.diff(t), t[1] - t[0], rtol=1e-12, atol=0)
+    # Exactly the grid i * step (the differences carry the rounding of t, ~ε t / step).
+    assert np.array_equal(t, np.arange(n) * t[1])
     response = control.initial_response(system.to_control(), T=t, X0=system.x0)
     outputs = system.outputs
     w = response.outputs[outputs.index("tip_deflection")]

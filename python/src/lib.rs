@@ -413,30 +413,18 @@ impl NativeCase {
             compare,
         };
         spec.validate().map_err(to_py)?;
-        if threads == Some(0) {
-            return Err(to_py(Error::invalid("threads", "must be at least 1")));
-        }
         let stop = AtomicBool::new(false);
         let case = &self.inner;
         let mut signal: Option<PyErr> = None;
         let result = py.detach(|| {
             std::thread::scope(|scope| {
                 let stop = &stop;
+                // The library's one thread pool (the CLI's too), on a scoped thread so that
+                // this one stays free to poll for Ctrl-C.
                 let work = scope.spawn(move || {
-                    let run = || {
-                        faer::set_global_parallelism(faer::Par::Seq);
+                    smartbeam::study::parallel::with_threads(threads, "threads", || {
                         run_sweep(case, &spec, None, &|| {}, &|| stop.load(Ordering::SeqCst))
-                    };
-                    match threads {
-                        None => run(),
-                        Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
-                            Ok(pool) => pool.install(run),
-                            Err(e) => Err(Error::Numerical {
-                                stage: "thread pool",
-                                detail: e.to_string(),
-                            }),
-                        },
-                    }
+                    })
                 });
                 // Ctrl-C reaches Python's signal handler on the main thread: look every
                 // 50 ms, and stop the sweep between points when it came.

@@ -20,17 +20,14 @@ pub(super) const ERROR_BOUND_SAFETY: f64 = 4.0;
 impl ClosedLoop {
     /// The dense route: eigen-decomposition of the 2N × 2N state matrix.
     pub(super) fn solve_dense(problem: &LoopProblem) -> Result<Self> {
-        let (plant, law, gain, j1) = (
-            problem.plant,
-            problem.law,
-            problem.gain,
-            problem.actuation_coefficient,
-        );
+        let (plant, law, gain, j1) = problem.parts();
         let n_modes = plant.omegas.len();
-        let omegas = plant.omegas.clone();
-        let modal_actuator = plant.actuator.clone();
-        let modal_feedback = plant.feedback(law);
-        let damping = gain * j1 * j1;
+        let RankOne {
+            omegas,
+            modal_actuator,
+            modal_feedback,
+            damping,
+        } = problem.rank_one();
         let channels = loop_channels(plant, law, gain, j1)?;
         let regularised_data = if plant.regularised() && channels.is_empty() {
             Some(loop_data(plant, &modal_feedback, damping)?)
@@ -97,23 +94,9 @@ impl ClosedLoop {
             structure,
             gain,
         )?;
-        Ok(ClosedLoop {
-            law,
-            gain,
-            actuation_coefficient: j1,
-            omegas,
-            modal_actuator,
-            modal_feedback,
-            channels,
-            certified: true,
+        let first = (omegas, modal_actuator, modal_feedback);
+        let spectrum = Spectrum {
             eigenvalues,
-            solution: Solution::Dense(DenseLoop {
-                state_matrix,
-                eigenvectors,
-                left_eigenvectors,
-            }),
-            damping_ratios: plant.damping_ratios.clone(),
-            amplifier: plant.amplifier,
             real_part_bounds: error_bounds.clone(),
             error_bounds,
             condition_numbers: conditions,
@@ -121,7 +104,16 @@ impl ClosedLoop {
             basis,
             eigen_residual,
             state_norm,
-        })
+            certified: true,
+        };
+        let solution = Solution::Dense(DenseLoop {
+            state_matrix,
+            eigenvectors,
+            left_eigenvectors,
+        });
+        Ok(ClosedLoop::from_parts(
+            problem, first, channels, spectrum, solution,
+        ))
     }
 
     pub(super) fn dense_coordinates(&self, dense: &DenseLoop, z0: &[f64]) -> (Coordinates, f64) {

@@ -20,17 +20,14 @@ impl ClosedLoop {
         certified: bool,
         hint: Option<(&[regularised::PoleRoot], f64)>,
     ) -> Result<Self> {
-        let (plant, law, gain, j1) = (
-            problem.plant,
-            problem.law,
-            problem.gain,
-            problem.actuation_coefficient,
-        );
+        let (plant, gain) = (problem.plant, problem.gain);
         use rayon::prelude::*;
-        let omegas = plant.omegas.clone();
-        let modal_actuator = plant.actuator.clone();
-        let modal_feedback = plant.feedback(law);
-        let g = gain * j1 * j1;
+        let RankOne {
+            omegas,
+            modal_actuator,
+            modal_feedback,
+            damping: g,
+        } = problem.rank_one();
         let data = loop_data(plant, &modal_feedback, g)?;
         let solved = regularised::solve(data, certified, hint)?;
         let count = solved.roots.len();
@@ -65,14 +62,8 @@ impl ClosedLoop {
         let sign_bounds: Vec<f64> = (0..count).map(|k| solved.real_part_bound(k)).collect();
         let structure = LoopStructure::of(plant, &modal_feedback, g);
         let (signs, basis) = decide_signs(&eigenvalues, &sign_bounds, &exact, structure, gain)?;
-        Ok(ClosedLoop {
-            law,
-            gain,
-            actuation_coefficient: j1,
-            omegas,
-            modal_actuator,
-            modal_feedback,
-            channels: Vec::new(),
+        let first = (omegas, modal_actuator, modal_feedback);
+        let spectrum = Spectrum {
             eigenvalues,
             error_bounds,
             real_part_bounds: sign_bounds,
@@ -82,10 +73,15 @@ impl ClosedLoop {
             eigen_residual,
             state_norm,
             certified,
-            damping_ratios: plant.damping_ratios.clone(),
-            amplifier: plant.amplifier,
-            solution: Solution::Regularised(solved),
-        })
+        };
+        let solution = Solution::Regularised(solved);
+        Ok(ClosedLoop::from_parts(
+            problem,
+            first,
+            Vec::new(),
+            spectrum,
+            solution,
+        ))
     }
 
     pub(super) fn regularised_coordinates(
@@ -111,14 +107,7 @@ impl ClosedLoop {
             extra: Vec::new(),
             z0: z0.to_vec(),
         };
-        if !self.certified {
-            return (coordinates, 0.0);
-        }
-        let y = self.output(z0, &coordinates);
-        let at_zero: f64 = y.amplitudes.iter().map(|a| a.re).sum();
-        let size: f64 = y.amplitudes.iter().map(|a| a.norm()).sum();
-        let target: f64 = z0.iter().map(|x| x * x).sum();
-        let error = (at_zero - target).abs() / target.max(size).max(f64::MIN_POSITIVE);
+        let error = self.initial_value_error(z0, &coordinates);
         (coordinates, error)
     }
 }

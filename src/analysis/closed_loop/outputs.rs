@@ -9,6 +9,20 @@ use crate::numeric::secular::{self};
 use super::problem::*;
 
 impl ClosedLoop {
+    /// The relative error of the initial-value identity of the output `h = z₀`,
+    /// `Σₖ aₖ = ‖z₀‖²`, relative to `max(‖z₀‖², Σ |aₖ|)` (large only for a nearly defective
+    /// `A`); 0 for an uncertified estimate, whose answer is checked when it is certified.
+    pub(super) fn initial_value_error(&self, z0: &[f64], coordinates: &Coordinates) -> f64 {
+        if !self.certified {
+            return 0.0;
+        }
+        let y = self.output(z0, coordinates);
+        let at_zero: f64 = y.amplitudes.iter().map(|a| a.re).sum();
+        let size: f64 = y.amplitudes.iter().map(|a| a.norm()).sum();
+        let target: f64 = z0.iter().map(|x| x * x).sum();
+        (at_zero - target).abs() / target.max(size).max(f64::MIN_POSITIVE)
+    }
+
     /// The modal coordinates of an initial state `z₀` ([`Coordinates`]), and the relative
     /// error with which they reproduce it: `‖V c − z₀‖ / ‖z₀‖` (dense), or for the
     /// structured route the error of the initial-value identity `Σₖ aₖ = h·z₀` of the output

@@ -80,6 +80,23 @@ impl<'a> LoopProblem<'a> {
         })
     }
 
+    /// `(plant, law, G, J1)`.
+    pub(super) fn parts(&self) -> (&'a PlantModes, ControlLaw, f64, f64) {
+        (self.plant, self.law, self.gain, self.actuation_coefficient)
+    }
+
+    /// The first channel's rank-one loop data (all of it for one channel): `Ω`,
+    /// `b = Φᵀ D`, `s = Φᵀ r` and `g = G J1²`.
+    pub(super) fn rank_one(&self) -> RankOne {
+        let j1 = self.actuation_coefficient;
+        RankOne {
+            omegas: self.plant.omegas.clone(),
+            modal_actuator: self.plant.actuator.clone(),
+            modal_feedback: self.plant.feedback(self.law),
+            damping: self.gain * j1 * j1,
+        }
+    }
+
     /// Number of actuator channels `m`.
     pub fn channels(&self) -> usize {
         1 + self.plant.other_channels.len()
@@ -137,6 +154,31 @@ impl<'a> LoopProblem<'a> {
             Route::Dense => self.solve(route),
         }
     }
+}
+
+/// The first channel's loop data ([`LoopProblem::rank_one`]).
+pub(super) struct RankOne {
+    /// `Ω` (rad/s).
+    pub(super) omegas: Vec<f64>,
+    /// `b = Φᵀ D` (N).
+    pub(super) modal_actuator: Vec<f64>,
+    /// `s = Φᵀ r` (N).
+    pub(super) modal_feedback: Vec<f64>,
+    /// `g = G J1²`.
+    pub(super) damping: f64,
+}
+
+/// What every route computes of the spectrum ([`ClosedLoop`]'s fields of the same names).
+pub(super) struct Spectrum {
+    pub(super) eigenvalues: Vec<c64>,
+    pub(super) error_bounds: Vec<f64>,
+    pub(super) real_part_bounds: Vec<f64>,
+    pub(super) condition_numbers: Vec<f64>,
+    pub(super) signs: Vec<Sign>,
+    pub(super) basis: VerdictBasis,
+    pub(super) eigen_residual: f64,
+    pub(super) state_norm: f64,
+    pub(super) certified: bool,
 }
 
 /// The linear closed loop of one model, law and gain.
@@ -256,6 +298,39 @@ impl ClosedLoop {
         previous: Option<&ClosedLoop>,
     ) -> Result<Self> {
         LoopProblem::new(model, plant, law, gain)?.solve_continued(route, certified, previous)
+    }
+
+    /// The loop of `problem` as a route solved it: its first channel's `(Ω, b, s)`, every
+    /// channel of a loop of several (empty for one), the spectrum and what else the route
+    /// computed.
+    pub(super) fn from_parts(
+        problem: &LoopProblem,
+        first: (Vec<f64>, Vec<f64>, Vec<f64>),
+        channels: Vec<LoopChannel>,
+        spectrum: Spectrum,
+        solution: Solution,
+    ) -> ClosedLoop {
+        ClosedLoop {
+            law: problem.law,
+            gain: problem.gain,
+            actuation_coefficient: problem.actuation_coefficient,
+            omegas: first.0,
+            modal_actuator: first.1,
+            modal_feedback: first.2,
+            channels,
+            eigenvalues: spectrum.eigenvalues,
+            error_bounds: spectrum.error_bounds,
+            real_part_bounds: spectrum.real_part_bounds,
+            condition_numbers: spectrum.condition_numbers,
+            signs: spectrum.signs,
+            basis: spectrum.basis,
+            eigen_residual: spectrum.eigen_residual,
+            state_norm: spectrum.state_norm,
+            certified: spectrum.certified,
+            solution,
+            damping_ratios: problem.plant.damping_ratios.clone(),
+            amplifier: problem.plant.amplifier,
+        }
     }
 
     /// Number of plant modes `N`.

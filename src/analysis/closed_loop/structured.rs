@@ -20,17 +20,14 @@ impl ClosedLoop {
         certified: bool,
         hint: Option<(&[Root], f64)>,
     ) -> Result<Self> {
-        let (plant, law, gain, j1) = (
-            problem.plant,
-            problem.law,
-            problem.gain,
-            problem.actuation_coefficient,
-        );
+        let (plant, gain) = (problem.plant, problem.gain);
         use rayon::prelude::*;
-        let omegas = plant.omegas.clone();
-        let modal_actuator = plant.actuator.clone();
-        let modal_feedback = plant.feedback(law);
-        let damping = gain * j1 * j1;
+        let RankOne {
+            omegas,
+            modal_actuator,
+            modal_feedback,
+            damping,
+        } = problem.rank_one();
         let found = secular_roots_with(
             &omegas,
             &modal_actuator,
@@ -93,14 +90,8 @@ impl ClosedLoop {
         let deflated: Vec<bool> = roots.iter().map(|r| r.deflated).collect();
         let structure = LoopStructure::of(plant, &modal_feedback, damping);
         let (signs, basis) = decide_signs(&eigenvalues, &radii, &deflated, structure, gain)?;
-        Ok(ClosedLoop {
-            law,
-            gain,
-            actuation_coefficient: j1,
-            omegas,
-            modal_actuator,
-            modal_feedback,
-            channels: Vec::new(),
+        let first = (omegas, modal_actuator, modal_feedback);
+        let spectrum = Spectrum {
             eigenvalues,
             real_part_bounds: radii.clone(),
             error_bounds: radii,
@@ -110,10 +101,15 @@ impl ClosedLoop {
             eigen_residual,
             state_norm,
             certified,
-            solution: Solution::Structured(roots),
-            damping_ratios: plant.damping_ratios.clone(),
-            amplifier: None,
-        })
+        };
+        let solution = Solution::Structured(roots);
+        Ok(ClosedLoop::from_parts(
+            problem,
+            first,
+            Vec::new(),
+            spectrum,
+            solution,
+        ))
     }
 
     pub(super) fn structured_coordinates(&self, roots: &[Root], z0: &[f64]) -> (Coordinates, f64) {
@@ -174,16 +170,7 @@ impl ClosedLoop {
             extra: factors.iter().map(|f| f.1).collect(),
             z0: z0.to_vec(),
         };
-        if !self.certified {
-            // (An estimate: its answer is checked when it is certified.)
-            return (coordinates, 0.0);
-        }
-        // Initial-value identity of the output h = z₀: Σ aₖ = ‖z₀‖².
-        let y = self.output(z0, &coordinates);
-        let at_zero: f64 = y.amplitudes.iter().map(|a| a.re).sum();
-        let size: f64 = y.amplitudes.iter().map(|a| a.norm()).sum();
-        let target: f64 = z0.iter().map(|x| x * x).sum();
-        let error = (at_zero - target).abs() / target.max(size).max(f64::MIN_POSITIVE);
+        let error = self.initial_value_error(z0, &coordinates);
         (coordinates, error)
     }
 }

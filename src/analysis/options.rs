@@ -20,7 +20,7 @@ pub enum Route {
     #[default]
     Structured,
     /// Dense eigen-decomposition of the state matrix: O(N³) per gain, needs all mode
-    /// shapes ([`PlantModes::with_shapes`]).
+    /// shapes ([`PlantModes::with_shapes`](crate::analysis::plant_modes::PlantModes::with_shapes)).
     Dense,
 }
 
@@ -41,9 +41,9 @@ impl Route {
 pub struct ResponseOptions {
     /// `W(L,0)/L`.
     pub tip_deflection_ratio: f64,
-    /// Horizon (s); `None`: until settled, capped at [`DEFAULT_HORIZON_PERIODS`].
+    /// Horizon (s); `None`: until settled, capped at [`DEFAULT_HORIZON_PERIODS`](crate::analysis::response::DEFAULT_HORIZON_PERIODS).
     pub end_time: Option<f64>,
-    /// Output step of the time history (s); `None`: [`DEFAULT_POINTS_PER_PERIOD`] per
+    /// Output step of the time history (s); `None`: [`DEFAULT_POINTS_PER_PERIOD`](crate::analysis::response::DEFAULT_POINTS_PER_PERIOD) per
     /// period of the first mode.
     pub output_step: Option<f64>,
     /// Time step of the Newmark integrator for saturated loops (s); `None`: the step for

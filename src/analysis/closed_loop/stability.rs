@@ -74,7 +74,7 @@ pub struct Stability {
     pub least_damped: LeastDamped,
     /// The mode with the largest real part.
     pub least_stable: LeastDamped,
-    /// Largest eigenpair residual (see [`ClosedLoop::eigen_residual`]).
+    /// Largest eigenpair residual (see [`ClosedLoop::eigen_residual`](super::ClosedLoop::eigen_residual)).
     pub eigen_residual: f64,
     /// How the verdict was decided.
     pub basis: VerdictBasis,

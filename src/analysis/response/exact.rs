@@ -250,7 +250,7 @@ pub(super) fn carrying_frequency(y: &ExponentialSum, t: f64) -> f64 {
 }
 
 /// Relative size of the perturbations of the probe of
-/// [`Simulation::peak_voltage_data_error`]: the entries of `K`
+/// [`Simulation::peak_voltage_data_error`](super::Simulation::peak_voltage_data_error): the entries of `K`
 /// and `M` moved by a few rounding errors (each entry is a sum of a few rounded element
 /// terms; the backward errors of the factorisations that follow are of the same order).
 pub const MODEL_PROBE_RELATIVE: f64 = 4.0 * f64::EPSILON;

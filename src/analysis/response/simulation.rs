@@ -123,7 +123,7 @@ pub struct Simulation {
     /// An estimate (not a bound) of how far rounding-level errors of the model move the
     /// peak voltage (V): [`MODEL_PROBE_SAFETY`] times the change of the peak when every
     /// entry of `K` and `M` is moved by [`MODEL_PROBE_RELATIVE`] with pseudo-random signs
-    /// ([`Model::perturbed`]), which covers the errors of the plant modes computed from
+    /// ([`Model::perturbed`](crate::model::Model::perturbed)), which covers the errors of the plant modes computed from
     /// them. It is negligible at the paper's gains and dominates at extreme
     /// gains, where the voltage is the small difference of large modal terms; `None` for
     /// Newmark.
@@ -143,7 +143,7 @@ pub struct Simulation {
     /// Closed-loop eigenvalues of the linear loop (the unsaturated loop for `Newmark`).
     pub stability: Stability,
     /// Sampled histories (empty when none was recorded or they were streamed to a
-    /// [`HistorySink`]; then left out of the JSON).
+    /// [`HistorySink`](super::HistorySink); then left out of the JSON).
     #[serde(skip_serializing_if = "TimeHistory::is_empty")]
     pub history: TimeHistory,
 }

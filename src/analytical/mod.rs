@@ -209,6 +209,7 @@ mod euler_bernoulli;
 mod other_supports;
 mod root_counting;
 mod roots;
+mod small_matrix;
 mod statics;
 mod stepped;
 #[cfg(test)]

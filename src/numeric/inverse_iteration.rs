@@ -8,7 +8,7 @@ use faer::MatRef;
 use crate::error::{Error, Result};
 use crate::numeric::band_lu::{BandLu, BandLuError};
 use crate::numeric::dense;
-use crate::numeric::sym_band::SymBand;
+use crate::numeric::sym_band::{dot, factor_shifted, start_vector_into, SymBand};
 
 /// Largest accepted relative eigenpair residual `‖(K − ω² M) x‖ / (‖K‖∞ ‖x‖)`.
 pub const RESIDUAL_TOLERANCE: f64 = 1e-11;
@@ -761,59 +761,5 @@ impl Solver<'_> {
             xx += v * v;
         }
         r.sqrt() / (self.k_norm * xx.sqrt())
-    }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// The deterministic pseudo-random start vector of `mode` (entries in `[−1, 1)`).
-fn start_vector_into(mode: usize, x: &mut [f64]) {
-    let mut state = 0x9E37_79B9_7F4A_7C15u64 ^ (mode as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
-    for v in x.iter_mut() {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        *v = ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0;
-    }
-}
-
-/// LU of the band of `K − s M` (lower band storage `k`, `m` of half-bandwidth `b`, as in
-/// [`SymBand`]) into `lu`, its storage reused when present. Inlined so that a constant `b`
-/// unrolls the column loops.
-#[inline(always)]
-fn factor_shifted(
-    lu: &mut Option<BandLu>,
-    n: usize,
-    b: usize,
-    k: &[f64],
-    m: &[f64],
-    s: f64,
-) -> std::result::Result<(), BandLuError> {
-    let w = b + 1;
-    // Column j of the LU storage: rows 0..b fill-in space, kv − d ↦ A(j − d, j) = lower
-    // entry (j, j − d), kv + d ↦ A(j + d, j). Entries past the matrix are stored zeros.
-    let fill = |j: usize, column: &mut [f64]| {
-        let (fill_in, band) = column.split_at_mut(b);
-        fill_in.fill(0.0);
-        for d in 1..=b {
-            band[b - d] = if j >= d {
-                let i = (j - d) * w + d;
-                k[i] - s * m[i]
-            } else {
-                0.0
-            };
-        }
-        let (kj, mj) = (&k[j * w..j * w + w], &m[j * w..j * w + w]);
-        for ((t, kd), md) in band[b..].iter_mut().zip(kj).zip(mj) {
-            *t = kd - s * md;
-        }
-    };
-    match lu.as_mut() {
-        Some(f) => f.refactor_columns(fill),
-        None => BandLu::from_columns(n, b, b, fill).map(|f| {
-            *lu = Some(f);
-        }),
     }
 }

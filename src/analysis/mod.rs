@@ -9,7 +9,3 @@ pub mod regularised;
 pub mod response;
 pub mod state_space;
 pub mod statics;
-
-// (Transitional, until the general-pole solver joins `numeric::secular`: its file still
-// names the rank-one solver by this path.)
-pub(crate) use crate::numeric::secular;

@@ -27,7 +27,7 @@
 //! degree `M = 2N + m`. A mode with `bₖ = sₖ = 0` (or every mode at `g = 0`) keeps its
 //! poles exactly.
 //!
-//! The method is that of [`crate::analysis::secular`] with complex poles: each root is
+//! The method is that of [`crate::numeric::secular`] with complex poles: each root is
 //! stored as an offset from a pole (`λ = πᵢ + δ`, every difference `λ − πⱼ` formed as
 //! `(πᵢ − πⱼ) + δ`), found by Newton's method on the pole-free `Fᵢ = (λ − πᵢ) f(λ)` from
 //! `δ = 0`, with the Aberth–Ehrlich iteration on all roots when Newton fails, and then

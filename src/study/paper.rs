@@ -453,7 +453,7 @@ fn mesh_row(
 ) -> Result<MeshRow> {
     case.check(crate::budget::Work::ClosedLoop {
         calibrate: false,
-        dense: case.response.route == crate::analysis::closed_loop::Route::Dense,
+        dense: case.response.route == crate::analysis::options::Route::Dense,
     })?;
     let model = case.model()?;
     let mut response = case.response;

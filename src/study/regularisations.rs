@@ -206,7 +206,7 @@ pub fn run_regularisation(
             let outcome = case
                 .check(crate::budget::Work::ClosedLoop {
                     calibrate: true,
-                    dense: case.response.route == crate::analysis::closed_loop::Route::Dense,
+                    dense: case.response.route == crate::analysis::options::Route::Dense,
                 })
                 .and_then(|()| case.model())
                 .and_then(|model| simulate(&model, &case.controller, &response));

@@ -3,7 +3,7 @@
 use faer::c64;
 
 use super::{LoopData, PoleRoot};
-use crate::analysis::secular::rescale;
+use crate::numeric::secular::rescale;
 
 /// Whether each root's disk meets no other (O(M log M) by a sweep over real parts).
 pub(super) fn all_isolated(data: &LoopData, all: &[PoleRoot], radii: &[f64]) -> Vec<bool> {

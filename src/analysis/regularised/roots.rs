@@ -4,7 +4,7 @@
 use faer::c64;
 
 use super::{LoopData, PoleRoot, MAX_ABERTH_SWEEPS, MAX_NEWTON_STEPS};
-use crate::analysis::secular::aberth_sweeps;
+use crate::numeric::secular::aberth_sweeps;
 
 pub(super) fn conjugate_pole(data: &LoopData, j: usize) -> usize {
     let n2 = 2 * data.modes();

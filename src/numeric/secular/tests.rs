@@ -1,3 +1,5 @@
+use faer::c64;
+
 use super::*;
 
 #[test]

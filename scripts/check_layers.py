@@ -27,6 +27,8 @@ edges = {}
 for m, p in mods.items():
     s = open(p).read()
     s = re.sub(r'//[^\n]*', '', s)
+    # an inline test module's `super::` is the file itself: leave the tests out
+    s = re.split(r'#\[cfg\(test\)\]\s*mod \w+ \{', s)[0]
     targets = set()
     for mm in re.finditer(r'crate::([a-z_0-9]+(?:::[a-z_0-9]+)*)(::\{([^}]*)\})?', s):
         base = mm.group(1)

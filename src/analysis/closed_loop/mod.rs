@@ -15,7 +15,7 @@
 //! an exact change of variables (no modal truncation), whose scaling keeps every entry a
 //! frequency or a modal damping term (no balancing is needed). Two routes solve it:
 //!
-//! - **structured** (the default, [`Route::Structured`](crate::analysis::options::Route::Structured)): the eigenvalues are the roots of
+//! - **structured** (the default, [`Route::Structured`]): the eigenvalues are the roots of
 //!   the secular equation `1 + λ g Σ bₖ sₖ/(λ² + ωₖ²) = 0` ([`crate::numeric::secular`]),
 //!   O(N²) per gain, each enclosed in a certified disk. No eigenvector is formed: by the
 //!   Sherman–Morrison formula the Laplace transform of an output `y = h·z` is
@@ -28,15 +28,19 @@
 //!   `e^{λⱼt}` in `y` is the residue `Q_h(λⱼ) R(λⱼ)/f′(λⱼ)`: O(N) per mode and output. A
 //!   deflated mode (`bₖ sₖ = 0`, `λ = ±iωₖ` exactly) has the residue of `P_h` and of the
 //!   factor that keeps its pole.
-//! - **dense** ([`Route::Dense`](crate::analysis::options::Route::Dense)): faer's real nonsymmetric eigen-decomposition of `A`,
+//! - **dense** ([`Route::Dense`]): faer's real nonsymmetric eigen-decomposition of `A`,
 //!   O(N³) per gain, eigenvalue errors bounded to first order by `4 κ η` — the check of the
 //!   structured route.
 //!
 //! A beam of several actuator channels ([`crate::model::Channel`]) has decentralised
 //! feedback `V_j = −G_j J1_j (r_j · Δ′)`: the damping block is `Σ_j g_j b_j s_jᵀ` of rank m
 //! ([`ClosedLoop::channels`]), and the loop always takes the dense route
-//! ([`Route::for_channels`](crate::analysis::options::Route::for_channels)): the secular equation above is that of a rank-one feedback.
+//! ([`Route::for_channels`]): the secular equation above is that of a rank-one feedback.
 //! With every channel collocated the loop is dissipative, `dF/dt = −Σ_j g_j (b_j·z₂)²`.
+//!
+//! [`Route::Structured`]: crate::analysis::options::Route::Structured
+//! [`Route::Dense`]: crate::analysis::options::Route::Dense
+//! [`Route::for_channels`]: crate::analysis::options::Route::for_channels
 
 mod dense;
 mod general_poles;

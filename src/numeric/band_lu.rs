@@ -63,6 +63,17 @@ pub enum BandLuError {
     },
 }
 
+/// `value`, the entry `(row, column)`, if it is finite (the entry-wise constructors of the
+/// tests).
+#[cfg(test)]
+fn finite_entry(row: usize, column: usize, value: f64) -> Result<f64, BandLuError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(BandLuError::NonFiniteEntry { row, column, value })
+    }
+}
+
 /// The LU factors of a band matrix, `P A = L U`.
 #[derive(Debug, Clone)]
 pub struct BandLu {
@@ -94,14 +105,7 @@ impl BandLu {
         let mut ab = vec![0.0; n * ldab];
         for j in 0..n {
             for i in j.saturating_sub(ku)..=(j + kl).min(n.saturating_sub(1)) {
-                let v = entry(i, j);
-                if !v.is_finite() {
-                    return Err(BandLuError::NonFiniteEntry {
-                        row: i,
-                        column: j,
-                        value: v,
-                    });
-                }
+                let v = finite_entry(i, j, entry(i, j))?;
                 ab[j * ldab + kv + i - j] = v;
             }
         }
@@ -130,14 +134,7 @@ impl BandLu {
         self.ab.iter_mut().for_each(|v| *v = 0.0);
         for j in 0..n {
             for i in j.saturating_sub(ku)..=(j + kl).min(n.saturating_sub(1)) {
-                let v = entry(i, j);
-                if !v.is_finite() {
-                    return Err(BandLuError::NonFiniteEntry {
-                        row: i,
-                        column: j,
-                        value: v,
-                    });
-                }
+                let v = finite_entry(i, j, entry(i, j))?;
                 self.ab[j * ldab + kv + i - j] = v;
             }
         }

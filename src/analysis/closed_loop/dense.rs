@@ -22,12 +22,7 @@ impl ClosedLoop {
     pub(super) fn solve_dense(problem: &LoopProblem) -> Result<Self> {
         let (plant, law, gain, j1) = problem.parts();
         let n_modes = plant.omegas.len();
-        let RankOne {
-            omegas,
-            modal_actuator,
-            modal_feedback,
-            damping,
-        } = problem.rank_one();
+        let (omegas, modal_actuator, modal_feedback, damping) = problem.rank_one();
         let channels = loop_channels(plant, law, gain, j1)?;
         let regularised_data = if plant.regularised() && channels.is_empty() {
             Some(loop_data(plant, &modal_feedback, damping)?)

@@ -22,12 +22,7 @@ impl ClosedLoop {
     ) -> Result<Self> {
         let (plant, gain) = (problem.plant, problem.gain);
         use rayon::prelude::*;
-        let RankOne {
-            omegas,
-            modal_actuator,
-            modal_feedback,
-            damping: g,
-        } = problem.rank_one();
+        let (omegas, modal_actuator, modal_feedback, g) = problem.rank_one();
         let data = loop_data(plant, &modal_feedback, g)?;
         let solved = regularised::solve(data, certified, hint)?;
         let count = solved.roots.len();

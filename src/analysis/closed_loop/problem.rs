@@ -85,16 +85,16 @@ impl<'a> LoopProblem<'a> {
         (self.plant, self.law, self.gain, self.actuation_coefficient)
     }
 
-    /// The first channel's rank-one loop data (all of it for one channel): `Ω`,
-    /// `b = Φᵀ D`, `s = Φᵀ r` and `g = G J1²`.
-    pub(super) fn rank_one(&self) -> RankOne {
+    /// The first channel's rank-one loop data (all of it for one channel):
+    /// `(Ω, b = Φᵀ D, s = Φᵀ r, g = G J1²)`.
+    pub(super) fn rank_one(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>, f64) {
         let j1 = self.actuation_coefficient;
-        RankOne {
-            omegas: self.plant.omegas.clone(),
-            modal_actuator: self.plant.actuator.clone(),
-            modal_feedback: self.plant.feedback(self.law),
-            damping: self.gain * j1 * j1,
-        }
+        (
+            self.plant.omegas.clone(),
+            self.plant.actuator.clone(),
+            self.plant.feedback(self.law),
+            self.gain * j1 * j1,
+        )
     }
 
     /// Number of actuator channels `m`.
@@ -154,18 +154,6 @@ impl<'a> LoopProblem<'a> {
             Route::Dense => self.solve(route),
         }
     }
-}
-
-/// The first channel's loop data ([`LoopProblem::rank_one`]).
-pub(super) struct RankOne {
-    /// `Ω` (rad/s).
-    pub(super) omegas: Vec<f64>,
-    /// `b = Φᵀ D` (N).
-    pub(super) modal_actuator: Vec<f64>,
-    /// `s = Φᵀ r` (N).
-    pub(super) modal_feedback: Vec<f64>,
-    /// `g = G J1²`.
-    pub(super) damping: f64,
 }
 
 /// What every route computes of the spectrum ([`ClosedLoop`]'s fields of the same names).

@@ -22,12 +22,7 @@ impl ClosedLoop {
     ) -> Result<Self> {
         let (plant, gain) = (problem.plant, problem.gain);
         use rayon::prelude::*;
-        let RankOne {
-            omegas,
-            modal_actuator,
-            modal_feedback,
-            damping,
-        } = problem.rank_one();
+        let (omegas, modal_actuator, modal_feedback, damping) = problem.rank_one();
         let found = secular_roots_with(
             &omegas,
             &modal_actuator,

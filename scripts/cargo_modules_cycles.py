@@ -1,6 +1,6 @@
 """Module-level circles from cargo-modules' item graph: every "uses" edge of
-`cargo modules dependencies --package smartbeam --lib --no-externs --no-sysroot` (DOT on
-stdin or in the file given) projected onto the modules that hold its two items. An item
+`cargo modules dependencies --package smartbeam --lib --no-externs --no-sysroot` (the DOT
+file given) projected onto the modules that hold its two items. An item
 counts in the module of its type, so the methods of `impl Case` in runs.rs count in `case`
 (cargo-modules 0.27; its own `--acyclic` also stops at a struct and its methods, which is
 why this projection exists).
@@ -9,6 +9,8 @@ why this projection exists).
     python3 scripts/cargo_modules_cycles.py g.dot
 """
 import re, sys
+
+from module_graph import sccs
 dot = open(sys.argv[1]).read()
 mods = set(m.group(1) for m in re.finditer(r'^\s*"([^"]+)" \[label="(?:pub(?:\([^)]*\))? )?mod\|', dot, flags=re.M))
 mods.add('smartbeam')
@@ -21,21 +23,6 @@ edges = {}
 for m in re.finditer(r'^\s*"([^"]+)" -> "([^"]+)" \[label="uses"', dot, flags=re.M):
     a, b = module_of(m.group(1)), module_of(m.group(2))
     if a != b: edges.setdefault(a, set()).add(b)
-# re-exports from a parent's `pub use child::X` count as parent -> child uses, as in check_layers
-sys.setrecursionlimit(10000)
-index, low, st, on, out, c = {}, {}, [], set(), [], [0]
-def visit(v):
-    index[v] = low[v] = c[0]; c[0] += 1; st.append(v); on.add(v)
-    for w in edges.get(v, ()):
-        if w not in index: visit(w); low[v] = min(low[v], low[w])
-        elif w in on: low[v] = min(low[v], index[w])
-    if low[v] == index[v]:
-        comp = []
-        while True:
-            w = st.pop(); on.discard(w); comp.append(w)
-            if w == v: break
-        if len(comp) > 1: out.append(sorted(comp))
-for v in sorted(mods):
-    if v not in index: visit(v)
+out = sccs(sorted(mods), edges)
 print("modules:", len(mods), "module-level cycles (cargo-modules uses edges):", len(out))
 for comp in out: print("  ", " <-> ".join(x.replace('smartbeam::', '') for x in comp))

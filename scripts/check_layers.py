@@ -5,7 +5,10 @@ ARCHITECTURE.md). Exits 1 on a cycle, an upward import or a module in no layer.
 
     python3 scripts/check_layers.py [src] [--edges]
 """
-import os, re, sys, itertools
+import os, re, sys
+
+from module_graph import sccs
+
 root = sys.argv[1] if len(sys.argv) > 1 else 'src'
 mods = {}
 for d, _, fs in os.walk(root):
@@ -58,23 +61,6 @@ for m, p in mods.items():
         if child in mods:
             targets.add(child)
     edges[m] = targets
-def sccs(nodes, adj):
-    index = {}; low = {}; st = []; on = set(); out = []; c = [0]
-    sys.setrecursionlimit(10000)
-    def visit(v):
-        index[v] = low[v] = c[0]; c[0] += 1; st.append(v); on.add(v)
-        for w in adj.get(v, ()):
-            if w not in index: visit(w); low[v] = min(low[v], low[w])
-            elif w in on: low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            comp = []
-            while True:
-                w = st.pop(); on.discard(w); comp.append(w)
-                if w == v: break
-            if len(comp) > 1: out.append(sorted(comp))
-    for v in nodes:
-        if v not in index: visit(v)
-    return out
 top = lambda m: m.split('::')[0]
 tadj = {}
 for m, ts in edges.items():

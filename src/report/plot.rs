@@ -9,7 +9,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::report::write_atomic;
+use crate::report::files::write_atomic;
 use crate::text::three_decimals_tick;
 
 /// One line of a chart.

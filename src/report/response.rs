@@ -14,8 +14,9 @@ use crate::analysis::response::{
     HistoryChannels, HistorySample, HistorySink, Simulation, TimeHistory,
 };
 use crate::error::{Error, Result};
+use crate::report::csv_text::{csv_number, csv_string};
+use crate::report::files::write_atomic;
 use crate::report::plot::{write_figure, Chart, Series};
-use crate::report::{csv_number, csv_string, write_atomic};
 
 /// The CSV header of `response.csv`.
 pub fn response_header(sensors: usize) -> Vec<String> {
@@ -375,7 +376,7 @@ impl ResponseWriter {
     /// ([`HistoryChannels::of`] the model).
     pub fn create_channels(dir: &Path, channels: &HistoryChannels, limit: u64) -> Result<Self> {
         let path = dir.join("response.csv");
-        crate::report::create_output_dir(dir)?;
+        crate::report::files::create_output_dir(dir)?;
         let temporary = dir.join(format!(".response.csv.{}.tmp", std::process::id()));
         let file = std::fs::File::create(&temporary).map_err(|e| Error::Io {
             path: temporary.clone(),

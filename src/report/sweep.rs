@@ -3,8 +3,9 @@
 use std::path::Path;
 
 use crate::error::Result;
+use crate::report::csv_text::{csv_number, csv_string};
+use crate::report::files::write_atomic;
 use crate::report::plot::{write_figure, Chart, Series};
-use crate::report::{csv_number, csv_string, write_atomic};
 use crate::study::sweep::columns::{rows_cells, Cell};
 use crate::study::sweep::{Compare, Outcome, SweepResult};
 

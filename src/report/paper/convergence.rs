@@ -7,9 +7,10 @@ use std::path::Path;
 
 use super::words::{figure4_point, ratio_series, refinement_words, tip_setting};
 use crate::error::Result;
+use crate::report::csv_text::csv_string;
+use crate::report::files::write_atomic;
 use crate::report::plot::{range_with_room, write_figure, Chart};
 use crate::report::sweep::{sweep_header, sweep_rows};
-use crate::report::{csv_string, write_atomic};
 use crate::study::claims::{ratios, HOLDS_FRACTION};
 use crate::study::paper::PaperStudy;
 use crate::study::sweep::{Outcome, PointResult, Summary};

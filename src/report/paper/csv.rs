@@ -2,7 +2,7 @@
 //! and `frequencies.csv` (`figure4.csv` is the sweep format, `report::sweep`).
 
 use crate::error::Result;
-use crate::report::{csv_number, csv_string};
+use crate::report::csv_text::{csv_number, csv_string};
 use crate::study::paper::{MeshFailure, MeshRow, PaperStudy};
 
 pub(super) fn figure5_csv(study: &PaperStudy) -> Result<String> {

@@ -18,9 +18,9 @@ mod words;
 use std::path::Path;
 
 use crate::error::Result;
+use crate::report::files::write_atomic;
 use crate::report::plot::write_figure;
 use crate::report::sweep::sweep_csv;
-use crate::report::write_atomic;
 use crate::study::paper::PaperStudy;
 
 pub use markdown::report_markdown;

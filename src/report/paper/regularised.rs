@@ -11,9 +11,10 @@ use super::words::{
 };
 use crate::analysis::closed_loop::Verdict;
 use crate::error::Result;
+use crate::report::csv_text::csv_string;
+use crate::report::files::write_atomic;
 use crate::report::plot::{range_with_room, write_figure, Chart};
 use crate::report::sweep::{sweep_header, sweep_rows};
-use crate::report::{csv_string, write_atomic};
 use crate::study::claims::{RatioChange, HOLDS_FRACTION};
 use crate::study::paper::PaperStudy;
 use crate::study::regularisations::{RegularisedStudy, CONVERGED_CHANGE};

@@ -319,8 +319,8 @@ fn fine_mesh_verdicts_and_the_mismatched_laws_growing_modes() {
         let j1 = model.section.actuation_coefficient;
         let g = gain * j1 * j1;
         let (b, c, omegas) = (
-            &mismatched.modal_actuator,
-            &mismatched.modal_feedback,
+            &mismatched.channels[0].modal_actuator,
+            &mismatched.channels[0].modal_feedback,
             &mismatched.omegas,
         );
         let predicted: Vec<usize> = (0..omegas.len()).filter(|&k| b[k] * c[k] < 0.0).collect();

@@ -52,11 +52,7 @@ pub struct ChannelModes {
 impl ChannelModes {
     /// The modal feedback row `s_j` of `law` on this channel (zeros without control).
     pub fn feedback(&self, law: ControlLaw) -> Vec<f64> {
-        match law {
-            ControlLaw::None => vec![0.0; self.actuator.len()],
-            ControlLaw::Timoshenko => self.rotation.clone(),
-            ControlLaw::EulerBernoulli => self.slope.iter().map(|c| -c).collect(),
-        }
+        modal_feedback(law, &self.rotation, &self.slope)
     }
 
     fn truncate(&mut self, kept: usize) {
@@ -335,11 +331,7 @@ impl PlantModes {
 
     /// The modal feedback row `s = Φᵀ r` of `law` (zeros without control).
     pub fn feedback(&self, law: ControlLaw) -> Vec<f64> {
-        match law {
-            ControlLaw::None => vec![0.0; self.len()],
-            ControlLaw::Timoshenko => self.channel_rotation.clone(),
-            ControlLaw::EulerBernoulli => self.channel_slope.iter().map(|c| -c).collect(),
-        }
+        modal_feedback(law, &self.channel_rotation, &self.channel_slope)
     }
 
     /// The paper's initial state in scaled modal coordinates, `z₀ = [Ω q₀; 0]`, with
@@ -415,6 +407,14 @@ impl PlantModes {
 }
 
 /// The channels' `G_j / G` when some differs from 1 (empty otherwise).
+/// The modal feedback row `s = Φᵀ r` of what `law` measures, from a channel's projected
+/// rotation- and slope-difference rows (zeros when it measures nothing).
+fn modal_feedback(law: ControlLaw, rotation: &[f64], slope: &[f64]) -> Vec<f64> {
+    law.measured()
+        .row(rotation, slope)
+        .unwrap_or_else(|| vec![0.0; rotation.len()])
+}
+
 fn gain_ratios(model: &Model) -> Vec<f64> {
     if model.channels.iter().all(|c| c.gain_ratio == 1.0) {
         Vec::new()

@@ -46,7 +46,44 @@ pub enum ControlLaw {
     EulerBernoulli,
 }
 
+/// What a rate-feedback law measures on each channel's patch: the law is
+/// `V_j = −G_j J1_j (r_j · Δ′)` with the row `r_j` of the measured quantity. The model and
+/// the solvers ask a law only this ([`ControlLaw::measured`]), so a law that feeds back one
+/// of these signals needs nothing of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Measured {
+    /// Nothing (`V = 0`).
+    Nothing,
+    /// The rotation difference over the patch, `φ(x_e) − φ(x_s)` (rad; eq. 21b; `φ(L)` for
+    /// the paper's beam).
+    RotationDifference,
+    /// Minus the slope difference over the patch, `−(W′(x_e) − W′(x_s))` (eq. 21a, whose
+    /// `V = +G J1 dW′/dt`; `−W′(L)` for the paper's beam).
+    NegatedSlopeDifference,
+}
+
+impl Measured {
+    /// The measured row from a channel's rotation- and slope-difference rows (or their
+    /// modal projections); `None` for nothing measured.
+    pub fn row(self, rotation: &[f64], slope: &[f64]) -> Option<Vec<f64>> {
+        match self {
+            Measured::Nothing => None,
+            Measured::RotationDifference => Some(rotation.to_vec()),
+            Measured::NegatedSlopeDifference => Some(slope.iter().map(|c| -c).collect()),
+        }
+    }
+}
+
 impl ControlLaw {
+    /// What the law measures on each channel.
+    pub fn measured(self) -> Measured {
+        match self {
+            ControlLaw::None => Measured::Nothing,
+            ControlLaw::Timoshenko => Measured::RotationDifference,
+            ControlLaw::EulerBernoulli => Measured::NegatedSlopeDifference,
+        }
+    }
+
     /// The law designed on a model of `theory` (the paper's pairing).
     pub fn designed_for(theory: Theory) -> Self {
         match theory {
@@ -77,11 +114,8 @@ impl ControlLaw {
     /// difference `φ(x_e) − φ(x_s)` over the patch for eq. 21b, minus the slope difference
     /// `W′(x_e) − W′(x_s)` for eq. 21a (for the paper's beam: `φ(L)` and `−W′(L)`).
     pub fn channel_feedback_row(self, channel: &Channel) -> Option<Vec<f64>> {
-        match self {
-            ControlLaw::None => None,
-            ControlLaw::Timoshenko => Some(channel.rotation_row.clone()),
-            ControlLaw::EulerBernoulli => Some(channel.slope_row.iter().map(|c| -c).collect()),
-        }
+        self.measured()
+            .row(&channel.rotation_row, &channel.slope_row)
     }
 }
 

@@ -4,13 +4,10 @@
 use faer::linalg::solvers::DenseSolveCore;
 use faer::{c64, Mat};
 
-use crate::analysis::plant_modes::PlantModes;
-use crate::analysis::regularised::LoopData;
 use crate::error::{Error, Result};
 
-use super::general_poles::loop_data;
 use super::problem::*;
-use super::state_matrix::{channels_state_matrix, loop_channels, regularised_state_matrix};
+use super::state_matrix::state_matrix;
 use super::verdict::{decide_signs, LoopStructure};
 
 /// Safety factor on the first-order eigenvalue error bound `κₖ ηₖ` of the dense route (it
@@ -20,21 +17,11 @@ pub(super) const ERROR_BOUND_SAFETY: f64 = 4.0;
 impl ClosedLoop {
     /// The dense route: eigen-decomposition of the 2N × 2N state matrix.
     pub(super) fn solve_dense(problem: &LoopProblem) -> Result<Self> {
-        let (plant, law, gain, j1) = problem.parts();
+        let (plant, gain) = (problem.plant, problem.gain);
         let n_modes = plant.omegas.len();
-        let (omegas, modal_actuator, modal_feedback, damping) = problem.rank_one();
-        let channels = loop_channels(plant, law, gain, j1)?;
-        let regularised_data = if plant.regularised() && channels.is_empty() {
-            Some(loop_data(plant, &modal_feedback, damping)?)
-        } else {
-            None
-        };
-        let state_matrix = dense_state_matrix(
-            plant,
-            regularised_data.as_ref(),
-            &channels,
-            (&modal_actuator, &modal_feedback, damping),
-        );
+        let omegas = plant.omegas.clone();
+        let channels = problem.loop_channels();
+        let state_matrix = state_matrix(plant, &channels);
         let size = state_matrix.nrows();
         let eigen =
             faer::linalg::solvers::Eigen::new_from_real(state_matrix.as_ref()).map_err(|e| {
@@ -46,8 +33,13 @@ impl ClosedLoop {
         let eigenvectors = eigen.U().to_owned();
         let eigenvalues: Vec<c64> = (0..size).map(|k| eigen.S()[k]).collect();
         let state_norm = state_matrix.norm_l2();
-        let general = regularised_data.is_some() || !channels.is_empty();
-        let rank_one = (!general).then_some((&modal_actuator[..], &modal_feedback[..], damping));
+        // One channel on the paper's ideal plant: the residuals from the rank-one structure.
+        let rank_one = match &channels[..] {
+            [c] if !plant.regularised() => {
+                Some((&c.modal_actuator[..], &c.modal_feedback[..], c.damping()))
+            }
+            _ => None,
+        };
         let (backward_errors, eigen_residual) = backward_errors(
             &state_matrix,
             &eigenvectors,
@@ -63,11 +55,7 @@ impl ClosedLoop {
             });
         }
         // Left eigenvectors and first-order error bounds: |δλ| ≤ κ η.
-        let structure = if channels.is_empty() {
-            LoopStructure::of(plant, &modal_feedback, damping)
-        } else {
-            LoopStructure::of_channels(plant, &channels)
-        };
+        let structure = LoopStructure::of(plant, &channels);
         let floor = size as f64 * f64::EPSILON * state_norm;
         let (left_eigenvectors, conditions) =
             condition_numbers(&eigenvectors, n_modes, structure.symmetric_damping);
@@ -89,7 +77,6 @@ impl ClosedLoop {
             structure,
             gain,
         )?;
-        let first = (omegas, modal_actuator, modal_feedback);
         let spectrum = Spectrum {
             eigenvalues,
             real_part_bounds: error_bounds.clone(),
@@ -107,7 +94,7 @@ impl ClosedLoop {
             left_eigenvectors,
         });
         Ok(ClosedLoop::from_parts(
-            problem, first, channels, spectrum, solution,
+            problem, omegas, channels, spectrum, solution,
         ))
     }
 
@@ -140,37 +127,6 @@ impl ClosedLoop {
             z0: z0.to_vec(),
         };
         (coordinates, error.sqrt() / norm.max(f64::MIN_POSITIVE))
-    }
-}
-
-/// The state matrix of the dense route: the regularised loop's (`regularised`), the loop of
-/// several channels', or the rank-one loop's `[[0, Ω], [−Ω, −g b sᵀ]]` (`rank_one` =
-/// `(b, s, g)`).
-fn dense_state_matrix(
-    plant: &PlantModes,
-    regularised: Option<&LoopData>,
-    channels: &[LoopChannel],
-    rank_one: (&[f64], &[f64], f64),
-) -> Mat<f64> {
-    let n_modes = plant.omegas.len();
-    let omegas = &plant.omegas;
-    let (modal_actuator, modal_feedback, damping) = rank_one;
-    let size = match regularised {
-        Some(data) => data.state_size(),
-        None if !channels.is_empty() => {
-            2 * n_modes + channels.len() * plant.amplifier.map_or(0, |a| a.order as usize)
-        }
-        None => 2 * n_modes,
-    };
-    match regularised {
-        Some(data) => regularised_state_matrix(data),
-        None if !channels.is_empty() => channels_state_matrix(plant, channels),
-        None => Mat::<f64>::from_fn(size, size, |i, j| match (i < n_modes, j < n_modes) {
-            (true, false) if j - n_modes == i => omegas[i],
-            (false, true) if i - n_modes == j => -omegas[j],
-            (false, false) => -damping * modal_actuator[i - n_modes] * modal_feedback[j - n_modes],
-            _ => 0.0,
-        }),
     }
 }
 

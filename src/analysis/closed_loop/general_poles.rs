@@ -22,8 +22,12 @@ impl ClosedLoop {
     ) -> Result<Self> {
         let (plant, gain) = (problem.plant, problem.gain);
         use rayon::prelude::*;
-        let (omegas, modal_actuator, modal_feedback, g) = problem.rank_one();
-        let data = loop_data(plant, &modal_feedback, g)?;
+        // The structured routes solve the rank-one loop of one channel.
+        let omegas = problem.plant.omegas.clone();
+        let channel = problem.channel(0);
+        let modal_feedback = &channel.modal_feedback;
+        let g = channel.damping();
+        let data = loop_data(plant, modal_feedback, g)?;
         let solved = regularised::solve(data, certified, hint)?;
         let count = solved.roots.len();
         let eigenvalues: Vec<c64> = (0..count).map(|k| solved.eigenvalue(k)).collect();
@@ -55,9 +59,8 @@ impl ClosedLoop {
             .collect();
         let error_bounds: Vec<f64> = (0..count).map(|k| solved.error_bound(k)).collect();
         let sign_bounds: Vec<f64> = (0..count).map(|k| solved.real_part_bound(k)).collect();
-        let structure = LoopStructure::of(plant, &modal_feedback, g);
+        let structure = LoopStructure::of(plant, std::slice::from_ref(&channel));
         let (signs, basis) = decide_signs(&eigenvalues, &sign_bounds, &exact, structure, gain)?;
-        let first = (omegas, modal_actuator, modal_feedback);
         let spectrum = Spectrum {
             eigenvalues,
             error_bounds,
@@ -72,8 +75,8 @@ impl ClosedLoop {
         let solution = Solution::Regularised(solved);
         Ok(ClosedLoop::from_parts(
             problem,
-            first,
-            Vec::new(),
+            omegas,
+            vec![channel],
             spectrum,
             solution,
         ))

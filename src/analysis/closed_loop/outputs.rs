@@ -62,12 +62,14 @@ impl ClosedLoop {
         // over the coupled modes (bᵢ ≠ 0), as Cauchy sums of the weights p = bᵢ hᵢ ωᵢ and
         // q = bᵢ h_{N+i}: the same terms as `residues`, without a call per component.
         let n = self.modes_count();
-        let coupled: Vec<usize> = (0..n).filter(|&i| self.modal_actuator[i] != 0.0).collect();
+        let coupled: Vec<usize> = (0..n)
+            .filter(|&i| self.single_channel().modal_actuator[i] != 0.0)
+            .collect();
         let coupled_omegas: Vec<f64> = coupled.iter().map(|&i| self.omegas[i]).collect();
         let weights: Vec<(Vec<f64>, Vec<f64>)> = hs
             .iter()
             .map(|h| {
-                let b = &self.modal_actuator;
+                let b = &self.single_channel().modal_actuator;
                 (
                     coupled
                         .iter()
@@ -77,7 +79,7 @@ impl ClosedLoop {
                 )
             })
             .collect();
-        let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
+        let g = self.single_channel().damping();
         let amplitude = |&(k, weight): &(usize, f64)| -> Vec<c64> {
             if let Solution::Structured(roots) = &self.solution {
                 let root = &roots[k];
@@ -151,8 +153,8 @@ impl ClosedLoop {
             Solution::Structured(roots) => roots,
         };
         let root = &roots[k];
-        let (omegas, b) = (&self.omegas, &self.modal_actuator);
-        let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
+        let (omegas, b) = (&self.omegas, &self.single_channel().modal_actuator);
+        let g = self.single_channel().damping();
         let rho = c.weights[k];
         if root.deflated {
             let m = root.mode;
@@ -160,7 +162,7 @@ impl ClosedLoop {
             // The plant pole's own residue ½[[1, −i], [i, 1]] z₀ₘ.
             let (z1, z2) = (z0[m], z0[n + m]);
             let mut own = (c64::new(0.5 * z1, -0.5 * z2), c64::new(0.5 * z2, 0.5 * z1));
-            if self.modal_feedback[m] == 0.0 && b[m] != 0.0 {
+            if self.single_channel().modal_feedback[m] == 0.0 && b[m] != 0.0 {
                 // Residue of Q_h at iωₘ times R(iωₘ)/f(iωₘ): −g bₘ ½(−i, 1).
                 let x = c.extra[k] * (-g * b[m] * 0.5);
                 own.0 += c64::new(0.0, -1.0) * x;

@@ -18,8 +18,8 @@ use crate::numeric::secular::Root;
 /// Largest accepted eigenpair residual `‖A v − λ v‖ / (‖A‖ ‖v‖)`.
 pub(super) const EIGEN_RESIDUAL_TOLERANCE: f64 = 1e-10;
 
-/// One actuator channel of a loop of several channels (decentralised collocated rate
-/// feedback, `V_j = −G_j J1_j (r_j · Δ′)`).
+/// One actuator channel of a loop (decentralised rate feedback, `V_j = −G_j J1_j (r_j · Δ′)`):
+/// a loop has m ≥ 1 of them, the paper's beam one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoopChannel {
     /// Its gain `G_j` (the loop's gain times the channel's ratio).
@@ -80,21 +80,33 @@ impl<'a> LoopProblem<'a> {
         })
     }
 
-    /// `(plant, law, G, J1)`.
-    pub(super) fn parts(&self) -> (&'a PlantModes, ControlLaw, f64, f64) {
-        (self.plant, self.law, self.gain, self.actuation_coefficient)
+    /// Channel `j` of the loop: `G_j = G · ratio_j`, `J1_j`, `b_j`, `s_j`.
+    pub(super) fn channel(&self, j: usize) -> LoopChannel {
+        let plant = self.plant;
+        let gain = self.gain * plant.gain_ratio(j);
+        match j {
+            0 => LoopChannel {
+                gain,
+                actuation_coefficient: self.actuation_coefficient,
+                modal_actuator: plant.actuator.clone(),
+                modal_feedback: plant.feedback(self.law),
+            },
+            _ => {
+                let c = &plant.other_channels[j - 1];
+                LoopChannel {
+                    gain,
+                    actuation_coefficient: c.actuation_coefficient,
+                    modal_actuator: c.actuator.clone(),
+                    modal_feedback: c.feedback(self.law),
+                }
+            }
+        }
     }
 
-    /// The first channel's rank-one loop data (all of it for one channel):
-    /// `(Ω, b = Φᵀ D, s = Φᵀ r, g = G J1²)`.
-    pub(super) fn rank_one(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>, f64) {
-        let j1 = self.actuation_coefficient;
-        (
-            self.plant.omegas.clone(),
-            self.plant.actuator.clone(),
-            self.plant.feedback(self.law),
-            self.gain * j1 * j1,
-        )
+    /// Every channel of the loop, m ≥ 1, in channel order (with an amplifier filter every
+    /// channel has its own, the same low-pass).
+    pub(super) fn loop_channels(&self) -> Vec<LoopChannel> {
+        (0..self.channels()).map(|j| self.channel(j)).collect()
     }
 
     /// Number of actuator channels `m`.
@@ -134,8 +146,7 @@ impl<'a> LoopProblem<'a> {
         certified: bool,
         previous: Option<&ClosedLoop>,
     ) -> Result<ClosedLoop> {
-        let previous_damping =
-            |p: &ClosedLoop| p.gain * p.actuation_coefficient * p.actuation_coefficient;
+        let previous_damping = |p: &ClosedLoop| p.single_channel().damping();
         match Route::for_channels(route, self.channels()) {
             Route::Structured if self.plant.regularised() => {
                 let hint = previous.and_then(|p| match &p.solution {
@@ -176,17 +187,11 @@ pub struct ClosedLoop {
     pub law: ControlLaw,
     /// The gain `G`.
     pub gain: f64,
-    /// `J1` of the model (N·m/V).
-    pub actuation_coefficient: f64,
     /// Plant natural frequencies `Ω` (rad/s), ascending (N).
     pub omegas: Vec<f64>,
-    /// Modal actuator vector `b = Φᵀ D` (N).
-    pub modal_actuator: Vec<f64>,
-    /// Modal feedback row `s = Φᵀ r` (N); zeros without control.
-    pub modal_feedback: Vec<f64>,
-    /// Every channel of a loop of several (empty for one channel, which `gain`,
-    /// `actuation_coefficient`, `modal_actuator` and `modal_feedback` describe): the
-    /// damping block is `Σ_j g_j b_j s_jᵀ` (dense route).
+    /// Every channel of the loop, m ≥ 1 (the paper's beam: one, with `G_1 = G`): its gain,
+    /// `J1_j`, `b_j = Φᵀ D_j` and `s_j = Φᵀ r_j` (zeros without control). The damping block
+    /// is `Σ_j g_j b_j s_jᵀ`; the structured routes solve the rank-one loop of one channel.
     pub channels: Vec<LoopChannel>,
     /// The eigenvalues `λ` (1/s), all 2N.
     pub eigenvalues: Vec<c64>,
@@ -288,12 +293,11 @@ impl ClosedLoop {
         LoopProblem::new(model, plant, law, gain)?.solve_continued(route, certified, previous)
     }
 
-    /// The loop of `problem` as a route solved it: its first channel's `(Ω, b, s)`, every
-    /// channel of a loop of several (empty for one), the spectrum and what else the route
-    /// computed.
+    /// The loop of `problem` as a route solved it: the plant frequencies `Ω`, every
+    /// channel, the spectrum and what else the route computed.
     pub(super) fn from_parts(
         problem: &LoopProblem,
-        first: (Vec<f64>, Vec<f64>, Vec<f64>),
+        omegas: Vec<f64>,
         channels: Vec<LoopChannel>,
         spectrum: Spectrum,
         solution: Solution,
@@ -301,10 +305,7 @@ impl ClosedLoop {
         ClosedLoop {
             law: problem.law,
             gain: problem.gain,
-            actuation_coefficient: problem.actuation_coefficient,
-            omegas: first.0,
-            modal_actuator: first.1,
-            modal_feedback: first.2,
+            omegas,
             channels,
             eigenvalues: spectrum.eigenvalues,
             error_bounds: spectrum.error_bounds,
@@ -329,8 +330,14 @@ impl ClosedLoop {
     /// Size of the state `z`: `2N`, plus the amplifier filter's states (one filter per
     /// channel).
     pub fn state_size(&self) -> usize {
-        let filters = self.channels.len().max(1);
+        let filters = self.channels.len();
         2 * self.modes_count() + filters * self.amplifier.map_or(0, |a| a.order as usize)
+    }
+
+    /// The loop's only channel, of a structured route's rank-one loop (the first channel
+    /// of a loop of several).
+    pub(super) fn single_channel(&self) -> &LoopChannel {
+        &self.channels[0]
     }
 
     /// Output vector `h` with `row · Δ = h · z`, from the row's projection `Φᵀ row`.
@@ -353,34 +360,24 @@ impl ClosedLoop {
     /// The largest rate the feedback can impose, `max_j g_j ‖b_j‖ ‖s_j‖` (1/s).
     pub(super) fn feedback_rate(&self) -> f64 {
         let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if self.channels.is_empty() {
-            let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
-            return g * norm(&self.modal_actuator) * norm(&self.modal_feedback);
-        }
         self.channels
             .iter()
             .map(|c| c.damping() * norm(&c.modal_actuator) * norm(&c.modal_feedback))
             .fold(0.0, f64::max)
     }
 
-    /// The modal actuator vectors `b_j` of every channel (one for a loop of one channel).
+    /// The modal actuator vectors `b_j` of every channel.
     pub fn channel_actuators(&self) -> Vec<&[f64]> {
-        if self.channels.is_empty() {
-            vec![&self.modal_actuator]
-        } else {
-            self.channels
-                .iter()
-                .map(|c| &c.modal_actuator[..])
-                .collect()
-        }
+        self.channels
+            .iter()
+            .map(|c| &c.modal_actuator[..])
+            .collect()
     }
 
     /// Output vectors of every channel's applied voltage `V_j = −G_j J1_j (s_j · z₂)` (V),
-    /// in channel order ([`voltage_output`](Self::voltage_output) for one channel).
+    /// in channel order; with an amplifier filter its output `V_j = σ_j x_{j,1} / J1_j`
+    /// ([`crate::analysis::regularised`]).
     pub fn voltage_outputs(&self) -> Vec<Vec<f64>> {
-        if self.channels.is_empty() {
-            return vec![self.voltage_output()];
-        }
         let n = self.modes_count();
         self.channels
             .iter()
@@ -410,14 +407,11 @@ impl ClosedLoop {
         let n = self.modes_count();
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let actuators = self.channel_actuators();
-        let coefficients: Vec<f64> = if self.channels.is_empty() {
-            vec![self.actuation_coefficient]
-        } else {
-            self.channels
-                .iter()
-                .map(|c| c.actuation_coefficient)
-                .collect()
-        };
+        let coefficients: Vec<f64> = self
+            .channels
+            .iter()
+            .map(|c| c.actuation_coefficient)
+            .collect();
         self.voltage_outputs()
             .iter()
             .zip(actuators)
@@ -426,26 +420,10 @@ impl ClosedLoop {
             .sum()
     }
 
-    /// Output vector of the applied actuator voltage (V): `V = −G J1 (s · z₂)`, or with an
-    /// amplifier filter its output `V = σ x₁ / J1` ([`crate::analysis::regularised`]); of the
-    /// first channel when there are several.
+    /// Output vector of the applied voltage of the first channel (V): `V = −G J1 (s · z₂)`,
+    /// or with an amplifier filter its output `V = σ x₁ / J1` (the paper's one channel).
     pub fn voltage_output(&self) -> Vec<f64> {
-        if !self.channels.is_empty() {
-            return self.voltage_outputs().swap_remove(0);
-        }
-        let n = self.modes_count();
-        let mut h = vec![0.0; self.state_size()];
-        if let Some(amplifier) = &self.amplifier {
-            let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
-            let sigma = (amplifier.angular_cutoff() * g).sqrt();
-            h[2 * n] = sigma / self.actuation_coefficient;
-            return h;
-        }
-        let g = -self.gain * self.actuation_coefficient;
-        for k in 0..n {
-            h[n + k] = g * self.modal_feedback[k];
-        }
-        h
+        self.voltage_outputs().swap_remove(0)
     }
 }
 

@@ -5,49 +5,14 @@ use faer::Mat;
 
 use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::regularised::LoopData;
-use crate::control::ControlLaw;
-use crate::error::Result;
 
 use super::problem::LoopChannel;
 
-/// The channels of a loop of several (empty for one): `G_j = G · ratio_j`, `J1_j`, `b_j`,
-/// `s_j`. With an amplifier filter every channel has its own (the same low-pass).
-pub(super) fn loop_channels(
-    plant: &PlantModes,
-    law: ControlLaw,
-    gain: f64,
-    j1: f64,
-) -> Result<Vec<LoopChannel>> {
-    if plant.other_channels.is_empty() {
-        return Ok(Vec::new());
-    }
-    let first = LoopChannel {
-        gain: gain * plant.gain_ratio(0),
-        actuation_coefficient: j1,
-        modal_actuator: plant.actuator.clone(),
-        modal_feedback: plant.feedback(law),
-    };
-    Ok(std::iter::once(first)
-        .chain(
-            plant
-                .other_channels
-                .iter()
-                .enumerate()
-                .map(|(j, c)| LoopChannel {
-                    gain: gain * plant.gain_ratio(j + 1),
-                    actuation_coefficient: c.actuation_coefficient,
-                    modal_actuator: c.actuator.clone(),
-                    modal_feedback: c.feedback(law),
-                }),
-        )
-        .collect())
-}
-
-/// `A = [[0, Ω], [−Ω, −2ζΩ − Σ_j g_j b_j s_jᵀ]]` of a loop of several channels; with an
-/// amplifier filter, channel `j`'s filter states `x_j` follow the plant's (as for one
-/// channel, [`regularised_state_matrix`]): `q″ ∋ σ_j b_j x_{j,1}`, the filter driven by
-/// `−σ_j s_jᵀq′`, `σ_j = √(ω_c g_j)`.
-pub(super) fn channels_state_matrix(plant: &PlantModes, channels: &[LoopChannel]) -> Mat<f64> {
+/// The dense route's state matrix `A = [[0, Ω], [−Ω, −2ζΩ − Σ_j g_j b_j s_jᵀ]]` of a loop
+/// of m ≥ 1 channels; with an amplifier filter, channel `j`'s filter states `x_j` follow
+/// the plant's (for one channel the same as [`regularised_state_matrix`]):
+/// `q″ ∋ σ_j b_j x_{j,1}`, the filter driven by `−σ_j s_jᵀq′`, `σ_j = √(ω_c g_j)`.
+pub(super) fn state_matrix(plant: &PlantModes, channels: &[LoopChannel]) -> Mat<f64> {
     let n = plant.omegas.len();
     let order = plant.amplifier.map_or(0, |a| a.order as usize);
     let size = 2 * n + channels.len() * order;

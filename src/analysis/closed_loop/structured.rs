@@ -22,18 +22,22 @@ impl ClosedLoop {
     ) -> Result<Self> {
         let (plant, gain) = (problem.plant, problem.gain);
         use rayon::prelude::*;
-        let (omegas, modal_actuator, modal_feedback, damping) = problem.rank_one();
+        // The structured routes solve the rank-one loop of one channel.
+        let omegas = problem.plant.omegas.clone();
+        let channel = problem.channel(0);
+        let (modal_actuator, modal_feedback) = (&channel.modal_actuator, &channel.modal_feedback);
+        let damping = channel.damping();
         let found = secular_roots_with(
             &omegas,
-            &modal_actuator,
-            &modal_feedback,
+            modal_actuator,
+            modal_feedback,
             damping,
             certified,
             hint,
         );
         let SecularRoots { roots, radii, .. } = found?;
         let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let (b_norm, s_norm) = (norm(&modal_actuator), norm(&modal_feedback));
+        let (b_norm, s_norm) = (norm(modal_actuator), norm(modal_feedback));
         let state_norm = (2.0 * omegas.iter().map(|w| w * w).sum::<f64>()
             + (damping * b_norm * s_norm).powi(2))
         .sqrt();
@@ -83,9 +87,8 @@ impl ClosedLoop {
         }
         let eigenvalues: Vec<c64> = roots.iter().map(Root::value).collect();
         let deflated: Vec<bool> = roots.iter().map(|r| r.deflated).collect();
-        let structure = LoopStructure::of(plant, &modal_feedback, damping);
+        let structure = LoopStructure::of(plant, std::slice::from_ref(&channel));
         let (signs, basis) = decide_signs(&eigenvalues, &radii, &deflated, structure, gain)?;
-        let first = (omegas, modal_actuator, modal_feedback);
         let spectrum = Spectrum {
             eigenvalues,
             real_part_bounds: radii.clone(),
@@ -100,8 +103,8 @@ impl ClosedLoop {
         let solution = Solution::Structured(roots);
         Ok(ClosedLoop::from_parts(
             problem,
-            first,
-            Vec::new(),
+            omegas,
+            vec![channel],
             spectrum,
             solution,
         ))
@@ -110,8 +113,12 @@ impl ClosedLoop {
     pub(super) fn structured_coordinates(&self, roots: &[Root], z0: &[f64]) -> (Coordinates, f64) {
         use rayon::prelude::*;
         let n = self.modes_count();
-        let (omegas, b, s) = (&self.omegas, &self.modal_actuator, &self.modal_feedback);
-        let g = self.gain * self.actuation_coefficient * self.actuation_coefficient;
+        let (omegas, b, s) = (
+            &self.omegas,
+            &self.single_channel().modal_actuator,
+            &self.single_channel().modal_feedback,
+        );
+        let g = self.single_channel().damping();
         let read: Vec<usize> = (0..n).filter(|&i| s[i] != 0.0).collect();
         let read_omegas: Vec<f64> = read.iter().map(|&i| omegas[i]).collect();
         let read_position: Vec<f64> = read.iter().map(|&i| -omegas[i] * z0[i] * s[i]).collect();

@@ -184,26 +184,14 @@ pub(super) struct LoopStructure {
 }
 
 impl LoopStructure {
-    /// Of the loop on `plant` with feedback row `feedback` and `g = G J1²`.
-    pub(super) fn of(plant: &PlantModes, feedback: &[f64], g: f64) -> Self {
-        let no_feedback = g == 0.0 || feedback.iter().all(|x| *x == 0.0);
-        let unfiltered = plant.amplifier.is_none();
-        LoopStructure {
-            no_feedback: no_feedback && unfiltered,
-            symmetric_damping: unfiltered && (no_feedback || collocated(&plant.actuator, feedback)),
-            damped: plant.damping_ratios.iter().any(|z| *z > 0.0),
-        }
-    }
-}
-
-impl LoopStructure {
-    /// Of the loop of several channels: symmetric damping when every channel is
-    /// collocated (`s_j ∥ b_j`, positive) or silent.
-    pub(super) fn of_channels(plant: &PlantModes, channels: &[LoopChannel]) -> Self {
+    /// Of the loop on `plant` with `channels`: no feedback when every channel is silent
+    /// (`g_j = 0` or `s_j = 0`), symmetric damping when every channel is collocated
+    /// (`s_j ∥ b_j`, positive) or silent.
+    pub(super) fn of(plant: &PlantModes, channels: &[LoopChannel]) -> Self {
         let silent =
             |c: &LoopChannel| c.damping() == 0.0 || c.modal_feedback.iter().all(|x| *x == 0.0);
         let no_feedback = channels.iter().all(silent);
-        // (A filter's states break the symmetry, as for one channel.)
+        // (A filter's states break the symmetry.)
         let unfiltered = plant.amplifier.is_none();
         LoopStructure {
             no_feedback: no_feedback && unfiltered,

@@ -143,37 +143,7 @@ pub(crate) fn calibrate_on(
     }
     // V = G J1 φ̇ ⇒ G ≈ V/(|J1| max φ̇), with the open-loop envelope as max φ̇.
     let estimate = voltage_limit / (j1 * bound);
-    // For a collocated (dissipative) loop F never increases, so at every gain
-    // |φ̇| = |s·q′| ≤ ‖s‖ ‖q′‖ ≤ ‖s‖ √(2F(0)) and peak(G) ≤ G |J1| ‖s‖ √(2F(0)):
-    // no gain below `lower` reaches the limit.
-    // Several channels: peak(G) = max_j peak_j ≤ G max_j(ratio_j |J1_j| ‖s_j‖) √(2F(0)).
-    let collocated = |b: &[f64], s: &[f64]| crate::analysis::closed_loop::collocated(b, s);
-    let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let energy2 = plant.z0.iter().map(|x| x * x).sum::<f64>(); // 2 F(0)
-                                                               // A first-order filter keeps the bound: with `s = α b`, `F + x₁²/(2α)` never increases,
-                                                               // and its output never exceeds its input's largest value (a positive impulse response
-                                                               // of unit area). A Butterworth filter is not passive (F may grow) and overshoots: no
-                                                               // bound.
-    let passive = plant.modes.amplifier.is_none_or(|a| a.order == 1);
-    let lower = if !passive {
-        None
-    } else if open.closed.channels.is_empty() {
-        collocated(&open.closed.modal_actuator, &open.closed.modal_feedback)
-            .then(|| voltage_limit / (j1 * norm(&open.closed.modal_feedback) * energy2.sqrt()))
-    } else {
-        let all = open
-            .closed
-            .channels
-            .iter()
-            .all(|c| collocated(&c.modal_actuator, &c.modal_feedback));
-        let slope = (0..open.closed.channels.len())
-            .map(|j| {
-                let c = &open.closed.channels[j];
-                plant.modes.gain_ratio(j) * c.actuation_coefficient.abs() * norm(&c.modal_feedback)
-            })
-            .fold(0.0, f64::max);
-        (all && slope > 0.0).then(|| voltage_limit / (slope * energy2.sqrt()))
-    };
+    let lower = collocated_lower_bound(plant, &open.closed, voltage_limit);
     let start = lower.map_or(estimate, |g| g.max(estimate));
     let previous: std::cell::RefCell<Option<ClosedLoop>> = std::cell::RefCell::new(None);
     // The channel whose voltage the last peak was (several channels: the peak is the
@@ -281,6 +251,32 @@ pub(crate) fn calibrate_on(
         lower_bound: lower,
     };
     Ok((calibration, last))
+}
+
+/// A certified lower bound of every gain whose peak reaches `voltage_limit`, for a loop
+/// whose channels are all collocated: `F` never increases, so at every gain
+/// `|V_j| = G_j |J1_j| |s_j·q′| ≤ G ratio_j |J1_j| ‖s_j‖ √(2F(0))` and
+/// `peak(G) ≤ G max_j(ratio_j |J1_j| ‖s_j‖) √(2F(0))`: no gain below
+/// `limit / (max_j(…) √(2F(0)))` reaches the limit. A first-order filter keeps the bound:
+/// with `s = α b`, `F + x₁²/(2α)` never increases, and its output never exceeds its
+/// input's largest value (a positive impulse response of unit area). A Butterworth filter
+/// is not passive (F may grow) and overshoots: no bound (`None`), nor for a non-collocated
+/// channel.
+fn collocated_lower_bound(plant: &Plant, open: &ClosedLoop, voltage_limit: f64) -> Option<f64> {
+    let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let energy2 = plant.z0.iter().map(|x| x * x).sum::<f64>(); // 2 F(0)
+    let passive = plant.modes.amplifier.is_none_or(|a| a.order == 1);
+    let collocated = open
+        .channels
+        .iter()
+        .all(|c| crate::analysis::closed_loop::collocated(&c.modal_actuator, &c.modal_feedback));
+    let slope = (0..open.channels.len())
+        .map(|j| {
+            let c = &open.channels[j];
+            plant.modes.gain_ratio(j) * c.actuation_coefficient.abs() * norm(&c.modal_feedback)
+        })
+        .fold(0.0, f64::max);
+    (passive && collocated && slope > 0.0).then(|| voltage_limit / (slope * energy2.sqrt()))
 }
 
 /// Every channel's certified peak in `response` (its window's, memoised by the peak search

@@ -25,9 +25,7 @@ pub(crate) struct ExactResponse {
     peaks: std::cell::RefCell<Option<(f64, Vec<Peak>)>>,
     pub(crate) coordinates: Coordinates,
     pub(super) tip_deflection: ExponentialSum,
-    /// The (first channel's) applied voltage.
-    pub(crate) voltage: ExponentialSum,
-    /// Every channel's voltage when there are several (empty for one channel).
+    /// Every channel's applied voltage `V_j`, in channel order (m ≥ 1).
     channel_voltages: Vec<ExponentialSum>,
     pub(super) initial_tip_deflection: f64,
 }
@@ -88,29 +86,17 @@ fn response_of(plant: &Plant, closed: ClosedLoop) -> Result<ExactResponse> {
     // The settling signal: W at the reference point (the tip, unless initial.position).
     let tip = closed.displacement_output(&plant.modes.reference_deflection);
     let initial_tip_deflection = tip.iter().zip(&plant.z0).map(|(h, z)| h * z).sum();
-    let (tip_deflection, voltage, channel_voltages) = if closed.channels.is_empty() {
-        let mut outputs = closed.outputs(&[&tip, &closed.voltage_output()], &coordinates);
-        let voltage = outputs.pop().expect("two outputs");
-        (outputs.pop().expect("two outputs"), voltage, Vec::new())
-    } else {
-        let rows = closed.voltage_outputs();
-        let mut all: Vec<&[f64]> = vec![&tip];
-        all.extend(rows.iter().map(|r| r.as_slice()));
-        let mut outputs = closed.outputs(&all, &coordinates).into_iter();
-        let tip_deflection = outputs.next().expect("tip deflection");
-        let channel_voltages: Vec<ExponentialSum> = outputs.collect();
-        (
-            tip_deflection,
-            channel_voltages[0].clone(),
-            channel_voltages,
-        )
-    };
+    let rows = closed.voltage_outputs();
+    let mut all: Vec<&[f64]> = vec![&tip];
+    all.extend(rows.iter().map(|r| r.as_slice()));
+    let mut outputs = closed.outputs(&all, &coordinates).into_iter();
+    let tip_deflection = outputs.next().expect("tip deflection");
+    let channel_voltages: Vec<ExponentialSum> = outputs.collect();
     Ok(ExactResponse {
         closed,
         peaks: std::cell::RefCell::new(None),
         coordinates,
         tip_deflection,
-        voltage,
         channel_voltages,
         initial_tip_deflection,
     })
@@ -118,24 +104,20 @@ fn response_of(plant: &Plant, closed: ClosedLoop) -> Result<ExactResponse> {
 
 impl ExactResponse {
     /// Every channel's applied voltage, in channel order.
-    pub(crate) fn voltages(&self) -> Vec<&ExponentialSum> {
-        if self.channel_voltages.is_empty() {
-            vec![&self.voltage]
-        } else {
-            self.channel_voltages.iter().collect()
-        }
+    pub(crate) fn voltages(&self) -> &[ExponentialSum] {
+        &self.channel_voltages
     }
 
     /// The voltage of channel `j`.
     pub(crate) fn voltage_of(&self, j: usize) -> &ExponentialSum {
-        self.channel_voltages.get(j).unwrap_or(&self.voltage)
+        &self.channel_voltages[j]
     }
 
     /// The largest `|V_j(t)|` over the channels on `[0, window]` (uncertified roots
     /// allowed: the search of [`ExponentialSum::peak_abs`] on each) and its channel.
     pub(crate) fn peak_over_channels(&self, window: f64) -> Result<(Peak, usize)> {
         let mut best: Option<(Peak, usize)> = None;
-        for (j, v) in self.voltages().into_iter().enumerate() {
+        for (j, v) in self.voltages().iter().enumerate() {
             let peak = v.peak_abs(window)?;
             if best.as_ref().is_none_or(|(b, _)| peak.value > b.value) {
                 best = Some((peak, j));
@@ -335,7 +317,7 @@ pub(crate) fn checked_channel_peaks(response: &ExactResponse, window: f64) -> Re
     }
     let peaks = response
         .voltages()
-        .into_iter()
+        .iter()
         .map(|voltage| search_peak(response, voltage, window))
         .collect::<Result<Vec<Peak>>>()?;
     *response.peaks.borrow_mut() = Some((window, peaks.clone()));

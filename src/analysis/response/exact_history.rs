@@ -24,115 +24,103 @@ const HISTORY_CHUNK: usize = 256;
 /// The largest matrix of closed-loop state modes [`exact_history`] holds for `F(t)` (B).
 const MAX_STATE_BYTES: f64 = 2.0 * 1024.0 * 1024.0 * 1024.0;
 
-/// The outputs a history samples, in the order of a row of values (W, φ, V, D·Δ′, r·Δ′,
-/// then (charge, current) per sensor; with several channels every other channel's D_j·Δ′
-/// and r_j·Δ′, the other channels' (charge, current) per sensor, every channel's
-/// voltage), and what turns a row into a sample.
-struct HistoryLayout<'a> {
+/// The outputs a history samples, in the order of a row of values (W, φ, V, D₁·Δ′, r₁·Δ′,
+/// then (charge, current) per sensor of the first channel; with several channels every
+/// other channel's D_j·Δ′ and r_j·Δ′, the other channels' (charge, current) per sensor,
+/// every channel's voltage), and what turns a row into a sample.
+struct HistoryLayout {
     outputs: Vec<ExponentialSum>,
-    /// Index of the first channel voltage in a row.
-    channel_voltages_at: usize,
-    /// The first channel's sensors.
-    sensors: usize,
-    /// The other channels' sensors: projection and capacitance (F).
-    other_sensors: Vec<(&'a Vec<f64>, f64)>,
-    /// Index of the other channels' first sensor in a row.
-    other_sensors_at: usize,
-    /// (g_j, index of D_j·Δ′) of the other channels, whose r_j·Δ′ follows.
-    others: Vec<(f64, usize)>,
-    /// `J1_j` of the other channels (N·m/V).
-    other_coefficients: Vec<f64>,
-    /// `J1` of the first channel (N·m/V).
-    j1: f64,
-    /// `g = G J1²` of the first channel.
-    damping: f64,
-    /// Behind an amplifier filter the applied voltage is not −G J1 (r·Δ′): the power is
-    /// Σ_j J1_j V_j (D_j·Δ′) with the filters' outputs V_j.
+    /// Every channel's columns in a row, in channel order.
+    channels: Vec<ChannelColumns>,
+    /// Every sensor (of every channel, in channel order): the index of its charge in a row
+    /// (its current follows) and its capacitance `C_s` (F).
+    sensors: Vec<(usize, f64)>,
+    /// With several channels, the index of the first channel voltage in a row (every
+    /// channel's voltage then goes to the sample); `None` for one channel.
+    channel_voltages_at: Option<usize>,
+    /// Behind an amplifier filter the applied voltage is not −G_j J1_j (r_j·Δ′): the power
+    /// is Σ_j J1_j V_j (D_j·Δ′) with the filters' outputs V_j.
     filtered: bool,
 }
 
-fn history_layout<'a>(
-    model: &'a Model,
-    plant: &'a Plant,
-    response: &ExactResponse,
-) -> HistoryLayout<'a> {
+/// Where channel `j`'s values are in a row of a history, and its constants.
+struct ChannelColumns {
+    /// `g_j = G_j J1_j²`.
+    damping: f64,
+    /// `J1_j` (N·m/V).
+    actuation_coefficient: f64,
+    /// Index of `D_j·Δ′` in a row (`r_j·Δ′` follows).
+    actuator_rate: usize,
+    /// Index of its applied voltage `V_j`.
+    voltage: usize,
+}
+
+fn history_layout(model: &Model, plant: &Plant, response: &ExactResponse) -> HistoryLayout {
     let closed = &response.closed;
     let c = &response.coordinates;
     let modes = &plant.modes;
+    let several = closed.channels.len() > 1;
     // Outputs in a fixed order: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
     let mut rows = vec![
         closed.displacement_output(&modes.tip_rotation),
         closed.rate_output(&modes.actuator),
         closed.rate_output(&modes.feedback(closed.law)),
     ];
-    for charge in &modes.sensor_charges {
+    // (A row's value of `rows[i]` is at index 2 + i: W and V are not among `rows`.)
+    let mut sensors: Vec<(usize, f64)> = Vec::new();
+    for (charge, capacitance) in modes.sensor_charges.iter().zip(&model.sensor_capacitances) {
+        sensors.push((2 + rows.len(), *capacitance));
         rows.push(closed.displacement_output(charge));
         rows.push(closed.rate_output(charge));
     }
+    let mut actuator_rates = vec![3];
     // Several channels: every other channel's D_j·Δ′ and r_j·Δ′ for dF/dt, after the rest,
     // then the other channels' (charge, current) per sensor.
     for c in closed.channels.iter().skip(1) {
+        actuator_rates.push(2 + rows.len());
         rows.push(closed.rate_output(&c.modal_actuator));
         rows.push(closed.rate_output(&c.modal_feedback));
     }
-    let other_sensors: Vec<(&Vec<f64>, f64)> = if closed.channels.is_empty() {
-        Vec::new()
-    } else {
-        modes
-            .other_channels
-            .iter()
-            .zip(model.channels.iter().skip(1))
-            .flat_map(|(m, c)| m.sensor_charges.iter().zip(c.sensor_capacitances.clone()))
-            .collect()
-    };
-    for (charge, _) in &other_sensors {
-        rows.push(closed.displacement_output(charge));
-        rows.push(closed.rate_output(charge));
+    for (m, c) in modes
+        .other_channels
+        .iter()
+        .zip(model.channels.iter().skip(1))
+    {
+        for (charge, capacitance) in m.sensor_charges.iter().zip(&c.sensor_capacitances) {
+            sensors.push((2 + rows.len(), *capacitance));
+            rows.push(closed.displacement_output(charge));
+            rows.push(closed.rate_output(charge));
+        }
     }
     let row_refs: Vec<&[f64]> = rows.iter().map(|r| r.as_slice()).collect();
     let mut computed = closed.outputs(&row_refs, c).into_iter();
     let mut outputs = vec![response.tip_deflection.clone()];
     outputs.push(computed.next().expect("tip rotation"));
-    outputs.push(response.voltage.clone());
+    outputs.push(response.voltage_of(0).clone());
     outputs.extend(computed);
     // Several channels: every channel's voltage, last.
-    let channel_voltages_at = outputs.len();
-    if !closed.channels.is_empty() {
-        outputs.extend(response.voltages().into_iter().cloned());
+    let channel_voltages_at = several.then_some(outputs.len());
+    if several {
+        outputs.extend(response.voltages().iter().cloned());
     }
-    let j1 = closed.actuation_coefficient;
-    let damping = closed
-        .channels
-        .first()
-        .map_or(closed.gain * j1 * j1, |c| c.damping());
-    // (g_j, index of D_j·Δ′) of the other channels, whose r_j·Δ′ follows.
-    let sensors = model.sensor_capacitances.len();
-    let others: Vec<(f64, usize)> = closed
+    let channels = closed
         .channels
         .iter()
-        .skip(1)
+        .zip(actuator_rates)
         .enumerate()
-        .map(|(i, c)| (c.damping(), 5 + 2 * sensors + 2 * i))
-        .collect();
-    let other_sensors_at = 5 + 2 * sensors + 2 * others.len();
-    let filtered = closed.amplifier.is_some();
-    let other_coefficients: Vec<f64> = closed
-        .channels
-        .iter()
-        .skip(1)
-        .map(|c| c.actuation_coefficient)
+        .map(|(j, (c, actuator_rate))| ChannelColumns {
+            damping: c.damping(),
+            actuation_coefficient: c.actuation_coefficient,
+            actuator_rate,
+            voltage: channel_voltages_at.map_or(2, |at| at + j),
+        })
         .collect();
     HistoryLayout {
         outputs,
-        channel_voltages_at,
+        channels,
         sensors,
-        other_sensors,
-        other_sensors_at,
-        others,
-        other_coefficients,
-        j1,
-        damping,
-        filtered,
+        channel_voltages_at,
+        filtered: closed.amplifier.is_some(),
     }
 }
 
@@ -223,7 +211,6 @@ struct RowBuffers {
 /// Hands the samples of a chunk (`times`, their rows of output values, their exponentials
 /// in the columns of `chunk`) to `sink`.
 fn record_chunk(
-    model: &Model,
     layout: &HistoryLayout,
     residues: &StateResidues,
     buffers: &mut RowBuffers,
@@ -234,35 +221,26 @@ fn record_chunk(
     let energy_of = residues.energies(chunk, columns);
     for (s, (t, values)) in times.iter().zip(values.iter()).enumerate() {
         let energy = energy_of[s];
-        // Outputs: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
-        for (k, capacitance) in model.sensor_capacitances.iter().enumerate() {
-            buffers.sensor_voltages[k] = values[5 + 2 * k] / capacitance;
-            buffers.sensor_currents[k] = values[6 + 2 * k];
+        for (k, (at, capacitance)) in layout.sensors.iter().enumerate() {
+            buffers.sensor_voltages[k] = values[*at] / capacitance;
+            buffers.sensor_currents[k] = values[at + 1];
         }
-        for (k, (_, capacitance)) in layout.other_sensors.iter().enumerate() {
-            let at = layout.other_sensors_at + 2 * k;
-            buffers.sensor_voltages[layout.sensors + k] = values[at] / capacitance;
-            buffers.sensor_currents[layout.sensors + k] = values[at + 1];
+        if let Some(at) = layout.channel_voltages_at {
+            buffers.channel_voltages.copy_from_slice(&values[at..]);
         }
-        buffers
-            .channel_voltages
-            .copy_from_slice(&values[layout.channel_voltages_at..]);
+        // dF/dt = Σ_j J1_j V_j (D_j·Δ′), without a filter −Σ_j g_j (D_j·Δ′)(r_j·Δ′).
         let energy_rate = if layout.filtered {
-            layout.j1 * values[2] * values[3]
-                + layout
-                    .others
-                    .iter()
-                    .zip(&layout.other_coefficients)
-                    .enumerate()
-                    .map(|(j, ((_, i), j1_j))| j1_j * buffers.channel_voltages[j + 1] * values[*i])
-                    .sum::<f64>()
+            layout
+                .channels
+                .iter()
+                .map(|c| c.actuation_coefficient * values[c.voltage] * values[c.actuator_rate])
+                .sum::<f64>()
         } else {
-            -layout.damping * values[3] * values[4]
-                - layout
-                    .others
-                    .iter()
-                    .map(|(g, i)| g * values[*i] * values[i + 1])
-                    .sum::<f64>()
+            -layout
+                .channels
+                .iter()
+                .map(|c| c.damping * values[c.actuator_rate] * values[c.actuator_rate + 1])
+                .sum::<f64>()
         };
         sink.record(&HistorySample {
             time: *t,
@@ -296,11 +274,15 @@ pub(super) fn exact_history(
     let rates = layout.outputs[0].rates.clone();
     let reps = rates.len();
     let residues = state_residues(response, reps)?;
-    let all_sensors = layout.sensors + layout.other_sensors.len();
     let mut buffers = RowBuffers {
-        sensor_voltages: vec![0.0; all_sensors],
-        sensor_currents: vec![0.0; all_sensors],
-        channel_voltages: vec![0.0; layout.outputs.len() - layout.channel_voltages_at],
+        sensor_voltages: vec![0.0; layout.sensors.len()],
+        sensor_currents: vec![0.0; layout.sensors.len()],
+        channel_voltages: vec![
+            0.0;
+            layout
+                .channel_voltages_at
+                .map_or(0, |at| layout.outputs.len() - at)
+        ],
     };
     let mut exps: Vec<c64> = Vec::new();
     // Times i·step on the output grid up to `end`; the gap is the uniform step of the
@@ -314,7 +296,6 @@ pub(super) fn exact_history(
     let mut chunk = Mat::<c64>::zeros(reps, HISTORY_CHUNK);
     let mut flush = |times: &mut Vec<f64>, values: &mut Vec<Vec<f64>>, chunk: &Mat<c64>| {
         record_chunk(
-            model,
             &layout,
             &residues,
             &mut buffers,

@@ -27,6 +27,8 @@ pub(super) fn simulate_exact(
     sink: Option<&mut dyn HistorySink>,
 ) -> Result<Simulation> {
     let closed = &response.closed;
+    // The per-channel fields of the result are written for a beam of several channels.
+    let several = closed.channels.len() > 1;
     let (law, gain) = (closed.law, closed.gain);
     let stability = closed.stability();
     let Windows {
@@ -102,15 +104,19 @@ pub(super) fn simulate_exact(
             response.voltage_of(response.peak_channel()),
             peak.time,
         )),
-        peak_voltage_channel: (!closed.channels.is_empty()).then(|| response.peak_channel() + 1),
-        channel_gains: closed.channels.iter().map(|c| c.gain).collect(),
-        channel_peak_voltages: if closed.channels.is_empty() {
-            Vec::new()
+        peak_voltage_channel: several.then(|| response.peak_channel() + 1),
+        channel_gains: if several {
+            closed.channels.iter().map(|c| c.gain).collect()
         } else {
+            Vec::new()
+        },
+        channel_peak_voltages: if several {
             checked_channel_peaks(&response, peak_window)?
                 .iter()
                 .map(|p| p.value)
                 .collect()
+        } else {
+            Vec::new()
         },
         peak_window,
         initial_tip_deflection: response.initial_tip_deflection,

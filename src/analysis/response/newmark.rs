@@ -43,7 +43,7 @@ pub(super) fn simulate_saturated(
     gain: f64,
     limit: f64,
     options: &ResponseOptions,
-    mut sink: Option<&mut dyn HistorySink>,
+    sink: Option<&mut dyn HistorySink>,
 ) -> Result<Simulation> {
     if model.reference_deflection_row != model.tip_deflection_row {
         return Err(Error::invalid(
@@ -52,158 +52,10 @@ pub(super) fn simulate_saturated(
              initial.position or the saturation",
         ));
     }
-    if model.channels.len() > 1 {
-        return simulate_saturated_channels(model, law, gain, limit, options, sink);
-    }
     let plant = Plant::new(model, options)?;
     let closed = ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)?;
-    let stability = closed.stability();
-    let modes = &plant.modes;
-    let n = closed.modes_count();
-    let omegas = &closed.omegas;
-    let z0 = &plant.z0;
-    let mut q: Vec<f64> = (0..n).map(|k| z0[k] / omegas[k]).collect();
-    let mut qd: Vec<f64> = z0[n..].to_vec();
-    let j1 = closed.actuation_coefficient;
-    let b: Vec<f64> = closed.modal_actuator.iter().map(|x| x * j1).collect(); // force per volt
-    let s = &closed.modal_feedback;
-    let g = gain * j1; // V = −g s·q′
-    let clip = |v: f64| v.clamp(-limit, limit);
-    let period = first_period(&closed);
-    let output_step = options
-        .output_step
-        .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
-    let dt_target = options
-        .time_step
-        .unwrap_or_else(|| carrying_step(omegas, z0, &b, limit, output_step))
-        .min(output_step);
-    let substeps = (output_step / dt_target).ceil().max(1.0) as usize;
-    let dt = output_step / substeps as f64;
-    let horizon = default_horizon(&closed, options);
-    let tip = &modes.tip_deflection;
-    let initial: f64 = (0..n).map(|k| tip[k] * q[k]).sum();
-    let level = SETTLING_BAND * initial.abs();
-    // Energy bound: |W(L)| ≤ sqrt(2 F c_Wᵀ K⁻¹ c_W), c_Wᵀ K⁻¹ c_W = Σ (Φᵀc_W)² / ω².
-    let compliance: f64 = (0..n).map(|k| (tip[k] / omegas[k]).powi(2)).sum();
-    let collocated = closed.dissipative();
-    let accel = |q: &[f64], v: f64| -> Vec<f64> {
-        (0..n)
-            .map(|k| -omegas[k] * omegas[k] * q[k] + b[k] * v)
-            .collect()
-    };
-    let command = |qd: &[f64]| -g * (0..n).map(|k| s[k] * qd[k]).sum::<f64>();
-    let mut voltage = clip(command(&qd));
-    let mut a = accel(&q, voltage);
-    let diag: Vec<f64> = (0..n)
-        .map(|k| 1.0 + 0.25 * dt * dt * omegas[k] * omegas[k])
-        .collect();
-    let energy_of = |q: &[f64], qd: &[f64]| {
-        0.5 * (0..n)
-            .map(|k| (omegas[k] * q[k]).powi(2) + qd[k] * qd[k])
-            .sum::<f64>()
-    };
-    let mut t = 0.0;
-    let mut peak = (voltage.abs(), 0.0);
-    let mut band = BandWatch::new(level, initial);
-    let mut settled_at = None;
-    let end = options.end_time.unwrap_or(horizon);
-    check_run(model, options, sink.as_deref(), end, dt, output_step, n)?;
-    let record = |sink: &mut dyn HistorySink, t: f64, q: &[f64], qd: &[f64], voltage: f64| {
-        let project = |p: &[f64], x: &[f64]| (0..n).map(|k| p[k] * x[k]).sum::<f64>();
-        let sensor_voltages: Vec<f64> = modes
-            .sensor_charges
-            .iter()
-            .zip(&model.sensor_capacitances)
-            .map(|(p, c)| project(p, q) / c)
-            .collect();
-        let sensor_currents: Vec<f64> = modes
-            .sensor_charges
-            .iter()
-            .map(|p| project(p, qd))
-            .collect();
-        sink.record(&HistorySample {
-            time: t,
-            tip_deflection: project(tip, q),
-            tip_rotation: project(&modes.tip_rotation, q),
-            voltage,
-            energy: energy_of(q, qd),
-            energy_rate: voltage * project(&b, qd),
-            sensor_voltages: &sensor_voltages,
-            sensor_currents: &sensor_currents,
-            channel_voltages: &[],
-        })
-    };
-    if let Some(sink) = sink.as_deref_mut() {
-        record(sink, t, &q, &qd, voltage)?;
-    }
-    let mut step_index = 0usize;
-    // Sherman–Morrison data of (diag + (dt/2) g b sᵀ), fixed for the run.
-    let u: Vec<f64> = (0..n).map(|k| 0.5 * dt * g * b[k] / diag[k]).collect();
-    let su: f64 = (0..n).map(|k| s[k] * u[k]).sum();
-    let mut qp = vec![0.0; n];
-    let mut vp = vec![0.0; n];
-    let mut y = vec![0.0; n];
-    while t < end - 0.5 * dt {
-        // Predictors.
-        for k in 0..n {
-            qp[k] = q[k] + dt * qd[k] + 0.25 * dt * dt * a[k];
-            vp[k] = qd[k] + 0.5 * dt * a[k];
-        }
-        // Unsaturated: (diag + (dt/2) g b sᵀ) a = −Ω² qp − g b (s·vp).
-        let s_vp: f64 = (0..n).map(|k| s[k] * vp[k]).sum();
-        for k in 0..n {
-            y[k] = (-omegas[k] * omegas[k] * qp[k] - g * b[k] * s_vp) / diag[k];
-        }
-        let sy: f64 = (0..n).map(|k| s[k] * y[k]).sum();
-        for k in 0..n {
-            a[k] = y[k] - u[k] * sy / (1.0 + su);
-            qd[k] = vp[k] + 0.5 * dt * a[k];
-        }
-        let mut v_new = command(&qd);
-        if v_new.abs() > limit {
-            v_new = limit.copysign(v_new);
-            for k in 0..n {
-                a[k] = (-omegas[k] * omegas[k] * qp[k] + b[k] * v_new) / diag[k];
-                qd[k] = vp[k] + 0.5 * dt * a[k];
-            }
-        }
-        for k in 0..n {
-            q[k] = qp[k] + 0.25 * dt * dt * a[k];
-        }
-        voltage = v_new;
-        t += dt;
-        step_index += 1;
-        if voltage.abs() > peak.0 {
-            peak = (voltage.abs(), t);
-        }
-        band.step(t, dt, (0..n).map(|k| tip[k] * q[k]).sum());
-        if step_index % substeps == 0 {
-            if let Some(sink) = sink.as_deref_mut() {
-                // On the output grid exactly (t, a running sum of dt, drifts by rounding).
-                let grid_time = (step_index / substeps) as f64 * output_step;
-                record(sink, grid_time, &q, &qd, voltage)?;
-            }
-            if collocated
-                && options.end_time.is_none()
-                && (2.0 * energy_of(&q, &qd) * compliance).sqrt() < level
-            {
-                settled_at = Some(band.last_outside);
-                break;
-            }
-        }
-    }
-    let bounded = collocated && options.end_time.is_none();
-    Ok(NewmarkRun {
-        law,
-        gain,
-        limit,
-        peak,
-        end: t,
-        initial,
-        settling_time: band.settling_time(bounded, settled_at, t),
-        stability,
-    }
-    .simulation())
+    let run = SaturatedRun::new(&plant, &closed, limit, options)?;
+    run.integrate(model, &plant, &closed, sink)
 }
 
 /// The last time `|W(L, t)|` was outside the 2 % band, followed step by step (a crossing
@@ -374,120 +226,347 @@ fn carrying_step(omegas: &[f64], z0: &[f64], b: &[f64], limit: f64, largest: f64
     lo
 }
 
-/// [`simulate_saturated`] for a beam of several channels: every channel `j` clips its own
-/// command,
+/// The implicit Newmark step of the clipped loop of m ≥ 1 channels, every channel `j`
+/// clipping its own command:
 ///
 /// ```text
 /// q″ + Ω² q = Σ_j β_j V_j,   V_j = sat_L(−c_j·q′),   β_j = J1_j b_j,   c_j = G_j J1_j s_j
 /// ```
 ///
-/// (`G_j = G · gain_ratio_j`, `b_j = Φᵀ D_j`, `s_j` the channel's feedback row). The
-/// implicit step: with the predictors `q̃ = q + Δt q′ + Δt²/4 a`, `ṽ = q′ + Δt/2 a` and the
-/// diagonal `D = I + Δt²/4 Ω²`, the new acceleration is `a = y₀ + Σ_j u_j V_j` with
+/// (`G_j = G · gain_ratio_j`, `b_j = Φᵀ D_j`, `s_j` the channel's feedback row). With the
+/// predictors `q̃ = q + Δt q′ + Δt²/4 a`, `ṽ = q′ + Δt/2 a` and the diagonal
+/// `D = I + Δt²/4 Ω²`, the new acceleration is `a = y₀ + Σ_j u_j V_j` with
 /// `y₀ = −D⁻¹Ω² q̃`, `u_j = D⁻¹ β_j`, so every channel's command is affine in the new
 /// voltages, `V_cmd = w − H V` with `w_j = −c_j·(ṽ + Δt/2 y₀)` and the fixed m × m
-/// `H_jk = Δt/2 c_j·u_k`. The step solves `V = sat_L(w − H V)` by [`clipped_voltages`]:
-/// unsaturated it is `(I + H) V = w`, the Woodbury capacitance system of the rank-m
-/// update of `D` (an m × m solve instead of an N × N one); channels beyond ±L are fixed
-/// there and the others re-solved (an active-set loop).
-///
-/// Time step: [`carrying_step`] with the quasi-static energy of every mode under the full
-/// voltage on every channel at once (`Σ_j |β_jk|` per mode).
-fn simulate_saturated_channels(
-    model: &Model,
-    law: ControlLaw,
-    gain: f64,
+/// `H_jk = Δt/2 c_j·u_k`.
+enum ImplicitStep {
+    /// One channel: the unsaturated step is a solve with the rank-one matrix
+    /// `D + (Δt/2) g β sᵀ` (Sherman–Morrison, `u = (Δt/2) g D⁻¹ β`, `g = G J1`); saturated,
+    /// `V = ±L` is known. The unsaturated solution is tried first and the clip applied if it
+    /// commands more than the limit.
+    RankOne { u: Vec<f64>, su: f64 },
+    /// Several channels: `V = sat_L(w − H V)` by [`clipped_voltages`]: unsaturated it is
+    /// `(I + H) V = w`, the Woodbury capacitance system of the rank-m update of `D` (an
+    /// m × m solve instead of an N × N one); channels beyond ±L are fixed there and the
+    /// others re-solved (an active-set loop).
+    Channels {
+        u: Vec<Vec<f64>>,
+        h: Vec<f64>,
+        rates: Vec<Vec<f64>>,
+    },
+}
+
+/// A saturated Newmark run: the loop's constants in modal coordinates and the time grid.
+struct SaturatedRun<'a> {
+    omegas: &'a [f64],
+    /// `β_j = J1_j b_j`, the modal force per volt of each channel.
+    forces: Vec<Vec<f64>>,
+    /// The rate feedback of each channel: `V_j = −gains_j (s_j·q′)` (`G_j J1_j`).
+    gains: Vec<f64>,
+    /// `s_j`, each channel's feedback row.
+    feedback: Vec<&'a [f64]>,
+    /// `D = I + Δt²/4 Ω²`.
+    diag: Vec<f64>,
+    step: ImplicitStep,
     limit: f64,
-    options: &ResponseOptions,
-    mut sink: Option<&mut dyn HistorySink>,
-) -> Result<Simulation> {
-    let plant = Plant::new(model, options)?;
-    let closed = ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)?;
-    let stability = closed.stability();
-    let modes = &plant.modes;
-    let n = closed.modes_count();
-    let omegas = &closed.omegas;
-    let z0 = &plant.z0;
-    let mut q: Vec<f64> = (0..n).map(|k| z0[k] / omegas[k]).collect();
-    let mut qd: Vec<f64> = z0[n..].to_vec();
-    let channels = &closed.channels;
-    let m = channels.len();
-    // β_j (modal force per volt) and c_j (V_j = −c_j·q′) of every channel.
-    let forces: Vec<Vec<f64>> = channels
-        .iter()
-        .map(|c| {
-            c.modal_actuator
+    dt: f64,
+    substeps: usize,
+    output_step: f64,
+    end: f64,
+    options: &'a ResponseOptions,
+}
+
+impl<'a> SaturatedRun<'a> {
+    /// The constants of the run and its time step: when `simulation.time_step` is not
+    /// given, [`carrying_step`] with the quasi-static energy of every mode under the full
+    /// voltage on every channel at once (`Σ_j |β_jk|` per mode).
+    fn new(
+        plant: &Plant,
+        closed: &'a ClosedLoop,
+        limit: f64,
+        options: &'a ResponseOptions,
+    ) -> Result<Self> {
+        let n = closed.modes_count();
+        let omegas = &closed.omegas[..];
+        let channels = &closed.channels;
+        let forces: Vec<Vec<f64>> = channels
+            .iter()
+            .map(|c| {
+                c.modal_actuator
+                    .iter()
+                    .map(|x| x * c.actuation_coefficient)
+                    .collect()
+            })
+            .collect();
+        let period = first_period(closed);
+        let output_step = options
+            .output_step
+            .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
+        let combined: Vec<f64> = (0..n)
+            .map(|k| forces.iter().map(|f| f[k].abs()).sum())
+            .collect();
+        let dt_target = options
+            .time_step
+            .unwrap_or_else(|| carrying_step(omegas, &plant.z0, &combined, limit, output_step))
+            .min(output_step);
+        let substeps = (output_step / dt_target).ceil().max(1.0) as usize;
+        let dt = output_step / substeps as f64;
+        let diag: Vec<f64> = (0..n)
+            .map(|k| 1.0 + 0.25 * dt * dt * omegas[k] * omegas[k])
+            .collect();
+        let gains: Vec<f64> = channels
+            .iter()
+            .map(|c| c.gain * c.actuation_coefficient)
+            .collect();
+        let feedback: Vec<&[f64]> = channels.iter().map(|c| &c.modal_feedback[..]).collect();
+        let step = if let ([b], [g], [s]) = (&forces[..], &gains[..], &feedback[..]) {
+            let u: Vec<f64> = (0..n).map(|k| 0.5 * dt * g * b[k] / diag[k]).collect();
+            let su: f64 = (0..n).map(|k| s[k] * u[k]).sum();
+            ImplicitStep::RankOne { u, su }
+        } else {
+            // u_j = D⁻¹ β_j and H_jk = Δt/2 c_j·u_k (row-major), c_j = G_j J1_j s_j.
+            let m = channels.len();
+            let rates: Vec<Vec<f64>> = channels
                 .iter()
-                .map(|x| x * c.actuation_coefficient)
-                .collect()
-        })
-        .collect();
-    let rates: Vec<Vec<f64>> = channels
-        .iter()
-        .map(|c| {
-            c.modal_feedback
+                .map(|c| {
+                    c.modal_feedback
+                        .iter()
+                        .map(|x| x * c.gain * c.actuation_coefficient)
+                        .collect()
+                })
+                .collect();
+            let u: Vec<Vec<f64>> = forces
                 .iter()
-                .map(|x| x * c.gain * c.actuation_coefficient)
-                .collect()
+                .map(|f| (0..n).map(|k| f[k] / diag[k]).collect())
+                .collect();
+            let h: Vec<f64> = (0..m * m)
+                .map(|i| 0.5 * dt * dot(&rates[i / m], &u[i % m]))
+                .collect();
+            ImplicitStep::Channels { u, h, rates }
+        };
+        let end = options.end_time.unwrap_or(default_horizon(closed, options));
+        Ok(SaturatedRun {
+            omegas,
+            forces,
+            gains,
+            feedback,
+            diag,
+            step,
+            limit,
+            dt,
+            substeps,
+            output_step,
+            end,
+            options,
         })
-        .collect();
-    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-    let commands = |qd: &[f64]| -> Vec<f64> { rates.iter().map(|c| -dot(c, qd)).collect() };
-    let clip = |v: f64| v.clamp(-limit, limit);
-    let period = first_period(&closed);
-    let output_step = options
-        .output_step
-        .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
-    let combined: Vec<f64> = (0..n)
-        .map(|k| forces.iter().map(|f| f[k].abs()).sum())
-        .collect();
-    let dt_target = options
-        .time_step
-        .unwrap_or_else(|| carrying_step(omegas, z0, &combined, limit, output_step))
-        .min(output_step);
-    let substeps = (output_step / dt_target).ceil().max(1.0) as usize;
-    let dt = output_step / substeps as f64;
-    let horizon = default_horizon(&closed, options);
-    let tip = &modes.tip_deflection;
-    let initial: f64 = dot(tip, &q);
-    let level = SETTLING_BAND * initial.abs();
-    // Energy bound: |W(L)| ≤ sqrt(2 F c_Wᵀ K⁻¹ c_W), c_Wᵀ K⁻¹ c_W = Σ (Φᵀc_W)² / ω².
-    let compliance: f64 = (0..n).map(|k| (tip[k] / omegas[k]).powi(2)).sum();
-    let collocated = closed.dissipative();
-    let mut voltages: Vec<f64> = commands(&qd).into_iter().map(clip).collect();
-    let mut a: Vec<f64> = (0..n)
-        .map(|k| {
-            -omegas[k] * omegas[k] * q[k] + (0..m).map(|j| forces[j][k] * voltages[j]).sum::<f64>()
+    }
+
+    /// Every channel's clipped command at the rates `qd`.
+    fn commands(&self, qd: &[f64]) -> Vec<f64> {
+        match &self.step {
+            ImplicitStep::RankOne { .. } => {
+                let s = self.feedback[0];
+                let command = -self.gains[0] * (0..qd.len()).map(|k| s[k] * qd[k]).sum::<f64>();
+                vec![command.clamp(-self.limit, self.limit)]
+            }
+            ImplicitStep::Channels { rates, .. } => rates
+                .iter()
+                .map(|c| (-dot(c, qd)).clamp(-self.limit, self.limit))
+                .collect(),
+        }
+    }
+
+    /// One implicit step from the predictors `qp`, `vp`: the new voltages, and the new
+    /// acceleration and rates in `a`, `qd`.
+    fn implicit_step(
+        &self,
+        qp: &[f64],
+        vp: &[f64],
+        a: &mut [f64],
+        qd: &mut [f64],
+    ) -> Result<Vec<f64>> {
+        let (omegas, diag, dt, n) = (self.omegas, &self.diag, self.dt, qp.len());
+        match &self.step {
+            ImplicitStep::RankOne { u, su } => {
+                let (b, s, g) = (&self.forces[0], self.feedback[0], self.gains[0]);
+                // Unsaturated: (D + (dt/2) g b sᵀ) a = −Ω² qp − g b (s·vp).
+                let s_vp: f64 = (0..n).map(|k| s[k] * vp[k]).sum();
+                let y: Vec<f64> = (0..n)
+                    .map(|k| (-omegas[k] * omegas[k] * qp[k] - g * b[k] * s_vp) / diag[k])
+                    .collect();
+                let sy: f64 = (0..n).map(|k| s[k] * y[k]).sum();
+                for k in 0..n {
+                    a[k] = y[k] - u[k] * sy / (1.0 + su);
+                    qd[k] = vp[k] + 0.5 * dt * a[k];
+                }
+                let mut v_new = -g * (0..n).map(|k| s[k] * qd[k]).sum::<f64>();
+                if v_new.abs() > self.limit {
+                    v_new = self.limit.copysign(v_new);
+                    for k in 0..n {
+                        a[k] = (-omegas[k] * omegas[k] * qp[k] + b[k] * v_new) / diag[k];
+                        qd[k] = vp[k] + 0.5 * dt * a[k];
+                    }
+                }
+                Ok(vec![v_new])
+            }
+            ImplicitStep::Channels { u, h, rates } => {
+                let y0: Vec<f64> = (0..n)
+                    .map(|k| -omegas[k] * omegas[k] * qp[k] / diag[k])
+                    .collect();
+                let w: Vec<f64> = rates
+                    .iter()
+                    .map(|c| {
+                        -(0..n)
+                            .map(|k| c[k] * (vp[k] + 0.5 * dt * y0[k]))
+                            .sum::<f64>()
+                    })
+                    .collect();
+                let voltages = clipped_voltages(&w, h, self.limit)?.voltages;
+                for k in 0..n {
+                    a[k] = y0[k]
+                        + (0..voltages.len())
+                            .map(|j| u[j][k] * voltages[j])
+                            .sum::<f64>();
+                    qd[k] = vp[k] + 0.5 * dt * a[k];
+                }
+                Ok(voltages)
+            }
+        }
+    }
+
+    /// Integrates from the initial state to the end of the run (or, for a collocated loop
+    /// on the default horizon, until the energy bound proves settling), handing every
+    /// output-grid sample to `sink`.
+    fn integrate(
+        &self,
+        model: &Model,
+        plant: &Plant,
+        closed: &ClosedLoop,
+        mut sink: Option<&mut dyn HistorySink>,
+    ) -> Result<Simulation> {
+        let (omegas, dt, options) = (self.omegas, self.dt, self.options);
+        let (modes, z0, n, m) = (&plant.modes, &plant.z0, omegas.len(), self.forces.len());
+        let mut q: Vec<f64> = (0..n).map(|k| z0[k] / omegas[k]).collect();
+        let mut qd: Vec<f64> = z0[n..].to_vec();
+        let tip = &modes.tip_deflection;
+        let initial: f64 = dot(tip, &q);
+        let level = SETTLING_BAND * initial.abs();
+        // Energy bound: |W(L)| ≤ sqrt(2 F c_Wᵀ K⁻¹ c_W), c_Wᵀ K⁻¹ c_W = Σ (Φᵀc_W)² / ω².
+        let compliance: f64 = (0..n).map(|k| (tip[k] / omegas[k]).powi(2)).sum();
+        let collocated = closed.dissipative();
+        let forces = &self.forces;
+        let mut voltages = self.commands(&qd);
+        let mut a: Vec<f64> = (0..n)
+            .map(|k| {
+                -omegas[k] * omegas[k] * q[k]
+                    + (0..m).map(|j| forces[j][k] * voltages[j]).sum::<f64>()
+            })
+            .collect();
+        let energy_of = |q: &[f64], qd: &[f64]| {
+            0.5 * (0..n)
+                .map(|k| (omegas[k] * q[k]).powi(2) + qd[k] * qd[k])
+                .sum::<f64>()
+        };
+        let (mut peak, mut channel_peaks) = (largest(&voltages), vec![0.0; m]);
+        for (p, v) in channel_peaks.iter_mut().zip(&voltages) {
+            *p = v.abs();
+        }
+        let mut band = BandWatch::new(level, initial);
+        let mut settled_at = None;
+        let (end, output_step, substeps) = (self.end, self.output_step, self.substeps);
+        check_run(model, options, sink.as_deref(), end, dt, output_step, n)?;
+        let record = sample_recorder(model, modes, forces);
+        let mut t = 0.0;
+        if let Some(sink) = sink.as_deref_mut() {
+            record(sink, t, &q, &qd, &voltages, energy_of(&q, &qd))?;
+        }
+        let mut step_index = 0usize;
+        let (mut qp, mut vp) = (vec![0.0; n], vec![0.0; n]);
+        while t < end - 0.5 * dt {
+            for k in 0..n {
+                qp[k] = q[k] + dt * qd[k] + 0.25 * dt * dt * a[k];
+                vp[k] = qd[k] + 0.5 * dt * a[k];
+            }
+            voltages = self.implicit_step(&qp, &vp, &mut a, &mut qd)?;
+            for k in 0..n {
+                q[k] = qp[k] + 0.25 * dt * dt * a[k];
+            }
+            t += dt;
+            step_index += 1;
+            let now = largest(&voltages);
+            if now.0 > peak.0 {
+                peak = (now.0, t, now.2);
+            }
+            for (p, v) in channel_peaks.iter_mut().zip(&voltages) {
+                *p = p.max(v.abs());
+            }
+            band.step(t, dt, dot(tip, &q));
+            if step_index % substeps == 0 {
+                if let Some(sink) = sink.as_deref_mut() {
+                    // On the output grid exactly (t, a running sum of dt, drifts by rounding).
+                    let grid_time = (step_index / substeps) as f64 * output_step;
+                    record(sink, grid_time, &q, &qd, &voltages, energy_of(&q, &qd))?;
+                }
+                if collocated
+                    && options.end_time.is_none()
+                    && (2.0 * energy_of(&q, &qd) * compliance).sqrt() < level
+                {
+                    settled_at = Some(band.last_outside);
+                    break;
+                }
+            }
+        }
+        let bounded = collocated && options.end_time.is_none();
+        let run = NewmarkRun {
+            law: closed.law,
+            gain: closed.gain,
+            limit: self.limit,
+            peak: (peak.0, peak.1),
+            end: t,
+            initial,
+            settling_time: band.settling_time(bounded, settled_at, t),
+            stability: closed.stability(),
+        };
+        if m == 1 {
+            return Ok(run.simulation());
+        }
+        Ok(Simulation {
+            peak_voltage_channel: Some(peak.2 + 1),
+            channel_gains: closed.channels.iter().map(|c| c.gain).collect(),
+            channel_peak_voltages: channel_peaks,
+            ..run.simulation()
         })
-        .collect();
-    let diag: Vec<f64> = (0..n)
-        .map(|k| 1.0 + 0.25 * dt * dt * omegas[k] * omegas[k])
-        .collect();
-    let energy_of = |q: &[f64], qd: &[f64]| {
-        0.5 * (0..n)
-            .map(|k| (omegas[k] * q[k]).powi(2) + qd[k] * qd[k])
-            .sum::<f64>()
-    };
-    let power = |voltages: &[f64], qd: &[f64]| -> f64 {
-        (0..m).map(|j| voltages[j] * dot(&forces[j], qd)).sum()
-    };
-    let largest = |voltages: &[f64]| -> (f64, usize) {
-        voltages.iter().enumerate().fold((0.0, 0), |best, (j, v)| {
+    }
+}
+
+/// `a · b`.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>()
+}
+
+/// The largest `|V_j|` of `voltages`, `(|V_j|, 0, j)` (the first of equal ones; `(0, 0, 0)`
+/// when all vanish), the time to be filled in.
+fn largest(voltages: &[f64]) -> (f64, f64, usize) {
+    voltages
+        .iter()
+        .enumerate()
+        .fold((0.0, 0.0, 0), |best, (j, v)| {
             if v.abs() > best.0 {
-                (v.abs(), j)
+                (v.abs(), 0.0, j)
             } else {
                 best
             }
         })
-    };
-    let mut t = 0.0;
-    let (first_peak, first_channel) = largest(&voltages);
-    let mut peak = (first_peak, 0.0, first_channel);
-    let mut channel_peaks: Vec<f64> = voltages.iter().map(|v| v.abs()).collect();
-    let mut band = BandWatch::new(level, initial);
-    let mut settled_at = None;
-    let end = options.end_time.unwrap_or(horizon);
-    check_run(model, options, sink.as_deref(), end, dt, output_step, n)?;
+}
+
+/// The history sample of a Newmark state: every channel's sensors in channel order, the
+/// power `Σ_j V_j (β_j·q′)`; the per-channel voltages written for several channels.
+#[allow(clippy::type_complexity)]
+fn sample_recorder<'a>(
+    model: &'a Model,
+    modes: &'a crate::analysis::plant_modes::PlantModes,
+    forces: &'a [Vec<f64>],
+) -> impl Fn(&mut dyn HistorySink, f64, &[f64], &[f64], &[f64], f64) -> Result<()> + 'a {
     // Every channel's sensors, in channel order: (Φᵀ c_q, C_s).
     let sensors: Vec<(&[f64], f64)> = modes
         .sensor_charges
@@ -507,96 +586,25 @@ fn simulate_saturated_channels(
                 }),
         )
         .collect();
-    let record = |sink: &mut dyn HistorySink, t: f64, q: &[f64], qd: &[f64], voltages: &[f64]| {
+    move |sink, t, q, qd, voltages, energy| {
         let sensor_voltages: Vec<f64> = sensors.iter().map(|(p, c)| dot(p, q) / c).collect();
         let sensor_currents: Vec<f64> = sensors.iter().map(|(p, _)| dot(p, qd)).collect();
+        let power: f64 = (0..forces.len())
+            .map(|j| voltages[j] * dot(&forces[j], qd))
+            .sum();
         sink.record(&HistorySample {
             time: t,
-            tip_deflection: dot(tip, q),
+            tip_deflection: dot(&modes.tip_deflection, q),
             tip_rotation: dot(&modes.tip_rotation, q),
             voltage: voltages[0],
-            energy: energy_of(q, qd),
-            energy_rate: power(voltages, qd),
+            energy,
+            energy_rate: power,
             sensor_voltages: &sensor_voltages,
             sensor_currents: &sensor_currents,
-            channel_voltages: voltages,
+            // (Every channel's voltage is written for a beam of several channels.)
+            channel_voltages: if forces.len() > 1 { voltages } else { &[] },
         })
-    };
-    if let Some(sink) = sink.as_deref_mut() {
-        record(sink, t, &q, &qd, &voltages)?;
     }
-    // u_j = D⁻¹ β_j and H_jk = Δt/2 c_j·u_k (row-major), fixed for the run.
-    let u: Vec<Vec<f64>> = forces
-        .iter()
-        .map(|f| (0..n).map(|k| f[k] / diag[k]).collect())
-        .collect();
-    let h: Vec<f64> = (0..m * m)
-        .map(|i| 0.5 * dt * dot(&rates[i / m], &u[i % m]))
-        .collect();
-    let mut step_index = 0usize;
-    let mut qp = vec![0.0; n];
-    let mut vp = vec![0.0; n];
-    let mut y0 = vec![0.0; n];
-    let mut w = vec![0.0; m];
-    while t < end - 0.5 * dt {
-        for k in 0..n {
-            qp[k] = q[k] + dt * qd[k] + 0.25 * dt * dt * a[k];
-            vp[k] = qd[k] + 0.5 * dt * a[k];
-            y0[k] = -omegas[k] * omegas[k] * qp[k] / diag[k];
-        }
-        for (j, c) in rates.iter().enumerate() {
-            w[j] = -(0..n)
-                .map(|k| c[k] * (vp[k] + 0.5 * dt * y0[k]))
-                .sum::<f64>();
-        }
-        voltages = clipped_voltages(&w, &h, limit)?.voltages;
-        for k in 0..n {
-            a[k] = y0[k] + (0..m).map(|j| u[j][k] * voltages[j]).sum::<f64>();
-            qd[k] = vp[k] + 0.5 * dt * a[k];
-            q[k] = qp[k] + 0.25 * dt * dt * a[k];
-        }
-        t += dt;
-        step_index += 1;
-        let (largest_now, channel) = largest(&voltages);
-        if largest_now > peak.0 {
-            peak = (largest_now, t, channel);
-        }
-        for (p, v) in channel_peaks.iter_mut().zip(&voltages) {
-            *p = p.max(v.abs());
-        }
-        band.step(t, dt, dot(tip, &q));
-        if step_index % substeps == 0 {
-            if let Some(sink) = sink.as_deref_mut() {
-                // On the output grid exactly (t, a running sum of dt, drifts by rounding).
-                let grid_time = (step_index / substeps) as f64 * output_step;
-                record(sink, grid_time, &q, &qd, &voltages)?;
-            }
-            if collocated
-                && options.end_time.is_none()
-                && (2.0 * energy_of(&q, &qd) * compliance).sqrt() < level
-            {
-                settled_at = Some(band.last_outside);
-                break;
-            }
-        }
-    }
-    let bounded = collocated && options.end_time.is_none();
-    let run = NewmarkRun {
-        law,
-        gain,
-        limit,
-        peak: (peak.0, peak.1),
-        end: t,
-        initial,
-        settling_time: band.settling_time(bounded, settled_at, t),
-        stability,
-    };
-    Ok(Simulation {
-        peak_voltage_channel: Some(peak.2 + 1),
-        channel_gains: channels.iter().map(|c| c.gain).collect(),
-        channel_peak_voltages: channel_peaks,
-        ..run.simulation()
-    })
 }
 
 /// The voltages of one implicit step of the clipped loop of several channels

@@ -184,17 +184,7 @@ pub(crate) fn calibrate_on(
         *previous.borrow_mut() = Some(response.closed);
         Ok((peak.value, peak.time))
     };
-    let (p0, _) = local(start).map_err(|e| match e.numerical_detail() {
-        Some(detail) => Error::Numerical {
-            stage: "gain calibration",
-            detail: format!(
-                "the first trial gain G = {start:e} (the first-order estimate for \
-                 {voltage_limit} V) failed: {detail}. Lower control.voltage_limit or give \
-                 control.gain"
-            ),
-        },
-        None => e,
-    })?;
+    let (p0, _) = local(start).map_err(|e| first_trial_failed(e, start, voltage_limit))?;
     wide.set(false);
     // Follow, confirm globally; when the global maximum has moved to another oscillation,
     // follow again from the confirmed gain and the new maximum. When following does not
@@ -224,14 +214,8 @@ pub(crate) fn calibrate_on(
         };
         if (confirmed - peak).abs() <= CALIBRATION_TOLERANCE * voltage_limit {
             let last = last_global.into_inner();
-            let calibration = Calibration {
-                gain,
-                peak_voltage: confirmed,
-                channel_gain_ratios: Vec::new(),
-                channel_peak_voltages: channel_peaks(model, last.as_ref(), options)?,
-                evaluations: evaluations.get(),
-                lower_bound: lower,
-            };
+            let peaks = channel_peaks(model, last.as_ref(), options)?;
+            let calibration = common_calibration(gain, confirmed, peaks, evaluations.get(), lower);
             return Ok((calibration, last));
         }
         (from, from_peak) = (gain, confirmed);
@@ -242,15 +226,42 @@ pub(crate) fn calibrate_on(
     let (p0, _) = global(start)?;
     let (gain, peak) = solve_for_limit(start, p0, voltage_limit, &global, MAX_CALIBRATION_STEPS)?;
     let last = last_global.into_inner().filter(|r| r.closed.gain == gain);
-    let calibration = Calibration {
-        gain,
-        peak_voltage: peak,
-        channel_gain_ratios: Vec::new(),
-        channel_peak_voltages: channel_peaks(model, last.as_ref(), options)?,
-        evaluations: evaluations.get(),
-        lower_bound: lower,
-    };
+    let peaks = channel_peaks(model, last.as_ref(), options)?;
+    let calibration = common_calibration(gain, peak, peaks, evaluations.get(), lower);
     Ok((calibration, last))
+}
+
+/// The error of a first trial gain `start` that failed.
+fn first_trial_failed(error: Error, start: f64, voltage_limit: f64) -> Error {
+    match error.numerical_detail() {
+        Some(detail) => Error::Numerical {
+            stage: "gain calibration",
+            detail: format!(
+                "the first trial gain G = {start:e} (the first-order estimate for \
+                 {voltage_limit} V) failed: {detail}. Lower control.voltage_limit or give \
+                 control.gain"
+            ),
+        },
+        None => error,
+    }
+}
+
+/// The result of a common calibration (every channel at the gain `G`).
+fn common_calibration(
+    gain: f64,
+    peak_voltage: f64,
+    channel_peak_voltages: Vec<f64>,
+    evaluations: usize,
+    lower_bound: Option<f64>,
+) -> Calibration {
+    Calibration {
+        gain,
+        peak_voltage,
+        channel_gain_ratios: Vec::new(),
+        channel_peak_voltages,
+        evaluations,
+        lower_bound,
+    }
 }
 
 /// A certified lower bound of every gain whose peak reaches `voltage_limit`, for a loop
@@ -376,7 +387,7 @@ pub(crate) fn calibrate_each_on(
     if m < 2 {
         return Ok((common, last));
     }
-    let name = |j: usize| format!("channel {} ({})", j + 1, model.channels[j].name);
+    let name = |j: usize| channel_name(model, j);
     let evaluations = std::cell::Cell::new(common.evaluations);
     let target = voltage_limit.ln();
     // Residuals ln(peak_j / limit) at absolute channel gains, with the response.
@@ -392,31 +403,7 @@ pub(crate) fn calibrate_each_on(
             });
         }
         evaluations.set(evaluations.get() + 1);
-        let top = gains.iter().copied().fold(0.0, f64::max);
-        let ratios: Vec<f64> = gains.iter().map(|g| g / top).collect();
-        let on = plant.with_gain_ratios(&ratios)?;
-        let response = exact_response_of(model, &on, law, top)?;
-        let window = windows(&response, options, false)?.peak;
-        let peaks = checked_channel_peaks(&response, window)?;
-        if let Some(j) = peaks
-            .iter()
-            .position(|p| p.value.is_nan() || p.value <= 0.0)
-        {
-            return Err(Error::invalid(
-                "control.calibrate",
-                format!(
-                    "{} has no voltage at G = {:e}: the initial state does not move its \
-                     patch, so no gain of its own reaches the limit; calibrate \"common\" or \
-                     give control.gain",
-                    name(j),
-                    gains[j]
-                ),
-            ));
-        }
-        Ok((
-            peaks.iter().map(|p| p.value.ln() - target).collect(),
-            response,
-        ))
+        channel_residuals(model, plant, law, options, gains, target)
     };
     let worst = |f: &[f64]| f.iter().fold(0.0, |a: f64, x| a.max(x.abs()));
     // ln(1 ± CALIBRATION_TOLERANCE): every channel within the calibration's tolerance.
@@ -430,24 +417,10 @@ pub(crate) fn calibrate_each_on(
     let gains_of = |x: &[f64]| x.iter().map(|v| v.exp()).collect::<Vec<f64>>();
     let (mut f, mut response) = residuals(&gains_of(&x))?;
     let step_limit = 3f64.ln();
-    let clamp = |d: f64| d.clamp(-step_limit, step_limit);
     // The fixed-point step first (a Jacobian of the identity).
     let mut jacobian: Option<(Mat<f64>, bool)> = None; // (J, fresh)
     while !done(&f) {
-        let direction: Vec<f64> = match &jacobian {
-            None => f.iter().map(|v| clamp(-v)).collect(),
-            Some((j, _)) => {
-                let rhs = Mat::<f64>::from_fn(m, 1, |i, _| -f[i]);
-                let d = j.partial_piv_lu().solve(&rhs);
-                let d: Vec<f64> = (0..m).map(|i| d[(i, 0)]).collect();
-                if d.iter().all(|v| v.is_finite()) {
-                    let scale = d.iter().fold(1.0, |s: f64, v| s.max(v.abs() / step_limit));
-                    d.iter().map(|v| v / scale).collect()
-                } else {
-                    f.iter().map(|v| clamp(-v)).collect()
-                }
-            }
-        };
+        let direction = newton_direction(jacobian.as_ref().map(|(j, _)| j), &f, step_limit);
         let mut accepted = None;
         let mut alpha = 1.0;
         let mut failure = None;
@@ -460,18 +433,13 @@ pub(crate) fn calibrate_each_on(
             if let Some(j) =
                 (0..m).find(|&j| (trial[j] - x_common[j]).abs() > PER_CHANNEL_RANGE.ln())
             {
-                return Err(Error::Numerical {
-                    stage: "gain calibration",
-                    detail: format!(
-                        "{} cannot reach {voltage_limit} V on its own gain: its peak is {:e} \
-                         V at G_{} = {:e} and levels off: lower control.voltage_limit, or \
-                         calibrate \"common\" (the loudest channel at the limit)",
-                        name(j),
-                        voltage_limit * f[j].exp(),
-                        j + 1,
-                        x[j].exp()
-                    ),
-                });
+                return Err(levels_off(
+                    &name(j),
+                    j,
+                    voltage_limit * f[j].exp(),
+                    x[j].exp(),
+                    voltage_limit,
+                ));
             }
             match residuals(&gains_of(&trial)) {
                 Ok((ft, rt)) if worst(&ft) < worst(&f) => {
@@ -489,14 +457,7 @@ pub(crate) fn calibrate_each_on(
                 let dx: Vec<f64> = trial.iter().zip(&x).map(|(a, b)| a - b).collect();
                 let df: Vec<f64> = ft.iter().zip(&f).map(|(a, b)| a - b).collect();
                 if let Some((j, fresh)) = &mut jacobian {
-                    // Broyden's update: J += (Δf − J Δx) Δxᵀ / (Δxᵀ Δx).
-                    let dd: f64 = dx.iter().map(|v| v * v).sum();
-                    for r in 0..m {
-                        let jdx: f64 = (0..m).map(|c| j[(r, c)] * dx[c]).sum();
-                        for c in 0..m {
-                            j[(r, c)] += (df[r] - jdx) * dx[c] / dd;
-                        }
-                    }
+                    broyden_update(j, &dx, &df);
                     *fresh = false;
                 }
                 (x, f, response) = (trial, ft, rt);
@@ -514,27 +475,111 @@ pub(crate) fn calibrate_each_on(
                     let far = (0..m)
                         .max_by(|&a, &b| f[a].abs().total_cmp(&f[b].abs()))
                         .unwrap_or(0);
-                    return Err(Error::Numerical {
-                        stage: "gain calibration",
-                        detail: format!(
-                            "no per-channel gains with every peak at {voltage_limit} V found: \
-                             {} stays at {:e} V (G_j = {}): {detail}; calibrate \"common\", \
-                             lower control.voltage_limit or give control.gain",
-                            name(far),
-                            voltage_limit * f[far].exp(),
-                            gains_of(&x)
-                                .iter()
-                                .map(|g| format!("{g:e}"))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        ),
-                    });
+                    let stays = voltage_limit * f[far].exp();
+                    return Err(stalled(
+                        &name(far),
+                        stays,
+                        &gains_of(&x),
+                        &detail,
+                        voltage_limit,
+                    ));
                 }
                 _ => jacobian = Some((forward_jacobian(&x, &f, &residuals, &gains_of)?, true)),
             },
         }
     }
     let gains = gains_of(&x);
+    let (mut calibration, response) =
+        checked_on_its_ray(model, plant, law, voltage_limit, options, &gains, response)?;
+    calibration.evaluations += evaluations.get();
+    Ok((calibration, response))
+}
+
+/// A channel whose own gain left the range around the common gain: its peak levels off
+/// below the limit (`peak` V at `G_j = gain`).
+fn levels_off(name: &str, j: usize, peak: f64, gain: f64, voltage_limit: f64) -> Error {
+    Error::Numerical {
+        stage: "gain calibration",
+        detail: format!(
+            "{name} cannot reach {voltage_limit} V on its own gain: its peak is {peak:e} \
+             V at G_{} = {gain:e} and levels off: lower control.voltage_limit, or \
+             calibrate \"common\" (the loudest channel at the limit)",
+            j + 1,
+        ),
+    }
+}
+
+/// Newton's steps on the channel gains stalled, with a fresh Jacobian: the channel `name`
+/// furthest from the limit stays at `stays` V.
+fn stalled(name: &str, stays: f64, gains: &[f64], detail: &str, voltage_limit: f64) -> Error {
+    let gains = gains.iter().map(|g| format!("{g:e}")).collect::<Vec<_>>();
+    Error::Numerical {
+        stage: "gain calibration",
+        detail: format!(
+            "no per-channel gains with every peak at {voltage_limit} V found: \
+             {name} stays at {stays:e} V (G_j = {}): {detail}; calibrate \"common\", \
+             lower control.voltage_limit or give control.gain",
+            gains.join(", ")
+        ),
+    }
+}
+
+/// `channel j (name)`, as errors name a channel.
+fn channel_name(model: &Model, j: usize) -> String {
+    format!("channel {} ({})", j + 1, model.channels[j].name)
+}
+
+/// The per-channel residuals `ln(peak_j / limit)` (`target = ln limit`) at the absolute
+/// channel gains `gains`, with the response they were found on; a channel without voltage
+/// (its patch does not move) is an error.
+fn channel_residuals(
+    model: &Model,
+    plant: &Plant,
+    law: ControlLaw,
+    options: &ResponseOptions,
+    gains: &[f64],
+    target: f64,
+) -> Result<(Vec<f64>, ExactResponse)> {
+    let top = gains.iter().copied().fold(0.0, f64::max);
+    let ratios: Vec<f64> = gains.iter().map(|g| g / top).collect();
+    let on = plant.with_gain_ratios(&ratios)?;
+    let response = exact_response_of(model, &on, law, top)?;
+    let window = windows(&response, options, false)?.peak;
+    let peaks = checked_channel_peaks(&response, window)?;
+    if let Some(j) = peaks
+        .iter()
+        .position(|p| p.value.is_nan() || p.value <= 0.0)
+    {
+        return Err(Error::invalid(
+            "control.calibrate",
+            format!(
+                "{} has no voltage at G = {:e}: the initial state does not move its \
+                 patch, so no gain of its own reaches the limit; calibrate \"common\" or \
+                 give control.gain",
+                channel_name(model, j),
+                gains[j]
+            ),
+        ));
+    }
+    Ok((
+        peaks.iter().map(|p| p.value.ln() - target).collect(),
+        response,
+    ))
+}
+
+/// The per-channel calibration's answer `gains`, checked along its own ray: the common
+/// calibration with the same ratios must stop at the largest gain again (to
+/// [`RAY_TOLERANCE`]), so that no smaller multiple of the gains reaches the limit first.
+/// The result counts the ray's evaluations only (the caller adds its own).
+fn checked_on_its_ray(
+    model: &Model,
+    plant: &Plant,
+    law: ControlLaw,
+    voltage_limit: f64,
+    options: &ResponseOptions,
+    gains: &[f64],
+    response: ExactResponse,
+) -> Result<(Calibration, Option<ExactResponse>)> {
     let top = gains.iter().copied().fold(0.0, f64::max);
     let ratios: Vec<f64> = gains.iter().map(|g| g / top).collect();
     // Along its own ray no smaller multiple of the gains may reach the limit.
@@ -546,7 +591,6 @@ pub(crate) fn calibrate_each_on(
         options,
     )?
     .0;
-    evaluations.set(evaluations.get() + ray.evaluations);
     if (ray.gain / top - 1.0).abs() > RAY_TOLERANCE {
         return Err(Error::Numerical {
             stage: "gain calibration",
@@ -569,7 +613,7 @@ pub(crate) fn calibrate_each_on(
         peak_voltage: peaks.iter().copied().fold(0.0, f64::max),
         channel_gain_ratios: ratios,
         channel_peak_voltages: peaks,
-        evaluations: evaluations.get(),
+        evaluations: ray.evaluations,
         lower_bound: ray.lower_bound,
     };
     Ok((calibration, Some(response)))
@@ -582,6 +626,40 @@ const RAY_TOLERANCE: f64 = 1e-3;
 /// The per-channel residuals `ln(peak_j / limit)` at absolute channel gains, and the
 /// response they were found on.
 type Residuals<'a> = dyn Fn(&[f64]) -> Result<(Vec<f64>, ExactResponse)> + 'a;
+
+/// The step in `ln G` of a per-channel calibration: the fixed-point step `−f` without a
+/// Jacobian (or when Newton's is not finite), else Newton's `−J⁻¹ f`, each scaled so that
+/// no gain moves by more than `step_limit` (in `ln G`).
+fn newton_direction(jacobian: Option<&Mat<f64>>, f: &[f64], step_limit: f64) -> Vec<f64> {
+    let m = f.len();
+    let clamp = |d: f64| d.clamp(-step_limit, step_limit);
+    let fixed_point = || f.iter().map(|v| clamp(-v)).collect();
+    let Some(j) = jacobian else {
+        return fixed_point();
+    };
+    let rhs = Mat::<f64>::from_fn(m, 1, |i, _| -f[i]);
+    let d = j.partial_piv_lu().solve(&rhs);
+    let d: Vec<f64> = (0..m).map(|i| d[(i, 0)]).collect();
+    if d.iter().all(|v| v.is_finite()) {
+        let scale = d.iter().fold(1.0, |s: f64, v| s.max(v.abs() / step_limit));
+        d.iter().map(|v| v / scale).collect()
+    } else {
+        fixed_point()
+    }
+}
+
+/// Broyden's update of the Jacobian after the step `dx` changed the residuals by `df`:
+/// `J += (Δf − J Δx) Δxᵀ / (Δxᵀ Δx)`.
+fn broyden_update(j: &mut Mat<f64>, dx: &[f64], df: &[f64]) {
+    let m = dx.len();
+    let dd: f64 = dx.iter().map(|v| v * v).sum();
+    for r in 0..m {
+        let jdx: f64 = (0..m).map(|c| j[(r, c)] * dx[c]).sum();
+        for c in 0..m {
+            j[(r, c)] += (df[r] - jdx) * dx[c] / dd;
+        }
+    }
+}
 
 /// The Jacobian `∂ ln peak_i / ∂ ln G_j` by forward differences at `x` (residuals `f`).
 fn forward_jacobian(

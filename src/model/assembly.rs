@@ -11,7 +11,7 @@ use crate::laminate::Section;
 use super::attachments::{Attachments, TipMass};
 use super::channel::{channels, Channel};
 use super::layout::{Beam, Layout, MeshElement};
-use super::mesh::{add_outer, element_at, element_dofs, number_dofs, scatter_element_row};
+use super::mesh::{add_outer, element_at, element_dofs, mesh, number_dofs, scatter_element_row};
 
 impl Model {
     /// Assembles the cantilever model of `beam` with `section` and an optional tip mass.
@@ -48,23 +48,7 @@ impl Model {
         attachments.validate(length)?;
         let n = layout.elements();
         let theory = layout.theory;
-        // The mesh: equal elements within each segment, nodes on every segment boundary.
-        let mut mesh = Vec::with_capacity(n);
-        let mut segment_start = 0.0;
-        for (index, segment) in layout.segments.iter().enumerate() {
-            let h = segment.length / segment.elements as f64;
-            let nu = element::rigidity_ratio(theory, &segment.section, h);
-            for k in 0..segment.elements {
-                mesh.push(MeshElement {
-                    start: segment_start + k as f64 * h,
-                    end: segment_start + (k + 1) as f64 * h,
-                    length: h,
-                    rigidity_ratio: nu,
-                    segment: index,
-                });
-            }
-            segment_start += segment.length;
-        }
+        let mesh = mesh(layout);
         let node_dofs = number_dofs(n, layout.left, layout.right);
         let dofs = node_dofs.iter().flatten().flatten().count();
         if dofs == 0 {
@@ -75,58 +59,19 @@ impl Model {
         }
         let mut mass = Mat::<f64>::zeros(dofs, dofs);
         let mut stiffness = Mat::<f64>::zeros(dofs, dofs);
-        // Element matrices once per segment (they are equal within a segment).
-        for (index, segment) in layout.segments.iter().enumerate() {
-            let h = segment.length / segment.elements as f64;
-            let me = element::mass_matrix(theory, &segment.section, h);
-            let ke = element::stiffness_matrix(theory, &segment.section, h);
-            for e in (0..n).filter(|&e| mesh[e].segment == index) {
-                let map = element_dofs(&node_dofs, e);
-                for (a, ga) in map.iter().enumerate() {
-                    let Some(ga) = *ga else { continue };
-                    for (b, gb) in map.iter().enumerate() {
-                        let Some(gb) = *gb else { continue };
-                        mass[(ga, gb)] += me[a][b];
-                        stiffness[(ga, gb)] += ke[a][b];
-                    }
-                }
-            }
-        }
+        add_elements(layout, &mesh, &node_dofs, &mut mass, &mut stiffness);
         let tip = node_dofs[n];
         if let Some(body) = &tip_mass {
-            let block = body.mass_block();
-            for (a, ga) in tip.iter().enumerate() {
-                let Some(ga) = *ga else { continue };
-                for (b, gb) in tip.iter().enumerate() {
-                    let Some(gb) = *gb else { continue };
-                    mass[(ga, gb)] += block[a][b];
-                }
-            }
+            add_block(&mut mass, &tip, &body.mass_block());
         }
-        // Attachments through the shape functions of the element that holds them (a node:
-        // the nodal DOFs themselves); the contributions stay inside the element's block.
-        let at = |x: f64| {
-            let (e, xi) = element_at(&mesh, layout, x);
-            let xi = xi.clamp(0.0, 1.0);
-            let (nu, h) = (mesh[e].rigidity_ratio, mesh[e].length);
-            (
-                element_dofs(&node_dofs, e),
-                element::deflection_shape(xi, nu, h),
-                element::rotation_shape(xi, nu, h),
-            )
-        };
-        for m in &attachments.masses {
-            let (map, w, p) = at(m.x);
-            let c = m.body.offset;
-            let moved: ElementVector = std::array::from_fn(|a| w[a] - c * p[a]);
-            add_outer(&mut mass, &map, &moved, m.body.mass);
-            add_outer(&mut mass, &map, &p, m.body.rotary_inertia);
-        }
-        for k in &attachments.springs {
-            let (map, w, p) = at(k.x);
-            add_outer(&mut stiffness, &map, &w, k.translational);
-            add_outer(&mut stiffness, &map, &p, k.rotational);
-        }
+        add_attachments(
+            attachments,
+            layout,
+            &mesh,
+            &node_dofs,
+            &mut mass,
+            &mut stiffness,
+        );
         let unit = |index: Option<usize>| {
             let mut row = vec![0.0; dofs];
             if let Some(index) = index {
@@ -172,6 +117,77 @@ impl Model {
             tip_rotation_row,
             tip_slope_row,
         })
+    }
+}
+
+/// Adds every element's mass and stiffness matrices into `mass` and `stiffness`, computed
+/// once per segment (they are equal within a segment), element by element along `x`.
+fn add_elements(
+    layout: &Layout,
+    mesh: &[MeshElement],
+    node_dofs: &[[Option<usize>; 2]],
+    mass: &mut Mat<f64>,
+    stiffness: &mut Mat<f64>,
+) {
+    for (index, segment) in layout.segments.iter().enumerate() {
+        let h = segment.length / segment.elements as f64;
+        let me = element::mass_matrix(layout.theory, &segment.section, h);
+        let ke = element::stiffness_matrix(layout.theory, &segment.section, h);
+        for e in (0..mesh.len()).filter(|&e| mesh[e].segment == index) {
+            let map = element_dofs(node_dofs, e);
+            add_block(mass, &map, &me);
+            add_block(stiffness, &map, &ke);
+        }
+    }
+}
+
+/// Adds `block` into `matrix` at the DOFs `map` (a held DOF's rows and columns left out).
+fn add_block<const N: usize>(
+    matrix: &mut Mat<f64>,
+    map: &[Option<usize>; N],
+    block: &[[f64; N]; N],
+) {
+    for (a, ga) in map.iter().enumerate() {
+        let Some(ga) = *ga else { continue };
+        for (b, gb) in map.iter().enumerate() {
+            let Some(gb) = *gb else { continue };
+            matrix[(ga, gb)] += block[a][b];
+        }
+    }
+}
+
+/// Adds the point masses (into `mass`) and the grounded springs (into `stiffness`) through
+/// the shape functions of the element that holds each (a node: the nodal DOFs themselves);
+/// the contributions stay inside the element's block.
+fn add_attachments(
+    attachments: &Attachments,
+    layout: &Layout,
+    mesh: &[MeshElement],
+    node_dofs: &[[Option<usize>; 2]],
+    mass: &mut Mat<f64>,
+    stiffness: &mut Mat<f64>,
+) {
+    let at = |x: f64| {
+        let (e, xi) = element_at(mesh, layout, x);
+        let xi = xi.clamp(0.0, 1.0);
+        let (nu, h) = (mesh[e].rigidity_ratio, mesh[e].length);
+        (
+            element_dofs(node_dofs, e),
+            element::deflection_shape(xi, nu, h),
+            element::rotation_shape(xi, nu, h),
+        )
+    };
+    for m in &attachments.masses {
+        let (map, w, p) = at(m.x);
+        let c = m.body.offset;
+        let moved: ElementVector = std::array::from_fn(|a| w[a] - c * p[a]);
+        add_outer(mass, &map, &moved, m.body.mass);
+        add_outer(mass, &map, &p, m.body.rotary_inertia);
+    }
+    for k in &attachments.springs {
+        let (map, w, p) = at(k.x);
+        add_outer(stiffness, &map, &w, k.translational);
+        add_outer(stiffness, &map, &p, k.rotational);
     }
 }
 

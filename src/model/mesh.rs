@@ -5,8 +5,30 @@
 use faer::Mat;
 
 use super::layout::{Layout, MeshElement};
-use crate::element::ElementVector;
+use crate::element::{self, ElementVector};
 use crate::support::Support;
+
+/// The mesh of `layout`: equal elements within each segment, nodes on every segment
+/// boundary, along `x`.
+pub(super) fn mesh(layout: &Layout) -> Vec<MeshElement> {
+    let mut mesh = Vec::with_capacity(layout.elements());
+    let mut segment_start = 0.0;
+    for (index, segment) in layout.segments.iter().enumerate() {
+        let h = segment.length / segment.elements as f64;
+        let nu = element::rigidity_ratio(layout.theory, &segment.section, h);
+        for k in 0..segment.elements {
+            mesh.push(MeshElement {
+                start: segment_start + k as f64 * h,
+                end: segment_start + (k + 1) as f64 * h,
+                length: h,
+                rigidity_ratio: nu,
+                segment: index,
+            });
+        }
+        segment_start += segment.length;
+    }
+    mesh
+}
 
 /// Adds `factor · u uᵀ` (an element-local vector) into `matrix` at the DOFs `map`.
 pub(super) fn add_outer(

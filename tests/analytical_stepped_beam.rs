@@ -1,4 +1,4 @@
-//! Reference: `smartbeam::analytical::stepped_beam_frequencies` (Wittrick–Williams count on
+//! Reference: `smartbeam::analytical::SteppedBeam` (Wittrick–Williams count on
 //! the exact dynamic stiffness of a chain of uniform Timoshenko or Euler–Bernoulli segments,
 //! arbitrary end supports, rigid tip body) against independent solutions:
 //!
@@ -24,17 +24,48 @@
 use std::f64::consts::PI;
 
 use smartbeam::analytical::{
-    euler_bernoulli_cantilever_frequencies, euler_bernoulli_clamped_clamped_frequencies,
-    euler_bernoulli_clamped_clamped_roots, euler_bernoulli_free_free_frequencies,
-    euler_bernoulli_pinned_pinned_frequencies, sinusoidal_mode_frequencies,
-    stepped_beam_frequencies, stepped_beam_modes_below, timoshenko_cantilever_frequencies,
-    timoshenko_pinned_pinned_frequencies, timoshenko_wave_frequencies, SegmentTheory, TipBody,
-    UniformBeam,
+    AnalyticalError, Cantilever, SegmentTheory, SteppedBeam, SupportedBeam, TipBody, UniformBeam,
 };
 use smartbeam::support::Support::{self, Clamped, Free, Pinned, Sliding};
 
 const TIM: SegmentTheory = SegmentTheory::Timoshenko;
 const EB: SegmentTheory = SegmentTheory::EulerBernoulli;
+
+/// The lowest `count` natural frequencies (rad/s) of the stepped beam.
+fn stepped(
+    theory: SegmentTheory,
+    segments: &[UniformBeam],
+    left: Support,
+    right: Support,
+    tip: Option<&TipBody>,
+    count: usize,
+) -> Vec<f64> {
+    let beam = SteppedBeam::new(theory, segments, left, right, tip).unwrap();
+    beam.frequencies(count).unwrap()
+}
+
+/// The first `n` natural frequencies (rad/s) of the uniform cantilever.
+fn cantilever(
+    theory: SegmentTheory,
+    beam: &UniformBeam,
+    tip: Option<&TipBody>,
+    n: usize,
+) -> Vec<f64> {
+    Cantilever::new(theory, beam, tip)
+        .unwrap()
+        .frequencies(n)
+        .unwrap()
+}
+
+/// The uniform beam on supports with a closed form.
+fn supported(
+    theory: SegmentTheory,
+    beam: &UniformBeam,
+    left: Support,
+    right: Support,
+) -> SupportedBeam {
+    SupportedBeam::new(theory, beam, left, right).unwrap()
+}
 
 /// Rectangular steel section: width 0.03 m, `h = L/(L/h)`, E = 210 GPa, ν = 0.3,
 /// ρ = 7850 kg/m³, k = 5/6.
@@ -118,16 +149,12 @@ fn one_and_three_segment_cantilevers_match_the_cantilever_frequency_equations() 
         let beam = rect(0.5, slenderness);
         for tip in [None, Some(body()), Some(heavy(&beam))] {
             for theory in [TIM, EB] {
-                let exact = match theory {
-                    TIM => timoshenko_cantilever_frequencies(&beam, tip.as_ref(), 14),
-                    EB => euler_bernoulli_cantilever_frequencies(&beam, tip.as_ref(), 14),
-                };
+                let exact = cantilever(theory, &beam, tip.as_ref(), 14);
                 let what = format!("L/h = {slenderness}, {theory:?}, tip {tip:?}");
-                let one =
-                    stepped_beam_frequencies(theory, &[beam], Clamped, Free, tip.as_ref(), 14);
+                let one = stepped(theory, &[beam], Clamped, Free, tip.as_ref(), 14);
                 worst = worst.max(check(&one, &exact, 1e-12, &format!("{what}, 1 segment")));
                 let three = split(&beam, &[1.0 / 3.0; 3]);
-                let got = stepped_beam_frequencies(theory, &three, Clamped, Free, tip.as_ref(), 14);
+                let got = stepped(theory, &three, Clamped, Free, tip.as_ref(), 14);
                 worst = worst.max(check(&got, &exact, 1e-12, &format!("{what}, 3 segments")));
             }
         }
@@ -181,11 +208,11 @@ fn pinned_pinned_beams_match_the_sinusoidal_closed_forms() {
         })
         .collect();
     for segments in [vec![beam], split(&beam, &[0.2, 0.5, 0.3])] {
-        let got = stepped_beam_frequencies(EB, &segments, Pinned, Pinned, None, 15);
+        let got = stepped(EB, &segments, Pinned, Pinned, None, 15);
         worst = worst.max(check(&got, &expected, 1e-12, "EB pinned–pinned"));
     }
     check(
-        &euler_bernoulli_pinned_pinned_frequencies(&beam, 15),
+        &supported(EB, &beam, Pinned, Pinned).frequencies(15),
         &expected,
         1e-14,
         "EB pinned–pinned closed form",
@@ -196,7 +223,7 @@ fn pinned_pinned_beams_match_the_sinusoidal_closed_forms() {
         let cutoff = (beam.shear_stiffness / beam.rotary_inertia_per_length).sqrt();
         let expected = sinusoidal_union(&beam, 0.0, Some(cutoff), 20);
         for segments in [vec![beam], split(&beam, &[0.35, 0.4, 0.25])] {
-            let got = stepped_beam_frequencies(TIM, &segments, Pinned, Pinned, None, 20);
+            let got = stepped(TIM, &segments, Pinned, Pinned, None, 20);
             worst = worst.max(check(
                 &got,
                 &expected,
@@ -205,7 +232,7 @@ fn pinned_pinned_beams_match_the_sinusoidal_closed_forms() {
             ));
         }
         check(
-            &timoshenko_pinned_pinned_frequencies(&beam, 20),
+            &supported(TIM, &beam, Pinned, Pinned).frequencies(20),
             &expected,
             1e-13,
             "Timoshenko pinned–pinned closed form",
@@ -225,8 +252,12 @@ fn pinned_pinned_beams_match_the_sinusoidal_closed_forms() {
     }
     // The closed form's pair against the plain formula, and its limits.
     let beam = rect(0.5, 3.0);
+    let waves = |beam: &UniformBeam, k: f64| {
+        let pinned = supported(TIM, beam, Pinned, Pinned);
+        pinned.wave_frequencies(k).unwrap()
+    };
     for k in [0.5, 3.0, 20.0, 200.0] {
-        let (lo, hi) = timoshenko_wave_frequencies(&beam, k);
+        let (lo, hi) = waves(&beam, k);
         let (plo, phi) = quadratic_roots(&beam, k);
         assert!((lo / plo - 1.0).abs() < 1e-12 && (hi / phi - 1.0).abs() < 1e-12);
     }
@@ -235,7 +266,7 @@ fn pinned_pinned_beams_match_the_sinusoidal_closed_forms() {
         ..beam
     };
     let k = 7.0;
-    let (lo, hi) = timoshenko_wave_frequencies(&rayleigh, k);
+    let (lo, hi) = waves(&rayleigh, k);
     let expect = (beam.bending_stiffness * k.powi(4)
         / (beam.mass_per_length + beam.rotary_inertia_per_length * k * k))
         .sqrt();
@@ -274,7 +305,7 @@ fn cos_cosh_roots(n: usize) -> Vec<f64> {
 fn clamped_clamped_and_free_free_match_cos_cosh_equal_one() {
     // Blevins (1979), Table 8-1.
     let published = [4.730041, 7.853205, 10.995608, 14.137165, 17.278760];
-    let roots = euler_bernoulli_clamped_clamped_roots(12);
+    let roots = SupportedBeam::clamped_clamped_roots(12);
     for (r, p) in roots.iter().zip(published) {
         assert!((r - p).abs() < 5e-7, "βL = {r} vs {p}");
     }
@@ -286,13 +317,13 @@ fn clamped_clamped_and_free_free_match_cos_cosh_equal_one() {
     let mut ff = vec![0.0, 0.0];
     ff.extend_from_slice(&cc[..10]);
     check(
-        &euler_bernoulli_clamped_clamped_frequencies(&beam, 12),
+        &supported(EB, &beam, Clamped, Clamped).frequencies(12),
         &cc,
         1e-14,
         "cc closed form",
     );
     check(
-        &euler_bernoulli_free_free_frequencies(&beam, 12),
+        &supported(EB, &beam, Free, Free).frequencies(12),
         &ff,
         1e-14,
         "ff closed form",
@@ -302,13 +333,13 @@ fn clamped_clamped_and_free_free_match_cos_cosh_equal_one() {
         split(&beam, &[0.3, 0.3, 0.4]),
         split(&beam, &[0.5, 0.5]),
     ] {
-        let got = stepped_beam_frequencies(EB, &segments, Clamped, Clamped, None, 12);
+        let got = stepped(EB, &segments, Clamped, Clamped, None, 12);
         worst = worst.max(check(&got, &cc, 1e-12, "EB clamped–clamped"));
-        let got = stepped_beam_frequencies(EB, &segments, Free, Free, None, 12);
+        let got = stepped(EB, &segments, Free, Free, None, 12);
         worst = worst.max(check(&got, &ff, 1e-12, "EB free–free"));
     }
     // Published βL from the solver itself, to 6 digits.
-    let got = stepped_beam_frequencies(EB, &[beam], Clamped, Clamped, None, 5);
+    let got = stepped(EB, &[beam], Clamped, Clamped, None, 5);
     for (w, p) in got.iter().zip(published) {
         let bl = (w / scale).sqrt();
         assert!((bl - p).abs() < 5e-7, "βL = {bl} vs {p}");
@@ -362,10 +393,10 @@ fn guided_and_pinned_ends_match_symmetry_identities() {
     ];
     for (left, right, expected) in cases {
         for segments in [vec![beam], split(&beam, &[0.15, 0.6, 0.25])] {
-            let got = stepped_beam_frequencies(EB, &segments, left, right, None, n);
+            let got = stepped(EB, &segments, left, right, None, n);
             worst = worst.max(check(&got, &expected, 1e-12, &format!("EB {left}–{right}")));
         }
-        if let Some(closed) = sinusoidal_mode_frequencies(EB, &beam, left, right, n) {
+        if let Ok(closed) = SupportedBeam::new(EB, &beam, left, right).map(|b| b.frequencies(n)) {
             check(
                 &closed,
                 &expected,
@@ -387,7 +418,7 @@ fn guided_and_pinned_ends_match_symmetry_identities() {
             (Sliding, Pinned, ps.clone()),
         ] {
             for segments in [vec![beam], split(&beam, &[0.45, 0.55])] {
-                let got = stepped_beam_frequencies(TIM, &segments, left, right, None, n);
+                let got = stepped(TIM, &segments, left, right, None, n);
                 worst = worst.max(check(
                     &got,
                     &expected,
@@ -395,16 +426,14 @@ fn guided_and_pinned_ends_match_symmetry_identities() {
                     &format!("Timoshenko {left}–{right}, L/h = {slenderness}"),
                 ));
             }
-            let closed = sinusoidal_mode_frequencies(TIM, &beam, left, right, n);
-            check(
-                closed.as_deref().unwrap_or(&[]),
-                &expected,
-                1e-13,
-                "Timoshenko closed form",
-            );
+            let closed = supported(TIM, &beam, left, right).frequencies(n);
+            check(&closed, &expected, 1e-13, "Timoshenko closed form");
         }
     }
-    assert!(sinusoidal_mode_frequencies(EB, &beam, Clamped, Free, 3).is_none());
+    assert!(matches!(
+        SupportedBeam::new(EB, &beam, Clamped, Free),
+        Err(AnalyticalError::NoClosedForm { .. })
+    ));
     eprintln!("symmetry identities (uniform): max rel error {worst:e}");
 }
 
@@ -425,9 +454,9 @@ fn symmetric_stepped_beams_split_into_symmetric_and_antisymmetric_halves() {
     let n = 14;
     for theory in [TIM, EB] {
         for end in Support::ALL {
-            let whole = stepped_beam_frequencies(theory, &[a, b, b, a], end, end, None, n);
-            let sym = stepped_beam_frequencies(theory, &[a, b], end, Sliding, None, n);
-            let anti = stepped_beam_frequencies(theory, &[a, b], end, Pinned, None, n);
+            let whole = stepped(theory, &[a, b, b, a], end, end, None, n);
+            let sym = stepped(theory, &[a, b], end, Sliding, None, n);
+            let anti = stepped(theory, &[a, b], end, Pinned, None, n);
             worst = worst.max(check(
                 &whole,
                 &merged(&sym, &anti, n),
@@ -444,8 +473,8 @@ fn symmetric_stepped_beams_split_into_symmetric_and_antisymmetric_halves() {
     for theory in [TIM, EB] {
         for left in Support::ALL {
             for right in Support::ALL {
-                let forward = stepped_beam_frequencies(theory, &[a, b, c], left, right, None, n);
-                let backward = stepped_beam_frequencies(theory, &[c, b, a], right, left, None, n);
+                let forward = stepped(theory, &[a, b, c], left, right, None, n);
+                let backward = stepped(theory, &[c, b, a], right, left, None, n);
                 worst = worst.max(check(
                     &forward,
                     &backward,
@@ -792,14 +821,14 @@ fn compare_two_segment(
 ) -> f64 {
     let mut worst: f64 = 0.0;
     for (left, right, tip) in two_segment_cases() {
-        let got = stepped_beam_frequencies(theory, &seg, left, right, Some(&tip), n);
+        let got = stepped(theory, &seg, left, right, Some(&tip), n);
         let positive: Vec<f64> = got.iter().copied().filter(|&w| w > 0.0).collect();
         let zeros = got.len() - positive.len();
         let (Some(&first), Some(&last)) = (positive.first(), positive.last()) else {
             panic!("{left}–{right}: no positive frequency in {got:?}");
         };
         // Scan from well below the first to between the last and the next.
-        let next = stepped_beam_frequencies(theory, &seg, left, right, Some(&tip), n + 1)[n];
+        let next = stepped(theory, &seg, left, right, Some(&tip), n + 1)[n];
         let hi = 0.5 * (last + next);
         let f = |w: f64| det_fn(&seg, left, right, &tip, w);
         let reference = scan_roots(f, 0.01 * first, hi, 40_000);
@@ -829,7 +858,7 @@ fn two_segment_euler_bernoulli_matches_the_piecewise_determinant() {
 fn two_segment_timoshenko_matches_the_matching_determinant() {
     // 14 modes reach above both cut-offs (√(kGA/I₃) = 100 and 129 rad/s).
     let seg = two_segments();
-    let w = stepped_beam_frequencies(TIM, &seg, Clamped, Free, None, 14);
+    let w = stepped(TIM, &seg, Clamped, Free, None, 14);
     assert!(w[13] > 130.0, "{w:?}");
     let mut worst: f64 = 0.0;
     for seg in [two_segments(), hinge_segments()] {
@@ -871,12 +900,12 @@ fn nearly_shear_rigid_timoshenko_without_rotary_inertia_tends_to_euler_bernoulli
     let mut ratio_range = (f64::INFINITY, 0.0_f64);
     for left in Support::ALL {
         for right in Support::ALL {
-            let e = stepped_beam_frequencies(EB, &exact, left, right, Some(&tip), 12);
+            let e = stepped(EB, &exact, left, right, Some(&tip), 12);
             let what = format!("{left}–{right}");
-            let t = stepped_beam_frequencies(TIM, &exact, left, right, Some(&tip), 12);
+            let t = stepped(TIM, &exact, left, right, Some(&tip), 12);
             check(&t, &e, 1e-14, &format!("{what}, kGA = ∞, I₃ = 0"));
-            let coarse = stepped_beam_frequencies(TIM, &with(1e-9), left, right, Some(&tip), 12);
-            let fine = stepped_beam_frequencies(TIM, &with(1e-12), left, right, Some(&tip), 12);
+            let coarse = stepped(TIM, &with(1e-9), left, right, Some(&tip), 12);
+            let fine = stepped(TIM, &with(1e-12), left, right, Some(&tip), 12);
             let d_coarse = check(&coarse, &e, 1e-5, &what);
             let d_fine = check(&fine, &e, 1e-8, &what);
             assert!(
@@ -910,10 +939,9 @@ fn count_brackets_every_frequency_and_reports_rigid_modes() {
     for theory in [TIM, EB] {
         for left in Support::ALL {
             for right in Support::ALL {
-                let w = stepped_beam_frequencies(theory, &seg, left, right, Some(&tip), 12);
-                let count = |omega: f64| {
-                    stepped_beam_modes_below(theory, &seg, left, right, Some(&tip), omega)
-                };
+                let w = stepped(theory, &seg, left, right, Some(&tip), 12);
+                let beam = SteppedBeam::new(theory, &seg, left, right, Some(&tip)).unwrap();
+                let count = |omega: f64| beam.modes_below(omega).unwrap();
                 let rigid = w.iter().filter(|&&x| x == 0.0).count();
                 assert_eq!(count(0.0), 0);
                 assert_eq!(count(-1.0), 0);
@@ -937,11 +965,8 @@ fn count_brackets_every_frequency_and_reports_rigid_modes() {
             }
         }
     }
-    assert!(stepped_beam_frequencies(EB, &seg, Free, Free, None, 0).is_empty());
-    assert_eq!(
-        stepped_beam_frequencies(EB, &seg, Free, Free, None, 1),
-        vec![0.0]
-    );
+    assert!(stepped(EB, &seg, Free, Free, None, 0).is_empty());
+    assert_eq!(stepped(EB, &seg, Free, Free, None, 1), vec![0.0]);
 }
 
 #[test]
@@ -961,8 +986,8 @@ fn count_is_invariant_under_the_unit_system() {
         })
         .collect();
     for theory in [TIM, EB] {
-        let si = stepped_beam_frequencies(theory, &seg, Clamped, Pinned, None, 12);
-        let other: Vec<f64> = stepped_beam_frequencies(theory, &scaled, Clamped, Pinned, None, 12)
+        let si = stepped(theory, &seg, Clamped, Pinned, None, 12);
+        let other: Vec<f64> = stepped(theory, &scaled, Clamped, Pinned, None, 12)
             .iter()
             .map(|w| w * 1e3)
             .collect();
@@ -971,21 +996,42 @@ fn count_is_invariant_under_the_unit_system() {
 }
 
 #[test]
-#[should_panic(expected = "at least one segment")]
-fn empty_beam_panics() {
-    let _ = stepped_beam_frequencies(EB, &[], Clamped, Free, None, 3);
+fn empty_beam_is_refused() {
+    let error = SteppedBeam::new(EB, &[], Clamped, Free, None).unwrap_err();
+    assert_eq!(error, AnalyticalError::NoSegments);
+    assert_eq!(
+        error.to_string(),
+        "a stepped beam needs at least one segment"
+    );
 }
 
 #[test]
-#[should_panic(expected = "length must be positive")]
-fn invalid_segment_panics() {
+fn invalid_segment_is_refused_with_its_index() {
     let mut seg = two_segments();
     seg[1].length = -1.0;
-    let _ = stepped_beam_frequencies(TIM, &seg, Clamped, Free, None, 3);
+    let error = SteppedBeam::new(TIM, &seg, Clamped, Free, None).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "segments[1]: length must be positive and finite (got -1)"
+    );
+    let AnalyticalError::Segment { segment: 1, error } = error else {
+        panic!("{error:?}");
+    };
+    assert_eq!(
+        *error,
+        AnalyticalError::NotPositive {
+            quantity: "length",
+            value: -1.0
+        }
+    );
 }
 
 #[test]
-#[should_panic(expected = "omega must be finite")]
-fn non_finite_omega_panics() {
-    let _ = stepped_beam_modes_below(TIM, &two_segments(), Clamped, Free, None, f64::NAN);
+fn non_finite_omega_is_refused() {
+    let beam = SteppedBeam::new(TIM, &two_segments(), Clamped, Free, None).unwrap();
+    let error = beam.modes_below(f64::NAN).unwrap_err();
+    assert!(
+        error.to_string().starts_with("omega must be finite"),
+        "{error}"
+    );
 }

@@ -1,6 +1,6 @@
-//! Reference: the exact natural frequencies of a stepped beam (`analytical::
-//! stepped_beam_frequencies`: exact segment dynamic stiffness, Wittrick–Williams count,
-//! bisection), independent of the finite elements. Test goal: the finite-element model of
+//! Reference: the exact natural frequencies of a stepped beam (`analytical::SteppedBeam`:
+//! exact segment dynamic stiffness, Wittrick–Williams count, bisection), independent of the
+//! finite elements. Test goal: the finite-element model of
 //! segmented beams (bare–patched–bare, `cases/patched-beam.toml`, and other supports)
 //! converges to them at the elements' rates, O(h⁴) Euler–Bernoulli and O(h²) Timoshenko
 //! (the Friedman–Kosmatka element's shear strain is constant per element), with the
@@ -13,7 +13,7 @@ mod common;
 
 use common::{log_log_slope, rel};
 use smartbeam::analysis::modal::modal;
-use smartbeam::analytical::{stepped_beam_frequencies, SegmentTheory, UniformBeam};
+use smartbeam::analytical::{SteppedBeam, UniformBeam};
 use smartbeam::element::Theory;
 use smartbeam::Case;
 
@@ -46,18 +46,15 @@ fn exact(case: &Case, count: usize) -> Vec<f64> {
             length: s.length,
         })
         .collect();
-    let theory = match case.beam.theory {
-        Theory::Timoshenko => SegmentTheory::Timoshenko,
-        Theory::EulerBernoulli => SegmentTheory::EulerBernoulli,
-    };
-    stepped_beam_frequencies(
-        theory,
+    let beam = SteppedBeam::new(
+        case.beam.theory.into(),
         &segments,
         case.layout.left,
         case.layout.right,
         None,
-        count,
     )
+    .unwrap();
+    beam.frequencies(count).unwrap()
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! Reference: the exact frequency equation of the uniform Timoshenko cantilever (Huang 1961,
 //! J. Appl. Mech. 28:579; generalised to a rigid tip body with offset and rotary inertia),
-//! and its Euler–Bernoulli counterpart, implemented in `smartbeam::analytical` and checked
-//! there against independent 40-digit mpmath solutions.
+//! and its Euler–Bernoulli counterpart, implemented in `smartbeam::analytical::Cantilever`
+//! and checked there against independent 40-digit mpmath solutions.
 //!
 //! Test goal: the Friedman–Kosmatka element converges to the exact Timoshenko frequencies at
 //! L/h = 5 and 10 at the expected rate. The element's shear strain is constant per element,
@@ -14,9 +14,7 @@ mod common;
 
 use common::{log_log_slope, paper_model, paper_section, paper_tip_mass, rel};
 use smartbeam::analysis::modal::modal;
-use smartbeam::analytical::{
-    euler_bernoulli_cantilever_frequencies, timoshenko_cantilever_frequencies, TipBody, UniformBeam,
-};
+use smartbeam::analytical::{Cantilever, TipBody, UniformBeam};
 use smartbeam::element::Theory;
 use smartbeam::model::TipMass;
 
@@ -82,11 +80,14 @@ fn convergence(
 fn timoshenko_frequencies_converge_to_the_exact_frequency_equation_at_second_order() {
     for aspect in [5.0, 10.0] {
         for tip in [None, Some(paper_tip_mass()), Some(heavy_tip(aspect))] {
-            let exact = timoshenko_cantilever_frequencies(
+            let exact = Cantilever::new(
+                Theory::Timoshenko.into(),
                 &uniform(aspect),
                 tip.as_ref().map(body).as_ref(),
-                4,
-            );
+            )
+            .unwrap()
+            .frequencies(4)
+            .unwrap();
             let (rates, finest) = convergence(Theory::Timoshenko, aspect, tip, &exact);
             for (k, rate) in rates.iter().enumerate() {
                 assert!(
@@ -109,7 +110,13 @@ fn euler_bernoulli_with_an_offset_tip_body_matches_its_exact_frequency_equation(
     // Fourth-order convergence as in the bare case (the tip body only adds a rigid block).
     let aspect = 10.0;
     let tip = heavy_tip(aspect);
-    let exact = euler_bernoulli_cantilever_frequencies(&uniform(aspect), Some(&body(&tip)), 4);
+    let cantilever = Cantilever::new(
+        Theory::EulerBernoulli.into(),
+        &uniform(aspect),
+        Some(&body(&tip)),
+    )
+    .unwrap();
+    let exact = cantilever.frequencies(4).unwrap();
     let (rates, finest) = convergence(Theory::EulerBernoulli, aspect, Some(tip), &exact);
     for rate in &rates[..3] {
         assert!((rate - 4.0).abs() < 0.4, "{rates:?}");
@@ -141,8 +148,11 @@ fn timoshenko_tends_to_euler_bernoulli_as_the_beam_gets_slender() {
 #[test]
 fn static_tip_deflections_match_the_analytical_module() {
     use smartbeam::analysis::statics::{solve_static, StaticLoad};
-    use smartbeam::analytical::{euler_bernoulli_tip_deflection, timoshenko_tip_deflection};
     let beam = uniform(7.0);
+    let exact = |theory: Theory| {
+        let cantilever = Cantilever::new(theory.into(), &beam, None).unwrap();
+        cantilever.tip_deflection(1.5).unwrap()
+    };
     let t = solve_static(
         &paper_model(Theory::Timoshenko, 7.0, 3, None),
         StaticLoad::TipLoad(1.5),
@@ -153,6 +163,6 @@ fn static_tip_deflections_match_the_analytical_module() {
         StaticLoad::TipLoad(1.5),
     )
     .unwrap();
-    assert!(rel(t.tip_deflection, timoshenko_tip_deflection(&beam, 1.5)) < 1e-12);
-    assert!(rel(e.tip_deflection, euler_bernoulli_tip_deflection(&beam, 1.5)) < 1e-12);
+    assert!(rel(t.tip_deflection, exact(Theory::Timoshenko)) < 1e-12);
+    assert!(rel(e.tip_deflection, exact(Theory::EulerBernoulli)) < 1e-12);
 }

@@ -1,11 +1,12 @@
-//! The Euler–Bernoulli cantilever: the roots of `1 + cos λ cosh λ = 0`, the natural
-//! frequencies with an optional tip body, and the scaled 4×4 frequency determinant.
+//! The Euler–Bernoulli cantilever: the roots of `1 + cos λ cosh λ = 0` and the scaled 4×4
+//! frequency determinant with an optional tip body (its frequencies:
+//! [`Cantilever`](super::Cantilever)).
 
 use std::f64::consts::PI;
 
 use super::basis::{det4, hyperbolic_pair, trigonometric_pair};
-use super::roots::{brent, solve};
-use super::{frequency_scale, Params, Theory, TipBody, UniformBeam};
+use super::params::Params;
+use super::roots::brent;
 
 /// The first n roots βₙL of 1 + cos(βL) cosh(βL) = 0 (1.875104, 4.694091, 7.854757, 10.995541,
 /// ...), to ~1e-14 relative.
@@ -13,7 +14,7 @@ use super::{frequency_scale, Params, Theory, TipBody, UniformBeam};
 /// The `k`-th root lies in `((k−1)π, kπ)`, where `cos λ + 1/cosh λ` (the equation divided
 /// by `cosh λ`, which cannot overflow) changes sign exactly once; it is found by Brent's
 /// method to a few ulps.
-pub fn euler_bernoulli_cantilever_roots(n: usize) -> Vec<f64> {
+pub(super) fn cantilever_roots(n: usize) -> Vec<f64> {
     let g = |x: f64| x.cos() + 1.0 / x.cosh();
     (1..=n)
         .map(|k| {
@@ -24,27 +25,8 @@ pub fn euler_bernoulli_cantilever_roots(n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// First n natural angular frequencies (rad/s), ascending, of the Euler–Bernoulli cantilever with
-/// optional tip body (uses I1, EI, L only).
-///
-/// Roots `λ` of the 4×4 frequency determinant (module documentation), isolated with the
-/// exact Wittrick–Williams mode count; `ω = λ² √(EI/(I₁L⁴))`.
-///
-/// # Panics
-///
-/// If `I₁`, `EI` or `L` is not positive and finite, or the tip body has a negative or
-/// non-finite mass or rotary inertia, or a non-finite offset; also if `n` is so large that
-/// the mode count would need more than 10⁷ segments (far beyond any practical `n`).
-pub fn euler_bernoulli_cantilever_frequencies(
-    beam: &UniformBeam,
-    tip: Option<&TipBody>,
-    n: usize,
-) -> Vec<f64> {
-    let p = Params::new(beam, tip, Theory::EulerBernoulli);
-    let scale = frequency_scale(beam);
-    solve(&p, n).into_iter().map(|l| l * l * scale).collect()
-}
-
+/// Scaled frequency determinant `Δ(λ)` of the Euler–Bernoulli cantilever with a tip body
+/// (module documentation of [`super`]): zero exactly at the natural frequencies.
 pub(super) fn euler_bernoulli_determinant(p: &Params, lam: f64) -> f64 {
     let lam2 = lam * lam;
     let lam4 = lam2 * lam2;
@@ -72,7 +54,9 @@ pub(super) fn euler_bernoulli_determinant(p: &Params, lam: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analytical::test_beams::{assert_close, heavy, rect, BODY};
+    use crate::analytical::beam::{TipBody, UniformBeam};
+    use crate::analytical::params::frequency_scale;
+    use crate::analytical::test_beams::{assert_close, euler_bernoulli, heavy, rect, BODY};
 
     #[test]
     fn euler_bernoulli_roots_match_published_values() {
@@ -88,20 +72,15 @@ mod tests {
             10.995540734875467,
             14.13716839104647,
         ];
-        assert_close(
-            &euler_bernoulli_cantilever_roots(5),
-            &published,
-            1e-14,
-            "βL roots",
-        );
-        assert!(euler_bernoulli_cantilever_roots(0).is_empty());
+        assert_close(&cantilever_roots(5), &published, 1e-14, "βL roots");
+        assert!(cantilever_roots(0).is_empty());
     }
 
     #[test]
     fn euler_bernoulli_roots_satisfy_equation_and_asymptotics() {
         // 1 + cos λ cosh λ = 0, i.e. cos λ = −1/cosh λ; λₙ → (n − ½)π with
         // |λₙ − (n − ½)π| ≈ 2 e^{−(n−½)π} (standard asymptotics).
-        let roots = euler_bernoulli_cantilever_roots(60);
+        let roots = cantilever_roots(60);
         for (k, &l) in roots.iter().enumerate() {
             let n = k as f64 + 1.0;
             assert!((l.cos() + 1.0 / l.cosh()).abs() < 4.0 * f64::EPSILON * l);
@@ -118,12 +97,9 @@ mod tests {
         // ωₙ = (βₙL)² √(EI/(I₁L⁴)) (textbook).
         let beam = rect(37.0);
         let scale = frequency_scale(&beam);
-        let expected: Vec<f64> = euler_bernoulli_cantilever_roots(20)
-            .iter()
-            .map(|l| l * l * scale)
-            .collect();
+        let expected: Vec<f64> = cantilever_roots(20).iter().map(|l| l * l * scale).collect();
         assert_close(
-            &euler_bernoulli_cantilever_frequencies(&beam, None, 20),
+            &euler_bernoulli(&beam, None, 20),
             &expected,
             1e-14,
             "EB no tip",
@@ -142,7 +118,7 @@ mod tests {
             offset: 0.0,
             rotary_inertia: 0.0,
         };
-        let omega = euler_bernoulli_cantilever_frequencies(&beam, Some(&tip), 3);
+        let omega = euler_bernoulli(&beam, Some(&tip), 3);
         let lam2: Vec<f64> = omega.iter().map(|&w| w / frequency_scale(&beam)).collect();
         assert_close(&lam2, &[1.557298, 16.25009, 50.89584], 4e-7, "λ²");
         assert_close(
@@ -166,7 +142,7 @@ mod tests {
             mass: 1e6 * beam.mass_per_length * beam.length,
             ..tip
         };
-        let w1 = euler_bernoulli_cantilever_frequencies(&beam, Some(&huge), 1)[0];
+        let w1 = euler_bernoulli(&beam, Some(&huge), 1)[0];
         let spring = (3.0 * beam.bending_stiffness / (huge.mass * beam.length.powi(3))).sqrt();
         // effective beam mass 33/140 I₁L: ω₁ ≈ spring / √(1 + 0.2357/μ)
         assert!((w1 / spring - 1.0).abs() < 2e-7, "{w1} vs {spring}");
@@ -185,7 +161,7 @@ mod tests {
             30472.286756186986,
         ];
         assert_close(
-            &euler_bernoulli_cantilever_frequencies(&beam, Some(&BODY), 6),
+            &euler_bernoulli(&beam, Some(&BODY), 6),
             &body,
             1e-13,
             "EB body",
@@ -199,7 +175,7 @@ mod tests {
             30162.53224064824,
         ];
         assert_close(
-            &euler_bernoulli_cantilever_frequencies(&beam, Some(&heavy(&beam)), 6),
+            &euler_bernoulli(&beam, Some(&heavy(&beam)), 6),
             &heavy_ref,
             1e-13,
             "EB heavy",
@@ -211,8 +187,8 @@ mod tests {
             ..beam
         };
         assert_eq!(
-            euler_bernoulli_cantilever_frequencies(&other, Some(&BODY), 6),
-            euler_bernoulli_cantilever_frequencies(&beam, Some(&BODY), 6)
+            euler_bernoulli(&other, Some(&BODY), 6),
+            euler_bernoulli(&beam, Some(&BODY), 6)
         );
     }
 }

@@ -1,12 +1,32 @@
 //! Closed-form reference solutions for a uniform cantilever: static tip deflection and
-//! natural frequencies, Timoshenko and Euler–Bernoulli, with an optional rigid tip body.
-//! Also: the natural frequencies of a stepped beam (a chain of uniform segments, any end
-//! supports, optional tip body; [`stepped_beam_frequencies`]) and closed forms for uniform
-//! beams with other supports (pinned and sliding ends, Euler–Bernoulli clamped–clamped and
-//! free–free).
+//! natural frequencies, Timoshenko and Euler–Bernoulli, with an optional rigid tip body
+//! ([`Cantilever`]). Also: the natural frequencies of a stepped beam (a chain of uniform
+//! segments, any end supports, optional tip body; [`SteppedBeam`]) and closed forms for
+//! uniform beams with other supports (pinned and sliding ends, Euler–Bernoulli
+//! clamped–clamped and free–free; [`SupportedBeam`]).
 //!
 //! These are the analytical benchmarks against which the finite-element models are checked.
-//! Everything is plain `f64` in SI units.
+//! Everything is plain `f64` in SI units. The data ([`UniformBeam`], [`TipBody`],
+//! [`SegmentTheory`]) are plain structs; a problem's constructor checks them and returns a
+//! `Result` ([`AnalyticalError`] says which quantity broke which rule), and its methods give
+//! the quantities:
+//!
+//! ```
+//! use smartbeam::analytical::{Cantilever, SegmentTheory, TipBody, UniformBeam};
+//! let beam = UniformBeam {
+//!     mass_per_length: 2.0,              // I₁ (kg/m)
+//!     rotary_inertia_per_length: 1e-6,   // I₃ (kg·m)
+//!     bending_stiffness: 40.0,           // EI (N·m²)
+//!     shear_stiffness: 4e6,              // kGA (N)
+//!     length: 0.5,                       // L (m)
+//! };
+//! let tip = TipBody { mass: 0.1, offset: 0.01, rotary_inertia: 1e-5 }; // M_t, c, I_o
+//! let cantilever = Cantilever::new(SegmentTheory::Timoshenko, &beam, Some(&tip))?;
+//! let omega = cantilever.frequencies(4)?;           // ω₁ … ω₄ (rad/s)
+//! let deflection = cantilever.tip_deflection(1.0)?; // under P = 1 N (m)
+//! assert!(omega[0] > 0.0 && deflection > 0.0);
+//! # Ok::<(), smartbeam::analytical::AnalyticalError>(())
+//! ```
 //!
 //! # Conventions
 //!
@@ -182,14 +202,16 @@
 //!
 //! # Code layout
 //!
-//! `statics.rs` (static tip deflections), `euler_bernoulli.rs` and `timoshenko.rs` (each
-//! theory's frequencies and scaled determinant; Timoshenko also the cut-off and wave
-//! numbers), `basis.rs` (the determinants' basis functions and the 4×4 determinant),
-//! `root_counting.rs` (the Wittrick–Williams count, for the cantilever and for a general
-//! chain of sub-segments), `roots.rs` (root isolation and refinement), `stepped.rs` (the
-//! stepped beam, with its own documentation of the model and method), `other_supports.rs`
-//! (closed forms for pinned, sliding, clamped–clamped and free–free uniform beams); the
-//! dimensionless parameters shared by all of them are defined here.
+//! This file only declares and re-exports. `beam.rs` (the data: `UniformBeam`, `TipBody`,
+//! `SegmentTheory`), `error.rs` (`AnalyticalError`), `params.rs` (the checks and the
+//! dimensionless parameters shared by all), `cantilever.rs` (`Cantilever`: frequencies,
+//! count, static tip deflection, cut-off), `euler_bernoulli.rs` and `timoshenko.rs` (each
+//! theory's scaled determinant; Timoshenko also the wave numbers), `basis.rs` (the
+//! determinants' basis functions and the 4×4 determinant), `root_counting.rs` (the
+//! Wittrick–Williams count, for the cantilever and for a general chain of sub-segments),
+//! `roots.rs` (root isolation and refinement, Brent), `stepped.rs` (`SteppedBeam`, with its
+//! own documentation of the model and method), `other_supports.rs` (`SupportedBeam`: closed
+//! forms for pinned, sliding, clamped–clamped and free–free uniform beams).
 //!
 //! # References
 //!
@@ -205,179 +227,22 @@
 //! * R. D. Blevins, *Formulas for Natural Frequency and Mode Shape* (1979), Table 8-1.
 
 mod basis;
+mod beam;
+mod cantilever;
+mod error;
 mod euler_bernoulli;
 mod other_supports;
+mod params;
 mod root_counting;
 mod roots;
 mod small_matrix;
-mod statics;
 mod stepped;
 #[cfg(test)]
 mod test_beams;
 mod timoshenko;
 
-pub use euler_bernoulli::{
-    euler_bernoulli_cantilever_frequencies, euler_bernoulli_cantilever_roots,
-};
-pub use other_supports::{
-    euler_bernoulli_clamped_clamped_frequencies, euler_bernoulli_clamped_clamped_roots,
-    euler_bernoulli_free_free_frequencies, euler_bernoulli_pinned_pinned_frequencies,
-    sinusoidal_mode_frequencies, timoshenko_pinned_pinned_frequencies, timoshenko_wave_frequencies,
-};
-pub use root_counting::{euler_bernoulli_modes_below, timoshenko_modes_below};
-pub use statics::{euler_bernoulli_tip_deflection, timoshenko_tip_deflection};
-pub use stepped::{stepped_beam_frequencies, stepped_beam_modes_below};
-pub use timoshenko::{timoshenko_cantilever_frequencies, timoshenko_cutoff_frequency};
-
-use euler_bernoulli::euler_bernoulli_determinant;
-use timoshenko::timoshenko_determinant;
-
-/// Uniform beam properties for the closed forms (SI).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct UniformBeam {
-    /// `I₁`, mass per unit length (kg/m).
-    pub mass_per_length: f64,
-    /// `I₃`, rotary inertia per unit length (kg·m); `ρI` for a homogeneous section.
-    pub rotary_inertia_per_length: f64,
-    /// `EI`, bending stiffness (N·m²).
-    pub bending_stiffness: f64,
-    /// `kGA`, shear stiffness (N). `f64::INFINITY` gives a shear-rigid (Rayleigh) beam.
-    pub shear_stiffness: f64,
-    /// `L`, length (m).
-    pub length: f64,
-}
-
-/// Rigid body attached at the free end `x = L`; see the module documentation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TipBody {
-    /// `M_t`, mass (kg).
-    pub mass: f64,
-    /// `c`, distance of the body's centre beyond the tip along the beam axis (m).
-    pub offset: f64,
-    /// `I_o`, rotary inertia about the body's own centre, about an axis parallel to `y`
-    /// (kg·m²).
-    pub rotary_inertia: f64,
-}
-
-// ---------------------------------------------------------------------------------------
-// Dimensionless problem
-// ---------------------------------------------------------------------------------------
-
-/// Beam theory of a uniform beam or of one segment of a stepped beam.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum SegmentTheory {
-    /// Timoshenko: deflection `W` (m) and section rotation `φ` (rad) independent, shear
-    /// stiffness `kGA` (N) and rotary inertia `I₃` (kg·m) of [`UniformBeam`] included.
-    Timoshenko,
-    /// Euler–Bernoulli: `φ = −W′`; uses `I₁` (kg/m), `EI` (N·m²) and `L` (m) only.
-    EulerBernoulli,
-}
-
-// The name used inside the module.
-use SegmentTheory as Theory;
-
-/// Dimensionless parameters (module documentation): `s²`, `r²`, `μ`, `ĉ`, `ĵ`.
-#[derive(Debug, Clone, Copy)]
-struct Params {
-    theory: Theory,
-    s2: f64,
-    r2: f64,
-    mu: f64,
-    c: f64,
-    j: f64,
-}
-
-impl Params {
-    fn new(beam: &UniformBeam, tip: Option<&TipBody>, theory: Theory) -> Self {
-        let pos = |v: f64| v.is_finite() && v > 0.0;
-        assert!(
-            pos(beam.mass_per_length),
-            "mass per length must be positive and finite"
-        );
-        assert!(
-            pos(beam.bending_stiffness),
-            "bending stiffness must be positive and finite"
-        );
-        assert!(pos(beam.length), "length must be positive and finite");
-        let l = beam.length;
-        let (s2, r2) = match theory {
-            Theory::EulerBernoulli => (0.0, 0.0),
-            Theory::Timoshenko => {
-                assert!(
-                    beam.shear_stiffness > 0.0,
-                    "shear stiffness must be positive (or infinite)"
-                );
-                assert!(
-                    beam.rotary_inertia_per_length.is_finite()
-                        && beam.rotary_inertia_per_length >= 0.0,
-                    "rotary inertia per length must be non-negative and finite"
-                );
-                (
-                    beam.bending_stiffness / (beam.shear_stiffness * l * l),
-                    beam.rotary_inertia_per_length / (beam.mass_per_length * l * l),
-                )
-            }
-        };
-        let (mu, c, j) = match tip {
-            None => (0.0, 0.0, 0.0),
-            Some(t) => {
-                assert!(
-                    t.mass.is_finite() && t.mass >= 0.0,
-                    "tip mass must be non-negative and finite"
-                );
-                assert!(
-                    t.rotary_inertia.is_finite() && t.rotary_inertia >= 0.0,
-                    "tip rotary inertia must be non-negative and finite"
-                );
-                assert!(t.offset.is_finite(), "tip offset must be finite");
-                let m1l = beam.mass_per_length * l;
-                (t.mass / m1l, t.offset / l, t.rotary_inertia / (m1l * l * l))
-            }
-        };
-        Params {
-            theory,
-            s2,
-            r2,
-            mu,
-            c,
-            j,
-        }
-    }
-
-    /// Scaled frequency determinant `Δ(λ)` (continuous, pole-free, zero exactly at the
-    /// natural frequencies).
-    fn determinant(&self, lam: f64) -> f64 {
-        match self.theory {
-            Theory::Timoshenko => timoshenko_determinant(self, lam),
-            Theory::EulerBernoulli => euler_bernoulli_determinant(self, lam),
-        }
-    }
-}
-
-/// `√(EI/(I₁L⁴))`, so that `ω = λ²` times this.
-fn frequency_scale(beam: &UniformBeam) -> f64 {
-    (beam.bending_stiffness / beam.mass_per_length).sqrt() / (beam.length * beam.length)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::analytical::test_beams::{rect, BODY};
-
-    #[test]
-    #[should_panic(expected = "length must be positive")]
-    fn invalid_length_panics() {
-        let beam = UniformBeam {
-            length: 0.0,
-            ..rect(10.0)
-        };
-        let _ = timoshenko_cantilever_frequencies(&beam, None, 3);
-    }
-
-    #[test]
-    #[should_panic(expected = "tip mass must be non-negative")]
-    fn invalid_tip_panics() {
-        let tip = TipBody { mass: -1.0, ..BODY };
-        let _ = euler_bernoulli_cantilever_frequencies(&rect(10.0), Some(&tip), 3);
-    }
-}
+pub use beam::{SegmentTheory, TipBody, UniformBeam};
+pub use cantilever::Cantilever;
+pub use error::AnalyticalError;
+pub use other_supports::SupportedBeam;
+pub use stepped::SteppedBeam;

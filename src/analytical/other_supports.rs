@@ -1,5 +1,5 @@
-//! Closed forms for uniform beams with supports other than clamped–free: the sinusoidal
-//! families (pinned and sliding ends, Euler–Bernoulli and Timoshenko) and the
+//! Closed forms for uniform beams with supports other than clamped–free ([`SupportedBeam`]):
+//! the sinusoidal families (pinned and sliding ends, Euler–Bernoulli and Timoshenko) and the
 //! Euler–Bernoulli clamped–clamped and free–free beams (`cos βL cosh βL = 1`).
 //!
 //! # Sinusoidal modes
@@ -46,181 +46,204 @@
 
 use std::f64::consts::PI;
 
+use super::beam::{SegmentTheory, UniformBeam};
+use super::error::{finite, AnalyticalError, Result};
+use super::params::{frequency_scale, Params};
 use super::roots::brent;
-use super::{frequency_scale, Params, SegmentTheory, UniformBeam};
 use crate::support::Support;
 
-/// The first `n` nonzero roots `βL` of `cos βL cosh βL = 1` (4.730041, 7.853205, 10.995608,
-/// …), the Euler–Bernoulli clamped–clamped and free–free frequency parameters, to a few ulps.
+/// A uniform beam (no tip body) on supports whose natural frequencies have a closed form
+/// (derivation in `src/analytical/other_supports.rs`): each end pinned or sliding
+/// (Timoshenko or Euler–Bernoulli: sinusoidal modes), or Euler–Bernoulli clamped–clamped or
+/// free–free (`cos βL cosh βL = 1`). Clamped–free is a [`Cantilever`](super::Cantilever);
+/// any supports and steps, a [`SteppedBeam`](super::SteppedBeam).
 ///
-/// The `k`-th root lies in `(kπ, (k + 1)π)`, where `cos x − 1/cosh x` (the equation divided by
-/// `cosh x`, which cannot overflow) changes sign exactly once (its only zero in `[0, π]` is
-/// `x = 0`); it is found by Brent's method.
-pub fn euler_bernoulli_clamped_clamped_roots(n: usize) -> Vec<f64> {
-    let g = |x: f64| x.cos() - 1.0 / x.cosh();
-    (1..=n)
-        .map(|k| {
-            let a = k as f64 * PI;
-            let b = a + PI;
-            brent(g, a, b, g(a), g(b))
-        })
-        .collect()
-}
-
-/// The first `n` natural angular frequencies `ω` (rad/s), ascending, of the uniform
-/// Euler–Bernoulli clamped–clamped beam: `ω = (βL)² √(EI/(I₁L⁴))` with `βL` from
-/// [`euler_bernoulli_clamped_clamped_roots`] (uses `I₁` in kg/m, `EI` in N·m², `L` in m).
-///
-/// # Panics
-///
-/// If `I₁`, `EI` or `L` is not positive and finite.
-pub fn euler_bernoulli_clamped_clamped_frequencies(beam: &UniformBeam, n: usize) -> Vec<f64> {
-    let _ = Params::new(beam, None, SegmentTheory::EulerBernoulli);
-    let scale = frequency_scale(beam);
-    euler_bernoulli_clamped_clamped_roots(n)
-        .into_iter()
-        .map(|x| x * x * scale)
-        .collect()
-}
-
-/// The first `n` natural angular frequencies `ω` (rad/s), ascending, of the uniform
-/// Euler–Bernoulli free–free beam: `0, 0` (rigid translation and rotation), then the
-/// clamped–clamped values of [`euler_bernoulli_clamped_clamped_frequencies`].
-///
-/// # Panics
-///
-/// If `I₁`, `EI` or `L` is not positive and finite.
-pub fn euler_bernoulli_free_free_frequencies(beam: &UniformBeam, n: usize) -> Vec<f64> {
-    let mut omega = vec![0.0; n.min(2)];
-    omega.extend(euler_bernoulli_clamped_clamped_frequencies(
-        beam,
-        n.saturating_sub(2),
-    ));
-    omega
-}
-
-/// The first `n` natural angular frequencies `ω` (rad/s) of the uniform Euler–Bernoulli
-/// pinned–pinned (simply supported) beam, `ωₙ = (nπ/L)² √(EI/I₁)` (`I₁` kg/m, `EI` N·m²,
-/// `L` m).
-///
-/// # Panics
-///
-/// If `I₁`, `EI` or `L` is not positive and finite.
-pub fn euler_bernoulli_pinned_pinned_frequencies(beam: &UniformBeam, n: usize) -> Vec<f64> {
-    sinusoidal(SegmentTheory::EulerBernoulli, beam, Family::PinnedPinned, n)
-}
-
-/// The first `n` natural angular frequencies `ω` (rad/s), ascending, of the uniform
-/// Timoshenko pinned–pinned beam: the sorted union of the bending and thickness-shear
-/// roots of [`timoshenko_wave_frequencies`] at `k = nπ/L`, `n ≥ 1`, and of the uniform
-/// thickness-shear mode `ω_c = √(kGA/I₃)` (`k = 0`: `W = 0`, `φ` uniform, the shear force
-/// `kGA φ` carried by the supports). Modes at infinite frequency (`I₃ = 0` or `kGA = ∞`) are
-/// left out.
-///
-/// # Panics
-///
-/// If `I₁`, `EI` or `L` is not positive and finite, `kGA` is not positive, or `I₃` is
-/// negative or not finite.
-pub fn timoshenko_pinned_pinned_frequencies(beam: &UniformBeam, n: usize) -> Vec<f64> {
-    sinusoidal(SegmentTheory::Timoshenko, beam, Family::PinnedPinned, n)
-}
-
-/// The two natural angular frequencies `(ω₋, ω₊)` (rad/s, `ω₋ < ω₊`; bending and
-/// thickness shear) of the uniform Timoshenko beam for the mode shapes `W ∝ sin kx`,
-/// `φ ∝ cos kx` (or `cos`/`sin`) of wave number `k` (rad/m): the roots of
-/// `I₁I₃ω⁴ − (I₁(EI k² + kGA) + I₃ kGA k²) ω² + EI kGA k⁴ = 0` (`I₁` kg/m, `I₃` kg·m,
-/// `EI` N·m², `kGA` N). `ω₊ = ∞` if `I₃ = 0` or `kGA = ∞`; `k = 0` gives `(0, √(kGA/I₃))`.
-///
-/// # Panics
-///
-/// As [`timoshenko_pinned_pinned_frequencies`], and if `k` is not finite.
-pub fn timoshenko_wave_frequencies(beam: &UniformBeam, k: f64) -> (f64, f64) {
-    assert!(k.is_finite(), "wave number must be finite");
-    let _ = Params::new(beam, None, SegmentTheory::Timoshenko);
-    wave_frequencies(beam, k)
-}
-
-/// The first `n` natural angular frequencies `ω` (rad/s), ascending, of a uniform beam whose
-/// ends are each pinned or sliding; `None` for any other pair of supports.
-///
-/// The modes are sinusoids, `W ∝ sin kx`, `φ ∝ cos kx` (pinned at `x = 0`) or `W ∝ cos kx`,
-/// `φ ∝ sin kx` (sliding at `x = 0`), with `k = nπ/L` (pinned–pinned, sliding–sliding) or
-/// `(n − ½)π/L` (pinned–sliding, sliding–pinned), `n ≥ 1`, and the frequencies of each `k`
-/// are those of [`timoshenko_wave_frequencies`] (Euler–Bernoulli: `k² √(EI/I₁)`). In
-/// addition `k = 0` gives the rigid translation `0.0` of sliding–sliding and the Timoshenko
-/// pinned–pinned thickness-shear mode `√(kGA/I₃)`. `I₁` kg/m, `I₃` kg·m, `EI` N·m², `kGA` N,
-/// `L` m.
-///
-/// # Panics
-///
-/// As [`timoshenko_pinned_pinned_frequencies`] (Euler–Bernoulli: as
-/// [`euler_bernoulli_pinned_pinned_frequencies`]).
-pub fn sinusoidal_mode_frequencies(
+/// ```
+/// use smartbeam::analytical::{SegmentTheory, SupportedBeam, UniformBeam};
+/// use smartbeam::support::Support;
+/// let beam = UniformBeam {
+///     mass_per_length: 2.0,              // I₁ (kg/m)
+///     rotary_inertia_per_length: 1e-6,   // I₃ (kg·m)
+///     bending_stiffness: 40.0,           // EI (N·m²)
+///     shear_stiffness: 4e6,              // kGA (N)
+///     length: 0.5,                       // L (m)
+/// };
+/// let eb = SupportedBeam::new(SegmentTheory::EulerBernoulli, &beam, Support::Pinned, Support::Pinned)?;
+/// let omega = eb.frequencies(2); // (nπ/L)² √(EI/I₁), rad/s
+/// assert!((omega[0] / ((std::f64::consts::PI / 0.5).powi(2) * 20f64.sqrt()) - 1.0).abs() < 1e-15);
+/// # Ok::<(), smartbeam::analytical::AnalyticalError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportedBeam {
     theory: SegmentTheory,
-    beam: &UniformBeam,
-    left: Support,
-    right: Support,
-    n: usize,
-) -> Option<Vec<f64>> {
-    let family = match (left, right) {
-        (Support::Pinned, Support::Pinned) => Family::PinnedPinned,
-        (Support::Sliding, Support::Sliding) => Family::SlidingSliding,
-        (Support::Pinned, Support::Sliding) | (Support::Sliding, Support::Pinned) => {
-            Family::PinnedSliding
-        }
-        _ => return None,
-    };
-    Some(sinusoidal(theory, beam, family, n))
+    beam: UniformBeam,
+    family: Family,
 }
 
+/// Which closed form.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Family {
     PinnedPinned,
     SlidingSliding,
     PinnedSliding,
+    ClampedClamped,
+    FreeFree,
 }
 
-fn sinusoidal(theory: SegmentTheory, beam: &UniformBeam, family: Family, n: usize) -> Vec<f64> {
-    let _ = Params::new(beam, None, theory);
-    let offset = if family == Family::PinnedSliding {
-        0.5
-    } else {
-        0.0
-    };
-    let mut omega = Vec::with_capacity(2 * n + 1);
-    // Both families increase with k, so n wave numbers of each suffice for the lowest n.
-    for j in 1..=n {
-        let k = (j as f64 - offset) * PI / beam.length;
-        match theory {
-            SegmentTheory::EulerBernoulli => {
-                omega.push(k * k * (beam.bending_stiffness / beam.mass_per_length).sqrt());
+impl SupportedBeam {
+    /// The uniform `beam` under `theory`, supported by `left` at `x = 0` and `right` at
+    /// `x = L`.
+    ///
+    /// Refused: the beam as in [`Cantilever::new`](super::Cantilever::new) (`I₁` in kg/m,
+    /// `EI` in N·m², `L` in m positive and finite; Timoshenko `kGA` in N positive, `I₃` in
+    /// kg·m non-negative and finite); supports without a closed form here
+    /// (`NoClosedForm`).
+    pub fn new(
+        theory: SegmentTheory,
+        beam: &UniformBeam,
+        left: Support,
+        right: Support,
+    ) -> Result<Self> {
+        Params::new(beam, None, theory)?;
+        let family = match (theory, left, right) {
+            (_, Support::Pinned, Support::Pinned) => Family::PinnedPinned,
+            (_, Support::Sliding, Support::Sliding) => Family::SlidingSliding,
+            (_, Support::Pinned, Support::Sliding) | (_, Support::Sliding, Support::Pinned) => {
+                Family::PinnedSliding
             }
-            SegmentTheory::Timoshenko => {
-                let (lower, upper) = wave_frequencies(beam, k);
-                omega.push(lower);
-                if upper.is_finite() {
-                    omega.push(upper);
-                }
+            (SegmentTheory::EulerBernoulli, Support::Clamped, Support::Clamped) => {
+                Family::ClampedClamped
             }
+            (SegmentTheory::EulerBernoulli, Support::Free, Support::Free) => Family::FreeFree,
+            _ => {
+                return Err(AnalyticalError::NoClosedForm {
+                    theory,
+                    left,
+                    right,
+                })
+            }
+        };
+        Ok(SupportedBeam {
+            theory,
+            beam: *beam,
+            family,
+        })
+    }
+
+    /// The first `n` natural angular frequencies `ω` (rad/s), ascending.
+    ///
+    /// Pinned and sliding ends: the modes are sinusoids, `W ∝ sin kx`, `φ ∝ cos kx` (pinned
+    /// at `x = 0`) or `W ∝ cos kx`, `φ ∝ sin kx` (sliding at `x = 0`), with `k = nπ/L`
+    /// (pinned–pinned, sliding–sliding) or `(n − ½)π/L` (pinned–sliding, sliding–pinned),
+    /// `n ≥ 1`, and the frequencies of each `k` are those of
+    /// [`SupportedBeam::wave_frequencies`] (Euler–Bernoulli: `k² √(EI/I₁)`, so
+    /// pinned–pinned `ωₙ = (nπ/L)² √(EI/I₁)`). In addition `k = 0` gives the rigid
+    /// translation `0.0` of sliding–sliding and the Timoshenko pinned–pinned uniform
+    /// thickness-shear mode `ω_c = √(kGA/I₃)` (`W = 0`, `φ` uniform, the shear force `kGA φ`
+    /// carried by the supports). Modes at infinite frequency (`I₃ = 0` or `kGA = ∞`) are
+    /// left out.
+    ///
+    /// Euler–Bernoulli clamped–clamped: `ω = (βL)² √(EI/(I₁L⁴))` with `βL` from
+    /// [`SupportedBeam::clamped_clamped_roots`]; free–free: `0, 0` (rigid translation and
+    /// rotation), then the clamped–clamped values.
+    pub fn frequencies(&self, n: usize) -> Vec<f64> {
+        match self.family {
+            Family::ClampedClamped => self.clamped_clamped(n),
+            Family::FreeFree => {
+                let mut omega = vec![0.0; n.min(2)];
+                omega.extend(self.clamped_clamped(n.saturating_sub(2)));
+                omega
+            }
+            family => self.sinusoidal(family, n),
         }
     }
-    match family {
-        Family::SlidingSliding => omega.push(0.0),
-        Family::PinnedPinned if theory == SegmentTheory::Timoshenko => {
-            let upper = wave_frequencies(beam, 0.0).1;
+
+    /// The two natural angular frequencies `(ω₋, ω₊)` (rad/s, `ω₋ < ω₊`; bending and
+    /// thickness shear) of the mode shapes `W ∝ sin kx`, `φ ∝ cos kx` (or `cos`/`sin`) of
+    /// wave number `k` (rad/m), whatever the supports. Timoshenko: the roots of
+    /// `I₁I₃ω⁴ − (I₁(EI k² + kGA) + I₃ kGA k²) ω² + EI kGA k⁴ = 0` (`I₁` kg/m, `I₃` kg·m,
+    /// `EI` N·m², `kGA` N), `ω₊ = ∞` if `I₃ = 0` or `kGA = ∞`, `k = 0` gives
+    /// `(0, √(kGA/I₃))`; Euler–Bernoulli: `(k² √(EI/I₁), ∞)`.
+    ///
+    /// Refused: `k` not finite.
+    pub fn wave_frequencies(&self, k: f64) -> Result<(f64, f64)> {
+        Ok(self.waves(finite("wave number", k)?))
+    }
+
+    /// The first `n` nonzero roots `βL` of `cos βL cosh βL = 1` (4.730041, 7.853205,
+    /// 10.995608, …), the Euler–Bernoulli clamped–clamped and free–free frequency
+    /// parameters, to a few ulps.
+    ///
+    /// The `k`-th root lies in `(kπ, (k + 1)π)`, where `cos x − 1/cosh x` (the equation
+    /// divided by `cosh x`, which cannot overflow) changes sign exactly once (its only zero
+    /// in `[0, π]` is `x = 0`); it is found by Brent's method.
+    pub fn clamped_clamped_roots(n: usize) -> Vec<f64> {
+        let g = |x: f64| x.cos() - 1.0 / x.cosh();
+        (1..=n)
+            .map(|k| {
+                let a = k as f64 * PI;
+                let b = a + PI;
+                brent(g, a, b, g(a), g(b))
+            })
+            .collect()
+    }
+
+    fn clamped_clamped(&self, n: usize) -> Vec<f64> {
+        let scale = frequency_scale(&self.beam);
+        SupportedBeam::clamped_clamped_roots(n)
+            .into_iter()
+            .map(|x| x * x * scale)
+            .collect()
+    }
+
+    fn sinusoidal(&self, family: Family, n: usize) -> Vec<f64> {
+        let offset = if family == Family::PinnedSliding {
+            0.5
+        } else {
+            0.0
+        };
+        let mut omega = Vec::with_capacity(2 * n + 1);
+        // Both families increase with k, so n wave numbers of each suffice for the lowest n.
+        for j in 1..=n {
+            let k = (j as f64 - offset) * PI / self.beam.length;
+            let (lower, upper) = self.waves(k);
+            omega.push(lower);
             if upper.is_finite() {
                 omega.push(upper);
             }
         }
-        _ => {}
+        match family {
+            Family::SlidingSliding => omega.push(0.0),
+            Family::PinnedPinned => {
+                // Timoshenko's uniform thickness-shear mode (Euler–Bernoulli: none, ∞).
+                let upper = self.waves(0.0).1;
+                if upper.is_finite() {
+                    omega.push(upper);
+                }
+            }
+            _ => {}
+        }
+        omega.sort_by(f64::total_cmp);
+        omega.truncate(n);
+        omega
     }
-    omega.sort_by(f64::total_cmp);
-    omega.truncate(n);
-    omega
+
+    /// `(ω₋, ω₊)` of [`SupportedBeam::wave_frequencies`] for a finite `k`.
+    fn waves(&self, k: f64) -> (f64, f64) {
+        let beam = &self.beam;
+        match self.theory {
+            SegmentTheory::EulerBernoulli => (
+                k * k * (beam.bending_stiffness / beam.mass_per_length).sqrt(),
+                f64::INFINITY,
+            ),
+            SegmentTheory::Timoshenko => wave_pair(beam, k),
+        }
+    }
 }
 
-/// `(ω₋, ω₊)` of [`timoshenko_wave_frequencies`] (validated beam).
-fn wave_frequencies(beam: &UniformBeam, k: f64) -> (f64, f64) {
+/// `(ω₋, ω₊)` of the Timoshenko beam (this file's documentation: the quadratic divided by
+/// `kGA`, roots without cancellation, `kGA = ∞` included).
+fn wave_pair(beam: &UniformBeam, k: f64) -> (f64, f64) {
     let (i1, i3, ei) = (
         beam.mass_per_length,
         beam.rotary_inertia_per_length,

@@ -1,39 +1,13 @@
 //! The Wittrick–Williams count of the natural frequencies below a trial `λ`: the number of
 //! segments, the exact segment dynamic stiffness (from a transfer-matrix exponential), the
-//! inertia of the block `LDLᵀ` pivots, the public `*_modes_below` wrappers, and the small
-//! 2×2 and 4×4 matrix helpers the count needs.
+//! inertia of the block `LDLᵀ` pivots, and the small 2×2 and 4×4 matrix helpers the count
+//! needs.
 
 use std::f64::consts::PI;
 
+use super::error::{AnalyticalError, Result};
+use super::params::Params;
 use super::small_matrix::symmetric_eigen;
-use super::{frequency_scale, Params, Theory, TipBody, UniformBeam};
-
-/// Number of natural frequencies of the Timoshenko cantilever strictly below `omega`
-/// (rad/s), by the Wittrick–Williams algorithm (exact up to rounding when `omega` is within
-/// rounding distance of a natural frequency).
-///
-/// # Panics
-///
-/// As [`timoshenko_cantilever_frequencies`](super::timoshenko_cantilever_frequencies),
-/// and if `omega` is not finite.
-pub fn timoshenko_modes_below(beam: &UniformBeam, tip: Option<&TipBody>, omega: f64) -> usize {
-    assert!(omega.is_finite(), "omega must be finite");
-    let p = Params::new(beam, tip, Theory::Timoshenko);
-    modes_below(&p, (omega.abs() / frequency_scale(beam)).sqrt())
-}
-
-/// Number of natural frequencies of the Euler–Bernoulli cantilever strictly below `omega`
-/// (rad/s), by the Wittrick–Williams algorithm.
-///
-/// # Panics
-///
-/// As [`euler_bernoulli_cantilever_frequencies`](super::euler_bernoulli_cantilever_frequencies),
-/// and if `omega` is not finite.
-pub fn euler_bernoulli_modes_below(beam: &UniformBeam, tip: Option<&TipBody>, omega: f64) -> usize {
-    assert!(omega.is_finite(), "omega must be finite");
-    let p = Params::new(beam, tip, Theory::EulerBernoulli);
-    modes_below(&p, (omega.abs() / frequency_scale(beam)).sqrt())
-}
 
 type Mat4 = [[f64; 4]; 4];
 pub(super) type Mat2 = [[f64; 2]; 2];
@@ -57,7 +31,9 @@ pub(super) type Mat2 = [[f64; 2]; 2];
 /// `λ⁴ K ≤ ½` with `x = ℓ²` is the quadratic condition
 /// `(a₁c₁ − κb₁) x² − κ(a₁ + c₁) x + κ² ≥ 0`, `κ = 1/(2λ⁴)`, whose smallest positive root
 /// bounds `ℓ²`.
-pub(super) fn segment_count(lam4: f64, s2: f64, r2: f64) -> usize {
+///
+/// Refused (`TooManySegments`) when that takes 10⁷ segments or more.
+pub(super) fn segment_count(lam4: f64, s2: f64, r2: f64) -> Result<usize> {
     let kappa = 0.5 / lam4;
     let a1 = s2 / (PI * PI);
     let c1 = r2 / (PI * PI);
@@ -65,10 +41,9 @@ pub(super) fn segment_count(lam4: f64, s2: f64, r2: f64) -> usize {
     let disc = (a1 - c1).powi(2) + 4.0 * kappa * b1;
     let x = 2.0 * kappa / ((a1 + c1) + disc.sqrt());
     let n = (1.0 / x.sqrt()).ceil();
-    assert!(
-        n < 1e7,
-        "frequency too high for the Wittrick–Williams count ({n} segments)"
-    );
+    if n.is_nan() || n >= 1e7 {
+        return Err(AnalyticalError::TooManySegments { segments: n });
+    }
     // A prime number of segments: the elimination passes through tip-side cantilevers of
     // length m/N, and for Euler–Bernoulli without tip body (λ_j ≈ (j − ½)π) a rational
     // m/N = (2j − 1)/(2k − 1) would make one of them share the k-th frequency of the whole
@@ -79,7 +54,7 @@ pub(super) fn segment_count(lam4: f64, s2: f64, r2: f64) -> usize {
     while !is_prime(n) {
         n += 1;
     }
-    n
+    Ok(n)
 }
 
 fn is_prime(n: usize) -> bool {
@@ -195,9 +170,9 @@ fn negative_eigenvalues(a: &Mat2) -> usize {
 /// Kept out of line: with rustc 1.95 / opt-level 3, an earlier version of this function
 /// inlined into `modes_below_with` was miscompiled (wrong, asymmetric `K`; correct with
 /// `-C llvm-args=-vectorize-slp=false`, `-C codegen-units=1` or `opt-level=2`), hence also
-/// the symmetry check below.
+/// the symmetry check below (an `Asymmetric` error).
 #[inline(never)]
-pub(super) fn segment_stiffness(lam4: f64, s2: f64, r2: f64) -> (Mat2, Mat2, Mat2, Mat2) {
+pub(super) fn segment_stiffness(lam4: f64, s2: f64, r2: f64) -> Result<(Mat2, Mat2, Mat2, Mat2)> {
     // y = (w, ψ, V, M):  w′ = s²V − ψ,  ψ′ = M,  V′ = −λ⁴w,  M′ = V − λ⁴r²ψ.
     // Balance V by σ (ỹ = diag(1, 1, σ, 1) y) so that all entries are O(1).
     let sigma = if lam4 > 1e-200 {
@@ -231,7 +206,7 @@ pub(super) fn segment_stiffness(lam4: f64, s2: f64, r2: f64) -> (Mat2, Mat2, Mat
     let k21 = mat2_sub(&t21, &mat2_mul(&t22, &k11));
     let k22 = mat2_mul(&t22, &t12_inv);
     // K is symmetric (the segment Lagrangian is a quadratic form). A violation beyond
-    // rounding would mean a wrong transfer matrix and hence a wrong mode count: fail loudly.
+    // rounding would mean a wrong transfer matrix and hence a wrong mode count: refuse.
     let size = [k11, k12, k22]
         .iter()
         .flatten()
@@ -244,10 +219,9 @@ pub(super) fn segment_stiffness(lam4: f64, s2: f64, r2: f64) -> (Mat2, Mat2, Mat
             m.max((k12[i][0] - k21[0][i]).abs())
                 .max((k12[i][1] - k21[1][i]).abs())
         }));
-    assert!(
-        asymmetry <= 1e-6 * size,
-        "internal error: segment dynamic stiffness not symmetric ({asymmetry:e} of {size:e})"
-    );
+    if asymmetry.is_nan() || size.is_nan() || asymmetry > 1e-6 * size {
+        return Err(AnalyticalError::Asymmetric { asymmetry, size });
+    }
     let sym = |m: Mat2| -> Mat2 {
         let off = 0.5 * (m[0][1] + m[1][0]);
         [[m[0][0], off], [off, m[1][1]]]
@@ -257,7 +231,7 @@ pub(super) fn segment_stiffness(lam4: f64, s2: f64, r2: f64) -> (Mat2, Mat2, Mat
         [0.5 * (k12[1][0] + k21[0][1]), 0.5 * (k12[1][1] + k21[1][1])],
     ];
     let k21 = [[k12[0][0], k12[1][0]], [k12[0][1], k12[1][1]]];
-    (sym(k11), k12, k21, sym(k22))
+    Ok((sym(k11), k12, k21, sym(k22)))
 }
 
 /// Wittrick–Williams count of natural frequencies below `λ` (dimensionless).
@@ -268,18 +242,18 @@ pub(super) fn segment_stiffness(lam4: f64, s2: f64, r2: f64) -> (Mat2, Mat2, Mat
 /// `λ̄⁴ = λ⁴ℓ⁴`, `s̄² = s²/ℓ²`, `r̄² = r²/ℓ²`; the tip body contributes
 /// `−ℓλ⁴ [μ(ℓw̄ − ĉψ)² + ĵψ²]` at the last node. The inertia of the assembled block
 /// tridiagonal matrix is the sum of the inertias of its 2×2 Schur-complement pivots.
-pub(super) fn modes_below(p: &Params, lam: f64) -> usize {
+pub(super) fn modes_below(p: &Params, lam: f64) -> Result<usize> {
     if lam <= 0.0 {
-        return 0;
+        return Ok(0);
     }
-    modes_below_with(p, lam, segment_count(lam.powi(4), p.s2, p.r2))
+    modes_below_with(p, lam, segment_count(lam.powi(4), p.s2, p.r2)?)
 }
 
 /// `modes_below` with a given number of segments `n` (valid when `n ≥ segment_count`).
-fn modes_below_with(p: &Params, lam: f64, n: usize) -> usize {
+fn modes_below_with(p: &Params, lam: f64, n: usize) -> Result<usize> {
     let lam4 = lam.powi(4);
     let l = 1.0 / n as f64;
-    let (k11, k12, k21, k22) = segment_stiffness(lam4 * l.powi(4), p.s2 / (l * l), p.r2 / (l * l));
+    let (k11, k12, k21, k22) = segment_stiffness(lam4 * l.powi(4), p.s2 / (l * l), p.r2 / (l * l))?;
     let tip_factor = l * lam4;
     let tip: Mat2 = [
         [tip_factor * p.mu * l * l, -tip_factor * p.mu * p.c * l],
@@ -297,7 +271,14 @@ fn modes_below_with(p: &Params, lam: f64, n: usize) -> usize {
     // coincide with that of the whole cantilever. (Eliminating from the clamp instead passes
     // through the clamped–clamped beam, whose high frequencies agree with the cantilever's
     // to O(e^{−λ}) and would make the count noisy right next to each root.)
-    chain_negative_eigenvalues(&[run], &tip, [true, true], [false, false], 0, false)
+    Ok(chain_negative_eigenvalues(
+        &[run],
+        &tip,
+        [true, true],
+        [false, false],
+        0,
+        false,
+    ))
 }
 
 /// The 2×2 blocks of one sub-segment's dynamic stiffness `[[K₁₁, K₁₂], [K₂₁, K₂₂]]` (rows
@@ -635,11 +616,9 @@ pub(super) fn chain_determinant_sign(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analytical::beam::{SegmentTheory as Theory, TipBody, UniformBeam};
+    use crate::analytical::cantilever::{determinant, Cantilever};
     use crate::analytical::test_beams::{heavy, lambda, rect, BODY};
-    use crate::analytical::{
-        euler_bernoulli_cantilever_frequencies, timoshenko_cantilever_frequencies,
-        timoshenko_cutoff_frequency,
-    };
 
     /// Strictly ascending, and the Wittrick–Williams count and the sign of the closed-form
     /// determinant agree between and around every root.
@@ -654,13 +633,13 @@ mod tests {
                 );
             }
             assert_eq!(
-                modes_below(p, l * (1.0 - 1e-9)),
+                modes_below(p, l * (1.0 - 1e-9)).unwrap(),
                 k,
                 "{what}: below mode {}",
                 k + 1
             );
             assert_eq!(
-                modes_below(p, l * (1.0 + 1e-9)),
+                modes_below(p, l * (1.0 + 1e-9)).unwrap(),
                 k + 1,
                 "{what}: above {}",
                 k + 1
@@ -675,7 +654,7 @@ mod tests {
                 Some(&next) => 0.5 * (l + next),
                 None => l * (1.0 + 1e-6),
             };
-            let (fl, fr) = (p.determinant(left), p.determinant(right));
+            let (fl, fr) = (determinant(p, left), determinant(p, right));
             assert!(fl * fr < 0.0, "{what}: mode {}: no sign change", k + 1);
         }
     }
@@ -708,15 +687,9 @@ mod tests {
             ];
             for tip in tips {
                 for theory in [Theory::Timoshenko, Theory::EulerBernoulli] {
-                    let p = Params::new(&beam, tip.as_ref(), theory);
-                    let omega = match theory {
-                        Theory::Timoshenko => {
-                            timoshenko_cantilever_frequencies(&beam, tip.as_ref(), 20)
-                        }
-                        Theory::EulerBernoulli => {
-                            euler_bernoulli_cantilever_frequencies(&beam, tip.as_ref(), 20)
-                        }
-                    };
+                    let p = Params::new(&beam, tip.as_ref(), theory).unwrap();
+                    let cantilever = Cantilever::new(theory, &beam, tip.as_ref()).unwrap();
+                    let omega = cantilever.frequencies(20).unwrap();
                     assert_eq!(omega.len(), 20);
                     let lams: Vec<f64> = omega.iter().map(|&w| lambda(&beam, w)).collect();
                     check_spectrum(
@@ -732,26 +705,27 @@ mod tests {
     #[test]
     fn count_function_public_wrappers() {
         let beam = rect(3.0);
-        let omega = timoshenko_cantilever_frequencies(&beam, Some(&BODY), 10);
+        let timoshenko = Cantilever::new(Theory::Timoshenko, &beam, Some(&BODY)).unwrap();
+        let omega = timoshenko.frequencies(10).unwrap();
         for (k, w) in omega.iter().enumerate() {
-            assert_eq!(
-                timoshenko_modes_below(&beam, Some(&BODY), w * (1.0 - 1e-9)),
-                k
-            );
+            assert_eq!(timoshenko.modes_below(w * (1.0 - 1e-9)).unwrap(), k);
         }
-        assert_eq!(timoshenko_modes_below(&beam, Some(&BODY), 0.0), 0);
-        let omega = euler_bernoulli_cantilever_frequencies(&beam, None, 10);
+        assert_eq!(timoshenko.modes_below(0.0).unwrap(), 0);
+        let euler_bernoulli = Cantilever::new(Theory::EulerBernoulli, &beam, None).unwrap();
+        let omega = euler_bernoulli.frequencies(10).unwrap();
         for (k, w) in omega.iter().enumerate() {
             assert_eq!(
-                euler_bernoulli_modes_below(&beam, None, w * (1.0 + 1e-9)),
+                euler_bernoulli.modes_below(w * (1.0 + 1e-9)).unwrap(),
                 k + 1
             );
         }
-        assert!(timoshenko_cantilever_frequencies(&beam, None, 0).is_empty());
+        let bare = Cantilever::new(Theory::Timoshenko, &beam, None).unwrap();
+        assert!(bare.frequencies(0).unwrap().is_empty());
         let no_rotary = UniformBeam {
             rotary_inertia_per_length: 0.0,
             ..beam
         };
-        assert_eq!(timoshenko_cutoff_frequency(&no_rotary), f64::INFINITY);
+        let no_rotary = Cantilever::new(Theory::Timoshenko, &no_rotary, None).unwrap();
+        assert_eq!(no_rotary.cutoff_frequency(), f64::INFINITY);
     }
 }

@@ -1,24 +1,28 @@
-//! Root isolation and refinement: intervals bisected on the exact mode count until each
-//! holds one root, then Brent's method; a polishing fallback within the count's rounding
-//! noise.
+//! Root isolation and refinement: intervals bisected on an exact count until each holds one
+//! root, then Brent's method; a polishing fallback within the count's rounding noise.
 
 use std::f64::consts::PI;
 
-use super::root_counting::modes_below;
-use super::Params;
+use super::error::Result;
 
-/// The first `n` roots `λ` (ascending) of `p.determinant`, isolated with the exact count.
-pub(super) fn solve(p: &Params, n: usize) -> Vec<f64> {
+/// The first `n` roots `λ` (ascending) of `f`, isolated with the exact count `count(λ)` of
+/// the roots below `λ` (a cantilever's Wittrick–Williams count and its scaled frequency
+/// determinant).
+pub(super) fn solve(
+    n: usize,
+    count: impl Fn(f64) -> Result<usize>,
+    f: impl Fn(f64) -> f64,
+) -> Result<Vec<f64>> {
     if n == 0 {
-        return Vec::new();
+        return Ok(Vec::new());
     }
     // Tip inertia and shear/rotary inertia only lower the frequencies, so λₙ < nπ
     // (Euler–Bernoulli without tip body); the loop is only a safeguard.
     let mut hi = (n as f64 + 0.5) * PI;
-    let mut j_hi = modes_below(p, hi);
+    let mut j_hi = count(hi)?;
     while j_hi < n {
         hi *= 2.0;
-        j_hi = modes_below(p, hi);
+        j_hi = count(hi)?;
     }
     let mut roots = Vec::with_capacity(n);
     // Stack of intervals (a, J(a), b, J(b)), processed left to right.
@@ -32,7 +36,7 @@ pub(super) fn solve(p: &Params, n: usize) -> Vec<f64> {
         }
         let width_ok = b - a > 8.0 * f64::EPSILON * b;
         if jb - ja == 1 && a > 0.0 {
-            let (fa, fb) = (p.determinant(a), p.determinant(b));
+            let (fa, fb) = (f(a), f(b));
             if fa == 0.0 {
                 roots.push(a);
                 continue;
@@ -42,43 +46,43 @@ pub(super) fn solve(p: &Params, n: usize) -> Vec<f64> {
                 continue;
             }
             if (fa < 0.0) != (fb < 0.0) {
-                roots.push(brent(|x| p.determinant(x), a, b, fa, fb));
+                roots.push(brent(&f, a, b, fa, fb));
                 continue;
             }
         }
         if !width_ok {
-            // The count says a root is here but Δ does not change sign over a few ulps.
+            // The count says a root is here but f does not change sign over a few ulps.
             // Either the count was off by one at an end point lying within its rounding
             // noise (≲ 1e-10 relative) of a root, or roots coincide to rounding. Look for
-            // the nearest sign change of Δ around this point; otherwise every root counted
+            // the nearest sign change of f around this point; otherwise every root counted
             // here is this point.
             let mid = 0.5 * (a + b);
             let count = jb.min(n) - ja;
-            roots.push(if count == 1 { polish(p, mid) } else { mid });
+            roots.push(if count == 1 { polish(&f, mid) } else { mid });
             for _ in 1..count {
                 roots.push(mid);
             }
             continue;
         }
         let mid = 0.5 * (a + b);
-        let jm = modes_below(p, mid).clamp(ja, jb);
+        let jm = count(mid)?.clamp(ja, jb);
         // Right half first onto the stack so the left half is processed first.
         stack.push((mid, jm, b, jb));
         stack.push((a, ja, mid, jm));
     }
     roots.truncate(n);
-    roots
+    Ok(roots)
 }
 
 /// Refines an approximate root `x` (known to within the count's rounding noise) with the
-/// nearest sign change of the determinant within `x (1 ± 1e-7)`; `x` itself if none.
-fn polish(p: &Params, x: f64) -> f64 {
+/// nearest sign change of `f` within `x (1 ± 1e-7)`; `x` itself if none.
+fn polish(f: impl Fn(f64) -> f64, x: f64) -> f64 {
     let mut eta = 1e-13;
     while eta <= 1e-7 {
         let (a, b) = (x * (1.0 - eta), x * (1.0 + eta));
-        let (fa, fb) = (p.determinant(a), p.determinant(b));
+        let (fa, fb) = (f(a), f(b));
         if (fa < 0.0) != (fb < 0.0) || fa == 0.0 || fb == 0.0 {
-            return brent(|y| p.determinant(y), a, b, fa, fb);
+            return brent(&f, a, b, fa, fb);
         }
         eta *= 4.0;
     }
@@ -157,8 +161,11 @@ pub(super) fn brent(f: impl Fn(f64) -> f64, a: f64, b: f64, fa: f64, fb: f64) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analytical::beam::SegmentTheory as Theory;
+    use crate::analytical::cantilever::determinant;
+    use crate::analytical::params::Params;
+    use crate::analytical::root_counting::modes_below;
     use crate::analytical::test_beams::{rect, BODY};
-    use crate::analytical::Theory;
 
     #[test]
     fn polish_recovers_roots_from_count_noise() {
@@ -169,10 +176,11 @@ mod tests {
             (Theory::Timoshenko, Some(BODY)),
             (Theory::EulerBernoulli, None),
         ] {
-            let p = Params::new(&beam, tip.as_ref(), theory);
-            for l in solve(&p, 8) {
+            let p = Params::new(&beam, tip.as_ref(), theory).unwrap();
+            let f = |x| determinant(&p, x);
+            for l in solve(8, |x| modes_below(&p, x), f).unwrap() {
                 for d in [-3e-10, 5e-12, 2e-9] {
-                    let x = polish(&p, l * (1.0 + d));
+                    let x = polish(f, l * (1.0 + d));
                     assert!((x / l - 1.0).abs() < 1e-14, "{x} vs {l}");
                 }
             }

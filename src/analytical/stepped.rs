@@ -64,85 +64,17 @@
 
 use std::f64::consts::PI;
 
+use super::beam::{SegmentTheory, TipBody, UniformBeam};
+use super::error::{finite, AnalyticalError, Result};
+use super::params::{check_tip, Params};
 use super::root_counting::{
     chain_determinant_sign, chain_negative_eigenvalues, segment_count, segment_stiffness, Blocks,
     Mat2, Run,
 };
-use super::{Params, SegmentTheory, TipBody, UniformBeam};
 use crate::support::Support;
 
-/// The lowest `count` natural angular frequencies `ω` (rad/s), ascending, of a stepped beam:
-/// the uniform `segments` (from `x = 0` to `x = L`, each [`UniformBeam::length`] being the
-/// segment length `ℓ_s` in m) under one `theory`, supported by `left` at `x = 0` and `right`
-/// at `x = L`, with an optional rigid `tip` body at `x = L` (mass `M_t` in kg, offset `c` in
-/// m, rotary inertia `I_o` in kg·m²; see [`TipBody`]). Rigid-body modes come first as exact
-/// `0.0` (free–free: two; pinned–free, free–pinned, sliding–free, free–sliding and
-/// sliding–sliding: one).
-///
-/// At a step `W`, `φ`, the shear force `Q` and the moment `M` are continuous; each support
-/// holds `W` and/or `φ` (Euler–Bernoulli: `W′`) at zero ([`Support`]), and the tip body acts
-/// through the DOFs the right support leaves free, with the cantilever's conditions (module
-/// documentation). Euler–Bernoulli uses `I₁` (kg/m), `EI` (N·m²) and `ℓ_s` only; Timoshenko
-/// also `kGA` (N; `f64::INFINITY`: shear-rigid) and `I₃` (kg·m; may be zero).
-///
-/// # Method
-///
-/// Each segment is cut into sub-segments whose clamped–clamped fundamental frequencies lie
-/// above `√2 ω`, so that the Wittrick–Williams count of natural frequencies below `ω` is the
-/// number of negative eigenvalues of the exact dynamic stiffness `K(ω)` (4×4 per
-/// sub-segment on the end `(W, φ)`, from its transfer-matrix exponential; tip body
-/// `−ω² [[M_t, −M_t c], [−M_t c, M_t c² + I_o]]`; held DOFs deleted), from a block `LDLᵀ`
-/// with nearly singular pivots merged into 4×4 ones. Bisection on the count isolates every
-/// root (none missed or duplicated, close or repeated roots included); each is then bisected
-/// on the sign of `det K(ω)` from banded elimination with partial pivoting, to a few ulps.
-/// Measured: agreement with independent frequency equations to ≲ 1e-13 relative.
-///
-/// # Panics
-///
-/// If `segments` is empty; if a segment's `I₁`, `EI` or length is not positive and finite,
-/// or (Timoshenko) its `kGA` is not positive or its `I₃` negative or not finite; if the tip
-/// body has a negative or non-finite mass or rotary inertia or a non-finite offset; and if
-/// `count` is so large that a segment would need more than 10⁷ sub-segments.
-pub fn stepped_beam_frequencies(
-    theory: SegmentTheory,
-    segments: &[UniformBeam],
-    left: Support,
-    right: Support,
-    tip: Option<&TipBody>,
-    count: usize,
-) -> Vec<f64> {
-    SteppedBeam::new(theory, segments, left, right, tip).frequencies(count)
-}
-
-/// Number of natural frequencies `ω_k` strictly below `omega` (rad/s) of the stepped beam of
-/// [`stepped_beam_frequencies`] (same arguments), rigid-body modes (`ω_k = 0`) included for
-/// `omega > 0`: the Wittrick–Williams count, exact except within its rounding noise of a
-/// natural frequency (measured: exact at `ω_k (1 ± 10⁻¹²)` for 15 024 roots of uniform,
-/// equally split and stepped beams, all support pairs). `0` for `omega ≤ 0`.
-///
-/// # Panics
-///
-/// As [`stepped_beam_frequencies`], and if `omega` is not finite or so high that a segment
-/// would need more than 10⁷ sub-segments.
-pub fn stepped_beam_modes_below(
-    theory: SegmentTheory,
-    segments: &[UniformBeam],
-    left: Support,
-    right: Support,
-    tip: Option<&TipBody>,
-    omega: f64,
-) -> usize {
-    assert!(omega.is_finite(), "omega must be finite");
-    let beam = SteppedBeam::new(theory, segments, left, right, tip);
-    if omega > 0.0 {
-        beam.count(omega)
-    } else {
-        0
-    }
-}
-
 /// One segment, with the dimensionless parameters of [`Params`] normalised by its own length.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Segment {
     /// `I₁ ℓ⁴ / EI` (s²), so that `λ⁴ = ω²` times this.
     lam4_per_omega2: f64,
@@ -158,9 +90,34 @@ struct Segment {
     mass_per_length: f64,
 }
 
-/// A validated stepped beam.
-#[derive(Debug, Clone)]
-struct SteppedBeam {
+/// A stepped beam, checked: uniform segments end to end from `x = 0` to `x = L`, one beam
+/// theory, a support at each end and an optional rigid tip body at `x = L` (module
+/// documentation of this file: model and method).
+///
+/// ```
+/// use smartbeam::analytical::{SegmentTheory, SteppedBeam, UniformBeam};
+/// use smartbeam::support::Support;
+/// let thick = UniformBeam {
+///     mass_per_length: 2.0,              // I₁ (kg/m)
+///     rotary_inertia_per_length: 1e-6,   // I₃ (kg·m)
+///     bending_stiffness: 40.0,           // EI (N·m²)
+///     shear_stiffness: 4e6,              // kGA (N)
+///     length: 0.2,                       // ℓ_s (m)
+/// };
+/// let thin = UniformBeam { bending_stiffness: 10.0, length: 0.3, ..thick };
+/// let beam = SteppedBeam::new(
+///     SegmentTheory::Timoshenko,
+///     &[thick, thin],
+///     Support::Clamped,
+///     Support::Free,
+///     None,
+/// )?;
+/// let omega = beam.frequencies(4)?; // rad/s, ascending
+/// assert_eq!(beam.modes_below(0.5 * (omega[2] + omega[3]))?, 3);
+/// # Ok::<(), smartbeam::analytical::AnalyticalError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteppedBeam {
     segments: Vec<Segment>,
     tip: TipBody,
     supports: [Support; 2],
@@ -170,53 +127,82 @@ struct SteppedBeam {
 }
 
 impl SteppedBeam {
-    fn new(
+    /// The stepped beam of the uniform `segments` (from `x = 0` to `x = L`, each
+    /// [`UniformBeam::length`] being the segment length `ℓ_s` in m) under one `theory`,
+    /// supported by `left` at `x = 0` and `right` at `x = L`, with an optional rigid `tip`
+    /// body at `x = L` (mass `M_t` in kg, offset `c` in m, rotary inertia `I_o` in kg·m²; see
+    /// [`TipBody`]).
+    ///
+    /// At a step `W`, `φ`, the shear force `Q` and the moment `M` are continuous; each
+    /// support holds `W` and/or `φ` (Euler–Bernoulli: `W′`) at zero ([`Support`]), and the
+    /// tip body acts through the DOFs the right support leaves free, with the cantilever's
+    /// conditions (module documentation). Euler–Bernoulli uses `I₁` (kg/m), `EI` (N·m²) and
+    /// `ℓ_s` only; Timoshenko also `kGA` (N; `f64::INFINITY`: shear-rigid) and `I₃` (kg·m;
+    /// may be zero).
+    ///
+    /// Refused: no segment (`NoSegments`); a segment whose `I₁`, `EI` or length is not
+    /// positive and finite, or (Timoshenko) whose `kGA` is not positive or `I₃` negative or
+    /// not finite (`Segment`, with its index); a tip body with a negative or non-finite
+    /// mass or rotary inertia or a non-finite offset.
+    pub fn new(
         theory: SegmentTheory,
         segments: &[UniformBeam],
         left: Support,
         right: Support,
         tip: Option<&TipBody>,
-    ) -> Self {
-        assert!(
-            !segments.is_empty(),
-            "a stepped beam needs at least one segment"
-        );
-        let mut segs: Vec<Segment> = segments
-            .iter()
-            .map(|beam| {
-                // Validates the segment (panics with the cantilever's messages).
-                let p = Params::new(beam, None, theory);
-                Segment {
-                    lam4_per_omega2: beam.mass_per_length * beam.length.powi(4)
-                        / beam.bending_stiffness,
-                    s2: p.s2,
-                    r2: p.r2,
-                    length: beam.length,
-                    bending_stiffness: beam.bending_stiffness,
-                    mass_per_length: beam.mass_per_length,
-                }
-            })
-            .collect();
-        let tip = match (tip, segments.last()) {
-            (Some(t), Some(last)) => {
-                // Validates the tip body.
-                let _ = Params::new(last, Some(t), theory);
+    ) -> Result<Self> {
+        if segments.is_empty() {
+            return Err(AnalyticalError::NoSegments);
+        }
+        let mut segs = Vec::with_capacity(segments.len());
+        for (index, beam) in segments.iter().enumerate() {
+            let p = Params::new(beam, None, theory).map_err(|error| AnalyticalError::Segment {
+                segment: index,
+                error: Box::new(error),
+            })?;
+            segs.push(Segment {
+                lam4_per_omega2: beam.mass_per_length * beam.length.powi(4)
+                    / beam.bending_stiffness,
+                s2: p.s2,
+                r2: p.r2,
+                length: beam.length,
+                bending_stiffness: beam.bending_stiffness,
+                mass_per_length: beam.mass_per_length,
+            });
+        }
+        let tip = match tip {
+            Some(t) => {
+                check_tip(t)?;
                 *t
             }
-            _ => TipBody {
+            None => TipBody {
                 mass: 0.0,
                 offset: 0.0,
                 rotary_inertia: 0.0,
             },
         };
-        segs.shrink_to_fit();
-        SteppedBeam {
+        Ok(SteppedBeam {
             segments: segs,
             tip,
             supports: [left, right],
             left: [left.holds_deflection(), left.holds_rotation()],
             right: [right.holds_deflection(), right.holds_rotation()],
             rigid: rigid_body_modes(left, right),
+        })
+    }
+
+    /// Number of natural frequencies `ω_k` strictly below `omega` (rad/s), rigid-body modes
+    /// (`ω_k = 0`) included for `omega > 0`: the Wittrick–Williams count, exact except
+    /// within its rounding noise of a natural frequency (measured: exact at
+    /// `ω_k (1 ± 10⁻¹²)` for 15 024 roots of uniform, equally split and stepped beams, all
+    /// support pairs). `0` for `omega ≤ 0`.
+    ///
+    /// Refused: `omega` not finite, or so high that a segment would need 10⁷ sub-segments.
+    pub fn modes_below(&self, omega: f64) -> Result<usize> {
+        if finite("omega", omega)? > 0.0 {
+            self.count(omega)
+        } else {
+            Ok(0)
         }
     }
 
@@ -225,7 +211,7 @@ impl SteppedBeam {
     }
 
     /// Sub-segments per segment such that none resonates (clamped–clamped) below `√2 ω`.
-    fn subdivision(&self, omega: f64) -> Vec<usize> {
+    fn subdivision(&self, omega: f64) -> Result<Vec<usize>> {
         self.segments
             .iter()
             .map(|s| {
@@ -238,7 +224,7 @@ impl SteppedBeam {
 
     /// The chain's runs of identical sub-segments and the tip body's `ω² M` in node units
     /// (module documentation, DOF units), at `omega` with the sub-segment counts `n`.
-    fn chain(&self, omega: f64, n: &[usize]) -> (Vec<Run>, Mat2) {
+    fn chain(&self, omega: f64, n: &[usize]) -> Result<(Vec<Run>, Mat2)> {
         let w2 = omega * omega;
         let mut runs = Vec::with_capacity(2 * self.segments.len());
         for (i, (seg, &ns)) in self.segments.iter().zip(n).enumerate() {
@@ -247,7 +233,7 @@ impl SteppedBeam {
                 w2 * seg.lam4_per_omega2 * l.powi(4),
                 seg.s2 / (l * l),
                 seg.r2 / (l * l),
-            );
+            )?;
             let unit = Blocks { k11, k12, k21, k22 };
             match (self.segments.get(i + 1), n.get(i + 1)) {
                 (Some(next), Some(&nn)) => {
@@ -300,15 +286,16 @@ impl SteppedBeam {
             }
             None => [[0.0; 2]; 2],
         };
-        (runs, end)
+        Ok((runs, end))
     }
 
     /// Wittrick–Williams count `J(ω)` for `ω > 0`, floored at the rigid-body modes.
-    fn count(&self, omega: f64) -> usize {
-        let n = self.subdivision(omega);
-        let (runs, end) = self.chain(omega, &n);
+    fn count(&self, omega: f64) -> Result<usize> {
+        let n = self.subdivision(omega)?;
+        let (runs, end) = self.chain(omega, &n)?;
         let meet = self.meeting_node(&n);
-        chain_negative_eigenvalues(&runs, &end, self.left, self.right, meet, true).max(self.rigid)
+        let count = chain_negative_eigenvalues(&runs, &end, self.left, self.right, meet, true);
+        Ok(count.max(self.rigid))
     }
 
     /// The node the elimination ends at (`chain_negative_eigenvalues`): a clamped end if there
@@ -350,9 +337,9 @@ impl SteppedBeam {
     }
 
     /// Sign of `det K(ω)` with the subdivision `n` (valid for `ω` up to where `n` was chosen).
-    fn determinant_sign(&self, omega: f64, n: &[usize]) -> f64 {
-        let (runs, end) = self.chain(omega, n);
-        chain_determinant_sign(&runs, &end, self.left, self.right)
+    fn determinant_sign(&self, omega: f64, n: &[usize]) -> Result<f64> {
+        let (runs, end) = self.chain(omega, n)?;
+        Ok(chain_determinant_sign(&runs, &end, self.left, self.right))
     }
 
     /// A first upper bound guess: the `(count + 1)`-th pinned–pinned Euler–Bernoulli frequency
@@ -372,21 +359,37 @@ impl SteppedBeam {
         k * k * (ei / i1).sqrt()
     }
 
-    fn frequencies(&self, count: usize) -> Vec<f64> {
+    /// The lowest `count` natural angular frequencies `ω` (rad/s), ascending. Rigid-body
+    /// modes come first as exact `0.0` (free–free: two; pinned–free, free–pinned,
+    /// sliding–free, free–sliding and sliding–sliding: one).
+    ///
+    /// Each segment is cut into sub-segments whose clamped–clamped fundamental frequencies
+    /// lie above `√2 ω`, so that the Wittrick–Williams count of natural frequencies below
+    /// `ω` is the number of negative eigenvalues of the exact dynamic stiffness `K(ω)` (4×4
+    /// per sub-segment on the end `(W, φ)`, from its transfer-matrix exponential; tip body
+    /// `−ω² [[M_t, −M_t c], [−M_t c, M_t c² + I_o]]`; held DOFs deleted), from a block `LDLᵀ`
+    /// with nearly singular pivots merged into 4×4 ones. Bisection on the count isolates
+    /// every root (none missed or duplicated, close or repeated roots included); each is
+    /// then bisected on the sign of `det K(ω)` from banded elimination with partial
+    /// pivoting, to a few ulps. Measured: agreement with independent frequency equations to
+    /// ≲ 1e-13 relative.
+    ///
+    /// Refused if `count` is so large that a segment would need 10⁷ sub-segments or more
+    /// (`TooManySegments`).
+    pub fn frequencies(&self, count: usize) -> Result<Vec<f64>> {
         let zeros = self.rigid.min(count);
         let mut roots = vec![0.0; zeros];
         if count <= zeros {
-            return roots;
+            return Ok(roots);
         }
         let mut hi = self.guess(count);
-        let mut j_hi = self.count(hi);
+        let mut j_hi = self.count(hi)?;
         while j_hi < count {
             hi *= 2.0;
-            assert!(
-                hi.is_finite(),
-                "no upper bound found for {count} natural frequencies"
-            );
-            j_hi = self.count(hi);
+            if !hi.is_finite() {
+                return Err(AnalyticalError::NoUpperBound { count });
+            }
+            j_hi = self.count(hi)?;
         }
         // Intervals (a, J(a), b, J(b)), left half processed first; J(0⁺) = rigid modes.
         let mut stack = vec![(0.0_f64, self.rigid, hi, j_hi)];
@@ -398,7 +401,7 @@ impl SteppedBeam {
                 continue;
             }
             if jb - ja == 1 && a > 0.0 {
-                if let Some(root) = self.refine(a, b) {
+                if let Some(root) = self.refine(a, b)? {
                     roots.push(root);
                     continue;
                 }
@@ -407,49 +410,49 @@ impl SteppedBeam {
             if b - a <= 4.0 * f64::EPSILON * b || mid <= a || mid >= b {
                 // Roots coinciding to rounding, or the count off by one at an end point
                 // within its rounding noise of a root: the nearest sign change of det K.
-                let root = if jb - ja == 1 { self.polish(mid) } else { mid };
+                let root = if jb - ja == 1 { self.polish(mid)? } else { mid };
                 for _ in ja..jb.min(count) {
                     roots.push(root);
                 }
                 continue;
             }
-            let jm = self.count(mid).clamp(ja, jb);
+            let jm = self.count(mid)?.clamp(ja, jb);
             stack.push((mid, jm, b, jb));
             stack.push((a, ja, mid, jm));
         }
         roots.truncate(count);
-        roots
+        Ok(roots)
     }
 
     /// The single natural frequency in `[a, b]` (`0 < a < b`) by bisection on the sign of
     /// `det K`, or `None` if the sign does not change over `[a, b]` (the count was off at an
     /// end point within its noise of the root).
-    fn refine(&self, a: f64, b: f64) -> Option<f64> {
-        let n = self.subdivision(b);
+    fn refine(&self, a: f64, b: f64) -> Result<Option<f64>> {
+        let n = self.subdivision(b)?;
         self.bisect_sign(a, b, &n)
     }
 
-    fn bisect_sign(&self, a: f64, b: f64, n: &[usize]) -> Option<f64> {
+    fn bisect_sign(&self, a: f64, b: f64, n: &[usize]) -> Result<Option<f64>> {
         let (mut a, mut b) = (a, b);
-        let sa = self.determinant_sign(a, n);
-        let sb = self.determinant_sign(b, n);
+        let sa = self.determinant_sign(a, n)?;
+        let sb = self.determinant_sign(b, n)?;
         if sa == 0.0 {
-            return Some(a);
+            return Ok(Some(a));
         }
         if sb == 0.0 {
-            return Some(b);
+            return Ok(Some(b));
         }
         if sa == sb {
-            return None;
+            return Ok(None);
         }
         loop {
             let mid = 0.5 * (a + b);
             if mid <= a || mid >= b || b - a <= 2.0 * f64::EPSILON * b {
-                return Some(mid);
+                return Ok(Some(mid));
             }
-            let sm = self.determinant_sign(mid, n);
+            let sm = self.determinant_sign(mid, n)?;
             if sm == 0.0 {
-                return Some(mid);
+                return Ok(Some(mid));
             }
             if sm == sa {
                 a = mid;
@@ -460,16 +463,16 @@ impl SteppedBeam {
     }
 
     /// The nearest sign change of `det K` within `x (1 ± 1e-7)`; `x` itself if none.
-    fn polish(&self, x: f64) -> f64 {
-        let n = self.subdivision(x * (1.0 + 1e-7));
+    fn polish(&self, x: f64) -> Result<f64> {
+        let n = self.subdivision(x * (1.0 + 1e-7))?;
         let mut eta = 1e-13;
         while eta <= 1e-7 {
-            if let Some(root) = self.bisect_sign(x * (1.0 - eta), x * (1.0 + eta), &n) {
-                return root;
+            if let Some(root) = self.bisect_sign(x * (1.0 - eta), x * (1.0 + eta), &n)? {
+                return Ok(root);
             }
             eta *= 4.0;
         }
-        x
+        Ok(x)
     }
 }
 

@@ -1,7 +1,9 @@
 //! The unit tests' beams, tip bodies and comparison helper, shared by the submodules' tests,
 //! and where their reference values come from.
 
-use super::{frequency_scale, TipBody, UniformBeam};
+use super::beam::{SegmentTheory, TipBody, UniformBeam};
+use super::cantilever::Cantilever;
+use super::params::frequency_scale;
 
 // -----------------------------------------------------------------------------------
 // Test beams. Rectangular steel section: L = 0.5 m, width 0.03 m, h = L/(L/h),
@@ -76,4 +78,25 @@ pub(super) fn assert_close(got: &[f64], expected: &[f64], tol: f64, what: &str) 
             k + 1
         );
     }
+}
+
+/// The first `n` natural frequencies (rad/s) of the cantilever under `theory`.
+fn cantilever(
+    theory: SegmentTheory,
+    beam: &UniformBeam,
+    tip: Option<&TipBody>,
+    n: usize,
+) -> Vec<f64> {
+    let cantilever = Cantilever::new(theory, beam, tip).unwrap();
+    cantilever.frequencies(n).unwrap()
+}
+
+/// The first `n` natural frequencies (rad/s) of the Timoshenko cantilever.
+pub(super) fn timoshenko(beam: &UniformBeam, tip: Option<&TipBody>, n: usize) -> Vec<f64> {
+    cantilever(SegmentTheory::Timoshenko, beam, tip, n)
+}
+
+/// The first `n` natural frequencies (rad/s) of the Euler–Bernoulli cantilever.
+pub(super) fn euler_bernoulli(beam: &UniformBeam, tip: Option<&TipBody>, n: usize) -> Vec<f64> {
+    cantilever(SegmentTheory::EulerBernoulli, beam, tip, n)
 }

@@ -1,44 +1,9 @@
-//! The Timoshenko cantilever: natural frequencies below and above the cut-off, the cut-off
-//! frequency, the wave numbers of the characteristic equation and the scaled 4×4 frequency
-//! determinant.
+//! The Timoshenko cantilever: the wave numbers of the characteristic equation and the
+//! scaled 4×4 frequency determinant, valid below and above the cut-off frequency (its
+//! frequencies: [`Cantilever`](super::Cantilever)).
 
 use super::basis::{det4, hyperbolic_pair, trigonometric_pair};
-use super::roots::solve;
-use super::{frequency_scale, Params, Theory, TipBody, UniformBeam};
-
-/// First n natural angular frequencies (rad/s), ascending, of the Timoshenko cantilever (Huang 1961
-/// frequency equation generalised to the tip body), valid below AND above the cut-off frequency ω_c
-/// = sqrt(kGA/I3) where the second wave number becomes real. No root may be missed or duplicated.
-///
-/// See the module documentation for the frequency determinant, its scaling and the
-/// Wittrick–Williams count that guarantees the completeness of the list. `kGA = ∞` and/or
-/// `I₃ = 0` are allowed (Rayleigh, shear or Euler–Bernoulli beam as limits).
-///
-/// # Panics
-///
-/// If `I₁`, `EI` or `L` is not positive and finite, `kGA` is not positive, `I₃` is negative
-/// or not finite, or the tip body has a negative or non-finite mass or rotary inertia, or a
-/// non-finite offset; also if `n` is so large that the mode count would need more than 10⁷
-/// segments (far beyond any practical `n`).
-pub fn timoshenko_cantilever_frequencies(
-    beam: &UniformBeam,
-    tip: Option<&TipBody>,
-    n: usize,
-) -> Vec<f64> {
-    let p = Params::new(beam, tip, Theory::Timoshenko);
-    let scale = frequency_scale(beam);
-    solve(&p, n).into_iter().map(|l| l * l * scale).collect()
-}
-
-/// Cut-off angular frequency `ω_c = √(kGA/I₃)` (rad/s) of the Timoshenko beam, above which
-/// both wave numbers are real; `∞` if `I₃ = 0` or `kGA = ∞`.
-pub fn timoshenko_cutoff_frequency(beam: &UniformBeam) -> f64 {
-    if beam.rotary_inertia_per_length > 0.0 {
-        (beam.shear_stiffness / beam.rotary_inertia_per_length).sqrt()
-    } else {
-        f64::INFINITY
-    }
-}
+use super::params::Params;
 
 /// Roots of the Timoshenko characteristic equation for `Λ = λ⁴`:
 /// `(Q_α, Q_β, R_α, R_β)` with `R = −1/(Λs² + Q)`, all free of cancellation.
@@ -59,6 +24,8 @@ fn timoshenko_waves(lam4: f64, p: &Params) -> (f64, f64, f64, f64) {
     (q_alpha, q_beta, -2.0 / plus, 2.0 / minus)
 }
 
+/// Scaled frequency determinant `Δ(λ)` of the Timoshenko cantilever (module documentation
+/// of [`super`], Numerics): continuous, pole-free, zero exactly at the natural frequencies.
 pub(super) fn timoshenko_determinant(p: &Params, lam: f64) -> f64 {
     let lam4 = lam.powi(4);
     let (q_alpha, q_beta, r_alpha, r_beta) = timoshenko_waves(lam4, p);
@@ -87,8 +54,11 @@ pub(super) fn timoshenko_determinant(p: &Params, lam: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analytical::euler_bernoulli_cantilever_frequencies;
-    use crate::analytical::test_beams::{assert_close, heavy, lambda, rect, BODY};
+    use crate::analytical::beam::{SegmentTheory as Theory, TipBody, UniformBeam};
+    use crate::analytical::cantilever::Cantilever;
+    use crate::analytical::test_beams::{
+        assert_close, euler_bernoulli, heavy, lambda, rect, timoshenko, BODY,
+    };
 
     #[test]
     fn timoshenko_rectangular_matches_shooting() {
@@ -154,7 +124,7 @@ mod tests {
         ];
         for (slenderness, expected) in cases {
             let beam = rect(slenderness);
-            let got = timoshenko_cantilever_frequencies(&beam, None, expected.len());
+            let got = timoshenko(&beam, None, expected.len());
             assert_close(&got, expected, 1e-13, &format!("L/h = {slenderness}"));
         }
     }
@@ -167,9 +137,9 @@ mod tests {
         // continued above the cut-off (b²r²s² > 1) with bα → i bα′.
         for slenderness in [2.0, 3.5, 5.0, 10.0, 30.0] {
             let beam = rect(slenderness);
-            let p = Params::new(&beam, None, Theory::Timoshenko);
+            let p = Params::new(&beam, None, Theory::Timoshenko).unwrap();
             let (r2, s2) = (p.r2, p.s2);
-            for omega in timoshenko_cantilever_frequencies(&beam, None, 15) {
+            for omega in timoshenko(&beam, None, 15) {
                 let b = lambda(&beam, omega).powi(2);
                 let root = ((r2 - s2).powi(2) + 4.0 / (b * b)).sqrt();
                 let beta = (0.5 * ((r2 + s2) + root)).sqrt();
@@ -250,7 +220,7 @@ mod tests {
         for (slenderness, tip, expected) in cases {
             let beam = rect(slenderness);
             let tip = tip.unwrap_or_else(|| heavy(&beam));
-            let got = timoshenko_cantilever_frequencies(&beam, Some(&tip), expected.len());
+            let got = timoshenko(&beam, Some(&tip), expected.len());
             assert_close(&got, expected, 1e-13, &format!("L/h = {slenderness}"));
         }
     }
@@ -266,8 +236,8 @@ mod tests {
         };
         for tip in [None, Some(BODY), Some(heavy(&beam))] {
             assert_close(
-                &timoshenko_cantilever_frequencies(&eb_beam, tip.as_ref(), 12),
-                &euler_bernoulli_cantilever_frequencies(&beam, tip.as_ref(), 12),
+                &timoshenko(&eb_beam, tip.as_ref(), 12),
+                &euler_bernoulli(&beam, tip.as_ref(), 12),
                 1e-13,
                 "exact limit",
             );
@@ -285,11 +255,11 @@ mod tests {
                 offset: 0.1 * beam.length,
                 rotary_inertia: 0.01 * m1l * beam.length.powi(2),
             };
-            let p = Params::new(&beam, None, Theory::Timoshenko);
+            let p = Params::new(&beam, None, Theory::Timoshenko).unwrap();
             let mut normalised = Vec::new();
             for tip in [None, Some(tip)] {
-                let t = timoshenko_cantilever_frequencies(&beam, tip.as_ref(), 4);
-                let e = euler_bernoulli_cantilever_frequencies(&beam, tip.as_ref(), 4);
+                let t = timoshenko(&beam, tip.as_ref(), 4);
+                let e = euler_bernoulli(&beam, tip.as_ref(), 4);
                 for (t, e) in t.iter().zip(&e) {
                     let rel = (e - t) / e;
                     let l = lambda(&beam, *e);
@@ -323,10 +293,10 @@ mod tests {
                 ..beam
             };
             for tip in [None, Some(BODY)] {
-                let t = timoshenko_cantilever_frequencies(&beam, tip.as_ref(), 10);
-                let r = timoshenko_cantilever_frequencies(&rayleigh, tip.as_ref(), 10);
-                let s = timoshenko_cantilever_frequencies(&shear, tip.as_ref(), 10);
-                let e = euler_bernoulli_cantilever_frequencies(&beam, tip.as_ref(), 10);
+                let t = timoshenko(&beam, tip.as_ref(), 10);
+                let r = timoshenko(&rayleigh, tip.as_ref(), 10);
+                let s = timoshenko(&shear, tip.as_ref(), 10);
+                let e = euler_bernoulli(&beam, tip.as_ref(), 10);
                 for k in 0..10 {
                     assert!(t[k] < r[k] && r[k] < e[k], "mode {k}");
                     assert!(t[k] < s[k] && s[k] < e[k], "mode {k}");
@@ -342,7 +312,7 @@ mod tests {
         let mut previous: Option<Vec<f64>> = None;
         for slenderness in [100.0, 50.0, 20.0, 10.0, 5.0, 3.0, 2.0] {
             let beam = rect(slenderness);
-            let lams: Vec<f64> = timoshenko_cantilever_frequencies(&beam, None, 15)
+            let lams: Vec<f64> = timoshenko(&beam, None, 15)
                 .iter()
                 .map(|&w| lambda(&beam, w))
                 .collect();
@@ -352,19 +322,19 @@ mod tests {
                 }
             }
             previous = Some(lams);
-            let bare = timoshenko_cantilever_frequencies(&beam, None, 15);
+            let bare = timoshenko(&beam, None, 15);
             let point = TipBody {
                 mass: 5.0,
                 offset: 0.0,
                 rotary_inertia: 0.0,
             };
-            let with_point = timoshenko_cantilever_frequencies(&beam, Some(&point), 15);
+            let with_point = timoshenko(&beam, Some(&point), 15);
             let no_rotary = TipBody {
                 rotary_inertia: 0.0,
                 ..BODY
             };
-            let offset_only = timoshenko_cantilever_frequencies(&beam, Some(&no_rotary), 15);
-            let with_body = timoshenko_cantilever_frequencies(&beam, Some(&BODY), 15);
+            let offset_only = timoshenko(&beam, Some(&no_rotary), 15);
+            let with_body = timoshenko(&beam, Some(&BODY), 15);
             for k in 0..15 {
                 assert!(with_point[k] < bare[k]);
                 // same body plus its own rotary inertia: strictly more kinetic energy
@@ -381,14 +351,15 @@ mod tests {
         for slenderness in [2.0, 5.0, 10.0] {
             let beam = rect(slenderness);
             for tip in [None, Some(BODY)] {
-                let p = Params::new(&beam, tip.as_ref(), Theory::Timoshenko);
+                let p = Params::new(&beam, tip.as_ref(), Theory::Timoshenko).unwrap();
                 let lam_c = (1.0 / (p.r2 * p.s2)).powf(0.25);
                 let (a, b) = (
-                    p.determinant(lam_c * (1.0 - 1e-12)),
-                    p.determinant(lam_c * (1.0 + 1e-12)),
+                    timoshenko_determinant(&p, lam_c * (1.0 - 1e-12)),
+                    timoshenko_determinant(&p, lam_c * (1.0 + 1e-12)),
                 );
                 assert!((a - b).abs() <= 1e-8 * a.abs().max(b.abs()), "{a} {b}");
-                let omega_c = timoshenko_cutoff_frequency(&beam);
+                let cantilever = Cantilever::new(Theory::Timoshenko, &beam, None).unwrap();
+                let omega_c = cantilever.cutoff_frequency();
                 assert!((lambda(&beam, omega_c) / lam_c - 1.0).abs() < 1e-14);
                 // Q_α = 1 switch: find λ with Q_α(λ) = 1 by bisection.
                 let (mut lo, mut hi) = (1e-3, lam_c);
@@ -400,7 +371,10 @@ mod tests {
                         hi = mid;
                     }
                 }
-                let (a, b) = (p.determinant(lo), p.determinant(hi));
+                let (a, b) = (
+                    timoshenko_determinant(&p, lo),
+                    timoshenko_determinant(&p, hi),
+                );
                 assert!((a - b).abs() <= 1e-8 * a.abs().max(b.abs()), "{a} {b}");
             }
         }

@@ -9,9 +9,7 @@ use serde::Serialize;
 use crate::analysis::closed_loop::Verdict;
 use crate::analysis::modal::modal;
 use crate::analysis::response::{simulate, Simulation};
-use crate::analytical::{
-    euler_bernoulli_cantilever_frequencies, timoshenko_cantilever_frequencies, TipBody, UniformBeam,
-};
+use crate::analytical::{Cantilever, TipBody, UniformBeam};
 use crate::case::Case;
 use crate::control::{ControlLaw, Controller, Gain};
 use crate::element::Theory;
@@ -598,14 +596,7 @@ fn frequency_check(base: &Case, options: &PaperOptions) -> Result<Vec<FrequencyR
                     rotary_inertia: t.rotary_inertia,
                 });
                 let n = options.frequency_modes;
-                let exact = match theory {
-                    Theory::Timoshenko => {
-                        timoshenko_cantilever_frequencies(&beam, body.as_ref(), n)
-                    }
-                    Theory::EulerBernoulli => {
-                        euler_bernoulli_cantilever_frequencies(&beam, body.as_ref(), n)
-                    }
-                };
+                let exact = Cantilever::new(theory.into(), &beam, body.as_ref())?.frequencies(n)?;
                 let fe = modal(&case.model()?, 0)?.angular_frequencies;
                 for (k, w) in exact.iter().enumerate().take(fe.len()) {
                     let two_pi = 2.0 * std::f64::consts::PI;

@@ -15,18 +15,17 @@ use smartbeam::analysis::options::Route;
 use smartbeam::analysis::closed_loop::ClosedLoop;
 use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{simulate, ResponseOptions};
-use smartbeam::case;
 use smartbeam::control::Controller;
 use smartbeam::study::sweep::{run_sweep, Axis, Compare, SweepSpec};
+use smartbeam::Case;
 
-fn paper_case(overrides: &[&str]) -> case::Case {
+fn paper_case(overrides: &[&str]) -> Case {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    case::parse(
-        include_str!("../cases/paper.toml"),
-        std::path::Path::new("cases/paper.toml"),
-        &overrides,
-    )
-    .unwrap()
+    let case = Case::from_toml(include_str!("../cases/paper.toml"), "cases/paper.toml").unwrap();
+    if overrides.is_empty() {
+        return case;
+    }
+    case.with_set("--set", &overrides).unwrap()
 }
 
 /// Median wall-clock time of `runs` calls.

@@ -4,20 +4,18 @@
 
 use divan::Bencher;
 use smartbeam::analysis::response::{calibrate_gain, simulate};
-use smartbeam::case;
+use smartbeam::Case;
 
 fn main() {
     divan::main();
 }
 
-fn paper_case(theory: &str) -> case::Case {
+fn paper_case(theory: &str) -> Case {
     let text = include_str!("../cases/paper.toml");
-    case::parse(
-        text,
-        std::path::Path::new("cases/paper.toml"),
-        &[format!("beam.theory={theory}")],
-    )
-    .unwrap()
+    Case::from_toml(text, "cases/paper.toml")
+        .unwrap()
+        .with_set("--set", &[format!("beam.theory={theory}")])
+        .unwrap()
 }
 
 /// Calibration + response summary (peak, settling time, eigenvalues); no time histories.
@@ -46,10 +44,14 @@ fn calibration(bencher: Bencher, theory: &str) {
     bencher.bench(|| calibrate_gain(&model, case.controller.law, 500.0, &case.response).unwrap());
 }
 
-fn two_channel_case(sets: &[&str]) -> case::Case {
+fn two_channel_case(sets: &[&str]) -> Case {
     let text = include_str!("../cases/two-channel.toml");
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    case::parse(text, std::path::Path::new("cases/two-channel.toml"), &sets).unwrap()
+    let case = Case::from_toml(text, "cases/two-channel.toml").unwrap();
+    if sets.is_empty() {
+        return case;
+    }
+    case.with_set("--set", &sets).unwrap()
 }
 
 /// A beam of two channels (`cases/two-channel.toml`, 20 elements, dense route): the common

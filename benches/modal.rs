@@ -4,21 +4,19 @@
 use divan::Bencher;
 use smartbeam::analysis::modal::modal;
 use smartbeam::analysis::modal_projections::modal_projections;
-use smartbeam::case;
 use smartbeam::model::Model;
+use smartbeam::Case;
 
 fn main() {
     divan::main();
 }
 
-fn paper_case(elements: usize) -> case::Case {
+fn paper_case(elements: usize) -> Case {
     let text = include_str!("../cases/paper.toml");
-    case::parse(
-        text,
-        std::path::Path::new("cases/paper.toml"),
-        &[format!("beam.elements={elements}")],
-    )
-    .unwrap()
+    Case::from_toml(text, "cases/paper.toml")
+        .unwrap()
+        .with_set("--set", &[format!("beam.elements={elements}")])
+        .unwrap()
 }
 
 #[divan::bench(args = [10, 100, 1000], sample_count = 10)]

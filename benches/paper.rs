@@ -4,22 +4,17 @@
 //! alone, on rayon's default pool (all cores). Results in `benches/README.md`.
 
 use divan::Bencher;
-use smartbeam::case;
 use smartbeam::study::paper::{run_paper, PaperOptions};
 use smartbeam::study::sweep::{run_sweep, Axis, Compare, SweepSpec};
+use smartbeam::Case;
 
 fn main() {
     faer::set_global_parallelism(faer::Par::Seq);
     divan::main();
 }
 
-fn paper_case() -> case::Case {
-    case::parse(
-        include_str!("../cases/paper.toml"),
-        std::path::Path::new("cases/paper.toml"),
-        &[],
-    )
-    .unwrap()
+fn paper_case() -> Case {
+    Case::from_toml(include_str!("../cases/paper.toml"), "cases/paper.toml").unwrap()
 }
 
 #[divan::bench(sample_count = 3)]

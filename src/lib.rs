@@ -17,7 +17,7 @@
 //! # Ok::<(), smartbeam::Error>(())
 //! ```
 //!
-//! Every one-call analysis of a [`Case`] ([`runs`]) returns a [`Described`] result that
+//! Every one-call analysis of a [`Case`] ([`case`]) returns a [`Described`] result that
 //! carries the case's summary and a status: [`Case::section_properties`], [`Case::modal`],
 //! [`Case::frequencies`], [`Case::statics`], [`Case::simulate`], [`Case::stability`],
 //! [`Case::state_space`] (A, B, C, D for control toolboxes). Studies: [`study::sweep`],
@@ -37,7 +37,7 @@
 //!    certified eigenvalues ([`analysis::closed_loop`]), its exact response
 //!    ([`analysis::response`]), the state-space model ([`analysis::state_space`]).
 //! 6. [`control`]: the laws (eqs. 21a, 21b) and the gain.
-//! 7. [`case`]: TOML case files → validated input; [`analytical`]: closed-form references.
+//! 7. [`case`]: TOML case files → a validated [`Case`] and its one-call analyses; [`analytical`]: closed-form references.
 //! 8. [`study`]: sweeps and the paper's study; `report` (feature `cli`): tables, CSV,
 //!    figures; `cli` (feature `cli`): the command line.
 //!
@@ -69,13 +69,11 @@ pub mod model;
 pub mod numeric;
 #[cfg(feature = "cli")]
 pub mod report;
-pub mod runs;
 pub mod study;
 pub mod support;
 pub(crate) mod text;
 
 pub use analysis::state_space::{Coordinates, LoopKind, StateSpace};
 pub use analysis::statics::StaticLoad;
-pub use case::Case;
+pub use case::{paper_case, Case, CaseSummary, Described};
 pub use error::{Error, Result};
-pub use runs::{paper_case, CaseSummary, Described};

@@ -5,7 +5,7 @@
 //! input rules.
 
 use smartbeam::analysis::statics::StaticLoad;
-use smartbeam::runs::PAPER_CASE_TEXT;
+use smartbeam::case::PAPER_CASE_TEXT;
 use smartbeam::Case;
 
 const THEORIES: [&str; 2] = ["timoshenko", "euler-bernoulli"];

@@ -4,10 +4,19 @@
 
 use std::path::Path;
 
-use smartbeam::case::parse;
 use smartbeam::error::{CaseError, Error};
+use smartbeam::Case;
 
 const PAPER: &str = include_str!("../cases/paper.toml");
+
+/// `text` (named `file`) with `overrides` as `--set` ones: the case, then [`Case::with_set`].
+fn parse(text: &str, file: &Path, overrides: &[String]) -> smartbeam::Result<Case> {
+    let case = Case::from_toml(text, &file.to_string_lossy())?;
+    if overrides.is_empty() {
+        return Ok(case);
+    }
+    case.with_set("--set", overrides)
+}
 
 fn error_of(text: &str, overrides: &[&str]) -> CaseError {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();

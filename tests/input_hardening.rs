@@ -7,11 +7,20 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use smartbeam::case::parse;
 use smartbeam::cli::run_cli;
 use smartbeam::error::{CaseError, Error};
+use smartbeam::Case;
 
 const PAPER: &str = include_str!("../cases/paper.toml");
+
+/// `text` (named `file`) with `overrides` as `--set` ones: the case, then [`Case::with_set`].
+fn parse(text: &str, file: &Path, overrides: &[String]) -> smartbeam::Result<Case> {
+    let case = Case::from_toml(text, &file.to_string_lossy())?;
+    if overrides.is_empty() {
+        return Ok(case);
+    }
+    case.with_set("--set", overrides)
+}
 
 /// Runs the command line in-process from the repository root: (exit code, stdout, stderr).
 fn cli(args: &[&str]) -> (u8, String, String) {
@@ -615,6 +624,16 @@ fn an_override_error_shows_the_override_not_a_rewritten_line() {
         + 1;
     assert_eq!(e.location.map(|l| l.0), Some(line));
     assert_eq!(e.source, text);
+    // The command line reads the file and its --set overrides in one pass: the same.
+    let file = scratch("located-after-override").join("case.toml");
+    std::fs::write(&file, &text).unwrap();
+    let file = file.display().to_string();
+    let (code, _, err) = cli(&["modal", &file, "--set", "tip_mass=none"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains(&format!("{file}:{line}:")) && err.contains("beam.elements"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -1,13 +1,13 @@
 //! Fuzz target: the case parser on arbitrary text, with optional overrides.
 //!
 //! The input is a case file; if it contains a line `%%`, the lines after it are `--set`
-//! overrides. Property: `case::parse` returns (a case or an error) and never panics; an
-//! accepted case gives a resource estimate without panicking, and an error renders.
+//! overrides, applied to an accepted case with `Case::with_set`. Property: `Case::from_toml`
+//! and `with_set` return (a case or an error) and never panic; an accepted case gives a
+//! resource estimate without panicking, and an error renders.
 
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
@@ -17,7 +17,12 @@ fuzz_target!(|data: &[u8]| {
         Some((case, sets)) => (case, sets.lines().map(str::to_string).collect()),
         None => (text, Vec::new()),
     };
-    match smartbeam::case::parse(case_text, Path::new("fuzz.toml"), &overrides) {
+    let case = smartbeam::Case::from_toml(case_text, "fuzz.toml");
+    let case = match case {
+        Ok(case) if !overrides.is_empty() => case.with_set("--set", &overrides),
+        other => other,
+    };
+    match case {
         Ok(case) => {
             let _ = case.check(case.closed_loop_work());
             let _ = case.fingerprint();

@@ -9,7 +9,6 @@
 //! the GIL.
 
 use std::collections::BTreeMap;
-use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
@@ -17,7 +16,6 @@ use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
 use smartbeam::analysis::response::TimeHistory;
-use smartbeam::case::{self, OverrideLayer};
 use smartbeam::study::sweep::{run_sweep, Axis, Compare, SweepSpec};
 use smartbeam::study::sweep_columns::{columns, Cell};
 use smartbeam::{Coordinates, Error, LoopKind, StaticLoad};
@@ -86,24 +84,12 @@ struct NativeCase {
     inner: smartbeam::Case,
 }
 
-fn layered(text: &str, name: &str, overrides: Vec<String>) -> PyResult<NativeCase> {
-    let layers = if overrides.is_empty() {
-        Vec::new()
-    } else {
-        vec![OverrideLayer {
-            origin: ORIGIN.into(),
-            sets: overrides,
-        }]
-    };
-    case::parse_layers(text, Path::new(name), &layers)
-        .map(|inner| NativeCase { inner })
-        .map_err(to_py)
-}
-
-/// Reads a case file with `key=value` overrides.
-#[pyfunction]
-fn load(path: &str, overrides: Vec<String>) -> PyResult<NativeCase> {
-    let base = smartbeam::Case::load(path).map_err(to_py)?;
+/// `base` with `key=value` overrides (none: `base` itself).
+fn overridden(
+    base: smartbeam::Result<smartbeam::Case>,
+    overrides: Vec<String>,
+) -> PyResult<NativeCase> {
+    let base = base.map_err(to_py)?;
     if overrides.is_empty() {
         return Ok(NativeCase { inner: base });
     }
@@ -112,12 +98,23 @@ fn load(path: &str, overrides: Vec<String>) -> PyResult<NativeCase> {
         .map_err(to_py)
 }
 
+/// A case from TOML text with `key=value` overrides.
+fn layered(text: &str, name: &str, overrides: Vec<String>) -> PyResult<NativeCase> {
+    overridden(smartbeam::Case::from_toml(text, name), overrides)
+}
+
+/// Reads a case file with `key=value` overrides.
+#[pyfunction]
+fn load(path: &str, overrides: Vec<String>) -> PyResult<NativeCase> {
+    overridden(smartbeam::Case::load(path), overrides)
+}
+
 /// The paper's case with overrides.
 #[pyfunction]
 fn paper_case(overrides: Vec<String>) -> PyResult<NativeCase> {
     layered(
-        smartbeam::runs::PAPER_CASE_TEXT,
-        smartbeam::runs::PAPER_CASE_NAME,
+        smartbeam::case::PAPER_CASE_TEXT,
+        smartbeam::case::PAPER_CASE_NAME,
         overrides,
     )
 }

@@ -7,8 +7,7 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-use super::overrides::{override_for, parse_path};
-use super::OverrideLayer;
+use super::overrides::{override_for, parse_path, OverrideLayer};
 use crate::error::{CaseError, Error};
 
 pub(super) fn locate_error(

@@ -1,115 +1,185 @@
-//! Case files (TOML) → validated, typed input.
+//! The front door: a case file (TOML) → a validated [`Case`], and every analysis of it.
+//!
+//! ```no_run
+//! # fn main() -> smartbeam::Result<()> {
+//! let case = smartbeam::Case::load("cases/paper.toml")?;
+//! let run = case.simulate()?;
+//! println!("G = {}, settles in {:?} s", run.gain, run.settling_time);
+//! # Ok(()) }
+//! ```
 //!
 //! A case describes one beam: `[laminate]` (width and layers, bottom to top), `[beam]`
 //! (theory, length, mesh), optional `[tip_mass]` and `[materials.NAME]`. Every error names
 //! the file, the key (with line and column where the text has them) and the rule broken;
 //! unknown keys are errors.
 //!
-//! Overrides `--set key.path=value` are applied to the text before it is read. The value is
-//! read as a TOML value (`5`, `2.5e-3`, `"PZT"`, `true`); anything that is not valid TOML is
-//! taken as a string (`--set beam.theory=euler-bernoulli`). The value `none` removes the
-//! key (`--set tip_mass=none` drops the tip mass), except for `control.law`, where `none` is
+//! Overrides `key.path=value` ([`Case::with_set`]; the command line's `--set`) are applied
+//! to the text before it is read. The value is read as a TOML value (`5`, `2.5e-3`,
+//! `"PZT"`, `true`); anything that is not valid TOML is taken as a string
+//! (`--set beam.theory=euler-bernoulli`). The value `none` removes the key
+//! (`--set tip_mass=none` drops the tip mass), except for `control.law`, where `none` is
 //! a law. Setting one of a pair of alternatives
 //! removes the other (`beam.length` ↔ `beam.aspect_ratio`, `laminate.width` ↔
 //! `laminate.width_ratio`, `tip_mass.radius` ↔ `tip_mass.radius_ratio`; `tip_mass.mass`
 //! ↔ `tip_mass.material`), so an override never clashes with the file.
 //!
-//! The file's schema is in `schema.rs`, its resolution into a validated [`Case`] in
-//! `resolve.rs`, the overrides in `overrides.rs` and the locating of errors (key, line,
-//! column, span) in `locate.rs`.
+//! Every analysis returns a [`Described`] result: the numbers ([`Described::result`],
+//! reachable directly through `Deref`), the inputs that produced them
+//! ([`Described::case`], a [`CaseSummary`]) and a one-word [`Described::status`]. The
+//! command line's `--json` and the Python module are `serde_json` of these structs.
+//!
+//! This file holds the one `impl Case`: loading and overrides, the model, the analyses.
+//! The children do not import it: the `Case` struct is plain data in `validated.rs`; the
+//! text is read (UTF-8, syntax, override layers, schema) in `read.rs` with the schema in
+//! `schema.rs` and the overrides in `overrides.rs`; it is resolved into the structure in
+//! `resolve_beam.rs` and into the controller and response options in `resolve_loop.rs`;
+//! errors are located (key, line, column, span) in `locate.rs`; the result types are in
+//! `results.rs`.
 
 mod locate;
 mod overrides;
-mod resolve;
+mod read;
+mod resolve_beam;
+mod resolve_loop;
+mod results;
 mod schema;
+mod validated;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use toml::de::DeTable;
-
+use crate::analysis::closed_loop::ClosedLoop;
+use crate::analysis::modal::modal;
 use crate::analysis::options::Route;
-use crate::analysis::response::ResponseOptions;
+use crate::analysis::plant_modes::PlantModes;
+use crate::analysis::response::{
+    calibrate_each_channel_with_modes, calibrate_gain_with_modes, plant_modes, simulate,
+    simulate_into, with_calibration_hint, HistorySink, Simulation,
+};
+use crate::analysis::state_space::{self, Coordinates, LoopKind, StateSpace};
+use crate::analysis::statics::{solve_static, StaticLoad, StaticResult};
 use crate::budget::{Limits, Work};
-use crate::control::Controller;
-use crate::error::{CaseError, Error, Result};
-use crate::laminate::{Laminate, Section};
-use crate::model::{Attachments, Beam, Layout, Model, TipMass};
+use crate::control::Gain;
+use crate::error::{Error, Result};
+use crate::model::{Layout, Model};
 
-use locate::{case_error, line_column, locate_error, locate_key, override_error};
-use overrides::apply_layers;
-use resolve::resolve;
-use schema::{expected_in_words, CaseInput};
+use locate::locate_error;
+use read::{read_input, read_text};
+use resolve_beam::resolve_structure;
+use resolve_loop::{resolve_controller, resolve_response, warnings};
 
-/// Number of elements when the case does not say (the paper's 10).
-pub const DEFAULT_ELEMENTS: usize = 10;
+pub use overrides::OverrideLayer;
+pub use resolve_beam::DEFAULT_ELEMENTS;
+pub use resolve_loop::{
+    DEFAULT_VOLTAGE_LIMIT, MAX_CALIBRATED_ASPECT_RATIO, MAX_LINEAR_TIP_DEFLECTION_RATIO,
+    MIN_BEAM_ASPECT_RATIO,
+};
+pub use results::{
+    settling_status, verdict_status, CaseSummary, Described, GainChoice, LayerSummary, ModeShape,
+    Modes, NamedSection, SectionProperties, StabilityRun,
+};
+pub use validated::Case;
 
-/// Voltage limit when the case gives neither a gain nor a limit (the paper's 500 V).
-pub const DEFAULT_VOLTAGE_LIMIT: f64 = 500.0;
+/// The paper's case file (`cases/paper.toml`), built into the library.
+pub const PAPER_CASE_TEXT: &str = include_str!("../../cases/paper.toml");
 
-/// Below this `L/h` a case is warned about: not a beam.
-pub const MIN_BEAM_ASPECT_RATIO: f64 = 2.0;
+/// The name the built-in paper case carries in messages.
+pub const PAPER_CASE_NAME: &str = "cases/paper.toml (built in)";
 
-/// Above this `L/h` a case is warned about: the calibration to a voltage limit may fail
-/// (it does from about 1000 on for the paper's stack).
-pub const MAX_CALIBRATED_ASPECT_RATIO: f64 = 500.0;
+/// Where the overrides of the paper's study and of its regularisations come from, in
+/// messages.
+pub(crate) const STUDY_ORIGIN: &str = "a study override";
 
-/// Above this `W(L,0)/L` a case is warned about: far outside small-deflection theory.
-pub const MAX_LINEAR_TIP_DEFLECTION_RATIO: f64 = 0.2;
-
-/// A validated case.
-#[derive(Debug, Clone)]
-pub struct Case {
-    /// The file it came from.
-    pub file: PathBuf,
-    /// The file's text, before overrides (kept so that studies can re-resolve variants).
-    pub text: String,
-    /// The `--set` overrides applied, as given (`key.path=value`).
-    pub overrides: Vec<String>,
-    /// Every layer of overrides applied (the `--set` ones first, then those of studies).
-    pub layers: Vec<OverrideLayer>,
-    /// The laminate.
-    pub laminate: Laminate,
-    /// Its section properties.
-    pub section: Section,
-    /// Theory, length and mesh.
-    pub beam: Beam,
-    /// Aspect ratio `L/h`.
-    pub aspect_ratio: f64,
-    /// The tip mass, if any.
-    pub tip_mass: Option<TipMass>,
-    /// Point masses and grounded springs along the beam (`[[masses]]`, `[[springs]]`).
-    pub attachments: Attachments,
-    /// The segments, their laminates and mesh, and the end supports (one segment of
-    /// `[laminate]`, clamped–free, without `[[beam.segments]]`).
-    pub layout: Layout,
-    /// `G_j / G` of each channel from a `control.gain` list (empty: every channel at `G`).
-    pub channel_gain_ratios: Vec<f64>,
-    /// `initial.position`: the response's reference point as a fraction of `L` (`None`:
-    /// the tip), [`Model::with_reference`].
-    pub initial_position: Option<f64>,
-    /// The controller (`[control]`; default: the law of the beam's theory, calibrated to
-    /// 500 V).
-    pub controller: Controller,
-    /// Initial condition and time settings (`[initial]`, `[simulation]`).
-    pub response: ResponseOptions,
-    /// The resource limits runs of this case are checked against (see [`crate::budget`]).
-    pub limits: Limits,
-    /// Values that are valid but questionable (far outside beam theory, …), in words; the
-    /// command line prints them on stderr.
-    pub warnings: Vec<String>,
-}
-
-/// One layer of overrides: applied together, so that their order does not matter (see
-/// `apply_layers`); `origin` names where they came from in messages (`--set`, `--over`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct OverrideLayer {
-    /// The flag the overrides came from, e.g. `--set` or `--over`.
-    pub origin: String,
-    /// The overrides, `key.path=value`.
-    pub sets: Vec<String>,
+/// The paper's beam: five layers PVF2/PZT/Al/PZT/PVF2, `L/h = 10`, Timoshenko elements,
+/// the aluminium tip sphere, the Timoshenko law calibrated to 500 V.
+///
+/// ```
+/// let case = smartbeam::paper_case();
+/// assert_eq!(case.beam.elements, 10);
+/// ```
+pub fn paper_case() -> Case {
+    Case::from_toml(PAPER_CASE_TEXT, PAPER_CASE_NAME)
+        .expect("the built-in paper case is valid (tested)")
 }
 
 impl Case {
+    /// Reads and validates a case file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Case> {
+        let path = path.as_ref();
+        Case::parse(&read_text(path)?, path, &[])
+    }
+
+    /// Validates a case given as TOML text; `name` stands for the file in messages.
+    pub fn from_toml(text: &str, name: &str) -> Result<Case> {
+        Case::parse(text, Path::new(name), &[])
+    }
+
+    /// The same case with `key=value` overrides applied (`beam.aspect_ratio=12`), named
+    /// `origin` in messages (the command line's is `--set`, a sweep's `--over`): the
+    /// case's text re-read with one more layer of overrides on top of the case's own (a
+    /// later layer overrides an earlier one key by key), under the case's limits.
+    pub fn with_set(&self, origin: &str, overrides: &[String]) -> Result<Case> {
+        let mut layers = self.layers.clone();
+        layers.push(OverrideLayer {
+            origin: origin.to_string(),
+            sets: overrides.to_vec(),
+        });
+        let mut case = Case::parse(&self.text, &self.file, &layers)?;
+        case.set_limits(self.limits);
+        Ok(case)
+    }
+
+    /// The command line's case: the file at `path` and its `--set` overrides read in one
+    /// pass, so that an override may complete a file that is not a case without it.
+    pub(crate) fn load_with_set(path: &Path, set: &[String]) -> Result<Case> {
+        let layers = if set.is_empty() {
+            Vec::new()
+        } else {
+            vec![OverrideLayer {
+                origin: "--set".into(),
+                sets: set.to_vec(),
+            }]
+        };
+        Case::parse(&read_text(path)?, path, &layers)
+    }
+
+    /// The one constructor: `text` (named `file` in messages) with `layers` of overrides,
+    /// read into the schema and resolved part by part (the structure, the controller, the
+    /// response options), every error located.
+    fn parse(text: &str, file: &Path, layers: &[OverrideLayer]) -> Result<Case> {
+        let input = read_input(text, file, layers)?;
+        let located = |e| locate_error(e, file, text, layers);
+        let structure = resolve_structure(&input, layers).map_err(located)?;
+        let (controller, channel_gain_ratios) =
+            resolve_controller(&input, &structure.layout).map_err(located)?;
+        let (response, initial_position) =
+            resolve_response(&input, &controller).map_err(located)?;
+        let warnings = warnings(&input, &structure, &response);
+        let overrides = layers
+            .iter()
+            .find(|l| l.origin == "--set")
+            .map(|l| l.sets.clone())
+            .unwrap_or_default();
+        Ok(Case {
+            file: file.to_path_buf(),
+            text: text.to_string(),
+            overrides,
+            layers: layers.to_vec(),
+            limits: Limits::default(),
+            warnings,
+            laminate: structure.laminate,
+            section: structure.section,
+            beam: structure.beam,
+            layout: structure.layout,
+            channel_gain_ratios,
+            initial_position,
+            aspect_ratio: structure.aspect_ratio,
+            tip_mass: structure.tip_mass,
+            attachments: structure.attachments,
+            controller,
+            response,
+        })
+    }
+
     /// Assembles the finite-element model of the case, after checking the memory and time
     /// of the assembly against [`Case::limits`].
     pub fn model(&self) -> Result<Model> {
@@ -149,23 +219,6 @@ impl Case {
     }
 
     /// The same case with more overrides applied (for studies), applied on top of the
-    /// case's own as one more layer.
-    pub fn with_overrides(&self, overrides: &[String]) -> Result<Case> {
-        self.with_overrides_from("a study override", overrides)
-    }
-
-    /// [`Case::with_overrides`], naming the flag the overrides came from (`--over`).
-    pub fn with_overrides_from(&self, origin: &str, overrides: &[String]) -> Result<Case> {
-        let mut layers = self.layers.clone();
-        layers.push(OverrideLayer {
-            origin: origin.to_string(),
-            sets: overrides.to_vec(),
-        });
-        let mut case = parse_layers(&self.text, &self.file, &layers)?;
-        case.set_limits(self.limits);
-        Ok(case)
-    }
-
     /// Turns a library error about a case key into a located case error.
     pub fn locate(&self, error: Error) -> Error {
         locate_error(error, &self.file, &self.text, &self.layers)
@@ -202,7 +255,7 @@ impl Case {
         }
         // The layout, unless it is the paper's (one segment of [laminate], clamped–free),
         // whose fingerprint stays what it was before segments existed.
-        let cantilever = crate::model::Layout::cantilever(&self.section, &self.beam);
+        let cantilever = Layout::cantilever(&self.section, &self.beam);
         if self.layout != cantilever {
             let sections: Vec<_> = self.layout.segments.iter().map(|s| &s.section).collect();
             resolved["layout"] = serde_json::json!({"layout": self.layout, "sections": sections});
@@ -215,95 +268,337 @@ impl Case {
         }
         format!("{}-{hash:016x}", env!("CARGO_PKG_VERSION"))
     }
-}
 
-/// Reads and validates a case file, applying `overrides` (`key.path=value`).
-pub fn load(path: &Path, overrides: &[String]) -> Result<Case> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        Error::Case(Box::new(CaseError {
-            file: path.to_path_buf(),
-            key: None,
-            location: None,
-            span: None,
-            source: String::new(),
-            rule: format!("cannot read the case file: {e}"),
-            from_override: None,
-        }))
-    })?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        // Point at the first byte that is not UTF-8 (the text before it is).
-        let valid = e.utf8_error().valid_up_to();
-        let bytes = e.as_bytes();
-        let before = String::from_utf8_lossy(&bytes[..valid]).into_owned();
-        let (line, column) = line_column(&before, before.len());
-        Error::Case(Box::new(CaseError {
-            file: path.to_path_buf(),
-            key: None,
-            location: Some((line, column)),
-            span: None,
-            source: String::new(),
-            rule: format!(
-                "the case file is not UTF-8 text: byte 0x{:02x} at line {line}, column {column}",
-                bytes[valid]
-            ),
-            from_override: None,
-        }))
-    })?;
-    parse(&text, path, overrides)
-}
-
-/// Validates a case given as text; `file` is used in messages. `overrides` are the
-/// `--set` ones.
-pub fn parse(text: &str, file: &Path, overrides: &[String]) -> Result<Case> {
-    let layers = if overrides.is_empty() {
-        Vec::new()
-    } else {
-        vec![OverrideLayer {
-            origin: "--set".into(),
-            sets: overrides.to_vec(),
-        }]
-    };
-    parse_layers(text, file, &layers)
-}
-
-/// Validates a case given as text with layers of overrides.
-pub fn parse_layers(text: &str, file: &Path, layers: &[OverrideLayer]) -> Result<Case> {
-    // Syntax errors are reported against the file as written.
-    if let Err(e) = DeTable::parse(text) {
-        return Err(case_error(
-            file,
-            text,
-            None,
-            e.span(),
-            e.message().to_string(),
-        ));
+    /// What a result of this case carries of it.
+    pub fn summary(&self) -> CaseSummary {
+        CaseSummary {
+            file: self.file.display().to_string(),
+            overrides: self
+                .layers
+                .iter()
+                .flat_map(|l| l.sets.iter().map(move |s| format!("{} {s}", l.origin)))
+                .collect(),
+            theory: self.beam.theory,
+            law: self.controller.law,
+            gain: self.controller.gain,
+            saturation: self.controller.saturation,
+            channel_gain_ratios: self.channel_gain_ratios.clone(),
+            stack: self
+                .laminate
+                .layers
+                .iter()
+                .map(|l| LayerSummary {
+                    material: l.material.name.clone(),
+                    thickness: l.thickness,
+                    role: l.role,
+                })
+                .collect(),
+            width: self.section.width,
+            thickness: self.section.thickness,
+            length: self.beam.length,
+            aspect_ratio: self.aspect_ratio,
+            elements: self.beam.elements,
+            left: self.layout.left,
+            right: self.layout.right,
+            segments: self.layout.segments.clone(),
+            tip_mass: self.tip_mass,
+            attachments: self.attachments.clone(),
+            initial_tip_deflection_ratio: self.response.tip_deflection_ratio,
+            initial_position: self.initial_position,
+            dynamics: self.response.dynamics,
+            fingerprint: self.fingerprint(),
+        }
     }
-    let edited = apply_layers(text, layers).map_err(|e| {
-        let key = e
-            .set
-            .split_once('=')
-            .map(|(k, _)| k.trim())
-            .filter(|k| !k.is_empty())
-            .map(str::to_string);
-        override_error(file, key, e.rule, &e.origin, &e.set, false)
-    })?;
-    let deserializer = toml::Deserializer::parse(&edited).map_err(|e| {
-        // Overrides write valid TOML; an error here is the file's.
-        case_error(file, text, None, None, e.message().to_string())
-    })?;
-    let input: CaseInput = serde_path_to_error::deserialize(deserializer).map_err(|e| {
-        let key = e.path().to_string();
-        let inner = e.into_inner();
-        let key = (key != "." && !key.is_empty()).then_some(key);
-        let rule = expected_in_words(inner.message());
-        // A span in the edited text is the file's only when no override rewrote it.
-        let span = inner.span().filter(|_| layers.is_empty());
-        locate_key(file, text, layers, key, span, rule)
-    })?;
-    let overrides = layers
-        .iter()
-        .find(|l| l.origin == "--set")
-        .map(|l| l.sets.clone())
-        .unwrap_or_default();
-    resolve(input, file, text, &overrides, layers).map_err(|e| locate_error(e, file, text, layers))
+
+    fn described<T>(&self, status: &'static str, result: T) -> Described<T> {
+        Described {
+            case: self.summary(),
+            status,
+            result,
+        }
+    }
+
+    /// Section properties (eqs. 8–9, 14, 20) and the sensors' capacitances.
+    pub fn section_properties(&self) -> Described<SectionProperties> {
+        let length = self.beam.length;
+        let mut laminates: Vec<NamedSection> = Vec::new();
+        if self.layout.segments.len() > 1 {
+            for segment in &self.layout.segments {
+                if !laminates.iter().any(|l| l.name == segment.laminate) {
+                    laminates.push(NamedSection {
+                        name: segment.laminate.clone(),
+                        section: segment.section.clone(),
+                    });
+                }
+            }
+        }
+        let result = SectionProperties {
+            section: self.section.clone(),
+            laminates,
+            length,
+            sensor_capacitances: self
+                .section
+                .sensors
+                .iter()
+                .map(|k| k.capacitance_per_length * length)
+                .collect(),
+        };
+        self.described("ok", result)
+    }
+
+    /// The lowest `modes` natural frequencies with their mass-normalised shapes (the dense
+    /// route, O(n³): frequencies and shapes from one dense eigen-decomposition);
+    /// [`Case::frequencies`] without shapes is the banded route, O(n² b). The two agree to
+    /// rounding, not bit for bit.
+    pub fn modal(&self, modes: usize) -> Result<Described<Modes>> {
+        self.modes_with(modes, true)
+    }
+
+    /// The lowest `modes` natural frequencies, without shapes.
+    pub fn frequencies(&self, modes: usize) -> Result<Described<Modes>> {
+        self.modes_with(modes, false)
+    }
+
+    fn modes_with(&self, modes: usize, shapes: bool) -> Result<Described<Modes>> {
+        if modes == 0 {
+            return Err(Error::invalid(
+                "modes",
+                "must be at least 1 (the number of modes to report)",
+            ));
+        }
+        if shapes {
+            self.check(Work::ModeShapes)?;
+        }
+        let model = self.model()?;
+        let modes = modes.min(model.dofs());
+        let found = modal(&model, if shapes { modes } else { 0 })?;
+        let x = model.node_positions();
+        let mode_shapes = found
+            .mode_shapes
+            .iter()
+            .enumerate()
+            .map(|(k, shape)| {
+                let (deflection, rotation) = model.nodal_values(shape).into_iter().unzip();
+                ModeShape {
+                    frequency_hz: found.frequencies_hz[k],
+                    x: x.clone(),
+                    deflection,
+                    rotation,
+                }
+            })
+            .collect();
+        let result = Modes {
+            frequencies_hz: found.frequencies_hz[..modes].to_vec(),
+            angular_frequencies: found.angular_frequencies[..modes].to_vec(),
+            mode_shapes,
+            max_residual: found.max_residual,
+        };
+        Ok(self.described("ok", result))
+    }
+
+    /// Every channel's voltage from `(channel, volts)` pairs, the channel by its number
+    /// (from 1 at `x = 0`) or its name (the patch, or `segments[i]`); channels not named get
+    /// 0 V. Errors (an unknown or repeated channel) name `key` (the CLI's `--voltage`).
+    pub fn channel_voltages(&self, pairs: &[(String, f64)], key: &str) -> Result<Vec<f64>> {
+        let model = self.model()?;
+        let mut voltages = vec![0.0; model.channels.len()];
+        let mut given = std::collections::BTreeSet::new();
+        for (channel, value) in pairs {
+            let channel = channel.trim();
+            let index = match channel.parse::<usize>() {
+                Ok(j) if (1..=voltages.len()).contains(&j) => j - 1,
+                _ => model
+                    .channels
+                    .iter()
+                    .position(|c| c.name == channel)
+                    .ok_or_else(|| {
+                        Error::invalid(
+                            key,
+                            format!(
+                                "no channel `{channel}`; the beam's channels are {}",
+                                model.channel_names()
+                            ),
+                        )
+                    })?,
+            };
+            if !given.insert(index) {
+                return Err(Error::invalid(
+                    key,
+                    format!(
+                        "channel {} ({}) is given twice",
+                        index + 1,
+                        model.channels[index].name
+                    ),
+                ));
+            }
+            voltages[index] = *value;
+        }
+        Ok(voltages)
+    }
+
+    /// The static response to a tip load or an actuator voltage.
+    pub fn statics(&self, load: StaticLoad) -> Result<Described<StaticResult>> {
+        let model = self.model()?;
+        let voltage = matches!(
+            load,
+            StaticLoad::Voltage(_) | StaticLoad::ChannelVoltages(_)
+        );
+        if voltage
+            && model
+                .channels
+                .iter()
+                .all(|c| c.actuation_coefficient == 0.0)
+        {
+            return Err(Error::invalid(
+                "voltage",
+                "the laminate has no actuator layers (J1 = 0): a voltage does nothing; give a \
+                 symmetric pair of layers with role = \"actuator\" and a piezoelectric \
+                 material, or apply a tip load",
+            ));
+        }
+        // Errors about the load itself name the load (the CLI's flags), not the case file.
+        let result = solve_static(&model, load).map_err(|e| match &e {
+            Error::Invalid { key, .. }
+                if key.starts_with("voltage") || key.starts_with("load.") || key == "tip_load" =>
+            {
+                e
+            }
+            _ => self.locate(e),
+        })?;
+        Ok(self.described("ok", result))
+    }
+
+    /// The closed-loop response from the paper's initial condition, its histories kept
+    /// (see [`Case::simulate_into`] to stream them or to skip them).
+    pub fn simulate(&self) -> Result<Described<Simulation>> {
+        self.check(self.closed_loop_work())?;
+        let model = self.model()?;
+        let mut options = self.response;
+        options.record_history = true;
+        let sim = simulate(&model, &self.controller, &options).map_err(|e| self.locate(e))?;
+        Ok(self.described(settling_status(sim.settling), sim))
+    }
+
+    /// [`Case::simulate`], handing the history samples to `sink` as they are computed
+    /// (`None`: no history at all, the fastest).
+    pub fn simulate_into(
+        &self,
+        sink: Option<&mut dyn HistorySink>,
+    ) -> Result<Described<Simulation>> {
+        self.check(self.closed_loop_work())?;
+        let model = self.model()?;
+        let mut options = self.response;
+        options.record_history = false;
+        let sim =
+            simulate_into(&model, &self.controller, &options, sink).map_err(|e| self.locate(e))?;
+        Ok(self.described(settling_status(sim.settling), sim))
+    }
+
+    /// The gain of the case's controller on `plant` (of `model`): the given one, or the
+    /// calibration to the voltage limit (common, or per channel: then the channel ratios
+    /// found are [`GainChoice::on`]'s to apply).
+    pub fn gain_on(&self, model: &Model, plant: &PlantModes) -> Result<GainChoice> {
+        let calibrate = match self.controller.gain {
+            Gain::Fixed(gain) => {
+                return Ok(GainChoice {
+                    gain,
+                    calibration: None,
+                })
+            }
+            Gain::Calibrated { .. } => calibrate_gain_with_modes,
+            Gain::CalibratedPerChannel { .. } => calibrate_each_channel_with_modes,
+        };
+        let voltage_limit = self.controller.gain.voltage_limit().unwrap_or(f64::NAN);
+        let calibration = calibrate(
+            model,
+            plant,
+            self.controller.law,
+            voltage_limit,
+            &self.response,
+        )
+        .map_err(|e| self.locate(with_calibration_hint(e, model, voltage_limit)))?;
+        Ok(GainChoice {
+            gain: calibration.gain,
+            calibration: Some(calibration),
+        })
+    }
+
+    /// The closed-loop eigenvalues at the case's gain (calibrated as the case says) and the
+    /// certified verdict.
+    pub fn stability(&self) -> Result<Described<StabilityRun>> {
+        self.check(self.closed_loop_work())?;
+        let model = self.model()?;
+        let plant = plant_modes(&model, &self.response).map_err(|e| self.locate(e))?;
+        let gain = self.gain_on(&model, &plant)?;
+        let plant = gain.on(plant).map_err(|e| self.locate(e))?;
+        let stability = ClosedLoop::with_route(
+            &model,
+            &plant,
+            self.controller.law,
+            gain.gain,
+            self.response.route,
+        )
+        .map_err(|e| self.locate(e))?
+        .stability();
+        Ok(self.described(
+            verdict_status(stability.verdict),
+            StabilityRun { gain, stability },
+        ))
+    }
+
+    /// The linear state-space model `x′ = A x + B u`, `y = C x + D u` of the open or closed
+    /// loop ([`crate::analysis::state_space`]), at the case's gain for the closed loop.
+    pub fn state_space(
+        &self,
+        kind: LoopKind,
+        coordinates: Coordinates,
+    ) -> Result<Described<StateSpace>> {
+        if kind == LoopKind::Closed && self.controller.saturation.is_some() {
+            return Err(self.locate(Error::invalid(
+                "control.saturate",
+                "a clipped voltage makes the closed loop nonlinear: it has no state-space \
+                 model; export the open loop, or remove saturate for the linear loop",
+            )));
+        }
+        let calibrate = kind == LoopKind::Closed && self.controller.gain.is_calibrated();
+        let physical = coordinates == Coordinates::Physical;
+        self.check(Work::ClosedLoop {
+            calibrate,
+            dense: physical || self.response.route == Route::Dense,
+        })?;
+        if physical {
+            // the dense modes and the products T A T⁻¹
+            self.check(Work::ModeShapes)?;
+        }
+        let model = self.model()?;
+        // The gain on the case's own route (as simulate and stability find it); the
+        // physical coordinates need the dense modes besides.
+        let plant = plant_modes(&model, &self.response).map_err(|e| self.locate(e))?;
+        let gain = match kind {
+            LoopKind::Open => None,
+            LoopKind::Closed => Some(self.gain_on(&model, &plant)?),
+        };
+        let plant = if physical && plant.shapes.is_none() {
+            let mut options = self.response;
+            options.route = Route::Dense;
+            plant_modes(&model, &options).map_err(|e| self.locate(e))?
+        } else {
+            plant
+        };
+        // A per-channel calibration's ratios go with its gain.
+        let plant = match &gain {
+            Some(choice) => choice.on(plant).map_err(|e| self.locate(e))?,
+            None => plant,
+        };
+        let gain = gain.map(|choice| choice.gain);
+        let system = state_space::build(
+            &model,
+            &plant,
+            self.controller.law,
+            gain,
+            self.response.tip_deflection_ratio,
+            coordinates,
+        )?;
+        Ok(self.described("ok", system))
+    }
 }

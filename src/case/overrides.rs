@@ -1,7 +1,103 @@
 //! Overrides (`--set key.path=value`, a study's `--over`): applied to the text of a case
 //! file, in layers, before it is read.
 
-use super::OverrideLayer;
+/// One layer of overrides: applied together, so that their order does not matter (see
+/// `apply_layers`); `origin` names where they came from in messages (`--set`, `--over`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverrideLayer {
+    /// The flag the overrides came from, e.g. `--set` or `--over`.
+    pub origin: String,
+    /// The overrides, `key.path=value`.
+    pub sets: Vec<String>,
+}
+
+/// Why an override cannot be applied; its message is the rule the located error shows.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub(crate) enum OverrideRule {
+    /// No `=` in the override.
+    #[error("an override is written KEY=VALUE, e.g. beam.aspect_ratio=5")]
+    NotKeyValue,
+    /// Nothing before the `=`.
+    #[error("the key is empty; write KEY=VALUE, e.g. beam.aspect_ratio=5")]
+    EmptyKey,
+    /// A key path of no step (parsed paths have one at least).
+    #[error("empty key")]
+    NoSegments,
+    /// An index that is not `[digits]`.
+    #[error("malformed index in `{part}`")]
+    MalformedIndex {
+        /// The step of the key path with the index, e.g. `layers[x]`.
+        part: String,
+    },
+    /// A key path with an empty step (`beam..length`, `[0]`).
+    #[error("empty key segment in `{path}`")]
+    EmptySegment {
+        /// The key path.
+        path: String,
+    },
+    /// One key set twice in one layer.
+    #[error("`{path}` is given twice ({origin} {first} and {origin} {set}): give each key once")]
+    GivenTwice {
+        /// The key path.
+        path: String,
+        /// The layer's flag.
+        origin: String,
+        /// The first override of the key, as given.
+        first: String,
+        /// The second one.
+        set: String,
+    },
+    /// A step into a key whose value is not a table.
+    #[error("`{key}` is not a table")]
+    NotATable {
+        /// The key.
+        key: String,
+    },
+    /// An index into a key that is absent.
+    #[error("there is no array `{key}` to index")]
+    NoArray {
+        /// The key.
+        key: String,
+    },
+    /// An index past the end of an array.
+    #[error("index {index} is out of range: `{key}` has {len} entries")]
+    OutOfRange {
+        /// The array's key.
+        key: String,
+        /// The index given.
+        index: usize,
+        /// The array's length.
+        len: usize,
+    },
+    /// A value for a whole table of an array of tables.
+    #[error("cannot set a whole table `{key}[{index}]`")]
+    WholeTable {
+        /// The array's key.
+        key: String,
+        /// The index given.
+        index: usize,
+    },
+    /// A step into an entry of an array that is not an inline table.
+    #[error("`{key}[{index}]` is not a table")]
+    EntryNotATable {
+        /// The array's key.
+        key: String,
+        /// The index given.
+        index: usize,
+    },
+    /// An index into a key whose value is not an array.
+    #[error("`{key}` is not an array")]
+    NotAnArray {
+        /// The key.
+        key: String,
+    },
+    /// The case's text could not be edited (its TOML does not parse).
+    #[error("{message}")]
+    Unparsable {
+        /// The TOML parser's message.
+        message: String,
+    },
+}
 
 /// Alternatives in the tables of an array (`beam.segments[i].`, ...): setting one key of
 /// a pair removes the other from the same table.
@@ -91,26 +187,27 @@ pub(super) struct Segment {
     pub(super) index: Option<usize>,
 }
 
-pub(super) fn parse_path(path: &str) -> std::result::Result<Vec<Segment>, String> {
+pub(super) fn parse_path(path: &str) -> std::result::Result<Vec<Segment>, OverrideRule> {
     if path.is_empty() {
-        return Err("the key is empty; write KEY=VALUE, e.g. beam.aspect_ratio=5".into());
+        return Err(OverrideRule::EmptyKey);
     }
     path.split('.')
         .map(|part| {
             let (key, index) = match part.split_once('[') {
                 Some((key, rest)) => {
-                    let digits = rest
-                        .strip_suffix(']')
-                        .ok_or_else(|| format!("malformed index in `{part}`"))?;
-                    let index = digits
-                        .parse::<usize>()
-                        .map_err(|_| format!("malformed index in `{part}`"))?;
+                    let malformed = || OverrideRule::MalformedIndex {
+                        part: part.to_string(),
+                    };
+                    let digits = rest.strip_suffix(']').ok_or_else(malformed)?;
+                    let index = digits.parse::<usize>().map_err(|_| malformed())?;
                     (key, Some(index))
                 }
                 None => (part, None),
             };
             if key.is_empty() {
-                return Err(format!("empty key segment in `{path}`"));
+                return Err(OverrideRule::EmptySegment {
+                    path: path.to_string(),
+                });
             }
             Ok(Segment {
                 key: key.to_string(),
@@ -128,7 +225,7 @@ pub(crate) struct OverrideFailure {
     /// The override as given.
     pub set: String,
     /// What is wrong.
-    pub rule: String,
+    pub rule: OverrideRule,
 }
 
 /// One parsed override.
@@ -166,7 +263,9 @@ pub(crate) fn apply_layers(
             .map_err(|e: toml_edit::TomlError| OverrideFailure {
                 origin: String::new(),
                 set: String::new(),
-                rule: e.to_string(),
+                rule: OverrideRule::Unparsable {
+                    message: e.to_string(),
+                },
             })?;
     for layer in layers {
         apply_layer(&mut doc, layer)?;
@@ -178,29 +277,28 @@ fn apply_layer(
     doc: &mut toml_edit::DocumentMut,
     layer: &OverrideLayer,
 ) -> std::result::Result<(), OverrideFailure> {
-    let fail = |set: &str, rule: String| OverrideFailure {
+    let fail = |set: &str, rule: OverrideRule| OverrideFailure {
         origin: layer.origin.clone(),
         set: set.to_string(),
         rule,
     };
     let mut parsed: Vec<Parsed> = Vec::with_capacity(layer.sets.len());
     for set in &layer.sets {
-        let (path, raw) = set.split_once('=').ok_or_else(|| {
-            fail(
-                set,
-                "an override is written KEY=VALUE, e.g. beam.aspect_ratio=5".into(),
-            )
-        })?;
+        let (path, raw) = set
+            .split_once('=')
+            .ok_or_else(|| fail(set, OverrideRule::NotKeyValue))?;
         let path = path.trim();
         let raw = raw.trim();
         let segments = parse_path(path).map_err(|rule| fail(set, rule))?;
         if let Some(first) = parsed.iter().find(|p| p.path == path) {
             return Err(fail(
                 set,
-                format!(
-                    "`{path}` is given twice ({} {} and {} {set}): give each key once",
-                    layer.origin, first.set, layer.origin
-                ),
+                OverrideRule::GivenTwice {
+                    path: path.to_string(),
+                    origin: layer.origin.clone(),
+                    first: first.set.to_string(),
+                    set: set.clone(),
+                },
             ));
         }
         // `none` removes a key, except where it is a value of the key (`control.law`).
@@ -280,8 +378,8 @@ fn set_path(
     table: &mut dyn toml_edit::TableLike,
     segments: &[Segment],
     value: Option<toml_edit::Value>,
-) -> std::result::Result<(), String> {
-    let (first, rest) = segments.split_first().ok_or("empty key")?;
+) -> std::result::Result<(), OverrideRule> {
+    let (first, rest) = segments.split_first().ok_or(OverrideRule::NoSegments)?;
     match (first.index, rest.is_empty()) {
         (None, true) => {
             match value {
@@ -306,34 +404,41 @@ fn set_path(
             let child = table
                 .get_mut(&first.key)
                 .and_then(|item| item.as_table_like_mut())
-                .ok_or_else(|| format!("`{}` is not a table", first.key))?;
+                .ok_or_else(|| OverrideRule::NotATable {
+                    key: first.key.clone(),
+                })?;
             set_path(child, rest, value)
         }
         (Some(i), _) => {
             let item = table
                 .get_mut(&first.key)
-                .ok_or_else(|| format!("there is no array `{}` to index", first.key))?;
+                .ok_or_else(|| OverrideRule::NoArray {
+                    key: first.key.clone(),
+                })?;
             match item {
                 toml_edit::Item::ArrayOfTables(array) => {
                     let len = array.len();
-                    let child = array.get_mut(i).ok_or_else(|| {
-                        format!(
-                            "index {i} is out of range: `{}` has {len} entries",
-                            first.key
-                        )
+                    let child = array.get_mut(i).ok_or_else(|| OverrideRule::OutOfRange {
+                        key: first.key.clone(),
+                        index: i,
+                        len,
                     })?;
                     if rest.is_empty() {
-                        return Err(format!("cannot set a whole table `{}[{i}]`", first.key));
+                        return Err(OverrideRule::WholeTable {
+                            key: first.key.clone(),
+                            index: i,
+                        });
                     }
                     set_path(child, rest, value)
                 }
                 toml_edit::Item::Value(toml_edit::Value::Array(array)) => {
                     let len = array.len();
                     if i >= len {
-                        return Err(format!(
-                            "index {i} is out of range: `{}` has {len} entries",
-                            first.key
-                        ));
+                        return Err(OverrideRule::OutOfRange {
+                            key: first.key.clone(),
+                            index: i,
+                            len,
+                        });
                     }
                     if rest.is_empty() {
                         match value {
@@ -349,10 +454,15 @@ fn set_path(
                     let child = array
                         .get_mut(i)
                         .and_then(|v| v.as_inline_table_mut())
-                        .ok_or_else(|| format!("`{}[{i}]` is not a table", first.key))?;
+                        .ok_or_else(|| OverrideRule::EntryNotATable {
+                            key: first.key.clone(),
+                            index: i,
+                        })?;
                     set_path(child, rest, value)
                 }
-                _ => Err(format!("`{}` is not an array", first.key)),
+                _ => Err(OverrideRule::NotAnArray {
+                    key: first.key.clone(),
+                }),
             }
         }
     }

@@ -6,7 +6,7 @@ use std::io::{IsTerminal, Write};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::budget::Limits;
-use crate::case::{self, Case};
+use crate::case::Case;
 
 use super::args::CaseArgs;
 use crate::Result;
@@ -94,7 +94,7 @@ macro_rules! errln {
 
 /// Loads the case with the command line's limits; prints its warnings on stderr.
 pub(super) fn load(io: &mut Io, args: &CaseArgs) -> Result<Case> {
-    let case = case::load(&args.case, &args.set)?;
+    let case = Case::load_with_set(&args.case, &args.set)?;
     Ok(ready(io, case))
 }
 

@@ -10,11 +10,11 @@ use crate::analysis::response::{HistoryChannels, HistorySink};
 use crate::analysis::state_space::{Coordinates, LoopKind};
 use crate::analysis::statics::StaticLoad;
 use crate::case::Case;
+use crate::case::{CaseSummary, PAPER_CASE_TEXT};
 use crate::report::plot::write_figure;
 use crate::report::response::{response_charts, ResponseWriter};
 use crate::report::runs as runs_report;
 use crate::report::write_atomic;
-use crate::runs::{CaseSummary, PAPER_CASE_TEXT};
 use crate::text::six_significant_fixed;
 use crate::{Error, Result};
 

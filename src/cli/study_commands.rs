@@ -8,8 +8,7 @@ use serde_json::json;
 
 use super::args::{CompareWhat, RunArgs, DEFAULT_PAPER_ASPECT_RATIOS};
 use super::io::{interrupted, print_json, progress, ready, Io};
-use crate::case::{self, Case};
-use crate::runs::{PAPER_CASE_NAME, PAPER_CASE_TEXT};
+use crate::case::{paper_case, Case};
 use crate::study::parallel::with_threads;
 use crate::study::sweep::{merge, MergeError};
 use crate::{Error, Result};
@@ -138,8 +137,9 @@ pub(super) fn paper_command(
 ) -> Result<u8> {
     use crate::study::paper::{run_paper, work_units, PaperOptions};
     let base = match case {
-        Some(path) => case::load(path, set)?,
-        None => case::parse(PAPER_CASE_TEXT, Path::new(PAPER_CASE_NAME), set)?,
+        Some(path) => Case::load_with_set(path, set)?,
+        None if set.is_empty() => paper_case(),
+        None => paper_case().with_set("--set", set)?,
     };
     let base = ready(io, base);
     if meshes.is_empty() || meshes.contains(&0) {

@@ -6,11 +6,11 @@ use std::path::Path;
 use crate::analysis::response::{Settling, Simulation};
 use crate::analysis::state_space::{Coordinates, LoopKind, StateSpace};
 use crate::analysis::statics::{StaticLoad, StaticResult};
+use crate::case::{CaseSummary, Described, Modes, SectionProperties, StabilityRun};
 use crate::control::Gain;
 use crate::error::Result;
 use crate::report::table::Table;
 use crate::report::{csv_number, csv_string, write_atomic};
-use crate::runs::{CaseSummary, Described, Modes, SectionProperties, StabilityRun};
 use crate::support::Support;
 use crate::text::six_significant_fixed;
 

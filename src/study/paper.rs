@@ -12,7 +12,7 @@ use crate::analysis::response::{simulate, Simulation};
 use crate::analytical::{
     euler_bernoulli_cantilever_frequencies, timoshenko_cantilever_frequencies, TipBody, UniformBeam,
 };
-use crate::case::Case;
+use crate::case::{Case, STUDY_ORIGIN};
 use crate::control::{ControlLaw, Controller, Gain};
 use crate::element::Theory;
 use crate::error::{Error, Result};
@@ -230,7 +230,7 @@ fn timoshenko_beam_under(
     if !tip_mass {
         sets.push("tip_mass=none".into());
     }
-    base.with_overrides(&sets)
+    base.with_set(STUDY_ORIGIN, &sets)
 }
 
 fn require_tip_mass(base: &Case) -> Result<()> {
@@ -331,7 +331,7 @@ fn figure4_on_meshes(
         let sweep = if n == base.beam.elements {
             figure4.clone()
         } else {
-            let case = base.with_overrides(&[format!("beam.elements={n}")])?;
+            let case = base.with_set(STUDY_ORIGIN, &[format!("beam.elements={n}")])?;
             run_sweep(&case, spec, None, tick, interrupted)?
         };
         let claims = check_claims(&sweep);
@@ -583,7 +583,7 @@ fn frequency_check(base: &Case, options: &PaperOptions) -> Result<Vec<FrequencyR
                 if !tip_mass {
                     sets.push("tip_mass=none".into());
                 }
-                let case = base.with_overrides(&sets)?;
+                let case = base.with_set(STUDY_ORIGIN, &sets)?;
                 let s = &case.section;
                 let beam = UniformBeam {
                     mass_per_length: s.mass_per_length,

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::analysis::closed_loop::Verdict;
 use crate::analysis::response::simulate;
-use crate::case::Case;
+use crate::case::{Case, STUDY_ORIGIN};
 use crate::control::ControlLaw;
 use crate::error::Result;
 use crate::study::claims::{
@@ -171,10 +171,10 @@ pub fn run_regularisation(
     tick: &(dyn Fn() + Sync),
     interrupted: &(dyn Fn() -> bool + Sync),
 ) -> Result<RegularisedStudy> {
-    let regularised = base.with_overrides(&regularisation.overrides)?;
+    let regularised = base.with_set(STUDY_ORIGIN, &regularisation.overrides)?;
     let mut runs = Vec::with_capacity(meshes.len());
     for &n in meshes {
-        let case = regularised.with_overrides(&[format!("beam.elements={n}")])?;
+        let case = regularised.with_set(STUDY_ORIGIN, &[format!("beam.elements={n}")])?;
         let sweep = run_sweep(&case, spec, None, tick, interrupted)?;
         let claims = check_claims(&sweep);
         runs.push(RegularisedMesh {
@@ -199,7 +199,7 @@ pub fn run_regularisation(
             if !tip_mass {
                 sets.push("tip_mass=none".into());
             }
-            let case = regularised.with_overrides(&sets)?;
+            let case = regularised.with_set(STUDY_ORIGIN, &sets)?;
             let mut response = case.response;
             response.record_history = false;
             // Refused by the budget, or failed: a row with its status.

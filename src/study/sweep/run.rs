@@ -7,7 +7,7 @@ use super::axis::{AxisValue, TIP_MASS_AXIS};
 use super::result::{Outcome, PointResult, Summary, SweepResult};
 use super::spec::{Compare, Shard, SweepSpec};
 use crate::analysis::response::simulate;
-use crate::case::Case;
+use crate::case::{Case, STUDY_ORIGIN};
 use crate::control::{ControlLaw, Gain};
 use crate::element::Theory;
 use crate::error::{Error, Result};
@@ -34,16 +34,19 @@ pub fn case_at(base: &Case, spec: &SweepSpec, values: &[AxisValue]) -> Result<Ca
             "the case has no [tip_mass] to keep for tip_mass=on",
         ));
     }
-    base.with_overrides_from("--over", &overrides)
+    base.with_set("--over", &overrides)
 }
 
 /// The case with the beam of `theory` and the law designed for it.
 pub fn with_theory(case: &Case, theory: Theory) -> Result<Case> {
     let law = ControlLaw::designed_for(theory);
-    case.with_overrides(&[
-        format!("beam.theory=\"{}\"", theory.key()),
-        format!("control.law=\"{}\"", law.key()),
-    ])
+    case.with_set(
+        STUDY_ORIGIN,
+        &[
+            format!("beam.theory=\"{}\"", theory.key()),
+            format!("control.law=\"{}\"", law.key()),
+        ],
+    )
 }
 
 /// Simulates one case, summary only.
@@ -205,12 +208,7 @@ mod tests {
 
     #[test]
     fn tip_mass_off_stays_off_whatever_the_axis_order() {
-        let base = crate::case::parse(
-            include_str!("../../../cases/paper.toml"),
-            std::path::Path::new("p.toml"),
-            &[],
-        )
-        .unwrap();
+        let base = Case::from_toml(include_str!("../../../cases/paper.toml"), "p.toml").unwrap();
         let spec = SweepSpec {
             axes: vec![
                 Axis::parse("tip_mass=off,on").unwrap(),

@@ -1,7 +1,8 @@
 //! The resource budget of a run: memory, time and output size are estimated from the mesh
 //! and the time settings *before* anything is allocated, and a run that would exceed a limit
 //! is refused as an input error naming the key (`beam.elements`, `simulation.end_time`, …),
-//! the estimate and the flag that raises the limit.
+//! the estimate and the flag that raises the limit. (The mesh's estimate is an
+//! [`OverBudget`]; the case names its key.)
 //!
 //! The estimates are deliberately rough upper bounds of the kernels (the model's `M` and `K`
 //! are dense `N × N` with `N = 2 · elements`):
@@ -143,35 +144,92 @@ pub fn estimate(work: Work, elements: usize) -> Estimate {
     }
 }
 
+/// Work on a mesh whose estimate exceeds a limit; its message names the estimate and the
+/// flag that raises the limit (the case puts it on its key, `beam.elements`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OverBudget {
+    /// The memory estimate exceeds the memory limit.
+    #[error(
+        "{elements} elements need about {} of memory for {}, more than the limit of \
+         {} (use fewer elements, or raise the limit with --memory-limit SIZE)",
+        bytes_text(*.bytes),
+        .work.describe(),
+        bytes_text(*.limit as f64)
+    )]
+    Memory {
+        /// What was to be done.
+        work: Work,
+        /// The mesh's elements.
+        elements: usize,
+        /// The estimate (bytes).
+        bytes: f64,
+        /// The limit (bytes).
+        limit: u64,
+    },
+    /// The time estimate exceeds the time limit.
+    #[error(
+        "{elements} elements need about {} for {} (estimated at ~1e9 \
+         flop/s), more than the limit of {} (use fewer elements, or raise the \
+         limit with --time-limit SECONDS)",
+        seconds_text(*.seconds),
+        .work.describe(),
+        seconds_text(*.limit)
+    )]
+    Time {
+        /// What was to be done.
+        work: Work,
+        /// The mesh's elements.
+        elements: usize,
+        /// The estimate (s).
+        seconds: f64,
+        /// The limit (s).
+        limit: f64,
+    },
+}
+
+/// A size (`--memory-limit`, `--output-limit`) or a time limit (`--time-limit`) that
+/// cannot be read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum LimitTextError {
+    /// Not a number with an optional suffix.
+    #[error("`{text}` is not a size; write e.g. 512M, 64G or 1T")]
+    NotASize {
+        /// The text given.
+        text: String,
+    },
+    /// A size below one byte, or not finite.
+    #[error("`{text}` is not a positive size; write e.g. 512M, 64G or 1T")]
+    NotAPositiveSize {
+        /// The text given.
+        text: String,
+    },
+    /// Not a finite number of seconds > 0.
+    #[error("`{text}` is not a positive number of seconds")]
+    NotPositiveSeconds {
+        /// The text given.
+        text: String,
+    },
+}
+
 impl Limits {
-    /// Refuses `work` on `elements` elements when its estimate exceeds a limit: an
-    /// [`Error::Invalid`] on `beam.elements` naming the estimate and the flag.
-    pub fn check(&self, work: Work, elements: usize) -> Result<()> {
+    /// Refuses `work` on `elements` elements when its estimate exceeds a limit.
+    pub fn check(&self, work: Work, elements: usize) -> std::result::Result<(), OverBudget> {
         let e = estimate(work, elements);
         if e.bytes > self.memory_bytes as f64 {
-            return Err(Error::invalid(
-                "beam.elements",
-                format!(
-                    "{elements} elements need about {} of memory for {}, more than the limit of \
-                     {} (use fewer elements, or raise the limit with --memory-limit SIZE)",
-                    bytes_text(e.bytes),
-                    work.describe(),
-                    bytes_text(self.memory_bytes as f64)
-                ),
-            ));
+            return Err(OverBudget::Memory {
+                work,
+                elements,
+                bytes: e.bytes,
+                limit: self.memory_bytes,
+            });
         }
         if e.seconds > self.time_seconds {
-            return Err(Error::invalid(
-                "beam.elements",
-                format!(
-                    "{elements} elements need about {} for {} (estimated at ~1e9 \
-                     flop/s), more than the limit of {} (use fewer elements, or raise the \
-                     limit with --time-limit SECONDS)",
-                    seconds_text(e.seconds),
-                    work.describe(),
-                    seconds_text(self.time_seconds)
-                ),
-            ));
+            return Err(OverBudget::Time {
+                work,
+                elements,
+                seconds: e.seconds,
+                limit: self.time_seconds,
+            });
         }
         Ok(())
     }
@@ -236,7 +294,7 @@ impl Limits {
 
 /// Parses a size: bytes, or a number with a suffix `K`, `M`, `G`, `T` (powers of 1024;
 /// an optional trailing `B` or `iB`), e.g. `512M`, `64G`, `1.5T`.
-pub fn parse_size(text: &str) -> std::result::Result<u64, String> {
+pub fn parse_size(text: &str) -> std::result::Result<u64, LimitTextError> {
     let t = text.trim();
     let upper = t.to_ascii_uppercase();
     let stripped = upper
@@ -253,21 +311,25 @@ pub fn parse_size(text: &str) -> std::result::Result<u64, String> {
     let value: f64 = number
         .trim()
         .parse()
-        .map_err(|_| format!("`{text}` is not a size; write e.g. 512M, 64G or 1T"))?;
+        .map_err(|_| LimitTextError::NotASize {
+            text: text.to_string(),
+        })?;
     let bytes = value * scale as f64;
     if !(bytes.is_finite() && bytes >= 1.0) {
-        return Err(format!(
-            "`{text}` is not a positive size; write e.g. 512M, 64G or 1T"
-        ));
+        return Err(LimitTextError::NotAPositiveSize {
+            text: text.to_string(),
+        });
     }
     Ok(bytes.min(u64::MAX as f64) as u64)
 }
 
 /// Parses a time limit in seconds (> 0).
-pub fn parse_seconds(text: &str) -> std::result::Result<f64, String> {
+pub fn parse_seconds(text: &str) -> std::result::Result<f64, LimitTextError> {
     match text.trim().parse::<f64>() {
         Ok(s) if s.is_finite() && s > 0.0 => Ok(s),
-        _ => Err(format!("`{text}` is not a positive number of seconds")),
+        _ => Err(LimitTextError::NotPositiveSeconds {
+            text: text.to_string(),
+        }),
     }
 }
 
@@ -335,6 +397,18 @@ mod tests {
         for bad in ["", "G", "-1G", "x", "nanG", "0"] {
             assert!(parse_size(bad).is_err(), "{bad}");
         }
+        assert_eq!(
+            parse_size("x").unwrap_err().to_string(),
+            "`x` is not a size; write e.g. 512M, 64G or 1T"
+        );
+        assert_eq!(
+            parse_size("0").unwrap_err().to_string(),
+            "`0` is not a positive size; write e.g. 512M, 64G or 1T"
+        );
+        assert_eq!(
+            parse_seconds("-1").unwrap_err().to_string(),
+            "`-1` is not a positive number of seconds"
+        );
     }
 
     #[test]
@@ -344,12 +418,20 @@ mod tests {
             time_seconds: 1e9,
             output_bytes: 1,
         };
-        let e = limits
-            .check(Work::Model, 1_000_000_000)
-            .unwrap_err()
-            .to_string();
+        let e = limits.check(Work::Model, 1_000_000_000).unwrap_err();
         assert!(
-            e.contains("beam.elements") && e.contains("--memory-limit"),
+            matches!(
+                e,
+                OverBudget::Memory {
+                    elements: 1_000_000_000,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = e.to_string();
+        assert!(
+            e.starts_with("1000000000 elements need about ") && e.contains("--memory-limit"),
             "{e}"
         );
         assert!(limits.check(Work::Model, usize::MAX / 2).is_err());

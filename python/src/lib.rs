@@ -225,7 +225,8 @@ impl NativeCase {
     ) -> PyResult<NativeCase> {
         let mut limits = self.inner.limits;
         let size = |key: &str, text: &str| {
-            smartbeam::budget::parse_size(text).map_err(|rule| to_py(Error::invalid(key, rule)))
+            smartbeam::budget::parse_size(text)
+                .map_err(|rule| to_py(Error::invalid(key, rule.to_string())))
         };
         if let Some(m) = memory {
             limits.memory_bytes = size("memory", m)?;

@@ -201,7 +201,7 @@ impl Case {
     pub fn check(&self, work: Work) -> Result<()> {
         self.limits
             .check(work, self.beam.elements)
-            .map_err(|e| self.locate(e))
+            .map_err(|e| self.locate(Error::invalid("beam.elements", e.to_string())))
     }
 
     /// The closed-loop work of the case's controller (calibrated or not).

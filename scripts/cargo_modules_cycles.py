@@ -1,9 +1,9 @@
 """Module-level circles from cargo-modules' item graph: every "uses" edge of
 `cargo modules dependencies --package smartbeam --lib --no-externs --no-sysroot` (the DOT
 file given) projected onto the modules that hold its two items. An item
-counts in the module of its type, so the methods of `impl Case` in runs.rs count in `case`
-(cargo-modules 0.27; its own `--acyclic` also stops at a struct and its methods, which is
-why this projection exists).
+counts in the module of its type, so a method counts in the module that defines its struct,
+wherever its `impl` is (cargo-modules 0.27; its own `--acyclic` also stops at a struct and
+its methods, which is why this projection exists).
 
     cargo modules dependencies --package smartbeam --lib --no-externs --no-sysroot > g.dot
     python3 scripts/cargo_modules_cycles.py g.dot

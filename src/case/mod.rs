@@ -130,6 +130,7 @@ impl Case {
 
     /// The command line's case: the file at `path` and its `--set` overrides read in one
     /// pass, so that an override may complete a file that is not a case without it.
+    #[cfg(feature = "cli")]
     pub(crate) fn load_with_set(path: &Path, set: &[String]) -> Result<Case> {
         let layers = if set.is_empty() {
             Vec::new()

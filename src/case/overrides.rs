@@ -224,8 +224,8 @@ pub(crate) struct OverrideFailure {
     pub origin: String,
     /// The override as given.
     pub set: String,
-    /// What is wrong.
-    pub rule: OverrideRule,
+    /// What is wrong (boxed: the failure travels up by `?`).
+    pub rule: Box<OverrideRule>,
 }
 
 /// One parsed override.
@@ -263,9 +263,9 @@ pub(crate) fn apply_layers(
             .map_err(|e: toml_edit::TomlError| OverrideFailure {
                 origin: String::new(),
                 set: String::new(),
-                rule: OverrideRule::Unparsable {
+                rule: Box::new(OverrideRule::Unparsable {
                     message: e.to_string(),
-                },
+                }),
             })?;
     for layer in layers {
         apply_layer(&mut doc, layer)?;
@@ -280,7 +280,7 @@ fn apply_layer(
     let fail = |set: &str, rule: OverrideRule| OverrideFailure {
         origin: layer.origin.clone(),
         set: set.to_string(),
-        rule,
+        rule: Box::new(rule),
     };
     let mut parsed: Vec<Parsed> = Vec::with_capacity(layer.sets.len());
     for set in &layer.sets {

@@ -6,12 +6,12 @@ use std::path::Path;
 use crate::analysis::response::{Settling, Simulation};
 use crate::analysis::state_space::{Coordinates, LoopKind, StateSpace};
 use crate::analysis::statics::{StaticLoad, StaticResult};
+use crate::case::{CaseSummary, Described, Modes, SectionProperties, StabilityRun};
 use crate::control::Gain;
 use crate::error::Result;
 use crate::report::csv_text::{csv_number, csv_string};
 use crate::report::files::write_atomic;
 use crate::report::table::Table;
-use crate::runs::{CaseSummary, Described, Modes, SectionProperties, StabilityRun};
 use crate::support::Support;
 use crate::text::six_significant_fixed;
 

@@ -23,23 +23,39 @@
 //! [`Case::state_space`] (A, B, C, D for control toolboxes). Studies: [`study::sweep`],
 //! [`study::paper`].
 //!
-//! ## The pipeline, in the order data flows
+//! ## The dozen things to know, in the order data flows
 //!
-//! 1. [`material::Material`]: Table 1 (PVF2, PZT, Al) or user materials.
-//! 2. [`laminate::Laminate`] → [`laminate::Section`]: `I1, I3, EI, kGA, J1` and the
-//!    sensor constants (eqs. 8–9, 14, 20).
-//! 3. [`element`]: Friedman–Kosmatka Timoshenko and Euler–Bernoulli element matrices
-//!    (eqs. 24, 26–28).
-//! 4. [`model::Model`]: the beam `M Δ″ + K Δ = Σ_j D_j J1_j V_j` (segments of named
-//!    laminates, [`support::Support`]s at both ends, an optional [`model::TipMass`], point
-//!    masses and springs), the actuator channels `D_j`, output rows.
-//! 5. [`analysis`]: statics, modes, the plant modes of the closed loop, the closed loop's
-//!    certified eigenvalues ([`analysis::closed_loop`]), its exact response
-//!    ([`analysis::response`]), the state-space model ([`analysis::state_space`]).
-//! 6. [`control`]: the laws (eqs. 21a, 21b) and the gain.
-//! 7. [`case`]: TOML case files → a validated [`Case`] and its one-call analyses; [`analytical`]: closed-form references.
-//! 8. [`study`]: sweeps and the paper's study; `report` (feature `cli`): tables, CSV,
-//!    figures; `cli` (feature `cli`): the command line.
+//! 1. [`Case`]: a TOML case file ([`Case::load`], [`paper_case`]) validated, with one
+//!    override entry point ([`Case::with_set`], the CLI's `--set`).
+//! 2. [`material::Material`] → [`laminate::Laminate`] → [`laminate::Section`]: Table 1's
+//!    PVF2, PZT and Al, the stack's `I1, I3, EI, kGA, J1` and the sensor constants
+//!    (eqs. 8–9, 14, 20).
+//! 3. [`model::Model`]: Friedman–Kosmatka Timoshenko or Euler–Bernoulli elements
+//!    ([`element`], eqs. 24, 26–28) assembled into `M Δ″ + K Δ = Σ_j D_j J1_j V_j`:
+//!    segments, [`support::Support`]s at both ends, a tip mass, point masses and springs,
+//!    the actuator channels `D_j` and the output rows.
+//! 4. [`control::ControlLaw`] and [`control::Gain`]: the laws of eqs. 21a, 21b (what each
+//!    measures, [`control::Measured`]) and a fixed or calibrated gain.
+//! 5. [`dynamics::LoopDynamics`]: what the paper leaves out of the loop (structural
+//!    damping, the amplifier's low-pass, a modal truncation).
+//! 6. [`analysis::plant_modes::PlantModes`]: the plant's frequencies and projections, what
+//!    the closed loop needs of the beam.
+//! 7. [`analysis::closed_loop::LoopProblem`] → [`analysis::closed_loop::ClosedLoop`]: the
+//!    loop solved on a route ([`analysis::options::Route`]) into a
+//!    [`analysis::closed_loop::Solution`], with certified eigenvalues and a stability
+//!    verdict ([`analysis::closed_loop::Stability`]).
+//! 8. [`analysis::response::simulate`] → [`analysis::response::Simulation`]: the exact
+//!    response (certified peak voltage and settling time) or the saturated Newmark run,
+//!    and its [`analysis::response::TimeHistory`].
+//! 9. [`StateSpace`]: `A, B, C, D` of the open or closed loop for control toolboxes.
+//! 10. [`Described`]: what every one-call analysis of a [`Case`] returns (the result, the
+//!     [`CaseSummary`] of its inputs, a status), serialisable with serde.
+//! 11. [`study`]: parameter sweeps ([`study::sweep`]) and the paper's study
+//!     ([`study::paper`]); [`analytical`]: the closed-form references the tests check against.
+//! 12. [`Error`]: every refusal, typed, naming the case key where there is one.
+//!
+//! `report` and `cli` (feature `cli`) are the tables, CSV files, figures and the command
+//! line over these.
 //!
 //! With `default-features = false` the crate is the numerical library alone (no clap,
 //! plotters, indicatif, miette, csv): case files, models, analyses, studies, serde results.

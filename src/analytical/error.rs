@@ -95,7 +95,7 @@ pub enum AnalyticalError {
 }
 
 /// `Result` with [`AnalyticalError`].
-pub type Result<T, E = AnalyticalError> = std::result::Result<T, E>;
+pub(crate) type Result<T, E = AnalyticalError> = std::result::Result<T, E>;
 
 impl From<AnalyticalError> for Error {
     fn from(error: AnalyticalError) -> Self {

@@ -1,4 +1,4 @@
-//! Text tables and files of the one-call results ([`crate::runs`]): what `section`,
+//! Text tables and files of the one-call results ([`crate::case`]): what `section`,
 //! `static`, `modal`, `simulate`, `stability` and `export` print and write.
 
 use std::path::Path;

@@ -151,7 +151,7 @@ pub struct PhysicalResponse<'a> {
     pub model: &'a smartbeam::model::Model,
     pub plant: &'a smartbeam::analysis::plant_modes::PlantModes,
     pub closed: &'a smartbeam::analysis::closed_loop::ClosedLoop,
-    pub coordinates: smartbeam::analysis::closed_loop::Coordinates,
+    pub coordinates: smartbeam::analysis::closed_loop::ModalCoordinates,
 }
 
 impl<'a> PhysicalResponse<'a> {

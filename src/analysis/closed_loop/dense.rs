@@ -98,7 +98,11 @@ impl ClosedLoop {
         ))
     }
 
-    pub(super) fn dense_coordinates(&self, dense: &DenseLoop, z0: &[f64]) -> (Coordinates, f64) {
+    pub(super) fn dense_coordinates(
+        &self,
+        dense: &DenseLoop,
+        z0: &[f64],
+    ) -> (ModalCoordinates, f64) {
         use faer::linalg::solvers::Solve;
         let size = z0.len();
         let vectors = &dense.eigenvectors;
@@ -121,7 +125,7 @@ impl ClosedLoop {
             error += (v - c64::new(z0[i], 0.0)).norm_sqr();
         }
         let norm = z0.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let coordinates = Coordinates {
+        let coordinates = ModalCoordinates {
             weights: c,
             extra: Vec::new(),
             z0: z0.to_vec(),

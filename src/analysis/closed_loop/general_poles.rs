@@ -86,7 +86,7 @@ impl ClosedLoop {
         &self,
         solved: &RegularisedLoop,
         z0: &[f64],
-    ) -> (Coordinates, f64) {
+    ) -> (ModalCoordinates, f64) {
         use rayon::prelude::*;
         let count = solved.roots.len();
         let coordinate = |k: usize| -> c64 {
@@ -100,7 +100,7 @@ impl ClosedLoop {
         } else {
             (0..count).map(coordinate).collect()
         };
-        let coordinates = Coordinates {
+        let coordinates = ModalCoordinates {
             weights,
             extra: Vec::new(),
             z0: z0.to_vec(),

@@ -52,7 +52,7 @@ mod structured;
 mod verdict;
 
 pub use problem::{
-    collocated, ClosedLoop, Coordinates, DenseLoop, LoopChannel, LoopProblem, Solution,
+    collocated, ClosedLoop, DenseLoop, LoopChannel, LoopProblem, ModalCoordinates, Solution,
 };
 pub use stability::{LeastDamped, Sign, Stability, Verdict, VerdictBasis};
 pub(crate) use state_matrix::plant_state_block;

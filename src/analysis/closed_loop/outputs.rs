@@ -1,4 +1,4 @@
-//! The loop's exact outputs: the modal coordinates of an initial state ([`Coordinates`]),
+//! The loop's exact outputs: the modal coordinates of an initial state ([`ModalCoordinates`]),
 //! every output as an [`ExponentialSum`] by residues, the state and its energy at a time.
 
 use faer::c64;
@@ -12,7 +12,7 @@ impl ClosedLoop {
     /// The relative error of the initial-value identity of the output `h = z₀`,
     /// `Σₖ aₖ = ‖z₀‖²`, relative to `max(‖z₀‖², Σ |aₖ|)` (large only for a nearly defective
     /// `A`); 0 for an uncertified estimate, whose answer is checked when it is certified.
-    pub(super) fn initial_value_error(&self, z0: &[f64], coordinates: &Coordinates) -> f64 {
+    pub(super) fn initial_value_error(&self, z0: &[f64], coordinates: &ModalCoordinates) -> f64 {
         if !self.certified {
             return 0.0;
         }
@@ -23,11 +23,11 @@ impl ClosedLoop {
         (at_zero - target).abs() / target.max(size).max(f64::MIN_POSITIVE)
     }
 
-    /// The modal coordinates of an initial state `z₀` ([`Coordinates`]), and the relative
+    /// The modal coordinates of an initial state `z₀` ([`ModalCoordinates`]), and the relative
     /// error with which they reproduce it: `‖V c − z₀‖ / ‖z₀‖` (dense), or for the
     /// structured route the error of the initial-value identity `Σₖ aₖ = h·z₀` of the output
     /// `h = z₀`, relative to `max(‖z₀‖², Σ |aₖ|)` (large only for a nearly defective `A`).
-    pub fn initial_coordinates(&self, z0: &[f64]) -> (Coordinates, f64) {
+    pub fn initial_coordinates(&self, z0: &[f64]) -> (ModalCoordinates, f64) {
         // A plant state is extended by the amplifier's states, at rest.
         let mut padded;
         let z0 = if z0.len() < self.state_size() {
@@ -49,13 +49,13 @@ impl ClosedLoop {
     /// The signal is real, so the eigenvalues come in conjugate pairs with conjugate
     /// amplitudes: each pair is kept once, `2 Re(a e^{λt})` for `Im λ > 0`, halving the work
     /// of every later evaluation.
-    pub fn output(&self, h: &[f64], c: &Coordinates) -> ExponentialSum {
+    pub fn output(&self, h: &[f64], c: &ModalCoordinates) -> ExponentialSum {
         self.outputs(&[h], c).pop().expect("one output")
     }
 
     /// [`output`](Self::output) of several output vectors at once (sharing the per-mode
     /// work of the structured route).
-    pub fn outputs(&self, hs: &[&[f64]], c: &Coordinates) -> Vec<ExponentialSum> {
+    pub fn outputs(&self, hs: &[&[f64]], c: &ModalCoordinates) -> Vec<ExponentialSum> {
         use rayon::prelude::*;
         let representatives: Vec<(usize, f64)> = self.pair_representatives().collect();
         // The structured route's residues, `h · rₖ = ρₖ (−g) Σᵢ bᵢ (hᵢ ωᵢ + h_{N+i} λₖ)/Dᵢ`
@@ -135,7 +135,12 @@ impl ClosedLoop {
 
     /// Calls `visit(i, rᵢ)` with every nonzero component `rᵢ` (index into `z`, 2N) of the
     /// residue vector of eigenvalue `k` in the state `z(t) = Σₖ rₖ e^{λₖt}`.
-    pub(super) fn residues(&self, k: usize, c: &Coordinates, mut visit: impl FnMut(usize, c64)) {
+    pub(super) fn residues(
+        &self,
+        k: usize,
+        c: &ModalCoordinates,
+        mut visit: impl FnMut(usize, c64),
+    ) {
         let n = self.modes_count();
         let roots = match &self.solution {
             Solution::Regularised(solved) => {
@@ -233,7 +238,7 @@ impl ClosedLoop {
 
     /// The residue vectors `rₖ` of the state (×2 for a conjugate pair), one per
     /// [`pair_representatives`](Self::pair_representatives): `z(t) = Re Σ rₖ e^{λₖt}`.
-    pub fn state_modes(&self, c: &Coordinates) -> Vec<Vec<c64>> {
+    pub fn state_modes(&self, c: &ModalCoordinates) -> Vec<Vec<c64>> {
         let size = self.state_size();
         self.pair_representatives()
             .map(|(k, weight)| {
@@ -245,7 +250,7 @@ impl ClosedLoop {
     }
 
     /// The state `z(t)` (O(N²)).
-    pub fn state_at(&self, c: &Coordinates, t: f64) -> Vec<f64> {
+    pub fn state_at(&self, c: &ModalCoordinates, t: f64) -> Vec<f64> {
         let mut z = vec![0.0; self.state_size()];
         for (k, weight) in self.pair_representatives() {
             let phase = (self.eigenvalues[k] * t).exp() * weight;
@@ -255,7 +260,7 @@ impl ClosedLoop {
     }
 
     /// `F(t) = ½ ‖z(t)‖²` (J).
-    pub fn energy_at(&self, c: &Coordinates, t: f64) -> f64 {
+    pub fn energy_at(&self, c: &ModalCoordinates, t: f64) -> f64 {
         0.5 * self.state_at(c, t).iter().map(|x| x * x).sum::<f64>()
     }
 }

@@ -1,7 +1,7 @@
 //! The closed loop's types: the problem ([`LoopProblem`]) and its dispatch to a route, the
 //! solved loop ([`ClosedLoop`]) with what its route computed ([`Solution`], [`DenseLoop`]),
 //! its channels ([`LoopChannel`]) and the coordinates of an initial state
-//! ([`Coordinates`]); the route files add their `impl ClosedLoop` blocks.
+//! ([`ModalCoordinates`]); the route files add their `impl ClosedLoop` blocks.
 
 use faer::{c64, Mat};
 
@@ -462,7 +462,7 @@ pub struct DenseLoop {
 /// `R(λₖ)/f′(λₖ)` of each eigenvalue (structured; for a deflated mode the factor of
 /// its kept pole).
 #[derive(Debug, Clone)]
-pub struct Coordinates {
+pub struct ModalCoordinates {
     /// One per eigenvalue.
     pub weights: Vec<c64>,
     /// Structured route, deflated modes with `sₖ = 0`: `R(iωₖ)/f(iωₖ)`.

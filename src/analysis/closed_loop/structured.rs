@@ -110,7 +110,11 @@ impl ClosedLoop {
         ))
     }
 
-    pub(super) fn structured_coordinates(&self, roots: &[Root], z0: &[f64]) -> (Coordinates, f64) {
+    pub(super) fn structured_coordinates(
+        &self,
+        roots: &[Root],
+        z0: &[f64],
+    ) -> (ModalCoordinates, f64) {
         use rayon::prelude::*;
         let n = self.modes_count();
         let (omegas, b, s) = (
@@ -167,7 +171,7 @@ impl ClosedLoop {
         } else {
             (0..roots.len()).map(factor).collect()
         };
-        let coordinates = Coordinates {
+        let coordinates = ModalCoordinates {
             weights: factors.iter().map(|f| f.0).collect(),
             extra: factors.iter().map(|f| f.1).collect(),
             z0: z0.to_vec(),

@@ -6,7 +6,7 @@ use super::plant::{default_horizon, first_period, Plant};
 use super::simulation::{
     ACCURACY_LIMIT, SETTLING_BAND, TRANSIENT_PERIODS, UNSETTLED_WINDOW_PERIODS,
 };
-use crate::analysis::closed_loop::{ClosedLoop, Coordinates};
+use crate::analysis::closed_loop::{ClosedLoop, ModalCoordinates};
 use crate::analysis::options::ResponseOptions;
 use crate::analysis::plant_modes::PlantModes;
 use crate::control::ControlLaw;
@@ -23,7 +23,7 @@ pub(crate) struct ExactResponse {
     /// Every channel's certified peak `|V_j|` (in channel order) and the window they were
     /// searched on, once computed.
     peaks: std::cell::RefCell<Option<(f64, Vec<Peak>)>>,
-    pub(crate) coordinates: Coordinates,
+    pub(crate) coordinates: ModalCoordinates,
     pub(super) tip_deflection: ExponentialSum,
     /// Every channel's applied voltage `V_j`, in channel order (m ≥ 1).
     channel_voltages: Vec<ExponentialSum>,

@@ -65,13 +65,13 @@ impl Default for Limits {
 }
 
 /// Half the physical memory, read once.
-pub fn default_memory_limit() -> u64 {
+pub(crate) fn default_memory_limit() -> u64 {
     static LIMIT: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
     *LIMIT.get_or_init(|| physical_memory().unwrap_or(FALLBACK_MEMORY) / 2)
 }
 
 /// `MemTotal` of `/proc/meminfo` (bytes), if readable.
-pub fn physical_memory() -> Option<u64> {
+pub(crate) fn physical_memory() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;
     let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
     let kib: u64 = line
@@ -237,7 +237,13 @@ impl Limits {
     /// Refuses a time history of `rows` rows of `values` values each, written to a file
     /// (`to_file`) or kept in memory, when it exceeds the output (or memory) limit. `keys`
     /// names the case keys that set its length.
-    pub fn check_history(&self, rows: f64, values: usize, to_file: bool, keys: &str) -> Result<()> {
+    pub(crate) fn check_history(
+        &self,
+        rows: f64,
+        values: usize,
+        to_file: bool,
+        keys: &str,
+    ) -> Result<()> {
         let (per_value, limit, flag, what) = if to_file {
             (
                 CSV_BYTES_PER_VALUE,
@@ -272,7 +278,7 @@ impl Limits {
 
     /// Refuses `steps` time steps of a system of `modes` modal coordinates when the time
     /// estimate exceeds the limit.
-    pub fn check_steps(&self, steps: f64, modes: usize, keys: &str) -> Result<()> {
+    pub(crate) fn check_steps(&self, steps: f64, modes: usize, keys: &str) -> Result<()> {
         // A Newmark step of the saturated loop: about 30 operations per modal coordinate.
         let seconds = steps * 30.0 * modes as f64 / FLOPS;
         if seconds > self.time_seconds {
@@ -334,7 +340,7 @@ pub fn parse_seconds(text: &str) -> std::result::Result<f64, LimitTextError> {
 }
 
 /// `1.2 GB`-style text (decimal units).
-pub fn bytes_text(bytes: f64) -> String {
+pub(crate) fn bytes_text(bytes: f64) -> String {
     let units = [
         (1e15, "PB"),
         (1e12, "TB"),

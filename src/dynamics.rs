@@ -109,7 +109,7 @@ pub struct Amplifier {
 
 impl Amplifier {
     /// `ω_c = 2π f_c` (rad/s).
-    pub fn angular_cutoff(&self) -> f64 {
+    pub(crate) fn angular_cutoff(&self) -> f64 {
         2.0 * std::f64::consts::PI * self.bandwidth
     }
 
@@ -220,7 +220,7 @@ pub struct LoopDynamics {
 
 impl LoopDynamics {
     /// Whether the loop is the paper's (no damping, no filter, every mode).
-    pub fn is_ideal(&self) -> bool {
+    pub(crate) fn is_ideal(&self) -> bool {
         self.damping.is_none() && self.amplifier.is_none() && self.truncation == Truncation::All
     }
 

@@ -59,7 +59,7 @@ pub type ElementVector = [f64; 4];
 /// ν = 12 (EI)ᵇ / (h_e² (GA)ᵇ)   Timoshenko
 /// ν = 0                          Euler–Bernoulli
 /// ```
-pub fn rigidity_ratio(theory: Theory, section: &Section, element_length: f64) -> f64 {
+pub(crate) fn rigidity_ratio(theory: Theory, section: &Section, element_length: f64) -> f64 {
     match theory {
         Theory::Timoshenko => {
             12.0 * section.bending_stiffness
@@ -77,7 +77,7 @@ pub fn rigidity_ratio(theory: Theory, section: &Section, element_length: f64) ->
 /// N^w₃ = −(2ξ³ − 3ξ² − νξ) / (1+ν)
 /// N^w₄ = −h_e (ξ³ − (1 − ν/2)ξ² − (ν/2)ξ) / (1+ν)
 /// ```
-pub fn deflection_shape(xi: f64, nu: f64, element_length: f64) -> ElementVector {
+pub(crate) fn deflection_shape(xi: f64, nu: f64, element_length: f64) -> ElementVector {
     let (h, s) = (element_length, 1.0 / (1.0 + nu));
     let (x2, x3) = (xi * xi, xi * xi * xi);
     [
@@ -97,7 +97,7 @@ pub fn deflection_shape(xi: f64, nu: f64, element_length: f64) -> ElementVector 
 /// h_e dN^w₃/dx = −(6ξ² − 6ξ − ν) / (1+ν)
 /// h_e dN^w₄/dx = −h_e (3ξ² − (2 − ν)ξ − ν/2) / (1+ν)
 /// ```
-pub fn deflection_shape_slope(xi: f64, nu: f64, element_length: f64) -> ElementVector {
+pub(crate) fn deflection_shape_slope(xi: f64, nu: f64, element_length: f64) -> ElementVector {
     let (h, s) = (element_length, 1.0 / (1.0 + nu));
     let x2 = xi * xi;
     [
@@ -116,7 +116,7 @@ pub fn deflection_shape_slope(xi: f64, nu: f64, element_length: f64) -> ElementV
 /// N^φ₃ =  6 (ξ² − ξ) / ((1+ν) h_e)
 /// N^φ₄ =  (3ξ² − (2 − ν)ξ) / (1+ν)
 /// ```
-pub fn rotation_shape(xi: f64, nu: f64, element_length: f64) -> ElementVector {
+pub(crate) fn rotation_shape(xi: f64, nu: f64, element_length: f64) -> ElementVector {
     let (h, s) = (element_length, 1.0 / (1.0 + nu));
     let x2 = xi * xi;
     [
@@ -135,7 +135,7 @@ pub fn rotation_shape(xi: f64, nu: f64, element_length: f64) -> ElementVector {
 /// h_e dN^φ₃/dx =  6 (2ξ − 1) / ((1+ν) h_e)
 /// h_e dN^φ₄/dx =  (6ξ − (2 − ν)) / (1+ν)
 /// ```
-pub fn rotation_shape_slope(xi: f64, nu: f64, element_length: f64) -> ElementVector {
+pub(crate) fn rotation_shape_slope(xi: f64, nu: f64, element_length: f64) -> ElementVector {
     let (h, s) = (element_length, 1.0 / (1.0 + nu));
     [
         -6.0 * s * (2.0 * xi - 1.0) / (h * h),
@@ -177,7 +177,7 @@ fn add_outer(matrix: &mut ElementMatrix, a: &ElementVector, factor: f64) {
 /// Euler–Bernoulli (26b):  Mₑ = ∫₀^{h_e}   I1 N^w N^wᵀ dη             (no rotary inertia)
 /// ```
 /// `I1` (kg/m), `I3` (kg·m) from `section`; `element_length = h_e` (m).
-pub fn mass_matrix(theory: Theory, section: &Section, element_length: f64) -> ElementMatrix {
+pub(crate) fn mass_matrix(theory: Theory, section: &Section, element_length: f64) -> ElementMatrix {
     let nu = rigidity_ratio(theory, section, element_length);
     let mut m = [[0.0; 4]; 4];
     for (xi, weight) in GAUSS_POINTS {
@@ -205,7 +205,11 @@ pub fn mass_matrix(theory: Theory, section: &Section, element_length: f64) -> El
 /// Euler–Bernoulli (27b):  Kₑ = ∫   (EI)ᵇ N^φ′ N^φ′ᵀ dη        (ν = 0, N^φ′ = −N^w″)
 /// ```
 /// `EI` (N·m²), `kGA` (N) from `section`; `element_length = h_e` (m).
-pub fn stiffness_matrix(theory: Theory, section: &Section, element_length: f64) -> ElementMatrix {
+pub(crate) fn stiffness_matrix(
+    theory: Theory,
+    section: &Section,
+    element_length: f64,
+) -> ElementMatrix {
     let nu = rigidity_ratio(theory, section, element_length);
     let mut k = [[0.0; 4]; 4];
     for (xi, weight) in GAUSS_POINTS {
@@ -232,7 +236,7 @@ pub fn stiffness_matrix(theory: Theory, section: &Section, element_length: f64) 
 /// ```
 /// The generalised force of the actuation moment `M^a = J1 V` is `Dₑ M^a`. Summed over a
 /// fully covered beam it is a concentrated moment `M^a` at the free end.
-pub fn actuator_vector(nu: f64, element_length: f64) -> ElementVector {
+pub(crate) fn actuator_vector(nu: f64, element_length: f64) -> ElementVector {
     let start = rotation_shape(0.0, nu, element_length);
     let end = rotation_shape(1.0, nu, element_length);
     std::array::from_fn(|i| end[i] - start[i])

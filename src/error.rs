@@ -159,7 +159,7 @@ impl Error {
     }
 
     /// `stage: what happened` of a numerical failure (`None` for other errors).
-    pub fn numerical_reason(&self) -> Option<String> {
+    pub(crate) fn numerical_reason(&self) -> Option<String> {
         let stage = match self {
             Error::Numerical { stage, .. }
             | Error::NotPositiveDefinite { stage, .. }
@@ -171,7 +171,7 @@ impl Error {
     }
 
     /// What happened in a numerical failure, without the stage (`None` for other errors).
-    pub fn numerical_detail(&self) -> Option<String> {
+    pub(crate) fn numerical_detail(&self) -> Option<String> {
         match self {
             Error::Numerical { detail, .. } => Some(detail.clone()),
             Error::NotPositiveDefinite { detail, .. } => {

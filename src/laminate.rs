@@ -133,7 +133,7 @@ impl Laminate {
     }
 
     /// Layer bounds `(z0, z1)` from the mid-plane (m), bottom to top.
-    pub fn layer_bounds(&self) -> Vec<(f64, f64)> {
+    pub(crate) fn layer_bounds(&self) -> Vec<(f64, f64)> {
         let mut z = -0.5 * self.thickness();
         self.layers
             .iter()

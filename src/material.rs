@@ -52,7 +52,7 @@ impl Material {
 /// manual, the paper's ref. 12), a reasonable documented default; override it
 /// with `[materials.PVF2] permittivity = ...`. PZT and Al are not used as sensors in the
 /// paper and carry none.
-pub fn builtin_materials() -> Vec<Material> {
+pub(crate) fn builtin_materials() -> Vec<Material> {
     vec![
         Material {
             name: "PVF2".into(),

@@ -51,7 +51,7 @@ pub fn six_significant_fixed(value: f64) -> String {
 #[cfg(feature = "cli")]
 /// 3 decimals, trailing zeros dropped, for 1e-2 ≤ |v| < 1e4 (`0.25`, `1500`); else one
 /// decimal in exponent form (`2.5e-3`): a tick label.
-pub fn three_decimals_tick(v: f64) -> String {
+pub(crate) fn three_decimals_tick(v: f64) -> String {
     let a = v.abs();
     if a == 0.0 {
         "0".into()

@@ -438,7 +438,7 @@ fn feedback_rows(model: &Model) -> (Option<Vec<f64>>, Option<Vec<f64>>) {
 
 /// Refuses a model the closed loop of this crate cannot take yet: a mechanism (its
 /// rigid-body modes have no stiffness, the scaled state `Ω q` loses them).
-pub fn closed_loop_model(model: &Model) -> Result<()> {
+pub(crate) fn closed_loop_model(model: &Model) -> Result<()> {
     let rigid = model.rigid_body_modes();
     if rigid > 0 {
         return Err(Error::invalid(

@@ -79,7 +79,7 @@ fn channel_voltages(model: &Model, load: &StaticLoad) -> Vec<f64> {
 }
 
 /// The load vector `f` of a load case.
-pub fn load_vector(model: &Model, load: &StaticLoad) -> Vec<f64> {
+pub(crate) fn load_vector(model: &Model, load: &StaticLoad) -> Vec<f64> {
     match load {
         StaticLoad::TipLoad(p) => model.tip_deflection_row.iter().map(|c| c * p).collect(),
         StaticLoad::PointLoad { x, force } => model
@@ -103,7 +103,7 @@ pub fn load_vector(model: &Model, load: &StaticLoad) -> Vec<f64> {
 /// Checks a load case against the model: finite values, one voltage per channel, a
 /// position on the beam, and a beam that is not a mechanism. Keys: `tip_load`,
 /// `voltage`, `voltage[j]`, `load.x`, `load.P`, `beam`.
-pub fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
+pub(crate) fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
     match load {
         StaticLoad::TipLoad(p) => require_finite("tip_load", *p)?,
         StaticLoad::Voltage(v) => require_finite("voltage", *v)?,

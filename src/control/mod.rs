@@ -163,7 +163,7 @@ impl Gain {
     }
 
     /// Whether the gain is found by a calibration to a voltage limit.
-    pub fn is_calibrated(self) -> bool {
+    pub(crate) fn is_calibrated(self) -> bool {
         self.voltage_limit().is_some()
     }
 }
@@ -182,7 +182,7 @@ pub struct Controller {
 impl Controller {
     /// This controller with its calibration done per channel (`control.calibrate =
     /// "per-channel"`): refused unless the gain is calibrated to a voltage limit.
-    pub fn calibrated_per_channel(self) -> Result<Self> {
+    pub(crate) fn calibrated_per_channel(self) -> Result<Self> {
         if self.law == ControlLaw::None {
             return Err(Error::invalid(
                 "control.calibrate",

@@ -20,7 +20,7 @@ impl Model {
     }
 
     /// [`Model::new`] with point masses and grounded springs along the beam.
-    pub fn with_attachments(
+    pub(crate) fn with_attachments(
         section: &Section,
         beam: &Beam,
         tip_mass: Option<TipMass>,
@@ -35,7 +35,7 @@ impl Model {
 
     /// Assembles the model of a segmented beam with its supports, an optional tip mass at
     /// `x = L` and attachments.
-    pub fn assemble(
+    pub(crate) fn assemble(
         layout: &Layout,
         tip_mass: Option<TipMass>,
         attachments: &Attachments,

@@ -45,7 +45,7 @@ impl TipMass {
     /// [  M_t       −M_t c       ]
     /// [ −M_t c     M_t c² + I_o ]
     /// ```
-    pub fn mass_block(&self) -> [[f64; 2]; 2] {
+    pub(crate) fn mass_block(&self) -> [[f64; 2]; 2] {
         let (m, c) = (self.mass, self.offset);
         [[m, -m * c], [-m * c, m * c * c + self.rotary_inertia]]
     }

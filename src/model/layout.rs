@@ -112,7 +112,7 @@ impl Layout {
     /// is always one channel, its sensors outputs even without actuators). Errors: a patch
     /// on a laminate without actuators, a patch name on segments that are not contiguous,
     /// a patch over two laminates.
-    pub fn channel_groups(&self) -> Result<Vec<(String, Vec<usize>)>> {
+    pub(crate) fn channel_groups(&self) -> Result<Vec<(String, Vec<usize>)>> {
         let layout = self;
         let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
         for (i, segment) in layout.segments.iter().enumerate() {

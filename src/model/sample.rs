@@ -31,7 +31,7 @@ impl Model {
 
     /// The channels, numbered from 1 along the beam, for messages: `1 (root), 2 (outer)`
     /// (`none` without a channel).
-    pub fn channel_names(&self) -> String {
+    pub(crate) fn channel_names(&self) -> String {
         let names: Vec<String> = self
             .channels
             .iter()
@@ -152,7 +152,7 @@ impl Model {
     }
 
     /// Nodal states `(x_i, W_i, φ_i, ...)` at all nodes including the supports.
-    pub fn nodal_states(&self, dofs: &[f64]) -> Vec<PointState> {
+    pub(crate) fn nodal_states(&self, dofs: &[f64]) -> Vec<PointState> {
         self.node_positions()
             .into_iter()
             .map(|x| self.state_at(x, dofs))
@@ -161,7 +161,7 @@ impl Model {
 
     /// The load row of a transverse force at `x` (N → generalised forces): the deflection
     /// shape functions of the element holding `x`.
-    pub fn deflection_row_at(&self, x: f64) -> Vec<f64> {
+    pub(crate) fn deflection_row_at(&self, x: f64) -> Vec<f64> {
         let x = x.clamp(0.0, self.length);
         let (e, xi) = element_at(&self.mesh, &self.layout, x);
         let xi = xi.clamp(0.0, 1.0);

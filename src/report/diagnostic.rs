@@ -5,7 +5,7 @@ use crate::error::Error;
 
 /// The text of `error` for stderr; `colour` on a terminal only. The message is not wrapped
 /// (keys and flags stay whole for whoever searches the output).
-pub fn error_text(error: &Error, colour: bool) -> String {
+pub(crate) fn error_text(error: &Error, colour: bool) -> String {
     if let Error::Case(case) = error {
         if let (Some(span), false) = (&case.span, case.source.is_empty()) {
             let label = if case.rule.chars().count() <= 60 {

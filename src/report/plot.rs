@@ -107,7 +107,7 @@ impl Scale {
     }
 
     /// Axis coordinate to data value.
-    pub fn unmap(self, t: f64) -> f64 {
+    pub(crate) fn unmap(self, t: f64) -> f64 {
         match self {
             Scale::Linear => t,
             Scale::Log2 => t.exp2(),
@@ -125,7 +125,10 @@ impl Scale {
 
 /// A y range fitting `values` with `room_above` × their span left free above them (for
 /// the legend) and 5 % below.
-pub fn range_with_room(values: impl IntoIterator<Item = f64>, room_above: f64) -> (f64, f64) {
+pub(crate) fn range_with_room(
+    values: impl IntoIterator<Item = f64>,
+    room_above: f64,
+) -> (f64, f64) {
     let (lo, hi) = values
         .into_iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
@@ -153,7 +156,7 @@ fn mapped(chart: &Chart) -> Chart {
 
 /// Pixel size of a figure of `panels` stacked charts: 800 wide, 500 per chart (or 320 per
 /// chart when stacked).
-pub fn figure_size(panels: usize) -> (u32, u32) {
+pub(crate) fn figure_size(panels: usize) -> (u32, u32) {
     if panels <= 1 {
         (800, 500)
     } else {
@@ -183,7 +186,7 @@ const COLOURS: [RGBColor; 6] = [
 ];
 
 /// Writes the stacked `charts` as `stem.svg` and `stem.png` (atomically).
-pub fn write_figure(charts: &[Chart], stem: &Path) -> Result<()> {
+pub(crate) fn write_figure(charts: &[Chart], stem: &Path) -> Result<()> {
     register_font();
     let size = figure_size(charts.len());
     let svg_path = stem.with_extension("svg");

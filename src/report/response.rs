@@ -99,7 +99,7 @@ pub fn response_csv(simulation: &Simulation) -> Result<String> {
 
 /// The two panels of the response figure: tip deflection (mm) with the ±2 % band, and the
 /// actuator voltage (V), against time (ms).
-pub fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
+pub(crate) fn response_charts(simulation: &Simulation, title: &str) -> Vec<Chart> {
     let h = &simulation.history;
     let ms: Vec<f64> = h.time.iter().map(|t| t * 1e3).collect();
     let band = 0.02 * simulation.initial_tip_deflection.abs() * 1e3;
@@ -296,7 +296,7 @@ impl Decimator {
     }
 
     /// The kept samples in time order, as a history of the layout `channels`.
-    pub fn finish_channels(self, channels: &HistoryChannels) -> TimeHistory {
+    pub(crate) fn finish_channels(self, channels: &HistoryChannels) -> TimeHistory {
         let sensors = channels.sensor_count();
         let mut history = channels.empty_history();
         for row in self.buckets.into_iter().flatten() {
@@ -374,7 +374,11 @@ impl ResponseWriter {
 
     /// Starts `dir/response.csv` for a history of the layout `channels`
     /// ([`HistoryChannels::of`] the model).
-    pub fn create_channels(dir: &Path, channels: &HistoryChannels, limit: u64) -> Result<Self> {
+    pub(crate) fn create_channels(
+        dir: &Path,
+        channels: &HistoryChannels,
+        limit: u64,
+    ) -> Result<Self> {
         let path = dir.join("response.csv");
         crate::report::files::create_output_dir(dir)?;
         let temporary = dir.join(format!(".response.csv.{}.tmp", std::process::id()));

@@ -16,7 +16,7 @@ use crate::support::Support;
 use crate::text::six_significant_fixed;
 
 /// The case line above a table: file, theory, length, mesh, tip mass.
-pub fn describe_case(case: &CaseSummary) -> String {
+pub(crate) fn describe_case(case: &CaseSummary) -> String {
     let mut tip = match &case.tip_mass {
         Some(t) => format!("tip mass {} kg", six_significant_fixed(t.mass)),
         None => "no tip mass".into(),
@@ -72,7 +72,7 @@ fn channel_gains(gain: f64, ratios: &[f64]) -> String {
 }
 
 /// The controller line: law, gain or its calibration, clip, loop dynamics.
-pub fn describe_controller(case: &CaseSummary) -> String {
+pub(crate) fn describe_controller(case: &CaseSummary) -> String {
     let gain = match case.gain {
         Gain::Fixed(g) if !case.channel_gain_ratios.is_empty() => format!(
             "G = {} (channels from x = 0)",
@@ -105,7 +105,7 @@ pub fn describe_controller(case: &CaseSummary) -> String {
 }
 
 /// `smartbeam section`.
-pub fn section_text(run: &Described<SectionProperties>) -> String {
+pub(crate) fn section_text(run: &Described<SectionProperties>) -> String {
     if !run.laminates.is_empty() {
         return laminates_text(run);
     }
@@ -189,7 +189,7 @@ fn laminates_text(run: &Described<SectionProperties>) -> String {
 }
 
 /// `smartbeam static`.
-pub fn static_text(run: &Described<StaticResult>) -> String {
+pub(crate) fn static_text(run: &Described<StaticResult>) -> String {
     let what = match &run.load {
         StaticLoad::TipLoad(p) => format!("tip load P = {} N", six_significant_fixed(*p)),
         StaticLoad::Voltage(v) if run.channels.len() > 1 => {
@@ -264,7 +264,7 @@ pub fn static_text(run: &Described<StaticResult>) -> String {
 }
 
 /// `smartbeam modal`.
-pub fn modal_text(run: &Described<Modes>) -> String {
+pub(crate) fn modal_text(run: &Described<Modes>) -> String {
     let mut t = Table::new(
         describe_case(&run.case),
         &["mode", "f (Hz)", "omega (rad/s)"],
@@ -286,7 +286,7 @@ pub fn modal_text(run: &Described<Modes>) -> String {
 
 /// Writes `mode_shapes.csv` (x, then W and φ of every mode at the nodes) and
 /// `frequencies.csv` into `dir`.
-pub fn write_modes(modes: &Modes, dir: &Path) -> Result<()> {
+pub(crate) fn write_modes(modes: &Modes, dir: &Path) -> Result<()> {
     let mut header = vec!["x".to_string()];
     for k in 1..=modes.mode_shapes.len() {
         header.push(format!("mode{k}_deflection"));
@@ -341,7 +341,7 @@ fn settling_words(sim: &Simulation) -> String {
 }
 
 /// `smartbeam simulate`.
-pub fn simulation_text(run: &Described<Simulation>) -> String {
+pub(crate) fn simulation_text(run: &Described<Simulation>) -> String {
     let sim = &run.result;
     let s = &sim.stability;
     let mut t = Table::new(
@@ -421,7 +421,7 @@ pub fn simulation_text(run: &Described<Simulation>) -> String {
 
 /// `smartbeam stability`: the verdict and the eigenvalues with `Im λ ≥ 0`, each with its
 /// frequency and damping ratio `ζ = −Re λ/|λ|`.
-pub fn stability_text(run: &Described<StabilityRun>) -> String {
+pub(crate) fn stability_text(run: &Described<StabilityRun>) -> String {
     let s = &run.stability;
     let mut t = Table::new(
         format!(
@@ -457,7 +457,7 @@ pub fn stability_text(run: &Described<StabilityRun>) -> String {
 }
 
 /// `smartbeam export` without `--out`: the model's size and signals.
-pub fn state_space_text(run: &Described<StateSpace>) -> String {
+pub(crate) fn state_space_text(run: &Described<StateSpace>) -> String {
     let ss = &run.result;
     let gain = match ss.gain {
         Some(g) => format!(", G = {}", six_significant_fixed(g)),
@@ -521,7 +521,7 @@ pub enum ExportFormat {
 
 /// Writes the state-space model to `path` (atomically), refusing a file larger than
 /// `output_limit` bytes before it is encoded.
-pub fn write_state_space(
+pub(crate) fn write_state_space(
     run: &Described<StateSpace>,
     format: ExportFormat,
     path: &Path,

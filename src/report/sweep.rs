@@ -24,7 +24,7 @@ fn csv_cell(cell: &Cell) -> String {
 }
 
 /// The cells of `sweep.csv`, one row per point (the columns of [`sweep_header`]).
-pub fn sweep_rows(result: &SweepResult) -> Vec<Vec<String>> {
+pub(crate) fn sweep_rows(result: &SweepResult) -> Vec<Vec<String>> {
     rows_cells(result)
         .iter()
         .map(|row| row.iter().map(csv_cell).collect())
@@ -32,13 +32,13 @@ pub fn sweep_rows(result: &SweepResult) -> Vec<Vec<String>> {
 }
 
 /// `sweep.csv`: one row per point; empty cells where a value does not exist.
-pub fn sweep_csv(result: &SweepResult) -> Result<String> {
+pub(crate) fn sweep_csv(result: &SweepResult) -> Result<String> {
     csv_string(&sweep_header(result), &sweep_rows(result))
 }
 
 /// The figure of a sweep: the settling-time ratio (with `--compare theory`) or the settling
 /// time against the first numeric axis, one line per combination of the other axes.
-pub fn sweep_charts(result: &SweepResult) -> Vec<Chart> {
+pub(crate) fn sweep_charts(result: &SweepResult) -> Vec<Chart> {
     let axes = &result.spec.axes;
     let Some(x_axis) = axes
         .iter()
@@ -109,7 +109,7 @@ fn short(key: &str) -> &str {
 }
 
 /// An axis label with its unit where the key is known.
-pub fn axis_label(key: &str) -> String {
+pub(crate) fn axis_label(key: &str) -> String {
     match key {
         "beam.aspect_ratio" => "aspect ratio L/h (–)".into(),
         "beam.length" => "length L (m)".into(),
@@ -125,7 +125,7 @@ pub fn axis_label(key: &str) -> String {
 }
 
 /// Writes `sweep.csv`, `sweep.json` and (for a numeric axis) `sweep.svg` / `sweep.png`.
-pub fn write_sweep(result: &SweepResult, dir: &Path) -> Result<()> {
+pub(crate) fn write_sweep(result: &SweepResult, dir: &Path) -> Result<()> {
     write_atomic(&dir.join("sweep.csv"), sweep_csv(result)?.as_bytes())?;
     let json = serde_json::to_string_pretty(result).expect("JSON of plain data");
     write_atomic(&dir.join("sweep.json"), json.as_bytes())?;
@@ -137,7 +137,7 @@ pub fn write_sweep(result: &SweepResult, dir: &Path) -> Result<()> {
 }
 
 /// Reads a `sweep.json` written by [`write_sweep`].
-pub fn read_sweep(dir: &Path) -> Result<SweepResult> {
+pub(crate) fn read_sweep(dir: &Path) -> Result<SweepResult> {
     let path = dir.join("sweep.json");
     let io = |message: String| crate::error::Error::Io {
         path: path.clone(),

@@ -28,7 +28,7 @@ impl Table {
     }
 
     /// Renders the table; the first column is left-aligned, the others right-aligned.
-    pub fn render(&self) -> String {
+    pub(crate) fn render(&self) -> String {
         let n = self.columns.len();
         let mut widths: Vec<usize> = self.columns.iter().map(|c| c.chars().count()).collect();
         for row in &self.rows {

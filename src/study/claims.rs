@@ -100,7 +100,7 @@ pub fn ratios(sweep: &SweepResult, tip: bool) -> Vec<(f64, f64)> {
 
 /// The four claims on a Figure 4 sweep (first axis L/h, second the tip mass): claims 1–3
 /// once per tip-mass setting, the tip-mass claim once.
-pub fn check_claims(sweep: &SweepResult) -> Vec<ClaimCheck> {
+pub(crate) fn check_claims(sweep: &SweepResult) -> Vec<ClaimCheck> {
     let aspects: Vec<f64> = sweep
         .spec
         .axes
@@ -207,7 +207,11 @@ pub struct RatioChange {
 }
 
 /// [`RatioChange`] from `coarse` to `fine` (`None` without common settled points).
-pub fn ratio_change(coarse: &SweepResult, fine: &SweepResult, tip: bool) -> Option<RatioChange> {
+pub(crate) fn ratio_change(
+    coarse: &SweepResult,
+    fine: &SweepResult,
+    tip: bool,
+) -> Option<RatioChange> {
     let fine_ratios = ratios(fine, tip);
     ratios(coarse, tip)
         .into_iter()
@@ -250,7 +254,7 @@ pub struct ShearPeaks {
 }
 
 /// [`ShearPeaks`] of a Figure 4 sweep for the cut-off `cut_off_hz`.
-pub fn shear_peaks(sweep: &SweepResult, cut_off_hz: f64) -> ShearPeaks {
+pub(crate) fn shear_peaks(sweep: &SweepResult, cut_off_hz: f64) -> ShearPeaks {
     let mut peaks = ShearPeaks {
         above: 0,
         points: 0,
@@ -273,7 +277,7 @@ pub fn shear_peaks(sweep: &SweepResult, cut_off_hz: f64) -> ShearPeaks {
 }
 
 /// [`SettlingJump`] of a Figure 4 sweep (`None` without two neighbouring settled points).
-pub fn largest_settling_jump(sweep: &SweepResult) -> Option<SettlingJump> {
+pub(crate) fn largest_settling_jump(sweep: &SweepResult) -> Option<SettlingJump> {
     let mut best: Option<(f64, SettlingJump)> = None;
     for tip in [false, true] {
         let points: Vec<(f64, f64, f64)> = sweep

@@ -521,7 +521,7 @@ fn study_inputs(base: &Case) -> StudyInputs {
 
 impl PaperStudy {
     /// Mesh-study runs that gave no result.
-    pub fn failed_mesh_rows(&self) -> usize {
+    pub(crate) fn failed_mesh_rows(&self) -> usize {
         self.mesh_failures.len()
     }
 

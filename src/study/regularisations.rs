@@ -38,7 +38,7 @@ pub struct Regularisation {
 /// high modes and leaves the fundamental's (ζ ≈ 6e-5 at 1.7 kHz) to the controller; a
 /// first-order amplifier of 20 kHz bandwidth (piezo drive amplifiers: 10–50 kHz into a few
 /// nF); and the reduced-order model of the modes below the shear cut-off.
-pub fn default_regularisations(shear_cutoff_hz: f64) -> Vec<Regularisation> {
+pub(crate) fn default_regularisations(shear_cutoff_hz: f64) -> Vec<Regularisation> {
     vec![
         Regularisation {
             name: "damping".into(),
@@ -128,7 +128,7 @@ impl RegularisedStudy {
 
     /// The largest ratio change between the two finest meshes over both tip-mass settings
     /// (`None` without one).
-    pub fn finest_change(&self) -> Option<f64> {
+    pub(crate) fn finest_change(&self) -> Option<f64> {
         let changes: Vec<f64> = self
             .ratio_changes
             .iter()
@@ -146,7 +146,9 @@ impl RegularisedStudy {
 
 /// Per tip-mass setting (off, on): the largest ratio change between the two last sweeps,
 /// and between the first and the last.
-pub fn ratio_changes(sweeps: &[&SweepResult]) -> Vec<(Option<RatioChange>, Option<RatioChange>)> {
+pub(crate) fn ratio_changes(
+    sweeps: &[&SweepResult],
+) -> Vec<(Option<RatioChange>, Option<RatioChange>)> {
     [false, true]
         .into_iter()
         .map(|tip| match sweeps {
@@ -162,7 +164,7 @@ pub fn ratio_changes(sweeps: &[&SweepResult]) -> Vec<(Option<RatioChange>, Optio
 /// Runs one regularisation: Figure 4 (`spec`) on every mesh, and the Figure 5 question at
 /// `figure5_aspect_ratio` on every mesh; refinement is judged from the first mesh to the
 /// two finest.
-pub fn run_regularisation(
+pub(crate) fn run_regularisation(
     base: &Case,
     regularisation: &Regularisation,
     spec: &SweepSpec,

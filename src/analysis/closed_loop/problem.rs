@@ -40,7 +40,7 @@ impl LoopChannel {
 
     /// The scale `σ_j = √(ω_c g_j)` of this channel's filter states behind `amplifier`
     /// (the applied moment is `J1_j V_j = σ_j x_{j,1}`, [`crate::analysis::regularised`]).
-    pub fn filter_scale(&self, amplifier: &Amplifier) -> f64 {
+    pub(crate) fn filter_scale(&self, amplifier: &Amplifier) -> f64 {
         (amplifier.angular_cutoff() * self.damping()).sqrt()
     }
 }
@@ -350,7 +350,7 @@ impl ClosedLoop {
     }
 
     /// Output vector `h` with `row · Δ′ = h · z`, from the row's projection `Φᵀ row`.
-    pub fn rate_output(&self, projection: &[f64]) -> Vec<f64> {
+    pub(crate) fn rate_output(&self, projection: &[f64]) -> Vec<f64> {
         let n = self.modes_count();
         let mut h = vec![0.0; self.state_size()];
         h[n..2 * n].copy_from_slice(projection);
@@ -367,7 +367,7 @@ impl ClosedLoop {
     }
 
     /// The modal actuator vectors `b_j` of every channel.
-    pub fn channel_actuators(&self) -> Vec<&[f64]> {
+    pub(crate) fn channel_actuators(&self) -> Vec<&[f64]> {
         self.channels
             .iter()
             .map(|c| &c.modal_actuator[..])
@@ -418,12 +418,6 @@ impl ClosedLoop {
             .zip(coefficients)
             .map(|((h, b), j1)| j1 * dot(h, z) * dot(b, &z[n..2 * n]))
             .sum()
-    }
-
-    /// Output vector of the applied voltage of the first channel (V): `V = −G J1 (s · z₂)`,
-    /// or with an amplifier filter its output `V = σ x₁ / J1` (the paper's one channel).
-    pub fn voltage_output(&self) -> Vec<f64> {
-        self.voltage_outputs().swap_remove(0)
     }
 }
 

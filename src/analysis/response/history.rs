@@ -120,7 +120,7 @@ impl HistoryChannels {
 
     /// Number of channels whose voltages the samples carry in `channel_voltages` (0 for
     /// one channel).
-    pub fn voltage_count(&self) -> usize {
+    pub(crate) fn voltage_count(&self) -> usize {
         if self.several() {
             self.sensors.len()
         } else {
@@ -129,7 +129,7 @@ impl HistoryChannels {
     }
 
     /// Total number of sensors (series of `sensor_voltages`).
-    pub fn sensor_count(&self) -> usize {
+    pub(crate) fn sensor_count(&self) -> usize {
         self.sensors.iter().sum()
     }
 
@@ -146,7 +146,7 @@ impl HistoryChannels {
     }
 
     /// An empty history of this layout.
-    pub fn empty_history(&self) -> TimeHistory {
+    pub(crate) fn empty_history(&self) -> TimeHistory {
         let sensors = self.sensor_count();
         TimeHistory {
             sensor_voltages: vec![Vec::new(); sensors],

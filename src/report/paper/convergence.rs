@@ -19,7 +19,7 @@ pub use super::words::TABLE_ASPECT_RATIOS;
 
 /// Writes `figure4_meshes.csv` (an `elements` column, then the sweep columns) and
 /// `figure4_meshes.svg` / `.png`.
-pub fn write_convergence(study: &PaperStudy, dir: &Path) -> Result<()> {
+pub(crate) fn write_convergence(study: &PaperStudy, dir: &Path) -> Result<()> {
     let Some(first) = study.figure4_meshes.first() else {
         return Ok(());
     };
@@ -129,7 +129,7 @@ fn claims_against_mesh(study: &PaperStudy) -> String {
 }
 
 /// The report's section on Figure 4 against the mesh.
-pub fn convergence_markdown(study: &PaperStudy) -> String {
+pub(crate) fn convergence_markdown(study: &PaperStudy) -> String {
     let mut md = String::new();
     let w = &mut md;
     let meshes = &study.figure4_meshes;

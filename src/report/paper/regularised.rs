@@ -22,7 +22,7 @@ use crate::study::sweep::SweepResult;
 use crate::text::four_significant;
 
 /// Writes `figure4_regularised.csv` and `figure4_<name>.svg/.png` per regularisation.
-pub fn write_regularised(study: &PaperStudy, dir: &Path) -> Result<()> {
+pub(crate) fn write_regularised(study: &PaperStudy, dir: &Path) -> Result<()> {
     let Some(first) = study.regularised.first().and_then(|r| r.meshes.first()) else {
         return Ok(());
     };
@@ -126,7 +126,7 @@ impl Meshes {
 }
 
 /// The report's section on the regularisations.
-pub fn regularised_markdown(study: &PaperStudy) -> String {
+pub(crate) fn regularised_markdown(study: &PaperStudy) -> String {
     let Some(first) = study.regularised.first() else {
         return String::new();
     };

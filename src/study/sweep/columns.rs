@@ -77,7 +77,7 @@ fn several_channels(result: &SweepResult) -> bool {
 }
 
 /// The verdict as a word: `stable`, `marginal`, `unstable`, `undecided`.
-pub fn verdict_word(verdict: Verdict) -> &'static str {
+pub(crate) fn verdict_word(verdict: Verdict) -> &'static str {
     match verdict {
         Verdict::AsymptoticallyStable => "stable",
         Verdict::Marginal => "marginal",

@@ -62,7 +62,7 @@ impl Shard {
 
 impl SweepSpec {
     /// Number of grid points.
-    pub fn total_points(&self) -> usize {
+    pub(crate) fn total_points(&self) -> usize {
         self.axes.iter().map(|a| a.values.len()).product()
     }
 

@@ -545,12 +545,11 @@ fn sterf(d: &mut [f64], e: &mut [f64]) -> Result<(), BandEigenError> {
     const MAXIT: usize = 30;
     let eps = f64::EPSILON / 2.0; // LAPACK's DLAMCH('E'): the unit roundoff
     let eps2 = eps * eps;
-    let safmin = f64::MIN_POSITIVE;
-    let safmax = 1.0 / safmin;
-    let ssfmax = safmax.sqrt() / 3.0;
-    let ssfmin = safmin.sqrt() / eps2;
-    let nmaxit = n * MAXIT;
-    let mut jtot = 0;
+    let mut budget = Sweeps {
+        eps2,
+        done: 0,
+        most: n * MAXIT,
+    };
     // 0-based indices: d[0..n], e[0..n-1].
     let mut l1 = 0;
     while l1 < n {
@@ -572,25 +571,9 @@ fn sterf(d: &mut [f64], e: &mut [f64]) -> Result<(), BandEigenError> {
         if lend == l {
             continue;
         }
-        // Scale the block.
-        let anorm = d[l..=lend]
-            .iter()
-            .chain(&e[l..lend])
-            .fold(0.0f64, |a, v| a.max(v.abs()));
-        if anorm == 0.0 {
+        let Some(scale) = scale_block(d, e, l, lend, eps2) else {
             continue;
-        }
-        let scale = if anorm > ssfmax {
-            ssfmax / anorm
-        } else if anorm < ssfmin {
-            ssfmin / anorm
-        } else {
-            1.0
         };
-        if scale != 1.0 {
-            d[l..=lend].iter_mut().for_each(|v| *v *= scale);
-            e[l..lend].iter_mut().for_each(|v| *v *= scale);
-        }
         e[l..lend].iter_mut().for_each(|v| *v *= *v);
         // QL iteration if the top end is the larger one, else QR.
         if d[lend].abs() < d[l].abs() {
@@ -598,156 +581,208 @@ fn sterf(d: &mut [f64], e: &mut [f64]) -> Result<(), BandEigenError> {
             l = lendsv;
         }
         if lend >= l {
-            // QL iteration: look for a small squared sub-diagonal entry.
-            loop {
-                let mut m = l;
-                while m < lend {
-                    if e[m].abs() <= eps2 * (d[m] * d[m + 1]).abs() {
-                        break;
-                    }
-                    m += 1;
-                }
-                if m < lend {
-                    e[m] = 0.0;
-                }
-                let p = d[l];
-                if m == l {
-                    // eigenvalue found
-                    d[l] = p;
-                    l += 1;
-                    if l <= lend {
-                        continue;
-                    }
-                    break;
-                }
-                if m == l + 1 {
-                    // a 2 × 2 block
-                    let (rt1, rt2) = eigenvalues_2x2(d[l], e[l].sqrt(), d[l + 1]);
-                    d[l] = rt1;
-                    d[l + 1] = rt2;
-                    e[l] = 0.0;
-                    l += 2;
-                    if l <= lend {
-                        continue;
-                    }
-                    break;
-                }
-                if jtot == nmaxit {
-                    break;
-                }
-                jtot += 1;
-                // shift
-                let rte = e[l].sqrt();
-                let mut sigma = (d[l + 1] - p) / (2.0 * rte);
-                let r = sigma.hypot(1.0);
-                sigma = p - rte / (sigma + r.copysign(sigma));
-                let (mut c, mut s) = (1.0, 0.0);
-                let mut gamma = d[m] - sigma;
-                let mut p = gamma * gamma;
-                // inner loop
-                for i in (l..m).rev() {
-                    let bb = e[i];
-                    let r = p + bb;
-                    if i != m - 1 {
-                        e[i + 1] = s * r;
-                    }
-                    let oldc = c;
-                    c = p / r;
-                    s = bb / r;
-                    let oldgam = gamma;
-                    let alpha = d[i];
-                    gamma = c * (alpha - sigma) - s * oldgam;
-                    d[i + 1] = oldgam + (alpha - gamma);
-                    p = if c != 0.0 {
-                        (gamma * gamma) / c
-                    } else {
-                        oldc * bb
-                    };
-                }
-                e[l] = s * p;
-                d[l] = sigma + gamma;
-            }
+            ql_sweeps(d, e, l, lend, &mut budget);
         } else {
-            // QR iteration: look for a small squared super-diagonal entry.
-            loop {
-                let mut m = l;
-                while m > lend {
-                    if e[m - 1].abs() <= eps2 * (d[m] * d[m - 1]).abs() {
-                        break;
-                    }
-                    m -= 1;
-                }
-                if m > lend {
-                    e[m - 1] = 0.0;
-                }
-                let p = d[l];
-                if m == l {
-                    d[l] = p;
-                    if l == lend {
-                        break;
-                    }
-                    l -= 1;
-                    continue;
-                }
-                if m + 1 == l {
-                    let (rt1, rt2) = eigenvalues_2x2(d[l], e[l - 1].sqrt(), d[l - 1]);
-                    d[l] = rt1;
-                    d[l - 1] = rt2;
-                    e[l - 1] = 0.0;
-                    if l < lend + 2 {
-                        break;
-                    }
-                    l -= 2;
-                    continue;
-                }
-                if jtot == nmaxit {
-                    break;
-                }
-                jtot += 1;
-                let rte = e[l - 1].sqrt();
-                let mut sigma = (d[l - 1] - p) / (2.0 * rte);
-                let r = sigma.hypot(1.0);
-                sigma = p - rte / (sigma + r.copysign(sigma));
-                let (mut c, mut s) = (1.0, 0.0);
-                let mut gamma = d[m] - sigma;
-                let mut p = gamma * gamma;
-                for i in m..l {
-                    let bb = e[i];
-                    let r = p + bb;
-                    if i != m {
-                        e[i - 1] = s * r;
-                    }
-                    let oldc = c;
-                    c = p / r;
-                    s = bb / r;
-                    let oldgam = gamma;
-                    let alpha = d[i + 1];
-                    gamma = c * (alpha - sigma) - s * oldgam;
-                    d[i] = oldgam + (alpha - gamma);
-                    p = if c != 0.0 {
-                        (gamma * gamma) / c
-                    } else {
-                        oldc * bb
-                    };
-                }
-                e[l - 1] = s * p;
-                d[l] = sigma + gamma;
-            }
+            qr_sweeps(d, e, l, lend, &mut budget);
         }
         // Undo the scaling.
         if scale != 1.0 {
             d[lsv..=lendsv].iter_mut().for_each(|v| *v /= scale);
         }
-        if jtot >= nmaxit {
+        if budget.done >= budget.most {
             let unconverged = e.iter().filter(|v| **v != 0.0).count();
             return Err(BandEigenError::NoConvergence {
                 unconverged,
-                iterations: nmaxit,
+                iterations: budget.most,
             });
         }
     }
     d.sort_by(f64::total_cmp);
     Ok(())
+}
+
+/// The iteration budget of [`sterf`] (DSTERF's `JTOT` and `NMAXIT`) and its squared unit
+/// roundoff `EPS2`.
+struct Sweeps {
+    eps2: f64,
+    /// Iterations made over all blocks (`JTOT`).
+    done: usize,
+    /// Most iterations (`NMAXIT = 30 n`).
+    most: usize,
+}
+
+/// DSTERF's scaling of the unreduced block `l..=lend` into `[SSFMIN, SSFMAX]` by its
+/// largest entry: the scale applied (1 if none), `None` for a zero block.
+fn scale_block(d: &mut [f64], e: &mut [f64], l: usize, lend: usize, eps2: f64) -> Option<f64> {
+    let safmin = f64::MIN_POSITIVE;
+    let safmax = 1.0 / safmin;
+    let ssfmax = safmax.sqrt() / 3.0;
+    let ssfmin = safmin.sqrt() / eps2;
+    let anorm = d[l..=lend]
+        .iter()
+        .chain(&e[l..lend])
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    if anorm == 0.0 {
+        return None;
+    }
+    let scale = if anorm > ssfmax {
+        ssfmax / anorm
+    } else if anorm < ssfmin {
+        ssfmin / anorm
+    } else {
+        1.0
+    };
+    if scale != 1.0 {
+        d[l..=lend].iter_mut().for_each(|v| *v *= scale);
+        e[l..lend].iter_mut().for_each(|v| *v *= scale);
+    }
+    Some(scale)
+}
+
+/// DSTERF's QL iteration on the block `l..=lend` (`l ≤ lend`, the squared off-diagonal in
+/// `e`), until its eigenvalues are on the diagonal or the budget is spent.
+fn ql_sweeps(d: &mut [f64], e: &mut [f64], mut l: usize, lend: usize, budget: &mut Sweeps) {
+    let eps2 = budget.eps2;
+    loop {
+        // Look for a small squared sub-diagonal entry.
+        let mut m = l;
+        while m < lend {
+            if e[m].abs() <= eps2 * (d[m] * d[m + 1]).abs() {
+                break;
+            }
+            m += 1;
+        }
+        if m < lend {
+            e[m] = 0.0;
+        }
+        let p = d[l];
+        if m == l {
+            // eigenvalue found
+            d[l] = p;
+            l += 1;
+            if l <= lend {
+                continue;
+            }
+            break;
+        }
+        if m == l + 1 {
+            // a 2 × 2 block
+            let (rt1, rt2) = eigenvalues_2x2(d[l], e[l].sqrt(), d[l + 1]);
+            d[l] = rt1;
+            d[l + 1] = rt2;
+            e[l] = 0.0;
+            l += 2;
+            if l <= lend {
+                continue;
+            }
+            break;
+        }
+        if budget.done == budget.most {
+            break;
+        }
+        budget.done += 1;
+        // shift
+        let rte = e[l].sqrt();
+        let mut sigma = (d[l + 1] - p) / (2.0 * rte);
+        let r = sigma.hypot(1.0);
+        sigma = p - rte / (sigma + r.copysign(sigma));
+        let (mut c, mut s) = (1.0, 0.0);
+        let mut gamma = d[m] - sigma;
+        let mut p = gamma * gamma;
+        // inner loop
+        for i in (l..m).rev() {
+            let bb = e[i];
+            let r = p + bb;
+            if i != m - 1 {
+                e[i + 1] = s * r;
+            }
+            let oldc = c;
+            c = p / r;
+            s = bb / r;
+            let oldgam = gamma;
+            let alpha = d[i];
+            gamma = c * (alpha - sigma) - s * oldgam;
+            d[i + 1] = oldgam + (alpha - gamma);
+            p = if c != 0.0 {
+                (gamma * gamma) / c
+            } else {
+                oldc * bb
+            };
+        }
+        e[l] = s * p;
+        d[l] = sigma + gamma;
+    }
+}
+
+/// DSTERF's QR iteration on the block `lend..=l` (`l > lend`, the squared off-diagonal in
+/// `e`), until its eigenvalues are on the diagonal or the budget is spent.
+fn qr_sweeps(d: &mut [f64], e: &mut [f64], mut l: usize, lend: usize, budget: &mut Sweeps) {
+    let eps2 = budget.eps2;
+    loop {
+        // Look for a small squared super-diagonal entry.
+        let mut m = l;
+        while m > lend {
+            if e[m - 1].abs() <= eps2 * (d[m] * d[m - 1]).abs() {
+                break;
+            }
+            m -= 1;
+        }
+        if m > lend {
+            e[m - 1] = 0.0;
+        }
+        let p = d[l];
+        if m == l {
+            d[l] = p;
+            if l == lend {
+                break;
+            }
+            l -= 1;
+            continue;
+        }
+        if m + 1 == l {
+            let (rt1, rt2) = eigenvalues_2x2(d[l], e[l - 1].sqrt(), d[l - 1]);
+            d[l] = rt1;
+            d[l - 1] = rt2;
+            e[l - 1] = 0.0;
+            if l < lend + 2 {
+                break;
+            }
+            l -= 2;
+            continue;
+        }
+        if budget.done == budget.most {
+            break;
+        }
+        budget.done += 1;
+        let rte = e[l - 1].sqrt();
+        let mut sigma = (d[l - 1] - p) / (2.0 * rte);
+        let r = sigma.hypot(1.0);
+        sigma = p - rte / (sigma + r.copysign(sigma));
+        let (mut c, mut s) = (1.0, 0.0);
+        let mut gamma = d[m] - sigma;
+        let mut p = gamma * gamma;
+        for i in m..l {
+            let bb = e[i];
+            let r = p + bb;
+            if i != m {
+                e[i - 1] = s * r;
+            }
+            let oldc = c;
+            c = p / r;
+            s = bb / r;
+            let oldgam = gamma;
+            let alpha = d[i + 1];
+            gamma = c * (alpha - sigma) - s * oldgam;
+            d[i] = oldgam + (alpha - gamma);
+            p = if c != 0.0 {
+                (gamma * gamma) / c
+            } else {
+                oldc * bb
+            };
+        }
+        e[l - 1] = s * p;
+        d[l] = sigma + gamma;
+    }
 }
 
 mod error;

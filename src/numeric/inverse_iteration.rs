@@ -118,11 +118,22 @@ pub(crate) fn band_projections(
         lambdas: &lambdas,
     };
     // Pass 1: every mode on its own, except groups of (nearly) multiple banded eigenvalues.
-    // The groups are independent: contiguous runs of them go to the threads of rayon's
-    // pool, each with its own factorisation storage.
-    let mut workspace = Workspace::new(n);
     let mut modes: Vec<Option<ModeResult>> = (0..n).map(|_| None).collect();
-    let mut first_pass_clusters = std::collections::HashSet::new();
+    let groups = banded_groups(&lambdas);
+    solver.first_pass(&groups, rows, &mut modes, &mut stats)?;
+    // Pass 2: neighbours whose refined eigenvalues are not separated by much more than their
+    // error bounds (or a mode whose iteration left its interval) are recomputed together as
+    // a cluster.
+    solver.second_pass(&groups, rows, &mut modes, &mut stats)?;
+    let eigenvalues = checked_modes(modes, &lambdas, &mut out)?;
+    out.angular_frequencies = eigenvalues.iter().map(|l| l.sqrt()).collect();
+    Ok((out, stats))
+}
+
+/// The groups `(start, end)` of pass 1: contiguous runs of (nearly) multiple banded
+/// eigenvalues, one mode alone otherwise.
+fn banded_groups(lambdas: &[f64]) -> Vec<(usize, usize)> {
+    let n = lambdas.len();
     let mut groups = Vec::new();
     let mut start = 0;
     while start < n {
@@ -130,83 +141,32 @@ pub(crate) fn band_projections(
         while end < n && lambdas[end] - lambdas[end - 1] <= CLUSTER_RELATIVE * lambdas[end] {
             end += 1;
         }
-        if end - start > 1 {
-            first_pass_clusters.insert((start, end));
-        }
         groups.push((start, end));
         start = end;
     }
-    {
-        use rayon::prelude::*;
-        let runs = (4 * rayon::current_num_threads()).min(groups.len()).max(1);
-        let per_run = groups.len().div_ceil(runs);
-        let mut slices = Vec::with_capacity(runs);
-        let mut rest: &mut [Option<ModeResult>] = &mut modes;
-        let mut offset = 0;
-        for run in groups.chunks(per_run) {
-            let end = run.last().expect("non-empty run").1;
-            let (head, tail) = std::mem::take(&mut rest).split_at_mut(end - offset);
-            slices.push((run, offset, head));
-            rest = tail;
-            offset = end;
-        }
-        let results: Vec<Result<Stats>> = slices
-            .into_par_iter()
-            .map(|(run, offset, slice)| {
-                let mut workspace = Workspace::new(n);
-                let mut local = Stats::default();
-                for &(lo, hi) in run {
-                    solver.group_into(lo, hi, rows, &mut workspace, slice, offset, &mut local)?;
-                }
-                Ok(local)
-            })
-            .collect();
-        for local in results {
-            stats.absorb(&local?);
-        }
-    }
-    // Pass 2: neighbours whose refined eigenvalues are not separated by much more than their
-    // error bounds (or a mode whose iteration left its interval) are recomputed together as
-    // a cluster.
-    let result = |k: usize, modes: &[Option<ModeResult>]| -> Result<(f64, f64, bool)> {
-        modes[k]
-            .as_ref()
-            .map(|m| (m.theta, m.error, m.ok))
-            .ok_or_else(|| Error::Numerical {
-                stage: STAGE,
-                detail: format!("mode {} not computed", k + 1),
-            })
-    };
-    let mut joined = vec![false; n];
-    for k in 0..n {
-        let (theta, error, ok) = result(k, &modes)?;
-        if k > 0 {
-            let (previous, previous_error, _) = result(k - 1, &modes)?;
-            if theta - previous
-                <= CLUSTER_FACTOR * (error + previous_error) + CLUSTER_RELATIVE * theta.abs()
-            {
-                joined[k] = true;
-            }
-        }
-        if !ok {
-            joined[k] = k > 0;
-            if k + 1 < n {
-                joined[k + 1] = true;
-            }
-        }
-    }
-    let mut start = 0;
-    while start < n {
-        let mut end = start + 1;
-        while end < n && joined[end] {
-            end += 1;
-        }
-        if end - start > 1 && !first_pass_clusters.contains(&(start, end)) {
-            stats.second_pass_clusters += 1;
-            solver.group_into(start, end, rows, &mut workspace, &mut modes, 0, &mut stats)?;
-        }
-        start = end;
-    }
+    groups
+}
+
+/// `(θ, error, ok)` of mode `k`, an error if it was not computed.
+fn mode_result(k: usize, modes: &[Option<ModeResult>]) -> Result<(f64, f64, bool)> {
+    modes[k]
+        .as_ref()
+        .map(|m| (m.theta, m.error, m.ok))
+        .ok_or_else(|| Error::Numerical {
+            stage: STAGE,
+            detail: format!("mode {} not computed", k + 1),
+        })
+}
+
+/// The eigenvalues of the computed modes (sorted, their projections with them), their
+/// projections and largest residual into `out`; an error for a mode that left its interval
+/// or whose residual is too large.
+fn checked_modes(
+    modes: Vec<Option<ModeResult>>,
+    lambdas: &[f64],
+    out: &mut ModalProjections,
+) -> Result<Vec<f64>> {
+    let n = modes.len();
     let mut eigenvalues = Vec::with_capacity(n);
     for (k, mode) in modes.into_iter().enumerate() {
         let mode = mode.ok_or_else(|| Error::Numerical {
@@ -252,8 +212,7 @@ pub(crate) fn band_projections(
             *p = order.iter().map(|&i| p[i]).collect();
         }
     }
-    out.angular_frequencies = eigenvalues.iter().map(|l| l.sqrt()).collect();
-    Ok((out, stats))
+    Ok(eigenvalues)
 }
 
 /// The nonzero entries `(index, value)` of each row, in index order: the model's rows touch
@@ -363,6 +322,97 @@ struct Solver<'a> {
 }
 
 impl Solver<'_> {
+    /// Pass 1 of [`band_projections`]: each group of `groups` on its own. The groups are
+    /// independent: contiguous runs of them go to the threads of rayon's pool, each with its
+    /// own factorisation storage.
+    fn first_pass(
+        &self,
+        groups: &[(usize, usize)],
+        rows: &[Vec<(usize, f64)>],
+        modes: &mut [Option<ModeResult>],
+        stats: &mut Stats,
+    ) -> Result<()> {
+        use rayon::prelude::*;
+        let n = self.n;
+        let runs = (4 * rayon::current_num_threads()).min(groups.len()).max(1);
+        let per_run = groups.len().div_ceil(runs);
+        let mut slices = Vec::with_capacity(runs);
+        let mut rest: &mut [Option<ModeResult>] = modes;
+        let mut offset = 0;
+        for run in groups.chunks(per_run) {
+            let end = run.last().expect("non-empty run").1;
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut(end - offset);
+            slices.push((run, offset, head));
+            rest = tail;
+            offset = end;
+        }
+        let results: Vec<Result<Stats>> = slices
+            .into_par_iter()
+            .map(|(run, offset, slice)| {
+                let mut workspace = Workspace::new(n);
+                let mut local = Stats::default();
+                for &(lo, hi) in run {
+                    self.group_into(lo, hi, rows, &mut workspace, slice, offset, &mut local)?;
+                }
+                Ok(local)
+            })
+            .collect();
+        for local in results {
+            stats.absorb(&local?);
+        }
+        Ok(())
+    }
+
+    /// Pass 2 of [`band_projections`]: runs of neighbours that pass 1 left too close
+    /// together (or a mode that left its interval, with its neighbours), recomputed as one
+    /// cluster unless pass 1 already had exactly that group.
+    fn second_pass(
+        &self,
+        groups: &[(usize, usize)],
+        rows: &[Vec<(usize, f64)>],
+        modes: &mut [Option<ModeResult>],
+        stats: &mut Stats,
+    ) -> Result<()> {
+        let n = self.n;
+        let first_pass_clusters: std::collections::HashSet<(usize, usize)> = groups
+            .iter()
+            .copied()
+            .filter(|(start, end)| end - start > 1)
+            .collect();
+        let mut joined = vec![false; n];
+        for k in 0..n {
+            let (theta, error, ok) = mode_result(k, modes)?;
+            if k > 0 {
+                let (previous, previous_error, _) = mode_result(k - 1, modes)?;
+                if theta - previous
+                    <= CLUSTER_FACTOR * (error + previous_error) + CLUSTER_RELATIVE * theta.abs()
+                {
+                    joined[k] = true;
+                }
+            }
+            if !ok {
+                joined[k] = k > 0;
+                if k + 1 < n {
+                    joined[k + 1] = true;
+                }
+            }
+        }
+        let mut workspace = Workspace::new(n);
+        let mut start = 0;
+        while start < n {
+            let mut end = start + 1;
+            while end < n && joined[end] {
+                end += 1;
+            }
+            if end - start > 1 && !first_pass_clusters.contains(&(start, end)) {
+                stats.second_pass_clusters += 1;
+                self.group_into(start, end, rows, &mut workspace, modes, 0, stats)?;
+            }
+            start = end;
+        }
+        Ok(())
+    }
+
     /// Computes modes `lo..hi` (one singleton or one cluster) into `modes` (whose first
     /// entry is mode `offset`), vectors discarded after their projections.
     #[allow(clippy::too_many_arguments)]

@@ -61,12 +61,13 @@
 //! dense route).
 
 mod certificate;
+pub(crate) mod general_poles;
 mod kernels;
 mod roots;
 mod solve;
 #[cfg(test)]
 mod tests;
 
-pub(crate) use kernels::{aberth_sweeps, cauchy_sums, reciprocal, rescale};
+pub(crate) use kernels::{cauchy_sums, reciprocal};
 pub use roots::{Root, RootMethod, SecularRoots};
 pub use solve::{secular_roots, secular_roots_with, STAGE};

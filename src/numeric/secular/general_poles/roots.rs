@@ -3,8 +3,14 @@
 
 use faer::c64;
 
-use super::{LoopData, PoleRoot, MAX_ABERTH_SWEEPS, MAX_NEWTON_STEPS};
-use crate::numeric::secular::aberth_sweeps;
+use super::data::{LoopData, PoleRoot};
+use crate::numeric::secular::kernels::aberth_sweeps;
+
+/// Most Newton steps per root.
+const MAX_NEWTON_STEPS: usize = 80;
+
+/// Most Aberth sweeps.
+const MAX_ABERTH_SWEEPS: usize = 600;
 
 pub(super) fn conjugate_pole(data: &LoopData, j: usize) -> usize {
     let n2 = 2 * data.modes();

@@ -2,8 +2,8 @@
 
 use faer::c64;
 
-use super::{LoopData, PoleRoot};
-use crate::numeric::secular::rescale;
+use super::data::{LoopData, PoleRoot};
+use crate::numeric::secular::kernels::rescale;
 
 /// Whether each root's disk meets no other (O(M log M) by a sweep over real parts).
 pub(super) fn all_isolated(data: &LoopData, all: &[PoleRoot], radii: &[f64]) -> Vec<bool> {

@@ -4,21 +4,62 @@
 use faer::c64;
 
 use super::certificate::{all_isolated, certify};
+use super::data::{LoopData, PoleRoot};
+use super::exact::exact_roots;
 use super::roots::{
     aberth, attach, coincident_poles, conjugate_pole, exactly_symmetric, newton_from_pole,
     pair_conjugates, polish_near_zero, upper_of,
 };
-use super::{LoopData, PoleRoot};
 
 /// A root set with its radii and clustered count.
 type Certified = (Vec<PoleRoot>, Vec<f64>, usize);
 
-/// The coupled roots ([`solve`]) from the Newton starts `starts`.
-pub(super) fn coupled_roots(
+/// Every eigenvalue of the loop `data`, certified unless `certified` is `false`.
+#[derive(Debug, Clone)]
+pub struct GeneralRoots {
+    /// Every eigenvalue: the exact ones first, then the coupled ones (conjugate pairs
+    /// adjacent, `Im > 0` first; real ones once).
+    pub roots: Vec<PoleRoot>,
+    /// Certified radius of each about the exact `π + δ` (0 for an exact one; 0 everywhere
+    /// when not certified).
+    pub radii: Vec<f64>,
+    /// Roots in clusters of overlapping disks.
+    pub clustered: usize,
+}
+
+/// The roots of the loop `data`: Newton from every pole (continued from `hint`, the roots
+/// at gain `hint_g`, when given), Aberth–Ehrlich when that fails, certified unless
+/// `certified` is `false`.
+pub fn general_roots(
     data: &LoopData,
     certified: bool,
-    starts: &[c64],
-) -> Result<Certified, String> {
+    hint: Option<(&[PoleRoot], f64)>,
+) -> Result<GeneralRoots, String> {
+    let (mut roots, mut all_radii) = exact_roots(data)?;
+    let mut starts = vec![c64::new(0.0, 0.0); data.state_size()];
+    if let Some((previous, previous_g)) = hint {
+        if previous_g > 0.0 && data.g > 0.0 {
+            let size = starts.len();
+            for r in previous
+                .iter()
+                .filter(|r| !r.exact && !r.origin && r.pole < size)
+            {
+                starts[r.pole] = r.offset * (data.g / previous_g);
+            }
+        }
+    }
+    let (all, radii, clustered) = coupled_roots(data, certified, &starts)?;
+    roots.extend(all);
+    all_radii.extend(radii);
+    Ok(GeneralRoots {
+        roots,
+        radii: all_radii,
+        clustered,
+    })
+}
+
+/// The coupled roots ([`general_roots`]) from the Newton starts `starts`.
+fn coupled_roots(data: &LoopData, certified: bool, starts: &[c64]) -> Result<Certified, String> {
     let coupled = data.coupled_poles();
     // Newton from the poles with Im ≥ 0; the conjugates follow.
     let upper: Vec<usize> = coupled

@@ -50,6 +50,7 @@ use faer::c64;
 use crate::dynamics::Amplifier;
 use crate::numeric::secular::general_poles::{deflated_vectors, general_roots, GeneralRoots};
 pub use crate::numeric::secular::general_poles::{Filter, LoopData, PoleRoot};
+use crate::numeric::secular::GeneralPolesError;
 
 impl Filter {
     /// From the amplifier.
@@ -306,7 +307,17 @@ pub fn solve(
 /// The stage of this module's failures.
 pub const STAGE: &str = "closed-loop eigenvalues (regularised secular equation)";
 
-fn numerical(detail: String) -> crate::Error {
+/// The crate's error for a failure of the general-pole solver, with the route that solves
+/// the loops it refuses.
+fn numerical(error: GeneralPolesError) -> crate::Error {
+    use GeneralPolesError::*;
+    let detail = match &error {
+        SharedPole { .. } | HalfCoupled { .. } | Defective { .. } => {
+            format!("{error}; use simulation.closed_loop = \"dense\"")
+        }
+        Unsolved(_) => format!("{error}; simulation.closed_loop = \"dense\" solves such loops"),
+        _ => error.to_string(),
+    };
     crate::Error::Numerical {
         stage: STAGE,
         detail,
@@ -317,7 +328,7 @@ fn solve_checked(
     data: LoopData,
     certified: bool,
     hint: Option<(&[PoleRoot], f64)>,
-) -> Result<RegularisedLoop, String> {
+) -> Result<RegularisedLoop, GeneralPolesError> {
     let found: GeneralRoots = general_roots(&data, certified, hint)?;
     Ok(RegularisedLoop {
         data,

@@ -3,7 +3,8 @@
 
 use faer::c64;
 
-use super::kernels::{reciprocal, rescale};
+use super::error::SecularError;
+use super::kernels::{find, reciprocal, rescale};
 use super::roots::Root;
 
 /// The certificate of a root set.
@@ -16,7 +17,7 @@ pub(super) struct Certificate {
     /// How many roots are in clusters.
     pub(super) clustered: usize,
     /// Why the certificate fails outright (a non-finite enclosure: coincident roots).
-    pub(super) error: Option<String>,
+    pub(super) error: Option<SecularError>,
 }
 
 impl Certificate {
@@ -61,10 +62,9 @@ pub(super) fn certify(
     let mut error = None;
     for (&i, &(radius, near)) in representatives.iter().zip(&disks) {
         if !radius.is_finite() && error.is_none() {
-            error = Some(format!(
-                "the enclosure of the eigenvalue {:?} is not finite (coincident roots)",
-                all[i].value()
-            ));
+            error = Some(SecularError::InfiniteEnclosure {
+                eigenvalue: all[i].value(),
+            });
         }
         radii[i] = radius;
         nearest[i] = near;
@@ -76,28 +76,30 @@ pub(super) fn certify(
     // A root whose own disk reaches halfway to its nearest neighbour is not resolved from
     // it (an innocent root inside a far larger disk of another root is).
     let unresolved: Vec<bool> = (0..count).map(|i| 2.0 * radii[i] >= nearest[i]).collect();
-    // Isolated disks hold one root each; overlapping ones are merged into clusters.
+    let (radii, clustered) = clusters(all, radii, &nearest);
+    Certificate {
+        radii,
+        unresolved,
+        clustered,
+        error,
+    }
+}
+
+/// The disks `radii` of the roots `all` merged into clusters where they overlap (isolated
+/// disks hold one root each): each member's radius becomes one that holds its whole
+/// cluster; and how many roots are clustered. `nearest`: each root's distance to its nearest
+/// neighbour.
+fn clusters(all: &[Root], radii: Vec<f64>, nearest: &[f64]) -> (Vec<f64>, usize) {
+    let count = all.len();
     let largest = radii.iter().copied().fold(0.0, f64::max);
     let suspects: Vec<usize> = (0..count)
         .filter(|&i| radii[i] + largest >= nearest[i])
         .collect();
     if suspects.is_empty() {
-        return Certificate {
-            radii,
-            unresolved,
-            clustered: 0,
-            error,
-        };
+        return (radii, 0);
     }
     // Union–find over overlapping pairs among the suspects (an isolated disk meets none).
     let mut parent: Vec<usize> = (0..count).collect();
-    fn find(parent: &mut [usize], mut x: usize) -> usize {
-        while parent[x] != x {
-            parent[x] = parent[parent[x]];
-            x = parent[x];
-        }
-        x
-    }
     // Sweep in the order of the imaginary parts: a pair can only overlap when their
     // imaginary parts are closer than the two radii.
     let mut sorted = suspects.clone();
@@ -150,12 +152,7 @@ pub(super) fn certify(
             }
         }
     }
-    Certificate {
-        radii: cluster_radius,
-        unresolved,
-        clustered,
-        error,
-    }
+    (cluster_radius, clustered)
 }
 
 /// The Gerschgorin radius `2 · (2m) · |Wᵢ|` (upper bound, rounding included, doubled) of

@@ -4,6 +4,8 @@
 
 use faer::c64;
 
+use super::error::{AberthError, NotSymmetric};
+
 /// The Cauchy sums of one root `λ = i·pole + δ` (`e` its [`Root::square_offset`]) over the
 /// modes of `omegas`: `Σᵢ uᵢ / Dᵢ` for each `u` in `first` and `Σᵢ uᵢ / Dᵢ²` for each `u`
 /// in `second`, `Dᵢ = λ² + ωᵢ²` formed as [`Root::square_plus`] does (no cancellation
@@ -82,7 +84,7 @@ pub(crate) fn aberth_sweeps(
     scale: f64,
     max_sweeps: usize,
     correction: impl Fn(c64) -> (c64, bool),
-) -> Result<(), String> {
+) -> Result<(), AberthError> {
     for (rank, &i) in free.iter().enumerate() {
         // A small, asymmetric perturbation breaks ties and the real-axis symmetry.
         let angle = 2.0 * std::f64::consts::PI * (rank as f64 * 0.618_033_988_75).fract();
@@ -109,7 +111,7 @@ pub(crate) fn aberth_sweeps(
             let repulsion = c64::new(rre, rim);
             let step = n / (c64::new(1.0, 0.0) - n * repulsion);
             if !(step.re.is_finite() && step.im.is_finite()) {
-                return Err("the Aberth iteration produced a non-finite step".into());
+                return Err(AberthError::NonFiniteStep);
             }
             z[i] -= step;
             if at_rounding || step.norm_sqr() <= (4.0 * f64::EPSILON).powi(2) * z[i].norm_sqr() {
@@ -122,15 +124,13 @@ pub(crate) fn aberth_sweeps(
             return Ok(());
         }
     }
-    Err(format!(
-        "the Aberth iteration did not converge in {max_sweeps} sweeps"
-    ))
+    Err(AberthError::NoConvergence { sweeps: max_sweeps })
 }
 
 /// Conjugate-symmetric form of a root set of a real polynomial: the roots with `Im > 0`,
 /// each followed by its conjugate, then the real ones (those whose `|Im|` is at the
 /// rounding level of their modulus, paired up by the symmetry of the set).
-pub(crate) fn symmetrise(z: &[c64]) -> Result<Vec<c64>, String> {
+pub(crate) fn symmetrise(z: &[c64]) -> Result<Vec<c64>, NotSymmetric> {
     let tolerance = |x: &c64| 1e-9 * x.norm();
     let mut upper: Vec<c64> = z.iter().filter(|x| x.im > tolerance(x)).copied().collect();
     let lower = z.iter().filter(|x| x.im < -tolerance(x)).count();
@@ -140,10 +140,10 @@ pub(crate) fn symmetrise(z: &[c64]) -> Result<Vec<c64>, String> {
         .map(|x| c64::new(x.re, 0.0))
         .collect();
     if upper.len() != lower {
-        return Err(format!(
-            "the roots are not conjugate-symmetric ({} above the real axis, {lower} below)",
-            upper.len()
-        ));
+        return Err(NotSymmetric {
+            above: upper.len(),
+            below: lower,
+        });
     }
     upper.sort_by(|a, b| a.im.total_cmp(&b.im));
     real.sort_by(|a, b| a.re.total_cmp(&b.re));
@@ -169,4 +169,14 @@ pub(crate) fn rescale(re: &mut f64, im: &mut f64, exponent: &mut i64) {
         *im *= scale;
         *exponent += e;
     }
+}
+
+/// The representative of `x`'s set in the union–find forest `parent` (path halving): the
+/// clusters of overlapping disks of both certificates.
+pub(crate) fn find(parent: &mut [usize], mut x: usize) -> usize {
+    while parent[x] != x {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    x
 }

@@ -61,13 +61,16 @@
 //! dense route).
 
 mod certificate;
+mod error;
 pub(crate) mod general_poles;
 mod kernels;
 mod roots;
+mod skeleton;
 mod solve;
 #[cfg(test)]
 mod tests;
 
+pub use error::{AberthError, GeneralPolesError, NotSymmetric, SecularError, Unsolved};
 pub(crate) use kernels::{cauchy_sums, reciprocal};
 pub use roots::{Root, RootMethod, SecularRoots};
 pub use solve::{secular_roots, secular_roots_with, STAGE};

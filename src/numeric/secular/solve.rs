@@ -5,8 +5,10 @@
 use faer::c64;
 
 use super::certificate::{certify, Certificate};
+use super::error::{AberthError, SecularError};
 use super::kernels::{aberth_sweeps, cauchy_sums, reciprocal, symmetrise};
 use super::roots::{Root, RootMethod, SecularRoots};
+use super::skeleton::{search, Certified, Secular, Step};
 
 /// Most Newton steps per root before step 1 gives up on it.
 pub(super) const MAX_NEWTON_STEPS: usize = 60;
@@ -136,7 +138,7 @@ pub(super) fn aberth(
     omegas: &[f64],
     weights: &[f64],
     active: &[usize],
-) -> Result<(), String> {
+) -> Result<(), AberthError> {
     let scale = omegas[*active.last().expect("active modes")];
     aberth_sweeps(z, free, scale, MAX_ABERTH_SWEEPS, |x| {
         newton_correction(x, omegas, weights, active)
@@ -155,10 +157,10 @@ pub fn secular_roots(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> crate::Res
 /// The stage of this module's failures.
 pub const STAGE: &str = "closed-loop eigenvalues (secular equation)";
 
-pub(super) fn numerical(detail: String) -> crate::Error {
+pub(super) fn numerical(error: SecularError) -> crate::Error {
     crate::Error::Numerical {
         stage: STAGE,
-        detail,
+        detail: error.to_string(),
     }
 }
 
@@ -189,25 +191,25 @@ pub(super) fn solve(
     g: f64,
     certified_only: bool,
     hint: Option<(&[Root], f64)>,
-) -> Result<SecularRoots, String> {
+) -> Result<SecularRoots, SecularError> {
     let n = omegas.len();
     if b.len() != n || c.len() != n {
-        return Err(format!(
-            "{n} frequencies but {} actuator and {} feedback entries",
-            b.len(),
-            c.len()
-        ));
+        return Err(SecularError::Lengths {
+            frequencies: n,
+            actuator: b.len(),
+            feedback: c.len(),
+        });
     }
     if !g.is_finite() || omegas.iter().chain(b).chain(c).any(|x| !x.is_finite()) {
-        return Err("non-finite modal data or gain".into());
+        return Err(SecularError::NonFinite);
     }
     if omegas.iter().any(|w| *w <= 0.0) || omegas.windows(2).any(|w| w[1] < w[0]) {
-        return Err("the plant frequencies must be positive and ascending".into());
+        return Err(SecularError::Frequencies);
     }
     let weights: Vec<f64> = (0..n).map(|k| g * b[k] * c[k]).collect();
     let active: Vec<usize> = (0..n).filter(|&k| weights[k] != 0.0).collect();
     if active.windows(2).any(|w| omegas[w[0]] == omegas[w[1]]) {
-        return Err("repeated plant frequency among the modes the feedback couples".into());
+        return Err(SecularError::Repeated);
     }
     let mut roots: Vec<Root> = Vec::with_capacity(2 * n);
     let mut radii: Vec<f64> = Vec::with_capacity(2 * n);
@@ -230,136 +232,169 @@ pub(super) fn solve(
             method: RootMethod::Deflated,
         });
     }
-    // Step 1: Newton from every pole.
-    let newton: Vec<Option<Root>> = {
-        use rayon::prelude::*;
-        // Continuation: the previous offsets of the roots that left each pole, scaled.
-        let mut starts: Vec<Option<c64>> = vec![None; n];
-        if let Some((previous, previous_g)) = hint {
-            if previous_g > 0.0 && g > 0.0 {
-                for r in previous {
-                    if !r.deflated && r.pole > 0.0 && r.pole == omegas[r.mode] {
-                        starts[r.mode] = Some(r.offset * (g / previous_g));
-                    }
+    // Continuation: the previous offsets of the roots that left each pole, scaled.
+    let mut starts: Vec<Option<c64>> = vec![None; n];
+    if let Some((previous, previous_g)) = hint {
+        if previous_g > 0.0 && g > 0.0 {
+            for r in previous {
+                if !r.deflated && r.pole > 0.0 && r.pole == omegas[r.mode] {
+                    starts[r.mode] = Some(r.offset * (g / previous_g));
                 }
             }
         }
-        let coupled_omegas: Vec<f64> = active.iter().map(|&k| omegas[k]).collect();
-        let coupled_weights: Vec<f64> = active.iter().map(|&k| weights[k]).collect();
-        let coupled = (&coupled_omegas[..], &coupled_weights[..]);
-        let solve =
-            |(position, &k): (usize, &usize)| newton_from_pole(k, position, coupled, starts[k]);
-        if active.len() >= 128 {
-            active.par_iter().enumerate().map(solve).collect()
-        } else {
-            active.iter().enumerate().map(solve).collect()
-        }
+    }
+    let solver = RealPoles {
+        omegas,
+        weights: &weights,
+        coupled_omegas: active.iter().map(|&k| omegas[k]).collect(),
+        coupled_weights: active.iter().map(|&k| weights[k]).collect(),
+        active: &active,
+        starts,
+        certified: certified_only,
     };
-    let pairs =
-        |found: &[Root]| -> Vec<Root> { found.iter().flat_map(|r| [*r, r.conj()]).collect() };
-    let mut failed: Vec<usize> = active
-        .iter()
-        .zip(&newton)
-        .filter(|(_, r)| r.is_none())
-        .map(|(&k, _)| k)
-        .collect();
-    let mut found: Vec<Root> = newton.into_iter().flatten().collect();
-    if !certified_only {
-        // Without the certificate, at least no two poles may have sent their roots to the
-        // same place: such pairs are recomputed (a cheap sort instead of the O(m²) proof).
-        let coincident = coincident_modes(&found);
-        if !coincident.is_empty() {
-            found.retain(|r| coincident.binary_search(&r.mode).is_err());
-            failed.extend(coincident);
-            failed.sort_unstable();
+    let ((all, found_radii, clustered), step) = search(&solver)?;
+    roots.extend(all);
+    radii.extend(found_radii);
+    Ok(SecularRoots {
+        roots,
+        radii,
+        clustered,
+        method: match step {
+            Step::Newton => RootMethod::Newton,
+            Step::Mixed => RootMethod::Mixed,
+            Step::Aberth => RootMethod::Aberth,
+        },
+    })
+}
+
+/// The real-pole secular equation as the [`search`] sees it: the coupled (`active`) modes,
+/// their weights `βₖ = g bₖ cₖ`, the continuation's starts, and whether to certify.
+struct RealPoles<'a> {
+    omegas: &'a [f64],
+    weights: &'a [f64],
+    /// Frequencies and weights of the active modes, contiguous (Newton's sums).
+    coupled_omegas: Vec<f64>,
+    coupled_weights: Vec<f64>,
+    active: &'a [usize],
+    /// Newton's start offset per mode (`None`: the first-order estimate).
+    starts: Vec<Option<c64>>,
+    certified: bool,
+}
+
+impl RealPoles<'_> {
+    /// The first-order estimate `−βₖ/2 + iωₖ` of the root leaving mode `k`'s pole.
+    fn first_order(&self, k: usize) -> c64 {
+        c64::new(-0.5 * self.weights[k], self.omegas[k])
+    }
+}
+
+impl Secular for RealPoles<'_> {
+    type Root = Root;
+    /// The modes of the roots and their certificate.
+    type Rejected = (Vec<usize>, Certificate);
+    type Error = SecularError;
+
+    fn keys(&self) -> &[usize] {
+        self.active
+    }
+
+    fn newton(&self, position: usize, k: usize) -> Option<Root> {
+        let coupled = (&self.coupled_omegas[..], &self.coupled_weights[..]);
+        newton_from_pole(k, position, coupled, self.starts[k])
+    }
+
+    fn key(&self, root: &Root) -> usize {
+        root.mode
+    }
+
+    /// Without the certificate, at least no two poles may have sent their roots to the
+    /// same place: such pairs are recomputed (a cheap sort instead of the O(m²) proof).
+    fn coincident(&self, found: &[Root]) -> Vec<usize> {
+        if self.certified {
+            Vec::new()
+        } else {
+            coincident_modes(found)
         }
     }
-    // The deflated roots followed by `all`, the answer.
-    let answer = |all: Vec<Root>, found_radii: Vec<f64>, clustered: usize, method| {
-        let (mut roots, mut radii) = (roots.clone(), radii.clone());
-        roots.extend(all);
-        radii.extend(found_radii);
-        SecularRoots {
-            roots,
-            radii,
-            clustered,
-            method,
-        }
-    };
-    // Unproven roots (radii 0) without the certificate, else only isolated disks.
-    let check = |all: Vec<Root>| -> std::result::Result<(Vec<Root>, Vec<f64>), Certificate> {
-        if !certified_only {
+
+    fn with_conjugates(&self, found: &[Root]) -> Vec<Root> {
+        found.iter().flat_map(|r| [*r, r.conj()]).collect()
+    }
+
+    fn value(&self, root: &Root) -> c64 {
+        root.value()
+    }
+
+    fn restart(&self, bad: &[usize]) -> (Vec<c64>, Vec<usize>) {
+        let z = bad
+            .iter()
+            .flat_map(|&k| [self.first_order(k), self.first_order(k).conj()])
+            .collect();
+        (z, bad.to_vec())
+    }
+
+    /// From the perturbed first-order estimates (not Newton's roots).
+    fn start_all(&self, _found: &[Root]) -> (Vec<c64>, Vec<usize>) {
+        let z = self
+            .active
+            .iter()
+            .flat_map(|&k| {
+                let z = self.first_order(k);
+                [z, z.conj()]
+            })
+            .collect();
+        (z, self.active.to_vec())
+    }
+
+    fn aberth(&self, z: &mut [c64], free: &[usize]) -> Result<(), SecularError> {
+        Ok(aberth(z, free, self.omegas, self.weights, self.active)?)
+    }
+
+    fn pair(&self, z: &[c64]) -> Result<Vec<c64>, SecularError> {
+        Ok(symmetrise(z)?)
+    }
+
+    fn attach(&self, z: &[c64], modes: &[usize]) -> Result<Vec<Root>, SecularError> {
+        attach_poles(z, self.omegas, modes)
+    }
+
+    /// Unproven roots (radii 0) without the certificate, else only isolated disks.
+    fn check(&self, all: Vec<Root>) -> Result<Certified<Root>, Self::Rejected> {
+        if !self.certified {
             let zeros = vec![0.0; all.len()];
-            return Ok((all, zeros));
+            return Ok((all, zeros, 0));
         }
-        let certificate = certify(&all, omegas, &weights, &active);
-        if certificate.isolated() {
-            Ok((all, certificate.radii))
-        } else {
-            Err(certificate)
-        }
-    };
-    if failed.is_empty() {
-        let all = pairs(&found);
         let modes: Vec<usize> = all.iter().map(|r| r.mode).collect();
-        match check(all) {
-            Ok((all, found_radii)) => return Ok(answer(all, found_radii, 0, RootMethod::Newton)),
-            Err(certificate) => {
-                // Recompute the modes whose roots the certificate could not resolve (two
-                // poles that sent their roots to the same place, typically).
-                let mut unresolved: Vec<usize> = modes
-                    .iter()
-                    .zip(&certificate.unresolved)
-                    .filter(|(_, u)| **u)
-                    .map(|(&k, _)| k)
-                    .collect();
-                unresolved.sort_unstable();
-                unresolved.dedup();
-                found.retain(|r| unresolved.binary_search(&r.mode).is_err());
-                failed = unresolved;
-            }
+        let certificate = certify(&all, self.omegas, self.weights, self.active);
+        if certificate.isolated() {
+            Ok((all, certificate.radii, 0))
+        } else {
+            Err((modes, certificate))
         }
     }
-    // Step 2: Aberth–Ehrlich on the roots of the failed modes only, Newton's roots held
-    // fixed (O(m) per root and sweep), when they are few.
-    if !failed.is_empty() && 4 * failed.len() <= active.len() {
-        let start = |k: usize| c64::new(-0.5 * weights[k], omegas[k]);
-        let fixed = pairs(&found);
-        let mut z: Vec<c64> = fixed.iter().map(Root::value).collect();
-        z.extend(failed.iter().flat_map(|&k| [start(k), start(k).conj()]));
-        let free: Vec<usize> = (fixed.len()..z.len()).collect();
-        let recomputed = aberth(&mut z, &free, omegas, &weights, &active)
-            .and_then(|()| symmetrise(&z[fixed.len()..]))
-            .and_then(|free_roots| attach_poles(&free_roots, omegas, &failed));
-        if let Ok(recomputed) = recomputed {
-            let mut all = fixed;
-            all.extend(recomputed);
-            if let Ok((all, found_radii)) = check(all) {
-                return Ok(answer(all, found_radii, 0, RootMethod::Mixed));
-            }
-        }
+
+    /// The modes whose roots the certificate could not resolve (two poles that sent their
+    /// roots to the same place, typically).
+    fn unresolved(&self, (modes, certificate): Self::Rejected) -> Vec<usize> {
+        modes
+            .iter()
+            .zip(&certificate.unresolved)
+            .filter(|(_, u)| **u)
+            .map(|(&k, _)| k)
+            .collect()
     }
-    // Step 3: Aberth on all roots, from the perturbed first-order estimates.
-    let mut z: Vec<c64> = active
-        .iter()
-        .flat_map(|&k| {
-            let z = c64::new(-0.5 * weights[k], omegas[k]);
-            [z, z.conj()]
-        })
-        .collect();
-    let free: Vec<usize> = (0..z.len()).collect();
-    aberth(&mut z, &free, omegas, &weights, &active)?;
-    let all = attach_poles(&symmetrise(&z)?, omegas, &active)?;
-    let (found_radii, clustered) = if certified_only {
-        let certificate = certify(&all, omegas, &weights, &active);
+
+    fn check_last(&self, all: Vec<Root>) -> Result<Certified<Root>, SecularError> {
+        if !self.certified {
+            let zeros = vec![0.0; all.len()];
+            return Ok((all, zeros, 0));
+        }
+        let certificate = certify(&all, self.omegas, self.weights, self.active);
         if let Some(error) = certificate.error {
             return Err(error);
         }
-        (certificate.radii, certificate.clustered)
-    } else {
-        (vec![0.0; all.len()], 0)
-    };
-    Ok(answer(all, found_radii, clustered, RootMethod::Aberth))
+        Ok((all, certificate.radii, certificate.clustered))
+    }
 }
 
 /// The modes (sorted) of the roots in `found` that coincide with another one to `1e-9` of
@@ -401,16 +436,17 @@ pub(super) fn attach_poles(
     z: &[c64],
     omegas: &[f64],
     modes: &[usize],
-) -> Result<Vec<Root>, String> {
+) -> Result<Vec<Root>, SecularError> {
     let upper: Vec<c64> = z.iter().copied().filter(|x| x.im > 0.0).collect();
     let mut real: Vec<c64> = z.iter().copied().filter(|x| x.im == 0.0).collect();
     let (u, m) = (upper.len(), modes.len());
     if u > m || real.len() != 2 * (m - u) || z.len() != 2 * m {
-        return Err(format!(
-            "{} roots ({u} above the real axis, {} on it) for {m} modes",
-            z.len(),
-            real.len()
-        ));
+        return Err(SecularError::Attachment {
+            roots: z.len(),
+            above: u,
+            on_axis: real.len(),
+            modes: m,
+        });
     }
     let d = m - u;
     // assigned[i] = index into `modes` of upper root i.

@@ -3,7 +3,7 @@
 use faer::c64;
 
 use super::data::{LoopData, PoleRoot};
-use crate::numeric::secular::kernels::rescale;
+use crate::numeric::secular::kernels::{find, rescale};
 
 /// Whether each root's disk meets no other (O(M log M) by a sweep over real parts).
 pub(super) fn all_isolated(data: &LoopData, all: &[PoleRoot], radii: &[f64]) -> Vec<bool> {
@@ -86,13 +86,6 @@ pub(super) fn certify(data: &LoopData, all: &[PoleRoot]) -> (Vec<f64>, usize) {
     };
     // Union–find over overlapping disks (sweep in the order of the real parts).
     let mut parent: Vec<usize> = (0..count).collect();
-    fn find(parent: &mut [usize], mut x: usize) -> usize {
-        while parent[x] != x {
-            parent[x] = parent[parent[x]];
-            x = parent[x];
-        }
-        x
-    }
     let mut order: Vec<usize> = (0..count).collect();
     order.sort_by(|&a, &b| values[a].re.total_cmp(&values[b].re));
     let reach = radii.iter().copied().fold(0.0, f64::max);

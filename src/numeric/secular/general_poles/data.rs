@@ -5,6 +5,7 @@
 use faer::c64;
 
 use super::deflation;
+use crate::numeric::secular::error::GeneralPolesError;
 
 /// Damping ratios within this of 1 are refused (a double pole: a defective plant block).
 const CRITICAL_DAMPING_GAP: f64 = 1e-9;
@@ -60,10 +61,10 @@ impl LoopData {
         feedback: Vec<f64>,
         g: f64,
         filter: Option<Filter>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, GeneralPolesError> {
         let n = omegas.len();
         if zetas.len() != n || actuator.len() != n || feedback.len() != n {
-            return Err("inconsistent modal data".into());
+            return Err(GeneralPolesError::Inconsistent);
         }
         if !g.is_finite()
             || g < 0.0
@@ -74,19 +75,18 @@ impl LoopData {
                 .chain(&feedback)
                 .any(|x| !x.is_finite())
         {
-            return Err("non-finite modal data or gain".into());
+            return Err(GeneralPolesError::NonFinite);
         }
         if omegas.iter().any(|w| *w <= 0.0) || zetas.iter().any(|z| *z < 0.0) {
-            return Err("the plant frequencies must be positive, the damping ratios ≥ 0".into());
+            return Err(GeneralPolesError::OutOfRange);
         }
         let mut mode_poles = Vec::with_capacity(n);
         for (&w, &z) in omegas.iter().zip(&zetas) {
             if (z - 1.0).abs() <= CRITICAL_DAMPING_GAP {
-                return Err(format!(
-                    "a mode at {:.6e} Hz is critically damped (ζ = {z}): its double pole makes \
-                     the loop defective; change the damping slightly",
-                    w / (2.0 * std::f64::consts::PI)
-                ));
+                return Err(GeneralPolesError::CriticallyDamped {
+                    frequency_hz: w / (2.0 * std::f64::consts::PI),
+                    zeta: z,
+                });
             }
             mode_poles.push(if z < 1.0 {
                 let p = c64::new(-z * w, w * ((1.0 - z) * (1.0 + z)).sqrt());

@@ -26,12 +26,14 @@
 
 use faer::c64;
 
+use crate::numeric::secular::error::GeneralPolesError;
+
 /// `twins[j] = Some(i)`: pole `j` (of a coupled mode) equals pole `i < j` of another
 /// coupled mode bitwise, and is deflated onto it.
 pub(super) fn twins(
     mode_poles: &[[c64; 2]],
     coupled: &[bool],
-) -> Result<Vec<Option<usize>>, String> {
+) -> Result<Vec<Option<usize>>, GeneralPolesError> {
     use std::collections::HashMap;
     let mut seen: HashMap<(u64, u64), (usize, bool)> = HashMap::new();
     let mut twins = vec![None; 2 * mode_poles.len()];
@@ -52,11 +54,11 @@ pub(super) fn twins(
                         continue;
                     }
                     if *taken {
-                        return Err(format!(
-                            "three or more coupled modes share the pole {p:?} exactly (modes {}, \
-                             {k}, …); use simulation.closed_loop = \"dense\"",
-                            *i / 2
-                        ));
+                        return Err(GeneralPolesError::SharedPole {
+                            pole: *p,
+                            first: *i / 2,
+                            mode: k,
+                        });
                     }
                     *taken = true;
                     twins[j] = Some(*i);

@@ -5,6 +5,7 @@ use faer::c64;
 
 use super::data::{LoopData, PoleRoot};
 use super::deflation::deflated_vectors;
+use crate::numeric::secular::error::GeneralPolesError;
 
 /// The exact roots and their radii: the poles of the decoupled modes and of a filter that
 /// nothing reaches (`g = 0`), and the deflated twins (radius 0). A mode whose `g bₖ sₖ`
@@ -14,7 +15,7 @@ use super::deflation::deflated_vectors;
 /// ```text
 /// |λ − p| ≈ |g bₖ sₖ| |H(p) p| / |p − p̄| · 1/|1 + H(p) p Σ_{m≠k} βₘ/dₘ(p)|,  radius 4×
 /// ```
-pub(super) fn exact_roots(data: &LoopData) -> Result<(Vec<PoleRoot>, Vec<f64>), String> {
+pub(super) fn exact_roots(data: &LoopData) -> Result<(Vec<PoleRoot>, Vec<f64>), GeneralPolesError> {
     let n = data.modes();
     let mut roots: Vec<PoleRoot> = Vec::new();
     let mut radii = Vec::new();
@@ -27,11 +28,11 @@ pub(super) fn exact_roots(data: &LoopData) -> Result<(Vec<PoleRoot>, Vec<f64>), 
     for k in (0..n).filter(|&k| data.decoupled(k)) {
         let (b, s) = (data.actuator[k], data.feedback[k]);
         if (b != 0.0 || s != 0.0) && data.g > 0.0 && (b == 0.0 || s == 0.0) {
-            return Err(format!(
-                "mode {k} has bₖ = {b:e}, sₖ = {s:e} (one of them zero: its poles are \
-                 eigenvalues but its eigenvectors reach the other modes): the regularised \
-                 loop needs both zero; use simulation.closed_loop = \"dense\""
-            ));
+            return Err(GeneralPolesError::HalfCoupled {
+                mode: k,
+                actuator: b,
+                feedback: s,
+            });
         }
         for side in 0..2 {
             roots.push(exact(2 * k + side));
@@ -62,13 +63,11 @@ pub(super) fn exact_roots(data: &LoopData) -> Result<(Vec<PoleRoot>, Vec<f64>), 
             p,
         );
         if yv == c64::new(0.0, 0.0) {
-            return Err(format!(
-                "modes {} and {} share the pole {p:?} with bₗsₗ(p² − ωₖ²) + bₖsₖ(p² − ωₗ²) = 0: \
-                 the loop is defective (coincident roots); use simulation.closed_loop = \
-                 \"dense\"",
-                i / 2,
-                j / 2
-            ));
+            return Err(GeneralPolesError::Defective {
+                pole: p,
+                first: i / 2,
+                second: j / 2,
+            });
         }
         roots.push(exact(j));
         radii.push(0.0);

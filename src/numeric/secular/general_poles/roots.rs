@@ -4,6 +4,7 @@
 use faer::c64;
 
 use super::data::{LoopData, PoleRoot};
+use crate::numeric::secular::error::{GeneralPolesError, Unsolved};
 use crate::numeric::secular::kernels::aberth_sweeps;
 
 /// Most Newton steps per root.
@@ -160,11 +161,15 @@ pub(super) fn coincident_poles(data: &LoopData, roots: &[PoleRoot]) -> Vec<usize
 /// The Aberth–Ehrlich iteration on the roots `z[i]`, `i ∈ free`, the others held fixed
 /// (they repel the free ones: implicit deflation): [`aberth_sweeps`] with this loop's
 /// Newton correction.
-pub(super) fn aberth(data: &LoopData, z: &mut [c64], free: &[usize]) -> Result<(), String> {
+pub(super) fn aberth(
+    data: &LoopData,
+    z: &mut [c64],
+    free: &[usize],
+) -> Result<(), GeneralPolesError> {
     let scale = z.iter().map(|x| x.norm()).fold(0.0, f64::max);
-    aberth_sweeps(z, free, scale, MAX_ABERTH_SWEEPS, |x| {
+    Ok(aberth_sweeps(z, free, scale, MAX_ABERTH_SWEEPS, |x| {
         data.newton_correction(x)
-    })
+    })?)
 }
 
 /// Pairs each root (conjugate-symmetric, as `symmetrise` orders them) with a pole,
@@ -202,7 +207,7 @@ pub(super) fn attach(data: &LoopData, z: &[c64], poles: &[usize]) -> Vec<PoleRoo
 /// `|Im| > 64 ε |λ|` is paired, nearest first, with a root on the other side within half
 /// their imaginary parts of its conjugate; the unpaired within `1e-9 |λ|` of the axis are
 /// real (the certificate then settles the rest).
-pub(super) fn pair_conjugates(z: &[c64]) -> Result<Vec<c64>, String> {
+pub(super) fn pair_conjugates(z: &[c64]) -> Result<Vec<c64>, GeneralPolesError> {
     let off_axis = |x: &c64| x.im.abs() > 64.0 * f64::EPSILON * x.norm();
     let upper: Vec<usize> = (0..z.len())
         .filter(|&i| z[i].im > 0.0 && off_axis(&z[i]))
@@ -232,9 +237,10 @@ pub(super) fn pair_conjugates(z: &[c64]) -> Result<Vec<c64>, String> {
     let mut real = Vec::new();
     for (i, x) in z.iter().enumerate().filter(|(i, _)| !taken[*i]) {
         if x.im.abs() > 1e-9 * x.norm() {
-            return Err(format!(
-                "the roots are not conjugate-symmetric (root {i} = {x:?} has no conjugate)"
-            ));
+            return Err(GeneralPolesError::Unsolved(Unsolved::NoConjugate {
+                index: i,
+                root: *x,
+            }));
         }
         real.push(c64::new(x.re, 0.0));
     }

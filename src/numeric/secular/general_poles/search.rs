@@ -10,9 +10,8 @@ use super::roots::{
     aberth, attach, coincident_poles, conjugate_pole, exactly_symmetric, newton_from_pole,
     pair_conjugates, polish_near_zero, upper_of,
 };
-
-/// A root set with its radii and clustered count.
-type Certified = (Vec<PoleRoot>, Vec<f64>, usize);
+use crate::numeric::secular::error::GeneralPolesError;
+use crate::numeric::secular::skeleton::{search, Certified, Secular};
 
 /// Every eigenvalue of the loop `data`, certified unless `certified` is `false`.
 #[derive(Debug, Clone)]
@@ -34,7 +33,7 @@ pub fn general_roots(
     data: &LoopData,
     certified: bool,
     hint: Option<(&[PoleRoot], f64)>,
-) -> Result<GeneralRoots, String> {
+) -> Result<GeneralRoots, GeneralPolesError> {
     let (mut roots, mut all_radii) = exact_roots(data)?;
     let mut starts = vec![c64::new(0.0, 0.0); data.state_size()];
     if let Some((previous, previous_g)) = hint {
@@ -58,61 +57,75 @@ pub fn general_roots(
     })
 }
 
-/// The coupled roots ([`general_roots`]) from the Newton starts `starts`.
-fn coupled_roots(data: &LoopData, certified: bool, starts: &[c64]) -> Result<Certified, String> {
+/// The coupled roots ([`general_roots`]) from the Newton starts `starts`: the [`search`]
+/// from the poles with `Im ≥ 0` (the conjugates follow).
+fn coupled_roots(
+    data: &LoopData,
+    certified: bool,
+    starts: &[c64],
+) -> Result<Certified<PoleRoot>, GeneralPolesError> {
     let coupled = data.coupled_poles();
-    // Newton from the poles with Im ≥ 0; the conjugates follow.
     let upper: Vec<usize> = coupled
         .iter()
         .copied()
         .filter(|&j| data.pole(j).im >= 0.0)
         .collect();
-    let newton = |&j: &usize| newton_from_pole(data, j, starts[j]);
-    let found: Vec<Option<PoleRoot>> = {
-        use rayon::prelude::*;
-        if upper.len() >= 128 {
-            upper.par_iter().map(newton).collect()
-        } else {
-            upper.iter().map(newton).collect()
-        }
+    let solver = GeneralPoles {
+        data,
+        certified,
+        starts,
+        coupled,
+        upper,
     };
-    let finish = |all: Vec<PoleRoot>| finish(data, certified, all);
-    // The upper poles to recompute: Newton failed, or two poles sent their roots to the
-    // same place.
-    let good: Vec<PoleRoot> = found.iter().flatten().copied().collect();
-    let mut bad: Vec<usize> = upper
-        .iter()
-        .zip(&found)
-        .filter(|(_, r)| r.is_none())
-        .map(|(&j, _)| j)
-        .collect();
-    bad.extend(coincident_poles(data, &good));
-    bad.sort_unstable();
-    bad.dedup();
-    if bad.is_empty() {
-        let (all, radii, clustered) = finish(with_conjugates(data, &good));
-        if clustered == 0 {
-            return Ok((all, radii, clustered));
-        }
-        // Recompute the clustered roots' poles.
-        bad = all
-            .iter()
-            .zip(&all_isolated(data, &all, &radii))
-            .filter(|(_, isolated)| !**isolated)
-            .map(|(r, _)| upper_of(data, r.pole))
-            .collect();
-        bad.sort_unstable();
-        bad.dedup();
+    let ((all, radii, clustered), _) = search(&solver)?;
+    Ok((all, radii, clustered))
+}
+
+/// The general-pole secular equation as the [`search`] sees it.
+struct GeneralPoles<'a> {
+    data: &'a LoopData,
+    certified: bool,
+    /// Newton's start offset per pole.
+    starts: &'a [c64],
+    /// The poles of the coupled part.
+    coupled: Vec<usize>,
+    /// Those with `Im ≥ 0`: Newton's starts.
+    upper: Vec<usize>,
+}
+
+impl Secular for GeneralPoles<'_> {
+    type Root = PoleRoot;
+    /// The finished roots and their radii.
+    type Rejected = (Vec<PoleRoot>, Vec<f64>);
+    type Error = GeneralPolesError;
+
+    fn keys(&self) -> &[usize] {
+        &self.upper
     }
-    // Step 2: Aberth on the bad poles' roots only, the others held fixed (O(M) per free
-    // root and sweep), when they are few.
-    if !bad.is_empty() && 4 * bad.len() <= upper.len() {
-        let kept: Vec<PoleRoot> = good
-            .iter()
-            .filter(|r| bad.binary_search(&r.pole).is_err())
-            .copied()
-            .collect();
-        let fixed = with_conjugates(data, &kept);
+
+    fn newton(&self, _position: usize, j: usize) -> Option<PoleRoot> {
+        newton_from_pole(self.data, j, self.starts[j])
+    }
+
+    fn key(&self, root: &PoleRoot) -> usize {
+        root.pole
+    }
+
+    /// Two poles that sent their roots to the same place.
+    fn coincident(&self, found: &[PoleRoot]) -> Vec<usize> {
+        coincident_poles(self.data, found)
+    }
+
+    fn with_conjugates(&self, found: &[PoleRoot]) -> Vec<PoleRoot> {
+        with_conjugates(self.data, found)
+    }
+
+    fn value(&self, root: &PoleRoot) -> c64 {
+        self.data.value(root)
+    }
+
+    fn restart(&self, bad: &[usize]) -> (Vec<c64>, Vec<usize>) {
+        let data = self.data;
         let freed: Vec<usize> = bad
             .iter()
             .flat_map(|&j| {
@@ -123,42 +136,65 @@ fn coupled_roots(data: &LoopData, certified: bool, starts: &[c64]) -> Result<Cer
                 }
             })
             .collect();
-        let mut z: Vec<c64> = fixed.iter().map(|r| data.value(r)).collect();
-        z.extend(freed.iter().map(|&j| data.pole(j) + starts[j]));
-        let free: Vec<usize> = (fixed.len()..z.len()).collect();
-        let recomputed =
-            aberth(data, &mut z, &free).and_then(|()| pair_conjugates(&z[fixed.len()..]));
-        if let Ok(free_roots) = recomputed {
-            let mut all = fixed;
-            all.extend(attach(data, &free_roots, &freed));
-            let (all, radii, clustered) = finish(all);
-            if clustered == 0 {
-                return Ok((all, radii, clustered));
-            }
+        let z = freed
+            .iter()
+            .map(|&j| data.pole(j) + self.starts[j])
+            .collect();
+        (z, freed)
+    }
+
+    /// From Newton's roots where there are some.
+    fn start_all(&self, found: &[PoleRoot]) -> (Vec<c64>, Vec<usize>) {
+        let data = self.data;
+        let z = self
+            .coupled
+            .iter()
+            .map(|&j| match found.iter().find(|r| r.pole == j) {
+                Some(r) => data.value(r),
+                None => data.pole(j) + self.starts[j],
+            })
+            .collect();
+        (z, self.coupled.clone())
+    }
+
+    fn aberth(&self, z: &mut [c64], free: &[usize]) -> Result<(), GeneralPolesError> {
+        aberth(self.data, z, free)
+    }
+
+    fn pair(&self, z: &[c64]) -> Result<Vec<c64>, GeneralPolesError> {
+        pair_conjugates(z)
+    }
+
+    fn attach(&self, z: &[c64], poles: &[usize]) -> Result<Vec<PoleRoot>, GeneralPolesError> {
+        Ok(attach(self.data, z, poles))
+    }
+
+    /// Accepted when no disk is clustered.
+    fn check(&self, all: Vec<PoleRoot>) -> Result<Certified<PoleRoot>, Self::Rejected> {
+        let (all, radii, clustered) = finish(self.data, self.certified, all);
+        if clustered == 0 {
+            Ok((all, radii, clustered))
+        } else {
+            Err((all, radii))
         }
     }
-    // Step 3: Aberth on all coupled roots, from Newton's roots where there are some.
-    let mut z: Vec<c64> = coupled
-        .iter()
-        .map(|&j| match good.iter().find(|r| r.pole == j) {
-            Some(r) => data.value(r),
-            None => data.pole(j) + starts[j],
-        })
-        .collect();
-    let free: Vec<usize> = (0..z.len()).collect();
-    let hint = |e: String| {
-        format!(
-            "{e} (nearly repeated open-loop poles, or a complex pair within 1e-9 of the \
-             real axis); simulation.closed_loop = \"dense\" solves such loops"
-        )
-    };
-    aberth(data, &mut z, &free).map_err(hint)?;
-    let z = pair_conjugates(&z).map_err(hint)?;
-    let (all, radii, clustered) = finish(attach(data, &z, &coupled));
-    if radii.iter().any(|r| !r.is_finite()) {
-        return Err("an eigenvalue enclosure is not finite (coincident roots)".into());
+
+    /// The upper poles of the clustered roots.
+    fn unresolved(&self, (all, radii): Self::Rejected) -> Vec<usize> {
+        all.iter()
+            .zip(&all_isolated(self.data, &all, &radii))
+            .filter(|(_, isolated)| !**isolated)
+            .map(|(r, _)| upper_of(self.data, r.pole))
+            .collect()
     }
-    Ok((all, radii, clustered))
+
+    fn check_last(&self, all: Vec<PoleRoot>) -> Result<Certified<PoleRoot>, GeneralPolesError> {
+        let (all, radii, clustered) = finish(self.data, self.certified, all);
+        if radii.iter().any(|r| !r.is_finite()) {
+            return Err(GeneralPolesError::InfiniteEnclosure);
+        }
+        Ok((all, radii, clustered))
+    }
 }
 
 /// Newton's roots from upper poles with their conjugates.
@@ -180,7 +216,7 @@ fn with_conjugates(data: &LoopData, roots: &[PoleRoot]) -> Vec<PoleRoot> {
 /// A candidate root set made exactly conjugate-symmetric, its near-zero roots polished,
 /// and certified (radii 0 when `certified` is false; a non-finite radius makes every root
 /// clustered).
-fn finish(data: &LoopData, certified: bool, all: Vec<PoleRoot>) -> Certified {
+fn finish(data: &LoopData, certified: bool, all: Vec<PoleRoot>) -> Certified<PoleRoot> {
     let mut all = all;
     polish_near_zero(data, &mut all);
     let all = exactly_symmetric(data, &all);

@@ -76,7 +76,7 @@ impl LoopData {
         g: f64,
         filter: Option<Filter>,
     ) -> crate::Result<Self> {
-        Self::checked(omegas, zetas, actuator, feedback, g, filter).map_err(numerical)
+        Self::checked((omegas, zetas), (actuator, feedback, g), filter).map_err(numerical)
     }
 }
 

@@ -88,14 +88,13 @@ pub(crate) fn band_projections(
         })?;
     let sparse = sparse_rows(rows);
     let rows = sparse.as_slice();
-    let mut stats = Stats::default();
     let mut out = ModalProjections {
         angular_frequencies: Vec::with_capacity(n),
         projections: vec![Vec::with_capacity(n); rows.len()],
         max_residual: 0.0,
     };
     if n == 0 {
-        return Ok((out, stats));
+        return Ok((out, Stats::default()));
     }
     if lambdas[0].is_nan() || lambdas[0] <= 0.0 || lambdas.iter().any(|l| !l.is_finite()) {
         return Err(Error::Numerical {
@@ -120,7 +119,7 @@ pub(crate) fn band_projections(
     // Pass 1: every mode on its own, except groups of (nearly) multiple banded eigenvalues.
     let mut modes: Vec<Option<ModeResult>> = (0..n).map(|_| None).collect();
     let groups = banded_groups(&lambdas);
-    solver.first_pass(&groups, rows, &mut modes, &mut stats)?;
+    let mut stats = solver.first_pass(&groups, rows, &mut modes)?;
     // Pass 2: neighbours whose refined eigenvalues are not separated by much more than their
     // error bounds (or a mode whose iteration left its interval) are recomputed together as
     // a cluster.
@@ -324,14 +323,13 @@ struct Solver<'a> {
 impl Solver<'_> {
     /// Pass 1 of [`band_projections`]: each group of `groups` on its own. The groups are
     /// independent: contiguous runs of them go to the threads of rayon's pool, each with its
-    /// own factorisation storage.
+    /// own factorisation storage. Returns the pass's statistics.
     fn first_pass(
         &self,
         groups: &[(usize, usize)],
         rows: &[Vec<(usize, f64)>],
         modes: &mut [Option<ModeResult>],
-        stats: &mut Stats,
-    ) -> Result<()> {
+    ) -> Result<Stats> {
         use rayon::prelude::*;
         let n = self.n;
         let runs = (4 * rayon::current_num_threads()).min(groups.len()).max(1);
@@ -357,10 +355,11 @@ impl Solver<'_> {
                 Ok(local)
             })
             .collect();
+        let mut stats = Stats::default();
         for local in results {
             stats.absorb(&local?);
         }
-        Ok(())
+        Ok(stats)
     }
 
     /// Pass 2 of [`band_projections`]: runs of neighbours that pass 1 left too close

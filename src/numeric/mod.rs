@@ -9,7 +9,7 @@
 //! | `band_eigen.rs` | eigenvalues of banded symmetric-definite pencils in O(n² b) (DSBGST, DSBTRD, tridiagonal QR) |
 //! | `exponential_sum.rs` | exact signals `Re Σ a e^{λt}`: certified peak and last crossing by rigorous block bounds |
 //! | `inverse_iteration.rs`, `sym_band.rs` | every `ω_k` and projections `φ_kᵀ r` of a banded pencil by inverse iteration (DSTEIN-style clusters), its band operator |
-//! | `secular.rs` | eigenvalues of the rank-one damped loop: secular equation, Newton, Aberth, certificate |
+//! | `secular/` | eigenvalues of the rank-one loop by its secular equation, real poles (undamped) and general poles (damping, a filter: `general_poles/`) on one skeleton: Newton, Aberth, certificate, attachment |
 
 pub(crate) mod band_eigen;
 pub(crate) mod band_lu;

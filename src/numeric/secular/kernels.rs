@@ -132,9 +132,9 @@ pub(crate) fn aberth_sweeps(
 /// rounding level of their modulus, paired up by the symmetry of the set).
 pub(crate) fn symmetrise(z: &[c64]) -> Result<Vec<c64>, NotSymmetric> {
     let tolerance = |x: &c64| 1e-9 * x.norm();
-    let mut upper: Vec<c64> = z.iter().filter(|x| x.im > tolerance(x)).copied().collect();
+    let upper: Vec<c64> = z.iter().filter(|x| x.im > tolerance(x)).copied().collect();
     let lower = z.iter().filter(|x| x.im < -tolerance(x)).count();
-    let mut real: Vec<c64> = z
+    let real: Vec<c64> = z
         .iter()
         .filter(|x| x.im.abs() <= tolerance(x))
         .map(|x| c64::new(x.re, 0.0))
@@ -145,15 +145,22 @@ pub(crate) fn symmetrise(z: &[c64]) -> Result<Vec<c64>, NotSymmetric> {
             below: lower,
         });
     }
+    Ok(conjugate_order(upper, real))
+}
+
+/// The roots `upper` (`Im > 0`) by increasing imaginary part, each followed by its
+/// conjugate, then the `real` ones by increasing real part: the order of [`symmetrise`] and
+/// of the general-pole solver's pairing.
+pub(crate) fn conjugate_order(mut upper: Vec<c64>, mut real: Vec<c64>) -> Vec<c64> {
     upper.sort_by(|a, b| a.im.total_cmp(&b.im));
     real.sort_by(|a, b| a.re.total_cmp(&b.re));
-    let mut out = Vec::with_capacity(z.len());
+    let mut out = Vec::with_capacity(2 * upper.len() + real.len());
     for u in upper {
         out.push(u);
         out.push(u.conj());
     }
     out.extend(real);
-    Ok(out)
+    out
 }
 
 /// Keeps a running product near 1 in magnitude, the power of two kept in `exponent`.

@@ -56,6 +56,15 @@
 //! formed (and the radius then doubled). Overlapping disks are merged, and each of their
 //! roots gets the radius of the merged cluster. Cost O(m²), shared by conjugate pairs.
 //!
+//! # Two solvers, one skeleton
+//!
+//! This is the real-pole (undamped) solver: `solve.rs`, `roots.rs`, `certificate.rs`. The
+//! general-pole solver of the damped, filtered loop (`general_poles/`) runs the same search
+//! (`skeleton.rs`: the steps 1–3 above, each candidate set certified and attached to poles)
+//! through the trait `Secular`, and shares the kernels of `kernels.rs` (Cauchy sums, the
+//! Aberth sweeps, the conjugate order, the scaled products, the union–find of the
+//! clusters); their errors are in `error.rs`.
+//!
 //! What the certificate does not cover: the modal data `ω, b, c` themselves (the
 //! eigenvalues are those of the loop *built from* the computed plant modes, as for the
 //! dense route).

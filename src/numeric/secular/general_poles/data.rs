@@ -53,13 +53,11 @@ pub struct LoopData {
 }
 
 impl LoopData {
-    /// Checks and completes the data: the poles of every mode and the twins to deflate.
+    /// Checks and completes the data: the modes `(ω, ζ)`, the coupling `(b, s, g)` and the
+    /// filter; the poles of every mode and the twins to deflate.
     pub fn checked(
-        omegas: Vec<f64>,
-        zetas: Vec<f64>,
-        actuator: Vec<f64>,
-        feedback: Vec<f64>,
-        g: f64,
+        (omegas, zetas): (Vec<f64>, Vec<f64>),
+        (actuator, feedback, g): (Vec<f64>, Vec<f64>, f64),
         filter: Option<Filter>,
     ) -> Result<Self, GeneralPolesError> {
         let n = omegas.len();

@@ -5,7 +5,7 @@ use faer::c64;
 
 use super::data::{LoopData, PoleRoot};
 use crate::numeric::secular::error::{GeneralPolesError, Unsolved};
-use crate::numeric::secular::kernels::aberth_sweeps;
+use crate::numeric::secular::kernels::{aberth_sweeps, conjugate_order};
 
 /// Most Newton steps per root.
 const MAX_NEWTON_STEPS: usize = 80;
@@ -244,15 +244,7 @@ pub(super) fn pair_conjugates(z: &[c64]) -> Result<Vec<c64>, GeneralPolesError> 
         }
         real.push(c64::new(x.re, 0.0));
     }
-    complex.sort_by(|a, b| a.im.total_cmp(&b.im));
-    real.sort_by(|a, b| a.re.total_cmp(&b.re));
-    let mut out = Vec::with_capacity(z.len());
-    for u in complex {
-        out.push(u);
-        out.push(u.conj());
-    }
-    out.extend(real);
-    Ok(out)
+    Ok(conjugate_order(complex, real))
 }
 
 /// The roots `all` with each complex pair adjacent, `Im > 0` first, and exactly

@@ -3,8 +3,15 @@
 
 use faer::c64;
 
-use super::{LoopData, PoleRoot, MAX_ABERTH_SWEEPS, MAX_NEWTON_STEPS};
-use crate::numeric::secular::aberth_sweeps;
+use super::data::{LoopData, PoleRoot};
+use crate::numeric::secular::error::{GeneralPolesError, Unsolved};
+use crate::numeric::secular::kernels::{aberth_sweeps, conjugate_order};
+
+/// Most Newton steps per root.
+const MAX_NEWTON_STEPS: usize = 80;
+
+/// Most Aberth sweeps.
+const MAX_ABERTH_SWEEPS: usize = 600;
 
 pub(super) fn conjugate_pole(data: &LoopData, j: usize) -> usize {
     let n2 = 2 * data.modes();
@@ -154,11 +161,15 @@ pub(super) fn coincident_poles(data: &LoopData, roots: &[PoleRoot]) -> Vec<usize
 /// The Aberth–Ehrlich iteration on the roots `z[i]`, `i ∈ free`, the others held fixed
 /// (they repel the free ones: implicit deflation): [`aberth_sweeps`] with this loop's
 /// Newton correction.
-pub(super) fn aberth(data: &LoopData, z: &mut [c64], free: &[usize]) -> Result<(), String> {
+pub(super) fn aberth(
+    data: &LoopData,
+    z: &mut [c64],
+    free: &[usize],
+) -> Result<(), GeneralPolesError> {
     let scale = z.iter().map(|x| x.norm()).fold(0.0, f64::max);
-    aberth_sweeps(z, free, scale, MAX_ABERTH_SWEEPS, |x| {
+    Ok(aberth_sweeps(z, free, scale, MAX_ABERTH_SWEEPS, |x| {
         data.newton_correction(x)
-    })
+    })?)
 }
 
 /// Pairs each root (conjugate-symmetric, as `symmetrise` orders them) with a pole,
@@ -196,7 +207,7 @@ pub(super) fn attach(data: &LoopData, z: &[c64], poles: &[usize]) -> Vec<PoleRoo
 /// `|Im| > 64 ε |λ|` is paired, nearest first, with a root on the other side within half
 /// their imaginary parts of its conjugate; the unpaired within `1e-9 |λ|` of the axis are
 /// real (the certificate then settles the rest).
-pub(super) fn pair_conjugates(z: &[c64]) -> Result<Vec<c64>, String> {
+pub(super) fn pair_conjugates(z: &[c64]) -> Result<Vec<c64>, GeneralPolesError> {
     let off_axis = |x: &c64| x.im.abs() > 64.0 * f64::EPSILON * x.norm();
     let upper: Vec<usize> = (0..z.len())
         .filter(|&i| z[i].im > 0.0 && off_axis(&z[i]))
@@ -226,21 +237,14 @@ pub(super) fn pair_conjugates(z: &[c64]) -> Result<Vec<c64>, String> {
     let mut real = Vec::new();
     for (i, x) in z.iter().enumerate().filter(|(i, _)| !taken[*i]) {
         if x.im.abs() > 1e-9 * x.norm() {
-            return Err(format!(
-                "the roots are not conjugate-symmetric (root {i} = {x:?} has no conjugate)"
-            ));
+            return Err(GeneralPolesError::Unsolved(Unsolved::NoConjugate {
+                index: i,
+                root: *x,
+            }));
         }
         real.push(c64::new(x.re, 0.0));
     }
-    complex.sort_by(|a, b| a.im.total_cmp(&b.im));
-    real.sort_by(|a, b| a.re.total_cmp(&b.re));
-    let mut out = Vec::with_capacity(z.len());
-    for u in complex {
-        out.push(u);
-        out.push(u.conj());
-    }
-    out.extend(real);
-    Ok(out)
+    Ok(conjugate_order(complex, real))
 }
 
 /// The roots `all` with each complex pair adjacent, `Im > 0` first, and exactly

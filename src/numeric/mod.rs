@@ -16,5 +16,5 @@ pub(crate) mod band_lu;
 pub(crate) mod dense;
 pub mod exponential_sum;
 pub(crate) mod inverse_iteration;
-pub mod secular;
+pub(crate) mod secular;
 pub(crate) mod sym_band;

@@ -16,7 +16,7 @@
 //! frequency or a modal damping term (no balancing is needed). Two routes solve it:
 //!
 //! - **structured** (the default, [`Route::Structured`]): the eigenvalues are the roots of
-//!   the secular equation `1 + λ g Σ bₖ sₖ/(λ² + ωₖ²) = 0` ([`crate::numeric::secular`]),
+//!   the secular equation `1 + λ g Σ bₖ sₖ/(λ² + ωₖ²) = 0` (the crate-private kernel `numeric::secular`),
 //!   O(N²) per gain, each enclosed in a certified disk. No eigenvector is formed: by the
 //!   Sherman–Morrison formula the Laplace transform of an output `y = h·z` is
 //!   ```text
@@ -51,6 +51,9 @@ mod state_matrix;
 mod structured;
 mod verdict;
 
+/// A root of the secular equation, what [`Solution::Structured`] holds (the kernel that
+/// finds it is crate-private).
+pub use crate::numeric::secular::Root;
 pub use problem::{
     collocated, ClosedLoop, DenseLoop, LoopChannel, LoopProblem, ModalCoordinates, Solution,
 };

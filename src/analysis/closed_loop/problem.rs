@@ -230,7 +230,7 @@ pub struct ClosedLoop {
 #[derive(Debug, Clone)]
 pub enum Solution {
     /// The structured route of the undamped loop: the secular roots in pole-offset form,
-    /// in `eigenvalues`' order ([`crate::numeric::secular`]).
+    /// in `eigenvalues`' order ([`Root`](crate::analysis::closed_loop::Root)).
     Structured(Vec<Root>),
     /// The structured route of a loop with damping or an amplifier filter: the roots of the
     /// general-pole secular equation and their explicit eigenvectors

@@ -69,6 +69,8 @@
 //! eigenvalues are those of the loop *built from* the computed plant modes, as for the
 //! dense route).
 
+#[cfg(test)]
+mod against_dense;
 mod certificate;
 mod error;
 pub(crate) mod general_poles;
@@ -79,7 +81,11 @@ mod solve;
 #[cfg(test)]
 mod tests;
 
-pub use error::{AberthError, GeneralPolesError, NotSymmetric, SecularError, Unsolved};
+pub use error::GeneralPolesError;
 pub(crate) use kernels::{cauchy_sums, reciprocal};
-pub use roots::{Root, RootMethod, SecularRoots};
-pub use solve::{secular_roots, secular_roots_with, STAGE};
+#[cfg(test)]
+pub(crate) use roots::RootMethod;
+pub use roots::{Root, SecularRoots};
+#[cfg(test)]
+pub(crate) use solve::secular_roots;
+pub(crate) use solve::secular_roots_with;

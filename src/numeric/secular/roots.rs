@@ -76,8 +76,11 @@ pub struct SecularRoots {
     /// `|λ_true − λ| ≤ radii[k]` (1/s), with exactly one eigenvalue in each isolated disk
     /// (0 for a deflated mode).
     pub radii: Vec<f64>,
-    /// Roots in clusters of overlapping disks (their radius is the cluster's).
+    /// Roots in clusters of overlapping disks (their radius is the cluster's); read by the
+    /// tests of the search.
+    #[cfg_attr(not(test), allow(dead_code))]
     pub clustered: usize,
-    /// How they were found.
+    /// How they were found; read by the tests of the search.
+    #[cfg_attr(not(test), allow(dead_code))]
     pub method: RootMethod,
 }

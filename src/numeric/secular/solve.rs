@@ -149,8 +149,14 @@ pub(super) fn aberth(
 ///
 /// Errors (with a message) when the roots cannot be found or certified: repeated
 /// frequencies among coupled modes, non-finite data, or a failed iteration. The caller
-/// then has the dense route.
-pub fn secular_roots(omegas: &[f64], b: &[f64], c: &[f64], g: f64) -> crate::Result<SecularRoots> {
+/// then has the dense route. (The tests' shorthand for [`secular_roots_with`], certified.)
+#[cfg(test)]
+pub(crate) fn secular_roots(
+    omegas: &[f64],
+    b: &[f64],
+    c: &[f64],
+    g: f64,
+) -> crate::Result<SecularRoots> {
     solve(omegas, b, c, g, true, None).map_err(numerical)
 }
 

@@ -10,6 +10,9 @@ use crate::numeric::band_lu::{BandLu, BandLuError};
 use crate::numeric::dense;
 use crate::numeric::sym_band::{dot, factor_shifted, start_vector_into, SymBand};
 
+mod rows;
+use rows::{banded_groups, signed_projections, sparse_rows};
+
 /// Largest accepted relative eigenpair residual `‖(K − ω² M) x‖ / (‖K‖∞ ‖x‖)`.
 pub const RESIDUAL_TOLERANCE: f64 = 1e-11;
 
@@ -118,7 +121,7 @@ pub(crate) fn band_projections(
     };
     // Pass 1: every mode on its own, except groups of (nearly) multiple banded eigenvalues.
     let mut modes: Vec<Option<ModeResult>> = (0..n).map(|_| None).collect();
-    let groups = banded_groups(&lambdas);
+    let groups = banded_groups(&lambdas, CLUSTER_RELATIVE);
     let mut stats = solver.first_pass(&groups, rows, &mut modes)?;
     // Pass 2: neighbours whose refined eigenvalues are not separated by much more than their
     // error bounds (or a mode whose iteration left its interval) are recomputed together as
@@ -127,23 +130,6 @@ pub(crate) fn band_projections(
     let eigenvalues = checked_modes(modes, &lambdas, &mut out)?;
     out.angular_frequencies = eigenvalues.iter().map(|l| l.sqrt()).collect();
     Ok((out, stats))
-}
-
-/// The groups `(start, end)` of pass 1: contiguous runs of (nearly) multiple banded
-/// eigenvalues, one mode alone otherwise.
-fn banded_groups(lambdas: &[f64]) -> Vec<(usize, usize)> {
-    let n = lambdas.len();
-    let mut groups = Vec::new();
-    let mut start = 0;
-    while start < n {
-        let mut end = start + 1;
-        while end < n && lambdas[end] - lambdas[end - 1] <= CLUSTER_RELATIVE * lambdas[end] {
-            end += 1;
-        }
-        groups.push((start, end));
-        start = end;
-    }
-    groups
 }
 
 /// `(θ, error, ok)` of mode `k`, an error if it was not computed.
@@ -212,53 +198,6 @@ fn checked_modes(
         }
     }
     Ok(eigenvalues)
-}
-
-/// The nonzero entries `(index, value)` of each row, in index order: the model's rows touch
-/// a few DOFs near the tip, and a dot over them in index order equals the dense dot exactly
-/// (the omitted products are exact zeros).
-fn sparse_rows(rows: &[&[f64]]) -> Vec<Vec<(usize, f64)>> {
-    rows.iter()
-        .map(|row| {
-            row.iter()
-                .enumerate()
-                .filter(|(_, v)| **v != 0.0)
-                .map(|(i, v)| (i, *v))
-                .collect()
-        })
-        .collect()
-}
-
-/// The projections `rows[r] · x` with a fixed sign convention for `x`: DOF `n − 2` (the
-/// tip deflection of a cantilever; another DOF for other supports, where the convention
-/// is only a convention) ≥ 0, or, when it is negligible, the largest-magnitude entry
-/// positive. Flipping the sign of a dot is exact, so this equals flipping `x` first.
-fn signed_projections(rows: &[Vec<(usize, f64)>], x: &[f64]) -> Vec<f64> {
-    let n = x.len();
-    let mut projections: Vec<f64> = rows
-        .iter()
-        .map(|row| row.iter().map(|&(i, v)| v * x[i]).sum())
-        .collect();
-    let (mut squares, mut largest) = (0.0, 0.0f64);
-    for &xi in x {
-        squares += xi * xi;
-        // The last entry of largest magnitude, as `Iterator::max_by`.
-        if xi.abs() >= largest.abs() {
-            largest = xi;
-        }
-    }
-    let tip = if n >= 2 { x[n - 2] } else { 0.0 };
-    let reference = if tip.abs() > 1e-12 * squares.sqrt() {
-        tip
-    } else if n > 0 {
-        largest
-    } else {
-        1.0
-    };
-    if reference < 0.0 {
-        projections.iter_mut().for_each(|p| *p = -*p);
-    }
-    projections
 }
 
 /// Per-thread storage: the factorisation and the vectors of a singleton mode (no allocation

@@ -196,7 +196,7 @@ pub(crate) fn write_figure(charts: &[Chart], stem: &Path) -> Result<()> {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         draw(&root, charts).map_err(|e| plot_error(&svg_path, e))?;
         root.present()
-            .map_err(|e| plot_error(&svg_path, e.to_string()))?;
+            .map_err(|e| plot_error(&svg_path, DrawingFailed::from(e)))?;
     }
     write_atomic(&svg_path, svg.as_bytes())?;
     // The bitmap backend encodes to a file: draw into a temporary one, then rename.
@@ -208,9 +208,10 @@ pub(crate) fn write_figure(charts: &[Chart], stem: &Path) -> Result<()> {
     let drawn = (|| {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
         draw(&root, charts)?;
-        root.present().map_err(|e| e.to_string())
+        root.present().map_err(DrawingFailed::from)
     })();
-    let renamed = drawn.and_then(|()| std::fs::rename(&tmp, &png_path).map_err(|e| e.to_string()));
+    let renamed =
+        drawn.and_then(|()| std::fs::rename(&tmp, &png_path).map_err(DrawingFailed::from));
     if let Err(message) = renamed {
         let _ = std::fs::remove_file(&tmp);
         return Err(plot_error(&png_path, message));
@@ -218,7 +219,18 @@ pub(crate) fn write_figure(charts: &[Chart], stem: &Path) -> Result<()> {
     Ok(())
 }
 
-fn plot_error(path: &Path, message: String) -> Error {
+/// What failed while drawing a figure: the plotting backend's or the file system's error,
+/// as its text (plotters' error type is generic over the backend, so only its text travels).
+#[derive(Debug)]
+struct DrawingFailed(String);
+
+impl<E: std::fmt::Display> From<E> for DrawingFailed {
+    fn from(error: E) -> Self {
+        DrawingFailed(error.to_string())
+    }
+}
+
+fn plot_error(path: &Path, DrawingFailed(message): DrawingFailed) -> Error {
     Error::Io {
         path: path.to_path_buf(),
         message: format!("cannot draw the plot: {message}"),
@@ -228,8 +240,8 @@ fn plot_error(path: &Path, message: String) -> Error {
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     charts: &[Chart],
-) -> std::result::Result<(), String> {
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
+) -> std::result::Result<(), DrawingFailed> {
+    root.fill(&WHITE)?;
     let panels = root.split_evenly((charts.len().max(1), 1));
     for (area, chart) in panels.iter().zip(charts) {
         draw_chart(area, chart)?;
@@ -268,8 +280,8 @@ fn bounds(chart: &Chart) -> ((f64, f64), (f64, f64)) {
 fn draw_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     chart: &Chart,
-) -> std::result::Result<(), String> {
-    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+) -> std::result::Result<(), DrawingFailed> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| DrawingFailed::from(e);
     let (sx, sy) = (chart.x_scale, chart.y_scale);
     let chart = &mapped(chart);
     let (x, y) = bounds(chart);

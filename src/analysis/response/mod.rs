@@ -7,7 +7,7 @@
 //! The result types are in `simulation.rs` and `history.rs` (the options in
 //! [`crate::analysis::options`]), the exact (eigen-decomposition) response in `exact.rs`,
 //! the Newmark integration of the saturated loop in `newmark.rs` and the gain calibration,
-//! a search over exact responses, in [`calibration`].
+//! a search over exact responses, in [`calibration`] (per channel: [`per_channel`]).
 
 pub mod calibration;
 mod exact;
@@ -15,18 +15,20 @@ mod exact_history;
 mod history;
 mod linear;
 mod newmark;
+pub mod per_channel;
 mod plant;
 mod simulation;
 
 pub use crate::analysis::options::{ResponseOptions, DEFAULT_TIP_DEFLECTION_RATIO};
 pub use calibration::{
-    calibrate_each_channel, calibrate_each_channel_with_modes, calibrate_gain,
-    calibrate_gain_with_modes, with_calibration_hint, Calibration, CALIBRATION_TOLERANCE,
+    calibrate_gain, calibrate_gain_with_modes, with_calibration_hint, Calibration,
+    CALIBRATION_TOLERANCE,
 };
 use exact::exact_response_of;
 pub use exact::{peak_voltage, MODEL_PROBE_RELATIVE, MODEL_PROBE_SAFETY};
 pub use history::{HistoryChannels, HistorySample, HistorySink, TimeHistory};
 pub use newmark::{clipped_voltages, ClippedVoltages, PERIOD_ERROR_TOLERANCE};
+pub use per_channel::{calibrate_each_channel, calibrate_each_channel_with_modes};
 pub use simulation::{
     Method, Settling, Simulation, ACCURACY_LIMIT, DEFAULT_HORIZON_PERIODS,
     DEFAULT_POINTS_PER_PERIOD, SETTLING_ACCURACY_LIMIT, SETTLING_BAND, TRANSIENT_PERIODS,
@@ -44,7 +46,8 @@ use crate::control::{Controller, Gain};
 use crate::error::Result;
 use crate::model::Model;
 use crate::numeric::dense;
-use calibration::{calibrate_each_on, calibrate_on};
+use calibration::calibrate_on;
+use per_channel::calibrate_each_on;
 
 /// Simulates `model` under `controller` from the paper's initial condition; the histories
 /// are kept in [`Simulation::history`] when `options.record_history`.

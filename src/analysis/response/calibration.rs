@@ -88,8 +88,8 @@ pub fn calibrate_gain(
     voltage_limit: f64,
     options: &ResponseOptions,
 ) -> Result<Calibration> {
-    let plant = Plant::new(model, options)?;
-    Ok(calibrate_on(model, &plant, law, voltage_limit, options)?.0)
+    let modes = PlantModes::for_route(model, options.route)?;
+    calibrate_gain_with_modes(model, &modes, law, voltage_limit, options)
 }
 
 /// [`calibrate_gain`] on plant modes the caller already has (of `model`, on

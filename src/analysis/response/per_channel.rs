@@ -52,8 +52,8 @@ pub fn calibrate_each_channel(
     voltage_limit: f64,
     options: &ResponseOptions,
 ) -> Result<Calibration> {
-    let plant = Plant::new(model, options)?;
-    Ok(calibrate_each_on(model, &plant, law, voltage_limit, options)?.0)
+    let modes = PlantModes::for_route(model, options.route)?;
+    calibrate_each_channel_with_modes(model, &modes, law, voltage_limit, options)
 }
 
 /// [`calibrate_each_channel`] on plant modes the caller already has (of `model`, on

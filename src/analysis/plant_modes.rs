@@ -406,7 +406,6 @@ impl PlantModes {
     }
 }
 
-/// The channels' `G_j / G` when some differs from 1 (empty otherwise).
 /// The modal feedback row `s = Φᵀ r` of what `law` measures, from a channel's projected
 /// rotation- and slope-difference rows (zeros when it measures nothing).
 fn modal_feedback(law: ControlLaw, rotation: &[f64], slope: &[f64]) -> Vec<f64> {
@@ -415,6 +414,7 @@ fn modal_feedback(law: ControlLaw, rotation: &[f64], slope: &[f64]) -> Vec<f64> 
         .unwrap_or_else(|| vec![0.0; rotation.len()])
 }
 
+/// The channels' `G_j / G` when some differs from 1 (empty otherwise).
 fn gain_ratios(model: &Model) -> Vec<f64> {
     if model.channels.iter().all(|c| c.gain_ratio == 1.0) {
         Vec::new()

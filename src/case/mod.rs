@@ -87,7 +87,7 @@ pub const PAPER_CASE_NAME: &str = "cases/paper.toml (built in)";
 
 /// Where the overrides of the paper's study and of its regularisations come from, in
 /// messages.
-pub const STUDY_ORIGIN: &str = "a study override";
+pub(crate) const STUDY_ORIGIN: &str = "a study override";
 
 /// The paper's beam: five layers PVF2/PZT/Al/PZT/PVF2, `L/h = 10`, Timoshenko elements,
 /// the aluminium tip sphere, the Timoshenko law calibrated to 500 V.

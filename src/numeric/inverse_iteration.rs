@@ -21,7 +21,7 @@ pub const RESIDUAL_TOLERANCE: f64 = 1e-11;
 const CLUSTER_FACTOR: f64 = 10.0;
 /// Relative gap below which neighbours always form a cluster (exactly multiple eigenvalues
 /// come out of the banded route separated by a few rounding errors).
-pub const CLUSTER_RELATIVE: f64 = 1e-8;
+pub(crate) const CLUSTER_RELATIVE: f64 = 1e-8;
 
 /// Inverse iterations per mode at most; the iteration stops earlier once the M-norm change
 /// of the vector is below [`CONVERGED`].

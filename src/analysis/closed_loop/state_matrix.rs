@@ -1,5 +1,5 @@
-//! The state matrices `A` the dense route decomposes and the channels of a loop: the
-//! plant block, the damping block of several channels, the filter states.
+//! The state matrices `A` the dense route decomposes: the plant block, the damping block
+//! of the channels, the filter states (and the regularised loop's, its check).
 
 use faer::Mat;
 

@@ -66,7 +66,7 @@ fn history_layout(model: &Model, plant: &Plant, response: &ExactResponse) -> His
         closed.rate_output(&modes.actuator),
         closed.rate_output(&modes.feedback(closed.law)),
     ];
-    // (A row's value of `rows[i]` is at index 2 + i: W and V are not among `rows`.)
+    // (A row's value of `rows[i]`, i ≥ 1, is at index 2 + i: W and V are not among `rows`.)
     let mut sensors: Vec<(usize, f64)> = Vec::new();
     for (charge, capacitance) in modes.sensor_charges.iter().zip(&model.sensor_capacitances) {
         sensors.push((2 + rows.len(), *capacitance));
@@ -228,19 +228,22 @@ fn record_chunk(
         if let Some(at) = layout.channel_voltages_at {
             buffers.channel_voltages.copy_from_slice(&values[at..]);
         }
-        // dF/dt = Σ_j J1_j V_j (D_j·Δ′), without a filter −Σ_j g_j (D_j·Δ′)(r_j·Δ′).
+        // dF/dt = Σ_j J1_j V_j (D_j·Δ′), without a filter −Σ_j g_j (D_j·Δ′)(r_j·Δ′): the
+        // first channel's term, then the sum of the others' (the order of before, to the
+        // bit and to the sign of a zero).
+        let (first, others) = layout.channels.split_first().expect("a loop has a channel");
         let energy_rate = if layout.filtered {
-            layout
-                .channels
-                .iter()
-                .map(|c| c.actuation_coefficient * values[c.voltage] * values[c.actuator_rate])
-                .sum::<f64>()
+            let power = |c: &ChannelColumns| {
+                c.actuation_coefficient * values[c.voltage] * values[c.actuator_rate]
+            };
+            power(first) + others.iter().map(power).sum::<f64>()
         } else {
-            -layout
-                .channels
-                .iter()
-                .map(|c| c.damping * values[c.actuator_rate] * values[c.actuator_rate + 1])
-                .sum::<f64>()
+            let (d, r) = (first.actuator_rate, first.actuator_rate + 1);
+            -first.damping * values[d] * values[r]
+                - others
+                    .iter()
+                    .map(|c| c.damping * values[c.actuator_rate] * values[c.actuator_rate + 1])
+                    .sum::<f64>()
         };
         sink.record(&HistorySample {
             time: *t,

@@ -22,9 +22,9 @@ use crate::model::Model;
 /// saturated, `V_{n+1} = ±L` is known. The unsaturated solution is tried first and the clip
 /// applied if it commands more than the limit.
 ///
-/// A beam of several channels clips every channel's own command
-/// (`simulate_saturated_channels`, an m × m active-set solve per step); one channel runs
-/// the rank-one step above.
+/// A beam of several channels clips every channel's own command (`SaturatedRun` with
+/// `ImplicitStep::Channels`, an m × m active-set solve per step); one channel runs the
+/// rank-one step above (`ImplicitStep::RankOne`).
 ///
 /// The scheme is invariant under the change of variables `Δ = Φ q`: this is Newmark on
 /// `M Δ″ + K Δ = D J1 V` itself, with the effective matrix `M + Δt²/4 K` diagonalised once
@@ -628,7 +628,7 @@ pub struct ClippedVoltages {
 const RELEASE_MARGIN: f64 = 1e-12;
 
 /// Solves `V = sat_L(w − H V)` for the m voltages of one implicit Newmark step (`H`
-/// row-major m × m; see `simulate_saturated_channels`).
+/// row-major m × m; see `ImplicitStep::Channels`).
 ///
 /// Active set: all channels free first, `(I + H) V = w` (the unsaturated step); then
 /// every free channel whose voltage exceeds ±L is fixed at that bound, every fixed channel

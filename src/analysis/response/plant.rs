@@ -95,7 +95,7 @@ impl<'a> Plant<'a> {
 
     /// This plant with channel `j` at `G_j = ratios[j] · G` ([`PlantModes::with_gain_ratios`];
     /// `ratios` empty: as it is).
-    pub fn with_gain_ratios(&self, ratios: &[f64]) -> Result<Plant<'static>> {
+    pub(crate) fn with_gain_ratios(&self, ratios: &[f64]) -> Result<Plant<'static>> {
         let modes = if ratios.is_empty() {
             self.modes.as_ref().clone()
         } else {

@@ -60,25 +60,18 @@ impl ClosedLoop {
         let error_bounds: Vec<f64> = (0..count).map(|k| solved.error_bound(k)).collect();
         let sign_bounds: Vec<f64> = (0..count).map(|k| solved.real_part_bound(k)).collect();
         let structure = LoopStructure::of(plant, std::slice::from_ref(&channel));
-        let (signs, basis) = decide_signs(&eigenvalues, &sign_bounds, &exact, structure, gain)?;
-        let spectrum = Spectrum {
+        let verdict = decide_signs(&eigenvalues, &sign_bounds, &exact, structure, gain)?;
+        let spectrum = Spectrum::of_structured_route(
             eigenvalues,
-            error_bounds,
-            real_part_bounds: sign_bounds,
-            condition_numbers: diagnostics.iter().map(|d| d.1).collect(),
-            signs,
-            basis,
-            eigen_residual,
+            (error_bounds, sign_bounds),
+            &diagnostics,
+            verdict,
             state_norm,
             certified,
-        };
-        let solution = Solution::Regularised(solved);
+        );
+        let (solution, channels) = (Solution::Regularised(solved), vec![channel]);
         Ok(ClosedLoop::from_parts(
-            problem,
-            omegas,
-            vec![channel],
-            spectrum,
-            solution,
+            problem, omegas, channels, spectrum, solution,
         ))
     }
 

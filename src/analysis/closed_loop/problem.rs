@@ -180,6 +180,32 @@ pub(super) struct Spectrum {
     pub(super) certified: bool,
 }
 
+impl Spectrum {
+    /// The spectrum of a structured route (one channel's rank-one loop), from its roots'
+    /// values and bounds, its per-eigenvalue diagnostics `(residual, condition number)`
+    /// (whose largest residual the route has checked) and its sign decisions.
+    pub(super) fn of_structured_route(
+        eigenvalues: Vec<c64>,
+        (error_bounds, real_part_bounds): (Vec<f64>, Vec<f64>),
+        diagnostics: &[(f64, f64)],
+        (signs, basis): (Vec<Sign>, VerdictBasis),
+        state_norm: f64,
+        certified: bool,
+    ) -> Self {
+        Spectrum {
+            eigenvalues,
+            error_bounds,
+            real_part_bounds,
+            condition_numbers: diagnostics.iter().map(|d| d.1).collect(),
+            signs,
+            basis,
+            eigen_residual: diagnostics.iter().map(|d| d.0).fold(0.0, f64::max),
+            state_norm,
+            certified,
+        }
+    }
+}
+
 /// The linear closed loop of one model, law and gain.
 #[derive(Debug, Clone)]
 pub struct ClosedLoop {

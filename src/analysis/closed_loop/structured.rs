@@ -88,25 +88,18 @@ impl ClosedLoop {
         let eigenvalues: Vec<c64> = roots.iter().map(Root::value).collect();
         let deflated: Vec<bool> = roots.iter().map(|r| r.deflated).collect();
         let structure = LoopStructure::of(plant, std::slice::from_ref(&channel));
-        let (signs, basis) = decide_signs(&eigenvalues, &radii, &deflated, structure, gain)?;
-        let spectrum = Spectrum {
+        let verdict = decide_signs(&eigenvalues, &radii, &deflated, structure, gain)?;
+        let spectrum = Spectrum::of_structured_route(
             eigenvalues,
-            real_part_bounds: radii.clone(),
-            error_bounds: radii,
-            condition_numbers: diagnostics.iter().map(|d| d.1).collect(),
-            signs,
-            basis,
-            eigen_residual,
+            (radii.clone(), radii),
+            &diagnostics,
+            verdict,
             state_norm,
             certified,
-        };
-        let solution = Solution::Structured(roots);
+        );
+        let (solution, channels) = (Solution::Structured(roots), vec![channel]);
         Ok(ClosedLoop::from_parts(
-            problem,
-            omegas,
-            vec![channel],
-            spectrum,
-            solution,
+            problem, omegas, channels, spectrum, solution,
         ))
     }
 

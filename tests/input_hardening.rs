@@ -131,6 +131,34 @@ fn a_closed_loop_too_slow_for_the_time_limit_is_refused() {
 // ------------------------------------------------------------------ 2. sweeps go on
 
 #[test]
+fn a_hundred_thousand_threads_are_refused_before_any_work() {
+    // (They used to be spawned, one OS thread each, before the first point ran.)
+    for command in ["sweep", "paper"] {
+        let dir = scratch(&format!("threads-{command}"));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mut args = vec![command];
+        let path = paper_path();
+        if command == "sweep" {
+            args.extend([path.as_str(), "--over", "beam.elements=10"]);
+        }
+        args.extend([
+            "--threads",
+            "100000",
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        let (code, out, err) = cli(&args);
+        assert_eq!(code, 2, "{command}: {out}{err}");
+        assert!(
+            err.contains("--threads: must be at most 1024 (got 100000)"),
+            "{command}: {err}"
+        );
+        assert!(!dir.exists(), "{command}: wrote {}", dir.display());
+    }
+}
+
+#[test]
 fn sweep_finishes_other_points_when_one_is_too_large() {
     let dir = scratch("sweep-large");
     let (code, out, err) = cli(&[

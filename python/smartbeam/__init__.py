@@ -445,7 +445,7 @@ class Case:
 # The largest count (modes, threads) passed on: beyond it the core's own rules (at most
 # the model's degrees of freedom) would be reached by a number that cannot be meant.
 _MAX_COUNT = 1 << 32
-_MAX_THREADS = 1024
+_MAX_THREADS = 1024  # the core's study::parallel::MAX_THREADS
 
 
 def _voltages(voltage: Any):

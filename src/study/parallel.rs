@@ -4,8 +4,13 @@
 
 use crate::error::{Error, Result};
 
+/// The most worker threads a study may ask for (the CLI's `--threads`, Python's
+/// `threads`): each is an OS thread with its own stack, and far more than the cores only
+/// costs (100 000 asked for used to spawn them all before the first point ran).
+pub const MAX_THREADS: usize = 1024;
+
 /// Runs `work` on `threads` workers: rayon's global pool (all cores) when `None`, else a
-/// pool of its own of that many. faer stays sequential (`Par::Seq`): the parallelism is
+/// pool of its own of that many (1 to [`MAX_THREADS`], else an input error naming `key`). faer stays sequential (`Par::Seq`): the parallelism is
 /// over the points. `key` names the setting in the error of a zero count (`--threads` on
 /// the command line, `threads` in Python).
 ///
@@ -21,6 +26,10 @@ pub fn with_threads<T: Send>(
     match threads {
         None => work(),
         Some(0) => Err(Error::invalid(key, "must be at least 1")),
+        Some(n) if n > MAX_THREADS => Err(Error::invalid(
+            key,
+            format!("must be at most {MAX_THREADS} (got {n})"),
+        )),
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build()
@@ -44,5 +53,11 @@ mod tests {
         );
         let zero = with_threads(Some(0), "--threads", || Ok(())).unwrap_err();
         assert_eq!(zero.to_string(), "--threads: must be at least 1");
+        let many = with_threads(Some(100_000), "--threads", || Ok(())).unwrap_err();
+        assert_eq!(
+            many.to_string(),
+            "--threads: must be at most 1024 (got 100000)"
+        );
+        assert!(with_threads(Some(MAX_THREADS), "--threads", || Ok(())).is_ok());
     }
 }

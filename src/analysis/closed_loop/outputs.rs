@@ -62,14 +62,12 @@ impl ClosedLoop {
         // over the coupled modes (bᵢ ≠ 0), as Cauchy sums of the weights p = bᵢ hᵢ ωᵢ and
         // q = bᵢ h_{N+i}: the same terms as `residues`, without a call per component.
         let n = self.modes_count();
-        let coupled: Vec<usize> = (0..n)
-            .filter(|&i| self.single_channel().modal_actuator[i] != 0.0)
-            .collect();
+        let b = &self.single_channel().modal_actuator;
+        let coupled: Vec<usize> = (0..n).filter(|&i| b[i] != 0.0).collect();
         let coupled_omegas: Vec<f64> = coupled.iter().map(|&i| self.omegas[i]).collect();
         let weights: Vec<(Vec<f64>, Vec<f64>)> = hs
             .iter()
             .map(|h| {
-                let b = &self.single_channel().modal_actuator;
                 (
                     coupled
                         .iter()
@@ -158,7 +156,12 @@ impl ClosedLoop {
             Solution::Structured(roots) => roots,
         };
         let root = &roots[k];
-        let (omegas, b) = (&self.omegas, &self.single_channel().modal_actuator);
+        let channel = self.single_channel();
+        let (omegas, b, s) = (
+            &self.omegas,
+            &channel.modal_actuator,
+            &channel.modal_feedback,
+        );
         let g = self.single_channel().damping();
         let rho = c.weights[k];
         if root.deflated {
@@ -167,7 +170,7 @@ impl ClosedLoop {
             // The plant pole's own residue ½[[1, −i], [i, 1]] z₀ₘ.
             let (z1, z2) = (z0[m], z0[n + m]);
             let mut own = (c64::new(0.5 * z1, -0.5 * z2), c64::new(0.5 * z2, 0.5 * z1));
-            if self.single_channel().modal_feedback[m] == 0.0 && b[m] != 0.0 {
+            if s[m] == 0.0 && b[m] != 0.0 {
                 // Residue of Q_h at iωₘ times R(iωₘ)/f(iωₘ): −g bₘ ½(−i, 1).
                 let x = c.extra[k] * (-g * b[m] * 0.5);
                 own.0 += c64::new(0.0, -1.0) * x;

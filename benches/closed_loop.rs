@@ -101,7 +101,7 @@ fn stability(elements: usize, route: Route, runs: usize) -> Duration {
             Route::Structured => PlantModes::new(&model).unwrap(),
             Route::Dense => PlantModes::with_shapes(&model).unwrap(),
         };
-        let closed = ClosedLoop::with_route(&model, &plant, law, 1633.0, route).unwrap();
+        let closed = ClosedLoop::with_route(&plant, law, 1633.0, route).unwrap();
         std::hint::black_box(closed.stability());
     })
 }

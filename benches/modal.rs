@@ -46,11 +46,11 @@ fn modal_with_shapes(bencher: Bencher, elements: usize) {
 fn modal_projections_5_rows(bencher: Bencher, elements: usize) {
     let model = paper_case(elements).model().unwrap();
     let rows: Vec<&[f64]> = vec![
-        &model.actuator,
+        &model.channels[0].actuator,
         &model.tip_deflection_row,
         &model.tip_rotation_row,
         &model.tip_slope_row,
-        &model.sensor_charge_rows[0],
+        &model.channels[0].sensor_charge_rows[0],
     ];
     bencher.bench(|| modal_projections(&model, &rows).unwrap());
 }

@@ -66,8 +66,8 @@ fn paper_loops_match_the_dense_route_to_1e_9() {
             let model = paper_model(theory, 10.0, elements, Some(paper_tip_mass()));
             let what = format!("{elements} elements, {theory}, {law}");
             let shapes = PlantModes::with_shapes(&model).unwrap();
-            let dense = ClosedLoop::with_route(&model, &shapes, law, gain, Route::Dense).unwrap();
-            let same_plant = ClosedLoop::with_plant(&model, &shapes, law, gain).unwrap();
+            let dense = ClosedLoop::with_route(&shapes, law, gain, Route::Dense).unwrap();
+            let same_plant = ClosedLoop::with_plant(&shapes, law, gain).unwrap();
             let (worst, outside) = compare(
                 &dense.eigenvalues,
                 &eigenvalues_with_radii(&same_plant),

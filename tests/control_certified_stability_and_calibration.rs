@@ -42,7 +42,7 @@ fn fine_mesh_collocated_loop_is_asymptotically_stable_not_marginal() {
     let plant = smartbeam::analysis::plant_modes::PlantModes::with_shapes(&model).unwrap();
     let j1 = model.section.actuation_coefficient;
     let b_min = plant
-        .project(&model.actuator)
+        .project(&model.channels[0].actuator)
         .unwrap()
         .iter()
         .map(|b| b.abs())
@@ -209,7 +209,12 @@ fn pinned_tip_peak_voltage(model: &smartbeam::model::Model) -> f64 {
     let c = n - 1;
     // The actuator acts on the tip rotation only (the patch spans the clamped beam).
     // (to round-off: the element rotation shapes are nodal at both ends).
-    assert!(model.actuator[..c].iter().all(|x| x.abs() < 1e-12) && model.actuator[c] != 0.0);
+    assert!(
+        model.channels[0].actuator[..c]
+            .iter()
+            .all(|x| x.abs() < 1e-12)
+            && model.channels[0].actuator[c] != 0.0
+    );
     assert!(model.tip_rotation_row[..c].iter().all(|x| *x == 0.0));
     let (d0, _) = initial_state(model, 0.05).unwrap();
     let m = n - 1;
@@ -240,7 +245,7 @@ fn pinned_tip_peak_voltage(model: &smartbeam::model::Model) -> f64 {
             (row(&xk, &model.stiffness) - omega2[k] * row(&xk, &model.mass)) * amplitudes[(k, 0)]
         })
         .collect();
-    let j1 = model.section.actuation_coefficient * model.actuator[c];
+    let j1 = model.section.actuation_coefficient * model.channels[0].actuator[c];
     let omegas: Vec<f64> = omega2.iter().map(|w| w.sqrt()).collect();
     let fastest = omegas.iter().copied().fold(0.0, f64::max);
     let slowest = omegas.iter().copied().fold(f64::INFINITY, f64::min);

@@ -32,7 +32,7 @@ fn calibration_hits_the_voltage_limit_on_the_continuous_response() {
         );
         // Independent check: brute-force samples of V = −G J1 φ̇(L) from the physical state.
         let plant = PlantModes::with_shapes(&model).unwrap();
-        let closed = ClosedLoop::with_plant(&model, &plant, law, cal.gain).unwrap();
+        let closed = ClosedLoop::with_plant(&plant, law, cal.gain).unwrap();
         let (d0, v0) = initial_state(&model, 0.05).unwrap();
         let (c, _) = closed.initial_coordinates(&plant.modal_state(&model, &d0, &v0).unwrap());
         let row = law.feedback_row(&model).unwrap();

@@ -30,7 +30,7 @@ fn energy_rate_equals_minus_g_j1_squared_rotation_rate_squared_along_the_exact_r
         let model = paper_model(theory, 10.0, 10, Some(paper_tip_mass()));
         let gain = 1600.0;
         let plant = PlantModes::with_shapes(&model).unwrap();
-        let closed = ClosedLoop::with_plant(&model, &plant, law, gain).unwrap();
+        let closed = ClosedLoop::with_plant(&plant, law, gain).unwrap();
         let response = PhysicalResponse::new(&model, &plant, &closed, 0.05);
         let energy_at = |t: f64| response.energy(t);
         let j1 = model.section.actuation_coefficient;
@@ -61,7 +61,7 @@ fn energy_rate_equals_minus_g_j1_squared_rotation_rate_squared_along_the_exact_r
 fn energy_never_increases_under_collocated_feedback() {
     let model = paper_model(Theory::Timoshenko, 5.0, 10, Some(paper_tip_mass()));
     let plant = PlantModes::with_shapes(&model).unwrap();
-    let closed = ClosedLoop::with_plant(&model, &plant, ControlLaw::Timoshenko, 3000.0).unwrap();
+    let closed = ClosedLoop::with_plant(&plant, ControlLaw::Timoshenko, 3000.0).unwrap();
     let (d0, v0) = initial_state(&model, 0.05).unwrap();
     let z0 = plant.modal_state(&model, &d0, &v0).unwrap();
     let (c, _) = closed.initial_coordinates(&z0);

@@ -60,7 +60,7 @@ fn energy_lost_is_the_integral_of_g_j1_squared_patch_rotation_rate_squared() {
         assert!(j1 != 0.0 && j1 != model.layout.segments[0].section.actuation_coefficient);
         let gain = 2000.0;
         let plant = PlantModes::with_shapes(&model).unwrap();
-        let closed = ClosedLoop::with_plant(&model, &plant, law, gain).unwrap();
+        let closed = ClosedLoop::with_plant(&plant, law, gain).unwrap();
         let response = PhysicalResponse::new(&model, &plant, &closed, 0.05);
         let energy_at = |t: f64| response.energy(t);
         let dissipation = |t: f64| {
@@ -104,10 +104,10 @@ fn structured_and_dense_routes_agree_and_certify_stability() {
         let model = patched_case(theory).model().unwrap();
         let gain = 2000.0;
         let plant = PlantModes::with_shapes(&model).unwrap();
-        let dense = ClosedLoop::with_route(&model, &plant, law, gain, Route::Dense).unwrap();
-        let same_plant = ClosedLoop::with_plant(&model, &plant, law, gain).unwrap();
+        let dense = ClosedLoop::with_route(&plant, law, gain, Route::Dense).unwrap();
+        let same_plant = ClosedLoop::with_plant(&plant, law, gain).unwrap();
         let structured =
-            ClosedLoop::with_plant(&model, &PlantModes::new(&model).unwrap(), law, gain).unwrap();
+            ClosedLoop::with_plant(&PlantModes::new(&model).unwrap(), law, gain).unwrap();
         let omega1 = dense.omegas[0];
         let (mut outside, mut worst): (f64, f64) = (0.0, 0.0);
         for (k, d) in dense.eigenvalues.iter().enumerate() {

@@ -76,7 +76,7 @@ fn check(theory: &str) {
         c.gain_ratio = g / top;
     }
     let plant = PlantModes::with_shapes(&model).unwrap();
-    let closed = ClosedLoop::with_route(&model, &plant, law, top, Route::Dense).unwrap();
+    let closed = ClosedLoop::with_route(&plant, law, top, Route::Dense).unwrap();
     let physical = PhysicalResponse::new(&model, &plant, &closed, 0.05);
     let shortest = 2.0 * std::f64::consts::PI / closed.omegas.last().unwrap();
     let first = 2.0 * std::f64::consts::PI / closed.omegas[0];

@@ -39,7 +39,7 @@ fn eigenvalues_match_the_physical_first_order_form() {
             assert_eq!(model.channels.len(), 2);
             let gain = gains[0].max(gains[1]);
             let plant = PlantModes::with_shapes(&model).unwrap();
-            let closed = ClosedLoop::with_route(&model, &plant, law, gain, Route::Dense).unwrap();
+            let closed = ClosedLoop::with_route(&plant, law, gain, Route::Dense).unwrap();
             assert_eq!(closed.channels.len(), 2);
             // C = Σ_j G_j J1_j² D_j r_jᵀ from the model's rows and the listed gains, in the
             // first-order form [Δ; Δ′/σ] (tests/common's PhysicalLoop, balanced by σ).
@@ -77,7 +77,7 @@ fn energy_lost_is_the_sum_over_channels_of_the_dissipation_integrals() {
     let gain = 2500.0;
     let plant = PlantModes::with_shapes(&model).unwrap();
     let closed =
-        ClosedLoop::with_route(&model, &plant, ControlLaw::Timoshenko, gain, Route::Dense).unwrap();
+        ClosedLoop::with_route(&plant, ControlLaw::Timoshenko, gain, Route::Dense).unwrap();
     let response = PhysicalResponse::new(&model, &plant, &closed, 0.05);
     let energy_at = |t: f64| response.energy(t);
     let per_channel = |t: f64| -> Vec<f64> {
@@ -182,14 +182,8 @@ fn the_calibrated_peak_is_the_largest_over_the_channels() {
     // (where the peak is: the loop settles, the envelope decays).
     let model = case.model().unwrap();
     let plant = PlantModes::with_shapes(&model).unwrap();
-    let closed = ClosedLoop::with_route(
-        &model,
-        &plant,
-        ControlLaw::Timoshenko,
-        run.gain,
-        Route::Dense,
-    )
-    .unwrap();
+    let closed =
+        ClosedLoop::with_route(&plant, ControlLaw::Timoshenko, run.gain, Route::Dense).unwrap();
     let c = PhysicalResponse::new(&model, &plant, &closed, 0.05).coordinates;
     let shortest = 2.0 * std::f64::consts::PI / closed.omegas.last().unwrap();
     let end = 4.0 * run.peak_voltage_time.max(shortest);

@@ -41,8 +41,7 @@ fn filtered(order: usize, gains: [f64; 2]) -> (Case, PlantModes, ClosedLoop) {
         .with_dynamics(&case.response.dynamics)
         .unwrap();
     let top = gains[0].max(gains[1]);
-    let closed =
-        ClosedLoop::with_route(&model, &plant, ControlLaw::Timoshenko, top, Route::Dense).unwrap();
+    let closed = ClosedLoop::with_route(&plant, ControlLaw::Timoshenko, top, Route::Dense).unwrap();
     (case, plant, closed)
 }
 

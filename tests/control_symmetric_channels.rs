@@ -83,14 +83,8 @@ fn asymmetry(gain: &str) -> (f64, f64) {
         .split(',')
         .map(|x| x.trim().parse::<f64>().unwrap())
         .fold(g, f64::max);
-    let closed = ClosedLoop::with_route(
-        &model,
-        &plant,
-        ControlLaw::Timoshenko,
-        largest,
-        Route::Dense,
-    )
-    .unwrap();
+    let closed =
+        ClosedLoop::with_route(&plant, ControlLaw::Timoshenko, largest, Route::Dense).unwrap();
     // The initial state from an independent static solve under the mid-span force.
     let statics = solve_static(
         &model,

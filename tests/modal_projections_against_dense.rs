@@ -38,7 +38,7 @@ struct Measured {
 
 fn rows(model: &Model) -> [&[f64]; 4] {
     [
-        &model.actuator,
+        &model.channels[0].actuator,
         &model.tip_rotation_row,
         &model.tip_slope_row,
         &model.tip_deflection_row,

@@ -36,7 +36,7 @@ fn mass_and_stiffness_are_symmetric_and_positive_definite() {
 fn actuator_vector_is_a_moment_at_the_free_end() {
     let model = paper_model(Theory::Timoshenko, 10.0, 10, None);
     let n = model.dofs();
-    for (i, d) in model.actuator.iter().enumerate() {
+    for (i, d) in model.channels[0].actuator.iter().enumerate() {
         let expected = if i == n - 1 { 1.0 } else { 0.0 };
         assert!((d - expected).abs() < 1e-14, "D[{i}] = {d}");
     }

@@ -67,11 +67,11 @@ fn one_mode_loop(
         .unwrap()
         .with_dynamics(&dynamics)
         .unwrap();
-    let closed = ClosedLoop::with_plant(model, &modes, ControlLaw::Timoshenko, gain).unwrap();
+    let closed = ClosedLoop::with_plant(&modes, ControlLaw::Timoshenko, gain).unwrap();
     let j1 = model.section.actuation_coefficient;
     let data = [
         modes.omegas[0],
-        modes.actuator[0],
+        modes.channels[0].actuator[0],
         modes.tip_rotation[0],
         2.0 * std::f64::consts::PI * bandwidth,
         gain * j1 * j1,
@@ -167,7 +167,7 @@ fn without_feedback_the_damped_poles_are_the_closed_form() {
                 Route::Structured
             };
             let closed =
-                ClosedLoop::with_route(&model, &modes, ControlLaw::Timoshenko, 0.0, route).unwrap();
+                ClosedLoop::with_route(&modes, ControlLaw::Timoshenko, 0.0, route).unwrap();
             let stability = closed.stability();
             assert_eq!(stability.verdict, Verdict::AsymptoticallyStable);
             for &w in &exact {
@@ -239,7 +239,9 @@ fn a_truncated_loop_is_the_loop_on_the_kept_modes() {
     let gain = 1700.0;
     let g = gain * j1 * j1;
     let omegas = &plant_full.angular_frequencies[..kept];
-    let b: Vec<f64> = (0..kept).map(|k| project(&model.actuator, k)).collect();
+    let b: Vec<f64> = (0..kept)
+        .map(|k| project(&model.channels[0].actuator, k))
+        .collect();
     let s: Vec<f64> = (0..kept)
         .map(|k| project(&model.tip_rotation_row, k))
         .collect();
@@ -258,7 +260,7 @@ fn a_truncated_loop_is_the_loop_on_the_kept_modes() {
     };
     let modes = plant(&dynamics, 10, false);
     assert_eq!(modes.len(), kept);
-    let closed = ClosedLoop::with_plant(&model, &modes, ControlLaw::Timoshenko, gain).unwrap();
+    let closed = ClosedLoop::with_plant(&modes, ControlLaw::Timoshenko, gain).unwrap();
     for r in &reference {
         let nearest = closed
             .eigenvalues
@@ -353,7 +355,6 @@ fn a_filter_removes_the_energy_guarantee_and_can_destabilise() {
     // A Butterworth amplifier at 20 kHz adds phase lag at the 390 kHz shear-spectrum
     // modes of the paper's beam: the collocated loop, stable by Lyapunov without it,
     // becomes unstable (certified). The first-order filter at the same cut-off does not.
-    let model = model();
     let gain = 1950.0;
     let verdicts: Vec<(u8, Verdict, f64)> = [1u8, 2]
         .iter()
@@ -365,16 +366,11 @@ fn a_filter_removes_the_energy_guarantee_and_can_destabilise() {
                 }),
                 ..Default::default()
             };
-            let structured = ClosedLoop::with_plant(
-                &model,
-                &plant(&dynamics, 10, false),
-                ControlLaw::Timoshenko,
-                gain,
-            )
-            .unwrap()
-            .stability();
+            let structured =
+                ClosedLoop::with_plant(&plant(&dynamics, 10, false), ControlLaw::Timoshenko, gain)
+                    .unwrap()
+                    .stability();
             let dense = ClosedLoop::with_route(
-                &model,
                 &plant(&dynamics, 10, true),
                 ControlLaw::Timoshenko,
                 gain,

@@ -519,14 +519,8 @@ fn the_history_of_two_channels_is_every_channels_voltage_and_sensors() {
         .collect();
     assert_eq!(h.sensor_voltages.len(), sensors.iter().sum::<usize>());
     let plant = PlantModes::with_shapes(&model).unwrap();
-    let closed = ClosedLoop::with_route(
-        &model,
-        &plant,
-        ControlLaw::Timoshenko,
-        run.gain,
-        Route::Dense,
-    )
-    .unwrap();
+    let closed =
+        ClosedLoop::with_route(&plant, ControlLaw::Timoshenko, run.gain, Route::Dense).unwrap();
     let response = PhysicalResponse::new(&model, &plant, &closed, 0.05);
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     let (mut worst_v, mut worst_s, mut worst_i, mut checked) = (0.0f64, 0.0f64, 0.0f64, 0);

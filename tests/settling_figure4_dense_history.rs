@@ -44,7 +44,7 @@ fn check(theory: Theory, aspect: f64, tip: Option<TipMass>) -> Checked {
     // Rebuilt from the public closed-loop API: eigenpairs → modal coordinates → W(L,t),
     // then plain sampling (what is checked is the search, not the eigen-solve).
     let plant = PlantModes::with_shapes(&model).unwrap();
-    let closed = ClosedLoop::with_plant(&model, &plant, law, sim.gain).unwrap();
+    let closed = ClosedLoop::with_plant(&plant, law, sim.gain).unwrap();
     let (d0, v0) = initial_state(&model, 0.05).unwrap();
     let (c, _) = closed.initial_coordinates(&plant.modal_state(&model, &d0, &v0).unwrap());
     let signal = closed.output(&closed.displacement_output(&plant.tip_deflection), &c);

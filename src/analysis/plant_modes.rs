@@ -31,7 +31,7 @@ use crate::analysis::options::Route;
 use crate::control::ControlLaw;
 use crate::dynamics::{Amplifier, LoopDynamics, Truncation};
 use crate::error::{Error, Result};
-use crate::model::Model;
+use crate::model::{Channel, Model};
 
 /// The modal projections of one actuator channel's rows.
 #[derive(Debug, Clone)]
@@ -47,6 +47,9 @@ pub struct ChannelModes {
     /// `Φᵀ c_q` of each of its sensors' charge rows ([`crate::model::Channel::sensor_charge_rows`]),
     /// for the histories of every channel's sensors and the state-space export's outputs.
     pub sensor_charges: Vec<Vec<f64>>,
+    /// Each of its sensors' capacitance `C_s` (F), [`crate::model::Channel::sensor_capacitances`]
+    /// (sensor voltage = charge / `C_s`).
+    pub sensor_capacitances: Vec<f64>,
 }
 
 impl ChannelModes {
@@ -70,8 +73,6 @@ impl ChannelModes {
 pub struct PlantModes {
     /// Natural frequencies `Ω` (rad/s), ascending (N = n_dofs).
     pub omegas: Vec<f64>,
-    /// Modal actuator vector `b = Φᵀ D` (N).
-    pub actuator: Vec<f64>,
     /// `Φᵀ c_W`, the tip-deflection row (N).
     pub tip_deflection: Vec<f64>,
     /// `Φᵀ` of the reference point's deflection row ([`Model::reference_deflection_row`]):
@@ -81,27 +82,22 @@ pub struct PlantModes {
     pub tip_rotation: Vec<f64>,
     /// `Φᵀ c_W′`, the tip-slope row (N).
     pub tip_slope: Vec<f64>,
-    /// `Φᵀ r` of the first channel's rotation-difference row `φ(x_e) − φ(x_s)` (the
-    /// feedback of eq. 21b; the tip rotation for the paper's beam) (N).
-    pub channel_rotation: Vec<f64>,
-    /// `Φᵀ r` of the first channel's slope-difference row `W′(x_e) − W′(x_s)` (eq. 21a's
-    /// feedback, sign flipped; the tip slope for the paper's beam) (N).
-    pub channel_slope: Vec<f64>,
-    /// The projections of the channels after the first (empty for one channel): the
-    /// loop of several channels is rank m ([`crate::analysis::closed_loop`], dense route).
-    pub other_channels: Vec<ChannelModes>,
+    /// Every actuator channel's projections, m ≥ 1, in the model's channel order (the
+    /// paper's beam: one, whose rotation and slope differences are the tip's). A model
+    /// without a channel has one silent placeholder: `b = 0`, no sensor, the tip's rows
+    /// as its feedback rows and the reference section's `J1`.
+    pub channels: Vec<ChannelModes>,
     /// `G_j / G` of every channel when there are several (`G` the loop's gain; empty: all
     /// channels at `G`), set by [`PlantModes::with_gain_ratios`].
     pub gain_ratios: Vec<f64>,
-    /// `Φᵀ c_q` of every sensor's charge row (one `Vec` of N per sensor).
-    pub sensor_charges: Vec<Vec<f64>>,
     /// All mode shapes `Φ` (n_dofs × N), dense route only.
     pub shapes: Option<Mat<f64>>,
     /// Structural damping ratio `ζₖ` of each mode (N; zeros for the paper's undamped
     /// beam), set by [`PlantModes::with_dynamics`].
     pub damping_ratios: Vec<f64>,
     /// The amplifier's low-pass between the commanded and the applied voltage (`None`:
-    /// instantaneous), set by [`PlantModes::with_dynamics`].
+    /// instantaneous), set by [`PlantModes::with_dynamics`]: the loop's feedback path takes
+    /// it as the states it adds to each channel ([`crate::control::Feedback`]).
     pub amplifier: Option<Amplifier>,
 }
 
@@ -110,21 +106,24 @@ impl PlantModes {
     /// iteration ([`crate::analysis::modal_projections`], O(n² b), O(n) memory per row).
     pub fn new(model: &Model) -> Result<Self> {
         closed_loop_model(model)?;
-        let (rotation, slope) = feedback_rows(model);
+        let channels = loop_channels(model);
+        let first = &channels[0];
+        let (rotation, slope) = feedback_rows(model, first);
+        // The rows in the order they have always been projected in: the first channel's
+        // actuator, the tip rows, its sensors, its feedback rows where they differ from the
+        // tip's, every other channel's rows, then their sensors.
         let mut rows: Vec<&[f64]> = vec![
-            &model.actuator,
+            &first.actuator,
             &model.tip_deflection_row,
             &model.tip_rotation_row,
             &model.tip_slope_row,
         ];
-        rows.extend(model.sensor_charge_rows.iter().map(|r| r.as_slice()));
+        rows.extend(first.sensor_charge_rows.iter().map(|r| r.as_slice()));
         rows.extend(rotation.iter().chain(&slope).map(|r| r.as_slice()));
-        for c in model.channels.iter().skip(1) {
+        for c in channels.iter().skip(1) {
             rows.extend([&c.actuator[..], &c.rotation_row[..], &c.slope_row[..]]);
         }
-        // Every other channel's sensors after all of that (a beam of one channel projects
-        // exactly the rows it did before).
-        for c in model.channels.iter().skip(1) {
+        for c in channels.iter().skip(1) {
             rows.extend(c.sensor_charge_rows.iter().map(|r| r.as_slice()));
         }
         let moved = model.reference_deflection_row != model.tip_deflection_row;
@@ -135,25 +134,27 @@ impl PlantModes {
         let mut projections = found.projections.into_iter();
         let mut next = || projections.next().expect("one projection per row");
         let (actuator, tip_deflection, tip_rotation, tip_slope) = (next(), next(), next(), next());
-        let sensor_charges = (0..model.sensor_charge_rows.len())
-            .map(|_| next())
-            .collect();
-        let channel_rotation = rotation.map_or_else(|| tip_rotation.clone(), |_| next());
-        let channel_slope = slope.map_or_else(|| tip_slope.clone(), |_| next());
-        let mut other_channels: Vec<ChannelModes> = model
-            .channels
-            .iter()
-            .skip(1)
-            .map(|c| ChannelModes {
+        let sensor_charges = first.sensor_charge_rows.iter().map(|_| next()).collect();
+        let mut modes = vec![ChannelModes {
+            actuation_coefficient: first.actuation_coefficient,
+            actuator,
+            rotation: rotation.map_or_else(|| tip_rotation.clone(), |_| next()),
+            slope: slope.map_or_else(|| tip_slope.clone(), |_| next()),
+            sensor_charges,
+            sensor_capacitances: first.sensor_capacitances.clone(),
+        }];
+        for c in channels.iter().skip(1) {
+            modes.push(ChannelModes {
                 actuation_coefficient: c.actuation_coefficient,
                 actuator: next(),
                 rotation: next(),
                 slope: next(),
                 sensor_charges: Vec::new(),
-            })
-            .collect();
-        for (modes, c) in other_channels.iter_mut().zip(model.channels.iter().skip(1)) {
-            modes.sensor_charges = c.sensor_charge_rows.iter().map(|_| next()).collect();
+                sensor_capacitances: c.sensor_capacitances.clone(),
+            });
+        }
+        for (m, c) in modes.iter_mut().zip(channels.iter()).skip(1) {
+            m.sensor_charges = c.sensor_charge_rows.iter().map(|_| next()).collect();
         }
         let reference_deflection = if moved {
             next()
@@ -162,16 +163,12 @@ impl PlantModes {
         };
         Ok(PlantModes {
             reference_deflection,
-            other_channels,
+            channels: modes,
             gain_ratios: gain_ratios(model),
             omegas: found.angular_frequencies,
-            actuator,
             tip_deflection,
             tip_rotation,
             tip_slope,
-            channel_rotation,
-            channel_slope,
-            sensor_charges,
             shapes: None,
             damping_ratios: vec![0.0; model.dofs()],
             amplifier: None,
@@ -185,36 +182,38 @@ impl PlantModes {
         let plant = modal(model, dofs)?;
         let shapes = Mat::<f64>::from_fn(dofs, dofs, |i, k| plant.mode_shapes[k][i]);
         let project = |row: &[f64]| project(&shapes, row);
-        let (rotation, slope) = feedback_rows(model);
         let tip_rotation = project(&model.tip_rotation_row);
         let tip_slope = project(&model.tip_slope_row);
-        Ok(PlantModes {
-            omegas: plant.angular_frequencies,
-            actuator: project(&model.actuator),
-            tip_deflection: project(&model.tip_deflection_row),
-            reference_deflection: project(&model.reference_deflection_row),
-            channel_rotation: rotation.map_or_else(|| tip_rotation.clone(), |r| project(&r)),
-            channel_slope: slope.map_or_else(|| tip_slope.clone(), |r| project(&r)),
-            tip_rotation,
-            tip_slope,
-            other_channels: model
-                .channels
-                .iter()
-                .skip(1)
-                .map(|c| ChannelModes {
+        let channels = loop_channels(model);
+        let (rotation, slope) = feedback_rows(model, &channels[0]);
+        let modes = channels
+            .iter()
+            .enumerate()
+            .map(|(j, c)| {
+                let own =
+                    |row: &Option<Vec<f64>>, tip: &Vec<f64>, channel_row: &[f64]| match (j, row) {
+                        (0, None) => tip.clone(),
+                        (0, Some(r)) => project(r),
+                        _ => project(channel_row),
+                    };
+                ChannelModes {
                     actuation_coefficient: c.actuation_coefficient,
                     actuator: project(&c.actuator),
-                    rotation: project(&c.rotation_row),
-                    slope: project(&c.slope_row),
+                    rotation: own(&rotation, &tip_rotation, &c.rotation_row),
+                    slope: own(&slope, &tip_slope, &c.slope_row),
                     sensor_charges: c.sensor_charge_rows.iter().map(|r| project(r)).collect(),
-                })
-                .collect(),
+                    sensor_capacitances: c.sensor_capacitances.clone(),
+                }
+            })
+            .collect();
+        Ok(PlantModes {
+            omegas: plant.angular_frequencies,
+            tip_deflection: project(&model.tip_deflection_row),
+            reference_deflection: project(&model.reference_deflection_row),
+            tip_rotation,
+            tip_slope,
+            channels: modes,
             gain_ratios: gain_ratios(model),
-            sensor_charges: model
-                .sensor_charge_rows
-                .iter()
-                .map(|r| project(r))
-                .collect(),
             shapes: Some(shapes),
             damping_ratios: vec![0.0; dofs],
             amplifier: None,
@@ -254,20 +253,14 @@ impl PlantModes {
         if kept < self.omegas.len() {
             for v in [
                 &mut self.omegas,
-                &mut self.actuator,
                 &mut self.tip_deflection,
                 &mut self.reference_deflection,
                 &mut self.tip_rotation,
                 &mut self.tip_slope,
-                &mut self.channel_rotation,
-                &mut self.channel_slope,
             ] {
                 v.truncate(kept);
             }
-            for v in &mut self.sensor_charges {
-                v.truncate(kept);
-            }
-            for c in &mut self.other_channels {
+            for c in &mut self.channels {
                 c.truncate(kept);
             }
             if let Some(shapes) = &self.shapes {
@@ -287,7 +280,7 @@ impl PlantModes {
     /// These modes with channel `j` at `G_j = ratios[j] · G` (one ratio per channel, each
     /// finite and ≥ 0). Key `control.gain`.
     pub fn with_gain_ratios(mut self, ratios: &[f64]) -> Result<Self> {
-        let channels = 1 + self.other_channels.len();
+        let channels = self.channels.len();
         if ratios.len() != channels {
             return Err(Error::invalid(
                 "control.gain",
@@ -313,12 +306,6 @@ impl PlantModes {
         self.gain_ratios.get(j).copied().unwrap_or(1.0)
     }
 
-    /// Whether the loop on these modes has more than the paper's ideal dynamics: some
-    /// structural damping or an amplifier filter (a truncation alone keeps the loop's form).
-    pub fn regularised(&self) -> bool {
-        self.amplifier.is_some() || self.damping_ratios.iter().any(|z| *z != 0.0)
-    }
-
     /// Number of modes `N`.
     pub fn len(&self) -> usize {
         self.omegas.len()
@@ -327,11 +314,6 @@ impl PlantModes {
     /// Whether there are no modes.
     pub fn is_empty(&self) -> bool {
         self.omegas.is_empty()
-    }
-
-    /// The modal feedback row `s = Φᵀ r` of `law` (zeros without control).
-    pub fn feedback(&self, law: ControlLaw) -> Vec<f64> {
-        modal_feedback(law, &self.channel_rotation, &self.channel_slope)
     }
 
     /// The paper's initial state in scaled modal coordinates, `z₀ = [Ω q₀; 0]`, with
@@ -423,12 +405,31 @@ fn gain_ratios(model: &Model) -> Vec<f64> {
     }
 }
 
+/// The model's channels, or for a model without one a silent placeholder (no actuator,
+/// no sensor, the tip's rotation and slope rows, the reference section's `J1`).
+fn loop_channels(model: &Model) -> std::borrow::Cow<'_, [Channel]> {
+    if !model.channels.is_empty() {
+        return std::borrow::Cow::Borrowed(&model.channels);
+    }
+    let dofs = model.dofs();
+    std::borrow::Cow::Owned(vec![Channel {
+        name: String::new(),
+        start: 0.0,
+        end: model.length,
+        segments: Vec::new(),
+        actuation_coefficient: model.section.actuation_coefficient,
+        actuator: vec![0.0; dofs],
+        rotation_row: model.tip_rotation_row.clone(),
+        slope_row: model.tip_slope_row.clone(),
+        sensor_charge_rows: Vec::new(),
+        sensor_capacitances: Vec::new(),
+        gain_ratio: 1.0,
+    }])
+}
+
 /// The first channel's rotation- and slope-difference rows where they differ from the tip
 /// rows (`None`: the tip row is the channel's, as for the paper's beam).
-fn feedback_rows(model: &Model) -> (Option<Vec<f64>>, Option<Vec<f64>>) {
-    let Some(channel) = model.channels.first() else {
-        return (None, None);
-    };
+fn feedback_rows(model: &Model, channel: &Channel) -> (Option<Vec<f64>>, Option<Vec<f64>>) {
     let differs = |row: &Vec<f64>, tip: &Vec<f64>| (row != tip).then(|| row.clone());
     (
         differs(&channel.rotation_row, &model.tip_rotation_row),

@@ -47,6 +47,7 @@
 
 use faer::c64;
 
+use crate::control::{AddedStates, StatesKind};
 use crate::dynamics::Amplifier;
 use crate::numeric::secular::general_poles::{deflated_vectors, general_roots, GeneralRoots};
 pub use crate::numeric::secular::general_poles::{Filter, LoopData, PoleRoot};
@@ -55,13 +56,21 @@ use crate::numeric::secular::GeneralPolesError;
 impl Filter {
     /// From the amplifier.
     pub fn new(amplifier: &Amplifier) -> Self {
-        let (poles, numerator) = amplifier.poles();
-        Filter {
-            order: amplifier.order,
-            cutoff: amplifier.angular_cutoff(),
-            numerator,
+        Self::of_states(&AddedStates::low_pass(amplifier)).expect("a low-pass is a filter")
+    }
+
+    /// From states added by a feedback path, when they are of the kind this equation
+    /// solves (a first- or second-order low-pass in the realisation of the module
+    /// documentation); `None` otherwise.
+    pub fn of_states(states: &AddedStates) -> Option<Self> {
+        let StatesKind::LowPass { order } = states.kind;
+        let poles = &states.poles;
+        Some(Filter {
+            order,
+            cutoff: states.scale,
+            numerator: states.numerator,
             poles: [poles[0], *poles.get(1).unwrap_or(&poles[0])],
-        }
+        })
     }
 }
 

@@ -53,7 +53,7 @@ use faer::Mat;
 use serde::Serialize;
 
 use crate::analysis::plant_modes::PlantModes;
-use crate::control::ControlLaw;
+use crate::control::{AddedStates, ControlLaw, Feedback};
 use crate::error::{Error, Result};
 use crate::model::Model;
 
@@ -172,36 +172,22 @@ struct ExportChannel<'a> {
     gain_ratio: f64,
 }
 
-/// The channels of `plant` (of `model`) under `law`, along `x`: the first from the
-/// plant's single-channel fields (what the paper's beam and a beam of one channel use, and
-/// what a model without a channel carries: zeros), the others from `other_channels`.
-fn export_channels<'a>(
-    model: &'a Model,
-    plant: &'a PlantModes,
-    law: ControlLaw,
-) -> Vec<ExportChannel<'a>> {
-    let first = ExportChannel {
-        j1: model.section.actuation_coefficient,
-        actuator: &plant.actuator,
-        feedback: (law != ControlLaw::None).then(|| plant.feedback(law)),
-        sensor_charges: &plant.sensor_charges,
-        capacitances: &model.sensor_capacitances,
-        gain_ratio: plant.gain_ratio(0),
-    };
-    let others = plant
-        .other_channels
+/// The channels of `plant` under `law`, along `x` (a model without a channel carries one
+/// silent channel: zeros, [`PlantModes::channels`]).
+fn export_channels(plant: &PlantModes, law: ControlLaw) -> Vec<ExportChannel<'_>> {
+    plant
+        .channels
         .iter()
-        .zip(model.channels.iter().skip(1))
         .enumerate()
-        .map(move |(j, (modes, channel))| ExportChannel {
+        .map(|(j, modes)| ExportChannel {
             j1: modes.actuation_coefficient,
             actuator: &modes.actuator,
             feedback: (law != ControlLaw::None).then(|| modes.feedback(law)),
             sensor_charges: &modes.sensor_charges,
-            capacitances: &channel.sensor_capacitances,
-            gain_ratio: plant.gain_ratio(j + 1),
-        });
-    std::iter::once(first).chain(others).collect()
+            capacitances: &modes.sensor_capacitances,
+            gain_ratio: plant.gain_ratio(j),
+        })
+        .collect()
 }
 
 /// Builds the state-space model of `plant` (of `model`) under `law`: the open loop for
@@ -230,7 +216,7 @@ pub fn build(
             ));
         }
     }
-    let channels = export_channels(model, plant, law);
+    let channels = export_channels(plant, law);
     let m = channels.len();
     let several = m > 1;
     // The suffix of channel j's signals: none for one channel (the names before channels).
@@ -243,13 +229,12 @@ pub fn build(
     };
     let n = plant.len();
     // One amplifier per channel (the same filter on every channel's voltage).
-    let (order, cutoff) = match &plant.amplifier {
-        None => (0, 0.0),
-        Some(a) => (a.order as usize, a.angular_cutoff()),
-    };
+    let feedback = Feedback::new(law, plant.amplifier.as_ref());
+    let states = feedback.added_states.as_ref();
+    let order = feedback.states_per_channel();
     let amp_states = m * order;
     let size = 2 * n + amp_states;
-    let (mut a, b, applied) = input_matrices(plant, &channels, size, order, cutoff);
+    let (mut a, b, applied) = input_matrices(plant, &channels, size, states);
     let OutputRows {
         names: outputs,
         rows: mut c_rows,
@@ -341,8 +326,7 @@ fn input_matrices(
     plant: &PlantModes,
     channels: &[ExportChannel],
     size: usize,
-    order: usize,
-    cutoff: f64,
+    states: Option<&AddedStates>,
 ) -> (Mat<f64>, Mat<f64>, Vec<Vec<f64>>) {
     let n = plant.len();
     let m = channels.len();
@@ -357,26 +341,26 @@ fn input_matrices(
     // enters.
     let mut applied = vec![vec![0.0; size]; m];
     for (j, channel) in channels.iter().enumerate() {
-        if order == 0 {
+        let Some(states) = states else {
             for k in 0..n {
                 b[(n + k, j)] = channel.j1 * channel.actuator[k];
             }
-        } else {
-            let first = 2 * n + j * order;
-            for k in 0..n {
-                a[(n + k, first)] = channel.j1 * channel.actuator[k];
-            }
-            applied[j][first] = 1.0;
-            if order == 1 {
-                a[(first, first)] = -cutoff;
-                b[(first, j)] = cutoff;
-            } else {
-                a[(first, first + 1)] = cutoff;
-                a[(first + 1, first)] = -cutoff;
-                a[(first + 1, first + 1)] = -std::f64::consts::SQRT_2 * cutoff;
-                b[(first + 1, j)] = cutoff;
+            continue;
+        };
+        // The added states in volts: the first is the applied voltage, the last is driven
+        // by the commanded one (`H(0) = 1`).
+        let order = states.order;
+        let first = 2 * n + j * order;
+        for k in 0..n {
+            a[(n + k, first)] = channel.j1 * channel.actuator[k];
+        }
+        applied[j][first] = 1.0;
+        for r in 0..order {
+            for s in 0..order {
+                a[(first + r, first + s)] = states.entry(r, s);
             }
         }
+        b[(first + order - 1, j)] = states.scale;
     }
 
     (a, b, applied)

@@ -218,12 +218,11 @@ pub fn solve_static(model: &Model, load: StaticLoad) -> Result<StaticResult> {
             }
         })
         .collect();
-    let sensor_charges = charges(&model.sensor_charge_rows);
-    let sensor_voltages = sensor_charges
-        .iter()
-        .zip(&model.sensor_capacitances)
-        .map(|(q, c)| q / c)
-        .collect();
+    // The first channel's sensors (none without a channel), also listed on their own.
+    let (sensor_charges, sensor_voltages) = channels
+        .first()
+        .map(|c| (c.sensor_charges.clone(), c.sensor_voltages.clone()))
+        .unwrap_or_default();
     Ok(StaticResult {
         load,
         tip_deflection: dot(&model.tip_deflection_row, &displacements),

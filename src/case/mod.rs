@@ -532,15 +532,10 @@ impl Case {
         let plant = plant_modes(&model, &self.response).map_err(|e| self.locate(e))?;
         let gain = self.gain_on(&model, &plant)?;
         let plant = gain.on(plant).map_err(|e| self.locate(e))?;
-        let stability = ClosedLoop::with_route(
-            &model,
-            &plant,
-            self.controller.law,
-            gain.gain,
-            self.response.route,
-        )
-        .map_err(|e| self.locate(e))?
-        .stability();
+        let stability =
+            ClosedLoop::with_route(&plant, self.controller.law, gain.gain, self.response.route)
+                .map_err(|e| self.locate(e))?
+                .stability();
         Ok(self.described(
             verdict_status(stability.verdict),
             StabilityRun { gain, stability },

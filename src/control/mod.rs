@@ -28,8 +28,13 @@
 //! The calibration of the gain to a voltage limit, a search over exact responses, is in
 //! [`crate::analysis::response::calibration`].
 
+mod states;
+
 use serde::{Deserialize, Serialize};
 
+pub use states::{AddedStates, StatesKind};
+
+use crate::dynamics::Amplifier;
 use crate::element::Theory;
 use crate::error::{require_positive, Error, Result};
 use crate::model::{Channel, Model};
@@ -116,6 +121,40 @@ impl ControlLaw {
     pub fn channel_feedback_row(self, channel: &Channel) -> Option<Vec<f64>> {
         self.measured()
             .row(&channel.rotation_row, &channel.slope_row)
+    }
+}
+
+/// A law as the closed loop sees it: what each channel measures ([`Measured`]) and the
+/// states its feedback path adds to each channel ([`AddedStates`]; today the amplifier's
+/// low-pass, [`crate::dynamics::Amplifier`]). The routes ask a law nothing else, so a law
+/// that measures another signal or adds states of its own plugs in here: the dense route
+/// takes any [`AddedStates`], the structured route the kinds its secular equation solves
+/// ([`StatesKind`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Feedback {
+    /// The law.
+    pub law: ControlLaw,
+    /// The states each channel's feedback path adds (`None`: the moment is the command).
+    pub added_states: Option<AddedStates>,
+}
+
+impl Feedback {
+    /// `law` through `amplifier` (`None`: an instantaneous amplifier, the paper's).
+    pub fn new(law: ControlLaw, amplifier: Option<&Amplifier>) -> Self {
+        Feedback {
+            law,
+            added_states: amplifier.map(AddedStates::low_pass),
+        }
+    }
+
+    /// What the law measures on each channel.
+    pub fn measured(&self) -> Measured {
+        self.law.measured()
+    }
+
+    /// The number of states the feedback path adds to each channel.
+    pub fn states_per_channel(&self) -> usize {
+        self.added_states.as_ref().map_or(0, |s| s.order)
     }
 }
 

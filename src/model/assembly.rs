@@ -94,16 +94,12 @@ impl Model {
             .map_or(&layout.segments[0], |c| &layout.segments[c.segments[0]])
             .section
             .clone();
-        let first = channels.first();
         Ok(Model {
             theory,
             section,
             length,
             elements: n,
             layout: layout.clone(),
-            actuator: first.map_or_else(|| vec![0.0; dofs], |c| c.actuator.clone()),
-            sensor_charge_rows: first.map_or_else(Vec::new, |c| c.sensor_charge_rows.clone()),
-            sensor_capacitances: first.map_or_else(Vec::new, |c| c.sensor_capacitances.clone()),
             channels,
             mesh,
             node_dofs,
@@ -223,9 +219,6 @@ pub struct Model {
     pub stiffness: Mat<f64>,
     /// The actuator channels, along `x`.
     pub channels: Vec<Channel>,
-    /// Actuator influence vector `D` of the first channel (eq. 28): generalised force per
-    /// unit moment `M^a` (zeros without a channel).
-    pub actuator: Vec<f64>,
     /// Output row of the tip deflection: `W(L) = c·Δ` (m).
     pub tip_deflection_row: Vec<f64>,
     /// Output row of the tip rotation: `φ(L) = c·Δ` (rad).
@@ -241,10 +234,6 @@ pub struct Model {
     pub reference_position: f64,
     /// The row of `W(x_r)` (m): [`Model::tip_deflection_row`] for the tip.
     pub reference_deflection_row: Vec<f64>,
-    /// The first channel's sensor charge rows (C), eq. 14 ([`Channel::sensor_charge_rows`]).
-    pub sensor_charge_rows: Vec<Vec<f64>>,
-    /// The first channel's sensor capacitances (F).
-    pub sensor_capacitances: Vec<f64>,
 }
 
 /// Deflection, rotation and their derivatives at a point of the beam.

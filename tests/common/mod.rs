@@ -93,7 +93,7 @@ pub fn dense_loop(
     use smartbeam::analysis::closed_loop::ClosedLoop;
     use smartbeam::analysis::options::Route;
     let plant = smartbeam::analysis::plant_modes::PlantModes::with_shapes(model).unwrap();
-    ClosedLoop::with_route(model, &plant, law, gain, Route::Dense).unwrap()
+    ClosedLoop::with_route(&plant, law, gain, Route::Dense).unwrap()
 }
 
 /// xorshift64*: deterministic test data.

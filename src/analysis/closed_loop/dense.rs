@@ -21,7 +21,7 @@ impl ClosedLoop {
         let n_modes = plant.omegas.len();
         let omegas = plant.omegas.clone();
         let channels = problem.loop_channels();
-        let state_matrix = state_matrix(plant, &channels);
+        let state_matrix = state_matrix(problem, &channels);
         let size = state_matrix.nrows();
         let eigen =
             faer::linalg::solvers::Eigen::new_from_real(state_matrix.as_ref()).map_err(|e| {
@@ -35,7 +35,7 @@ impl ClosedLoop {
         let state_norm = state_matrix.norm_l2();
         // One channel on the paper's ideal plant: the residuals from the rank-one structure.
         let rank_one = match &channels[..] {
-            [c] if !plant.regularised() => {
+            [c] if !problem.regularised() => {
                 Some((&c.modal_actuator[..], &c.modal_feedback[..], c.damping()))
             }
             _ => None,
@@ -55,7 +55,7 @@ impl ClosedLoop {
             });
         }
         // Left eigenvectors and first-order error bounds: |δλ| ≤ κ η.
-        let structure = LoopStructure::of(plant, &channels);
+        let structure = LoopStructure::of(problem, &channels);
         let floor = size as f64 * f64::EPSILON * state_norm;
         let (left_eigenvectors, conditions) =
             condition_numbers(&eigenvectors, n_modes, structure.symmetric_damping);

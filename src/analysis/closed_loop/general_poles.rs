@@ -4,7 +4,6 @@
 
 use faer::c64;
 
-use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::regularised::{self, Filter, LoopData, RegularisedLoop};
 use crate::error::{Error, Result};
 
@@ -20,14 +19,14 @@ impl ClosedLoop {
         certified: bool,
         hint: Option<(&[regularised::PoleRoot], f64)>,
     ) -> Result<Self> {
-        let (plant, gain) = (problem.plant, problem.gain);
+        let gain = problem.gain;
         use rayon::prelude::*;
         // The structured routes solve the rank-one loop of one channel.
         let omegas = problem.plant.omegas.clone();
         let channel = problem.channel(0);
         let modal_feedback = &channel.modal_feedback;
         let g = channel.damping();
-        let data = loop_data(plant, modal_feedback, g)?;
+        let data = loop_data(problem, modal_feedback, g)?;
         let solved = regularised::solve(data, certified, hint)?;
         let count = solved.roots.len();
         let eigenvalues: Vec<c64> = (0..count).map(|k| solved.eigenvalue(k)).collect();
@@ -59,7 +58,7 @@ impl ClosedLoop {
             .collect();
         let error_bounds: Vec<f64> = (0..count).map(|k| solved.error_bound(k)).collect();
         let sign_bounds: Vec<f64> = (0..count).map(|k| solved.real_part_bound(k)).collect();
-        let structure = LoopStructure::of(plant, std::slice::from_ref(&channel));
+        let structure = LoopStructure::of(problem, std::slice::from_ref(&channel));
         let verdict = decide_signs(&eigenvalues, &sign_bounds, &exact, structure, gain)?;
         let spectrum = Spectrum::of_structured_route(
             eigenvalues,
@@ -103,15 +102,29 @@ impl ClosedLoop {
     }
 }
 
-/// The regularised loop's data from the plant modes, feedback row `s` and `g = G J1²`.
-pub(super) fn loop_data(plant: &PlantModes, feedback: &[f64], g: f64) -> Result<LoopData> {
+/// The regularised loop's data from the problem's plant modes and added states, feedback
+/// row `s` and `g = G J1²`. Added states of a kind the general-pole equation does not
+/// solve are refused (the dense route takes them).
+pub(super) fn loop_data(problem: &LoopProblem, feedback: &[f64], g: f64) -> Result<LoopData> {
+    let plant = problem.plant;
+    let filter = match &problem.feedback.added_states {
+        None => None,
+        Some(states) => Some(
+            Filter::of_states(states).ok_or(Error::Numerical {
+                stage: regularised::STAGE,
+                detail: "the general-pole secular equation solves a first- or second-order \
+                     low-pass only: take the dense route"
+                    .into(),
+            })?,
+        ),
+    };
     LoopData::new(
         plant.omegas.clone(),
         plant.damping_ratios.clone(),
-        plant.actuator.clone(),
+        plant.channels[0].actuator.clone(),
         feedback.to_vec(),
         g,
-        plant.amplifier.as_ref().map(Filter::new),
+        filter,
     )
 }
 

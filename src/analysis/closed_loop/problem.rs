@@ -9,8 +9,7 @@ use super::stability::{Sign, VerdictBasis};
 use crate::analysis::options::Route;
 use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::regularised::RegularisedLoop;
-use crate::control::ControlLaw;
-use crate::dynamics::Amplifier;
+use crate::control::{AddedStates, ControlLaw, Feedback};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::numeric::secular::Root;
@@ -38,68 +37,55 @@ impl LoopChannel {
         self.gain * self.actuation_coefficient * self.actuation_coefficient
     }
 
-    /// The scale `σ_j = √(ω_c g_j)` of this channel's filter states behind `amplifier`
-    /// (the applied moment is `J1_j V_j = σ_j x_{j,1}`, [`crate::analysis::regularised`]).
-    pub(crate) fn filter_scale(&self, amplifier: &Amplifier) -> f64 {
-        (amplifier.angular_cutoff() * self.damping()).sqrt()
+    /// The scale `σ_j = √(scale · g_j)` of this channel's added states (the applied
+    /// moment is `J1_j V_j = σ_j x_{j,1}`, [`crate::control::AddedStates`]).
+    pub(crate) fn filter_scale(&self, states: &AddedStates) -> f64 {
+        states.sigma(self.damping())
     }
 }
 
-/// A closed loop before it is solved: the plant modes (with the loop's damping and
-/// amplifier, [`PlantModes::with_dynamics`]; one channel or several, each with its gain
-/// ratio), the law and the gain. A route solves it ([`solve`](Self::solve)) into the
+/// A closed loop before it is solved: the plant modes (with the loop's damping,
+/// [`PlantModes::with_dynamics`]; one channel or several, each with its gain ratio), the
+/// law as the loop sees it ([`Feedback`]: what it measures, the states it adds, today the
+/// amplifier's filter) and the gain. A route solves it ([`solve`](Self::solve)) into the
 /// [`ClosedLoop`] whose [`Solution`] holds exactly what that route computed:
 ///
 /// ```text
-/// LoopProblem { plant, law, G } ──solve(route)──▶ ClosedLoop { eigenvalues, bounds, signs,
+/// LoopProblem { plant, feedback, G } ──solve(route)──▶ ClosedLoop { eigenvalues, bounds, signs,
 ///                                                              solution: Structured | Regularised | Dense }
 /// ```
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct LoopProblem<'a> {
     /// The plant modes.
     pub plant: &'a PlantModes,
-    /// The law.
-    pub law: ControlLaw,
+    /// The law, what it measures and the states it adds.
+    pub feedback: Feedback,
     /// The gain `G ≥ 0` (channel `j` has `G_j = G ·` its ratio).
     pub gain: f64,
-    /// `J1` of the first channel (N·m/V).
-    pub actuation_coefficient: f64,
 }
 
 impl<'a> LoopProblem<'a> {
-    /// The loop of `model`'s plant modes `plant` under `law` at `gain` (finite, ≥ 0).
-    pub fn new(model: &Model, plant: &'a PlantModes, law: ControlLaw, gain: f64) -> Result<Self> {
+    /// The loop of `model`'s plant modes `plant` under `law` (through the plant's
+    /// amplifier, [`PlantModes::amplifier`]) at `gain` (finite, ≥ 0).
+    pub fn new(plant: &'a PlantModes, law: ControlLaw, gain: f64) -> Result<Self> {
         if !(gain.is_finite() && gain >= 0.0) {
             return Err(Error::invalid("control.gain", "must be finite and ≥ 0"));
         }
         Ok(LoopProblem {
             plant,
-            law,
+            feedback: Feedback::new(law, plant.amplifier.as_ref()),
             gain,
-            actuation_coefficient: model.section.actuation_coefficient,
         })
     }
 
     /// Channel `j` of the loop: `G_j = G · ratio_j`, `J1_j`, `b_j`, `s_j`.
     pub(super) fn channel(&self, j: usize) -> LoopChannel {
-        let plant = self.plant;
-        let gain = self.gain * plant.gain_ratio(j);
-        match j {
-            0 => LoopChannel {
-                gain,
-                actuation_coefficient: self.actuation_coefficient,
-                modal_actuator: plant.actuator.clone(),
-                modal_feedback: plant.feedback(self.law),
-            },
-            _ => {
-                let c = &plant.other_channels[j - 1];
-                LoopChannel {
-                    gain,
-                    actuation_coefficient: c.actuation_coefficient,
-                    modal_actuator: c.actuator.clone(),
-                    modal_feedback: c.feedback(self.law),
-                }
-            }
+        let c = &self.plant.channels[j];
+        LoopChannel {
+            gain: self.gain * self.plant.gain_ratio(j),
+            actuation_coefficient: c.actuation_coefficient,
+            modal_actuator: c.actuator.clone(),
+            modal_feedback: c.feedback(self.feedback.law),
         }
     }
 
@@ -111,7 +97,13 @@ impl<'a> LoopProblem<'a> {
 
     /// Number of actuator channels `m`.
     pub fn channels(&self) -> usize {
-        1 + self.plant.other_channels.len()
+        self.plant.channels.len()
+    }
+
+    /// Whether the loop has more than the paper's ideal dynamics: structural damping or
+    /// states added by the feedback path (a truncation alone keeps the loop's form).
+    pub fn regularised(&self) -> bool {
+        self.feedback.added_states.is_some() || self.plant.damping_ratios.iter().any(|z| *z != 0.0)
     }
 
     /// Solves the loop on `route` (certified). Several channels always take the dense
@@ -119,7 +111,7 @@ impl<'a> LoopProblem<'a> {
     /// filter is the general-pole solver.
     pub fn solve(&self, route: Route) -> Result<ClosedLoop> {
         match Route::for_channels(route, self.channels()) {
-            Route::Structured if self.plant.regularised() => {
+            Route::Structured if self.regularised() => {
                 ClosedLoop::solve_regularised(self, true, None)
             }
             Route::Structured => ClosedLoop::solve_structured(self, true, None),
@@ -148,7 +140,7 @@ impl<'a> LoopProblem<'a> {
     ) -> Result<ClosedLoop> {
         let previous_damping = |p: &ClosedLoop| p.single_channel().damping();
         match Route::for_channels(route, self.channels()) {
-            Route::Structured if self.plant.regularised() => {
+            Route::Structured if self.regularised() => {
                 let hint = previous.and_then(|p| match &p.solution {
                     Solution::Regularised(r) => Some((&r.roots[..], previous_damping(p))),
                     _ => None,
@@ -244,8 +236,9 @@ pub struct ClosedLoop {
     pub certified: bool,
     /// Structural damping ratio of each plant mode (zeros: the paper's undamped beam).
     pub damping_ratios: Vec<f64>,
-    /// The amplifier's low-pass (`None`: instantaneous).
-    pub amplifier: Option<Amplifier>,
+    /// The states the law's feedback path adds to each channel (`None`: none, the
+    /// paper's instantaneous amplifier; today the amplifier's low-pass).
+    pub added_states: Option<AddedStates>,
     /// What the route computed: the secular roots, the general-pole roots with their
     /// explicit eigenvectors, or the dense decomposition.
     pub solution: Solution,
@@ -280,35 +273,28 @@ impl ClosedLoop {
     /// Builds and solves the loop of `model` under `law` with gain `gain ≥ 0` (structured
     /// route).
     pub fn new(model: &Model, law: ControlLaw, gain: f64) -> Result<Self> {
-        Self::with_plant(model, &PlantModes::new(model)?, law, gain)
+        Self::with_plant(&PlantModes::new(model)?, law, gain)
     }
 
     /// As [`new`](Self::new), reusing the plant modes of `model` (structured route).
-    pub fn with_plant(
-        model: &Model,
-        plant: &PlantModes,
-        law: ControlLaw,
-        gain: f64,
-    ) -> Result<Self> {
-        Self::with_route(model, plant, law, gain, Route::Structured)
+    pub fn with_plant(plant: &PlantModes, law: ControlLaw, gain: f64) -> Result<Self> {
+        Self::with_route(plant, law, gain, Route::Structured)
     }
 
     /// As [`with_plant`](Self::with_plant) on the given route ([`Route::Dense`] needs
     /// [`PlantModes::with_shapes`]): [`LoopProblem::new`] then [`LoopProblem::solve`].
     pub fn with_route(
-        model: &Model,
         plant: &PlantModes,
         law: ControlLaw,
         gain: f64,
         route: Route,
     ) -> Result<Self> {
-        LoopProblem::new(model, plant, law, gain)?.solve(route)
+        LoopProblem::new(plant, law, gain)?.solve(route)
     }
 
     /// [`with_route`](Self::with_route) for a search over gains
     /// ([`LoopProblem::solve_continued`]).
     pub fn continued(
-        model: &Model,
         plant: &PlantModes,
         law: ControlLaw,
         gain: f64,
@@ -316,7 +302,7 @@ impl ClosedLoop {
         certified: bool,
         previous: Option<&ClosedLoop>,
     ) -> Result<Self> {
-        LoopProblem::new(model, plant, law, gain)?.solve_continued(route, certified, previous)
+        LoopProblem::new(plant, law, gain)?.solve_continued(route, certified, previous)
     }
 
     /// The loop of `problem` as a route solved it: the plant frequencies `Ω`, every
@@ -329,7 +315,7 @@ impl ClosedLoop {
         solution: Solution,
     ) -> ClosedLoop {
         ClosedLoop {
-            law: problem.law,
+            law: problem.feedback.law,
             gain: problem.gain,
             omegas,
             channels,
@@ -344,7 +330,7 @@ impl ClosedLoop {
             certified: spectrum.certified,
             solution,
             damping_ratios: problem.plant.damping_ratios.clone(),
-            amplifier: problem.plant.amplifier,
+            added_states: problem.feedback.added_states.clone(),
         }
     }
 
@@ -353,11 +339,10 @@ impl ClosedLoop {
         self.omegas.len()
     }
 
-    /// Size of the state `z`: `2N`, plus the amplifier filter's states (one filter per
-    /// channel).
+    /// Size of the state `z`: `2N`, plus the added states of every channel.
     pub fn state_size(&self) -> usize {
         let filters = self.channels.len();
-        2 * self.modes_count() + filters * self.amplifier.map_or(0, |a| a.order as usize)
+        2 * self.modes_count() + filters * self.added_states.as_ref().map_or(0, |a| a.order)
     }
 
     /// The loop's only channel, of a structured route's rank-one loop (the first channel
@@ -410,10 +395,10 @@ impl ClosedLoop {
             .enumerate()
             .map(|(j, c)| {
                 let mut h = vec![0.0; self.state_size()];
-                if let Some(amplifier) = &self.amplifier {
+                if let Some(states) = &self.added_states {
                     // V_j = σ_j x_{j,1} / J1_j, the first state of channel j's filter.
-                    let first = 2 * n + j * amplifier.order as usize;
-                    h[first] = c.filter_scale(amplifier) / c.actuation_coefficient;
+                    let first = 2 * n + j * states.order;
+                    h[first] = c.filter_scale(states) / c.actuation_coefficient;
                     return h;
                 }
                 for k in 0..n {

@@ -3,36 +3,34 @@
 
 use faer::Mat;
 
-use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::regularised::LoopData;
 
-use super::problem::LoopChannel;
+use super::problem::{LoopChannel, LoopProblem};
 
 /// The dense route's state matrix `A = [[0, Ω], [−Ω, −2ζΩ − Σ_j g_j b_j s_jᵀ]]` of a loop
-/// of m ≥ 1 channels; with an amplifier filter, channel `j`'s filter states `x_j` follow
-/// the plant's (for one channel the same as [`regularised_state_matrix`]):
-/// `q″ ∋ σ_j b_j x_{j,1}`, the filter driven by `−σ_j s_jᵀq′`, `σ_j = √(ω_c g_j)`.
-pub(super) fn state_matrix(plant: &PlantModes, channels: &[LoopChannel]) -> Mat<f64> {
+/// of m ≥ 1 channels; with states added by the feedback path
+/// ([`crate::control::AddedStates`]), channel `j`'s states `x_j` follow the plant's (for
+/// one channel the same as [`regularised_state_matrix`]): `q″ ∋ σ_j b_j x_{j,1}`, the
+/// last state driven by `−σ_j s_jᵀq′`, the block `A_f` on the diagonal.
+pub(super) fn state_matrix(problem: &LoopProblem, channels: &[LoopChannel]) -> Mat<f64> {
+    let plant = problem.plant;
     let n = plant.omegas.len();
-    let order = plant.amplifier.map_or(0, |a| a.order as usize);
+    let order = problem.feedback.states_per_channel();
     let size = 2 * n + channels.len() * order;
     let mut a = plant_state_block(size, &plant.omegas, &plant.damping_ratios);
-    if let Some(amplifier) = &plant.amplifier {
-        let w = amplifier.angular_cutoff();
+    if let Some(states) = &problem.feedback.added_states {
         for (j, c) in channels.iter().enumerate() {
-            let sigma = c.filter_scale(amplifier);
+            let sigma = c.filter_scale(states);
             let first = 2 * n + j * order;
             let last = first + order - 1;
             for k in 0..n {
                 a[(n + k, first)] = sigma * c.modal_actuator[k];
                 a[(last, n + k)] = -sigma * c.modal_feedback[k];
             }
-            if order == 1 {
-                a[(first, first)] = -w;
-            } else {
-                a[(first, first + 1)] = w;
-                a[(first + 1, first)] = -w;
-                a[(first + 1, first + 1)] = -std::f64::consts::SQRT_2 * w;
+            for r in 0..order {
+                for s in 0..order {
+                    a[(first + r, first + s)] = states.entry(r, s);
+                }
             }
         }
         return a;

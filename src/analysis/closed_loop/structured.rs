@@ -20,7 +20,7 @@ impl ClosedLoop {
         certified: bool,
         hint: Option<(&[Root], f64)>,
     ) -> Result<Self> {
-        let (plant, gain) = (problem.plant, problem.gain);
+        let gain = problem.gain;
         use rayon::prelude::*;
         // The structured routes solve the rank-one loop of one channel.
         let omegas = problem.plant.omegas.clone();
@@ -87,7 +87,7 @@ impl ClosedLoop {
         }
         let eigenvalues: Vec<c64> = roots.iter().map(Root::value).collect();
         let deflated: Vec<bool> = roots.iter().map(|r| r.deflated).collect();
-        let structure = LoopStructure::of(plant, std::slice::from_ref(&channel));
+        let structure = LoopStructure::of(problem, std::slice::from_ref(&channel));
         let verdict = decide_signs(&eigenvalues, &radii, &deflated, structure, gain)?;
         let spectrum = Spectrum::of_structured_route(
             eigenvalues,

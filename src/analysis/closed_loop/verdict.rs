@@ -3,7 +3,6 @@
 
 use faer::c64;
 
-use crate::analysis::plant_modes::PlantModes;
 use crate::error::{Error, Result};
 
 use super::problem::*;
@@ -187,12 +186,13 @@ impl LoopStructure {
     /// Of the loop on `plant` with `channels`: no feedback when every channel is silent
     /// (`g_j = 0` or `s_j = 0`), symmetric damping when every channel is collocated
     /// (`s_j ∥ b_j`, positive) or silent.
-    pub(super) fn of(plant: &PlantModes, channels: &[LoopChannel]) -> Self {
+    pub(super) fn of(problem: &LoopProblem, channels: &[LoopChannel]) -> Self {
+        let plant = problem.plant;
         let silent =
             |c: &LoopChannel| c.damping() == 0.0 || c.modal_feedback.iter().all(|x| *x == 0.0);
         let no_feedback = channels.iter().all(silent);
         // (A filter's states break the symmetry.)
-        let unfiltered = plant.amplifier.is_none();
+        let unfiltered = problem.feedback.added_states.is_none();
         LoopStructure {
             no_feedback: no_feedback && unfiltered,
             symmetric_damping: unfiltered

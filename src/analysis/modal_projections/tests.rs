@@ -38,7 +38,7 @@ fn paper_model(theory: Theory, elements: usize) -> Model {
 #[test]
 fn few_solves_per_mode_and_rayleigh_quotients_for_the_high_modes() {
     let model = paper_model(Theory::Timoshenko, 40);
-    let rows: [&[f64]; 1] = [&model.actuator];
+    let rows: [&[f64]; 1] = [&model.channels[0].actuator];
     let (p, stats) = modal_projections_with_stats(&model, &rows).unwrap();
     let n = model.dofs();
     assert_eq!(p.angular_frequencies.len(), n);
@@ -173,11 +173,11 @@ fn elements_from_env() -> usize {
 /// first sensor charge.
 fn output_rows(model: &Model) -> Vec<&[f64]> {
     vec![
-        &model.actuator,
+        &model.channels[0].actuator,
         &model.tip_deflection_row,
         &model.tip_rotation_row,
         &model.tip_slope_row,
-        &model.sensor_charge_rows[0],
+        &model.channels[0].sensor_charge_rows[0],
     ]
 }
 

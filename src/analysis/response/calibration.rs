@@ -126,9 +126,11 @@ pub(crate) fn calibrate_on(
     let evaluations = std::cell::Cell::new(0usize);
     let last_global: std::cell::RefCell<Option<ExactResponse>> = std::cell::RefCell::new(None);
     // Open-loop rate envelope at t = 0 gives a first estimate.
-    let open = exact_response_of(model, plant, law, 0.0)?;
+    let open = exact_response_of(plant, law, 0.0)?;
     let rate = open.closed.output(
-        &open.closed.rate_output(&plant.modes.feedback(law)),
+        &open
+            .closed
+            .rate_output(&plant.modes.channels[0].feedback(law)),
         &open.coordinates,
     );
     let j1 = model.section.actuation_coefficient.abs();
@@ -149,8 +151,7 @@ pub(crate) fn calibrate_on(
     let last_channel = std::cell::Cell::new(0usize);
     let global = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
-        let response =
-            continued_response_of(model, plant, law, g, true, previous.borrow().as_ref())?;
+        let response = continued_response_of(plant, law, g, true, previous.borrow().as_ref())?;
         let peak = checked_peak(&response, windows(&response, options, false)?.peak)?;
         last_channel.set(response.peak_channel());
         *last_global.borrow_mut() = Some(response);
@@ -166,8 +167,7 @@ pub(crate) fn calibrate_on(
         4.0 * std::f64::consts::PI / open.closed.omegas.last().copied().unwrap_or(1.0);
     let local = |g: f64| -> Result<(f64, f64)> {
         evaluations.set(evaluations.get() + 1);
-        let response =
-            continued_response_of(model, plant, law, g, false, previous.borrow().as_ref())?;
+        let response = continued_response_of(plant, law, g, false, previous.borrow().as_ref())?;
         let window = windows(&response, options, false)?.peak;
         let peak = if wide.get() {
             let (peak, channel) = response.peak_over_channels(window)?;
@@ -274,7 +274,7 @@ fn common_calibration(
 fn collocated_lower_bound(plant: &Plant, open: &ClosedLoop, voltage_limit: f64) -> Option<f64> {
     let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
     let energy2 = plant.z0.iter().map(|x| x * x).sum::<f64>(); // 2 F(0)
-    let passive = plant.modes.amplifier.is_none_or(|a| a.order == 1);
+    let passive = open.added_states.as_ref().is_none_or(|s| s.passive());
     let collocated = open
         .channels
         .iter()

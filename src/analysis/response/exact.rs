@@ -36,38 +36,28 @@ fn exact_response(
     gain: f64,
     options: &ResponseOptions,
 ) -> Result<ExactResponse> {
-    exact_response_of(model, &Plant::new(model, options)?, law, gain)
+    exact_response_of(&Plant::new(model, options)?, law, gain)
 }
 
 pub(crate) fn exact_response_of(
-    model: &Model,
     plant: &Plant,
     law: ControlLaw,
     gain: f64,
 ) -> Result<ExactResponse> {
-    continued_response_of(model, plant, law, gain, true, None)
+    continued_response_of(plant, law, gain, true, None)
 }
 
 /// [`exact_response_of`] for the calibration's trials ([`ClosedLoop::continued`]):
 /// continued from the previous trial's loop, and uncertified (`certified = false`) for
 /// its local steps, whose answer is confirmed by a certified global search.
 pub(crate) fn continued_response_of(
-    model: &Model,
     plant: &Plant,
     law: ControlLaw,
     gain: f64,
     certified: bool,
     previous: Option<&ClosedLoop>,
 ) -> Result<ExactResponse> {
-    let closed = ClosedLoop::continued(
-        model,
-        &plant.modes,
-        law,
-        gain,
-        plant.route,
-        certified,
-        previous,
-    )?;
+    let closed = ClosedLoop::continued(&plant.modes, law, gain, plant.route, certified, previous)?;
     response_of(plant, closed)
 }
 
@@ -276,14 +266,8 @@ pub(super) fn plant_data_error(
     };
     let probe = Plant::with_modes(&moved_model, std::borrow::Cow::Owned(modes), options)?;
     let change = |certified: bool| -> Result<f64> {
-        let moved = continued_response_of(
-            &moved_model,
-            &probe,
-            closed.law,
-            closed.gain,
-            certified,
-            Some(closed),
-        )?;
+        let moved =
+            continued_response_of(&probe, closed.law, closed.gain, certified, Some(closed))?;
         Ok((moved.voltage_of(channel).peak_near(peak.time, width).value - base).abs())
     };
     // Uncertified roots continued from this loop's first; a change that is not negligible

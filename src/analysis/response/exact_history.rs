@@ -7,8 +7,8 @@ use faer::{c64, Mat};
 use super::exact::ExactResponse;
 use super::history::{HistorySample, HistorySink};
 use super::plant::Plant;
+use crate::analysis::plant_modes::ChannelModes;
 use crate::error::{Error, Result};
-use crate::model::Model;
 use crate::numeric::exponential_sum::ExponentialSum;
 
 /// Number of output intervals of `[0, end]` at `step`: the history's times are `i·step`
@@ -55,24 +55,32 @@ struct ChannelColumns {
     voltage: usize,
 }
 
-fn history_layout(model: &Model, plant: &Plant, response: &ExactResponse) -> HistoryLayout {
+fn history_layout(plant: &Plant, response: &ExactResponse) -> HistoryLayout {
     let closed = &response.closed;
     let c = &response.coordinates;
     let modes = &plant.modes;
     let several = closed.channels.len() > 1;
     // Outputs in a fixed order: W, φ, V, D·Δ′, r·Δ′, then (charge, current) per sensor.
+    let first = &modes.channels[0];
     let mut rows = vec![
         closed.displacement_output(&modes.tip_rotation),
-        closed.rate_output(&modes.actuator),
-        closed.rate_output(&modes.feedback(closed.law)),
+        closed.rate_output(&first.actuator),
+        closed.rate_output(&first.feedback(closed.law)),
     ];
     // (A row's value of `rows[i]`, i ≥ 1, is at index 2 + i: W and V are not among `rows`.)
     let mut sensors: Vec<(usize, f64)> = Vec::new();
-    for (charge, capacitance) in modes.sensor_charges.iter().zip(&model.sensor_capacitances) {
-        sensors.push((2 + rows.len(), *capacitance));
-        rows.push(closed.displacement_output(charge));
-        rows.push(closed.rate_output(charge));
-    }
+    let mut add_sensors = |rows: &mut Vec<Vec<f64>>, channel: &ChannelModes| {
+        for (charge, capacitance) in channel
+            .sensor_charges
+            .iter()
+            .zip(&channel.sensor_capacitances)
+        {
+            sensors.push((2 + rows.len(), *capacitance));
+            rows.push(closed.displacement_output(charge));
+            rows.push(closed.rate_output(charge));
+        }
+    };
+    add_sensors(&mut rows, first);
     let mut actuator_rates = vec![3];
     // Several channels: every other channel's D_j·Δ′ and r_j·Δ′ for dF/dt, after the rest,
     // then the other channels' (charge, current) per sensor.
@@ -81,16 +89,8 @@ fn history_layout(model: &Model, plant: &Plant, response: &ExactResponse) -> His
         rows.push(closed.rate_output(&c.modal_actuator));
         rows.push(closed.rate_output(&c.modal_feedback));
     }
-    for (m, c) in modes
-        .other_channels
-        .iter()
-        .zip(model.channels.iter().skip(1))
-    {
-        for (charge, capacitance) in m.sensor_charges.iter().zip(&c.sensor_capacitances) {
-            sensors.push((2 + rows.len(), *capacitance));
-            rows.push(closed.displacement_output(charge));
-            rows.push(closed.rate_output(charge));
-        }
+    for channel in modes.channels.iter().skip(1) {
+        add_sensors(&mut rows, channel);
     }
     let row_refs: Vec<&[f64]> = rows.iter().map(|r| r.as_slice()).collect();
     let mut computed = closed.outputs(&row_refs, c).into_iter();
@@ -120,7 +120,7 @@ fn history_layout(model: &Model, plant: &Plant, response: &ExactResponse) -> His
         channels,
         sensors,
         channel_voltages_at,
-        filtered: closed.amplifier.is_some(),
+        filtered: closed.added_states.is_some(),
     }
 }
 
@@ -266,14 +266,13 @@ fn record_chunk(
 /// state, `dF/dt = −G J1² (D·Δ′)(r·Δ′)` (summed over the channels when there are
 /// several; the voltage is then the first channel's).
 pub(super) fn exact_history(
-    model: &Model,
     plant: &Plant,
     response: &ExactResponse,
     end: f64,
     step: f64,
     sink: &mut dyn HistorySink,
 ) -> Result<()> {
-    let layout = history_layout(model, plant, response);
+    let layout = history_layout(plant, response);
     let rates = layout.outputs[0].rates.clone();
     let reps = rates.len();
     let residues = state_residues(response, reps)?;

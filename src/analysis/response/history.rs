@@ -78,18 +78,15 @@ pub struct HistoryChannels {
 impl HistoryChannels {
     /// The layout of `model`'s history.
     pub fn of(model: &Model) -> Self {
-        if model.channels.len() > 1 {
-            HistoryChannels {
-                sensors: model
-                    .channels
-                    .iter()
-                    .map(|c| c.sensor_charge_rows.len())
-                    .collect(),
-            }
-        } else {
-            HistoryChannels {
-                sensors: vec![model.sensor_charge_rows.len()],
-            }
+        if model.channels.is_empty() {
+            return Self::single(0);
+        }
+        HistoryChannels {
+            sensors: model
+                .channels
+                .iter()
+                .map(|c| c.sensor_charge_rows.len())
+                .collect(),
         }
     }
 

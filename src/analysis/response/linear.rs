@@ -78,7 +78,7 @@ pub(super) fn simulate_exact(
         .unwrap_or(period / DEFAULT_POINTS_PER_PERIOD);
     if let Some(sink) = sink {
         check_history(model, options, sink, output_intervals(end, step) + 1.0)?;
-        exact_history(model, plant, &response, end, step, sink)?;
+        exact_history(plant, &response, end, step, sink)?;
     }
     let history = TimeHistory::default();
     let growing_tip_component = (stability.verdict == Verdict::Unstable)

@@ -101,7 +101,7 @@ pub fn simulate_into(
             };
             let response = match last {
                 Some(response) if response.closed.gain == gain => response,
-                _ => exact_response_of(model, &plant, law, gain)?,
+                _ => exact_response_of(&plant, law, gain)?,
             };
             simulate_exact(model, &plant, response, options, sink)
         }

@@ -53,7 +53,7 @@ pub(super) fn simulate_saturated(
         ));
     }
     let plant = Plant::new(model, options)?;
-    let closed = ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)?;
+    let closed = ClosedLoop::with_route(&plant.modes, law, gain, plant.route)?;
     let run = SaturatedRun::new(&plant, &closed, limit, options)?;
     run.integrate(model, &plant, &closed, sink)
 }
@@ -475,7 +475,7 @@ impl<'a> SaturatedRun<'a> {
         let mut settled_at = None;
         let (end, output_step, substeps) = (self.end, self.output_step, self.substeps);
         check_run(model, options, sink.as_deref(), end, dt, output_step, n)?;
-        let record = sample_recorder(model, modes, forces);
+        let record = sample_recorder(modes, forces);
         let mut t = 0.0;
         if let Some(sink) = sink.as_deref_mut() {
             record(sink, t, &q, &qd, &voltages, energy_of(&q, &qd))?;
@@ -563,28 +563,19 @@ fn largest(voltages: &[f64]) -> (f64, f64, usize) {
 /// power `Σ_j V_j (β_j·q′)`; the per-channel voltages written for several channels.
 #[allow(clippy::type_complexity)]
 fn sample_recorder<'a>(
-    model: &'a Model,
     modes: &'a crate::analysis::plant_modes::PlantModes,
     forces: &'a [Vec<f64>],
 ) -> impl Fn(&mut dyn HistorySink, f64, &[f64], &[f64], &[f64], f64) -> Result<()> + 'a {
     // Every channel's sensors, in channel order: (Φᵀ c_q, C_s).
     let sensors: Vec<(&[f64], f64)> = modes
-        .sensor_charges
+        .channels
         .iter()
-        .zip(model.sensor_capacitances.iter().copied())
-        .map(|(p, c)| (p.as_slice(), c))
-        .chain(
-            modes
-                .other_channels
+        .flat_map(|c| {
+            c.sensor_charges
                 .iter()
-                .zip(model.channels.iter().skip(1))
-                .flat_map(|(p, c)| {
-                    p.sensor_charges
-                        .iter()
-                        .map(|p| p.as_slice())
-                        .zip(c.sensor_capacitances.iter().copied())
-                }),
-        )
+                .map(|p| p.as_slice())
+                .zip(c.sensor_capacitances.iter().copied())
+        })
         .collect();
     move |sink, t, q, qd, voltages, energy| {
         let sensor_voltages: Vec<f64> = sensors.iter().map(|(p, c)| dot(p, q) / c).collect();

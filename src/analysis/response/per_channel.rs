@@ -249,7 +249,7 @@ fn channel_residuals(
     let top = gains.iter().copied().fold(0.0, f64::max);
     let ratios: Vec<f64> = gains.iter().map(|g| g / top).collect();
     let on = plant.with_gain_ratios(&ratios)?;
-    let response = exact_response_of(model, &on, law, top)?;
+    let response = exact_response_of(&on, law, top)?;
     let window = windows(&response, options, false)?.peak;
     let peaks = checked_channel_peaks(&response, window)?;
     if let Some(j) = peaks

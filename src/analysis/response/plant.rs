@@ -125,7 +125,7 @@ pub fn closed_loop(
     options: &ResponseOptions,
 ) -> Result<ClosedLoop> {
     let plant = Plant::new(model, options)?;
-    ClosedLoop::with_route(model, &plant.modes, law, gain, plant.route)
+    ClosedLoop::with_route(&plant.modes, law, gain, plant.route)
 }
 
 pub(super) fn default_horizon(closed: &ClosedLoop, options: &ResponseOptions) -> f64 {

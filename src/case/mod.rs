@@ -52,8 +52,8 @@ use crate::analysis::modal::modal;
 use crate::analysis::options::Route;
 use crate::analysis::plant_modes::PlantModes;
 use crate::analysis::response::{
-    calibrate_each_channel_with_modes, calibrate_gain_with_modes, plant_modes, simulate,
-    simulate_into, with_calibration_hint, HistorySink, Simulation,
+    calibrate_with_modes, plant_modes, simulate, simulate_into, with_calibration_hint, HistorySink,
+    Simulation,
 };
 use crate::analysis::state_space::{self, Coordinates, LoopKind, StateSpace};
 use crate::analysis::statics::{solve_static, StaticLoad, StaticResult};
@@ -499,25 +499,21 @@ impl Case {
     /// calibration to the voltage limit (common, or per channel: then the channel ratios
     /// found are [`GainChoice::on`]'s to apply).
     pub fn gain_on(&self, model: &Model, plant: &PlantModes) -> Result<GainChoice> {
-        let calibrate = match self.controller.gain {
+        let gain = self.controller.gain;
+        let voltage_limit = match gain {
             Gain::Fixed(gain) => {
                 return Ok(GainChoice {
                     gain,
                     calibration: None,
                 })
             }
-            Gain::Calibrated { .. } => calibrate_gain_with_modes,
-            Gain::CalibratedPerChannel { .. } => calibrate_each_channel_with_modes,
+            Gain::Calibrated { voltage_limit } | Gain::CalibratedPerChannel { voltage_limit } => {
+                voltage_limit
+            }
         };
-        let voltage_limit = self.controller.gain.voltage_limit().unwrap_or(f64::NAN);
-        let calibration = calibrate(
-            model,
-            plant,
-            self.controller.law,
-            voltage_limit,
-            &self.response,
-        )
-        .map_err(|e| self.locate(with_calibration_hint(e, model, voltage_limit)))?;
+        let calibration =
+            calibrate_with_modes(model, plant, self.controller.law, gain, &self.response)
+                .map_err(|e| self.locate(with_calibration_hint(e, model, voltage_limit)))?;
         Ok(GainChoice {
             gain: calibration.gain,
             calibration: Some(calibration),

@@ -182,7 +182,7 @@ pub enum Gain {
     },
     /// On a beam of several channels, a gain `G_j` per channel such that each channel's
     /// own peak `|V_j(t)|` equals `voltage_limit` (V) (`control.calibrate = "per-channel"`,
-    /// [`crate::analysis::response::calibrate_each_channel`]); on a beam of one channel the same as
+    /// [`crate::analysis::response::calibrate_with_modes`]); on a beam of one channel the same as
     /// [`Gain::Calibrated`].
     CalibratedPerChannel {
         /// The voltage limit (V) of every channel.

@@ -29,7 +29,7 @@ pub struct Calibration {
     /// The peak voltage it gives (V): the largest over the channels.
     pub peak_voltage: f64,
     /// `G_j / G` of each channel after a per-channel calibration
-    /// ([`calibrate_each_channel`](super::per_channel::calibrate_each_channel)); empty when every channel has the gain `G` (and then
+    /// ([`calibrate_with_modes`](super::calibrate_with_modes) with [`Gain::CalibratedPerChannel`](crate::control::Gain::CalibratedPerChannel)); empty when every channel has the gain `G` (and then
     /// not written).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub channel_gain_ratios: Vec<f64>,
@@ -89,19 +89,7 @@ pub fn calibrate_gain(
     options: &ResponseOptions,
 ) -> Result<Calibration> {
     let modes = PlantModes::for_route(model, options.route)?;
-    calibrate_gain_with_modes(model, &modes, law, voltage_limit, options)
-}
-
-/// [`calibrate_gain`] on plant modes the caller already has (of `model`, on
-/// `options.route`: [`PlantModes::for_route`]).
-pub fn calibrate_gain_with_modes(
-    model: &Model,
-    modes: &PlantModes,
-    law: ControlLaw,
-    voltage_limit: f64,
-    options: &ResponseOptions,
-) -> Result<Calibration> {
-    let plant = Plant::with_modes(model, std::borrow::Cow::Borrowed(modes), options)?;
+    let plant = Plant::with_modes(model, std::borrow::Cow::Owned(modes), options)?;
     Ok(calibrate_on(model, &plant, law, voltage_limit, options)?.0)
 }
 

@@ -20,15 +20,11 @@ mod plant;
 mod simulation;
 
 pub use crate::analysis::options::{ResponseOptions, DEFAULT_TIP_DEFLECTION_RATIO};
-pub use calibration::{
-    calibrate_gain, calibrate_gain_with_modes, with_calibration_hint, Calibration,
-    CALIBRATION_TOLERANCE,
-};
+pub use calibration::{calibrate_gain, with_calibration_hint, Calibration, CALIBRATION_TOLERANCE};
 use exact::exact_response_of;
 pub use exact::{peak_voltage, MODEL_PROBE_RELATIVE, MODEL_PROBE_SAFETY};
 pub use history::{HistoryChannels, HistorySample, HistorySink, TimeHistory};
 pub use newmark::{clipped_voltages, ClippedVoltages, PERIOD_ERROR_TOLERANCE};
-pub use per_channel::{calibrate_each_channel, calibrate_each_channel_with_modes};
 pub use simulation::{
     Method, Settling, Simulation, ACCURACY_LIMIT, DEFAULT_HORIZON_PERIODS,
     DEFAULT_POINTS_PER_PERIOD, SETTLING_ACCURACY_LIMIT, SETTLING_BAND, TRANSIENT_PERIODS,
@@ -42,8 +38,9 @@ use history::empty_history;
 use linear::simulate_exact;
 use newmark::simulate_saturated;
 
-use crate::control::{Controller, Gain};
-use crate::error::Result;
+use crate::analysis::plant_modes::PlantModes;
+use crate::control::{ControlLaw, Controller, Gain};
+use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::numeric::dense;
 use calibration::calibrate_on;
@@ -119,6 +116,37 @@ pub fn simulate_into(
             simulate_saturated(model, law, gain, limit, options, sink)
         }
     }
+}
+
+/// The calibration `gain` asks for, on plant modes the caller already has (of `model`, on
+/// `options.route`: [`PlantModes::for_route`]): [`Gain::Calibrated`], one common gain whose
+/// peak `|V(t)|` over every channel is the limit ([`calibrate_gain`]);
+/// [`Gain::CalibratedPerChannel`], a gain per channel, each channel's own peak at the limit
+/// (Newton on `ln G_j` from the common calibration, checked along its own ray: the search
+/// of `per_channel.rs`). A fixed gain has nothing to calibrate (an error).
+pub fn calibrate_with_modes(
+    model: &Model,
+    modes: &PlantModes,
+    law: ControlLaw,
+    gain: Gain,
+    options: &ResponseOptions,
+) -> Result<Calibration> {
+    let plant = Plant::with_modes(model, std::borrow::Cow::Borrowed(modes), options)?;
+    let calibrated = match gain {
+        Gain::Fixed(_) => {
+            return Err(Error::invalid(
+                "control.gain",
+                "a fixed gain has nothing to calibrate: give a voltage limit",
+            ))
+        }
+        Gain::Calibrated { voltage_limit } => {
+            calibrate_on(model, &plant, law, voltage_limit, options)
+        }
+        Gain::CalibratedPerChannel { voltage_limit } => {
+            calibrate_each_on(model, &plant, law, voltage_limit, options)
+        }
+    };
+    Ok(calibrated?.0)
 }
 
 /// `‖x‖²` helper used by tests of the energy identity.

@@ -10,10 +10,19 @@ use super::calibration::{calibrate_on, Calibration, CALIBRATION_TOLERANCE};
 use super::exact::{checked_channel_peaks, exact_response_of, windows, ExactResponse};
 use super::plant::Plant;
 use crate::analysis::options::ResponseOptions;
-use crate::analysis::plant_modes::PlantModes;
 use crate::control::ControlLaw;
 use crate::error::{Error, Result};
 use crate::model::Model;
+
+/// Most Newton (or backtracking) evaluations of a per-channel calibration.
+const MAX_PER_CHANNEL_EVALUATIONS: usize = 120;
+
+/// Relative forward-difference step of the per-channel Jacobian (in `ln G_j`).
+const JACOBIAN_STEP: f64 = 1e-4;
+
+/// How far (relative) a per-channel gain may move from the common gain before its channel
+/// is declared unable to reach the limit.
+const PER_CHANNEL_RANGE: f64 = 1e6;
 
 /// A gain per channel, `G_j`, such that each channel's certified peak `|V_j(t)|` equals
 /// `voltage_limit` (to [`CALIBRATION_TOLERANCE`]) (`control.calibrate = "per-channel"`); on
@@ -46,41 +55,8 @@ use crate::model::Model;
 /// `tests/control_per_channel_calibration.rs`.
 ///
 /// [`ExponentialSum::peak_abs`]: crate::numeric::exponential_sum::ExponentialSum::peak_abs
-pub fn calibrate_each_channel(
-    model: &Model,
-    law: ControlLaw,
-    voltage_limit: f64,
-    options: &ResponseOptions,
-) -> Result<Calibration> {
-    let modes = PlantModes::for_route(model, options.route)?;
-    calibrate_each_channel_with_modes(model, &modes, law, voltage_limit, options)
-}
-
-/// [`calibrate_each_channel`] on plant modes the caller already has (of `model`, on
-/// `options.route`).
-pub fn calibrate_each_channel_with_modes(
-    model: &Model,
-    modes: &PlantModes,
-    law: ControlLaw,
-    voltage_limit: f64,
-    options: &ResponseOptions,
-) -> Result<Calibration> {
-    let plant = Plant::with_modes(model, std::borrow::Cow::Borrowed(modes), options)?;
-    Ok(calibrate_each_on(model, &plant, law, voltage_limit, options)?.0)
-}
-
-/// Most Newton (or backtracking) evaluations of a per-channel calibration.
-const MAX_PER_CHANNEL_EVALUATIONS: usize = 120;
-
-/// Relative forward-difference step of the per-channel Jacobian (in `ln G_j`).
-const JACOBIAN_STEP: f64 = 1e-4;
-
-/// How far (relative) a per-channel gain may move from the common gain before its channel
-/// is declared unable to reach the limit.
-const PER_CHANNEL_RANGE: f64 = 1e6;
-
-/// [`calibrate_each_channel`] on precomputed plant modes; also returns the exact response
-/// at the final gains (on the plant with the ratios found).
+///
+/// Also returns the exact response at the final gains (on the plant with the ratios found).
 pub(crate) fn calibrate_each_on(
     model: &Model,
     plant: &Plant,

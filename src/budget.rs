@@ -23,7 +23,7 @@
 
 use serde::Serialize;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Quantity, Result};
 
 /// Floating-point operations per second assumed by the time estimates (one core).
 pub const FLOPS: f64 = 1e9;
@@ -242,7 +242,7 @@ impl Limits {
         rows: f64,
         values: usize,
         to_file: bool,
-        keys: &str,
+        keys: Quantity,
     ) -> Result<()> {
         let (per_value, limit, flag, what) = if to_file {
             (
@@ -278,7 +278,7 @@ impl Limits {
 
     /// Refuses `steps` time steps of a system of `modes` modal coordinates when the time
     /// estimate exceeds the limit.
-    pub(crate) fn check_steps(&self, steps: f64, modes: usize, keys: &str) -> Result<()> {
+    pub(crate) fn check_steps(&self, steps: f64, modes: usize, keys: Quantity) -> Result<()> {
         // A Newmark step of the saturated loop: about 30 operations per modal coordinate.
         let seconds = steps * 30.0 * modes as f64 / FLOPS;
         if seconds > self.time_seconds {

@@ -18,7 +18,7 @@
 
 use serde::Serialize;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Quantity, Result};
 use crate::text::text_number;
 
 /// Structural damping, diagonal in the undamped plant modes.
@@ -62,9 +62,10 @@ impl Damping {
         }
     }
 
-    /// Checks the values (keys of the case file's `[damping]` table).
+    /// Checks the values ([`Quantity::ModalDampingRatio`], [`Quantity::RayleighMass`],
+    /// [`Quantity::RayleighStiffness`]).
     pub fn validate(&self) -> Result<()> {
-        let check = |key: &str, value: f64| {
+        let check = |key: Quantity, value: f64| {
             if value.is_finite() && value >= 0.0 {
                 Ok(())
             } else {
@@ -73,10 +74,10 @@ impl Damping {
         };
         match *self {
             Damping::None => Ok(()),
-            Damping::Modal { ratio } => check("damping.modal_ratio", ratio),
+            Damping::Modal { ratio } => check(Quantity::ModalDampingRatio, ratio),
             Damping::Rayleigh { alpha, beta } => {
-                check("damping.rayleigh[0]", alpha)?;
-                check("damping.rayleigh[1]", beta)
+                check(Quantity::RayleighMass, alpha)?;
+                check(Quantity::RayleighStiffness, beta)
             }
         }
     }
@@ -113,17 +114,17 @@ impl Amplifier {
         2.0 * std::f64::consts::PI * self.bandwidth
     }
 
-    /// Checks the values (keys of the case file's `[control]` table).
+    /// Checks the values ([`Quantity::AmplifierBandwidth`], [`Quantity::FilterOrder`]).
     pub fn validate(&self) -> Result<()> {
         if !(self.bandwidth.is_finite() && self.bandwidth > 0.0) {
             return Err(Error::invalid(
-                "control.bandwidth",
+                Quantity::AmplifierBandwidth,
                 "must be a finite frequency > 0 (Hz)",
             ));
         }
         if !(1..=2).contains(&self.order) {
             return Err(Error::invalid(
-                "control.filter_order",
+                Quantity::FilterOrder,
                 "must be 1 (first-order low-pass) or 2 (Butterworth)",
             ));
         }
@@ -183,16 +184,16 @@ impl Truncation {
         }
     }
 
-    /// Checks the values (keys of the case file's `[beam]` table).
+    /// Checks the values ([`Quantity::MaxFrequency`], [`Quantity::ModeCount`]).
     pub fn validate(&self) -> Result<()> {
         match *self {
             Truncation::All => Ok(()),
             Truncation::MaxFrequency(hz) if hz.is_finite() && hz > 0.0 => Ok(()),
             Truncation::MaxFrequency(_) => Err(Error::invalid(
-                "beam.max_frequency",
+                Quantity::MaxFrequency,
                 "must be a finite frequency > 0 (Hz)",
             )),
-            Truncation::Modes(0) => Err(Error::invalid("beam.modes", "must be at least 1")),
+            Truncation::Modes(0) => Err(Error::invalid(Quantity::ModeCount, "must be at least 1")),
             Truncation::Modes(_) => Ok(()),
         }
     }

@@ -1,11 +1,17 @@
 //! The error type of the library.
 //!
-//! Input errors carry the key path of the offending value in case-file notation
-//! (`laminate.layers[2].thickness`), so that the case loader can point at the line and
-//! column. Numerical trouble that is a *result* (an unstable loop, a response that never
+//! Input errors name the offending [`Quantity`] in physics terms (the gain `G`, the
+//! thickness of layer 2); the case loader maps it to the case-file key that set it
+//! (`laminate.layers[2].thickness`, `case::key_of`) and points at the line and column.
+//! Numerical trouble that is a *result* (an unstable loop, a response that never
 //! settles) is not an error: it is reported in the result structs.
 
 use std::path::PathBuf;
+
+pub use crate::quantity::{
+    BodyProperty, LayerField, MaterialProperty, PointMassField, Quantity, SectionProperty,
+    SegmentField, SpringField,
+};
 
 /// Everything that can go wrong in smartbeam.
 ///
@@ -14,11 +20,12 @@ use std::path::PathBuf;
 #[derive(thiserror::Error)]
 pub enum Error {
     /// A value broke a rule of the model (non-positive thickness, asymmetric laminate, ...).
-    /// `key` is the case-file path of the value.
-    #[error("{key}: {rule}")]
+    /// Errors that come through a [`Case`](crate::Case) are located (`Case`) or name the
+    /// case-file key ([`Quantity::Key`]).
+    #[error("{quantity}: {rule}")]
     Invalid {
-        /// Case-file key path, e.g. `laminate.layers[1].thickness`.
-        key: String,
+        /// The offending quantity, e.g. the thickness of layer 1.
+        quantity: Quantity,
         /// The rule that was broken, in words.
         rule: String,
     },
@@ -138,11 +145,18 @@ impl std::fmt::Display for CaseError {
 
 impl Error {
     /// Shorthand for [`Error::Invalid`].
-    pub fn invalid(key: impl Into<String>, rule: impl Into<String>) -> Self {
+    pub fn invalid(quantity: Quantity, rule: impl Into<String>) -> Self {
         Error::Invalid {
-            key: key.into(),
+            quantity,
             rule: rule.into(),
         }
+    }
+
+    /// [`Error::Invalid`] about a key that names itself ([`Quantity::Key`]): for the layers
+    /// that own key names (the case loader, the command line, the studies' overrides, the
+    /// Python module), never for the numerical core.
+    pub fn invalid_key(key: impl Into<String>, rule: impl Into<String>) -> Self {
+        Error::invalid(Quantity::key(key), rule)
     }
 
     /// Whether the error is a numerical failure (any of [`Error::Numerical`],
@@ -202,36 +216,36 @@ impl Error {
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Checks that `value` is finite and strictly positive.
-pub(crate) fn require_positive(key: &str, value: f64) -> Result<()> {
+pub(crate) fn require_positive(quantity: Quantity, value: f64) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
         Err(Error::invalid(
-            key,
+            quantity,
             format!("must be a finite number > 0 (got {value})"),
         ))
     }
 }
 
 /// Checks that `value` is finite and not negative.
-pub(crate) fn require_non_negative(key: &str, value: f64) -> Result<()> {
+pub(crate) fn require_non_negative(quantity: Quantity, value: f64) -> Result<()> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
         Err(Error::invalid(
-            key,
+            quantity,
             format!("must be a finite number ≥ 0 (got {value})"),
         ))
     }
 }
 
 /// Checks that `value` is finite.
-pub(crate) fn require_finite(key: &str, value: f64) -> Result<()> {
+pub(crate) fn require_finite(quantity: Quantity, value: f64) -> Result<()> {
     if value.is_finite() {
         Ok(())
     } else {
         Err(Error::invalid(
-            key,
+            quantity,
             format!("must be a finite number (got {value})"),
         ))
     }

@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{require_positive, Error, Result};
+use crate::error::{require_positive, Error, LayerField, Quantity, Result};
 use crate::material::Material;
 
 /// Default shear correction factor `k` of `kGA` (paper, after eq. 9).
@@ -104,22 +104,26 @@ pub struct Section {
 }
 
 impl Laminate {
-    /// Validates and builds a laminate. Key paths in errors are those of the case file
-    /// (`laminate.layers[i]....`).
+    /// Validates and builds a laminate (errors name the layer by its index,
+    /// [`Quantity::Layer`]).
     pub fn new(layers: Vec<Layer>, width: f64) -> Result<Self> {
-        require_positive("laminate.width", width)?;
+        require_positive(Quantity::LaminateWidth, width)?;
         if layers.is_empty() {
             return Err(Error::invalid(
-                "laminate.layers",
+                Quantity::Layers,
                 "the laminate needs at least one layer",
             ));
         }
         for (i, layer) in layers.iter().enumerate() {
-            require_positive(&format!("laminate.layers[{i}].thickness"), layer.thickness)?;
-            layer.material.validate(&format!(
-                "laminate.layers[{i}].material ({})",
-                layer.material.name
-            ))?;
+            let field = |field| Quantity::Layer { index: i, field };
+            require_positive(field(LayerField::Thickness), layer.thickness)?;
+            layer.material.validate().map_err(|e| match e {
+                Error::Invalid {
+                    quantity: Quantity::Material { name, property },
+                    rule,
+                } => Error::invalid(field(LayerField::Material { name, property }), rule),
+                other => other,
+            })?;
         }
         let laminate = Laminate { layers, width };
         laminate.check_symmetry()?;
@@ -155,7 +159,10 @@ impl Laminate {
                 && (a.thickness - b.thickness).abs() <= SYMMETRY_TOLERANCE * h;
             if !same {
                 return Err(Error::invalid(
-                    format!("laminate.layers[{}]", n - 1 - i),
+                    Quantity::Layer {
+                        index: n - 1 - i,
+                        field: LayerField::Whole,
+                    },
                     format!(
                         "the laminate must be symmetric about its mid-plane: layer {i} \
                          ({}, {} m, {}) is mirrored by layer {} ({}, {} m, {}); the paper's \
@@ -178,7 +185,10 @@ impl Laminate {
     fn check_piezo_layers(&self) -> Result<()> {
         let n = self.layers.len();
         for (i, layer) in self.layers.iter().enumerate() {
-            let key = format!("laminate.layers[{i}].role");
+            let key = Quantity::Layer {
+                index: i,
+                field: LayerField::Role,
+            };
             let on_mid_plane = n % 2 == 1 && i == n / 2;
             match layer.role {
                 Role::Host => {}
@@ -227,10 +237,10 @@ impl Laminate {
     /// sensor k:  b d′31 Y_s z̄_k (C/rad),   ε33 b / t_s (F/m)
     /// ```
     pub fn section(&self, shear_correction: f64) -> Result<Section> {
-        require_positive("beam.shear_correction", shear_correction)?;
+        require_positive(Quantity::ShearCorrection, shear_correction)?;
         if shear_correction > 1.0 {
             return Err(Error::invalid(
-                "beam.shear_correction",
+                Quantity::ShearCorrection,
                 format!("must be in (0, 1] (got {shear_correction})"),
             ));
         }

@@ -83,6 +83,7 @@ pub mod laminate;
 pub mod material;
 pub mod model;
 pub mod numeric;
+mod quantity;
 #[cfg(feature = "cli")]
 pub mod report;
 pub mod study;
@@ -92,4 +93,4 @@ pub(crate) mod text;
 pub use analysis::state_space::{Coordinates, LoopKind, StateSpace};
 pub use analysis::statics::StaticLoad;
 pub use case::{paper_case, Case, CaseSummary, Described};
-pub use error::{Error, Result};
+pub use error::{Error, Quantity, Result};

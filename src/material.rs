@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::error::{require_finite, require_positive, Result};
+use crate::error::{require_finite, require_positive, MaterialProperty, Quantity, Result};
 
 /// Vacuum permittivity ε₀ (F/m).
 pub const VACUUM_PERMITTIVITY: f64 = 8.854_187_812_8e-12;
@@ -25,15 +25,18 @@ pub struct Material {
 }
 
 impl Material {
-    /// Checks the material's values; `key` is the case-file prefix used in messages
-    /// (e.g. `materials.MyPZT`).
-    pub fn validate(&self, key: &str) -> Result<()> {
-        require_positive(&format!("{key}.youngs_modulus"), self.youngs_modulus)?;
-        require_positive(&format!("{key}.shear_modulus"), self.shear_modulus)?;
-        require_positive(&format!("{key}.density"), self.density)?;
-        require_finite(&format!("{key}.d31"), self.d31)?;
+    /// Checks the material's values (errors name [`Quantity::Material`]).
+    pub fn validate(&self) -> Result<()> {
+        let of = |property| Quantity::Material {
+            name: self.name.clone(),
+            property,
+        };
+        require_positive(of(MaterialProperty::YoungsModulus), self.youngs_modulus)?;
+        require_positive(of(MaterialProperty::ShearModulus), self.shear_modulus)?;
+        require_positive(of(MaterialProperty::Density), self.density)?;
+        require_finite(of(MaterialProperty::D31), self.d31)?;
         if let Some(permittivity) = self.permittivity {
-            require_positive(&format!("{key}.permittivity"), permittivity)?;
+            require_positive(of(MaterialProperty::Permittivity), permittivity)?;
         }
         Ok(())
     }
@@ -99,7 +102,7 @@ mod tests {
         assert_eq!(al.shear_modulus, 29.2e9);
         assert!(builtin_material("steel").is_none());
         for m in builtin_materials() {
-            m.validate(&m.name).unwrap();
+            m.validate().unwrap();
         }
     }
 }

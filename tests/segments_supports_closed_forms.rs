@@ -51,7 +51,7 @@ use common::rel;
 use smartbeam::analysis::modal::modal;
 use smartbeam::analysis::statics::{solve_static, StaticLoad, StaticResult};
 use smartbeam::case::PAPER_CASE_TEXT;
-use smartbeam::error::Error;
+use smartbeam::error::{Error, Quantity};
 use smartbeam::laminate::Section;
 use smartbeam::support::Support;
 use smartbeam::Case;
@@ -588,8 +588,12 @@ fn statics_refuses_every_load_on_a_mechanism() {
             ];
             for load in loads {
                 match solve_static(&model, load.clone()) {
-                    Err(Error::Invalid { key, rule }) => {
-                        assert_eq!(key, "beam", "{left}–{right} {load:?}: {rule}");
+                    Err(Error::Invalid { quantity, rule }) => {
+                        assert_eq!(
+                            quantity,
+                            Quantity::Supports,
+                            "{left}–{right} {load:?}: {rule}"
+                        );
                         assert!(rule.contains("mechanism"), "{rule}");
                     }
                     other => panic!("{theory} {left}–{right} {load:?}: {other:?}"),
@@ -1404,8 +1408,8 @@ fn channel_voltages_superpose_and_each_patch_bends_only_itself() {
             }
             // One voltage per channel, or an error naming `voltage`.
             match solve_static(&model, StaticLoad::ChannelVoltages(vec![v])) {
-                Err(Error::Invalid { key, rule }) => {
-                    assert_eq!(key, "voltage");
+                Err(Error::Invalid { quantity, rule }) => {
+                    assert_eq!(quantity, Quantity::Voltage);
                     assert!(rule.contains("2 channels"), "{rule}");
                 }
                 other => panic!("{other:?}"),

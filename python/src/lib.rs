@@ -23,15 +23,17 @@ use smartbeam::{Coordinates, Error, LoopKind, StaticLoad};
 /// Where overrides given from Python are said to come from in messages.
 const ORIGIN: &str = "set";
 
-/// The error as a Python exception: `(message, details_json)`.
+/// The error as a Python exception: `(message, details_json)`. An error no case located
+/// names its case key (`smartbeam::case::keyed`), as every Python message does.
 fn to_py(error: Error) -> PyErr {
+    let error = smartbeam::case::keyed(error);
     let mut details = serde_json::json!({
         "kind": if error.is_input_error() { "input" } else { "numerical" },
         "message": error.to_string(),
     });
     match &error {
-        Error::Invalid { key, rule } => {
-            details["key"] = key.clone().into();
+        Error::Invalid { quantity, rule } => {
+            details["key"] = smartbeam::case::key_of(quantity).into();
             details["rule"] = rule.clone().into();
         }
         Error::Case(c) => {
@@ -129,13 +131,13 @@ fn from_toml(text: &str, name: &str, overrides: Vec<String>) -> PyResult<NativeC
 #[pyfunction]
 fn from_json(text: &str, name: &str, overrides: Vec<String>) -> PyResult<NativeCase> {
     let value: toml::Value = serde_json::from_str(text).map_err(|e| {
-        to_py(Error::invalid(
+        to_py(Error::invalid_key(
             "case",
             format!("not a case: {e} (give a dict of the case file's tables)"),
         ))
     })?;
     let toml = toml::to_string(&value).map_err(|e| {
-        to_py(Error::invalid(
+        to_py(Error::invalid_key(
             "case",
             format!("cannot be written as a case file: {e}"),
         ))
@@ -226,7 +228,7 @@ impl NativeCase {
         let mut limits = self.inner.limits;
         let size = |key: &str, text: &str| {
             smartbeam::budget::parse_size(text)
-                .map_err(|rule| to_py(Error::invalid(key, rule.to_string())))
+                .map_err(|rule| to_py(Error::invalid_key(key, rule.to_string())))
         };
         if let Some(m) = memory {
             limits.memory_bytes = size("memory", m)?;
@@ -236,7 +238,7 @@ impl NativeCase {
         }
         if let Some(t) = time {
             if !(t.is_finite() && t > 0.0) {
-                return Err(to_py(Error::invalid(
+                return Err(to_py(Error::invalid_key(
                     "time",
                     "must be a number of seconds > 0",
                 )));
@@ -295,7 +297,7 @@ impl NativeCase {
             (None, None, Some(v), None, None) => StaticLoad::ChannelVoltages(v),
             (None, None, None, Some(force), Some(x)) => StaticLoad::PointLoad { x, force },
             _ => {
-                return Err(to_py(Error::invalid(
+                return Err(to_py(Error::invalid_key(
                     "statics",
                     "give exactly one of tip_load (N), voltage (V: a number for every channel \
                      or one per channel), and force (N) with x (m) or position (of L)",
@@ -396,7 +398,7 @@ impl NativeCase {
             None => Compare::Nothing,
             Some("theory") => Compare::Theory,
             Some(other) => {
-                return Err(to_py(Error::invalid(
+                return Err(to_py(Error::invalid_key(
                     "compare",
                     format!("must be None or \"theory\" (got {other:?})"),
                 )))

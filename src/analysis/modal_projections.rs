@@ -69,7 +69,7 @@
 //!
 //! Only the band (half-bandwidth [`HALF_BANDWIDTH`]) of the model's `K` and `M` is read.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Quantity, Result};
 use crate::model::{Model, HALF_BANDWIDTH};
 pub(crate) use crate::numeric::inverse_iteration::Stats;
 pub use crate::numeric::inverse_iteration::{ModalProjections, RESIDUAL_TOLERANCE};
@@ -91,13 +91,13 @@ pub(crate) fn modal_projections_with_stats(
     for (r, row) in rows.iter().enumerate() {
         if row.len() != n {
             return Err(Error::invalid(
-                format!("rows[{r}]"),
+                Quantity::ProjectionRow { index: r },
                 format!("has {} entries, the model has {n} DOFs", row.len()),
             ));
         }
         if row.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid(
-                format!("rows[{r}]"),
+                Quantity::ProjectionRow { index: r },
                 "has a non-finite entry",
             ));
         }

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use crate::budget::Limits;
 use crate::dynamics::LoopDynamics;
-use crate::error::{require_positive, Result};
+use crate::error::{require_positive, Quantity, Result};
 
 /// Default `W(L,0)/L` (paper: 5 % of the length).
 pub const DEFAULT_TIP_DEFLECTION_RATIO: f64 = 0.05;
@@ -84,15 +84,15 @@ impl Default for ResponseOptions {
 impl ResponseOptions {
     /// Checks the values; key paths are those of the case file.
     pub fn validate(&self) -> Result<()> {
-        require_positive("initial.tip_deflection_ratio", self.tip_deflection_ratio)?;
+        require_positive(Quantity::TipDeflectionRatio, self.tip_deflection_ratio)?;
         if let Some(t) = self.end_time {
-            require_positive("simulation.end_time", t)?;
+            require_positive(Quantity::EndTime, t)?;
         }
         if let Some(t) = self.output_step {
-            require_positive("simulation.output_step", t)?;
+            require_positive(Quantity::OutputStep, t)?;
         }
         if let Some(t) = self.time_step {
-            require_positive("simulation.time_step", t)?;
+            require_positive(Quantity::TimeStep, t)?;
         }
         self.dynamics.validate()
     }

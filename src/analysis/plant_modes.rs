@@ -240,8 +240,8 @@ impl PlantModes {
         let kept = dynamics.truncation.kept(&self.omegas);
         if kept == 0 {
             let key = match dynamics.truncation {
-                Truncation::Modes(_) => "beam.modes",
-                _ => "beam.max_frequency",
+                Truncation::Modes(_) => crate::Quantity::ModeCount,
+                _ => crate::Quantity::MaxFrequency,
             };
             return Err(Error::invalid(
                 key,
@@ -290,13 +290,13 @@ impl PlantModes {
         let channels = 1 + self.other_channels.len();
         if ratios.len() != channels {
             return Err(Error::invalid(
-                "control.gain",
+                crate::Quantity::Gain,
                 format!("gives {} gains for {channels} channels", ratios.len()),
             ));
         }
         if ratios.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
             return Err(Error::invalid(
-                "control.gain",
+                crate::Quantity::Gain,
                 "every gain must be finite and ≥ 0",
             ));
         }
@@ -442,7 +442,7 @@ pub(crate) fn closed_loop_model(model: &Model) -> Result<()> {
     let rigid = model.rigid_body_modes();
     if rigid > 0 {
         return Err(Error::invalid(
-            "beam",
+            crate::Quantity::Supports,
             format!(
                 "the closed loop needs a beam held against rigid-body motion: supports left = \
                  {}, right = {} leave {rigid} rigid-body mode{} free (statics refuse it too; \

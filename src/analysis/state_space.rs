@@ -54,7 +54,7 @@ use serde::Serialize;
 
 use crate::analysis::plant_modes::PlantModes;
 use crate::control::ControlLaw;
-use crate::error::{Error, Result};
+use crate::error::{Error, Quantity, Result};
 use crate::model::Model;
 
 /// Open or closed loop.
@@ -74,7 +74,7 @@ impl std::str::FromStr for LoopKind {
             "open" => Ok(LoopKind::Open),
             "closed" => Ok(LoopKind::Closed),
             _ => Err(Error::invalid(
-                "loop",
+                Quantity::LoopKind,
                 format!("must be \"open\" or \"closed\" (got {text:?})"),
             )),
         }
@@ -98,7 +98,7 @@ impl std::str::FromStr for Coordinates {
             "modal" => Ok(Coordinates::Modal),
             "physical" => Ok(Coordinates::Physical),
             _ => Err(Error::invalid(
-                "coordinates",
+                Quantity::Coordinates,
                 format!("must be \"modal\" or \"physical\" (got {text:?})"),
             )),
         }
@@ -225,7 +225,7 @@ pub fn build(
     if let Some(g) = gain {
         if !(g.is_finite() && g >= 0.0) {
             return Err(Error::invalid(
-                "control.gain",
+                Quantity::Gain,
                 format!("must be a finite number ≥ 0 (got {g})"),
             ));
         }
@@ -537,7 +537,7 @@ fn to_physical(
         Some(shapes) if n == dofs => shapes,
         _ => {
             return Err(Error::invalid(
-                "coordinates",
+                Quantity::Coordinates,
                 format!(
                     "physical coordinates need every plant mode, and the case keeps {n} of \
                      {dofs} (beam.max_frequency or beam.modes): export in modal coordinates"

@@ -4,7 +4,7 @@
 use faer::Mat;
 use serde::Serialize;
 
-use crate::error::{require_finite, Error, Result};
+use crate::error::{require_finite, Error, Quantity, Result};
 use crate::model::{dot, Model, PointState};
 use crate::numeric::dense;
 
@@ -101,16 +101,17 @@ pub(crate) fn load_vector(model: &Model, load: &StaticLoad) -> Vec<f64> {
 }
 
 /// Checks a load case against the model: finite values, one voltage per channel, a
-/// position on the beam, and a beam that is not a mechanism. Keys: `tip_load`,
-/// `voltage`, `voltage[j]`, `load.x`, `load.P`, `beam`.
+/// position on the beam, and a beam that is not a mechanism ([`Quantity::TipLoad`],
+/// [`Quantity::Voltage`], [`Quantity::ChannelVoltage`], [`Quantity::LoadPosition`],
+/// [`Quantity::PointForce`], [`Quantity::Supports`]).
 pub(crate) fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
     match load {
-        StaticLoad::TipLoad(p) => require_finite("tip_load", *p)?,
-        StaticLoad::Voltage(v) => require_finite("voltage", *v)?,
+        StaticLoad::TipLoad(p) => require_finite(Quantity::TipLoad, *p)?,
+        StaticLoad::Voltage(v) => require_finite(Quantity::Voltage, *v)?,
         StaticLoad::ChannelVoltages(v) => {
             if v.len() != model.channels.len() {
                 return Err(Error::invalid(
-                    "voltage",
+                    Quantity::Voltage,
                     format!(
                         "gives {} voltages; the beam has {} channels ({})",
                         v.len(),
@@ -120,14 +121,14 @@ pub(crate) fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
                 ));
             }
             for (j, v) in v.iter().enumerate() {
-                require_finite(&format!("voltage[{}]", j + 1), *v)?;
+                require_finite(Quantity::ChannelVoltage { channel: j }, *v)?;
             }
         }
         StaticLoad::PointLoad { x, force } => {
-            require_finite("load.P", *force)?;
+            require_finite(Quantity::PointForce, *force)?;
             if !(x.is_finite() && (0.0..=model.length * (1.0 + 4.0 * f64::EPSILON)).contains(x)) {
                 return Err(Error::invalid(
-                    "load.x",
+                    Quantity::LoadPosition,
                     format!(
                         "must lie on the beam, 0 ≤ x ≤ L = {:e} m (got {x:e} m; \
                          `position=` takes a fraction of L)",
@@ -140,7 +141,7 @@ pub(crate) fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
     let rigid = model.rigid_body_modes();
     if rigid > 0 {
         return Err(Error::invalid(
-            "beam",
+            Quantity::Supports,
             format!(
                 "the beam is a mechanism: supports left = {}, right = {} and the grounded \
                  springs leave {rigid} rigid-body motion{} free, so a static load has no \
@@ -163,9 +164,9 @@ pub(crate) fn validate_load(model: &Model, load: &StaticLoad) -> Result<()> {
         .all(|f| *f == 0.0)
     {
         let key = if matches!(load, StaticLoad::TipLoad(_)) {
-            "tip_load"
+            Quantity::TipLoad
         } else {
-            "load.x"
+            Quantity::LoadPosition
         };
         return Err(Error::invalid(
             key,

@@ -99,7 +99,7 @@ pub(crate) type Result<T, E = AnalyticalError> = std::result::Result<T, E>;
 
 impl From<AnalyticalError> for Error {
     fn from(error: AnalyticalError) -> Self {
-        Error::invalid("analytical", error.to_string())
+        Error::invalid(crate::error::Quantity::ClosedForm, error.to_string())
     }
 }
 

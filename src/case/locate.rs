@@ -7,8 +7,9 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use super::keys::key_of;
 use super::overrides::{override_for, parse_path, OverrideLayer};
-use crate::error::{CaseError, Error};
+use crate::error::{CaseError, Error, LayerField, Quantity};
 
 pub(super) fn locate_error(
     error: Error,
@@ -17,7 +18,9 @@ pub(super) fn locate_error(
     layers: &[OverrideLayer],
 ) -> Error {
     match error {
-        Error::Invalid { key, rule } => locate_key(file, text, layers, Some(key), None, rule),
+        Error::Invalid { quantity, rule } => {
+            locate_key(file, text, layers, Some(key_of(&quantity)), None, rule)
+        }
         other => other,
     }
 }
@@ -68,24 +71,28 @@ pub(super) fn override_error(
 /// An asymmetric stack is reported on the upper layer of a mirrored pair; if an override
 /// changed only the lower one, blame that one instead (the rule names both).
 pub(super) fn blame_changed_mirror(error: Error, count: usize, layers: &[OverrideLayer]) -> Error {
-    let Error::Invalid { key, rule } = &error else {
+    let Error::Invalid { quantity, rule } = &error else {
         return error;
     };
-    let index = key
-        .strip_prefix("laminate.layers[")
-        .and_then(|rest| rest.strip_suffix(']'))
-        .and_then(|i| i.parse::<usize>().ok());
-    match index {
-        Some(j) if rule.contains("symmetric") && j < count => {
-            let mirror = format!("laminate.layers[{}]", count - 1 - j);
-            if override_for(layers, key).is_none() && override_for(layers, &mirror).is_some() {
-                Error::invalid(mirror, rule.clone())
-            } else {
-                error
-            }
+    let &Quantity::Layer {
+        index: j,
+        field: LayerField::Whole,
+    } = quantity
+    else {
+        return error;
+    };
+    if rule.contains("symmetric") && j < count {
+        let mirror = Quantity::Layer {
+            index: count - 1 - j,
+            field: LayerField::Whole,
+        };
+        if override_for(layers, &key_of(quantity)).is_none()
+            && override_for(layers, &key_of(&mirror)).is_some()
+        {
+            return Error::invalid(mirror, rule.clone());
         }
-        _ => error,
     }
+    error
 }
 
 pub(super) fn case_error(

@@ -33,9 +33,11 @@
 //! text is read (UTF-8, syntax, override layers, schema) in `read.rs` with the schema in
 //! `schema.rs` and the overrides in `overrides.rs`; it is resolved into the structure in
 //! `resolve_beam.rs` and into the controller and response options in `resolve_loop.rs`;
-//! errors are located (key, line, column, span) in `locate.rs`; the result types are in
+//! the library's quantities are mapped to case keys in `keys.rs` and errors located (key,
+//! line, column, span) in `locate.rs`; the result types are in
 //! `results.rs`.
 
+mod keys;
 mod locate;
 mod overrides;
 mod read;
@@ -59,7 +61,7 @@ use crate::analysis::state_space::{self, Coordinates, LoopKind, StateSpace};
 use crate::analysis::statics::{solve_static, StaticLoad, StaticResult};
 use crate::budget::{Limits, Work};
 use crate::control::Gain;
-use crate::error::{Error, Result};
+use crate::error::{Error, Quantity, Result};
 use crate::model::{Layout, Model};
 
 use locate::locate_error;
@@ -67,6 +69,7 @@ use read::{read_input, read_text};
 use resolve_beam::resolve_structure;
 use resolve_loop::{resolve_controller, resolve_response, warnings};
 
+pub use keys::{key_of, keyed};
 pub use overrides::OverrideLayer;
 pub use resolve_beam::DEFAULT_ELEMENTS;
 pub use resolve_loop::{
@@ -202,7 +205,7 @@ impl Case {
     pub fn check(&self, work: Work) -> Result<()> {
         self.limits
             .check(work, self.beam.elements)
-            .map_err(|e| self.locate(Error::invalid("beam.elements", e.to_string())))
+            .map_err(|e| self.locate(Error::invalid_key("beam.elements", e.to_string())))
     }
 
     /// The closed-loop work of the case's controller (calibrated or not).
@@ -362,7 +365,7 @@ impl Case {
 
     fn modes_with(&self, modes: usize, shapes: bool) -> Result<Described<Modes>> {
         if modes == 0 {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "modes",
                 "must be at least 1 (the number of modes to report)",
             ));
@@ -372,7 +375,7 @@ impl Case {
         }
         let model = self.model()?;
         let modes = modes.min(model.dofs());
-        let found = modal(&model, if shapes { modes } else { 0 })?;
+        let found = modal(&model, if shapes { modes } else { 0 }).map_err(keyed)?;
         let x = model.node_positions();
         let mode_shapes = found
             .mode_shapes
@@ -413,7 +416,7 @@ impl Case {
                     .iter()
                     .position(|c| c.name == channel)
                     .ok_or_else(|| {
-                        Error::invalid(
+                        Error::invalid_key(
                             key,
                             format!(
                                 "no channel `{channel}`; the beam's channels are {}",
@@ -423,7 +426,7 @@ impl Case {
                     })?,
             };
             if !given.insert(index) {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     key,
                     format!(
                         "channel {} ({}) is given twice",
@@ -450,7 +453,7 @@ impl Case {
                 .iter()
                 .all(|c| c.actuation_coefficient == 0.0)
         {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "voltage",
                 "the laminate has no actuator layers (J1 = 0): a voltage does nothing; give a \
                  symmetric pair of layers with role = \"actuator\" and a piezoelectric \
@@ -459,11 +462,15 @@ impl Case {
         }
         // Errors about the load itself name the load (the CLI's flags), not the case file.
         let result = solve_static(&model, load).map_err(|e| match &e {
-            Error::Invalid { key, .. }
-                if key.starts_with("voltage") || key.starts_with("load.") || key == "tip_load" =>
-            {
-                e
-            }
+            Error::Invalid {
+                quantity:
+                    Quantity::TipLoad
+                    | Quantity::Voltage
+                    | Quantity::ChannelVoltage { .. }
+                    | Quantity::PointForce
+                    | Quantity::LoadPosition,
+                ..
+            } => keyed(e),
             _ => self.locate(e),
         })?;
         Ok(self.described("ok", result))
@@ -555,7 +562,7 @@ impl Case {
         coordinates: Coordinates,
     ) -> Result<Described<StateSpace>> {
         if kind == LoopKind::Closed && self.controller.saturation.is_some() {
-            return Err(self.locate(Error::invalid(
+            return Err(self.locate(Error::invalid_key(
                 "control.saturate",
                 "a clipped voltage makes the closed loop nonlinear: it has no state-space \
                  model; export the open loop, or remove saturate for the linear loop",
@@ -599,7 +606,8 @@ impl Case {
             gain,
             self.response.tip_deflection_ratio,
             coordinates,
-        )?;
+        )
+        .map_err(keyed)?;
         Ok(self.described("ok", system))
     }
 }

@@ -4,13 +4,14 @@
 
 use std::collections::BTreeMap;
 
+use super::keys::key_of;
 use super::locate::blame_changed_mirror;
 use super::overrides::OverrideLayer;
 use super::schema::{
     BeamInput, CaseInput, LaminateInput, MaterialInput, SegmentInput, TipMassInput,
 };
 use crate::element::Theory;
-use crate::error::{require_positive, Error, Result};
+use crate::error::{require_positive, Error, Quantity, Result};
 use crate::laminate::{Laminate, Layer, Section, DEFAULT_SHEAR_CORRECTION};
 use crate::material::{builtin_material, builtin_materials, Material};
 use crate::model::{Attachments, Beam, Layout, PointMass, Segment, Spring, TipMass};
@@ -107,7 +108,7 @@ fn find_material(materials: &[Material], key: String, name: &str) -> Result<Mate
         .cloned()
         .ok_or_else(|| {
             let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
-            Error::invalid(
+            Error::invalid_key(
                 key,
                 format!(
                     "unknown material `{name}`; known materials: {} (define others in \
@@ -127,7 +128,7 @@ fn resolve_named_laminates(
     let mut named = BTreeMap::new();
     for (name, lam) in inputs {
         if name == "laminate" {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "laminates.laminate",
                 "the name `laminate` means [laminate]; give the stack another name",
             ));
@@ -154,13 +155,13 @@ fn reference_laminate(
                 .get(name)
                 .cloned()
                 .ok_or_else(|| unknown_laminate(0, name, named)),
-            None => Err(Error::invalid(
+            None => Err(Error::invalid_key(
                 "beam.segments[0].laminate",
                 "names no laminate and there is no [laminate] table: give `laminate = \"NAME\"` \
                      of a [laminates.NAME] table",
             )),
         },
-        (None, None) => Err(Error::invalid(
+        (None, None) => Err(Error::invalid_key(
             "laminate",
             "missing table [laminate] (the beam's stack; or [laminates.NAME] stacks used by \
              [[beam.segments]])",
@@ -183,7 +184,7 @@ fn resolve_layout(
     if beam.segments.is_empty() {
         let elements = beam.elements.unwrap_or(DEFAULT_ELEMENTS);
         if elements == 0 {
-            return Err(Error::invalid("beam.elements", "must be at least 1"));
+            return Err(Error::invalid_key("beam.elements", "must be at least 1"));
         }
         return Ok(Layout {
             theory: beam.theory,
@@ -199,7 +200,7 @@ fn resolve_layout(
         });
     }
     if beam.elements.is_some() {
-        return Err(Error::invalid(
+        return Err(Error::invalid_key(
             "beam.elements",
             "with [[beam.segments]] give `elements` in each segment instead",
         ));
@@ -231,7 +232,7 @@ fn resolve_laminate(
         });
     }
     if layers.is_empty() {
-        return Err(Error::invalid(
+        return Err(Error::invalid_key(
             format!("{prefix}.layers"),
             format!(
                 "the laminate needs at least one layer: add [[{prefix}.layers]] tables with \
@@ -240,7 +241,10 @@ fn resolve_laminate(
         ));
     }
     for (i, layer) in layers.iter().enumerate() {
-        require_positive(&format!("{prefix}.layers[{i}].thickness"), layer.thickness)?;
+        require_positive(
+            Quantity::key(format!("{prefix}.layers[{i}].thickness")),
+            layer.thickness,
+        )?;
     }
     let layer_count = layers.len();
     let thickness: f64 = layers.iter().map(|l| l.thickness).sum();
@@ -254,11 +258,11 @@ fn resolve_laminate(
         .map_err(|e| rekey(e, "laminate.", &format!("{prefix}.")))
 }
 
-/// An error's key with `from` at its start replaced by `to`.
+/// An error's key ([`key_of`] its quantity) with `from` at its start replaced by `to`.
 fn rekey(error: Error, from: &str, to: &str) -> Error {
     match error {
-        Error::Invalid { key, rule } if key.starts_with(from) && from != to => {
-            Error::invalid(key.replacen(from, to, 1), rule)
+        Error::Invalid { quantity, rule } if key_of(&quantity).starts_with(from) && from != to => {
+            Error::invalid_key(key_of(&quantity).replacen(from, to, 1), rule)
         }
         other => other,
     }
@@ -267,7 +271,7 @@ fn rekey(error: Error, from: &str, to: &str) -> Error {
 /// Segment `i` names a laminate `name` that is not defined.
 fn unknown_laminate(i: usize, name: &str, named: &Named) -> Error {
     let known: Vec<&str> = named.keys().map(String::as_str).collect();
-    Error::invalid(
+    Error::invalid_key(
         format!("beam.segments[{i}].laminate"),
         format!(
             "no laminate `{name}`; defined: {} (a [laminates.NAME] table; omit `laminate` for \
@@ -300,10 +304,10 @@ fn resolve_segments(
         let segment_length = segment_length(i, s, length, &mut rest)?;
         let key = format!("beam.segments[{i}].elements");
         if s.elements == 0 {
-            return Err(Error::invalid(key, "must be at least 1"));
+            return Err(Error::invalid_key(key, "must be at least 1"));
         }
         if s.elements > MAX_SEGMENT_ELEMENTS {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 key,
                 format!(
                     "{} elements is beyond any mesh this program can hold (at most \
@@ -349,7 +353,7 @@ fn segment_laminate(
         )),
         None => match main {
             Some((_, section)) => Ok(("laminate".to_string(), section.clone())),
-            None => Err(Error::invalid(
+            None => Err(Error::invalid_key(
                 format!("beam.segments[{i}].laminate"),
                 "names no laminate and there is no [laminate] table",
             )),
@@ -369,7 +373,7 @@ fn segment_length(
     match (s.fraction, s.length) {
         (Some(f), None) => {
             if !(f.is_finite() && f > 0.0 && f <= 1.0) {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     key("fraction"),
                     format!("must be a fraction of L, 0 < fraction ≤ 1 (got {f})"),
                 ));
@@ -377,16 +381,16 @@ fn segment_length(
             Ok(f * length)
         }
         (None, Some(l)) => {
-            require_positive(&key("length"), l)?;
+            require_positive(Quantity::key(key("length")), l)?;
             Ok(l)
         }
-        (Some(_), Some(_)) => Err(Error::invalid(
+        (Some(_), Some(_)) => Err(Error::invalid_key(
             key("fraction"),
             "give `fraction` (of L) or `length` (m), not both",
         )),
         (None, None) => {
             if let Some(j) = *rest {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     key("fraction"),
                     format!(
                         "segments {j} and {i} both leave out `fraction` and `length`; only \
@@ -409,7 +413,7 @@ fn cover_the_length(segments: &mut [Segment], rest: Option<usize>, length: f64) 
         Some(j) => {
             let remainder = length - given;
             if remainder <= tolerance {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     format!("beam.segments[{j}]"),
                     format!(
                         "takes the rest of L, but the other segments already cover {} of L",
@@ -421,7 +425,7 @@ fn cover_the_length(segments: &mut [Segment], rest: Option<usize>, length: f64) 
         }
         None => {
             if (given - length).abs() > tolerance {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     "beam.segments",
                     format!(
                         "the segments cover {} of L = {length:e} m, not all of it: make the \
@@ -444,18 +448,18 @@ fn resolve_attachments(input: &CaseInput, length: f64) -> Result<Attachments> {
                 if p.is_finite() && (0.0..=1.0).contains(&p) {
                     Ok(p * length)
                 } else {
-                    Err(Error::invalid(
+                    Err(Error::invalid_key(
                         format!("{table}[{i}].position"),
                         format!("must be a fraction of the length, 0 ≤ position ≤ 1 (got {p})"),
                     ))
                 }
             }
             (None, Some(x)) => Ok(x),
-            (Some(_), Some(_)) => Err(Error::invalid(
+            (Some(_), Some(_)) => Err(Error::invalid_key(
                 format!("{table}[{i}].position"),
                 "give `position` (a fraction of L) or `x` (m), not both",
             )),
-            (None, None) => Err(Error::invalid(
+            (None, None) => Err(Error::invalid_key(
                 format!("{table}[{i}]"),
                 "needs `position` (a fraction of L) or `x` (m)",
             )),
@@ -492,18 +496,18 @@ fn absolute_or_ratio(
 ) -> Result<f64> {
     match (absolute, ratio) {
         (Some(value), None) => {
-            require_positive(&format!("{table}.{key}"), value)?;
+            require_positive(Quantity::key(format!("{table}.{key}")), value)?;
             Ok(value)
         }
         (None, Some(r)) => {
-            require_positive(&format!("{table}.{ratio_key}"), r)?;
+            require_positive(Quantity::key(format!("{table}.{ratio_key}")), r)?;
             Ok(r * thickness)
         }
-        (Some(_), Some(_)) => Err(Error::invalid(
+        (Some(_), Some(_)) => Err(Error::invalid_key(
             format!("{table}.{key}"),
             format!("give exactly one of `{key}` ({unit}) and `{ratio_key}` ({ratio_meaning}), not both"),
         )),
-        (None, None) => Err(Error::invalid(
+        (None, None) => Err(Error::invalid_key(
             table,
             format!("give exactly one of `{key}` ({unit}) and `{ratio_key}` ({ratio_meaning})"),
         )),
@@ -518,7 +522,7 @@ fn resolve_materials(inputs: &BTreeMap<String, MaterialInput>) -> Result<Vec<Mat
         let base = builtin_material(name);
         let need = |field: &str, value: Option<f64>, base: Option<f64>| {
             value.or(base).ok_or_else(|| {
-                Error::invalid(
+                Error::invalid_key(
                     key.clone(),
                     format!("`{field}` is required for `{name}`, which is not a built-in material"),
                 )
@@ -542,7 +546,7 @@ fn resolve_materials(inputs: &BTreeMap<String, MaterialInput>) -> Result<Vec<Mat
                 .permittivity
                 .or(base.as_ref().and_then(|b| b.permittivity)),
         };
-        material.validate(&key)?;
+        material.validate()?;
         materials.retain(|m| m.name != *name);
         materials.push(material);
     }
@@ -554,12 +558,12 @@ fn resolve_tip_mass(input: &TipMassInput, thickness: f64, find: &Find) -> Result
     let sphere = input.material.is_some() || input.radius.is_some() || input.radius_ratio.is_some();
     let explicit = input.mass.is_some() || input.offset.is_some() || input.rotary_inertia.is_some();
     match (sphere, explicit) {
-        (true, true) => Err(Error::invalid(
+        (true, true) => Err(Error::invalid_key(
             "tip_mass",
             "give either a sphere (`material` with `radius` or `radius_ratio`) or an explicit \
              body (`mass`, `offset`, `rotary_inertia`), not both",
         )),
-        (false, false) => Err(Error::invalid(
+        (false, false) => Err(Error::invalid_key(
             "tip_mass",
             "give a sphere (`material` with `radius` or `radius_ratio`) or an explicit body \
              (`mass`, optional `offset` and `rotary_inertia`); leave the table out for no tip \
@@ -567,7 +571,7 @@ fn resolve_tip_mass(input: &TipMassInput, thickness: f64, find: &Find) -> Result
         )),
         (true, false) => {
             let name = input.material.as_deref().ok_or_else(|| {
-                Error::invalid("tip_mass", "a spherical tip mass needs a `material`")
+                Error::invalid_key("tip_mass", "a spherical tip mass needs a `material`")
             })?;
             let material = find("tip_mass.material".into(), name)?;
             let radius = absolute_or_ratio(
@@ -579,7 +583,7 @@ fn resolve_tip_mass(input: &TipMassInput, thickness: f64, find: &Find) -> Result
         }
         (false, true) => {
             let mass = input.mass.ok_or_else(|| {
-                Error::invalid("tip_mass", "an explicit tip body needs its `mass` (kg)")
+                Error::invalid_key("tip_mass", "an explicit tip body needs its `mass` (kg)")
             })?;
             let tip = TipMass {
                 mass,

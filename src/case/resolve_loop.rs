@@ -48,7 +48,7 @@ pub(super) fn resolve_controller(
         None | Some("common") => controller,
         Some("per-channel") => controller.calibrated_per_channel()?,
         Some(other) => {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "control.calibrate",
                 format!("unknown value `{other}`: \"common\" (the default) or \"per-channel\""),
             ))
@@ -59,7 +59,7 @@ pub(super) fn resolve_controller(
         .iter()
         .any(|s| s.section.actuation_coefficient != 0.0);
     if layout.segments.len() > 1 && !actuated && law != ControlLaw::None {
-        return Err(Error::invalid(
+        return Err(Error::invalid_key(
             "control.law",
             "no segment's laminate has an actuator pair, so there is nothing to control: \
              give a segment a laminate with role = \"actuator\" layers, or law = \"none\"",
@@ -76,7 +76,7 @@ fn resolve_gains(input: Option<&GainInput>, channels: usize) -> Result<(Option<f
         Some(GainInput::One(g)) => Ok((Some(*g), Vec::new())),
         Some(GainInput::Each(gains)) => {
             if gains.len() != channels {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     "control.gain",
                     format!(
                         "gives {} gains; the beam has {channels} actuator channel{} (one gain \
@@ -88,7 +88,7 @@ fn resolve_gains(input: Option<&GainInput>, channels: usize) -> Result<(Option<f
             }
             for (j, g) in gains.iter().enumerate() {
                 if !(g.is_finite() && *g >= 0.0) {
-                    return Err(Error::invalid(
+                    return Err(Error::invalid_key(
                         format!("control.gain[{j}]"),
                         format!("must be a finite number ≥ 0 (got {g})"),
                     ));
@@ -127,7 +127,7 @@ pub(super) fn resolve_response(
     };
     response.validate()?;
     if controller.saturation.is_some() && !response.dynamics.is_ideal() {
-        return Err(Error::invalid(
+        return Err(Error::invalid_key(
             "control.saturate",
             "the saturated (Newmark) simulation has neither damping, nor an amplifier filter, \
              nor a modal truncation: remove [damping], control.bandwidth and \
@@ -136,7 +136,7 @@ pub(super) fn resolve_response(
     }
     let initial_position = match input.initial.position {
         Some(p) if !(p.is_finite() && p > 0.0 && p <= 1.0) => {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "initial.position",
                 format!("must be a fraction of L, 0 < position ≤ 1 (got {p})"),
             ))
@@ -154,7 +154,7 @@ fn resolve_dynamics(input: &CaseInput) -> Result<LoopDynamics> {
         (Some(ratio), None) => Damping::Modal { ratio },
         (None, Some([alpha, beta])) => Damping::Rayleigh { alpha, beta },
         (Some(_), Some(_)) => {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "damping.modal_ratio",
                 "give one of `modal_ratio` (ζ of every mode) and `rayleigh = [α, β]`, not both",
             ))
@@ -163,7 +163,7 @@ fn resolve_dynamics(input: &CaseInput) -> Result<LoopDynamics> {
     let amplifier = match (input.control.bandwidth, input.control.filter_order) {
         (None, None) => None,
         (None, Some(_)) => {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "control.filter_order",
                 "needs control.bandwidth (the amplifier's cut-off frequency, Hz)",
             ))
@@ -178,7 +178,7 @@ fn resolve_dynamics(input: &CaseInput) -> Result<LoopDynamics> {
         (Some(hz), None) => Truncation::MaxFrequency(hz),
         (None, Some(n)) => Truncation::Modes(n),
         (Some(_), Some(_)) => {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "beam.max_frequency",
                 "give one of `max_frequency` (Hz) and `modes` (a count), not both",
             ))

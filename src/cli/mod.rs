@@ -87,7 +87,8 @@ where
     if interrupted() {
         return 130;
     }
-    let outcome = run(io, &cli);
+    // A case user reads case keys: an error no case located still names its key.
+    let outcome = run(io, &cli).map_err(crate::case::keyed);
     if interrupted() {
         errln!(io, "interrupted: nothing was written");
         return 130;
@@ -138,7 +139,7 @@ fn run(io: &mut Io, cli: &Cli) -> Result<u8> {
         }
         Command::Modal { case, modes, out } => {
             if *modes == 0 {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     "--modes",
                     "must be at least 1 (the number of modes to report)",
                 ));

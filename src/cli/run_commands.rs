@@ -9,14 +9,14 @@ use super::io::{print_json, Io};
 use crate::analysis::response::{HistoryChannels, HistorySink};
 use crate::analysis::state_space::{Coordinates, LoopKind};
 use crate::analysis::statics::StaticLoad;
-use crate::case::Case;
+use crate::case::{keyed, Case};
 use crate::case::{CaseSummary, PAPER_CASE_TEXT};
 use crate::report::plot::write_figure;
 use crate::report::response::{response_charts, ResponseWriter};
 use crate::report::runs as runs_report;
 use crate::report::write_atomic;
 use crate::text::six_significant_fixed;
-use crate::{Error, Result};
+use crate::{Error, Quantity, Result};
 
 /// The title of the response figure.
 fn response_title(case: &CaseSummary) -> String {
@@ -43,14 +43,22 @@ pub(super) fn section(io: &mut Io, case: &Case) -> Result<u8> {
 }
 
 pub(super) fn statics(io: &mut Io, case: &Case, load: StaticLoad) -> Result<u8> {
-    let run = case.statics(load).map_err(|e| match e {
-        Error::Invalid { key, rule } if key.starts_with("voltage") => {
-            Error::invalid(key.replacen("voltage", "--voltage", 1), rule)
+    // The load's errors name it by the case's words (`voltage[2]`, `load.x`): here, the flags.
+    let run = case.statics(load).map_err(|e| match keyed(e) {
+        Error::Invalid {
+            quantity: Quantity::Key(key),
+            rule,
+        } if key.starts_with("voltage") => {
+            Error::invalid_key(key.replacen("voltage", "--voltage", 1), rule)
         }
-        Error::Invalid { key, rule } if key == "tip_load" => Error::invalid("--tip-load", rule),
-        Error::Invalid { key, rule } if key.starts_with("load.") => {
-            Error::invalid(format!("--load {}", &key[5..]), rule)
-        }
+        Error::Invalid {
+            quantity: Quantity::Key(key),
+            rule,
+        } if key == "tip_load" => Error::invalid_key("--tip-load", rule),
+        Error::Invalid {
+            quantity: Quantity::Key(key),
+            rule,
+        } if key.starts_with("load.") => Error::invalid_key(format!("--load {}", &key[5..]), rule),
         other => other,
     })?;
     if io.json {
@@ -66,7 +74,7 @@ pub(super) fn voltage_load(case: &Case, spec: &str) -> Result<StaticLoad> {
     let number = |text: &str, key: &str| -> Result<f64> {
         text.trim()
             .parse::<f64>()
-            .map_err(|_| Error::invalid(key, format!("`{text}` is not a number of volts")))
+            .map_err(|_| Error::invalid_key(key, format!("`{text}` is not a number of volts")))
     };
     if !spec.contains('=') {
         return Ok(StaticLoad::Voltage(number(spec, "--voltage")?));
@@ -74,7 +82,7 @@ pub(super) fn voltage_load(case: &Case, spec: &str) -> Result<StaticLoad> {
     let mut pairs = Vec::new();
     for item in spec.split(',') {
         let Some((channel, value)) = item.split_once('=') else {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "--voltage",
                 format!("`{item}` is not CHANNEL=VOLTS (e.g. 1=100,2=-50)"),
             ));
@@ -92,13 +100,13 @@ pub(super) fn point_load(case: &Case, spec: &str) -> Result<StaticLoad> {
     for item in spec.split(',') {
         let (key, value) = item.split_once('=').unwrap_or((item, ""));
         let value: f64 = value.trim().parse().map_err(|_| {
-            Error::invalid(
+            Error::invalid_key(
                 "--load",
                 format!("`{item}` is not KEY=NUMBER (keys x, position, P)"),
             )
         })?;
         let twice = |what: &str| {
-            Error::invalid(
+            Error::invalid_key(
                 "--load",
                 format!("{what} is given twice (x=X or position=S, once, and P=F once)"),
             )
@@ -110,7 +118,7 @@ pub(super) fn point_load(case: &Case, spec: &str) -> Result<StaticLoad> {
             "position" => x = Some(value * case.beam.length),
             "P" => force = Some(value),
             other => {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     "--load",
                     format!(
                         "unknown key `{other}`: give x=X (m) or position=S (of L), and P=F (N)"
@@ -121,7 +129,7 @@ pub(super) fn point_load(case: &Case, spec: &str) -> Result<StaticLoad> {
     }
     match (x, force) {
         (Some(x), Some(force)) => Ok(StaticLoad::PointLoad { x, force }),
-        _ => Err(Error::invalid(
+        _ => Err(Error::invalid_key(
             "--load",
             "needs a position (x=X in m or position=S as a fraction of L) and a force P=F (N)",
         )),
@@ -244,7 +252,7 @@ pub(super) fn export_command(
         ExportFormat::Npz => runs_report::ExportFormat::Npz,
         ExportFormat::Json => runs_report::ExportFormat::Json,
         ExportFormat::Mat => {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "--format mat",
                 "MATLAB .mat files are not written: no maintained Rust crate writes them \
                  (matfile only reads). Use --format json (MATLAB: jsondecode(fileread(F))) \
@@ -253,12 +261,15 @@ pub(super) fn export_command(
             ))
         }
     };
-    let run = case.state_space(kind, coordinates).map_err(|e| match e {
-        Error::Invalid { key, rule } if key == "coordinates" => {
-            Error::invalid("--coordinates physical", rule)
-        }
-        other => other,
-    })?;
+    let run = case
+        .state_space(kind, coordinates)
+        .map_err(|e| match keyed(e) {
+            Error::Invalid {
+                quantity: Quantity::Key(key),
+                rule,
+            } if key == "coordinates" => Error::invalid_key("--coordinates physical", rule),
+            other => other,
+        })?;
     if let Some(path) = out {
         runs_report::write_state_space(&run, format, path, io.limits.output_bytes)?;
     }

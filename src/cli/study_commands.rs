@@ -90,7 +90,7 @@ pub(super) fn merge_command(io: &mut Io, dirs: &[PathBuf], out: &Path) -> Result
             shard,
             fingerprint,
             first,
-        } => Error::invalid(
+        } => Error::invalid_key(
             "merge",
             format!(
                 "{} was made from a different base case or program version than {} \
@@ -143,7 +143,7 @@ pub(super) fn paper_command(
     };
     let base = ready(io, base);
     if meshes.is_empty() || meshes.contains(&0) {
-        return Err(Error::invalid(
+        return Err(Error::invalid_key(
             "--meshes",
             "give element counts ≥ 1, e.g. 5,10,20,40",
         ));
@@ -154,7 +154,7 @@ pub(super) fn paper_command(
         ))
         .map_err(|e| match e {
             Error::Invalid { rule, .. } => {
-                Error::invalid(format!("--aspect-ratios {aspect_ratios}"), rule)
+                Error::invalid_key(format!("--aspect-ratios {aspect_ratios}"), rule)
             }
             other => other,
         })?,

@@ -31,7 +31,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::element::Theory;
-use crate::error::{require_positive, Error, Result};
+use crate::error::{require_positive, Error, Quantity, Result};
 use crate::model::{Channel, Model};
 
 /// Which feedback law drives the actuators.
@@ -185,7 +185,7 @@ impl Controller {
     pub(crate) fn calibrated_per_channel(self) -> Result<Self> {
         if self.law == ControlLaw::None {
             return Err(Error::invalid(
-                "control.calibrate",
+                Quantity::Calibration,
                 "law = \"none\" has no gain to calibrate: remove calibrate, or choose a law",
             ));
         }
@@ -197,7 +197,7 @@ impl Controller {
                 })
             }
             Gain::Fixed(_) => Err(Error::invalid(
-                "control.calibrate",
+                Quantity::Calibration,
                 "\"per-channel\" calibrates every channel's gain to control.voltage_limit: \
                  give voltage_limit instead of gain (with a clip, saturate = true, the gain \
                  is given and nothing is calibrated)",
@@ -205,7 +205,8 @@ impl Controller {
         }
     }
 
-    /// Validates the combination; key paths are those of the `[control]` table.
+    /// Validates the combination (errors name [`Quantity::Gain`], [`Quantity::VoltageLimit`],
+    /// [`Quantity::ControlLaw`], [`Quantity::Saturation`], [`Quantity::Controller`]).
     pub fn new(
         law: ControlLaw,
         gain: Option<f64>,
@@ -215,18 +216,18 @@ impl Controller {
         if let Some(g) = gain {
             if !(g.is_finite() && g >= 0.0) {
                 return Err(Error::invalid(
-                    "control.gain",
+                    Quantity::Gain,
                     format!("must be a finite number ≥ 0 (got {g}); a negative gain pumps energy into the beam"),
                 ));
             }
         }
         if let Some(limit) = voltage_limit {
-            require_positive("control.voltage_limit", limit)?;
+            require_positive(Quantity::VoltageLimit, limit)?;
         }
         if law == ControlLaw::None {
             if gain.is_some() || voltage_limit.is_some() || saturate {
                 return Err(Error::invalid(
-                    "control.law",
+                    Quantity::ControlLaw,
                     "law = \"none\" takes no gain, voltage_limit or saturate",
                 ));
             }
@@ -255,21 +256,21 @@ impl Controller {
                 saturation: None,
             }),
             (Some(_), Some(_), false) => Err(Error::invalid(
-                "control.gain",
+                Quantity::Gain,
                 "give either `gain` or `voltage_limit` (which calibrates the gain to reach it), \
                  not both; to clip a given gain at the limit add `saturate = true`",
             )),
             (None, Some(_), true) => Err(Error::invalid(
-                "control.saturate",
+                Quantity::Saturation,
                 "saturation needs an explicit `gain`: a gain calibrated to the voltage limit \
                  never exceeds it, so the clip would do nothing",
             )),
             (_, None, true) => Err(Error::invalid(
-                "control.saturate",
+                Quantity::Saturation,
                 "saturate = true needs `voltage_limit`, the clip level (V)",
             )),
             (None, None, false) => Err(Error::invalid(
-                "control",
+                Quantity::Controller,
                 "give `gain` (G ≥ 0) or `voltage_limit` (V, to calibrate the gain)",
             )),
         }

@@ -5,7 +5,7 @@ use faer::Mat;
 use serde::Serialize;
 
 use crate::element::{self, ElementVector, Theory};
-use crate::error::{require_positive, Error, Result};
+use crate::error::{require_positive, Error, Quantity, Result};
 use crate::laminate::Section;
 
 use super::attachments::{Attachments, TipMass};
@@ -26,9 +26,9 @@ impl Model {
         tip_mass: Option<TipMass>,
         attachments: &Attachments,
     ) -> Result<Model> {
-        require_positive("beam.length", beam.length)?;
+        require_positive(Quantity::BeamLength, beam.length)?;
         if beam.elements == 0 {
-            return Err(Error::invalid("beam.elements", "must be at least 1"));
+            return Err(Error::invalid(Quantity::Elements, "must be at least 1"));
         }
         Model::assemble(&Layout::cantilever(section, beam), tip_mass, attachments)
     }
@@ -53,7 +53,7 @@ impl Model {
         let dofs = node_dofs.iter().flatten().flatten().count();
         if dofs == 0 {
             return Err(Error::invalid(
-                "beam",
+                Quantity::Mesh,
                 "a single element held at both ends has no free DOF; use more elements",
             ));
         }

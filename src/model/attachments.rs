@@ -3,7 +3,10 @@
 
 use serde::Serialize;
 
-use crate::error::{require_non_negative, require_positive, Error, Result};
+use crate::error::{
+    require_non_negative, require_positive, BodyProperty, Error, PointMassField, Quantity, Result,
+    SpringField,
+};
 
 /// A rigid body attached at the free end (eqs. 10, 12, 17).
 ///
@@ -32,11 +35,14 @@ impl TipMass {
         }
     }
 
-    /// Checks the values; key paths are those of the case file's `[tip_mass]` table.
+    /// Checks the values ([`Quantity::TipMass`]).
     pub fn validate(&self) -> Result<()> {
-        require_positive("tip_mass.mass", self.mass)?;
-        require_non_negative("tip_mass.offset", self.offset)?;
-        require_non_negative("tip_mass.rotary_inertia", self.rotary_inertia)
+        require_positive(Quantity::TipMass(BodyProperty::Mass), self.mass)?;
+        require_non_negative(Quantity::TipMass(BodyProperty::Offset), self.offset)?;
+        require_non_negative(
+            Quantity::TipMass(BodyProperty::RotaryInertia),
+            self.rotary_inertia,
+        )
     }
 
     /// The 2×2 mass block it adds to the tip `(W, φ)` DOFs:
@@ -90,9 +96,10 @@ impl Attachments {
         self.masses.is_empty() && self.springs.is_empty()
     }
 
-    /// Checks the values against the beam length `length` (keys of the case file).
+    /// Checks the values against the beam length `length` ([`Quantity::PointMass`],
+    /// [`Quantity::Spring`]).
     pub fn validate(&self, length: f64) -> Result<()> {
-        let inside = |key: String, x: f64| -> Result<()> {
+        let inside = |key: Quantity, x: f64| -> Result<()> {
             if x.is_finite() && (0.0..=length * (1.0 + 4.0 * f64::EPSILON)).contains(&x) {
                 Ok(())
             } else {
@@ -103,18 +110,21 @@ impl Attachments {
             }
         };
         for (i, m) in self.masses.iter().enumerate() {
-            inside(format!("masses[{i}].position"), m.x)?;
+            let mass = |field| Quantity::PointMass { index: i, field };
+            inside(mass(PointMassField::Position), m.x)?;
             m.body.validate().map_err(|e| match e {
-                Error::Invalid { key, rule } => {
-                    Error::invalid(key.replacen("tip_mass", &format!("masses[{i}]"), 1), rule)
-                }
+                Error::Invalid {
+                    quantity: Quantity::TipMass(property),
+                    rule,
+                } => Error::invalid(mass(PointMassField::Body(property)), rule),
                 other => other,
             })?;
         }
         for (i, k) in self.springs.iter().enumerate() {
-            inside(format!("springs[{i}].position"), k.x)?;
-            require_non_negative(&format!("springs[{i}].translational"), k.translational)?;
-            require_non_negative(&format!("springs[{i}].rotational"), k.rotational)?;
+            let spring = |field| Quantity::Spring { index: i, field };
+            inside(spring(SpringField::Position), k.x)?;
+            require_non_negative(spring(SpringField::Translational), k.translational)?;
+            require_non_negative(spring(SpringField::Rotational), k.rotational)?;
         }
         Ok(())
     }

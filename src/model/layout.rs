@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::element::Theory;
-use crate::error::{require_positive, Error, Result};
+use crate::error::{require_positive, Error, Quantity, Result, SectionProperty, SegmentField};
 use crate::laminate::Section;
 use crate::support::Support;
 
@@ -121,7 +121,10 @@ impl Layout {
             if segment.section.actuation_coefficient == 0.0 && layout.segments.len() > 1 {
                 if segment.patch.is_some() {
                     return Err(Error::invalid(
-                        format!("beam.segments[{i}].patch"),
+                        Quantity::Segment {
+                            index: i,
+                            field: SegmentField::Patch,
+                        },
                         format!(
                             "laminate `{}` has no actuator pair, so the segment cannot be part of \
                              a patch (channel)",
@@ -137,7 +140,10 @@ impl Layout {
                     if last == name && members.last() == Some(&(i - 1)) {
                         if previous.laminate != segment.laminate {
                             return Err(Error::invalid(
-                                format!("beam.segments[{i}].patch"),
+                                Quantity::Segment {
+                                    index: i,
+                                    field: SegmentField::Patch,
+                                },
                                 format!(
                                     "patch `{name}` spans laminates `{}` and `{}`; one patch is \
                                      one laminate",
@@ -162,7 +168,10 @@ impl Layout {
                 Some(name) => {
                     if groups.iter().any(|(n, _)| n == name) {
                         return Err(Error::invalid(
-                            format!("beam.segments[{i}].patch"),
+                            Quantity::Segment {
+                                index: i,
+                                field: SegmentField::Patch,
+                            },
                             format!(
                                 "patch `{name}` is used by segments that are not contiguous; \
                                  give each patch its own name"
@@ -179,38 +188,50 @@ impl Layout {
         Ok(groups)
     }
 
-    /// Checks the segments (key paths of the case file: `beam.segments[i]....`, or
-    /// `beam....` for a single segment).
+    /// Checks the segments ([`Quantity::Segment`]; a beam of one segment is the beam:
+    /// [`Quantity::BeamLength`], [`Quantity::Elements`], [`Quantity::Section`]).
     pub fn validate(&self) -> Result<()> {
         if self.segments.is_empty() {
             return Err(Error::invalid(
-                "beam.segments",
+                Quantity::Segments,
                 "needs at least one segment",
             ));
         }
         let single = self.segments.len() == 1;
         for (i, s) in self.segments.iter().enumerate() {
-            let key = |k: &str| {
+            let key = |whole: Quantity, field: SegmentField| {
                 if single {
-                    format!("beam.{k}")
+                    whole
                 } else {
-                    format!("beam.segments[{i}].{k}")
+                    Quantity::Segment { index: i, field }
                 }
             };
-            require_positive(&key("length"), s.length)?;
+            require_positive(key(Quantity::BeamLength, SegmentField::Length), s.length)?;
             if s.elements == 0 {
-                return Err(Error::invalid(key("elements"), "must be at least 1"));
+                return Err(Error::invalid(
+                    key(Quantity::Elements, SegmentField::Elements),
+                    "must be at least 1",
+                ));
             }
-            let lam = |k: &str| {
-                if single {
-                    format!("laminate.{k}")
-                } else {
-                    format!("beam.segments[{i}].laminate ({}): {k}", s.laminate)
-                }
+            let lam = |property| {
+                let laminate = s.laminate.clone();
+                key(
+                    Quantity::Section(property),
+                    SegmentField::Section { laminate, property },
+                )
             };
-            require_positive(&lam("bending_stiffness"), s.section.bending_stiffness)?;
-            require_positive(&lam("shear_stiffness"), s.section.shear_stiffness)?;
-            require_positive(&lam("mass_per_length"), s.section.mass_per_length)?;
+            require_positive(
+                lam(SectionProperty::BendingStiffness),
+                s.section.bending_stiffness,
+            )?;
+            require_positive(
+                lam(SectionProperty::ShearStiffness),
+                s.section.shear_stiffness,
+            )?;
+            require_positive(
+                lam(SectionProperty::MassPerLength),
+                s.section.mass_per_length,
+            )?;
         }
         // Element lengths that differ too much make K ill-conditioned (element stiffness
         // ∝ EI/h³): a ratio of 5e3 moved the first frequency by 4e-3 and flipped a static
@@ -220,7 +241,7 @@ impl Layout {
             lengths.fold((f64::INFINITY, 0.0f64), |(a, b), h| (a.min(h), b.max(h)));
         if longest > MAX_ELEMENT_LENGTH_RATIO * shortest {
             return Err(Error::invalid(
-                "beam.segments",
+                Quantity::Segments,
                 format!(
                     "the elements' lengths differ by a factor {:.3e} (from {shortest:.3e} m to \
                      {longest:.3e} m), above {MAX_ELEMENT_LENGTH_RATIO}: the stiffness matrix \

@@ -2,7 +2,7 @@
 //! the rows that sample it, rigid-body modes, a perturbed copy for probes.
 
 use crate::element::{self, ElementVector};
-use crate::error::{Error, Result};
+use crate::error::{Error, Quantity, Result};
 
 use super::assembly::{Model, PointState, HALF_BANDWIDTH};
 use super::mesh::{add_element_row, element_at, element_dofs};
@@ -10,11 +10,11 @@ use super::mesh::{add_element_row, element_at, element_dofs};
 impl Model {
     /// This model with the response's reference point at `x` (m, `0 < x ≤ L`): its
     /// initial deflection there and its settling measured there (a beam whose tip a
-    /// support holds). Key `initial.position`.
+    /// support holds). Errors name [`Quantity::ReferencePosition`].
     pub fn with_reference(mut self, x: f64) -> Result<Model> {
         if !(x.is_finite() && x > 0.0 && x <= self.length * (1.0 + 4.0 * f64::EPSILON)) {
             return Err(Error::invalid(
-                "initial.position",
+                Quantity::ReferencePosition,
                 format!("must lie on the beam, 0 < x ≤ L (got {x:e} m)"),
             ));
         }
@@ -22,7 +22,7 @@ impl Model {
         self.reference_position = x.min(self.length);
         if self.reference_deflection_row.iter().all(|c| *c == 0.0) {
             return Err(Error::invalid(
-                "initial.position",
+                Quantity::ReferencePosition,
                 "is a point whose deflection a support holds at zero; choose another point",
             ));
         }

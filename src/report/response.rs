@@ -460,7 +460,7 @@ impl HistorySink for ResponseWriter {
         ordered.push(&cells[5]);
         self.written += ordered.iter().map(|c| c.len() as u64 + 1).sum::<u64>();
         if self.written > self.limit {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "--output-limit",
                 format!(
                     "response.csv would exceed the output limit of {} (shorten \

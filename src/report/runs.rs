@@ -537,7 +537,7 @@ pub(crate) fn write_state_space(
     };
     let estimate = numbers * per_number;
     if estimate > output_limit as f64 {
-        return Err(crate::Error::invalid(
+        return Err(crate::Error::invalid_key(
             "--output-limit",
             format!(
                 "the {n}-state model needs about {} in {} and the limit is {}: raise \

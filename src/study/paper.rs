@@ -233,10 +233,10 @@ fn timoshenko_beam_under(
 
 fn require_tip_mass(base: &Case) -> Result<()> {
     if base.tip_mass.is_none() {
-        return Err(Error::invalid("tip_mass", "the paper's study compares the beam with and without its tip mass: the case needs a [tip_mass]"));
+        return Err(Error::invalid_key("tip_mass", "the paper's study compares the beam with and without its tip mass: the case needs a [tip_mass]"));
     }
     if !base.controller.gain.is_calibrated() {
-        return Err(Error::invalid(
+        return Err(Error::invalid_key(
             "control",
             "the paper's study calibrates every gain: give voltage_limit, not gain",
         ));

@@ -25,8 +25,8 @@ pub fn with_threads<T: Send>(
     faer::set_global_parallelism(faer::Par::Seq);
     match threads {
         None => work(),
-        Some(0) => Err(Error::invalid(key, "must be at least 1")),
-        Some(n) if n > MAX_THREADS => Err(Error::invalid(
+        Some(0) => Err(Error::invalid_key(key, "must be at least 1")),
+        Some(n) if n > MAX_THREADS => Err(Error::invalid_key(
             key,
             format!("must be at most {MAX_THREADS} (got {n})"),
         )),

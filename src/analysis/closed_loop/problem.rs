@@ -70,7 +70,10 @@ impl<'a> LoopProblem<'a> {
     /// The loop of `model`'s plant modes `plant` under `law` at `gain` (finite, ≥ 0).
     pub fn new(model: &Model, plant: &'a PlantModes, law: ControlLaw, gain: f64) -> Result<Self> {
         if !(gain.is_finite() && gain >= 0.0) {
-            return Err(Error::invalid("control.gain", "must be finite and ≥ 0"));
+            return Err(Error::invalid(
+                crate::Quantity::Gain,
+                "must be finite and ≥ 0",
+            ));
         }
         Ok(LoopProblem {
             plant,

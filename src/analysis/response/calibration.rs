@@ -118,11 +118,11 @@ pub(crate) fn calibrate_on(
 ) -> Result<(Calibration, Option<ExactResponse>)> {
     if law == ControlLaw::None {
         return Err(Error::invalid(
-            "control.law",
+            crate::Quantity::ControlLaw,
             "cannot calibrate the gain of law = \"none\"",
         ));
     }
-    require_positive("control.voltage_limit", voltage_limit)?;
+    require_positive(crate::Quantity::VoltageLimit, voltage_limit)?;
     let evaluations = std::cell::Cell::new(0usize);
     let last_global: std::cell::RefCell<Option<ExactResponse>> = std::cell::RefCell::new(None);
     // Open-loop rate envelope at t = 0 gives a first estimate.
@@ -135,7 +135,7 @@ pub(crate) fn calibrate_on(
     let bound = rate.envelope(0.0);
     if !(j1 > 0.0 && bound > 0.0) {
         return Err(Error::invalid(
-            "control",
+            crate::Quantity::Controller,
             "the actuators cannot act on this beam (J1 = 0 or no feedback signal)",
         ));
     }

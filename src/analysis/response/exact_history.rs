@@ -141,7 +141,7 @@ fn state_residues(response: &ExactResponse, reps: usize) -> Result<StateResidues
     let state_bytes = (size * reps * std::mem::size_of::<c64>()) as f64;
     if state_bytes > MAX_STATE_BYTES {
         return Err(Error::invalid(
-            "simulation",
+            crate::Quantity::Simulation,
             format!(
                 "the energy history F(t) of {} modes needs the {size} × {reps} closed-loop \
                  state modes ({}): above {}; refine less, or run without the history \

@@ -216,12 +216,12 @@ fn history_values(model: &Model) -> usize {
     6 + 2 * layout.sensor_count() + layout.voltage_count()
 }
 
-/// The case keys that set the length of a history, for messages.
-fn history_keys(options: &ResponseOptions) -> &'static str {
+/// The quantity that sets the length of a history, for messages.
+fn history_keys(options: &ResponseOptions) -> crate::Quantity {
     match (options.end_time, options.output_step) {
-        (Some(_), _) => "simulation.end_time",
-        (None, Some(_)) => "simulation.output_step",
-        (None, None) => "simulation",
+        (Some(_), _) => crate::Quantity::EndTime,
+        (None, Some(_)) => crate::Quantity::OutputStep,
+        (None, None) => crate::Quantity::Simulation,
     }
 }
 

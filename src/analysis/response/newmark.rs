@@ -47,7 +47,7 @@ pub(super) fn simulate_saturated(
 ) -> Result<Simulation> {
     if model.reference_deflection_row != model.tip_deflection_row {
         return Err(Error::invalid(
-            "initial.position",
+            crate::Quantity::ReferencePosition,
             "the saturated (Newmark) simulation starts from the tip deflection; remove \
              initial.position or the saturation",
         ));
@@ -113,9 +113,9 @@ fn check_run(
 ) -> Result<()> {
     if options.end_time.is_some() {
         let keys = if options.time_step.is_some() {
-            "simulation.time_step"
+            crate::Quantity::TimeStep
         } else {
-            "simulation.end_time"
+            crate::Quantity::EndTime
         };
         options.limits.check_steps(end / dt, modes, keys)?;
     }

@@ -257,7 +257,7 @@ fn channel_residuals(
         .position(|p| p.value.is_nan() || p.value <= 0.0)
     {
         return Err(Error::invalid(
-            "control.calibrate",
+            crate::Quantity::Calibration,
             format!(
                 "{} has no voltage at G = {:e}: the initial state does not move its \
                  patch, so no gain of its own reaches the limit; calibrate \"common\" or \

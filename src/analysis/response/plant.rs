@@ -37,7 +37,7 @@ pub fn initial_state(model: &Model, ratio: f64) -> Result<(Vec<f64>, Vec<f64>)> 
 pub(crate) fn require_free_reference(model: &Model) -> Result<()> {
     if model.reference_deflection_row.iter().all(|c| *c == 0.0) {
         return Err(Error::invalid(
-            "beam.right",
+            crate::Quantity::RightSupport,
             format!(
                 "the response starts from the paper's initial condition, a tip deflection \
                  W(L, 0) = ratio · L, which right = {} holds at zero: give \

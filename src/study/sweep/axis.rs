@@ -51,7 +51,7 @@ pub const TIP_MASS_AXIS: &str = "tip_mass";
 impl Axis {
     /// Parses `KEY=start:stop:step` or `KEY=a,b,c`.
     pub fn parse(spec: &str) -> Result<Axis> {
-        let bad = |rule: String| Error::invalid(format!("--over {spec}"), rule);
+        let bad = |rule: String| Error::invalid_key(format!("--over {spec}"), rule);
         let (key, values) = spec
             .split_once('=')
             .ok_or_else(|| bad("write KEY=start:stop:step or KEY=a,b,c".into()))?;

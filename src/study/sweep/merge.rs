@@ -63,7 +63,7 @@ pub enum MergeError {
 
 impl From<MergeError> for Error {
     fn from(error: MergeError) -> Self {
-        Error::invalid("merge", error.to_string())
+        Error::invalid_key("merge", error.to_string())
     }
 }
 

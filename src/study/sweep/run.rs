@@ -29,7 +29,7 @@ pub fn case_at(base: &Case, spec: &SweepSpec, values: &[AxisValue]) -> Result<Ca
         .any(|(a, v)| a.key == TIP_MASS_AXIS && v.text() == "on")
         && base.tip_mass.is_none()
     {
-        return Err(Error::invalid(
+        return Err(Error::invalid_key(
             "--over tip_mass",
             "the case has no [tip_mass] to keep for tip_mass=on",
         ));
@@ -74,7 +74,7 @@ fn evaluate(case: &Case, compare: Compare) -> Result<Outcome> {
         Compare::Nothing => summarise(case).map(Outcome::Single),
         Compare::Theory => {
             if let Gain::Fixed(_) = case.controller.gain {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     "control",
                     "--compare theory calibrates each theory's gain: give voltage_limit, not gain",
                 ));
@@ -120,6 +120,7 @@ fn point_reason(error: &Error) -> String {
             Some(key) => format!("{key}: {}", c.rule),
             None => c.rule.clone(),
         },
+        Error::Invalid { quantity, rule } => format!("{}: {rule}", crate::case::key_of(quantity)),
         other => other.to_string(),
     }
 }

@@ -38,7 +38,7 @@ impl Shard {
     /// Parses `K/N` with `1 ≤ K ≤ N`.
     pub fn parse(spec: &str) -> Result<Shard> {
         let bad = || {
-            Error::invalid(
+            Error::invalid_key(
                 format!("--shard {spec}"),
                 "write K/N with 1 ≤ K ≤ N, e.g. 3/8",
             )
@@ -81,21 +81,21 @@ impl SweepSpec {
     /// Checks the spec: at least one axis, no key twice, not too many points.
     pub fn validate(&self) -> Result<()> {
         if self.axes.is_empty() {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "--over",
                 "give at least one axis, e.g. --over beam.aspect_ratio=5:50:0.5",
             ));
         }
         for (i, a) in self.axes.iter().enumerate() {
             if self.axes[..i].iter().any(|b| b.key == a.key) {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     format!("--over {}", a.key),
                     "the key is swept twice",
                 ));
             }
             if self.compare == Compare::Theory && (a.key == "beam.theory" || a.key == "control.law")
             {
-                return Err(Error::invalid(
+                return Err(Error::invalid_key(
                     format!("--over {}", a.key),
                     "--compare theory sets the theory and the law itself",
                 ));
@@ -107,7 +107,7 @@ impl SweepSpec {
             .try_fold(1usize, |acc, a| acc.checked_mul(a.values.len()))
             .unwrap_or(usize::MAX);
         if total > MAX_POINTS {
-            return Err(Error::invalid(
+            return Err(Error::invalid_key(
                 "--over",
                 format!("{total} points are more than {MAX_POINTS}"),
             ));

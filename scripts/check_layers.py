@@ -76,7 +76,7 @@ for c in tc: print("  ", " <-> ".join(c))
 if '--edges' in sys.argv:
     for a in sorted(tadj): print(a, '->', ', '.join(sorted(tadj[a])))
 LAYERS = [
-    ['error', 'text'],
+    ['error', 'quantity', 'text'],
     ['numeric'],
     ['material', 'support', 'laminate', 'element', 'budget', 'dynamics'],
     ['model', 'analytical'],

@@ -306,3 +306,46 @@ fn control_overrides_switch_between_gain_and_calibration() {
         }
     );
 }
+
+/// The library names what is wrong in physics terms; the same rule broken through a case
+/// names the case-file key (the one map is `case::key_of`).
+#[test]
+fn the_library_names_quantities_the_case_names_keys() {
+    use smartbeam::control::{ControlLaw, Controller};
+    use smartbeam::error::{LayerField, Quantity};
+    use smartbeam::laminate::{Laminate, Layer, Role};
+    use smartbeam::material::builtin_material;
+
+    let direct = Controller::new(ControlLaw::Timoshenko, Some(-1.0), None, false).unwrap_err();
+    match &direct {
+        Error::Invalid { quantity, rule } => {
+            assert_eq!(*quantity, Quantity::Gain);
+            assert!(rule.contains("a negative gain"), "{rule}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(direct.to_string().starts_with("gain G: "), "{direct}");
+    let via_case = error_of(PAPER, &["control.gain=-1"]);
+    assert_eq!(via_case.key.as_deref(), Some("control.gain"));
+
+    let pzt = builtin_material("PZT").expect("built in");
+    let layer = |thickness| Layer {
+        material: pzt.clone(),
+        thickness,
+        role: Role::Host,
+    };
+    let direct = Laminate::new(vec![layer(1e-3), layer(0.0), layer(1e-3)], 1e-2).unwrap_err();
+    let thickness = Quantity::Layer {
+        index: 1,
+        field: LayerField::Thickness,
+    };
+    assert!(matches!(&direct, Error::Invalid { quantity, .. } if *quantity == thickness));
+    assert!(
+        direct.to_string().starts_with("layer 1 thickness (m): "),
+        "{direct}"
+    );
+    assert_eq!(
+        smartbeam::case::key_of(&thickness),
+        "laminate.layers[1].thickness"
+    );
+}

@@ -135,7 +135,7 @@ pub fn calibrate_with_modes(
     let calibrated = match gain {
         Gain::Fixed(_) => {
             return Err(Error::invalid(
-                "control.gain",
+                crate::Quantity::Gain,
                 "a fixed gain has nothing to calibrate: give a voltage limit",
             ))
         }

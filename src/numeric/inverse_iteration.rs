@@ -136,7 +136,7 @@ pub(crate) fn band_projections(
 fn mode_result(k: usize, modes: &[Option<ModeResult>]) -> Result<(f64, f64, bool)> {
     modes[k]
         .as_ref()
-        .map(|m| (m.theta, m.error, m.ok))
+        .map(|m| (m.estimate.theta, m.estimate.error, m.estimate.ok))
         .ok_or_else(|| Error::Numerical {
             stage: STAGE,
             detail: format!("mode {} not computed", k + 1),
@@ -158,35 +158,35 @@ fn checked_modes(
             stage: STAGE,
             detail: format!("mode {} not computed", k + 1),
         })?;
-        if !mode.ok {
+        if !mode.estimate.ok {
             return Err(Error::Numerical {
                 stage: STAGE,
                 detail: format!(
                     "mode {}: inverse iteration left the mode (eigenvalue {:.6e}, banded \
                      eigenvalue {:.6e})",
                     k + 1,
-                    mode.theta,
+                    mode.estimate.theta,
                     lambdas[k]
                 ),
             });
         }
-        if mode.residual.is_nan() || mode.residual > RESIDUAL_TOLERANCE {
+        if mode.estimate.residual.is_nan() || mode.estimate.residual > RESIDUAL_TOLERANCE {
             return Err(Error::Numerical {
                 stage: STAGE,
                 detail: format!(
                     "mode {} (λ = {:.6e}): eigenpair residual {:.2e} exceeds \
                      {RESIDUAL_TOLERANCE:.0e}",
                     k + 1,
-                    mode.theta,
-                    mode.residual
+                    mode.estimate.theta,
+                    mode.estimate.residual
                 ),
             });
         }
-        out.max_residual = out.max_residual.max(mode.residual);
+        out.max_residual = out.max_residual.max(mode.estimate.residual);
         for (p, v) in out.projections.iter_mut().zip(&mode.projections) {
             p.push(*v);
         }
-        eigenvalues.push(mode.theta);
+        eigenvalues.push(mode.estimate.theta);
     }
     // Refinement keeps the order except, at worst, within round-off inside a cluster.
     if eigenvalues.windows(2).any(|w| w[1] < w[0]) {
@@ -222,18 +222,12 @@ impl Workspace {
     }
 }
 
-/// A singleton mode's results; its vector is left in [`Workspace::x`].
-struct Single {
+/// One mode's eigenvalue estimate and its checks (a singleton's vector is left in
+/// [`Workspace::x`]; a cluster's travels with it, [`Pair`]).
+struct Estimate {
+    /// The eigenvalue `θ = ω²`.
     theta: f64,
-    residual: f64,
-    error: f64,
-    ok: bool,
-}
-
-/// One computed eigenpair (the vector still attached).
-struct Pair {
-    theta: f64,
-    x: Vec<f64>,
+    /// `‖K x − θ M x‖ / (‖K‖ ‖x‖)`.
     residual: f64,
     /// Absolute error bound of `theta` (β of the chosen estimate times the eigenvalue).
     error: f64,
@@ -241,12 +235,15 @@ struct Pair {
     ok: bool,
 }
 
+/// One computed eigenpair of a cluster (the vector still attached).
+struct Pair {
+    estimate: Estimate,
+    x: Vec<f64>,
+}
+
 /// What is kept of a mode once its vector is discarded.
 struct ModeResult {
-    theta: f64,
-    error: f64,
-    residual: f64,
-    ok: bool,
+    estimate: Estimate,
     projections: Vec<f64>,
 }
 
@@ -369,10 +366,7 @@ impl Solver<'_> {
         if hi - lo == 1 {
             let single = self.singleton(lo, workspace, stats)?;
             modes[lo - offset] = Some(ModeResult {
-                theta: single.theta,
-                error: single.error,
-                residual: single.residual,
-                ok: single.ok,
+                estimate: single,
                 projections: signed_projections(rows, &workspace.x),
             });
             return Ok(());
@@ -380,11 +374,8 @@ impl Solver<'_> {
         let pairs = self.cluster(lo, hi, &mut workspace.lu, stats)?;
         for (k, pair) in (lo..hi).zip(pairs) {
             modes[k - offset] = Some(ModeResult {
-                theta: pair.theta,
-                error: pair.error,
-                residual: pair.residual,
-                ok: pair.ok,
                 projections: signed_projections(rows, &pair.x),
+                estimate: pair.estimate,
             });
         }
         Ok(())
@@ -522,7 +513,7 @@ impl Solver<'_> {
     /// Usually the banded eigenvalue is far closer to λ_k than the gap and one or two solves
     /// suffice; slow convergence switches to Rayleigh-quotient shifts, and a mode that leaves
     /// its interval is flagged (`ok = false`) for pass 2.
-    fn singleton(&self, k: usize, ws: &mut Workspace, stats: &mut Stats) -> Result<Single> {
+    fn singleton(&self, k: usize, ws: &mut Workspace, stats: &mut Stats) -> Result<Estimate> {
         let lambda = self.lambdas[k];
         self.factor(lambda, &mut ws.lu, stats)?;
         let Workspace { lu, x, mx, y, my } = ws;
@@ -606,7 +597,7 @@ impl Solver<'_> {
             (lambda, self.band_bound(k) * lambda)
         };
         let residual = self.residual(theta, x, kx, mx);
-        Ok(Single {
+        Ok(Estimate {
             theta,
             residual,
             error,
@@ -722,11 +713,13 @@ impl Solver<'_> {
             }
             let residual = self.residual(value, &x, &work, &scratch);
             pairs.push(Pair {
-                theta: value,
+                estimate: Estimate {
+                    theta: value,
+                    residual,
+                    error,
+                    ok: true,
+                },
                 x,
-                residual,
-                error,
-                ok: true,
             });
         }
         Ok(pairs)

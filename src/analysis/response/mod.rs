@@ -21,7 +21,7 @@ mod simulation;
 
 pub use crate::analysis::options::{ResponseOptions, DEFAULT_TIP_DEFLECTION_RATIO};
 pub use calibration::{calibrate_gain, with_calibration_hint, Calibration, CALIBRATION_TOLERANCE};
-use exact::exact_response_of;
+use exact::{exact_response_of, ExactResponse};
 pub use exact::{peak_voltage, MODEL_PROBE_RELATIVE, MODEL_PROBE_SAFETY};
 pub use history::{HistoryChannels, HistorySample, HistorySink, TimeHistory};
 pub use newmark::{clipped_voltages, ClippedVoltages, PERIOD_ERROR_TOLERANCE};
@@ -44,7 +44,7 @@ use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::numeric::dense;
 use calibration::calibrate_on;
-use per_channel::calibrate_each_on;
+use per_channel::calibrate_each_from;
 
 /// Simulates `model` under `controller` from the paper's initial condition; the histories
 /// are kept in [`Simulation::history`] when `options.record_history`.
@@ -80,17 +80,13 @@ pub fn simulate_into(
             let mut plant = Plant::new(model, options)?;
             let (gain, last) = match controller.gain {
                 Gain::Fixed(g) => (g, None),
-                Gain::Calibrated { voltage_limit } => {
+                Gain::Calibrated { voltage_limit }
+                | Gain::CalibratedPerChannel { voltage_limit } => {
                     let (calibration, last) =
-                        calibrate_on(model, &plant, law, voltage_limit, options)
+                        calibrate_plant(model, &plant, law, controller.gain, options)
                             .map_err(hint(voltage_limit))?;
-                    (calibration.gain, last)
-                }
-                Gain::CalibratedPerChannel { voltage_limit } => {
-                    let (calibration, last) =
-                        calibrate_each_on(model, &plant, law, voltage_limit, options)
-                            .map_err(hint(voltage_limit))?;
-                    if !calibration.channel_gain_ratios.is_empty() {
+                    let per_channel = matches!(controller.gain, Gain::CalibratedPerChannel { .. });
+                    if per_channel && !calibration.channel_gain_ratios.is_empty() {
                         plant = plant.with_gain_ratios(&calibration.channel_gain_ratios)?;
                     }
                     (calibration.gain, last)
@@ -132,21 +128,35 @@ pub fn calibrate_with_modes(
     options: &ResponseOptions,
 ) -> Result<Calibration> {
     let plant = Plant::with_modes(model, std::borrow::Cow::Borrowed(modes), options)?;
-    let calibrated = match gain {
+    Ok(calibrate_plant(model, &plant, law, gain, options)?.0)
+}
+
+/// [`calibrate_with_modes`] on the plant of a run; also returns the exact response at the
+/// final gain when the calibration's last global search computed it (reused by
+/// [`simulate`]). The per-channel calibration continues from the common one.
+fn calibrate_plant(
+    model: &Model,
+    plant: &Plant,
+    law: ControlLaw,
+    gain: Gain,
+    options: &ResponseOptions,
+) -> Result<(Calibration, Option<ExactResponse>)> {
+    let (voltage_limit, per_channel) = match gain {
         Gain::Fixed(_) => {
             return Err(Error::invalid(
                 crate::Quantity::Gain,
                 "a fixed gain has nothing to calibrate: give a voltage limit",
             ))
         }
-        Gain::Calibrated { voltage_limit } => {
-            calibrate_on(model, &plant, law, voltage_limit, options)
-        }
-        Gain::CalibratedPerChannel { voltage_limit } => {
-            calibrate_each_on(model, &plant, law, voltage_limit, options)
-        }
+        Gain::Calibrated { voltage_limit } => (voltage_limit, false),
+        Gain::CalibratedPerChannel { voltage_limit } => (voltage_limit, true),
     };
-    Ok(calibrated?.0)
+    let common = calibrate_on(model, plant, law, voltage_limit, options)?;
+    if per_channel {
+        calibrate_each_from(model, plant, law, voltage_limit, options, common)
+    } else {
+        Ok(common)
+    }
 }
 
 /// `‖x‖²` helper used by tests of the energy identity.

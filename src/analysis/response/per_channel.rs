@@ -56,15 +56,17 @@ const PER_CHANNEL_RANGE: f64 = 1e6;
 ///
 /// [`ExponentialSum::peak_abs`]: crate::numeric::exponential_sum::ExponentialSum::peak_abs
 ///
-/// Also returns the exact response at the final gains (on the plant with the ratios found).
-pub(crate) fn calibrate_each_on(
+/// Continued from `common`, the common calibration ([`calibrate_on`]) on the same plant;
+/// also returns the exact response at the final gains (on the plant with the ratios found).
+pub(crate) fn calibrate_each_from(
     model: &Model,
     plant: &Plant,
     law: ControlLaw,
     voltage_limit: f64,
     options: &ResponseOptions,
+    common: (Calibration, Option<ExactResponse>),
 ) -> Result<(Calibration, Option<ExactResponse>)> {
-    let (common, last) = calibrate_on(model, plant, law, voltage_limit, options)?;
+    let (common, last) = common;
     let m = model.channels.len();
     if m < 2 {
         return Ok((common, last));

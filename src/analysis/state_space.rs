@@ -70,14 +70,26 @@ pub enum LoopKind {
 impl std::str::FromStr for LoopKind {
     type Err = Error;
     fn from_str(text: &str) -> Result<Self> {
-        match text {
-            "open" => Ok(LoopKind::Open),
-            "closed" => Ok(LoopKind::Closed),
-            _ => Err(Error::invalid(
-                Quantity::LoopKind,
-                format!("must be \"open\" or \"closed\" (got {text:?})"),
-            )),
-        }
+        one_of(
+            text,
+            [("open", LoopKind::Open), ("closed", LoopKind::Closed)],
+            Quantity::LoopKind,
+        )
+    }
+}
+
+/// The value named `text` among two `(name, value)` choices, or an error about `quantity`
+/// naming both.
+fn one_of<T: Copy>(text: &str, choices: [(&str, T); 2], quantity: Quantity) -> Result<T> {
+    match choices.iter().find(|(name, _)| *name == text) {
+        Some((_, value)) => Ok(*value),
+        None => Err(Error::invalid(
+            quantity,
+            format!(
+                "must be \"{}\" or \"{}\" (got {text:?})",
+                choices[0].0, choices[1].0
+            ),
+        )),
     }
 }
 
@@ -94,14 +106,14 @@ pub enum Coordinates {
 impl std::str::FromStr for Coordinates {
     type Err = Error;
     fn from_str(text: &str) -> Result<Self> {
-        match text {
-            "modal" => Ok(Coordinates::Modal),
-            "physical" => Ok(Coordinates::Physical),
-            _ => Err(Error::invalid(
-                Quantity::Coordinates,
-                format!("must be \"modal\" or \"physical\" (got {text:?})"),
-            )),
-        }
+        one_of(
+            text,
+            [
+                ("modal", Coordinates::Modal),
+                ("physical", Coordinates::Physical),
+            ],
+            Quantity::Coordinates,
+        )
     }
 }
 

@@ -94,3 +94,9 @@ pub use analysis::state_space::{Coordinates, LoopKind, StateSpace};
 pub use analysis::statics::StaticLoad;
 pub use case::{paper_case, Case, CaseSummary, Described};
 pub use error::{Error, Quantity, Result};
+
+/// The Rust how-to's code, compiled and run as doctests (`docs/how-to/rust-api.md`), so that
+/// the guide cannot drift from the API.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/how-to/rust-api.md")]
+struct RustApiGuide;

@@ -1,6 +1,7 @@
 //! Studies over many cases: parameter sweeps and the paper's numerical study.
 
 pub mod claims;
+mod figure_runs;
 pub mod paper;
 pub mod parallel;
 pub mod regularisations;

@@ -18,6 +18,8 @@ use crate::study::claims::{
     check_claims, largest_settling_jump, refinement, shear_peaks, ClaimCheck, RatioChange,
     Refinement, SettlingJump, ShearPeaks,
 };
+use crate::study::figure_runs::timoshenko_beam_under;
+pub use crate::study::figure_runs::Figure4Mesh;
 use crate::study::regularisations::{
     default_regularisations, ratio_changes, run_regularisation, RegularisedStudy,
 };
@@ -120,17 +122,6 @@ pub struct MeshFailure {
     pub status: String,
 }
 
-/// Figure 4 on one mesh of the convergence study.
-#[derive(Debug, Clone, Serialize)]
-pub struct Figure4Mesh {
-    /// Elements.
-    pub elements: usize,
-    /// The whole Figure 4 sweep (both tip-mass settings) on this mesh.
-    pub sweep: SweepResult,
-    /// The paper's trend claims tested on it.
-    pub claims: Vec<ClaimCheck>,
-}
-
 /// One row of the frequency check.
 #[derive(Debug, Clone, Serialize)]
 pub struct FrequencyRow {
@@ -208,27 +199,6 @@ pub struct PaperStudy {
     pub frequencies: Vec<FrequencyRow>,
     /// Figure 4 and the Figure 5 question under each regularisation (empty when not run).
     pub regularised: Vec<RegularisedStudy>,
-}
-
-/// The Timoshenko beam of `base` at `aspect_ratio` under `law`, with or without the tip mass,
-/// gain calibrated to the case's limit.
-fn timoshenko_beam_under(
-    base: &Case,
-    aspect_ratio: f64,
-    tip_mass: bool,
-    law: ControlLaw,
-    elements: usize,
-) -> Result<Case> {
-    let mut sets = vec![
-        "beam.theory=\"timoshenko\"".to_string(),
-        format!("beam.aspect_ratio={aspect_ratio}"),
-        format!("beam.elements={elements}"),
-        format!("control.law=\"{}\"", law.key()),
-    ];
-    if !tip_mass {
-        sets.push("tip_mass=none".into());
-    }
-    base.with_set(STUDY_ORIGIN, &sets)
 }
 
 fn require_tip_mass(base: &Case) -> Result<()> {
@@ -324,22 +294,17 @@ fn figure4_on_meshes(
     tick: &(dyn Fn() + Sync),
     interrupted: &(dyn Fn() -> bool + Sync),
 ) -> Result<Vec<Figure4Mesh>> {
-    let mut figure4_meshes = Vec::with_capacity(options.meshes.len());
-    for &n in &options.meshes {
-        let sweep = if n == base.beam.elements {
-            figure4.clone()
-        } else {
-            let case = base.with_set(STUDY_ORIGIN, &[format!("beam.elements={n}")])?;
-            run_sweep(&case, spec, None, tick, interrupted)?
-        };
-        let claims = check_claims(&sweep);
-        figure4_meshes.push(Figure4Mesh {
-            elements: n,
-            sweep,
-            claims,
-        });
-    }
-    Ok(figure4_meshes)
+    options
+        .meshes
+        .iter()
+        .map(|&n| {
+            if n == base.beam.elements {
+                Ok(Figure4Mesh::of(n, figure4.clone()))
+            } else {
+                Figure4Mesh::run(base, n, spec, tick, interrupted)
+            }
+        })
+        .collect()
 }
 
 /// Figure 5: the Timoshenko beam at `a` under both laws, with and without the tip mass, in

@@ -12,10 +12,9 @@ use crate::analysis::response::simulate;
 use crate::case::{Case, STUDY_ORIGIN};
 use crate::control::ControlLaw;
 use crate::error::Result;
-use crate::study::claims::{
-    check_claims, ratio_change, refinement, ClaimCheck, RatioChange, Refinement,
-};
-use crate::study::sweep::{run_sweep, status_of_error, SweepResult, SweepSpec};
+use crate::study::claims::{ratio_change, refinement, RatioChange, Refinement};
+use crate::study::figure_runs::{timoshenko_beam_under, Figure4Mesh};
+use crate::study::sweep::{status_of_error, SweepResult, SweepSpec};
 
 /// The largest change of the ratio between the two finest meshes (both tip-mass settings)
 /// below which a regularised Figure 4 counts as converged.
@@ -69,17 +68,6 @@ pub(crate) fn default_regularisations(shear_cutoff_hz: f64) -> Vec<Regularisatio
     ]
 }
 
-/// Figure 4 (coarse grid) on one mesh under one regularisation.
-#[derive(Debug, Clone, Serialize)]
-pub struct RegularisedMesh {
-    /// Elements.
-    pub elements: usize,
-    /// The sweep (both tip-mass settings, both theories).
-    pub sweep: SweepResult,
-    /// The paper's claims on it.
-    pub claims: Vec<ClaimCheck>,
-}
-
 /// The Figure 5 question on one mesh under one regularisation: the Euler–Bernoulli law on
 /// the Timoshenko beam, gain calibrated to the case's limit.
 #[derive(Debug, Clone, Serialize)]
@@ -109,8 +97,8 @@ pub struct RegularisedStudy {
     pub regularisation: Regularisation,
     /// Its values as the resolved case has them (`modal damping ζ = 1 %`, …).
     pub setting: String,
-    /// Figure 4 per mesh.
-    pub meshes: Vec<RegularisedMesh>,
+    /// Figure 4 (coarse grid) per mesh.
+    pub meshes: Vec<Figure4Mesh>,
     /// What refinement does to each claim (the first mesh against the two finest).
     pub claims_under_refinement: Vec<Refinement>,
     /// Per tip-mass setting (off, on): the largest ratio change between the two finest
@@ -174,17 +162,10 @@ pub(crate) fn run_regularisation(
     interrupted: &(dyn Fn() -> bool + Sync),
 ) -> Result<RegularisedStudy> {
     let regularised = base.with_set(STUDY_ORIGIN, &regularisation.overrides)?;
-    let mut runs = Vec::with_capacity(meshes.len());
-    for &n in meshes {
-        let case = regularised.with_set(STUDY_ORIGIN, &[format!("beam.elements={n}")])?;
-        let sweep = run_sweep(&case, spec, None, tick, interrupted)?;
-        let claims = check_claims(&sweep);
-        runs.push(RegularisedMesh {
-            elements: n,
-            sweep,
-            claims,
-        });
-    }
+    let runs = meshes
+        .iter()
+        .map(|&n| Figure4Mesh::run(&regularised, n, spec, tick, interrupted))
+        .collect::<Result<Vec<_>>>()?;
     let cases: Vec<(usize, bool)> = meshes
         .iter()
         .flat_map(|&n| [false, true].map(|tip| (n, tip)))
@@ -192,24 +173,18 @@ pub(crate) fn run_regularisation(
     let figure5 = cases
         .par_iter()
         .map(|&(elements, tip_mass)| -> Result<Figure5Check> {
-            let mut sets = vec![
-                "beam.theory=\"timoshenko\"".to_string(),
-                format!("beam.aspect_ratio={figure5_aspect_ratio}"),
-                format!("beam.elements={elements}"),
-                format!("control.law=\"{}\"", ControlLaw::EulerBernoulli.key()),
-            ];
-            if !tip_mass {
-                sets.push("tip_mass=none".into());
-            }
-            let case = regularised.with_set(STUDY_ORIGIN, &sets)?;
+            let case = timoshenko_beam_under(
+                &regularised,
+                figure5_aspect_ratio,
+                tip_mass,
+                ControlLaw::EulerBernoulli,
+                elements,
+            )?;
             let mut response = case.response;
             response.record_history = false;
             // Refused by the budget, or failed: a row with its status.
             let outcome = case
-                .check(crate::budget::Work::ClosedLoop {
-                    calibrate: true,
-                    dense: case.response.route == crate::analysis::options::Route::Dense,
-                })
+                .check(case.closed_loop_work())
                 .and_then(|()| case.model())
                 .and_then(|model| simulate(&model, &case.controller, &response));
             tick();

@@ -279,22 +279,11 @@ impl fmt::Display for Quantity {
             Quantity::Mesh => f.write_str("mesh"),
             Quantity::Supports => f.write_str("supports"),
             Quantity::RightSupport => f.write_str("support at x = L"),
-            Quantity::TipMass(property) => match property {
-                BodyProperty::Mass => f.write_str("tip mass M_t (kg)"),
-                BodyProperty::Offset => f.write_str("tip mass offset c (m)"),
-                BodyProperty::RotaryInertia => f.write_str("tip mass rotary inertia I_o (kg·m²)"),
-            },
+            Quantity::TipMass(BodyProperty::Mass) => f.write_str("tip mass M_t (kg)"),
+            Quantity::TipMass(property) => write!(f, "tip mass {property}"),
             Quantity::PointMass { index, field } => match field {
                 PointMassField::Position => write!(f, "point mass {index} position x (m)"),
-                PointMassField::Body(BodyProperty::Mass) => {
-                    write!(f, "point mass {index} mass (kg)")
-                }
-                PointMassField::Body(BodyProperty::Offset) => {
-                    write!(f, "point mass {index} offset c (m)")
-                }
-                PointMassField::Body(BodyProperty::RotaryInertia) => {
-                    write!(f, "point mass {index} rotary inertia I_o (kg·m²)")
-                }
+                PointMassField::Body(property) => write!(f, "point mass {index} {property}"),
             },
             Quantity::Spring { index, field } => match field {
                 SpringField::Position => write!(f, "spring {index} position x (m)"),
@@ -350,6 +339,16 @@ impl fmt::Display for MaterialProperty {
     }
 }
 
+impl fmt::Display for BodyProperty {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            BodyProperty::Mass => "mass (kg)",
+            BodyProperty::Offset => "offset c (m)",
+            BodyProperty::RotaryInertia => "rotary inertia I_o (kg·m²)",
+        })
+    }
+}
+
 impl fmt::Display for SectionProperty {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
@@ -380,5 +379,29 @@ mod tests {
             "voltage of channel 1 (V)"
         );
         assert_eq!(Quantity::key("--voltage").to_string(), "--voltage");
+    }
+
+    #[test]
+    fn body_properties_of_tip_and_point_masses() {
+        let tip = |p| Quantity::TipMass(p).to_string();
+        let point = |p| {
+            Quantity::PointMass {
+                index: 1,
+                field: PointMassField::Body(p),
+            }
+            .to_string()
+        };
+        assert_eq!(tip(BodyProperty::Mass), "tip mass M_t (kg)");
+        assert_eq!(tip(BodyProperty::Offset), "tip mass offset c (m)");
+        assert_eq!(
+            tip(BodyProperty::RotaryInertia),
+            "tip mass rotary inertia I_o (kg·m²)"
+        );
+        assert_eq!(point(BodyProperty::Mass), "point mass 1 mass (kg)");
+        assert_eq!(point(BodyProperty::Offset), "point mass 1 offset c (m)");
+        assert_eq!(
+            point(BodyProperty::RotaryInertia),
+            "point mass 1 rotary inertia I_o (kg·m²)"
+        );
     }
 }

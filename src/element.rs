@@ -161,6 +161,28 @@ const GAUSS_POINTS: [(f64, f64); 4] = {
     ]
 };
 
+/// The element matrix `∫₀^{h_e} [ c₁ N₁ N₁ᵀ + c₂ N₂ N₂ᵀ ] dη` of eqs. 26–27 by
+/// [`GAUSS_POINTS`], `element_length = h_e`: `terms(ξ, ν)` gives `[(N₁, c₁), (N₂, c₂)]` at
+/// `ξ`, the term of both theories and the one Timoshenko adds (Euler–Bernoulli drops it).
+fn integrate(
+    theory: Theory,
+    section: &Section,
+    element_length: f64,
+    terms: impl Fn(f64, f64) -> [(ElementVector, f64); 2],
+) -> ElementMatrix {
+    let nu = rigidity_ratio(theory, section, element_length);
+    let mut matrix = [[0.0; 4]; 4];
+    for (xi, weight) in GAUSS_POINTS {
+        let dx = weight * element_length;
+        let [(both, c_both), (timoshenko, c_timoshenko)] = terms(xi, nu);
+        add_outer(&mut matrix, &both, c_both * dx);
+        if theory == Theory::Timoshenko {
+            add_outer(&mut matrix, &timoshenko, c_timoshenko * dx);
+        }
+    }
+    matrix
+}
+
 /// Adds `factor · a aᵀ` to `matrix`.
 fn add_outer(matrix: &mut ElementMatrix, a: &ElementVector, factor: f64) {
     for i in 0..4 {
@@ -178,24 +200,18 @@ fn add_outer(matrix: &mut ElementMatrix, a: &ElementVector, factor: f64) {
 /// ```
 /// `I1` (kg/m), `I3` (kg·m) from `section`; `element_length = h_e` (m).
 pub(crate) fn mass_matrix(theory: Theory, section: &Section, element_length: f64) -> ElementMatrix {
-    let nu = rigidity_ratio(theory, section, element_length);
-    let mut m = [[0.0; 4]; 4];
-    for (xi, weight) in GAUSS_POINTS {
-        let dx = weight * element_length;
-        add_outer(
-            &mut m,
-            &deflection_shape(xi, nu, element_length),
-            section.mass_per_length * dx,
-        );
-        if theory == Theory::Timoshenko {
-            add_outer(
-                &mut m,
-                &rotation_shape(xi, nu, element_length),
-                section.rotary_inertia * dx,
-            );
-        }
-    }
-    m
+    integrate(theory, section, element_length, |xi, nu| {
+        [
+            (
+                deflection_shape(xi, nu, element_length),
+                section.mass_per_length,
+            ),
+            (
+                rotation_shape(xi, nu, element_length),
+                section.rotary_inertia,
+            ),
+        ]
+    })
 }
 
 /// Element stiffness matrix (eq. 27):
@@ -210,23 +226,18 @@ pub(crate) fn stiffness_matrix(
     section: &Section,
     element_length: f64,
 ) -> ElementMatrix {
-    let nu = rigidity_ratio(theory, section, element_length);
-    let mut k = [[0.0; 4]; 4];
-    for (xi, weight) in GAUSS_POINTS {
-        let dx = weight * element_length;
-        add_outer(
-            &mut k,
-            &rotation_shape_slope(xi, nu, element_length),
-            section.bending_stiffness * dx,
-        );
-        if theory == Theory::Timoshenko {
-            let rotation = rotation_shape(xi, nu, element_length);
-            let slope = deflection_shape_slope(xi, nu, element_length);
-            let shear_strain: ElementVector = std::array::from_fn(|i| rotation[i] + slope[i]);
-            add_outer(&mut k, &shear_strain, section.shear_stiffness * dx);
-        }
-    }
-    k
+    integrate(theory, section, element_length, |xi, nu| {
+        let rotation = rotation_shape(xi, nu, element_length);
+        let slope = deflection_shape_slope(xi, nu, element_length);
+        let shear_strain: ElementVector = std::array::from_fn(|i| rotation[i] + slope[i]);
+        [
+            (
+                rotation_shape_slope(xi, nu, element_length),
+                section.bending_stiffness,
+            ),
+            (shear_strain, section.shear_stiffness),
+        ]
+    })
 }
 
 /// Element actuator vector (eq. 28) for an actuator pair covering the element:

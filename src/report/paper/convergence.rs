@@ -12,7 +12,7 @@ use crate::report::files::write_atomic;
 use crate::report::plot::{range_with_room, write_figure, Chart};
 use crate::report::sweep::{sweep_header, sweep_rows};
 use crate::study::claims::{ratios, HOLDS_FRACTION};
-use crate::study::paper::PaperStudy;
+use crate::study::paper::{Figure4Mesh, PaperStudy};
 use crate::study::sweep::{Outcome, PointResult, Summary};
 
 pub use super::words::TABLE_ASPECT_RATIOS;
@@ -25,18 +25,25 @@ pub(crate) fn write_convergence(study: &PaperStudy, dir: &Path) -> Result<()> {
     };
     let mut header = vec!["elements".to_string()];
     header.extend(sweep_header(&first.sweep));
-    let mut rows = Vec::new();
-    for mesh in &study.figure4_meshes {
-        for mut row in sweep_rows(&mesh.sweep) {
-            row.insert(0, mesh.elements.to_string());
-            rows.push(row);
-        }
-    }
     write_atomic(
         &dir.join("figure4_meshes.csv"),
-        csv_string(&header, &rows)?.as_bytes(),
+        csv_string(&header, &mesh_rows(&study.figure4_meshes))?.as_bytes(),
     )?;
     write_figure(&charts(study), &dir.join("figure4_meshes"))
+}
+
+/// The sweep rows of every mesh, each led by its `elements` (the rows of
+/// `figure4_meshes.csv`, and of `figure4_regularised.csv` after the regularisation).
+pub(super) fn mesh_rows(meshes: &[Figure4Mesh]) -> Vec<Vec<String>> {
+    meshes
+        .iter()
+        .flat_map(|mesh| {
+            sweep_rows(&mesh.sweep).into_iter().map(|mut row| {
+                row.insert(0, mesh.elements.to_string());
+                row
+            })
+        })
+        .collect()
 }
 
 fn charts(study: &PaperStudy) -> Vec<Chart> {

@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::convergence::mesh_rows;
 use super::words::{
     figure4_point, ratio_series, refinement_words, tip_setting, verdict, TABLE_ASPECT_RATIOS,
 };
@@ -14,7 +15,7 @@ use crate::error::Result;
 use crate::report::csv_text::csv_string;
 use crate::report::files::write_atomic;
 use crate::report::plot::{range_with_room, write_figure, Chart};
-use crate::report::sweep::{sweep_header, sweep_rows};
+use crate::report::sweep::sweep_header;
 use crate::study::claims::{RatioChange, HOLDS_FRACTION};
 use crate::study::paper::PaperStudy;
 use crate::study::regularisations::{RegularisedStudy, CONVERGED_CHANGE};
@@ -30,12 +31,9 @@ pub(crate) fn write_regularised(study: &PaperStudy, dir: &Path) -> Result<()> {
     header.extend(sweep_header(&first.sweep));
     let mut rows = Vec::new();
     for r in &study.regularised {
-        for mesh in &r.meshes {
-            for mut row in sweep_rows(&mesh.sweep) {
-                row.insert(0, mesh.elements.to_string());
-                row.insert(0, r.regularisation.name.clone());
-                rows.push(row);
-            }
+        for mut row in mesh_rows(&r.meshes) {
+            row.insert(0, r.regularisation.name.clone());
+            rows.push(row);
         }
     }
     write_atomic(

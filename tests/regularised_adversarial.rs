@@ -19,8 +19,8 @@
 //! defect below).
 //!
 //! The tests after "Defects found, now fixed" reproduce defects found by this file and
-//! check their fixes (their docs keep what was found); one case is still refused
-//! (`two_hundred_modes_spaced_1e_12_still_refused`, ignored with the reason);
+//! check their fixes (their docs keep what was found); the last of them,
+//! `two_hundred_modes_spaced_1e_12`, is fixed by the deflation of nearly equal poles.
 //! `explore_random_sweep_manually` is a seeded random sweep for further search (`SEED`,
 //! `COUNT`, `MAXN`).
 
@@ -144,6 +144,8 @@ struct Outcome {
     /// The same over all roots with `κ < 1e3` (includes the near-zero roots).
     worst_radius_any: f64,
     clustered: usize,
+    /// Roots found from the deflation of nearly equal poles.
+    deflated: usize,
     seconds: f64,
     /// `solve` refused ("coincident roots") a nearly defective loop (dense κ > 1e8).
     refused_near_defective: bool,
@@ -250,6 +252,7 @@ fn check(case: &Case) -> Outcome {
         Ok(Ok(s)) => s,
     };
     out.clustered = solved.clustered;
+    out.deflated = solved.deflated;
     if solved.roots.len() != m || solved.radii.len() != m {
         out.problems.push(format!(
             "{} roots / {} radii, expected 2N + m = {m}",
@@ -455,6 +458,7 @@ struct Stats {
     worst_radius: f64,
     worst_radius_any: f64,
     clustered_cases: usize,
+    deflated_cases: usize,
     refused_near_defective: usize,
     slowest: f64,
 }
@@ -467,6 +471,7 @@ impl Stats {
         self.worst_radius = self.worst_radius.max(o.worst_radius);
         self.worst_radius_any = self.worst_radius_any.max(o.worst_radius_any);
         self.clustered_cases += (o.clustered > 0) as usize;
+        self.deflated_cases += (o.deflated > 0) as usize;
         self.refused_near_defective += o.refused_near_defective as usize;
         self.slowest = self.slowest.max(o.seconds);
     }
@@ -1020,8 +1025,8 @@ fn exactly_repeated_coupled_poles_are_deflated() {
 ///
 /// Fixed for the pairs: the coincidence of two Newton roots is now judged on their offsets
 /// (`1e-9 max|δ| + 64 ε |λ|`, not `1e-9 |λ|`), so roots near two poles 1e-10 apart stay
-/// Newton's. Now: Ok, worst dense ratio 1.9e-6. The N = 200 cluster is still refused
-/// (`two_hundred_modes_spaced_1e_12_still_refused`).
+/// Newton's. Now: Ok, worst dense ratio 1.9e-6. The N = 200 cluster was still refused
+/// until the deflation of nearly equal poles (`two_hundred_modes_spaced_1e_12`).
 #[test]
 fn nearly_repeated_frequencies_are_solved() {
     let w = 1e6;
@@ -1071,23 +1076,49 @@ fn nearly_repeated_frequencies_are_solved() {
     assert_all_clean("near-repeated frequencies", &cases);
 }
 
-/// Still refused: N = 200 modes spaced 1e-12·ω (ω = 1e6, ζ = 0.01, collocated, g = 5e6,
-/// so every βₖ/ω ≈ 5e6 ≫ the spacing 1e-6 rad/s): Err "the Aberth iteration did not
-/// converge in 600 sweeps" (dense κ = 1.1). The fix of the pairs above (coincidence judged
-/// on the offsets) does not reach it: Newton's roots from neighbouring poles meet, and the
-/// Aberth–Ehrlich iteration on 400 roots within 2e-4 rad/s does not converge. It needs the
-/// deflation of nearly equal poles with a perturbation bound (dlaed2's `|(dⱼ − dᵢ) c s| ≤
-/// tol`), not done.
+/// Found by this file: N = 200 modes spaced 1e-12·ω (ω = 1e6, ζ = 0.01, collocated,
+/// g = 5e6, so every βₖ/ω ≈ 5e6 ≫ the spacing 1e-6 rad/s) were refused: Err "the Aberth
+/// iteration did not converge in 600 sweeps" (dense κ = 1.1). Newton's roots from
+/// neighbouring poles met, and the Aberth–Ehrlich iteration on 400 roots within 2e-4 rad/s
+/// did not converge. Expected: Ok.
+///
+/// Fixed by the deflation of nearly equal poles: the 200 upper poles are one cluster, its
+/// 199 inner roots are the eigenvalues of its compression (dlaed2's rotated entries for a
+/// pair), Newton polishes them on the undeflated `Fⱼ` and the Weierstrass–Gerschgorin
+/// certificate of the undeflated determinant encloses them. Now: Ok, 398 deflated roots,
+/// none clustered, inner radii ≤ 3.1e-15 rad/s (3e-9 of the spacing), the two real roots
+/// (−1.59e9, −627.5) to 2.4e-9 |λ|; 0.07 s (0.13 s with a filter).
 #[test]
-#[ignore = "still refused: 200 modes spaced 1e-12 (needs near-pole deflation with a bound)"]
-fn two_hundred_modes_spaced_1e_12_still_refused() {
+fn two_hundred_modes_spaced_1e_12() {
     let n = 200;
     let omegas: Vec<f64> = (0..n).map(|k| 1e6 * (1.0 + 1e-12 * k as f64)).collect();
     let b: Vec<f64> = (0..n)
         .map(|k| 0.5 + 1.5 * ((k * 7919) % 13) as f64 / 13.0)
         .collect();
-    let case = Case::new(&omegas, &vec![0.01; n], &b, &b, 1e3 * 1e6 / n as f64, None);
-    assert_all_clean("200 modes spaced 1e-12", &[case]);
+    let g = 1e3 * 1e6 / n as f64;
+    let mut cases = vec![Case::new(&omegas, &vec![0.01; n], &b, &b, g, None)];
+    for filter in [Some((1e6, 1u8)), Some((1e6, 2)), Some((1e3, 2))] {
+        cases.push(Case::new(&omegas, &vec![0.01; n], &b, &b, g, filter));
+    }
+    let stats = assert_all_clean("200 modes spaced 1e-12", &cases);
+    assert_eq!(stats.deflated_cases, cases.len(), "{stats:?}");
+    assert_eq!(stats.clustered_cases, 0, "{stats:?}");
+    assert!(stats.slowest < 10.0, "slowest solve {:.1} s", stats.slowest);
+    // The inner roots are resolved far below their spacing (1e-6 rad/s).
+    let solved = solve(cases[0].data().unwrap(), true, None).unwrap();
+    assert_eq!(solved.deflated, 2 * (n - 1));
+    // (`radii` about the exact `π + δ`; `error_bound` adds the rounding of `fl(π + δ)`,
+    // 2ε|λ| = 4e-10 rad/s, which a user comparing values meets.)
+    let inner: Vec<usize> = (0..solved.roots.len())
+        .filter(|&k| (solved.eigenvalue(k).norm() - 1e6).abs() < 1.0)
+        .collect();
+    let worst = inner.iter().map(|&k| solved.radii[k]).fold(0.0, f64::max);
+    eprintln!(
+        "200 modes spaced 1e-12: {} inner roots, largest radius {worst:.2e} rad/s",
+        inner.len()
+    );
+    assert_eq!(inner.len(), 2 * (n - 1));
+    assert!(worst < 1e-3 * 1e-6, "inner radius {worst:e}");
 }
 
 /// A closed-loop root near 0 is stored as `π + δ` with `π` a far pole (here the
@@ -1319,7 +1350,16 @@ fn underflowing_weight_is_decoupled_to_rounding() {
 /// equal, so not deflated) with weights far above the gap, e.g. ω = 5433.533824473343 and
 /// …349, ζ = 0.2, b = [−0.0438, −0.354], s = [0.0204, 0.615], g = 1.49e5, first order
 /// ω_c = 24302. Passing cases: worst dense ratio 0.017, direct 0.078, radius 9.2e-9 |λ|.
-/// The same family as `two_hundred_modes_spaced_1e_12_still_refused`.
+/// The same family as `two_hundred_modes_spaced_1e_12`.
+///
+/// After the deflation of nearly equal poles (SEED = 1..12, COUNT = 500): 2 failures of
+/// 6000, both refused without the deflation too, of other families: SEED = 9, N = 35,
+/// ζ = 5, two real fast poles 6e-7 apart (−5960873.17798) with weights of opposite sign,
+/// whose roots are the complex pair −5960873.177979516 ± 5.4e-7i (|Im| = 9e-14 |λ|; Newton
+/// from a real pole stays real, so such a cluster is not deflated); SEED = 8, N = 5,
+/// Butterworth ω_c = 1.8 rad/s below modes 170.7 rad/s..5.5e8 rad/s at g = 4.4e8 (Newton
+/// fails from the undamped 170.7 rad/s pole and the filter's). Passing cases: worst dense
+/// ratio 0.042, direct 0.125, radius 9.2e-9 |λ|.
 #[test]
 #[ignore = "manual random sweep: SEED, COUNT, MAXN"]
 fn explore_random_sweep_manually() {

@@ -30,7 +30,8 @@
 //! The roots are found and certified by the general-pole secular solver, a numerical
 //! kernel on plain data (`crate::numeric::secular::general_poles`: Newton from every pole,
 //! Aberth–Ehrlich on the failures, Weierstrass–Gerschgorin disks of `det(λ − A)`; coupled
-//! modes sharing a pole exactly deflated as LAPACK's `dlaed2` does; a root much nearer 0
+//! modes sharing a pole exactly deflated as LAPACK's `dlaed2` does, nearly equal ones
+//! deflated into Newton's starts ([`RegularisedLoop::deflated`]); a root much nearer 0
 //! than its pole stored from 0, [`PoleRoot::origin`]). This file is its translation from
 //! the loop's types ([`Filter::new`] from the [`Amplifier`], [`LoopData::new`] with the
 //! crate's error) and the loop's explicit eigenvectors.
@@ -92,6 +93,9 @@ pub struct RegularisedLoop {
     pub radii: Vec<f64>,
     /// Roots in clusters of overlapping disks.
     pub clustered: usize,
+    /// Roots found from the deflation of nearly equal poles (their Newton iterations
+    /// started at the deflated values; certified like the others).
+    pub deflated: usize,
 }
 
 impl RegularisedLoop {
@@ -335,6 +339,7 @@ fn solve_checked(
         roots: found.roots,
         radii: found.radii,
         clustered: found.clustered,
+        deflated: found.deflated,
     })
 }
 

@@ -20,13 +20,16 @@
 //! failures (then on all roots) when Newton fails, and then certified by the
 //! Weierstrass–Gerschgorin disks of the determinant (exactly one eigenvalue in each isolated
 //! disk, `k` in a component of `k`; rounding bounded, radius doubled). Coupled modes sharing
-//! a pole exactly are deflated first (`deflation.rs`, after LAPACK's `dlaed2`), and a root
-//! much nearer 0 than its pole is stored from 0 ([`PoleRoot::origin`]).
+//! a pole exactly are deflated first (`deflation.rs`, after LAPACK's `dlaed2`), clusters of
+//! nearly equal coupled poles are deflated into Newton's starts (`deflation/near.rs`: the
+//! roots are still polished and certified on the undeflated determinant), and a root much
+//! nearer 0 than its pole is stored from 0 ([`PoleRoot::origin`]).
 //!
 //! | file | |
 //! |---|---|
 //! | `data.rs` | the data, its poles, `Fᵢ` and `p/p′` |
 //! | `deflation.rs` | twins (coupled modes sharing a pole), their deflated eigenvectors |
+//! | `deflation/near.rs` | clusters of nearly equal poles: their local model and Newton's starts |
 //! | `exact.rs` | the roots known exactly (decoupled poles, deflated twins) |
 //! | `roots.rs` | Newton from a pole, Aberth, conjugate pairing, attachment to poles |
 //! | `certificate.rs` | the Weierstrass–Gerschgorin disks and their clusters |

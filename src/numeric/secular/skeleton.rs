@@ -7,8 +7,9 @@
 //!    → the failures, and the starts whose roots coincide (a cheap screen), to recompute;
 //!    none: certify the roots with their conjugates; accepted → done (Newton)
 //!          else the starts of the unresolved roots are to recompute
-//! 2. few to recompute (≤ a quarter): Aberth on their roots, the others held fixed,
-//!    pair conjugates, attach to the freed poles, certify; accepted → done (Mixed)
+//! 2. few to recompute (≤ a quarter; any number when the solver says its roots are worth
+//!    holding, `always_mixed`: deflated clusters): Aberth on their roots, the others held
+//!    fixed, pair conjugates, attach to the freed poles, certify; accepted → done (Mixed)
 //! 3. Aberth on all roots, pair, attach, certify → done (Aberth), or the error
 //! ```
 //!
@@ -74,6 +75,12 @@ pub(super) trait Secular: Sync {
     fn unresolved(&self, rejected: Self::Rejected) -> Vec<usize>;
     /// The certificate of the last step: clusters accepted, a failure an error.
     fn check_last(&self, all: Vec<Self::Root>) -> Result<Certified<Self::Root>, Self::Error>;
+    /// Whether step 2 is tried however many starts are to recompute (else for a quarter
+    /// of them at most): the general-pole solver's deflated clusters, whose inner roots
+    /// are worth holding fixed.
+    fn always_mixed(&self) -> bool {
+        false
+    }
 }
 
 /// The search of the module docs.
@@ -109,8 +116,8 @@ pub(super) fn search<S: Secular>(solver: &S) -> Result<(Certified<S::Root>, Step
         }
     }
     // Step 2: Aberth on the bad starts' roots only, the others held fixed (O(m) per free
-    // root and sweep), when they are few.
-    if !bad.is_empty() && 4 * bad.len() <= keys.len() {
+    // root and sweep), when they are few (or the solver holds deflated roots).
+    if !bad.is_empty() && (4 * bad.len() <= keys.len() || solver.always_mixed()) {
         let kept: Vec<S::Root> = found
             .iter()
             .filter(|r| bad.binary_search(&solver.key(r)).is_err())

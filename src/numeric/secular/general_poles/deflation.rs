@@ -1,7 +1,10 @@
-//! Deflation of coupled modes that share a pole exactly, after LAPACK's `dlaed2` (the
+//! Deflation of coupled poles that are equal or nearly equal, after LAPACK's `dlaed2` (the
 //! symmetric rank-one update `D + ρ z zᵀ`: two equal diagonal entries are rotated so that
-//! one component of `z` vanishes and its entry is an eigenvalue), for complex poles and the
-//! non-symmetric weights `βₖ = g bₖ sₖ`.
+//! one component of `z` vanishes and its entry is an eigenvalue; two entries whose rotation
+//! leaves an off-diagonal `|(dⱼ − dᵢ) c s| ≤ tol` are deflated with that perturbation),
+//! for complex poles and the non-symmetric weights `βₖ = g bₖ sₖ`.
+//!
+//! # Equal poles (exact)
 //!
 //! Two coupled modes `k < l` with a bitwise-equal pole `p` (same `ω` and `ζ`: both poles;
 //! or the fast pole of one overdamped mode equal to the slow pole of another) have, in the
@@ -23,10 +26,59 @@
 //! term `βₗ/((λ − p)(λ − qₗ))` as `βₗ/(λ − qₗ)` (like its own mode's), finite at `p`.
 //! Three or more coupled modes on one pole are refused (their deflated eigenvectors would
 //! need a biorthogonal basis).
+//!
+//! # Nearly equal poles (`near.rs`)
+//!
+//! With simple poles `f` is `1 + Σ_π ρ_π / (λ − π)` over the coupled poles, `ρ_π = F_π(π)`
+//! its residues. About a cluster `C` of upper (or real) mode poles within `1e-5 |p|` of each
+//! other (single linkage; split at its widest gap when it fails below),
+//!
+//! ```text
+//! f(λ) = a(λ) + Σ_{j∈C} ρⱼ / (λ − pⱼ),   a(λ) = 1 + Σ_{π∉C} ρ_π / (λ − π),
+//! |a(λ) − a(p)| ≤ V(r) = Σ_{π∉C} |ρ_π| r / (D_π (D_π − r))   for |λ − p| ≤ r < D_π/2
+//! ```
+//!
+//! (`p` the cluster's last pole, `D_π = |p − π|`). Rotating the cluster's coordinates as
+//! `dlaed2` does, only the combination with the total residue `S = Σ ρⱼ` couples to the
+//! loop; the `n − 1` others are, to first order, the roots of `Σ ρⱼ / (λ − pⱼ) = 0`, i.e.
+//! the eigenvalues of the compression `(I − ρ′1ᵀ/S) diag(pⱼ − p)` (`ρ′` without the last
+//! pole). For a pair this is `dlaed2`'s rotated entry `(ρ₂ p₁ + ρ₁ p₂)/(ρ₁ + ρ₂)`, with the
+//! dropped off-diagonal `e = (p₂ − p₁) √(ρ₁ρ₂)/S`; but the rotated entry is not an
+//! eigenvalue to within `|e|` here (the loop is not Hermitian: no Weyl bound), it is one to
+//! within `e² |G|`, `G` the kept combination's resolvent, `≈ |a/S|`: `|(p₂ − p₁)² ρ₁ρ₂ a/S³|`.
+//! In general the local model `a(p) + Σ ρⱼ/(λ − pⱼ) = 0` is solved (the pair's quadratic
+//! without cancellation, its companion matrix `diag(pⱼ − p) − ρ1ᵀ/a`, or the compression
+//! when `|S/a| > 1e6 ×` the cluster's size), and each root `x` is displaced from the true
+//! one by at most about `(V + |a|ₙ)/|R′(x)|` (`R′ = −Σ ρⱼ/(x − pⱼ)²`; `|a|ₙ = |a|` for the
+//! compression, which drops `a`, else 0) plus the eigensolver's `16 n ε ‖M‖`.
+//!
+//! The cluster is deflated when it is coupled (some `|ρⱼ| ≥ 1e-3 |a| gapⱼ`: below that each
+//! root stays within `1e-3` of its gap of its own pole, where Newton from the pole finds
+//! it), isolated (no other pole within twice its radius) and that displacement is at most
+//! `τ = 1e-2` of every inner root's separation from the other roots and poles. Then the
+//! `n − 1` inner roots are Newton's starts from the cluster's poles (nearest first), and
+//! the pole left over takes the coupled root: from the local model's value when that is
+//! accurate too, else by Newton on `Fⱼ Π_{k∈C∖j} (λ − pₖ) / Π (λ − zₖ)` (the cluster's
+//! other poles multiplied in, its inner roots divided out).
+//!
+//! The deflation gives starting values only: Newton polishes every root on the undeflated
+//! `Fⱼ`, and the Weierstrass–Gerschgorin certificate of the undeflated determinant (with
+//! its rounding) gives the radii. So the perturbation of the deflation is inside the
+//! reported bound whatever its size, for any weights (non-collocated, of mixed sign): a
+//! disk that meets no other holds exactly one eigenvalue, a cluster of `k` disks `k`. What
+//! is not deflated is left to the search as before: clusters with `Σ ρ ≈ 0`, of more than
+//! 512 poles, next to another pole or filter pole, real clusters whose local roots are a
+//! complex pair (Newton from a real pole stays real), weakly coupled ones. Newton's roots
+//! from poles within `1e-5 |p|` of each other are judged coincident on their offsets
+//! (`roots::coincident_poles`), not at `64 ε |λ|`.
 
 use faer::c64;
 
 use crate::numeric::secular::error::GeneralPolesError;
+
+mod near;
+
+pub(super) use near::{near_deflation, NearDeflation, THRESHOLD};
 
 /// `twins[j] = Some(i)`: pole `j` (of a coupled mode) equals pole `i < j` of another
 /// coupled mode bitwise, and is deflated onto it.

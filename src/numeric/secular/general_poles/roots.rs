@@ -27,8 +27,16 @@ const NEAR_ZERO: f64 = 1e-6;
 
 /// Newton on `Fⱼ` from `δ = start`; `None` when it does not converge near the pole. An
 /// iterate with `|λ| ≤ NEAR_ZERO |πⱼ|` continues from 0 (`λ = δ`), so that a root near 0
-/// is not quantised to `ε |πⱼ|`.
-pub(super) fn newton_from_pole(data: &LoopData, j: usize, start: c64) -> Option<PoleRoot> {
+/// is not quantised to `ε |πⱼ|`. For the pole left to a deflated cluster's coupled
+/// combination, `repel` (`(pole, offset, σ)`) divides out the cluster's inner roots
+/// (`σ = 1`, Maehly) and multiplies in its other poles (`σ = −1`): the step is
+/// `F / (F′ − F Σ σₖ/(λ − zₖ))`.
+pub(super) fn newton_from_pole(
+    data: &LoopData,
+    j: usize,
+    start: c64,
+    repel: &[(usize, c64, f64)],
+) -> Option<PoleRoot> {
     let pole = data.pole(j);
     let real = pole.im == 0.0;
     let reach = pole.norm().max(data.filter.map_or(0.0, |f| f.cutoff));
@@ -44,7 +52,15 @@ pub(super) fn newton_from_pole(data: &LoopData, j: usize, start: c64) -> Option<
     for _ in 0..MAX_NEWTON_STEPS {
         let reference = if origin { c64::new(0.0, 0.0) } else { pole };
         let (f, f_prime, _) = data.pole_free_at(j, reference, delta);
-        let mut step = f / f_prime;
+        let mut step = if repel.is_empty() {
+            f / f_prime
+        } else {
+            let known: c64 = repel
+                .iter()
+                .map(|&(k, d, sign)| ((reference - data.pole(k)) + (delta - d)).inv() * sign)
+                .sum();
+            f / (f_prime - f * known)
+        };
         if real {
             step.im = 0.0;
         }
@@ -123,8 +139,11 @@ pub(super) fn upper_of(data: &LoopData, j: usize) -> usize {
 /// The upper poles of the roots (and their conjugates) of `roots` that coincide with
 /// another: Newton from two poles met. Their difference is formed from the offsets,
 /// `(Rₐ − R_b) + (δₐ − δ_b)`, and compared with `1e-9 max |δ| + 64 ε |λ|` (not `1e-9 |λ|`:
-/// the roots near two poles `1e-10 |λ|` apart are distinct).
-pub(super) fn coincident_poles(data: &LoopData, roots: &[PoleRoot]) -> Vec<usize> {
+/// the roots near two poles `1e-10 |λ|` apart are distinct); for two poles that each have
+/// another within `1e-5 |p|` (`member`, deflated or not: `super::deflation`) with
+/// `1e-9 max |δ| + 64 ε (|Rₐ − R_b| + |δₐ| + |δ_b|)`, the rounding of that difference
+/// (their roots may be far closer than `ε |λ|`).
+pub(super) fn coincident_poles(data: &LoopData, roots: &[PoleRoot], member: &[bool]) -> Vec<usize> {
     let mut values: Vec<(c64, usize, c64, c64)> = roots
         .iter()
         .flat_map(|r| {
@@ -145,7 +164,12 @@ pub(super) fn coincident_poles(data: &LoopData, roots: &[PoleRoot]) -> Vec<usize
                 break;
             }
             let difference = (rz - rw) + (dz - dw);
-            let close = 1e-9 * dz.norm().max(dw.norm()) + 64.0 * f64::EPSILON * z.norm();
+            let rounding = if member[*j] && member[*k] {
+                (rz - rw).norm() + dz.norm() + dw.norm()
+            } else {
+                z.norm()
+            };
+            let close = 1e-9 * dz.norm().max(dw.norm()) + 64.0 * f64::EPSILON * rounding;
             // A real pole's real root meets its own conjugate: not a coincidence (a
             // complex pole's root on the real axis is: its pair's other root is missing).
             if (j != k || data.pole(*j).im != 0.0) && difference.norm() <= close {

@@ -5,6 +5,7 @@ use faer::c64;
 
 use super::certificate::{all_isolated, certify};
 use super::data::{LoopData, PoleRoot};
+use super::deflation::{near_deflation, NearDeflation, THRESHOLD};
 use super::exact::exact_roots;
 use super::roots::{
     aberth, attach, coincident_poles, conjugate_pole, exactly_symmetric, newton_from_pole,
@@ -24,6 +25,9 @@ pub struct GeneralRoots {
     pub radii: Vec<f64>,
     /// Roots in clusters of overlapping disks.
     pub clustered: usize,
+    /// Roots found from the deflation of nearly equal poles (conjugates counted): Newton
+    /// from their deflated values ([`super::deflation`]).
+    pub deflated: usize,
 }
 
 /// The roots of the loop `data`: Newton from every pole (continued from `hint`, the roots
@@ -47,38 +51,51 @@ pub fn general_roots(
             }
         }
     }
-    let (all, radii, clustered) = coupled_roots(data, certified, &starts)?;
+    let ((all, radii, clustered), deflated) = coupled_roots(data, certified, &starts)?;
     roots.extend(all);
     all_radii.extend(radii);
     Ok(GeneralRoots {
         roots,
         radii: all_radii,
         clustered,
+        deflated,
     })
 }
 
-/// The coupled roots ([`general_roots`]) from the Newton starts `starts`: the [`search`]
-/// from the poles with `Im ≥ 0` (the conjugates follow).
+/// The coupled roots ([`general_roots`]) from the Newton starts `starts` (those of the
+/// deflated clusters replaced by their deflated values): the [`search`] from the poles
+/// with `Im ≥ 0` (the conjugates follow); and how many roots are on deflated starts.
 fn coupled_roots(
     data: &LoopData,
     certified: bool,
     starts: &[c64],
-) -> Result<Certified<PoleRoot>, GeneralPolesError> {
+) -> Result<(Certified<PoleRoot>, usize), GeneralPolesError> {
     let coupled = data.coupled_poles();
     let upper: Vec<usize> = coupled
         .iter()
         .copied()
         .filter(|&j| data.pole(j).im >= 0.0)
         .collect();
+    let near = near_deflation(data, &upper);
+    let starts: Vec<c64> = starts
+        .iter()
+        .zip(&near.starts)
+        .map(|(s, deflated)| deflated.unwrap_or(*s))
+        .collect();
     let solver = GeneralPoles {
         data,
         certified,
-        starts,
+        starts: &starts,
         coupled,
         upper,
+        near: &near,
     };
     let ((all, radii, clustered), _) = search(&solver)?;
-    Ok((all, radii, clustered))
+    let deflated = all
+        .iter()
+        .filter(|r| near.starts[upper_of(data, r.pole)].is_some())
+        .count();
+    Ok(((all, radii, clustered), deflated))
 }
 
 /// The general-pole secular equation as the [`search`] sees it.
@@ -91,6 +108,8 @@ struct GeneralPoles<'a> {
     coupled: Vec<usize>,
     /// Those with `Im ≥ 0`: Newton's starts.
     upper: Vec<usize>,
+    /// The deflated clusters' starts and the roots their left poles repel.
+    near: &'a NearDeflation,
 }
 
 impl Secular for GeneralPoles<'_> {
@@ -103,8 +122,27 @@ impl Secular for GeneralPoles<'_> {
         &self.upper
     }
 
+    /// Newton from pole `j`; for the pole left to a deflated cluster's coupled combination
+    /// on `Fⱼ Π (λ − pₖ) / Π (λ − zₖ)` (smooth over the cluster), and when that fails on
+    /// `Fⱼ` itself unless it lands on one of the cluster's inner roots.
     fn newton(&self, _position: usize, j: usize) -> Option<PoleRoot> {
-        newton_from_pole(self.data, j, self.starts[j])
+        let (data, start, repel) = (self.data, self.starts[j], &self.near.repel[j]);
+        if repel.is_empty() {
+            return newton_from_pole(data, j, start, &[]);
+        }
+        newton_from_pole(data, j, start, repel).or_else(|| {
+            let r = newton_from_pole(data, j, start, &[])?;
+            let reference = data.reference(&r);
+            let on_inner = repel
+                .iter()
+                .filter(|(_, _, sign)| *sign > 0.0)
+                .any(|&(k, d, _)| {
+                    let from_root = ((reference - data.pole(k)) + (r.offset - d)).norm();
+                    let from_pole = ((data.pole(k) - data.pole(j)) + d).norm();
+                    from_root <= THRESHOLD * from_pole
+                });
+            (!on_inner).then_some(r)
+        })
     }
 
     fn key(&self, root: &PoleRoot) -> usize {
@@ -113,7 +151,7 @@ impl Secular for GeneralPoles<'_> {
 
     /// Two poles that sent their roots to the same place.
     fn coincident(&self, found: &[PoleRoot]) -> Vec<usize> {
-        coincident_poles(self.data, found)
+        coincident_poles(self.data, found, &self.near.member)
     }
 
     fn with_conjugates(&self, found: &[PoleRoot]) -> Vec<PoleRoot> {
@@ -186,6 +224,10 @@ impl Secular for GeneralPoles<'_> {
             .filter(|(_, isolated)| !**isolated)
             .map(|(r, _)| upper_of(self.data, r.pole))
             .collect()
+    }
+
+    fn always_mixed(&self) -> bool {
+        self.near.starts.iter().any(|s| s.is_some())
     }
 
     fn check_last(&self, all: Vec<PoleRoot>) -> Result<Certified<PoleRoot>, GeneralPolesError> {

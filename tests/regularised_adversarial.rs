@@ -9,7 +9,8 @@
 //!
 //! The tests after "Defects found, now fixed" reproduce defects found by this file and
 //! check their fixes (their docs keep what was found); one of them,
-//! `two_hundred_modes_spaced_1e_12`, is fixed by the deflation of nearly equal poles.
+//! `two_hundred_modes_spaced_1e_12`, is fixed by the deflation of nearly equal poles,
+//! whose adversarial variants are `regularised_deflation.rs`.
 //! `explore_random_sweep_manually` is a seeded random sweep for further search (`SEED`,
 //! `COUNT`, `MAXN`).
 

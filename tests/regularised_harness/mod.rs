@@ -1,5 +1,6 @@
-//! The checks of the regularised loop's adversarial tests (`regularised_adversarial.rs`):
-//! a case, its two independent references, and the case generators.
+//! The checks of the regularised loop's adversarial tests (`regularised_adversarial.rs`,
+//! `regularised_deflation.rs`): a case, its two independent references, and the case
+//! generators.
 //!
 //! The references:
 //!

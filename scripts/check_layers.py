@@ -30,6 +30,8 @@ edges = {}
 for m, p in mods.items():
     s = open(p).read()
     s = re.sub(r'//[^\n]*', '', s)
+    # a visibility restriction, `pub(in crate::a::b)`, names a module but imports nothing
+    s = re.sub(r'pub\(in [^)]*\)', 'pub', s)
     # an inline test module's `super::` is the file itself: leave the tests out
     s = re.split(r'#\[cfg\(test\)\]\s*mod \w+ \{', s)[0]
     targets = set()

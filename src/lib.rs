@@ -34,8 +34,10 @@
 //!    ([`element`], eqs. 24, 26–28) assembled into `M Δ″ + K Δ = Σ_j D_j J1_j V_j`:
 //!    segments, [`support::Support`]s at both ends, a tip mass, point masses and springs,
 //!    the actuator channels `D_j` and the output rows.
-//! 4. [`control::ControlLaw`] and [`control::Gain`]: the laws of eqs. 21a, 21b (what each
-//!    measures, [`control::Measured`]) and a fixed or calibrated gain.
+//! 4. [`control::ControlLaw`] and [`control::Gain`]: the laws of eqs. 21a, 21b and a fixed
+//!    or calibrated gain; [`control::Feedback`], the law as the loop sees it: what it
+//!    measures ([`control::Measured`]) and the states it adds to each channel
+//!    ([`control::AddedStates`], today the amplifier's low-pass).
 //! 5. [`dynamics::LoopDynamics`]: what the paper leaves out of the loop (structural
 //!    damping, the amplifier's low-pass, a modal truncation).
 //! 6. [`analysis::plant_modes::PlantModes`]: the plant's frequencies and projections, what
@@ -52,7 +54,8 @@
 //!     [`CaseSummary`] of its inputs, a status), serialisable with serde.
 //! 11. [`study`]: parameter sweeps ([`study::sweep`]) and the paper's study
 //!     ([`study::paper`]); [`analytical`]: the closed-form references the tests check against.
-//! 12. [`Error`]: every refusal, typed, naming the case key where there is one.
+//! 12. [`Error`]: every refusal, typed: an input error names the [`Quantity`] (through a
+//!     [`Case`], its case-file key and where it stands in the file).
 //!
 //! `report` and `cli` (feature `cli`) are the tables, CSV files, figures and the command
 //! line over these.

@@ -6,8 +6,11 @@
 //! `src/numeric/secular/against_dense.rs`.)
 
 mod common;
+#[path = "common/eigen_match.rs"]
+mod eigen_match;
 
 use common::{paper_model, paper_tip_mass};
+use eigen_match::compare;
 use faer::c64;
 use smartbeam::analysis::closed_loop::{ClosedLoop, Sign, Verdict};
 use smartbeam::analysis::options::Route;
@@ -15,29 +18,6 @@ use smartbeam::analysis::plant_modes::PlantModes;
 use smartbeam::analysis::response::{simulate, ResponseOptions};
 use smartbeam::control::{ControlLaw, Controller};
 use smartbeam::element::Theory;
-
-/// Matches every dense eigenvalue to a distinct structured one (greedy by distance) and
-/// returns the largest `|λ_dense − λ_structured| / max(|λ|, floor)` and the largest
-/// distance beyond the structured radius plus `slack · max(|λ|, floor)`.
-fn compare(dense: &[c64], structured: &[(c64, f64)], floor: f64, slack: f64) -> (f64, f64) {
-    assert_eq!(dense.len(), structured.len());
-    let mut used = vec![false; structured.len()];
-    let (mut worst, mut outside): (f64, f64) = (0.0, 0.0);
-    for d in dense {
-        let (k, distance) = structured
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| !used[*k])
-            .map(|(k, (s, _))| (k, (s - d).norm()))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap();
-        used[k] = true;
-        let scale = d.norm().max(floor);
-        worst = worst.max(distance / scale);
-        outside = outside.max(distance - structured[k].1 - slack * scale);
-    }
-    (worst, outside)
-}
 
 fn eigenvalues_with_radii(closed: &ClosedLoop) -> Vec<(c64, f64)> {
     closed

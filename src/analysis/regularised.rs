@@ -57,21 +57,23 @@ use crate::numeric::secular::GeneralPolesError;
 impl Filter {
     /// From the amplifier.
     pub fn new(amplifier: &Amplifier) -> Self {
-        Self::of_states(&AddedStates::low_pass(amplifier)).expect("a low-pass is a filter")
+        Self::of_states(&AddedStates::low_pass(amplifier))
     }
 
-    /// From states added by a feedback path, when they are of the kind this equation
+    /// From states added by a feedback path: every [`StatesKind`] is one this equation
     /// solves (a first- or second-order low-pass in the realisation of the module
-    /// documentation); `None` otherwise.
-    pub fn of_states(states: &AddedStates) -> Option<Self> {
+    /// documentation). A kind it does not solve must be sent to the dense route where it
+    /// is added ([`LoopProblem::regularised`](crate::analysis::closed_loop::LoopProblem::regularised)
+    /// and this match).
+    pub fn of_states(states: &AddedStates) -> Self {
         let StatesKind::LowPass { order } = states.kind;
         let poles = &states.poles;
-        Some(Filter {
+        Filter {
             order,
             cutoff: states.scale,
             numerator: states.numerator,
             poles: [poles[0], *poles.get(1).unwrap_or(&poles[0])],
-        })
+        }
     }
 }
 

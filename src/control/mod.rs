@@ -147,11 +147,6 @@ impl Feedback {
         }
     }
 
-    /// What the law measures on each channel.
-    pub fn measured(&self) -> Measured {
-        self.law.measured()
-    }
-
     /// The number of states the feedback path adds to each channel.
     pub fn states_per_channel(&self) -> usize {
         self.added_states.as_ref().map_or(0, |s| s.order)

@@ -103,21 +103,14 @@ impl ClosedLoop {
 }
 
 /// The regularised loop's data from the problem's plant modes and added states, feedback
-/// row `s` and `g = G J1²`. Added states of a kind the general-pole equation does not
-/// solve are refused (the dense route takes them).
+/// row `s` and `g = G J1²`.
 pub(super) fn loop_data(problem: &LoopProblem, feedback: &[f64], g: f64) -> Result<LoopData> {
     let plant = problem.plant;
-    let filter = match &problem.feedback.added_states {
-        None => None,
-        Some(states) => Some(
-            Filter::of_states(states).ok_or(Error::Numerical {
-                stage: regularised::STAGE,
-                detail: "the general-pole secular equation solves a first- or second-order \
-                     low-pass only: take the dense route"
-                    .into(),
-            })?,
-        ),
-    };
+    let filter = problem
+        .feedback
+        .added_states
+        .as_ref()
+        .map(Filter::of_states);
     LoopData::new(
         plant.omegas.clone(),
         plant.damping_ratios.clone(),
